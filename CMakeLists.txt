@@ -1,0 +1,116 @@
+cmake_minimum_required(VERSION 3.16)
+project(TaskMatrix VERSION 0.1.0 DESCRIPTION "A task matrix for humanoid robots" LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_tm_top_level ON)
+else()
+  set(_tm_top_level OFF)
+endif()
+option(TASKMATRIX_BUILD_TESTS "Build the tests" ${_tm_top_level})
+option(TASKMATRIX_BUILD_EXAMPLES "Build the examples" ${_tm_top_level})
+option(TASKMATRIX_BUILD_BENCHMARKS "Build the benchmarks" OFF)
+option(TASKMATRIX_WERROR "Treat warnings as errors in the project's own targets" OFF)
+
+if(_tm_top_level)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  find_program(TASKMATRIX_CCACHE ccache)
+  if(TASKMATRIX_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${TASKMATRIX_CCACHE})
+  endif()
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/TaskMatrixDependencies.cmake)
+taskmatrix_find_dependencies(QUIET)
+
+set(TASKMATRIX_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/TaskMatrix)
+set(TASKMATRIX_INSTALL_ROBOTSDIR ${CMAKE_INSTALL_DATADIR}/taskmatrix/robots)
+
+# --- The exported INTERFACE targets. No warning flags here: they are the user's to choose. ---
+add_library(taskmatrix INTERFACE)
+add_library(TaskMatrix::taskmatrix ALIAS taskmatrix)
+target_include_directories(taskmatrix INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(taskmatrix INTERFACE cxx_std_17)
+target_link_libraries(taskmatrix INTERFACE Eigen3::Eigen)
+set(_tm_targets taskmatrix)
+
+if(Simbody_FOUND)
+  add_library(taskmatrix_simbody INTERFACE)
+  add_library(TaskMatrix::simbody ALIAS taskmatrix_simbody)
+  set_target_properties(taskmatrix_simbody PROPERTIES EXPORT_NAME simbody)
+  target_link_libraries(taskmatrix_simbody INTERFACE taskmatrix SimTKsimbody SimTKmath SimTKcommon)
+  list(APPEND _tm_targets taskmatrix_simbody)
+endif()
+if(fcl_FOUND)
+  add_library(taskmatrix_fcl INTERFACE)
+  add_library(TaskMatrix::fcl ALIAS taskmatrix_fcl)
+  set_target_properties(taskmatrix_fcl PROPERTIES EXPORT_NAME fcl)
+  target_link_libraries(taskmatrix_fcl INTERFACE taskmatrix fcl)
+  list(APPEND _tm_targets taskmatrix_fcl)
+endif()
+if(ompl_FOUND)
+  add_library(taskmatrix_ompl INTERFACE)
+  add_library(TaskMatrix::ompl ALIAS taskmatrix_ompl)
+  set_target_properties(taskmatrix_ompl PROPERTIES EXPORT_NAME ompl)
+  target_link_libraries(taskmatrix_ompl INTERFACE taskmatrix TaskMatrixDeps::ompl)
+  list(APPEND _tm_targets taskmatrix_ompl)
+endif()
+if(pugixml_FOUND AND urdfdom_FOUND)
+  add_library(taskmatrix_io INTERFACE)
+  add_library(TaskMatrix::io ALIAS taskmatrix_io)
+  set_target_properties(taskmatrix_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(taskmatrix_io INTERFACE taskmatrix pugixml::pugixml urdfdom::urdfdom_model
+                        console_bridge::console_bridge)
+  list(APPEND _tm_targets taskmatrix_io)
+endif()
+
+# The project's robots: traits headers and their description files, found through
+# TASKMATRIX_ROBOTS_DIR (overridable at run time by the environment variable of that name).
+add_library(taskmatrix_robots INTERFACE)
+add_library(TaskMatrix::robots ALIAS taskmatrix_robots)
+set_target_properties(taskmatrix_robots PROPERTIES EXPORT_NAME robots)
+target_include_directories(taskmatrix_robots INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/robots>
+  $<INSTALL_INTERFACE:${TASKMATRIX_INSTALL_ROBOTSDIR}>)
+target_compile_definitions(taskmatrix_robots INTERFACE
+  $<BUILD_INTERFACE:TASKMATRIX_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robots">
+  $<INSTALL_INTERFACE:TASKMATRIX_ROBOTS_DIR="${CMAKE_INSTALL_PREFIX}/${TASKMATRIX_INSTALL_ROBOTSDIR}">)
+target_link_libraries(taskmatrix_robots INTERFACE taskmatrix)
+list(APPEND _tm_targets taskmatrix_robots)
+
+# --- Install and export. ---
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY robots/ DESTINATION ${TASKMATRIX_INSTALL_ROBOTSDIR})
+install(TARGETS ${_tm_targets} EXPORT TaskMatrixTargets)
+install(EXPORT TaskMatrixTargets NAMESPACE TaskMatrix:: DESTINATION ${TASKMATRIX_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/TaskMatrixConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfig.cmake
+  INSTALL_DESTINATION ${TASKMATRIX_INSTALL_CMAKEDIR}
+  PATH_VARS TASKMATRIX_INSTALL_ROBOTSDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfigVersion.cmake
+              cmake/TaskMatrixDependencies.cmake
+        DESTINATION ${TASKMATRIX_INSTALL_CMAKEDIR})
+
+# --- The project's own targets: warnings on, and errors in CI. ---
+if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_BENCHMARKS)
+  add_library(taskmatrix_warnings INTERFACE)
+  target_compile_options(taskmatrix_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${TASKMATRIX_WERROR}>:-Werror>)
+endif()
+if(TASKMATRIX_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(TASKMATRIX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TASKMATRIX_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,47 @@
+# Finds TaskMatrix's dependencies and gives the ones without CMake targets a target of their own.
+# Used by the build and, installed, by TaskMatrixConfig.cmake, so both see the same names.
+#
+# taskmatrix_find_dependencies(<REQUIRED|QUIET> [component...])
+#   components: simbody fcl ompl io (the core needs only Eigen, always required).
+
+include(CMakeFindDependencyMacro OPTIONAL)
+
+macro(_taskmatrix_find mode package)
+  if(NOT ${package}_FOUND)
+    if("${mode}" STREQUAL "REQUIRED")
+      find_package(${package} ${ARGN} REQUIRED)
+    else()
+      find_package(${package} ${ARGN} QUIET)
+    endif()
+  endif()
+endmacro()
+
+macro(taskmatrix_find_dependencies mode)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  set(_tm_components ${ARGN})
+  foreach(_tm_component simbody fcl ompl io)
+    if(_tm_component IN_LIST _tm_components)
+      set(_tm_mode REQUIRED)
+    else()
+      set(_tm_mode ${mode})
+    endif()
+    if(_tm_component STREQUAL "simbody")
+      _taskmatrix_find(${_tm_mode} Simbody)
+    elseif(_tm_component STREQUAL "fcl")
+      _taskmatrix_find(${_tm_mode} fcl)
+    elseif(_tm_component STREQUAL "ompl")
+      _taskmatrix_find(${_tm_mode} ompl)
+      # OMPL's config defines variables, not a target.
+      if(ompl_FOUND AND NOT TARGET TaskMatrixDeps::ompl)
+        add_library(TaskMatrixDeps::ompl INTERFACE IMPORTED)
+        set_target_properties(TaskMatrixDeps::ompl PROPERTIES
+          INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
+          INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
+      endif()
+    elseif(_tm_component STREQUAL "io")
+      _taskmatrix_find(${_tm_mode} pugixml)
+      _taskmatrix_find(${_tm_mode} urdfdom)
+      _taskmatrix_find(${_tm_mode} console_bridge)
+    endif()
+  endforeach()
+endmacro()

@@ -1,0 +1,96 @@
+#pragma once
+/// \file robot_model.hpp
+/// RobotModel<R>: the immutable, loaded description of one robot (the Pinocchio `Model`): joint
+/// names and limits in the order the traits fix, the kinematic tree, chains, mirror map and base.
+
+#include <taskmatrix/core/chain_table.hpp>
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/mirror.hpp>
+#include <taskmatrix/core/robot_description.hpp>
+#include <taskmatrix/core/robot_traits.hpp>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace taskmatrix {
+
+/// The planar base: the robot's root pose in the plane, moved by the locomotion skill.
+struct BaseSpec {
+  std::string root_link;          ///< the link the base pose places
+  double height = 0;              ///< height of the root link frame above the floor, m
+  double max_linear_velocity = 0; ///< m/s in the plane
+  double max_angular_velocity = 0;///< rad/s about the vertical
+};
+
+/// A loaded robot. Build one with io::load_robot_model<R>() or fill it by hand and call finalize().
+template <class R>
+struct RobotModel {
+  TASKMATRIX_CHECK_ROBOT(R);
+  /// The robot's scalar type.
+  using scalar = typename R::scalar;
+  /// One value per joint.
+  using Vector = JointVector<R>;
+
+  std::string name;                     ///< robot name
+  RobotDescription description;         ///< the kinematic tree
+  std::vector<std::string> joint_names; ///< in joint-vector order
+  std::vector<int> joint_of_index;      ///< description joint index for each joint-vector index
+  Vector lower;                         ///< position lower limits
+  Vector upper;                         ///< position upper limits
+  Vector max_velocity;                  ///< |velocity| limits
+  Vector max_acceleration;              ///< |acceleration| limits
+  Vector max_effort;                    ///< |effort| limits
+  ChainTable chains;                    ///< specific and abstract chains
+  MirrorMap mirror;                     ///< left/right joint correspondence
+  BaseSpec base;                        ///< the planar base
+
+  /// Number of joints (the joint-vector size).
+  int dof() const noexcept { return static_cast<int>(joint_names.size()); }
+
+  /// A joint vector of this robot's size, filled with `value`.
+  Vector constant(scalar value) const { return Vector::Constant(dof(), value); }
+
+  /// Index of the joint called `name` in the joint vector.
+  std::optional<int> find_joint(std::string_view joint) const noexcept {
+    for (std::size_t i = 0; i < joint_names.size(); ++i)
+      if (joint_names[i] == joint) return static_cast<int>(i);
+    return std::nullopt;
+  }
+
+  /// Index of the joint called `name`; throws ModelError when the robot has no such joint.
+  int joint_index(std::string_view joint) const {
+    if (auto index = find_joint(joint)) return *index;
+    throw ModelError("robot '" + name + "' has no joint '" + std::string(joint) + "'");
+  }
+
+  /// Checks that the tables agree with each other and with the traits; throws ModelError.
+  void validate() const {
+    const int n = dof();
+    if constexpr (has_fixed_dof<R>) {
+      if (n != R::dof)
+        throw ModelError("robot '" + name + "': the traits fix " + std::to_string(R::dof) + " joints, the model has " +
+                         std::to_string(n));
+      for (int i = 0; i < n; ++i)
+        if (joint_names[static_cast<std::size_t>(i)] != R::joint_names[static_cast<std::size_t>(i)])
+          throw ModelError("robot '" + name + "': joint " + std::to_string(i) + " is '" +
+                           joint_names[static_cast<std::size_t>(i)] + "', the traits expect '" +
+                           std::string(R::joint_names[static_cast<std::size_t>(i)]) + "'");
+    }
+    for (const Vector* v : {&lower, &upper, &max_velocity, &max_acceleration, &max_effort})
+      if (v->size() != n) throw ModelError("robot '" + name + "': a limit vector has the wrong size");
+    if (static_cast<int>(joint_of_index.size()) != n || mirror.size() != n)
+      throw ModelError("robot '" + name + "': joint tables have the wrong size");
+    for (int i = 0; i < n; ++i) {
+      if (!(lower(i) <= upper(i)))
+        throw ModelError("robot '" + name + "': joint '" + joint_names[static_cast<std::size_t>(i)] +
+                         "' has lower limit above upper limit");
+      if (!(max_velocity(i) > 0) || !(max_acceleration(i) > 0))
+        throw ModelError("robot '" + name + "': joint '" + joint_names[static_cast<std::size_t>(i)] +
+                         "' needs positive velocity and acceleration limits");
+    }
+  }
+};
+
+}  // namespace taskmatrix

@@ -1,0 +1,138 @@
+#pragma once
+/// \file robot_traits.hpp
+/// What a robot traits type must supply, checked at the front door with one readable error.
+///
+/// A robot is described by a traits type `R`:
+/// \code
+/// struct MyRobot {
+///   using scalar = double;                                   // floating-point type of the state
+///   static constexpr int dof = 26;                           // or Eigen::Dynamic
+///   static constexpr std::string_view name = "myrobot";
+///   static constexpr std::array<std::string_view, dof> joint_names = {...};  // fixed dof only
+///   using kinematics_policy = taskmatrix::EigenKinematics<MyRobot>;
+///   using collision_policy  = taskmatrix::fcl::CollisionModel<MyRobot>;
+///   using dynamics_policy   = taskmatrix::simbody::DynamicModel<MyRobot>;
+/// };
+/// \endcode
+/// The joint limits, chain table and mirror map are run-time tables of RobotModel<R>, read from the
+/// robot's URDF and chain map and checked against the traits at load (see docs/adding-a-robot.md).
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string_view>
+#include <type_traits>
+
+namespace taskmatrix {
+
+/// The degree-of-freedom count of a robot whose joints are known only at run time.
+inline constexpr int dynamic_dof = Eigen::Dynamic;
+
+namespace detail {
+
+template <class...>
+using void_t = void;
+
+template <class, template <class> class, class = void>
+struct is_detected : std::false_type {};
+template <class T, template <class> class Op>
+struct is_detected<T, Op, void_t<Op<T>>> : std::true_type {};
+
+template <class T>
+inline constexpr bool dependent_false = false;
+
+template <class R> using scalar_member = typename R::scalar;
+template <class R> using dof_member = decltype(R::dof);
+template <class R> using name_member = decltype(std::string_view(R::name));
+template <class R> using joint_names_member = decltype(R::joint_names);
+template <class R> using kinematics_member = typename R::kinematics_policy;
+template <class R> using collision_member = typename R::collision_policy;
+template <class R> using dynamics_member = typename R::dynamics_policy;
+
+template <class R>
+constexpr bool joint_names_fit() {
+  using names = std::remove_cv_t<decltype(R::joint_names)>;
+  if constexpr (std::is_same_v<names, std::array<std::string_view, static_cast<std::size_t>(R::dof)>>) {
+    for (auto name : R::joint_names)
+      if (name.empty()) return false;
+    return true;
+  } else {
+    return false;
+  }
+}
+
+}  // namespace detail
+
+/// Checks a robot traits type member by member; the first missing member stops compilation with
+/// one static_assert whose text names it and says what to write. Returns true when all is there.
+template <class R>
+constexpr bool check_robot_traits() {
+  using namespace detail;
+  if constexpr (!is_detected<R, scalar_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_SCALAR: the robot traits type must declare its scalar "
+                  "type; write `using scalar = double;` inside it");
+    return false;
+  } else if constexpr (!std::is_floating_point_v<typename R::scalar>) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_SCALAR_NOT_FLOATING_POINT: `scalar` must be float, double or long double");
+    return false;
+  } else if constexpr (!is_detected<R, dof_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_DOF: the robot traits type must declare its degree-of-freedom "
+                  "count; write `static constexpr int dof = 26;` (or `= Eigen::Dynamic;` for a robot loaded "
+                  "at run time)");
+    return false;
+  } else if constexpr (!std::is_integral_v<std::remove_cv_t<decltype(R::dof)>> ||
+                       !(R::dof > 0 || R::dof == Eigen::Dynamic)) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_DOF_INVALID: `dof` must be a positive int or Eigen::Dynamic");
+    return false;
+  } else if constexpr (!is_detected<R, name_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_NAME: the robot traits type must name the robot; write "
+                  "`static constexpr std::string_view name = \"myrobot\";`");
+    return false;
+  } else if constexpr (R::dof != Eigen::Dynamic && !is_detected<R, joint_names_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_JOINT_NAMES: a robot with a fixed dof must fix the order of "
+                  "its joint vector; write `static constexpr std::array<std::string_view, dof> joint_names = "
+                  "{\"joint0\", ...};`");
+    return false;
+  } else if constexpr (R::dof != Eigen::Dynamic && !joint_names_fit<R>()) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_JOINT_NAMES_WRONG_SIZE: `joint_names` must be a std::array<std::string_view, "
+                  "dof> of non-empty names, one per joint");
+    return false;
+  } else if constexpr (!is_detected<R, kinematics_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_KINEMATICS_POLICY: the robot traits type must choose a "
+                  "kinematics policy; write `using kinematics_policy = taskmatrix::EigenKinematics<MyRobot>;`");
+    return false;
+  } else if constexpr (!is_detected<R, collision_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_COLLISION_POLICY: the robot traits type must choose a "
+                  "collision policy; write `using collision_policy = taskmatrix::fcl::CollisionModel<MyRobot>;`");
+    return false;
+  } else if constexpr (!is_detected<R, dynamics_member>::value) {
+    static_assert(dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_DYNAMICS_POLICY: the robot traits type must choose a dynamic "
+                  "model policy; write `using dynamics_policy = taskmatrix::simbody::DynamicModel<MyRobot>;`");
+    return false;
+  } else {
+    return true;
+  }
+}
+
+/// The Eigen vector of one value per joint: fixed-size for a fixed-dof robot.
+template <class R>
+using JointVector = Eigen::Matrix<typename R::scalar, R::dof, 1>;
+
+/// True when the robot's joint count is fixed at compile time.
+template <class R>
+inline constexpr bool has_fixed_dof = (R::dof != Eigen::Dynamic);
+
+}  // namespace taskmatrix
+
+/// Put in any template over a robot: fails compilation with one message naming what `R` lacks.
+#define TASKMATRIX_CHECK_ROBOT(R) static_assert(::taskmatrix::check_robot_traits<R>(), "see the error above")

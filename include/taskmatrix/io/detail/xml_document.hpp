@@ -1,0 +1,123 @@
+#pragma once
+/// \file xml_document.hpp
+/// A pugixml document that remembers its file and text, so every error can say file and line.
+
+#include <taskmatrix/core/error.hpp>
+
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace taskmatrix::io::detail {
+
+/// A parsed XML file with line lookup.
+class XmlDocument {
+public:
+  /// Reads and parses `path`; throws LoadError with the line of a syntax error.
+  explicit XmlDocument(std::string path) : file_(std::move(path)) {
+    std::ifstream in(file_, std::ios::binary);
+    if (!in) throw LoadError(file_, 0, "", "cannot open file: " + std::string(std::strerror(errno)));
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text_ = buffer.str();
+    parse();
+  }
+
+  /// Parses `text` as if it came from `name` (for fragments and tests).
+  XmlDocument(std::string name, std::string text) : file_(std::move(name)), text_(std::move(text)) { parse(); }
+
+  /// The document.
+  const pugi::xml_document& document() const noexcept { return document_; }
+  /// The file name used in messages.
+  const std::string& file() const noexcept { return file_; }
+  /// The raw text.
+  const std::string& text() const noexcept { return text_; }
+
+  /// 1-based line of a byte offset.
+  int line_of_offset(std::ptrdiff_t offset) const noexcept {
+    if (offset < 0) return 0;
+    const auto end = text_.begin() + std::min<std::ptrdiff_t>(offset, static_cast<std::ptrdiff_t>(text_.size()));
+    return 1 + static_cast<int>(std::count(text_.begin(), end, '\n'));
+  }
+  /// 1-based line of a node.
+  int line_of(const pugi::xml_node& node) const noexcept { return line_of_offset(node.offset_debug()); }
+
+  /// Throws LoadError located at `node`.
+  [[noreturn]] void fail(const pugi::xml_node& node, const std::string& message) const {
+    throw LoadError(file_, line_of(node), node.name(), message);
+  }
+
+  /// The root element, which must be called `name`.
+  pugi::xml_node root(const char* name) const {
+    pugi::xml_node node = document_.document_element();
+    if (!node) throw LoadError(file_, 1, "", "the file has no root element; expected <" + std::string(name) + ">");
+    if (std::string_view(node.name()) != name) fail(node, "expected <" + std::string(name) + "> as the root element");
+    return node;
+  }
+
+  /// Rejects attributes of `node` not in `allowed`, naming them and what is allowed.
+  void allow_attributes(const pugi::xml_node& node, std::initializer_list<const char*> allowed) const {
+    for (const auto& attribute : node.attributes()) {
+      const bool ok = std::any_of(allowed.begin(), allowed.end(),
+                                  [&](const char* name) { return std::string_view(attribute.name()) == name; });
+      if (!ok) {
+        std::string list;
+        for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
+        fail(node, "unknown attribute '" + std::string(attribute.name()) + "' (allowed: " + list + ")");
+      }
+    }
+  }
+
+  /// The attribute `name` of `node`, which must be present and non-empty.
+  std::string required(const pugi::xml_node& node, const char* name) const {
+    const auto attribute = node.attribute(name);
+    if (!attribute || std::string_view(attribute.value()).empty())
+      fail(node, "missing attribute '" + std::string(name) + "'");
+    return attribute.value();
+  }
+
+  /// The attribute `name` of `node` as a finite number, or `fallback` when absent.
+  double number(const pugi::xml_node& node, const char* name, double fallback) const {
+    const auto attribute = node.attribute(name);
+    if (!attribute) return fallback;
+    return parse_number(node, name, attribute.value());
+  }
+
+  /// The attribute `name` of `node` as a finite number; it must be present.
+  double required_number(const pugi::xml_node& node, const char* name) const {
+    return parse_number(node, name, required(node, name));
+  }
+
+private:
+  double parse_number(const pugi::xml_node& node, const char* name, const std::string& text) const {
+    char* end = nullptr;
+    errno = 0;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(value))
+      fail(node, "attribute '" + std::string(name) + "' must be a finite number, not '" + text + "'");
+    return value;
+  }
+
+  void parse() {
+    const pugi::xml_parse_result result =
+        document_.load_buffer(text_.data(), text_.size(), pugi::parse_default | pugi::parse_ws_pcdata_single);
+    if (!result)
+      throw LoadError(file_, line_of_offset(result.offset), "",
+                      std::string("malformed XML: ") + result.description());
+  }
+
+  std::string file_;
+  std::string text_;
+  pugi::xml_document document_;
+};
+
+}  // namespace taskmatrix::io::detail

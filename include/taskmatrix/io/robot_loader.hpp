@@ -1,0 +1,240 @@
+#pragma once
+/// \file robot_loader.hpp
+/// Loads a RobotModel<R> from a URDF and the chain map beside it, checked against the traits.
+///
+/// The chain map (`<robot>.chains.xml`) says what URDF cannot: which joints form which chain, the
+/// abstract chains, the mirror pairs, the planar base and acceleration limits. Its format is in
+/// docs/file-formats.md.
+
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/io/urdf.hpp>
+
+#include <cstdlib>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+namespace taskmatrix::io {
+
+namespace detail {
+
+inline std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+inline std::string join_path(const std::string& directory, const std::string& file) {
+  if (!file.empty() && file.front() == '/') return file;
+  return directory + "/" + file;
+}
+
+template <class R>
+using chain_map_file_member = decltype(std::string_view(R::chain_map_file));
+
+/// Fills the joint vector order: the traits' order for a fixed-dof robot, file order otherwise.
+template <class R>
+void order_joints(RobotModel<R>& model, const std::string& urdf_path) {
+  auto& joints = model.description.joints;
+  const int actuated = model.description.actuated_joint_count();
+  std::vector<std::string> names;
+  if constexpr (has_fixed_dof<R>) {
+    for (auto name : R::joint_names) names.emplace_back(name);
+    std::string missing;
+    for (const auto& name : names) {
+      const auto j = model.description.find_joint(name);
+      if (!j || joints[static_cast<std::size_t>(*j)].type == JointType::fixed) missing += " " + name;
+    }
+    if (!missing.empty() || actuated != R::dof)
+      throw LoadError(urdf_path, 0, "robot",
+                      "the traits of '" + std::string(R::name) + "' fix " + std::to_string(R::dof) +
+                          " joints but the file has " + std::to_string(actuated) + " actuated joints" +
+                          (missing.empty() ? std::string() : "; missing or fixed:" + missing));
+  } else {
+    names.resize(static_cast<std::size_t>(actuated));
+    for (const auto& joint : joints)
+      if (joint.index >= 0) names[static_cast<std::size_t>(joint.index)] = joint.name;
+  }
+  const int n = static_cast<int>(names.size());
+  model.joint_names = names;
+  model.joint_of_index.assign(static_cast<std::size_t>(n), -1);
+  model.lower = model.constant(0);
+  model.upper = model.constant(0);
+  model.max_velocity = model.constant(0);
+  model.max_effort = model.constant(0);
+  model.max_acceleration = model.constant(0);
+  for (int i = 0; i < n; ++i) {
+    const int j = *model.description.find_joint(names[static_cast<std::size_t>(i)]);
+    auto& joint = joints[static_cast<std::size_t>(j)];
+    joint.index = i;
+    model.joint_of_index[static_cast<std::size_t>(i)] = j;
+    using scalar = typename R::scalar;
+    model.lower(i) = static_cast<scalar>(joint.lower);
+    model.upper(i) = static_cast<scalar>(joint.upper);
+    model.max_velocity(i) = static_cast<scalar>(joint.velocity);
+    model.max_effort(i) = static_cast<scalar>(joint.effort);
+  }
+  model.mirror = MirrorMap(n);
+}
+
+template <class R>
+std::vector<int> joint_list(const RobotModel<R>& model, const XmlDocument& xml, const pugi::xml_node& node,
+                            const std::string& text) {
+  std::vector<int> joints;
+  ChainTable::for_each_word(text, [&](std::string_view word) {
+    const auto index = model.find_joint(word);
+    if (!index) xml.fail(node, "unknown joint '" + std::string(word) + "' (not an actuated joint of the URDF)");
+    joints.push_back(*index);
+  });
+  return joints;
+}
+
+template <class R>
+void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
+  const pugi::xml_node root = xml.root("chain-map");
+  xml.allow_attributes(root, {"robot", "urdf"});
+  bool have_base = false, have_acceleration = false;
+  std::vector<std::pair<std::string, std::vector<std::string>>> abstract;
+  std::vector<pugi::xml_node> abstract_nodes;
+  for (const pugi::xml_node& node : root.children()) {
+    if (node.type() != pugi::node_element) continue;
+    const std::string_view element = node.name();
+    if (element == "base") {
+      xml.allow_attributes(node, {"root-link", "height", "max-linear-velocity", "max-angular-velocity"});
+      if (have_base) xml.fail(node, "a chain map has one <base>");
+      have_base = true;
+      model.base.root_link = xml.required(node, "root-link");
+      if (model.base.root_link != model.description.links.front().name)
+        xml.fail(node, "root-link '" + model.base.root_link + "' is not the URDF's root link '" +
+                           model.description.links.front().name + "'");
+      model.base.height = xml.required_number(node, "height");
+      model.base.max_linear_velocity = xml.number(node, "max-linear-velocity", 0);
+      model.base.max_angular_velocity = xml.number(node, "max-angular-velocity", 0);
+      if (model.base.max_linear_velocity < 0 || model.base.max_angular_velocity < 0)
+        xml.fail(node, "base velocity limits must not be negative");
+    } else if (element == "acceleration-limits") {
+      xml.allow_attributes(node, {"default"});
+      have_acceleration = true;
+      const double value = xml.required_number(node, "default");
+      if (!(value > 0)) xml.fail(node, "the default acceleration limit must be positive");
+      for (int i = 0; i < model.dof(); ++i)
+        if (!(model.max_acceleration(i) > 0)) model.max_acceleration(i) = static_cast<typename R::scalar>(value);
+    } else if (element == "acceleration-limit") {
+      xml.allow_attributes(node, {"joint", "value"});
+      const std::string joint = xml.required(node, "joint");
+      const auto index = model.find_joint(joint);
+      if (!index) xml.fail(node, "unknown joint '" + joint + "'");
+      const double value = xml.required_number(node, "value");
+      if (!(value > 0)) xml.fail(node, "an acceleration limit must be positive");
+      model.max_acceleration(*index) = static_cast<typename R::scalar>(value);
+    } else if (element == "chain") {
+      xml.allow_attributes(node, {"name", "role", "side", "joints", "base", "tip-link"});
+      ChainInfo chain;
+      chain.name = xml.required(node, "name");
+      chain.role = node.attribute("role").value();
+      const std::string side = node.attribute("side").value();
+      if (side == "left") chain.side = Side::left;
+      else if (side == "right") chain.side = Side::right;
+      else if (!side.empty()) xml.fail(node, "side must be 'left' or 'right', not '" + side + "'");
+      chain.base = node.attribute("base").as_bool(false);
+      if (!chain.base) {
+        chain.joints = joint_list(model, xml, node, xml.required(node, "joints"));
+        if (chain.joints.empty()) xml.fail(node, "a chain needs at least one joint (or base=\"true\")");
+      } else if (node.attribute("joints")) {
+        xml.fail(node, "the base chain has no joints: drop the 'joints' attribute");
+      }
+      chain.tip_link = node.attribute("tip-link").value();
+      if (!chain.tip_link.empty() && !model.description.find_link(chain.tip_link))
+        xml.fail(node, "unknown tip-link '" + chain.tip_link + "'");
+      try {
+        model.chains.add(std::move(chain));
+      } catch (const ModelError& error) {
+        xml.fail(node, error.what());
+      }
+    } else if (element == "abstract") {
+      xml.allow_attributes(node, {"name", "of"});
+      std::vector<std::string> candidates;
+      const std::string of = xml.required(node, "of");
+      ChainTable::for_each_word(of, [&](std::string_view word) { candidates.emplace_back(word); });
+      abstract.emplace_back(xml.required(node, "name"), std::move(candidates));
+      abstract_nodes.push_back(node);
+    } else if (element == "mirror") {
+      xml.allow_attributes(node, {"left", "right", "sign"});
+      const auto left = model.find_joint(xml.required(node, "left"));
+      const auto right = model.find_joint(xml.required(node, "right"));
+      if (!left || !right) xml.fail(node, "unknown joint in mirror pair");
+      try {
+        model.mirror.add_pair(*right, *left, xml.required_number(node, "sign"));
+      } catch (const ModelError& error) {
+        xml.fail(node, error.what());
+      }
+    } else {
+      xml.fail(node, "unknown element (allowed: base, acceleration-limits, acceleration-limit, chain, abstract, mirror)");
+    }
+  }
+  // Abstract chains name specific chains, which may come later in the file.
+  for (std::size_t i = 0; i < abstract.size(); ++i) {
+    for (const auto& candidate : abstract[i].second)
+      if (!model.chains.find(candidate)) xml.fail(abstract_nodes[i], "unknown chain '" + candidate + "'");
+    try {
+      model.chains.add_abstract(abstract[i].first, abstract[i].second);
+    } catch (const ModelError& error) {
+      xml.fail(abstract_nodes[i], error.what());
+    }
+  }
+  if (!have_base) xml.fail(root, "missing <base root-link=... height=...>");
+  if (!have_acceleration) xml.fail(root, "missing <acceleration-limits default=\"...\"/>: URDF has no acceleration limits");
+}
+
+}  // namespace detail
+
+/// Loads robot `R` from `urdf_path` and `chain_map_path`. Throws LoadError naming the file, line
+/// and element of the first problem; on success the model has passed validate().
+template <class R>
+RobotModel<R> load_robot_model(const std::string& urdf_path, const std::string& chain_map_path) {
+  RobotModel<R> model;
+  model.description = read_urdf(urdf_path);
+  model.name = model.description.name;
+  detail::order_joints(model, urdf_path);
+  const detail::XmlDocument xml(chain_map_path);
+  detail::read_chain_map(model, xml);
+  try {
+    model.validate();
+  } catch (const ModelError& error) {
+    throw LoadError(chain_map_path, 0, "chain-map", error.what());
+  }
+  return model;
+}
+
+/// Loads robot `R` from a chain map whose `urdf` attribute names the URDF (relative to the map).
+template <class R>
+RobotModel<R> load_robot_model(const std::string& chain_map_path) {
+  const detail::XmlDocument xml(chain_map_path);
+  const std::string urdf = xml.required(xml.root("chain-map"), "urdf");
+  return load_robot_model<R>(detail::join_path(detail::directory_of(chain_map_path), urdf), chain_map_path);
+}
+
+/// The folder holding the project's robots: $TASKMATRIX_ROBOTS_DIR if set, else the folder the
+/// TaskMatrix::robots target was configured with.
+inline std::string robots_directory() {
+  if (const char* env = std::getenv("TASKMATRIX_ROBOTS_DIR"); env && *env) return env;
+#ifdef TASKMATRIX_ROBOTS_DIR
+  return TASKMATRIX_ROBOTS_DIR;
+#else
+  throw LoadError("", 0, "", "no robots folder: set TASKMATRIX_ROBOTS_DIR or link TaskMatrix::robots");
+#endif
+}
+
+/// Loads a robot whose traits name their chain map (`static constexpr std::string_view
+/// chain_map_file = "humanoid26/humanoid26.chains.xml";`, relative to robots_directory()).
+template <class R>
+RobotModel<R> load_robot_model() {
+  static_assert(taskmatrix::detail::is_detected<R, detail::chain_map_file_member>::value,
+                "TASKMATRIX_ROBOT_TRAITS_MISSING_CHAIN_MAP_FILE: to load a robot without naming its files, its traits "
+                "must say where its chain map is; write `static constexpr std::string_view chain_map_file = "
+                "\"myrobot/myrobot.chains.xml\";` or call load_robot_model<R>(chain_map_path)");
+  return load_robot_model<R>(detail::join_path(robots_directory(), std::string(R::chain_map_file)));
+}
+
+}  // namespace taskmatrix::io

@@ -1,0 +1,207 @@
+#pragma once
+/// \file urdf.hpp
+/// URDF import through urdfdom: a file becomes a RobotDescription (links parents-first, joints in
+/// file order). Malformed files give a LoadError naming the file, the line and the problem.
+
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/robot_description.hpp>
+#include <taskmatrix/io/detail/xml_document.hpp>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace taskmatrix::io {
+
+namespace detail {
+
+/// Collects what urdfdom reports through console_bridge while it parses, so its reason reaches the
+/// exception instead of only stderr. console_bridge has one global handler: a mutex serialises.
+class UrdfdomMessages : public console_bridge::OutputHandler {
+public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+inline std::mutex& urdfdom_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+inline Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  return t;
+}
+
+inline Shape to_shape(const urdf::Geometry& geometry, const XmlDocument& xml, const std::string& link) {
+  switch (geometry.type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(geometry);
+      return Shape::box(box.dim.x, box.dim.y, box.dim.z);
+    }
+    case urdf::Geometry::SPHERE: return Shape::sphere(static_cast<const urdf::Sphere&>(geometry).radius);
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
+      return Shape::cylinder(cylinder.radius, cylinder.length);
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+      Shape shape;
+      shape.kind = Shape::Kind::mesh;
+      shape.mesh_file = mesh.filename;
+      shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      return shape;
+    }
+  }
+  throw LoadError(xml.file(), 0, "link", "link '" + link + "' has a collision geometry of unknown type");
+}
+
+}  // namespace detail
+
+/// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
+/// base is the robot's root pose in its state, not a joint); continuous joints become revolute
+/// joints without position limits. Every non-fixed joint gets `index` in file order.
+inline RobotDescription read_urdf(const std::string& path) {
+  const detail::XmlDocument xml(path);  // well-formedness, with a line number when it is not
+  const pugi::xml_node robot = xml.root("robot");
+
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    std::lock_guard<std::mutex> lock(detail::urdfdom_mutex());
+    detail::UrdfdomMessages capture;
+    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&capture);
+    try {
+      model = urdf::parseURDF(xml.text());
+    } catch (const std::exception& error) {
+      capture.messages += error.what();
+      model.reset();
+    }
+    console_bridge::useOutputHandler(previous);
+    messages = capture.messages;
+  }
+  if (!model)
+    throw LoadError(path, 0, "robot", "urdfdom could not read the robot: " + (messages.empty() ? "no reason given" : messages));
+
+  // urdfdom keeps joints in a name-ordered map; the file order comes from the XML itself.
+  std::vector<std::string> joint_order;
+  std::map<std::string, int> joint_line;
+  for (const auto& joint : robot.children("joint")) {
+    joint_order.emplace_back(joint.attribute("name").value());
+    joint_line[joint_order.back()] = xml.line_of(joint);
+  }
+
+  RobotDescription description;
+  description.name = model->getName();
+  description.source = path;
+  const urdf::LinkConstSharedPtr root = model->getRoot();
+  if (!root) throw LoadError(path, xml.line_of(robot), "robot", "the robot has no root link");
+
+  // Parents first: breadth-first from the root, children in file order.
+  std::vector<urdf::LinkConstSharedPtr> queue{root};
+  std::map<std::string, int> link_index;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto& link = queue[head];
+    LinkDescription out;
+    out.name = link->name;
+    if (link->inertial) {
+      const Eigen::Isometry3d frame = detail::to_isometry(link->inertial->origin);
+      const auto& i = *link->inertial;
+      Eigen::Matrix3d inertia;
+      inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+      out.inertial.mass = i.mass;
+      out.inertial.com = frame.translation();
+      out.inertial.inertia = frame.linear() * inertia * frame.linear().transpose();
+      if (i.mass < 0 || !std::isfinite(i.mass))
+        throw LoadError(path, 0, "inertial", "link '" + link->name + "' has a negative or non-finite mass");
+    }
+    for (const auto& collision : link->collision_array)
+      if (collision && collision->geometry)
+        out.collision.push_back({detail::to_isometry(collision->origin), detail::to_shape(*collision->geometry, xml, link->name)});
+    link_index[link->name] = static_cast<int>(description.links.size());
+    description.links.push_back(std::move(out));
+
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
+      return std::find(joint_order.begin(), joint_order.end(), a->name) <
+             std::find(joint_order.begin(), joint_order.end(), b->name);
+    });
+    for (const auto& joint : children) {
+      const auto child = model->getLink(joint->child_link_name);
+      if (child) queue.push_back(child);
+    }
+  }
+
+  // Joints, in file order.
+  for (const auto& name : joint_order) {
+    const auto joint = model->getJoint(name);
+    if (!joint) continue;
+    const int line = joint_line[name];
+    JointDescription out;
+    out.name = name;
+    switch (joint->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: out.type = JointType::revolute; break;
+      case urdf::Joint::PRISMATIC: out.type = JointType::prismatic; break;
+      case urdf::Joint::FIXED: out.type = JointType::fixed; break;
+      case urdf::Joint::FLOATING:
+      case urdf::Joint::PLANAR:
+        throw LoadError(path, line, "joint",
+                        "joint '" + name + "' is floating or planar: the planar base is the robot's root pose in "
+                        "its state, so remove the joint (or comment it out) and name the root link in the chain map");
+      default: throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
+    }
+    out.parent_link = link_index.at(joint->parent_link_name);
+    out.child_link = link_index.at(joint->child_link_name);
+    out.origin = detail::to_isometry(joint->parent_to_joint_origin_transform);
+    if (out.type != JointType::fixed) {
+      Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+      if (!(axis.norm() > 1e-9)) throw LoadError(path, line, "axis", "joint '" + name + "' has a zero axis");
+      out.axis = axis.normalized();
+      if (joint->type == urdf::Joint::CONTINUOUS) {
+        out.lower = -std::numeric_limits<double>::infinity();
+        out.upper = std::numeric_limits<double>::infinity();
+      } else if (!joint->limits) {
+        throw LoadError(path, line, "limit", "joint '" + name + "' has no <limit>; give lower, upper, effort and velocity");
+      } else {
+        out.lower = joint->limits->lower;
+        out.upper = joint->limits->upper;
+      }
+      if (joint->limits) {
+        out.velocity = joint->limits->velocity;
+        out.effort = joint->limits->effort;
+      }
+      if (!(out.velocity > 0))
+        throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
+      if (!(out.lower <= out.upper))
+        throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
+      out.index = description.actuated_joint_count();
+    }
+    description.links[static_cast<std::size_t>(out.child_link)].parent_joint = static_cast<int>(description.joints.size());
+    description.joints.push_back(std::move(out));
+  }
+  for (std::size_t l = 1; l < description.links.size(); ++l)
+    if (description.links[l].parent_joint < 0)
+      throw LoadError(path, 0, "link", "link '" + description.links[l].name + "' is not attached to the tree");
+  return description;
+}
+
+}  // namespace taskmatrix::io

@@ -1,0 +1,118 @@
+#pragma once
+/// \file kinematic_simulator.hpp
+/// A kinematic simulator: advances robot state from joint set-points at a fixed step, honouring
+/// position, velocity and acceleration limits, and moves the planar base by commanded velocity.
+
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/core/state.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace taskmatrix {
+
+/// What the simulator is told each step: a set-point for every joint and a base velocity.
+template <class R>
+struct SimulatorCommand {
+  JointVector<R> position;      ///< joint set-points (a joint nobody commands keeps its last one)
+  BaseVelocity base_velocity;   ///< base velocity in the base frame
+};
+
+/// A kinematic simulator of one robot. Each joint moves toward its set-point as fast as its
+/// velocity and acceleration limits allow and stops on it without overshoot; positions never leave
+/// the limits. No allocation in step().
+template <class R>
+class KinematicSimulator {
+public:
+  /// A simulator of `model` stepping by `step` seconds, starting at `initial`.
+  KinematicSimulator(const RobotModel<R>& model, double step, const RobotState<R>& initial)
+      : model_(&model), step_(step), state_(initial) {
+    if (!(step > 0)) throw ModelError("kinematic simulator: the step must be positive");
+  }
+  /// A simulator starting at rest with every joint at zero.
+  KinematicSimulator(const RobotModel<R>& model, double step) : KinematicSimulator(model, step, RobotState<R>(model)) {}
+
+  /// A command that holds the current position and base.
+  SimulatorCommand<R> hold() const { return {state_.position, {}}; }
+
+  /// Advances one step toward `command`.
+  void step(const SimulatorCommand<R>& command) {
+    using scalar = typename R::scalar;
+    const auto& m = *model_;
+    const scalar dt = static_cast<scalar>(step_);
+    for (int i = 0; i < m.dof(); ++i) {
+      const scalar target = std::clamp(command.position(i), m.lower(i), m.upper(i));
+      const scalar error = target - state_.position(i);
+      const scalar v_max = m.max_velocity(i);
+      const scalar a_max = m.max_acceleration(i);
+      const scalar v_old = state_.velocity(i);
+      // Fastest speed from which the joint can still stop on the target, capped by the limit and
+      // by what lands exactly on it this step.
+      const scalar stopping = std::sqrt(scalar(2) * a_max * std::abs(error));
+      scalar v_wanted = std::copysign(std::min({v_max, stopping, std::abs(error) / dt}), error);
+      scalar v_new = std::clamp(v_wanted, v_old - a_max * dt, v_old + a_max * dt);
+      v_new = std::clamp(v_new, -v_max, v_max);
+      scalar q_new = state_.position(i) + v_new * dt;
+      // Landing on the target this step: stop there instead of jittering around it.
+      if ((error >= 0 && q_new >= target) || (error <= 0 && q_new <= target)) {
+        if (std::abs(v_old) <= a_max * dt) {
+          q_new = target;
+          v_new = (target - state_.position(i)) / dt;
+        }
+      }
+      q_new = std::clamp(q_new, m.lower(i), m.upper(i));
+      v_new = (q_new - state_.position(i)) / dt;
+      state_.acceleration(i) = (v_new - v_old) / dt;
+      state_.velocity(i) = v_new;
+      state_.position(i) = q_new;
+    }
+    step_base(command.base_velocity);
+    time_ += step_;
+  }
+
+  /// The current state.
+  const RobotState<R>& state() const noexcept { return state_; }
+  /// Replaces the state (for tests and resets); positions are clamped into the limits.
+  void set_state(const RobotState<R>& state) {
+    state_ = state;
+    state_.position = state_.position.cwiseMax(model_->lower).cwiseMin(model_->upper);
+  }
+  /// Simulated time, s.
+  double time() const noexcept { return time_; }
+  /// The step, s.
+  double step_size() const noexcept { return step_; }
+  /// The robot.
+  const RobotModel<R>& model() const noexcept { return *model_; }
+
+private:
+  void step_base(const BaseVelocity& command) {
+    const auto& base = model_->base;
+    const double speed = std::hypot(command.forward, command.left);
+    const double scale = speed > base.max_linear_velocity && speed > 0 ? base.max_linear_velocity / speed : 1.0;
+    BaseVelocity v{command.forward * scale, command.left * scale,
+                   std::clamp(command.turn, -base.max_angular_velocity, base.max_angular_velocity)};
+    // Exact integration of a constant body-frame twist over the step (a circular arc).
+    const double yaw = state_.base.yaw;
+    const double dtheta = v.turn * step_;
+    double dx_body, dy_body;
+    if (std::abs(dtheta) < 1e-12) {
+      dx_body = v.forward * step_;
+      dy_body = v.left * step_;
+    } else {
+      const double s = std::sin(dtheta) / v.turn, c = (1 - std::cos(dtheta)) / v.turn;
+      dx_body = v.forward * s - v.left * c;
+      dy_body = v.forward * c + v.left * s;
+    }
+    state_.base.x += std::cos(yaw) * dx_body - std::sin(yaw) * dy_body;
+    state_.base.y += std::sin(yaw) * dx_body + std::cos(yaw) * dy_body;
+    state_.base.yaw = std::remainder(yaw + dtheta, 2 * M_PI);
+    state_.base_velocity = v;
+  }
+
+  const RobotModel<R>* model_;
+  double step_;
+  RobotState<R> state_;
+  double time_ = 0;
+};
+
+}  // namespace taskmatrix

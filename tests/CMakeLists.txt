@@ -1,0 +1,21 @@
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_library(taskmatrix_catch_main STATIC main.cpp)
+target_link_libraries(taskmatrix_catch_main PUBLIC Catch2::Catch2)
+
+# Where the shared third-party robot lives (outside the project, never copied in).
+set(TASKMATRIX_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" CACHE PATH "Shared robots folder")
+
+# taskmatrix_test(name sources... LINK targets...)
+function(taskmatrix_test name)
+  cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE taskmatrix_catch_main taskmatrix_warnings TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
+  target_compile_definitions(${name} PRIVATE
+    TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+taskmatrix_test(test_core core/chain_table_test.cpp)
