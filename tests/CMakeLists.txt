@@ -14,8 +14,21 @@ function(taskmatrix_test name)
   target_link_libraries(${name} PRIVATE taskmatrix_catch_main taskmatrix_warnings TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
   target_compile_definitions(${name} PRIVATE
     TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")
+    TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
+    TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
 taskmatrix_test(test_core core/chain_table_test.cpp)
+taskmatrix_test(test_model core/robot_model_test.cpp)
+taskmatrix_test(test_condition condition/condition_test.cpp)
+taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)
+taskmatrix_test(test_io io/robot_loader_test.cpp)
+taskmatrix_test(test_simbody simbody/dynamic_model_test.cpp LINK TaskMatrix::simbody)
+
+# The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
+add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)
+target_link_libraries(test_simbody_ndebug PRIVATE taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody TaskMatrix::robots)
+target_compile_options(test_simbody_ndebug PRIVATE -O2)
+target_compile_definitions(test_simbody_ndebug PRIVATE NDEBUG)
+add_test(NAME simbody_ndebug_O2_runs_a_model COMMAND test_simbody_ndebug)

@@ -61,6 +61,14 @@ constexpr bool joint_names_fit() {
   }
 }
 
+/// 0 when the joint names are fine (or not needed: dynamic dof), 1 when missing, 2 when wrong.
+template <class R>
+constexpr int joint_names_state() {
+  if constexpr (R::dof == Eigen::Dynamic) return 0;
+  else if constexpr (!is_detected<R, joint_names_member>::value) return 1;
+  else return joint_names_fit<R>() ? 0 : 2;
+}
+
 }  // namespace detail
 
 /// Checks a robot traits type member by member; the first missing member stops compilation with
@@ -93,13 +101,13 @@ constexpr bool check_robot_traits() {
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_NAME: the robot traits type must name the robot; write "
                   "`static constexpr std::string_view name = \"myrobot\";`");
     return false;
-  } else if constexpr (R::dof != Eigen::Dynamic && !is_detected<R, joint_names_member>::value) {
+  } else if constexpr (joint_names_state<R>() == 1) {
     static_assert(dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_JOINT_NAMES: a robot with a fixed dof must fix the order of "
                   "its joint vector; write `static constexpr std::array<std::string_view, dof> joint_names = "
                   "{\"joint0\", ...};`");
     return false;
-  } else if constexpr (R::dof != Eigen::Dynamic && !joint_names_fit<R>()) {
+  } else if constexpr (joint_names_state<R>() == 2) {
     static_assert(dependent_false<R>,
                   "TASKMATRIX_ROBOT_JOINT_NAMES_WRONG_SIZE: `joint_names` must be a std::array<std::string_view, "
                   "dof> of non-empty names, one per joint");

@@ -27,7 +27,7 @@ inline SimTK::Transform to_simbody(const Eigen::Isometry3d& t) {
 inline Eigen::Isometry3d to_eigen(const SimTK::Transform& t) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out.linear()(i, j) = t.R()(i, j);
+    for (int j = 0; j < 3; ++j) out.linear()(i, j) = t.R().asMat33()(i, j);
     out.translation()(i) = t.p()[i];
   }
   return out;
@@ -102,7 +102,9 @@ public:
       const SimTK::UnitVec3 axis(joint.axis.x(), joint.axis.y(), joint.axis.z());
       // Pin turns about the z axis of its frames, Slider moves along x: align that axis with the
       // joint's, on both sides, so the child body frame is the URDF joint frame.
-      const SimTK::Rotation align(axis, joint.type == JointType::revolute ? SimTK::ZAxis : SimTK::XAxis);
+      const SimTK::CoordinateAxis moving_axis =
+          joint.type == JointType::revolute ? SimTK::CoordinateAxis(SimTK::ZAxis) : SimTK::CoordinateAxis(SimTK::XAxis);
+      const SimTK::Rotation align(axis, moving_axis);
       const SimTK::Transform X_PF = detail::to_simbody(parent_to_joint) * SimTK::Transform(align);
       const SimTK::Transform X_BM(align);
       if (joint.type == JointType::revolute)
@@ -123,6 +125,11 @@ public:
   SimTK::SimbodyMatterSubsystem& matter() noexcept { return matter_; }
   /// The working state.
   SimTK::State& state() noexcept { return state_; }
+  /// Rebuilds the working state after forces or measures were added to system(); returns it.
+  SimTK::State& realize_topology() {
+    state_ = system_.realizeTopology();
+    return state_;
+  }
   /// Number of Simbody bodies (links merged across fixed joints; ground excluded).
   int body_count() const noexcept { return static_cast<int>(bodies_.size()); }
   /// The mobilized body of joint-vector index `joint`.

@@ -1,0 +1,193 @@
+// URDF and chain-map import: good files load; bad ones say which file, which line, what is wrong.
+#include "../test_robots.hpp"
+
+#include <taskmatrix/runtime_robot.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using namespace taskmatrix;
+using test::DualArm;
+using test::Humanoid26;
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A file in the build's temporary folder holding `text`, removed at scope exit.
+struct TempFile {
+  TempFile(const std::string& name, const std::string& text) : path(std::string(TASKMATRIX_TEST_TMP_DIR) + "/" + name) {
+    std::ofstream(path) << text;
+  }
+  ~TempFile() { std::remove(path.c_str()); }
+  std::string path;
+};
+
+std::string robots_dir() { return io::robots_directory(); }
+std::string humanoid_urdf() { return robots_dir() + "/humanoid26/humanoid26.urdf"; }
+std::string humanoid_chains() { return robots_dir() + "/humanoid26/humanoid26.chains.xml"; }
+
+/// The LoadError that `f` throws (fails the test if it throws nothing).
+template <class F>
+LoadError load_error(F&& f) {
+  try {
+    f();
+  } catch (const LoadError& error) {
+    return error;
+  }
+  FAIL("expected a LoadError");
+  return LoadError("", 0, "", "");
+}
+
+}  // namespace
+
+TEST_CASE("a missing URDF names the file", "[io][urdf]") {
+  const auto error = load_error([] { io::read_urdf("/nonexistent/robot.urdf"); });
+  CHECK(error.file() == "/nonexistent/robot.urdf");
+  CHECK_THAT(error.what(), Catch::Contains("cannot open file"));
+}
+
+TEST_CASE("a truncated URDF names the file and the line where it breaks", "[io][urdf]") {
+  const std::string text = read_file(humanoid_urdf());
+  const TempFile truncated("truncated.urdf", text.substr(0, text.size() / 2));
+  const auto error = load_error([&] { io::read_urdf(truncated.path); });
+  CHECK(error.file() == truncated.path);
+  CHECK(error.line() > 1);
+  CHECK_THAT(error.what(), Catch::Contains("malformed XML"));
+}
+
+TEST_CASE("a well-formed but invalid URDF passes on urdfdom's reason", "[io][urdf]") {
+  const TempFile bad("bad_joint.urdf", R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="nowhere"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+  const auto error = load_error([&] { io::read_urdf(bad.path); });
+  CHECK(error.file() == bad.path);
+  CHECK_THAT(error.what(), Catch::Contains("urdfdom could not read the robot") && Catch::Contains("nowhere"));
+}
+
+TEST_CASE("a floating joint is refused with the line and what to do", "[io][urdf]") {
+  const TempFile floating("floating.urdf", R"(<robot name="r">
+  <link name="world"/>
+  <link name="a"/>
+  <joint name="float" type="floating"><parent link="world"/><child link="a"/></joint>
+</robot>)");
+  const auto error = load_error([&] { io::read_urdf(floating.path); });
+  CHECK(error.line() == 4);
+  CHECK_THAT(error.what(), Catch::Contains("planar base is the robot's root pose"));
+}
+
+TEST_CASE("the traits' joint count is checked against the file at load", "[io][urdf]") {
+  // The dual-arm URDF has 19 joints; the humanoid's traits fix 26 with other names.
+  const auto error = load_error([] {
+    io::load_robot_model<Humanoid26>(robots_dir() + "/dualarm/dualarm.urdf", robots_dir() + "/dualarm/dualarm.chains.xml");
+  });
+  CHECK_THAT(error.what(), Catch::Contains("fix 26 joints but the file has 19") && Catch::Contains("neck_pan"));
+}
+
+TEST_CASE("a run-time robot takes its joint count and order from the file", "[io][urdf]") {
+  const auto m = io::load_robot_model<RuntimeRobot>(robots_dir() + "/dualarm/dualarm.chains.xml");
+  static_assert(RobotModel<RuntimeRobot>::Vector::RowsAtCompileTime == Eigen::Dynamic);
+  CHECK(m.dof() == 19);
+  CHECK(m.lower.size() == 19);
+  for (int i = 0; i < 19; ++i) CHECK(m.joint_names[static_cast<std::size_t>(i)] == DualArm::joint_names[static_cast<std::size_t>(i)]);
+}
+
+TEST_CASE("chain-map errors name the file, the line and the element", "[io][chainmap]") {
+  const std::string good = read_file(humanoid_chains());
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    return text;
+  };
+  auto line_of = [](const std::string& text, const std::string& needle) {
+    const auto at = text.find(needle);
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  };
+
+  SECTION("unknown joint in a chain") {
+    const std::string text = with("r_elbow r_wrist", "r_elbow r_wrist r_tail");
+    const TempFile file("unknown_joint.chains.xml", text);
+    const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); });
+    CHECK(error.file() == file.path);
+    CHECK(error.line() == line_of(text, "r_tail"));
+    CHECK(error.element() == "chain");
+    CHECK_THAT(error.what(), Catch::Contains("unknown joint 'r_tail'"));
+  }
+  SECTION("unknown attribute") {
+    const std::string text = with("<chain name=\"head\"", "<chain colour=\"red\" name=\"head\"");
+    const TempFile file("unknown_attribute.chains.xml", text);
+    const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); });
+    CHECK(error.line() == line_of(text, "colour"));
+    CHECK_THAT(error.what(), Catch::Contains("unknown attribute 'colour'") && Catch::Contains("allowed: name"));
+  }
+  SECTION("unknown element") {
+    const std::string text = with("<chain name=\"head\"", "<wing/>\n  <chain name=\"head\"");
+    const TempFile file("unknown_element.chains.xml", text);
+    const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); });
+    CHECK(error.element() == "wing");
+    CHECK(error.line() == line_of(text, "<wing"));
+  }
+  SECTION("duplicate chain") {
+    const std::string text = with("<chain name=\"head\"", "<chain name=\"rightarm\"");
+    const TempFile file("duplicate.chains.xml", text);
+    CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
+               Catch::Contains("duplicate chain 'rightarm'"));
+  }
+  SECTION("a joint mirrored twice") {
+    const std::string text = with("</chain-map>", "  <mirror right=\"r_elbow\" left=\"l_wrist\" sign=\"1\"/>\n</chain-map>");
+    const TempFile file("mirror_twice.chains.xml", text);
+    CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
+               Catch::Contains("already has a mirror partner"));
+  }
+  SECTION("a non-numeric height") {
+    const std::string text = with("height=\"0.95\"", "height=\"tall\"");
+    const TempFile file("height.chains.xml", text);
+    CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
+               Catch::Contains("'height' must be a finite number, not 'tall'"));
+  }
+  SECTION("a base that is not the URDF root") {
+    const std::string text = with("root-link=\"pelvis\"", "root-link=\"torso\"");
+    const TempFile file("root.chains.xml", text);
+    CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
+               Catch::Contains("is not the URDF's root link 'pelvis'"));
+  }
+}
+
+TEST_CASE("posture-file errors name the joint and the line", "[io][posture]") {
+  const auto& m = test::model<Humanoid26>();
+  SECTION("outside the joint's limits") {
+    const TempFile file("far.xml", "<posture name=\"far\" chains=\"head\">\n"
+                                   "  <joint name=\"neck_pan\" position=\"0\"/>\n"
+                                   "  <joint name=\"neck_tilt\" position=\"99\"/>\n</posture>\n");
+    const auto error = load_error([&] { io::read_posture(m, file.path); });
+    CHECK(error.line() == 3);
+    CHECK_THAT(error.what(), Catch::Contains("'neck_tilt' position 99") && Catch::Contains("outside its limits"));
+  }
+  SECTION("a joint of the chain left out") {
+    const TempFile file("short.xml", "<posture name=\"short\" chains=\"head\">\n"
+                                     "  <joint name=\"neck_pan\" position=\"0\"/>\n</posture>\n");
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("'neck_tilt' but it is not set"));
+  }
+  SECTION("a joint outside the posture's chains") {
+    const TempFile file("stray.xml", "<posture name=\"stray\" chains=\"head\">\n"
+                                     "  <joint name=\"r_elbow\" position=\"0\"/>\n</posture>\n");
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("not in the posture's chains"));
+  }
+  SECTION("a chain the robot lacks") {
+    const TempFile file("torso.xml", "<posture name=\"t\" chains=\"torso\"/>\n");
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("'torso' is absent on this robot"));
+  }
+}
