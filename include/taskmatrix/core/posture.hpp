@@ -42,7 +42,7 @@ Posture<R> make_posture(const RobotModel<R>& model, std::string name, ChainSet c
   for (const auto& [joint, value] : values) {
     const int index = model.joint_index(joint);
     posture.joints.push_back(index);
-    posture.position(index) = static_cast<typename R::scalar>(value);
+    posture.position(index) = static_cast<robot_scalar<R>>(value);
   }
   return posture;
 }

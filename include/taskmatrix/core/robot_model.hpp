@@ -29,7 +29,7 @@ template <class R>
 struct RobotModel {
   TASKMATRIX_CHECK_ROBOT(R);
   /// The robot's scalar type.
-  using scalar = typename R::scalar;
+  using scalar = robot_scalar<R>;
   /// One value per joint.
   using Vector = JointVector<R>;
 
@@ -69,8 +69,8 @@ struct RobotModel {
   void validate() const {
     const int n = dof();
     if constexpr (has_fixed_dof<R>) {
-      if (n != R::dof)
-        throw ModelError("robot '" + name + "': the traits fix " + std::to_string(R::dof) + " joints, the model has " +
+      if (n != robot_dof<R>)
+        throw ModelError("robot '" + name + "': the traits fix " + std::to_string(robot_dof<R>) + " joints, the model has " +
                          std::to_string(n));
       for (int i = 0; i < n; ++i)
         if (joint_names[static_cast<std::size_t>(i)] != R::joint_names[static_cast<std::size_t>(i)])

@@ -132,15 +132,38 @@ constexpr bool check_robot_traits() {
   }
 }
 
+namespace detail {
+/// The robot's facts once checked. When the check failed (and has said why), placeholders stand in
+/// so that the one static_assert is the only error, not the first of a cascade.
+template <class R, bool = check_robot_traits<R>()>
+struct robot_facts {
+  using scalar = typename R::scalar;
+  static constexpr int dof = R::dof;
+};
+template <class R>
+struct robot_facts<R, false> {
+  using scalar = double;
+  static constexpr int dof = Eigen::Dynamic;
+};
+}  // namespace detail
+
+/// The scalar type of robot `R` (checked).
+template <class R>
+using robot_scalar = typename detail::robot_facts<R>::scalar;
+
+/// The degree-of-freedom count of robot `R` (checked): a number, or Eigen::Dynamic.
+template <class R>
+inline constexpr int robot_dof = detail::robot_facts<R>::dof;
+
 /// The Eigen vector of one value per joint: fixed-size for a fixed-dof robot.
 template <class R>
-using JointVector = Eigen::Matrix<typename R::scalar, R::dof, 1>;
+using JointVector = Eigen::Matrix<robot_scalar<R>, robot_dof<R>, 1>;
 
 /// True when the robot's joint count is fixed at compile time.
 template <class R>
-inline constexpr bool has_fixed_dof = (R::dof != Eigen::Dynamic);
+inline constexpr bool has_fixed_dof = (robot_dof<R> != Eigen::Dynamic);
 
 }  // namespace taskmatrix
 
 /// Put in any template over a robot: fails compilation with one message naming what `R` lacks.
-#define TASKMATRIX_CHECK_ROBOT(R) static_assert(::taskmatrix::check_robot_traits<R>(), "see the error above")
+#define TASKMATRIX_CHECK_ROBOT(R) static_assert(sizeof(::taskmatrix::detail::robot_facts<R>) > 0, "")

@@ -46,7 +46,7 @@ Posture<R> read_posture(const RobotModel<R>& model, const std::string& path) {
       xml.fail(node, "joint '" + name + "' position " + std::to_string(value) + " is outside its limits [" +
                          std::to_string(model.lower(*index)) + ", " + std::to_string(model.upper(*index)) + "]");
     posture.joints.push_back(*index);
-    posture.position(*index) = static_cast<typename R::scalar>(value);
+    posture.position(*index) = static_cast<robot_scalar<R>>(value);
   }
   for (int joint : expected)
     if (std::find(posture.joints.begin(), posture.joints.end(), joint) == posture.joints.end())

@@ -46,9 +46,9 @@ void order_joints(RobotModel<R>& model, const std::string& urdf_path) {
       const auto j = model.description.find_joint(name);
       if (!j || joints[static_cast<std::size_t>(*j)].type == JointType::fixed) missing += " " + name;
     }
-    if (!missing.empty() || actuated != R::dof)
+    if (!missing.empty() || actuated != robot_dof<R>)
       throw LoadError(urdf_path, 0, "robot",
-                      "the traits of '" + std::string(R::name) + "' fix " + std::to_string(R::dof) +
+                      "the traits of '" + std::string(R::name) + "' fix " + std::to_string(robot_dof<R>) +
                           " joints but the file has " + std::to_string(actuated) + " actuated joints" +
                           (missing.empty() ? std::string() : "; missing or fixed:" + missing));
   } else {
@@ -69,7 +69,7 @@ void order_joints(RobotModel<R>& model, const std::string& urdf_path) {
     auto& joint = joints[static_cast<std::size_t>(j)];
     joint.index = i;
     model.joint_of_index[static_cast<std::size_t>(i)] = j;
-    using scalar = typename R::scalar;
+    using scalar = robot_scalar<R>;
     model.lower(i) = static_cast<scalar>(joint.lower);
     model.upper(i) = static_cast<scalar>(joint.upper);
     model.max_velocity(i) = static_cast<scalar>(joint.velocity);
@@ -119,7 +119,7 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       const double value = xml.required_number(node, "default");
       if (!(value > 0)) xml.fail(node, "the default acceleration limit must be positive");
       for (int i = 0; i < model.dof(); ++i)
-        if (!(model.max_acceleration(i) > 0)) model.max_acceleration(i) = static_cast<typename R::scalar>(value);
+        if (!(model.max_acceleration(i) > 0)) model.max_acceleration(i) = static_cast<robot_scalar<R>>(value);
     } else if (element == "acceleration-limit") {
       xml.allow_attributes(node, {"joint", "value"});
       const std::string joint = xml.required(node, "joint");
@@ -127,7 +127,7 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       if (!index) xml.fail(node, "unknown joint '" + joint + "'");
       const double value = xml.required_number(node, "value");
       if (!(value > 0)) xml.fail(node, "an acceleration limit must be positive");
-      model.max_acceleration(*index) = static_cast<typename R::scalar>(value);
+      model.max_acceleration(*index) = static_cast<robot_scalar<R>>(value);
     } else if (element == "chain") {
       xml.allow_attributes(node, {"name", "role", "side", "joints", "base", "tip-link"});
       ChainInfo chain;
@@ -230,11 +230,15 @@ inline std::string robots_directory() {
 /// chain_map_file = "humanoid26/humanoid26.chains.xml";`, relative to robots_directory()).
 template <class R>
 RobotModel<R> load_robot_model() {
-  static_assert(taskmatrix::detail::is_detected<R, detail::chain_map_file_member>::value,
-                "TASKMATRIX_ROBOT_TRAITS_MISSING_CHAIN_MAP_FILE: to load a robot without naming its files, its traits "
-                "must say where its chain map is; write `static constexpr std::string_view chain_map_file = "
-                "\"myrobot/myrobot.chains.xml\";` or call load_robot_model<R>(chain_map_path)");
-  return load_robot_model<R>(detail::join_path(robots_directory(), std::string(R::chain_map_file)));
+  if constexpr (!taskmatrix::detail::is_detected<R, detail::chain_map_file_member>::value) {
+    static_assert(taskmatrix::detail::dependent_false<R>,
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_CHAIN_MAP_FILE: to load a robot without naming its files, its "
+                  "traits must say where its chain map is; write `static constexpr std::string_view chain_map_file = "
+                  "\"myrobot/myrobot.chains.xml\";` or call load_robot_model<R>(chain_map_path)");
+    return RobotModel<R>{};
+  } else {
+    return load_robot_model<R>(detail::join_path(robots_directory(), std::string(R::chain_map_file)));
+  }
 }
 
 }  // namespace taskmatrix::io

@@ -37,7 +37,7 @@ public:
 
   /// Advances one step toward `command`.
   void step(const SimulatorCommand<R>& command) {
-    using scalar = typename R::scalar;
+    using scalar = robot_scalar<R>;
     const auto& m = *model_;
     const scalar dt = static_cast<scalar>(step_);
     for (int i = 0; i < m.dof(); ++i) {

@@ -16,7 +16,7 @@ namespace taskmatrix {
 template <class R>
 struct KinematicsData {
   /// A rigid transform in the robot's scalar.
-  using Transform = Eigen::Transform<typename R::scalar, 3, Eigen::Isometry>;
+  using Transform = Eigen::Transform<robot_scalar<R>, 3, Eigen::Isometry>;
   std::vector<Transform> link_pose;  ///< world pose of every link, indexed like the description
 
   /// Sizes the data for `model`.
@@ -29,7 +29,7 @@ struct KinematicsData {
 template <class R, class Derived>
 void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, const Eigen::MatrixBase<Derived>& q,
                         const BasePose& base) {
-  using scalar = typename R::scalar;
+  using scalar = robot_scalar<R>;
   using Transform = typename KinematicsData<R>::Transform;
   using Vector3 = Eigen::Matrix<scalar, 3, 1>;
   const auto& links = model.description.links;
