@@ -77,9 +77,10 @@ set_target_properties(taskmatrix_robots PROPERTIES EXPORT_NAME robots)
 target_include_directories(taskmatrix_robots INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/robots>
   $<INSTALL_INTERFACE:${TASKMATRIX_INSTALL_ROBOTSDIR}>)
+# Installed, the folder is set by TaskMatrixConfig.cmake relative to where the package was put,
+# so a relocated install (cmake --install --prefix elsewhere) still finds its robots.
 target_compile_definitions(taskmatrix_robots INTERFACE
-  $<BUILD_INTERFACE:TASKMATRIX_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robots">
-  $<INSTALL_INTERFACE:TASKMATRIX_ROBOTS_DIR="${CMAKE_INSTALL_PREFIX}/${TASKMATRIX_INSTALL_ROBOTSDIR}">)
+  $<BUILD_INTERFACE:TASKMATRIX_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robots">)
 target_link_libraries(taskmatrix_robots INTERFACE taskmatrix)
 list(APPEND _tm_targets taskmatrix_robots)
 

@@ -42,3 +42,12 @@ target_compile_definitions(test_unitree_h1 PRIVATE
 add_test(NAME unitree_h1 COMMAND test_unitree_h1)
 set_tests_properties(unitree_h1 PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(failtest)
+
+# Outside consumers: against an installed copy, and through add_subdirectory.
+foreach(_tm_mode installed subdirectory)
+  add_test(NAME package_consumer_${_tm_mode}
+           COMMAND ${CMAKE_COMMAND} -DMODE=${_tm_mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${_tm_mode}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
+  set_tests_properties(package_consumer_${_tm_mode} PROPERTIES LABELS package TIMEOUT 600)
+endforeach()

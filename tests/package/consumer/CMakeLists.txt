@@ -1,0 +1,18 @@
+# A tiny outside project that uses TaskMatrix the two ways a user would: find_package against an
+# installed copy (default), or add_subdirectory of a source tree (-DTASKMATRIX_SOURCE_DIR=...).
+cmake_minimum_required(VERSION 3.16)
+project(taskmatrix_consumer LANGUAGES CXX)
+
+if(TASKMATRIX_SOURCE_DIR)
+  add_subdirectory(${TASKMATRIX_SOURCE_DIR} taskmatrix)
+else()
+  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody)
+endif()
+
+# Core only: the scheduler-side user pays for Eigen and nothing else.
+add_executable(core_only core_only.cpp)
+target_link_libraries(core_only PRIVATE TaskMatrix::taskmatrix)
+
+# A robot from files, checked against Simbody.
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE TaskMatrix::io TaskMatrix::simbody TaskMatrix::robots)
