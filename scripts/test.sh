@@ -7,7 +7,7 @@ bash scripts/install-deps.sh
 build=${BUILD_DIR:-build}
 start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON \
-  -DTASKMATRIX_WERROR=ON
+  -DTASKMATRIX_WERROR=ON -DTASKMATRIX_BUILD_BENCHMARKS=ON
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
 echo "test.sh: build took $((built - start)) s"

@@ -1,0 +1,16 @@
+# Benchmarks: each compares ours against a peer in the same binary, with the same flags.
+find_package(benchmark REQUIRED)
+
+function(taskmatrix_benchmark name)
+  cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark taskmatrix_warnings TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
+  # A short run under ctest keeps every benchmark building and running; the figures come from
+  # running the binaries themselves (see docs/benchmarks.md).
+  if(TASKMATRIX_BUILD_TESTS)
+    add_test(NAME benchmark_${name} COMMAND ${name} --benchmark_min_time=0.01)
+    set_tests_properties(benchmark_${name} PROPERTIES LABELS benchmark)
+  endif()
+endfunction()
+
+taskmatrix_benchmark(bench_chain_claim core/chain_claim_benchmark.cpp)
