@@ -6,6 +6,7 @@
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
+#include <taskmatrix/motion/retiming.hpp>
 #include <taskmatrix/simbody/detail/include_simbody.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 
@@ -163,6 +164,34 @@ public:
     return detail::to_eigen(body.getBodyTransform(state_)) * link_offset_[l];
   }
 
+  /// Joint efforts (N m or N) that give joint accelerations `qdd` at positions `q` and velocities
+  /// `qd`, against gravity and every force in the system, with the planar base held still.
+  /// Uses the working state (its base pose is kept; gravity does not depend on it).
+  template <class Vector>
+  void inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd, Vector& tau) {
+    const int n = model_->dof();
+    for (int i = 0; i < n; ++i) {
+      joint_body(i).setOneQ(state_, 0, static_cast<double>(q(i)));
+      joint_body(i).setOneU(state_, 0, static_cast<double>(qd(i)));
+    }
+    for (int k = 0; k < 3; ++k) base_body().setOneU(state_, k, 0.0);
+    system_.realize(state_, SimTK::Stage::Dynamics);
+    udot_.resize(state_.getNU());
+    udot_ = 0;
+    for (int i = 0; i < n; ++i) udot_[joint_body(i).getFirstUIndex(state_)] = static_cast<double>(qdd(i));
+    matter_.calcResidualForceIgnoringConstraints(state_, system_.getMobilityForces(state_, SimTK::Stage::Dynamics),
+                                                 system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics), udot_,
+                                                 residual_);
+    for (int i = 0; i < n; ++i) tau(i) = static_cast<typename Vector::Scalar>(residual_[joint_body(i).getFirstUIndex(state_)]);
+  }
+
+  /// inverse_dynamics() as a function for retime_to_limits (it refers to this model).
+  InverseDynamicsFunction<R> inverse_dynamics_function() {
+    return [this](const JointVector<R>& q, const JointVector<R>& qd, const JointVector<R>& qdd, JointVector<R>& tau) {
+      inverse_dynamics(q, qd, qdd, tau);
+    };
+  }
+
   /// Total mass of the system, kg.
   double total_mass() const { return matter_.calcSystemMass(state_); }
 
@@ -177,6 +206,8 @@ private:
   std::vector<Eigen::Isometry3d> link_offset_;
   std::vector<int> joint_body_;
   SimTK::State state_;
+  SimTK::Vector udot_;
+  SimTK::Vector residual_;
 };
 
 }  // namespace taskmatrix::simbody

@@ -1,0 +1,113 @@
+#pragma once
+/// \file trajectory_set_file.hpp
+/// Reads per-robot trajectory-set files (`motions/wave.xml`): the motions canned tasks play.
+
+#include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/motion/trajectory_set.hpp>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace taskmatrix::io {
+
+namespace detail {
+inline Interpolation parse_interpolation(const XmlDocument& xml, const pugi::xml_node& node, Interpolation fallback) {
+  const std::string text = node.attribute("interpolation").value();
+  if (text.empty()) return fallback;
+  if (text == "cubic") return Interpolation::cubic;
+  if (text == "quintic") return Interpolation::quintic;
+  xml.fail(node, "interpolation must be 'cubic' or 'quintic', not '" + text + "'");
+}
+inline Boundary parse_boundary(const XmlDocument& xml, const pugi::xml_node& node, Boundary fallback) {
+  const std::string text = node.attribute("boundary").value();
+  if (text.empty()) return fallback;
+  if (text == "rest") return Boundary::rest;
+  if (text == "periodic") return Boundary::periodic;
+  xml.fail(node, "boundary must be 'rest' or 'periodic', not '" + text + "'");
+}
+}  // namespace detail
+
+/// Reads a trajectory set of `model`. Each `<joint-trajectory chains="...">` drives the joints of
+/// its chains (in chain order) or the joints it lists; each `<waypoint time positions>` gives one
+/// value per joint, within limits. Throws LoadError with file, line and element.
+template <class R>
+TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::string& path) {
+  const detail::XmlDocument xml(path);
+  const pugi::xml_node root = xml.root("trajectory-set");
+  xml.allow_attributes(root, {"name", "interpolation", "boundary"});
+  const std::string name = xml.required(root, "name");
+  const Interpolation set_interpolation = detail::parse_interpolation(xml, root, Interpolation::cubic);
+  const Boundary set_boundary = detail::parse_boundary(xml, root, Boundary::rest);
+  std::vector<JointTrajectory<R>> trajectories;
+  for (const pugi::xml_node& node : root.children()) {
+    if (node.type() != pugi::node_element) continue;
+    if (std::string_view(node.name()) != "joint-trajectory") xml.fail(node, "unknown element (allowed: joint-trajectory)");
+    xml.allow_attributes(node, {"chains", "joints", "interpolation", "boundary"});
+    ChainSet chains;
+    try {
+      chains = model.chains.set_of(xml.required(node, "chains"));
+    } catch (const ModelError& error) {
+      xml.fail(node, error.what());
+    }
+    std::vector<int> joints;
+    if (node.attribute("joints")) {
+      ChainTable::for_each_word(node.attribute("joints").value(), [&](std::string_view word) {
+        const auto index = model.find_joint(word);
+        if (!index) xml.fail(node, "robot '" + model.name + "' has no joint '" + std::string(word) + "'");
+        if (!(model.chains.chains_of_joint(*index) & chains).size())
+          xml.fail(node, "joint '" + std::string(word) + "' is not in the trajectory's chains");
+        joints.push_back(*index);
+      });
+    } else {
+      chains.for_each([&](ChainId id) {
+        for (int joint : model.chains[id].joints) joints.push_back(joint);
+      });
+    }
+    if (joints.empty()) xml.fail(node, "the trajectory drives no joint");
+    std::vector<double> times;
+    std::vector<std::vector<double>> columns;
+    for (const pugi::xml_node& waypoint : node.children()) {
+      if (waypoint.type() != pugi::node_element) continue;
+      if (std::string_view(waypoint.name()) != "waypoint") xml.fail(waypoint, "unknown element (allowed: waypoint)");
+      xml.allow_attributes(waypoint, {"time", "positions"});
+      times.push_back(xml.required_number(waypoint, "time"));
+      std::vector<double> values;
+      std::istringstream in(xml.required(waypoint, "positions"));
+      std::string word;
+      while (in >> word) {
+        char* end = nullptr;
+        const double value = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0' || !std::isfinite(value))
+          xml.fail(waypoint, "positions must be numbers, not '" + word + "'");
+        values.push_back(value);
+      }
+      if (values.size() != joints.size())
+        xml.fail(waypoint, "expected " + std::to_string(joints.size()) + " positions (one per joint), got " +
+                               std::to_string(values.size()));
+      for (std::size_t j = 0; j < joints.size(); ++j)
+        if (values[j] < model.lower(joints[j]) || values[j] > model.upper(joints[j]))
+          xml.fail(waypoint, "joint '" + model.joint_names[static_cast<std::size_t>(joints[j])] + "' position " +
+                                 std::to_string(values[j]) + " is outside its limits");
+      columns.push_back(std::move(values));
+    }
+    typename JointTrajectory<R>::Matrix positions(static_cast<Eigen::Index>(joints.size()), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      for (std::size_t j = 0; j < joints.size(); ++j)
+        positions(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c)) = static_cast<robot_scalar<R>>(columns[c][j]);
+    try {
+      trajectories.emplace_back(chains, joints, times, positions, detail::parse_interpolation(xml, node, set_interpolation),
+                                detail::parse_boundary(xml, node, set_boundary));
+    } catch (const ModelError& error) {
+      xml.fail(node, error.what());
+    }
+  }
+  if (trajectories.empty()) xml.fail(root, "a trajectory set needs at least one <joint-trajectory>");
+  try {
+    return TrajectorySet<R>(name, std::move(trajectories));
+  } catch (const ModelError& error) {
+    xml.fail(root, error.what());
+  }
+}
+
+}  // namespace taskmatrix::io

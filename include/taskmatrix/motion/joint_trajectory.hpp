@@ -1,0 +1,250 @@
+#pragma once
+/// \file joint_trajectory.hpp
+/// Joint-space trajectories over some joints: splines through timed way-points, with position,
+/// velocity and acceleration at any time, time scaling and mirroring.
+
+#include <taskmatrix/core/chain_set.hpp>
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/mirror.hpp>
+#include <taskmatrix/core/robot_model.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace taskmatrix {
+
+/// How way-points are joined.
+enum class Interpolation {
+  cubic,   ///< C2 cubic spline; zero velocity at the ends (clamped) or periodic
+  quintic, ///< C2 quintic segments; zero velocity and acceleration at the ends (rest to rest)
+};
+
+/// What happens at the ends of the trajectory.
+enum class Boundary {
+  rest,     ///< starts and ends at rest
+  periodic, ///< the last way-point equals the first and the motion repeats smoothly
+};
+
+/// A trajectory of some joints of robot `R`, immutable once built. evaluate() is allocation-free.
+template <class R>
+class JointTrajectory {
+public:
+  /// The robot's scalar.
+  using scalar = robot_scalar<R>;
+  /// Way-point positions: one column per way-point, one row per joint of the trajectory.
+  using Matrix = Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+  /// An empty trajectory (no joints, zero duration).
+  JointTrajectory() = default;
+
+  /// Builds the spline. `joints` are joint-vector indices; `times` strictly increase from 0;
+  /// `positions` has joints.size() rows and times.size() columns. Throws ModelError on bad input.
+  JointTrajectory(ChainSet chains, std::vector<int> joints, std::vector<double> times, Matrix positions,
+                  Interpolation interpolation = Interpolation::cubic, Boundary boundary = Boundary::rest)
+      : chains_(chains), joints_(std::move(joints)), times_(std::move(times)), positions_(std::move(positions)),
+        interpolation_(interpolation), boundary_(boundary) {
+    const auto n = static_cast<Eigen::Index>(joints_.size());
+    const auto k = static_cast<Eigen::Index>(times_.size());
+    if (k < 2) throw ModelError("a trajectory needs at least two way-points");
+    if (positions_.rows() != n || positions_.cols() != k)
+      throw ModelError("trajectory positions must be " + std::to_string(n) + " x " + std::to_string(k));
+    if (times_.front() != 0.0) throw ModelError("a trajectory's first way-point must be at time 0");
+    for (std::size_t i = 1; i < times_.size(); ++i)
+      if (!(times_[i] > times_[i - 1])) throw ModelError("trajectory way-point times must strictly increase");
+    if (!positions_.allFinite()) throw ModelError("trajectory positions must be finite");
+    if (boundary_ == Boundary::periodic &&
+        (positions_.col(0) - positions_.col(k - 1)).cwiseAbs().maxCoeff() > scalar(1e-9))
+      throw ModelError("a periodic trajectory must end where it starts");
+    compute_knot_derivatives();
+  }
+
+  /// The chains the trajectory drives.
+  ChainSet chains() const noexcept { return chains_; }
+  /// The joints it drives (joint-vector indices), in row order.
+  const std::vector<int>& joints() const noexcept { return joints_; }
+  /// Way-point times.
+  const std::vector<double>& times() const noexcept { return times_; }
+  /// Way-point positions (joints x way-points).
+  const Matrix& positions() const noexcept { return positions_; }
+  /// Interpolation.
+  Interpolation interpolation() const noexcept { return interpolation_; }
+  /// Boundary.
+  Boundary boundary() const noexcept { return boundary_; }
+  /// Duration, s (one period for a periodic trajectory).
+  double duration() const noexcept { return times_.empty() ? 0.0 : times_.back(); }
+  /// True when it has no joints.
+  bool empty() const noexcept { return joints_.empty(); }
+
+  /// Position, velocity and acceleration at time `t` of the trajectory's joints, written into the
+  /// full-size vectors at those joints' indices (other entries untouched). Before 0 and after the end
+  /// a rest trajectory holds its end points at rest; a periodic one wraps around. Allocation-free.
+  template <class Q, class V, class A>
+  void evaluate(double t, Eigen::MatrixBase<Q>& q, Eigen::MatrixBase<V>& qd, Eigen::MatrixBase<A>& qdd) const {
+    double h = 0, u = 0;
+    const std::size_t segment = locate(t, h, u);
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      scalar p, v, a;
+      evaluate_segment(static_cast<Eigen::Index>(j), segment, h, u, p, v, a);
+      q(joints_[j]) = p;
+      qd(joints_[j]) = v;
+      qdd(joints_[j]) = a;
+    }
+  }
+
+  /// Position only (see evaluate).
+  template <class Q>
+  void position(double t, Eigen::MatrixBase<Q>& q) const {
+    double h = 0, u = 0;
+    const std::size_t segment = locate(t, h, u);
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      scalar p, v, a;
+      evaluate_segment(static_cast<Eigen::Index>(j), segment, h, u, p, v, a);
+      q(joints_[j]) = p;
+    }
+  }
+
+  /// The same path played `factor` times slower (factor > 1) or faster (factor < 1).
+  JointTrajectory time_scaled(double factor) const {
+    if (!(factor > 0) || !std::isfinite(factor)) throw ModelError("time scale factor must be positive and finite");
+    std::vector<double> times = times_;
+    for (double& t : times) t *= factor;
+    return JointTrajectory(chains_, joints_, std::move(times), positions_, interpolation_, boundary_);
+  }
+
+  /// The same path played over `duration` seconds.
+  JointTrajectory with_duration(double duration) const { return time_scaled(duration / this->duration()); }
+
+  /// The mirror image on the other limb (`rightarm` to `leftarm`) through the robot's mirror map.
+  JointTrajectory mirrored(const RobotModel<R>& model) const {
+    std::vector<int> joints;
+    Matrix positions = positions_;
+    for (std::size_t j = 0; j < joints_.size(); ++j) {
+      const int partner = model.mirror.partner(joints_[j]);
+      if (partner < 0)
+        throw ModelError("joint '" + model.joint_names[static_cast<std::size_t>(joints_[j])] + "' has no mirror partner");
+      joints.push_back(partner);
+      positions.row(static_cast<Eigen::Index>(j)) *= static_cast<scalar>(model.mirror.sign(joints_[j]));
+    }
+    return JointTrajectory(model.mirror.mirror_chains(model.chains, chains_), std::move(joints), times_,
+                           std::move(positions), interpolation_, boundary_);
+  }
+
+private:
+  // Segment index, its length and the normalised time in it.
+  std::size_t locate(double t, double& h, double& u) const noexcept {
+    const double end = times_.back();
+    if (boundary_ == Boundary::periodic) {
+      t = std::fmod(t, end);
+      if (t < 0) t += end;
+    } else {
+      t = std::clamp(t, 0.0, end);
+    }
+    auto it = std::upper_bound(times_.begin(), times_.end(), t);
+    std::size_t segment = it == times_.begin() ? 0 : static_cast<std::size_t>(it - times_.begin()) - 1;
+    segment = std::min(segment, times_.size() - 2);
+    h = times_[segment + 1] - times_[segment];
+    u = (t - times_[segment]) / h;
+    return segment;
+  }
+
+  void evaluate_segment(Eigen::Index j, std::size_t s, double h, double u, scalar& p, scalar& v, scalar& a) const {
+    const auto c = static_cast<Eigen::Index>(s);
+    const scalar p0 = positions_(j, c), p1 = positions_(j, c + 1);
+    const scalar v0 = velocity_(j, c) * h, v1 = velocity_(j, c + 1) * h;  // in units per normalised time
+    if (interpolation_ == Interpolation::cubic) {
+      const double u2 = u * u, u3 = u2 * u;
+      p = static_cast<scalar>((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * v0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * v1);
+      v = static_cast<scalar>(((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * v0 + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * v1) / h);
+      a = static_cast<scalar>(((12 * u - 6) * p0 + (6 * u - 4) * v0 + (-12 * u + 6) * p1 + (6 * u - 2) * v1) / (h * h));
+      return;
+    }
+    const scalar a0 = acceleration_(j, c) * h * h, a1 = acceleration_(j, c + 1) * h * h;
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+    // Quintic Hermite basis.
+    const double h00 = 1 - 10 * u3 + 15 * u4 - 6 * u5, h10 = u - 6 * u3 + 8 * u4 - 3 * u5,
+                 h20 = 0.5 * (u2 - 3 * u3 + 3 * u4 - u5), h01 = 10 * u3 - 15 * u4 + 6 * u5,
+                 h11 = -4 * u3 + 7 * u4 - 3 * u5, h21 = 0.5 * (u3 - 2 * u4 + u5);
+    const double d00 = -30 * u2 + 60 * u3 - 30 * u4, d10 = 1 - 18 * u2 + 32 * u3 - 15 * u4,
+                 d20 = 0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4), d01 = 30 * u2 - 60 * u3 + 30 * u4,
+                 d11 = -12 * u2 + 28 * u3 - 15 * u4, d21 = 0.5 * (3 * u2 - 8 * u3 + 5 * u4);
+    const double s00 = -60 * u + 180 * u2 - 120 * u3, s10 = -36 * u + 96 * u2 - 60 * u3,
+                 s20 = 0.5 * (2 - 18 * u + 36 * u2 - 20 * u3), s01 = 60 * u - 180 * u2 + 120 * u3,
+                 s11 = -24 * u + 84 * u2 - 60 * u3, s21 = 0.5 * (6 * u - 24 * u2 + 20 * u3);
+    p = static_cast<scalar>(h00 * p0 + h10 * v0 + h20 * a0 + h01 * p1 + h11 * v1 + h21 * a1);
+    v = static_cast<scalar>((d00 * p0 + d10 * v0 + d20 * a0 + d01 * p1 + d11 * v1 + d21 * a1) / h);
+    a = static_cast<scalar>((s00 * p0 + s10 * v0 + s20 * a0 + s01 * p1 + s11 * v1 + s21 * a1) / (h * h));
+  }
+
+  // Knot velocities of the C2 cubic spline (clamped to zero at the ends, or periodic), and the
+  // knot accelerations that go with them; the quintic uses both, with zero end accelerations.
+  void compute_knot_derivatives() {
+    const auto n = static_cast<Eigen::Index>(joints_.size());
+    const auto k = static_cast<Eigen::Index>(times_.size());
+    velocity_ = Matrix::Zero(n, k);
+    acceleration_ = Matrix::Zero(n, k);
+    std::vector<double> h(static_cast<std::size_t>(k - 1));
+    for (Eigen::Index i = 0; i + 1 < k; ++i)
+      h[static_cast<std::size_t>(i)] = times_[static_cast<std::size_t>(i + 1)] - times_[static_cast<std::size_t>(i)];
+    const bool periodic = boundary_ == Boundary::periodic;
+    // Unknowns: v_0..v_{k-1} (rest: v_0 = v_{k-1} = 0; periodic: v_{k-1} = v_0).
+    const Eigen::Index m = periodic ? k - 1 : k;
+    Eigen::MatrixXd system = Eigen::MatrixXd::Zero(m, m);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, n);
+    auto wrap = [&](Eigen::Index i) { return periodic ? (i % m + m) % m : i; };
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const bool end = !periodic && (i == 0 || i == k - 1);
+      if (end) {
+        system(i, i) = 1;
+        continue;
+      }
+      const Eigen::Index prev = wrap(i - 1);
+      const double hp = h[static_cast<std::size_t>(periodic ? (i - 1 + m) % m : i - 1)];
+      const double hn = h[static_cast<std::size_t>(i)];
+      const Eigen::Index next = wrap(i + 1);
+      system(i, prev) += hn;
+      system(i, i) += 2 * (hp + hn);
+      system(i, next) += hp;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double p = static_cast<double>(positions_(j, i));
+        const double pp = static_cast<double>(positions_(j, periodic ? (i - 1 + m) % m : i - 1));
+        const double pn = static_cast<double>(positions_(j, i + 1));
+        rhs(i, j) = 3 * (hn / hp * (p - pp) + hp / hn * (pn - p));
+      }
+    }
+    const Eigen::MatrixXd v = system.fullPivLu().solve(rhs);
+    for (Eigen::Index i = 0; i < k; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) velocity_(j, i) = static_cast<scalar>(v(wrap(i == k - 1 && periodic ? 0 : i), j));
+    // Knot accelerations of that spline (continuous by construction); zero at rest ends for quintics.
+    for (Eigen::Index i = 0; i < k; ++i) {
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Eigen::Index s = i + 1 < k ? i : i - 1;  // the segment starting (or, last, ending) here
+        const double hs = h[static_cast<std::size_t>(s)];
+        const double dp = static_cast<double>(positions_(j, s + 1) - positions_(j, s));
+        const double v0 = static_cast<double>(velocity_(j, s)), v1 = static_cast<double>(velocity_(j, s + 1));
+        const double a = i + 1 < k ? (6 * dp - hs * (4 * v0 + 2 * v1)) / (hs * hs)
+                                   : (-6 * dp + hs * (2 * v0 + 4 * v1)) / (hs * hs);
+        acceleration_(j, i) = static_cast<scalar>(a);
+      }
+    }
+    if (interpolation_ == Interpolation::quintic && !periodic) {
+      acceleration_.col(0).setZero();
+      acceleration_.col(k - 1).setZero();
+    }
+  }
+
+  ChainSet chains_;
+  std::vector<int> joints_;
+  std::vector<double> times_;
+  Matrix positions_;
+  Interpolation interpolation_ = Interpolation::cubic;
+  Boundary boundary_ = Boundary::rest;
+  Matrix velocity_;      // knot velocities
+  Matrix acceleration_;  // knot accelerations
+};
+
+}  // namespace taskmatrix
