@@ -157,6 +157,13 @@ public:
     system_.realize(state_, SimTK::Stage::Position);
   }
 
+  /// The mobilized body that carries link `link` (links behind fixed joints share one).
+  const SimTK::MobilizedBody& link_body(int link) const {
+    return bodies_.at(static_cast<std::size_t>(link_body_.at(static_cast<std::size_t>(link))));
+  }
+  /// Pose of link `link`'s frame in the frame of link_body(link).
+  const Eigen::Isometry3d& link_offset(int link) const { return link_offset_.at(static_cast<std::size_t>(link)); }
+
   /// World pose of link `link` (description index) at the realized state.
   Eigen::Isometry3d link_pose(int link) const {
     const auto l = static_cast<std::size_t>(link);

@@ -49,6 +49,52 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
   }
 }
 
+/// A 6 x dof Jacobian: rows 0-2 linear velocity of a point, rows 3-5 angular velocity, world frame.
+template <class R>
+using LinkJacobian = Eigen::Matrix<robot_scalar<R>, 6, robot_dof<R>>;
+
+/// True when joint-vector index `joint` moves `link` (it lies on the path from the root).
+template <class R>
+bool joint_moves_link(const RobotModel<R>& model, int joint, int link) noexcept {
+  const auto& links = model.description.links;
+  const auto& joints = model.description.joints;
+  for (int l = link; l > 0;) {
+    const auto& parent = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)];
+    if (parent.index == joint) return true;
+    l = parent.parent_link;
+  }
+  return false;
+}
+
+/// Geometric Jacobian of the point `point` (in `link`'s frame) on `link`, in the world frame,
+/// from poses already in `data` (run forward_kinematics first). Columns of joints that do not move
+/// the link are zero. Allocation-free: walks from the link to the root.
+template <class R, class Point>
+void link_jacobian(const RobotModel<R>& model, const KinematicsData<R>& data, int link,
+                   const Eigen::MatrixBase<Point>& point, LinkJacobian<R>& jacobian) {
+  using scalar = robot_scalar<R>;
+  using Vector3 = Eigen::Matrix<scalar, 3, 1>;
+  jacobian.setZero(6, model.dof());
+  const auto& links = model.description.links;
+  const auto& joints = model.description.joints;
+  const Vector3 p = data.link_pose[static_cast<std::size_t>(link)] * point.template cast<scalar>();
+  for (int l = link; l > 0;) {
+    const auto& joint = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)];
+    if (joint.type != JointType::fixed) {
+      // The joint frame is the child link frame: its axis in the world is the child's rotation of it.
+      const auto& frame = data.link_pose[static_cast<std::size_t>(joint.child_link)];
+      const Vector3 axis = frame.linear() * joint.axis.template cast<scalar>();
+      if (joint.type == JointType::revolute) {
+        jacobian.template block<3, 1>(0, joint.index) = axis.cross(p - frame.translation());
+        jacobian.template block<3, 1>(3, joint.index) = axis;
+      } else {
+        jacobian.template block<3, 1>(0, joint.index) = axis;
+      }
+    }
+    l = joint.parent_link;
+  }
+}
+
 /// The kinematics policy over plain Eigen: the default for every robot.
 template <class R>
 struct EigenKinematics {
@@ -59,6 +105,12 @@ struct EigenKinematics {
   static void forward(const RobotModel<R>& model, Data& data, const Eigen::MatrixBase<Derived>& q,
                       const BasePose& base) {
     forward_kinematics(model, data, q, base);
+  }
+  /// Jacobian of a point on a link (see the free function).
+  template <class Point>
+  static void jacobian(const RobotModel<R>& model, const Data& data, int link, const Eigen::MatrixBase<Point>& point,
+                       LinkJacobian<R>& out) {
+    link_jacobian(model, data, link, point, out);
   }
 };
 

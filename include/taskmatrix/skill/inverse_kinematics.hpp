@@ -1,0 +1,192 @@
+#pragma once
+/// \file inverse_kinematics.hpp
+/// Inverse kinematics for one link: position, full pose, or position plus approach direction, by
+/// damped least squares over the joints of some chains, within joint limits, warm-started.
+/// When the goal is out of reach (a 5-joint arm asked for a full 6-D pose) it returns the
+/// closest configuration it found and says how far off it is.
+
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/skill/kinematics.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace taskmatrix {
+
+/// What an IK goal constrains.
+enum class IkGoalKind {
+  position,           ///< the point reaches the target position
+  pose,               ///< position and full orientation of the link frame
+  position_approach,  ///< position, and the link's approach axis points along a direction
+};
+
+/// An IK goal for a point on a link.
+struct IkGoal {
+  IkGoalKind kind = IkGoalKind::position;                         ///< what is constrained
+  int link = -1;                                                  ///< description link index
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();                ///< the point, in the link frame
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();             ///< target position, world
+  Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();      ///< pose: target link orientation, world
+  Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();       ///< approach: the link axis, link frame
+  Eigen::Vector3d approach_direction = -Eigen::Vector3d::UnitZ(); ///< approach: where it must point, world
+};
+
+/// Solver settings.
+struct IkOptions {
+  int max_iterations = 300;        ///< iterations before giving up
+  double position_tolerance = 1e-5;///< m
+  double angle_tolerance = 1e-4;   ///< rad
+  double orientation_weight = 0.3; ///< metres per radian: trades orientation against position error
+  double damping = 1e-3;           ///< base damping of the least-squares step
+  double max_step = 0.2;           ///< rad (or m) per joint per iteration
+};
+
+/// The answer: the best configuration found and how far it is from the goal.
+template <class R>
+struct IkResult {
+  JointVector<R> position;       ///< full joint vector (joints outside the chains unchanged)
+  bool converged = false;        ///< within both tolerances
+  double position_error = 0;     ///< m, at `position`
+  double angle_error = 0;        ///< rad (pose: rotation angle; approach: angle between axes)
+  int iterations = 0;            ///< iterations used
+};
+
+/// IK for robot `R` over the joints of a set of chains; holds its workspace, so repeated solves do
+/// not allocate.
+template <class R>
+class InverseKinematics {
+public:
+  /// A solver for `model` moving the joints of `chains` (other joints stay as seeded).
+  InverseKinematics(const RobotModel<R>& model, ChainSet chains) : model_(&model), data_(model) {
+    chains.for_each([&](ChainId id) {
+      for (int joint : model.chains[id].joints) joints_.push_back(joint);
+    });
+    if (joints_.empty()) throw ModelError("inverse kinematics needs chains with joints");
+    jacobian_.setZero(6, model.dof());
+  }
+
+  /// The joints it moves.
+  const std::vector<int>& joints() const noexcept { return joints_; }
+
+  /// Solves from `seed` (full joint vector) with the base at `base`.
+  IkResult<R> solve(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base = {},
+                    const IkOptions& options = {}) {
+    const auto& m = *model_;
+    if (goal.link < 0 || goal.link >= static_cast<int>(m.description.links.size()))
+      throw ModelError("inverse kinematics: goal link index out of range");
+    const Eigen::Index n = static_cast<Eigen::Index>(joints_.size());
+    IkResult<R> best;
+    JointVector<R> q = seed.cwiseMax(m.lower).cwiseMin(m.upper);
+    best.position = q;
+    double best_cost = std::numeric_limits<double>::infinity();
+    double damping = options.damping;
+    Eigen::Matrix<double, 6, 1> error;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> reduced(6, n);
+    Eigen::Matrix<double, 6, 6> normal;
+    Eigen::VectorXd step(n);
+    for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
+      forward_kinematics(m, data_, q, base);
+      task_error(goal, options, error);
+      const double position_error = error.head<3>().norm();
+      const double angle_error = angle_of(goal);
+      const double cost = error.squaredNorm();
+      if (cost < best_cost) {
+        // Progress: keep it, and trust the linearisation more.
+        best_cost = cost;
+        best.position = q;
+        best.position_error = position_error;
+        best.angle_error = angle_error;
+        best.iterations = iteration;
+        damping = std::max(options.damping, damping * 0.5);
+      } else {
+        // No progress: go back to the best point and damp harder.
+        q = best.position;
+        damping *= 4;
+        if (damping > 1e3) break;
+        forward_kinematics(m, data_, q, base);
+        task_error(goal, options, error);
+      }
+      best.converged = best.position_error <= options.position_tolerance &&
+                       (goal.kind == IkGoalKind::position || best.angle_error <= options.angle_tolerance);
+      if (best.converged || iteration == options.max_iterations) break;
+      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
+      for (Eigen::Index c = 0; c < n; ++c) {
+        reduced.col(c) = jacobian_.col(joints_[static_cast<std::size_t>(c)]).template cast<double>();
+        reduced.template block<3, 1>(3, c) *= options.orientation_weight;
+      }
+      if (goal.kind == IkGoalKind::position) {
+        reduced.bottomRows(3).setZero();  // orientation is free
+      } else if (goal.kind == IkGoalKind::position_approach) {
+        // Turning about the approach axis itself does not change it: only ask for the other two
+        // components of the angular velocity.
+        const Eigen::Vector3d axis = current_axis(goal);
+        const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+        reduced.bottomRows(3) = project * reduced.bottomRows(3);
+      }
+      normal.noalias() = reduced * reduced.transpose();
+      normal.diagonal().array() += damping * damping;
+      step.noalias() = reduced.transpose() * normal.ldlt().solve(error);
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > options.max_step) step *= options.max_step / largest;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const int joint = joints_[static_cast<std::size_t>(c)];
+        q(joint) = std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)),
+                              static_cast<double>(m.upper(joint)));
+      }
+    }
+    return best;
+  }
+
+private:
+  Eigen::Vector3d current_axis(const IkGoal& goal) const {
+    return data_.link_pose[static_cast<std::size_t>(goal.link)].linear().template cast<double>() * goal.approach_axis.normalized();
+  }
+
+  // Weighted task error: position, then the orientation part (zero for position goals).
+  void task_error(const IkGoal& goal, const IkOptions& options, Eigen::Matrix<double, 6, 1>& error) const {
+    const auto& pose = data_.link_pose[static_cast<std::size_t>(goal.link)];
+    error.head<3>() = goal.position - (pose * goal.point.template cast<robot_scalar<R>>()).template cast<double>();
+    error.tail<3>().setZero();
+    switch (goal.kind) {
+      case IkGoalKind::position: return;
+      case IkGoalKind::pose: {
+        const Eigen::AngleAxisd delta(goal.orientation * pose.linear().template cast<double>().transpose());
+        error.tail<3>() = options.orientation_weight * delta.angle() * delta.axis();
+        return;
+      }
+      case IkGoalKind::position_approach: {
+        // The rotation vector taking the current axis onto the wanted one.
+        const Eigen::Vector3d a = current_axis(goal), d = goal.approach_direction.normalized();
+        Eigen::Vector3d axis = a.cross(d);
+        const double angle = std::atan2(axis.norm(), a.dot(d));
+        if (axis.norm() < 1e-12) axis = a.unitOrthogonal();  // aligned (angle 0) or opposite (angle pi)
+        error.tail<3>() = options.orientation_weight * angle * axis.normalized();
+        return;
+      }
+    }
+  }
+
+  double angle_of(const IkGoal& goal) const {
+    const auto& pose = data_.link_pose[static_cast<std::size_t>(goal.link)];
+    switch (goal.kind) {
+      case IkGoalKind::position: return 0;
+      case IkGoalKind::pose:
+        return Eigen::AngleAxisd(goal.orientation * pose.linear().template cast<double>().transpose()).angle();
+      case IkGoalKind::position_approach:
+        return std::acos(std::clamp(current_axis(goal).dot(goal.approach_direction.normalized()), -1.0, 1.0));
+    }
+    return 0;
+  }
+
+  const RobotModel<R>* model_;
+  KinematicsData<R> data_;
+  std::vector<int> joints_;
+  LinkJacobian<R> jacobian_;
+};
+
+}  // namespace taskmatrix
