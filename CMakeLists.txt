@@ -107,6 +107,7 @@ if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_BENCH
 endif()
 if(TASKMATRIX_BUILD_EXAMPLES)
   add_subdirectory(examples)
+  add_subdirectory(tools)
 endif()
 if(TASKMATRIX_BUILD_TESTS)
   enable_testing()
