@@ -25,6 +25,7 @@ taskmatrix_test(test_condition condition/condition_test.cpp)
 taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)
 taskmatrix_test(test_io io/robot_loader_test.cpp)
 taskmatrix_test(test_simbody simbody/dynamic_model_test.cpp LINK TaskMatrix::simbody)
+taskmatrix_test(test_fcl fcl/collision_model_test.cpp LINK TaskMatrix::fcl)
 
 # The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
 add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)

@@ -1,0 +1,470 @@
+#pragma once
+/// \file collision_model.hpp
+/// CollisionModel<R>: the robot's collision primitives as FCL objects, placed from forward
+/// kinematics, checked against themselves (minus an allowed-collision set) and against the world.
+/// compute_allowed_pairs() builds that set by random sampling, as MoveIt's setup assistant does.
+///
+/// This folder is the only place that includes FCL.
+
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/core/state.hpp>
+#include <taskmatrix/fcl/allowed_collisions.hpp>
+#include <taskmatrix/fcl/fwd.hpp>
+#include <taskmatrix/skill/kinematics.hpp>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace taskmatrix::fcl {
+
+/// A robot link touching a world object.
+struct WorldContact {
+  int link = -1;       ///< link index in the description
+  std::string object;  ///< world object name
+};
+
+namespace detail {
+
+/// An FCL geometry for `shape`; meshes are refused with a ModelError naming `owner`.
+inline std::shared_ptr<::fcl::CollisionGeometryd> make_geometry(const Shape& shape, const std::string& owner) {
+  switch (shape.kind) {
+    case Shape::Kind::box:
+      if (!(shape.size.minCoeff() > 0)) throw ModelError(owner + ": a box needs three positive extents");
+      return std::make_shared<::fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+    case Shape::Kind::sphere:
+      if (!(shape.radius > 0)) throw ModelError(owner + ": a sphere needs a positive radius");
+      return std::make_shared<::fcl::Sphered>(shape.radius);
+    case Shape::Kind::cylinder:
+      if (!(shape.radius > 0) || !(shape.length > 0))
+        throw ModelError(owner + ": a cylinder needs a positive radius and length");
+      return std::make_shared<::fcl::Cylinderd>(shape.radius, shape.length);
+    case Shape::Kind::mesh:
+      break;
+  }
+  throw ModelError(owner + ": mesh collision geometry ('" + shape.mesh_file +
+                   "') is not supported yet; describe the link with box, sphere or cylinder primitives");
+}
+
+/// Half extents of `shape` along its own axes (the local bounding box).
+inline Eigen::Vector3d half_extents(const Shape& shape) {
+  switch (shape.kind) {
+    case Shape::Kind::box: return shape.size / 2;
+    case Shape::Kind::sphere: return Eigen::Vector3d::Constant(shape.radius);
+    case Shape::Kind::cylinder: return {shape.radius, shape.radius, shape.length / 2};
+    case Shape::Kind::mesh: break;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+/// A uniform double in [0, 1) from a 64-bit generator, the same on every standard library
+/// (std::uniform_real_distribution is not), so sampled exclusion files are reproducible.
+inline double unit_interval(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace detail
+
+/// The robot's collision geometry in FCL (the robot traits' `collision_policy`). One object per
+/// collision primitive of each link. Not thread-safe: queries reuse scratch results.
+template <class R>
+class CollisionModel {
+public:
+  /// A rigid transform in the robot's scalar.
+  using Transform = typename KinematicsData<R>::Transform;
+
+  /// Builds the objects of `model`, excluding only adjacent link pairs (see adjacent_link_pairs()).
+  /// Load the robot's exclusion file or call compute_allowed_pairs() for the full set.
+  explicit CollisionModel(const RobotModel<R>& model) : CollisionModel(model, adjacent_link_pairs(model.description)) {}
+
+  /// Builds the objects of `model` with the exclusions `allowed` (adjacent pairs are added to them).
+  /// Throws ModelError for a mesh or a degenerate primitive.
+  CollisionModel(const RobotModel<R>& model, const AllowedCollisions& allowed)
+      : model_(&model), data_(model), request_(1, false) {
+    const auto& links = model.description.links;
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      for (std::size_t g = 0; g < links[l].collision.size(); ++g) {
+        const auto& geometry = links[l].collision[g];
+        const std::string owner = "robot '" + model.name + "', link '" + links[l].name + "'";
+        auto object = std::make_unique<::fcl::CollisionObjectd>(detail::make_geometry(geometry.shape, owner));
+        robot_.push_back({static_cast<int>(l), geometry.origin, detail::half_extents(geometry.shape), std::move(object),
+                          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+      }
+    }
+    set_allowed(allowed);
+    // The first contact FCL reports grows its result vector; do it now so later checks reuse it.
+    if (!robot_.empty()) {
+      result_.clear();
+      ::fcl::collide(robot_[0].object.get(), robot_[0].object.get(), request_, result_);
+      result_.clear();
+    }
+    update(data_);
+  }
+
+  CollisionModel(const CollisionModel&) = delete;
+  CollisionModel& operator=(const CollisionModel&) = delete;
+  /// Movable: FCL objects stay where they are on the heap.
+  CollisionModel(CollisionModel&&) noexcept = default;
+  /// Movable.
+  CollisionModel& operator=(CollisionModel&&) noexcept = default;
+
+  /// The robot model the objects come from.
+  const RobotModel<R>& model() const noexcept { return *model_; }
+  /// The exclusions in force (the given ones plus the adjacent pairs).
+  const AllowedCollisions& allowed() const noexcept { return allowed_; }
+  /// Number of link link pairs (as object pairs) a self-collision check visits.
+  int checked_pair_count() const noexcept { return static_cast<int>(pairs_.size()); }
+
+  /// Replaces the exclusions (adjacent pairs are always kept). Allocates; not for the tick.
+  void set_allowed(const AllowedCollisions& allowed) {
+    const int n = static_cast<int>(model_->description.links.size());
+    if (allowed.link_count() != n && allowed.link_count() != 0)
+      throw ModelError("robot '" + model_->name + "': the allowed-collision set covers " +
+                       std::to_string(allowed.link_count()) + " links, the model has " + std::to_string(n));
+    allowed_ = adjacent_link_pairs(model_->description);
+    allowed_.samples = allowed.samples;
+    allowed_.seed = allowed.seed;
+    for (const auto& pair : allowed.pairs()) allowed_.allow(pair.a, pair.b, pair.reason);
+    pairs_.clear();
+    for (std::size_t i = 0; i < robot_.size(); ++i)
+      for (std::size_t j = i + 1; j < robot_.size(); ++j)
+        if (!allowed_.allowed(robot_[i].link, robot_[j].link)) pairs_.push_back({static_cast<int>(i), static_cast<int>(j)});
+  }
+
+  /// Places every object from the link world poses in `data`. No heap allocation.
+  void update(const KinematicsData<R>& data) {
+    for (auto& entry : robot_) {
+      const ::fcl::Transform3d pose =
+          data.link_pose[static_cast<std::size_t>(entry.link)].template cast<double>() * entry.origin;
+      entry.object->setTransform(pose);
+      entry.object->computeAABB();
+      // Our own tight box (|R| h) for the self-collision pre-test; FCL's is a bounding sphere's.
+      const Eigen::Vector3d half = pose.linear().cwiseAbs() * entry.half;
+      entry.lower = pose.translation() - half;
+      entry.upper = pose.translation() + half;
+    }
+  }
+
+  /// Forward kinematics of `q` at `base` into the model's own data, then update(). No heap allocation.
+  template <class Derived>
+  void update(const Eigen::MatrixBase<Derived>& q, const BasePose& base = {}) {
+    forward_kinematics(*model_, data_, q, base);
+    update(data_);
+  }
+
+  /// The kinematics data the second update() overload fills.
+  const KinematicsData<R>& kinematics() const noexcept { return data_; }
+
+  /// True when two links not excluded from each other touch. With `colliding` null it stops at the
+  /// first contact and allocates nothing in this code (FCL's libccd narrow phase allocates a small
+  /// support object for box and cylinder pairs whose bounding boxes overlap; sphere pairs do not);
+  /// otherwise it fills `colliding` with every touching link pair (a < b), once each.
+  bool self_collision(std::vector<std::pair<int, int>>* colliding = nullptr) const {
+    if (colliding) colliding->clear();
+    bool any = false;
+    for (const auto& pair : pairs_) {
+      const auto& a = robot_[static_cast<std::size_t>(pair.first)];
+      const auto& b = robot_[static_cast<std::size_t>(pair.second)];
+      if ((a.lower.array() > b.upper.array()).any() || (b.lower.array() > a.upper.array()).any()) continue;
+      // A link with several primitives meets another link through several object pairs.
+      if (colliding && std::find(colliding->begin(), colliding->end(), std::pair<int, int>(a.link, b.link)) != colliding->end())
+        continue;
+      result_.clear();
+      if (::fcl::collide(a.object.get(), b.object.get(), request_, result_) == 0) continue;
+      any = true;
+      if (!colliding) return true;
+      colliding->emplace_back(a.link, b.link);
+    }
+    return any;
+  }
+
+  /// Builds the world objects (box, sphere, cylinder at `pose`) into a dynamic AABB tree. An object
+  /// held by a hand (`held_by`) is not checked against that hand's links (see hand_links()).
+  /// Throws ModelError for a mesh. Allocates; call it when the world changes, not every tick.
+  void set_world(const WorldState& world) {
+    manager_ = std::make_unique<::fcl::DynamicAABBTreeCollisionManagerd>();
+    world_.clear();
+    world_.reserve(world.objects.size());
+    const std::size_t link_count = model_->description.links.size();
+    for (const auto& object : world.objects) {
+      WorldEntry entry;
+      entry.name = object.name;
+      entry.object = std::make_unique<::fcl::CollisionObjectd>(
+          detail::make_geometry(object.shape, "world object '" + object.name + "'"), object.pose);
+      entry.object->computeAABB();
+      entry.ignored.assign(link_count, 0);
+      if (object.held_by)
+        for (int link : hand_links(*object.held_by)) entry.ignored[static_cast<std::size_t>(link)] = 1;
+      world_.push_back(std::move(entry));
+    }
+    std::vector<::fcl::CollisionObjectd*> objects;
+    for (auto& entry : world_) {
+      entry.object->setUserData(&entry);
+      objects.push_back(entry.object.get());
+    }
+    manager_->registerObjects(objects);
+    manager_->setup();
+  }
+
+  /// Number of world objects from the last set_world().
+  int world_object_count() const noexcept { return static_cast<int>(world_.size()); }
+
+  /// True when a robot link touches a world object. With `colliding` null it stops at the first
+  /// contact; otherwise it lists every (link, object) contact, once per pair.
+  bool world_collision(std::vector<WorldContact>* colliding = nullptr) const {
+    if (colliding) colliding->clear();
+    if (!manager_ || world_.empty()) return false;
+    WorldQuery query{this, -1, colliding, false};
+    for (const auto& entry : robot_) {
+      query.link = entry.link;
+      query.robot_object = entry.object.get();
+      manager_->collide(entry.object.get(), &query, &CollisionModel::world_callback);
+      if (query.found && !colliding) return true;
+    }
+    return query.found;
+  }
+
+  /// Distance between link `link` (any of its primitives) and world object `object`; 0 when they
+  /// touch. Throws ModelError for an unknown object or a link without collision geometry.
+  double distance(int link, std::string_view object) const {
+    const WorldEntry& entry = world_entry(object);
+    double best = std::numeric_limits<double>::infinity();
+    bool has_geometry = false;
+    for (const auto& robot : robot_) {
+      if (robot.link != link) continue;
+      has_geometry = true;
+      best = std::min(best, pair_distance(*robot.object, *entry.object));
+    }
+    if (!has_geometry)
+      throw ModelError("robot '" + model_->name + "': link " + link_name(link) + " has no collision geometry");
+    return best;
+  }
+  /// distance() by link name.
+  double distance(std::string_view link, std::string_view object) const {
+    const auto index = model_->description.find_link(link);
+    if (!index) throw ModelError("robot '" + model_->name + "' has no link '" + std::string(link) + "'");
+    return distance(*index, object);
+  }
+
+  /// Smallest distance between the links `chain` moves and any world object (objects the chain's
+  /// hand holds excepted); +infinity with no world or no geometry. `nearest` receives the object.
+  double chain_distance(ChainId chain, std::string* nearest = nullptr) const {
+    std::vector<char> in_chain(model_->description.links.size(), 0);
+    for (int link : chain_links(chain)) in_chain[static_cast<std::size_t>(link)] = 1;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& robot : robot_) {
+      if (!in_chain[static_cast<std::size_t>(robot.link)]) continue;
+      for (const auto& entry : world_) {
+        if (entry.ignored[static_cast<std::size_t>(robot.link)]) continue;
+        const double d = pair_distance(*robot.object, *entry.object);
+        if (d < best) {
+          best = d;
+          if (nearest) *nearest = entry.name;
+        }
+      }
+    }
+    return best;
+  }
+
+  /// The links moved by the joints of `chain`: each joint's child link and what is bolted to it by
+  /// fixed joints.
+  std::vector<int> chain_links(ChainId chain) const {
+    const auto& description = model_->description;
+    std::vector<char> member(description.links.size(), 0);
+    for (int joint : model_->chains[chain].joints) {
+      const int j = model_->joint_of_index[static_cast<std::size_t>(joint)];
+      member[static_cast<std::size_t>(description.joints[static_cast<std::size_t>(j)].child_link)] = 1;
+    }
+    return close_over_fixed(member);
+  }
+
+  /// Hook for held objects: the links a held object may touch without counting as a collision.
+  /// Today the hand chain's links plus the link its joints hang from (the palm); the grasp skill
+  /// may narrow this to the contact links.
+  std::vector<int> hand_links(ChainId hand) const {
+    const auto& description = model_->description;
+    std::vector<char> member(description.links.size(), 0);
+    for (int joint : model_->chains[hand].joints) {
+      const auto& j = description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joint)])];
+      member[static_cast<std::size_t>(j.child_link)] = 1;
+      member[static_cast<std::size_t>(j.parent_link)] = 1;
+    }
+    return close_over_fixed(member);
+  }
+
+  /// "a vs b, c vs d" with link names, for messages.
+  std::string describe(const std::vector<std::pair<int, int>>& pairs) const {
+    std::string out;
+    for (const auto& [a, b] : pairs) out += (out.empty() ? "" : ", ") + link_name(a) + " vs " + link_name(b);
+    return out;
+  }
+  /// "link vs 'object', ..." for messages.
+  std::string describe(const std::vector<WorldContact>& contacts) const {
+    std::string out;
+    for (const auto& contact : contacts)
+      out += (out.empty() ? "" : ", ") + link_name(contact.link) + " vs '" + contact.object + "'";
+    return out;
+  }
+  /// Every self and world contact at the current placement as one sentence; empty when free. Allocates.
+  std::string collisions() const {
+    std::vector<std::pair<int, int>> self;
+    std::vector<WorldContact> world;
+    self_collision(&self);
+    world_collision(&world);
+    std::string out = describe(self);
+    const std::string w = describe(world);
+    if (!w.empty()) out += (out.empty() ? "" : ", ") + w;
+    return out;
+  }
+  /// True when the current placement touches itself or the world.
+  bool in_collision() const { return self_collision() || world_collision(); }
+
+  /// The name of link `link`.
+  std::string link_name(int link) const {
+    const auto& links = model_->description.links;
+    if (link < 0 || link >= static_cast<int>(links.size())) return "#" + std::to_string(link);
+    return links[static_cast<std::size_t>(link)].name;
+  }
+
+private:
+  struct RobotEntry {
+    int link;
+    Eigen::Isometry3d origin;  // primitive in the link frame
+    Eigen::Vector3d half;      // local half extents
+    std::unique_ptr<::fcl::CollisionObjectd> object;
+    Eigen::Vector3d lower, upper;  // world bounding box from the last update()
+  };
+  struct WorldEntry {
+    std::string name;
+    std::unique_ptr<::fcl::CollisionObjectd> object;
+    std::vector<char> ignored;  // per link: 1 when this (held) object may touch it
+  };
+  struct WorldQuery {
+    const CollisionModel* self;
+    int link;
+    std::vector<WorldContact>* out;
+    bool found;
+    const ::fcl::CollisionObjectd* robot_object = nullptr;
+  };
+
+  static bool world_callback(::fcl::CollisionObjectd* o1, ::fcl::CollisionObjectd* o2, void* cdata) {
+    auto& query = *static_cast<WorldQuery*>(cdata);
+    ::fcl::CollisionObjectd* world_object = o1 == query.robot_object ? o2 : o1;
+    const auto* entry = static_cast<const WorldEntry*>(world_object->getUserData());
+    if (entry->ignored[static_cast<std::size_t>(query.link)]) return false;
+    auto& result = query.self->result_;
+    result.clear();
+    if (::fcl::collide(o1, o2, query.self->request_, result) == 0) return false;
+    if (query.out) {
+      const bool seen = std::any_of(query.out->begin(), query.out->end(), [&](const WorldContact& c) {
+        return c.link == query.link && c.object == entry->name;
+      });
+      if (!seen) query.out->push_back({query.link, entry->name});
+    }
+    query.found = true;
+    return query.out == nullptr;  // stop the traversal when nobody wants the full list
+  }
+
+  double pair_distance(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
+    result_.clear();
+    if (::fcl::collide(&a, &b, request_, result_) != 0) return 0.0;
+    ::fcl::DistanceRequestd request;
+    ::fcl::DistanceResultd result;
+    return std::max(0.0, ::fcl::distance(&a, &b, request, result));
+  }
+
+  const WorldEntry& world_entry(std::string_view object) const {
+    for (const auto& entry : world_)
+      if (entry.name == object) return entry;
+    throw ModelError("no world object '" + std::string(object) + "' (call set_world with it first)");
+  }
+
+  std::vector<int> close_over_fixed(std::vector<char>& member) const {
+    const auto& description = model_->description;
+    for (std::size_t l = 1; l < description.links.size(); ++l) {
+      const auto& joint = description.joints[static_cast<std::size_t>(description.links[l].parent_joint)];
+      if (joint.type == JointType::fixed && member[static_cast<std::size_t>(joint.parent_link)]) member[l] = 1;
+    }
+    std::vector<int> out;
+    for (std::size_t l = 0; l < member.size(); ++l)
+      if (member[l]) out.push_back(static_cast<int>(l));
+    return out;
+  }
+
+  const RobotModel<R>* model_;
+  KinematicsData<R> data_;
+  AllowedCollisions allowed_;
+  std::vector<RobotEntry> robot_;
+  std::vector<std::pair<int, int>> pairs_;  // object pairs a self check visits
+  std::vector<WorldEntry> world_;
+  std::unique_ptr<::fcl::DynamicAABBTreeCollisionManagerd> manager_;
+  ::fcl::CollisionRequestd request_;
+  mutable ::fcl::CollisionResultd result_;
+};
+
+/// Samples `samples` random configurations (seeded, reproducible on every platform) and returns
+/// the exclusions: adjacent pairs, pairs in collision at the zero configuration and in at least
+/// 95% of the samples ("always"), and pairs never in collision ("never"). The zero configuration
+/// is every joint at 0 clamped into its limits; joints without limits are sampled in [-pi, pi].
+template <class R>
+AllowedCollisions compute_allowed_pairs(const RobotModel<R>& model, int samples = 100000, std::uint64_t seed = 1) {
+  if (samples <= 0) throw ModelError("compute_allowed_pairs needs a positive number of samples");
+  CollisionModel<R> collision(model);  // adjacent pairs only: everything else is measured
+  const int n = static_cast<int>(model.description.links.size());
+  std::vector<int> count(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
+  std::vector<std::pair<int, int>> colliding;
+
+  JointVector<R> q = model.constant(0).cwiseMax(model.lower).cwiseMin(model.upper);
+  collision.update(q);
+  collision.self_collision(&colliding);
+  std::vector<char> at_zero(count.size(), 0);
+  for (const auto& [a, b] : colliding) at_zero[static_cast<std::size_t>(a * n + b)] = 1;
+
+  constexpr double pi = 3.14159265358979323846;
+  std::mt19937_64 rng(seed);
+  for (int s = 0; s < samples; ++s) {
+    for (int i = 0; i < model.dof(); ++i) {
+      const double lo = std::isfinite(static_cast<double>(model.lower(i))) ? static_cast<double>(model.lower(i)) : -pi;
+      const double hi = std::isfinite(static_cast<double>(model.upper(i))) ? static_cast<double>(model.upper(i)) : pi;
+      q(i) = static_cast<robot_scalar<R>>(lo + detail::unit_interval(rng) * (hi - lo));
+    }
+    collision.update(q);
+    collision.self_collision(&colliding);
+    for (const auto& [a, b] : colliding) ++count[static_cast<std::size_t>(a * n + b)];
+  }
+
+  AllowedCollisions allowed = adjacent_link_pairs(model.description);
+  allowed.samples = samples;
+  allowed.seed = seed;
+  std::vector<char> has_geometry(static_cast<std::size_t>(n), 0);
+  for (int l = 0; l < n; ++l) has_geometry[static_cast<std::size_t>(l)] = !model.description.links[static_cast<std::size_t>(l)].collision.empty();
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (allowed.allowed(a, b) || !has_geometry[static_cast<std::size_t>(a)] || !has_geometry[static_cast<std::size_t>(b)]) continue;
+      const int c = count[static_cast<std::size_t>(a * n + b)];
+      if (at_zero[static_cast<std::size_t>(a * n + b)] && c >= (95 * samples + 99) / 100)
+        allowed.allow(a, b, AllowedReason::always);
+      else if (c == 0 && !at_zero[static_cast<std::size_t>(a * n + b)])
+        allowed.allow(a, b, AllowedReason::never);
+    }
+  }
+  return allowed;
+}
+
+}  // namespace taskmatrix::fcl
