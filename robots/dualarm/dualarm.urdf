@@ -26,7 +26,7 @@
     <child link="torso_link"/>
     <origin xyz="0 0 0.3" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0" upper="0.4" effort="200" velocity="0.1"/>
+    <limit lower="0" upper="0.4" effort="800" velocity="0.1"/>
   </joint>
   <link name="torso_link">
     <inertial>

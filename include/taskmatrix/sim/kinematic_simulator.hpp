@@ -11,16 +11,20 @@
 
 namespace taskmatrix {
 
-/// What the simulator is told each step: a set-point for every joint and a base velocity.
+/// What a simulator is told each step: a set-point for every joint, optional velocity and
+/// acceleration feed-forward (used by the dynamic simulator's controller; the kinematic one moves
+/// to the set-point as its limits allow), and a base velocity.
 template <class R>
 struct SimulatorCommand {
   JointVector<R> position;      ///< joint set-points (a joint nobody commands keeps its last one)
+  JointVector<R> velocity;      ///< velocity feed-forward (zero: hold)
+  JointVector<R> acceleration;  ///< acceleration feed-forward (zero: hold)
   BaseVelocity base_velocity;   ///< base velocity in the base frame
 };
 
-/// A kinematic simulator of one robot. Each joint moves toward its set-point as fast as its
-/// velocity and acceleration limits allow and stops on it without overshoot; positions never leave
-/// the limits. No allocation in step().
+/// A kinematic simulator of one robot. Each joint follows its set-point's velocity feed-forward
+/// and closes the remaining error as fast as its velocity and acceleration limits allow, stopping
+/// on a held set-point without overshoot; positions never leave the limits. No allocation in step().
 template <class R>
 class KinematicSimulator {
 public:
@@ -33,7 +37,7 @@ public:
   KinematicSimulator(const RobotModel<R>& model, double step) : KinematicSimulator(model, step, RobotState<R>(model)) {}
 
   /// A command that holds the current position and base.
-  SimulatorCommand<R> hold() const { return {state_.position, {}}; }
+  SimulatorCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
 
   /// Advances one step toward `command`.
   void step(const SimulatorCommand<R>& command) {
@@ -42,24 +46,23 @@ public:
     const scalar dt = static_cast<scalar>(step_);
     for (int i = 0; i < m.dof(); ++i) {
       const scalar target = std::clamp(command.position(i), m.lower(i), m.upper(i));
-      const scalar error = target - state_.position(i);
       const scalar v_max = m.max_velocity(i);
       const scalar a_max = m.max_acceleration(i);
       const scalar v_old = state_.velocity(i);
-      // Fastest speed from which the joint can still stop on the target, capped by the limit and
-      // by what lands exactly on it this step.
+      // A moving set-point comes with its velocity: follow that, and correct what is left of the
+      // error as fast as the joint could still stop on it (no overshoot of a held set-point).
+      const scalar feed_forward = std::clamp(command.velocity(i), -v_max, v_max);
+      const scalar error = target - (state_.position(i) + feed_forward * dt);
       const scalar stopping = std::sqrt(scalar(2) * a_max * std::abs(error));
-      scalar v_wanted = std::copysign(std::min({v_max, stopping, std::abs(error) / dt}), error);
-      scalar v_new = std::clamp(v_wanted, v_old - a_max * dt, v_old + a_max * dt);
+      const scalar correction = std::copysign(std::min(stopping, std::abs(error) / dt), error);
+      scalar v_new = std::clamp(feed_forward + correction, v_old - a_max * dt, v_old + a_max * dt);
       v_new = std::clamp(v_new, -v_max, v_max);
       scalar q_new = state_.position(i) + v_new * dt;
-      // Landing on the target this step: stop there instead of jittering around it.
-      if ((error >= 0 && q_new >= target) || (error <= 0 && q_new <= target)) {
-        if (std::abs(v_old) <= a_max * dt) {
-          q_new = target;
-          v_new = (target - state_.position(i)) / dt;
-        }
-      }
+      // Landing on a held target this step: stop there instead of jittering around it.
+      const scalar to_go = target - state_.position(i);
+      if (feed_forward == 0 && ((to_go >= 0 && q_new >= target) || (to_go <= 0 && q_new <= target)) &&
+          std::abs(v_old) <= a_max * dt)
+        q_new = target;
       q_new = std::clamp(q_new, m.lower(i), m.upper(i));
       v_new = (q_new - state_.position(i)) / dt;
       state_.acceleration(i) = (v_new - v_old) / dt;

@@ -124,6 +124,8 @@ public:
   SimTK::MultibodySystem& system() noexcept { return system_; }
   /// Its matter subsystem.
   SimTK::SimbodyMatterSubsystem& matter() noexcept { return matter_; }
+  /// Its force subsystem (gravity is in it); add forces here, then call realize_topology().
+  SimTK::GeneralForceSubsystem& forces() noexcept { return forces_; }
   /// The working state.
   SimTK::State& state() noexcept { return state_; }
   /// Rebuilds the working state after forces or measures were added to system(); returns it.
