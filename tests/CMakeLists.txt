@@ -26,6 +26,7 @@ taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)
 taskmatrix_test(test_io io/robot_loader_test.cpp)
 taskmatrix_test(test_simbody simbody/dynamic_model_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_fcl fcl/collision_model_test.cpp LINK TaskMatrix::fcl)
+taskmatrix_test(test_ompl ompl/planner_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
 
 # The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
 add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)

@@ -1,0 +1,324 @@
+#pragma once
+/// \file planner.hpp
+/// MotionPlanner<R>: collision-free joint-space paths for some chains with OMPL, the FCL collision
+/// model as the state validity checker. Returns way-points only; timing them is the motion layer's
+/// job. This folder is the only place that includes OMPL.
+
+#include <taskmatrix/core/chain_set.hpp>
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/posture.hpp>
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/core/state.hpp>
+#include <taskmatrix/fcl/collision_model.hpp>
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/sbl/SBL.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace taskmatrix::ompl {
+
+/// The outcome of one planning request.
+template <class R>
+struct PlanResult {
+  bool success = false;                      ///< true when `waypoints` is a collision-free path to the goal
+  std::string reason;                        ///< why planning failed (empty on success)
+  std::vector<JointVector<R>> waypoints;     ///< full joint vectors, start first, goal last (empty on failure)
+  double planning_time = 0;                  ///< wall-clock seconds spent in plan(), checks and simplification included
+  std::string planner;                       ///< the OMPL planner used
+};
+
+/// How to plan.
+struct PlannerOptions {
+  std::string planner = "RRTConnect";  ///< an entry of known_planners()
+  double time_budget = 2.0;            ///< seconds the OMPL planner may search
+  /// Largest joint-space step (Euclidean, in rad, or m for prismatic joints) between two states
+  /// checked along a motion; converted to OMPL's fraction of the space's extent.
+  double resolution = 0.01;
+  std::uint32_t seed = 1;              ///< OMPL's random seed (0 is not allowed by OMPL)
+  bool simplify = true;                ///< shortcut and smooth the path (PathSimplifier)
+  BasePose base;                       ///< where the robot stands in the world
+};
+
+namespace detail {
+
+using PlannerFactory = std::function<::ompl::base::PlannerPtr(const ::ompl::base::SpaceInformationPtr&)>;
+
+template <class P>
+PlannerFactory factory() {
+  return [](const ::ompl::base::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
+}
+
+inline const std::vector<std::pair<std::string, PlannerFactory>>& planner_table() {
+  namespace og = ::ompl::geometric;
+  static const std::vector<std::pair<std::string, PlannerFactory>> table = {
+      {"RRTConnect", factory<og::RRTConnect>()}, {"RRT", factory<og::RRT>()},         {"RRTstar", factory<og::RRTstar>()},
+      {"PRM", factory<og::PRM>()},               {"KPIECE1", factory<og::KPIECE1>()}, {"BKPIECE1", factory<og::BKPIECE1>()},
+      {"EST", factory<og::EST>()},               {"SBL", factory<og::SBL>()},
+      // OMPL's BIT* defaults to k-nearest and warns unless it is given that variant's name.
+      {"BITstar", [](const ::ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
+  };
+  return table;
+}
+
+/// Sets OMPL's global log level for a scope and puts it back.
+class LogLevelScope {
+public:
+  explicit LogLevelScope(::ompl::msg::LogLevel level) : previous_(::ompl::msg::getLogLevel()) {
+    ::ompl::msg::setLogLevel(level);
+  }
+  ~LogLevelScope() { ::ompl::msg::setLogLevel(previous_); }
+  LogLevelScope(const LogLevelScope&) = delete;
+  LogLevelScope& operator=(const LogLevelScope&) = delete;
+
+private:
+  ::ompl::msg::LogLevel previous_;
+};
+
+}  // namespace detail
+
+/// The planner names plan() accepts.
+inline std::vector<std::string> known_planners() {
+  std::vector<std::string> names;
+  for (const auto& entry : detail::planner_table()) names.push_back(entry.first);
+  return names;
+}
+
+/// Plans collision-free joint-space paths for a set of chains; every other joint stays at its
+/// start value. Owns a collision model and a world. Not thread-safe (one plan at a time).
+template <class R>
+class MotionPlanner {
+public:
+  /// A planner for `model` whose self-collision check skips `allowed` (load the robot's file with
+  /// fcl::read_collision_exclusions()). `model` must outlive the planner.
+  MotionPlanner(const RobotModel<R>& model, const fcl::AllowedCollisions& allowed)
+      : model_(&model), collision_(model, allowed), scratch_(model.constant(0)) {
+    collision_.set_world(WorldState{});
+  }
+
+  /// Replaces the obstacles.
+  void set_world(const WorldState& world) { collision_.set_world(world); }
+  /// The collision model the planner checks with (placed at the last checked state).
+  fcl::CollisionModel<R>& collision() noexcept { return collision_; }
+
+  /// Plans from `start` to `goal` moving only the joints of `chains`; `goal`'s other entries are
+  /// ignored. Fails with a reason (never a straight line) when the start or goal is invalid or no
+  /// path is found in the budget. Throws ModelError for an unknown planner, wrong vector sizes, no
+  /// joint to plan or a non-positive budget or resolution.
+  PlanResult<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal,
+                     const PlannerOptions& options = {}) {
+    const auto started = std::chrono::steady_clock::now();
+    const auto& model = *model_;
+    const detail::PlannerFactory& make_planner = find_planner(options.planner);
+    if (start.size() != model.dof() || goal.size() != model.dof())
+      throw ModelError("robot '" + model.name + "': plan() needs joint vectors of size " + std::to_string(model.dof()));
+    if (!(options.time_budget > 0) || !(options.resolution > 0))
+      throw ModelError("plan() needs a positive time budget and resolution");
+    if (options.seed == 0) throw ModelError("plan() needs a non-zero seed (OMPL ignores 0)");
+    std::vector<int> joints;
+    chains.for_each([&](ChainId id) {
+      for (int joint : model.chains[id].joints) joints.push_back(joint);
+    });
+    std::sort(joints.begin(), joints.end());
+    joints.erase(std::unique(joints.begin(), joints.end()), joints.end());
+    if (joints.empty()) throw ModelError("robot '" + model.name + "': the chains to plan have no joints");
+
+    PlanResult<R> result;
+    result.planner = options.planner;
+    auto finish = [&](std::string reason) {
+      result.reason = std::move(reason);
+      result.success = result.reason.empty();
+      if (!result.success) result.waypoints.clear();
+      result.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      return result;
+    };
+
+    JointVector<R> target = start;
+    for (int joint : joints) target(joint) = goal(joint);
+    for (int i = 0; i < model.dof(); ++i)
+      if (!(start(i) >= model.lower(i) && start(i) <= model.upper(i)))
+        return finish("start outside joint limits: " + model.joint_names[static_cast<std::size_t>(i)]);
+    for (int joint : joints)
+      if (!(target(joint) >= model.lower(joint) && target(joint) <= model.upper(joint)))
+        return finish("goal outside joint limits: " + model.joint_names[static_cast<std::size_t>(joint)]);
+    base_ = options.base;
+    collision_.update(start, base_);
+    if (collision_.in_collision()) return finish("start in collision: " + collision_.collisions());
+    collision_.update(target, base_);
+    if (collision_.in_collision()) return finish("goal in collision: " + collision_.collisions());
+
+    namespace ob = ::ompl::base;
+    namespace og = ::ompl::geometric;
+    const detail::LogLevelScope quiet(::ompl::msg::LOG_WARN);
+    {
+      // OMPL complains when re-seeding after its first random number, yet re-seeds correctly: every
+      // RNG made afterwards (samplers, simplifier) draws its seed from the re-seeded generator.
+      const detail::LogLevelScope silent(::ompl::msg::LOG_NONE);
+      ::ompl::RNG::setSeed(options.seed);
+    }
+    const auto dimension = static_cast<unsigned int>(joints.size());
+    auto space = std::make_shared<ob::RealVectorStateSpace>(dimension);
+    ob::RealVectorBounds bounds(dimension);
+    constexpr double pi = 3.14159265358979323846;
+    for (unsigned int k = 0; k < dimension; ++k) {
+      const int joint = joints[k];
+      // Joints without limits get one turn around where they start and end.
+      const double lo = static_cast<double>(model.lower(joint)), hi = static_cast<double>(model.upper(joint));
+      const double s = static_cast<double>(start(joint)), g = static_cast<double>(target(joint));
+      bounds.setLow(k, std::isfinite(lo) ? lo : std::min(s, g) - pi);
+      bounds.setHigh(k, std::isfinite(hi) ? hi : std::max(s, g) + pi);
+      if (!(bounds.high[k] > bounds.low[k])) bounds.setHigh(k, bounds.low[k] + 1e-9);  // a locked joint
+    }
+    space->setBounds(bounds);
+    og::SimpleSetup setup(space);
+    scratch_ = start;
+    setup.setStateValidityChecker([this, &joints](const ob::State* state) { return valid_state(joints, state); });
+    const double extent = space->getMaximumExtent();
+    setup.getSpaceInformation()->setStateValidityCheckingResolution(std::min(options.resolution / extent, 0.5));
+    ob::ScopedState<> from(space), to(space);
+    for (unsigned int k = 0; k < dimension; ++k) {
+      from[k] = static_cast<double>(start(joints[k]));
+      to[k] = static_cast<double>(target(joints[k]));
+    }
+    setup.setStartAndGoalStates(from, to, 1e-9);
+    // Any path satisfies the objective, so optimising planners (PRM, RRT*, BIT*) return their
+    // first solution instead of using the whole budget; simplification shortens it afterwards.
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(setup.getSpaceInformation());
+    objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    setup.setOptimizationObjective(objective);
+    setup.setPlanner(make_planner(setup.getSpaceInformation()));
+    setup.setup();
+    const ob::PlannerStatus status = setup.solve(options.time_budget);
+    if (!setup.haveExactSolutionPath() || status != ob::PlannerStatus::EXACT_SOLUTION) {
+      std::ostringstream reason;
+      reason << "no path found within " << options.time_budget << " s by " << options.planner;
+      if (status != ob::PlannerStatus::TIMEOUT && status != ob::PlannerStatus::APPROXIMATE_SOLUTION)
+        reason << " (" << status.asString() << ")";
+      return finish(reason.str());
+    }
+    if (options.simplify) setup.simplifySolution();
+    const og::PathGeometric& path = setup.getSolutionPath();
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+      const auto* values = path.getState(i)->as<ob::RealVectorStateSpace::StateType>()->values;
+      JointVector<R> q = start;
+      for (unsigned int k = 0; k < dimension; ++k) q(joints[k]) = static_cast<robot_scalar<R>>(values[k]);
+      result.waypoints.push_back(std::move(q));
+    }
+    // The ends are the caller's exact vectors, not OMPL's copies of them.
+    result.waypoints.front() = start;
+    if ((result.waypoints.back() - target).cwiseAbs().maxCoeff() > 1e-6) result.waypoints.push_back(target);
+    result.waypoints.back() = target;
+    return finish("");
+  }
+
+  /// plan() to a posture: its joints must belong to `chains`.
+  PlanResult<R> plan(ChainSet chains, const JointVector<R>& start, const Posture<R>& goal, const PlannerOptions& options = {}) {
+    std::vector<int> planned;
+    chains.for_each([&](ChainId id) {
+      for (int joint : model_->chains[id].joints) planned.push_back(joint);
+    });
+    for (int joint : goal.joints)
+      if (std::find(planned.begin(), planned.end(), joint) == planned.end())
+        throw ModelError("posture '" + goal.name + "' sets joint '" + model_->joint_names[static_cast<std::size_t>(joint)] +
+                         "', which is not in the chains to plan");
+    JointVector<R> target = start;
+    for (int joint : goal.joints) target(joint) = goal.position(joint);
+    return plan(chains, start, target, options);
+  }
+
+  /// plan() to a posture over the posture's own chains.
+  PlanResult<R> plan(const JointVector<R>& start, const Posture<R>& goal, const PlannerOptions& options = {}) {
+    return plan(goal.chains, start, goal, options);
+  }
+
+  /// True when `q` is within limits and free of self and world collision; `why` gets the contacts.
+  bool valid(const JointVector<R>& q, const BasePose& base = {}, std::string* why = nullptr) {
+    for (int i = 0; i < model_->dof(); ++i)
+      if (!(q(i) >= model_->lower(i) && q(i) <= model_->upper(i))) {
+        if (why) *why = "joint '" + model_->joint_names[static_cast<std::size_t>(i)] + "' outside its limits";
+        return false;
+      }
+    collision_.update(q, base);
+    if (!collision_.in_collision()) return true;
+    if (why) *why = collision_.collisions();
+    return false;
+  }
+
+  /// Checks a plan densely: every state on the straight segments between way-points, at most
+  /// `resolution` apart (Euclidean joint-space distance), ends included. `why` names the first
+  /// colliding state's segment and contacts.
+  bool path_is_collision_free(const PlanResult<R>& result, double resolution, std::string* why = nullptr,
+                              const BasePose& base = {}) {
+    if (!(resolution > 0)) throw ModelError("path_is_collision_free needs a positive resolution");
+    if (result.waypoints.empty()) {
+      if (why) *why = "the plan has no way-points";
+      return false;
+    }
+    for (std::size_t i = 0; i + 1 < result.waypoints.size() || i == 0; ++i) {
+      const JointVector<R>& a = result.waypoints[i];
+      const JointVector<R>& b = i + 1 < result.waypoints.size() ? result.waypoints[i + 1] : a;
+      const int steps = std::max(1, static_cast<int>(std::ceil(static_cast<double>((b - a).norm()) / resolution)));
+      for (int s = 0; s <= steps; ++s) {
+        const JointVector<R> q = a + (b - a) * (static_cast<robot_scalar<R>>(s) / static_cast<robot_scalar<R>>(steps));
+        std::string reason;
+        if (!valid(q, base, &reason)) {
+          if (why) *why = "segment " + std::to_string(i) + " at " + std::to_string(s) + "/" + std::to_string(steps) + ": " + reason;
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+private:
+  static const detail::PlannerFactory& find_planner(const std::string& name) {
+    for (const auto& entry : detail::planner_table())
+      if (entry.first == name) return entry.second;
+    std::string list;
+    for (const auto& entry : detail::planner_table()) list += (list.empty() ? "" : ", ") + entry.first;
+    throw ModelError("unknown planner '" + name + "' (known: " + list + ")");
+  }
+
+  bool valid_state(const std::vector<int>& joints, const ::ompl::base::State* state) {
+    const auto* values = state->as<::ompl::base::RealVectorStateSpace::StateType>()->values;
+    for (std::size_t k = 0; k < joints.size(); ++k) scratch_(joints[k]) = static_cast<robot_scalar<R>>(values[k]);
+    collision_.update(scratch_, base_);
+    return !collision_.in_collision();
+  }
+
+  const RobotModel<R>* model_;
+  fcl::CollisionModel<R> collision_;
+  JointVector<R> scratch_;  // the state being checked: frozen joints at the start, planned ones from OMPL
+  BasePose base_;
+};
+
+/// Free-function form of MotionPlanner::path_is_collision_free, for tests and callers holding a planner.
+template <class R>
+bool path_is_collision_free(MotionPlanner<R>& planner, const PlanResult<R>& result, double resolution,
+                            std::string* why = nullptr) {
+  return planner.path_is_collision_free(result, resolution, why);
+}
+
+}  // namespace taskmatrix::ompl

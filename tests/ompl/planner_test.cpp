@@ -1,0 +1,228 @@
+// The OMPL motion planner on every project robot: around an obstacle that blocks the straight
+// line to the wave-ready posture, clean failures for blocked and unreachable goals, planner choice.
+#include "../test_robots.hpp"
+
+#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/ompl/planner.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace taskmatrix;
+namespace tmfcl = taskmatrix::fcl;
+namespace tmompl = taskmatrix::ompl;
+
+namespace {
+
+template <class R>
+tmompl::MotionPlanner<R> make_planner() {
+  const auto& model = test::model<R>();
+  return tmompl::MotionPlanner<R>(model, tmfcl::read_collision_exclusions(model));
+}
+
+template <class R>
+JointVector<R> rest() {
+  const auto posture = test::posture<R>("rest.xml");
+  JointVector<R> q = test::model<R>().constant(0);
+  for (int joint : posture.joints) q(joint) = posture.position(joint);
+  return q;
+}
+
+/// World position of the centre of `link`'s first primitive at `q`.
+template <class R>
+Eigen::Vector3d link_centre(const JointVector<R>& q, int link) {
+  const auto& model = test::model<R>();
+  KinematicsData<R> data(model);
+  forward_kinematics(model, data, q, BasePose{});
+  return data.link_pose[static_cast<std::size_t>(link)] * model.description.links[static_cast<std::size_t>(link)].collision.at(0).origin.translation();
+}
+
+/// A straight two-way-point "plan", to check the joint-space line densely.
+template <class R>
+tmompl::PlanResult<R> straight_line(const JointVector<R>& a, const JointVector<R>& b) {
+  tmompl::PlanResult<R> line;
+  line.waypoints = {a, b};
+  return line;
+}
+
+/// The wave scene: a box on the hand's path half-way along the straight line from rest to
+/// wave-ready, as large as start and goal allow. Returns false when no size works.
+template <class R>
+bool wave_scene(tmompl::MotionPlanner<R>& planner, const JointVector<R>& start, const JointVector<R>& goal, WorldState& world) {
+  const auto& model = test::model<R>();
+  const int hand = *model.description.find_link(model.chains[model.chains.at("rightarm")].tip_link);
+  const Eigen::Vector3d centre = link_centre<R>((start + goal) / 2, hand);
+  for (double size : {0.15, 0.12, 0.09, 0.06}) {
+    world.objects = {WorldObject{"block", Eigen::Isometry3d(Eigen::Translation3d(centre)), Shape::box(size, size, size), {}}};
+    planner.set_world(world);
+    if (planner.valid(start) && planner.valid(goal) && !planner.path_is_collision_free(straight_line<R>(start, goal), 0.002))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the straight line", "[ompl]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  const auto& model = test::model<TestType>();
+  auto planner = make_planner<TestType>();
+  const auto wave = test::posture<TestType>("wave-posture.xml");
+  const JointVector<TestType> start = rest<TestType>();
+  JointVector<TestType> goal = start;
+  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  WorldState world;
+  REQUIRE(wave_scene(planner, start, goal, world));
+  std::string why;
+  CHECK_FALSE(planner.path_is_collision_free(straight_line<TestType>(start, goal), 0.002, &why));
+  CHECK(why.find("'block'") != std::string::npos);
+
+  tmompl::PlannerOptions options;
+  options.time_budget = 2.0;
+  options.seed = 7;
+  const auto result = planner.plan(start, wave, options);
+  INFO(result.reason);
+  REQUIRE(result.success);
+  CHECK(result.reason.empty());
+  CHECK(result.planner == "RRTConnect");
+  CHECK(result.planning_time <= options.time_budget + 0.5);
+  REQUIRE(result.waypoints.size() >= 3);  // the straight line collides, so at least one corner
+  CHECK((result.waypoints.front() - start).cwiseAbs().maxCoeff() <= 1e-6);
+  CHECK((result.waypoints.back() - goal).cwiseAbs().maxCoeff() <= 1e-6);
+  why.clear();
+  CHECK(planner.path_is_collision_free(result, 0.002, &why));
+  INFO(why);
+  std::vector<char> planned(static_cast<std::size_t>(model.dof()), 0);
+  for (int joint : wave.joints) planned[static_cast<std::size_t>(joint)] = 1;
+  for (const auto& q : result.waypoints)
+    for (int i = 0; i < model.dof(); ++i)
+      if (!planned[static_cast<std::size_t>(i)]) REQUIRE(q(i) == start(i));
+
+  // Same seed, same path.
+  const auto again = planner.plan(start, wave, options);
+  REQUIRE(again.success);
+  REQUIRE(again.waypoints.size() == result.waypoints.size());
+  for (std::size_t i = 0; i < result.waypoints.size(); ++i) CHECK(again.waypoints[i] == result.waypoints[i]);
+}
+
+TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", TASKMATRIX_TEST_ROBOTS) {
+  auto planner = make_planner<TestType>();
+  const auto wave = test::posture<TestType>("wave-posture.xml");
+  const JointVector<TestType> start = rest<TestType>();
+  JointVector<TestType> goal = start;
+  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  WorldState world;
+  REQUIRE(wave_scene(planner, start, goal, world));
+  for (const char* name : {"RRT", "PRM", "KPIECE1", "BITstar"}) {
+    tmompl::PlannerOptions options;
+    options.planner = name;
+    options.time_budget = 1.0;
+    const auto result = planner.plan(start, wave, options);
+    INFO(name << ": " << result.reason);
+    CHECK(result.planner == name);
+    CHECK(result.planning_time <= options.time_budget + 0.5);
+    if (result.success) {
+      CHECK((result.waypoints.back() - goal).cwiseAbs().maxCoeff() <= 1e-6);
+      CHECK(planner.path_is_collision_free(result, 0.002));
+    } else {
+      CHECK(result.reason.find(std::string("no path found within 1 s by ") + name) == 0);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the budget", "[ompl]", TASKMATRIX_TEST_ROBOTS) {
+  const auto& model = test::model<TestType>();
+  auto planner = make_planner<TestType>();
+  const auto wave = test::posture<TestType>("wave-posture.xml");
+  const JointVector<TestType> start = rest<TestType>();
+  JointVector<TestType> goal = start;
+  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  const ChainId rightarm = model.chains.at("rightarm");
+  const std::string hand_name = model.chains[rightarm].tip_link;
+  const int hand = *model.description.find_link(hand_name);
+
+  SECTION("goal inside an obstacle") {
+    WorldState world;
+    world.objects = {WorldObject{"crate", Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(goal, hand))),
+                                 Shape::box(0.2, 0.2, 0.2), {}}};
+    planner.set_world(world);
+    const auto result = planner.plan(start, wave);
+    CHECK_FALSE(result.success);
+    CHECK(result.waypoints.empty());
+    CHECK(result.reason.rfind("goal in collision: ", 0) == 0);
+    CHECK(result.reason.find(hand_name + " vs 'crate'") != std::string::npos);
+    CHECK(result.planning_time < 0.5);
+  }
+  SECTION("start inside an obstacle") {
+    WorldState world;
+    world.objects = {WorldObject{"crate", Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(start, hand))),
+                                 Shape::box(0.12, 0.12, 0.12), {}}};
+    planner.set_world(world);
+    const auto result = planner.plan(start, wave);
+    CHECK_FALSE(result.success);
+    CHECK(result.reason.rfind("start in collision: ", 0) == 0);
+  }
+  SECTION("goal outside the limits") {
+    const int elbow = model.chains[rightarm].joints[3];
+    JointVector<TestType> beyond = goal;
+    beyond(elbow) = model.upper(elbow) + 0.1;
+    const auto result = planner.plan(ChainSet::of(rightarm), start, beyond);
+    CHECK_FALSE(result.success);
+    CHECK(result.reason == "goal outside joint limits: " + model.joint_names[static_cast<std::size_t>(elbow)]);
+  }
+  SECTION("goal cut off: a plate between the open and closed finger") {
+    // The hand chain is one prismatic joint, so a plate across the finger's travel splits its
+    // free space in two: no planner can get through, however long it tries.
+    const ChainId hand_chain = model.chains.at("righthand");
+    const int joint = model.chains[hand_chain].joints.at(0);
+    const int finger = *model.description.find_link(model.chains[hand_chain].tip_link);
+    JointVector<TestType> open = goal, closed = goal;  // arm up in the air
+    open(joint) = model.lower(joint);
+    closed(joint) = model.upper(joint);
+    KinematicsData<TestType> a(model), b(model);
+    forward_kinematics(model, a, open, BasePose{});
+    forward_kinematics(model, b, closed, BasePose{});
+    const auto& geometry = model.description.links[static_cast<std::size_t>(finger)].collision.at(0);
+    const Eigen::Isometry3d pa = a.link_pose[static_cast<std::size_t>(finger)] * geometry.origin;
+    const Eigen::Isometry3d pb = b.link_pose[static_cast<std::size_t>(finger)] * geometry.origin;
+    Eigen::Isometry3d plate = pa;
+    plate.translation() = (pa.translation() + pb.translation()) / 2;
+    const Eigen::Vector3d travel = pa.linear().transpose() * (pb.translation() - pa.translation());
+    REQUIRE(std::abs(travel.y()) > 0.02);  // the finger moves along its own y axis
+    WorldState world;
+    world.objects = {WorldObject{"plate", plate, Shape::box(geometry.shape.size.x(), 0.004, 0.8 * geometry.shape.size.z()), {}}};
+    planner.set_world(world);
+    REQUIRE(planner.valid(open));
+    REQUIRE(planner.valid(closed));
+    tmompl::PlannerOptions options;
+    options.time_budget = 0.5;
+    const auto result = planner.plan(ChainSet::of(hand_chain), open, closed, options);
+    CHECK_FALSE(result.success);
+    CHECK(result.waypoints.empty());
+    CHECK(result.reason == "no path found within 0.5 s by RRTConnect");
+    CHECK(result.planning_time >= 0.5 - 0.05);
+    CHECK(result.planning_time <= 0.5 + 0.3);
+  }
+}
+
+TEST_CASE("planner names, chains and options are checked", "[ompl]") {
+  using R = test::Humanoid26;
+  const auto& model = test::model<R>();
+  auto planner = make_planner<R>();
+  const auto wave = test::posture<R>("wave-posture.xml");
+  const JointVector<R> start = rest<R>();
+  tmompl::PlannerOptions options;
+  options.planner = "Dijkstra";
+  CHECK_THROWS_WITH(planner.plan(start, wave, options),
+                    Catch::Contains("unknown planner 'Dijkstra'") && Catch::Contains("RRTConnect") &&
+                        Catch::Contains("PRM") && Catch::Contains("KPIECE1") && Catch::Contains("BITstar"));
+  CHECK(tmompl::known_planners().front() == "RRTConnect");
+  CHECK_THROWS_WITH(planner.plan(ChainSet::of(model.chains.at("leftarm")), start, wave),
+                    Catch::Contains("not in the chains to plan"));
+  options = {};
+  options.time_budget = 0;
+  CHECK_THROWS_AS(planner.plan(start, wave, options), ModelError);
+}
