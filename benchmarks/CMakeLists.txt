@@ -14,3 +14,5 @@ function(taskmatrix_benchmark name)
 endfunction()
 
 taskmatrix_benchmark(bench_chain_claim core/chain_claim_benchmark.cpp)
+taskmatrix_benchmark(bench_self_collision fcl/self_collision_benchmark.cpp LINK TaskMatrix::fcl)
+taskmatrix_benchmark(bench_planning ompl/planning_benchmark.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
