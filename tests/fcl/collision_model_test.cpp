@@ -9,6 +9,7 @@
 
 #include <taskmatrix/fcl/collision_model.hpp>
 #include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/runtime_robot.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -287,4 +288,22 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   shape.kind = Shape::Kind::mesh;
   shape.mesh_file = "torso.stl";
   CHECK_THROWS_WITH(tmfcl::CollisionModel<R>(with_mesh), Catch::Contains("not supported yet") && Catch::Contains("primitives"));
+}
+
+TEST_CASE("a run-time robot gets the same collision model", "[fcl]") {
+  using H = test::Humanoid26;
+  const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
+  tmfcl::CollisionModel<RuntimeRobot> collision(model, tmfcl::read_collision_exclusions(model));
+  // The compiled robot's configurations, moved over joint by joint by name.
+  auto convert = [&](const JointVector<H>& fixed) {
+    Eigen::VectorXd q = model.constant(0);
+    for (int i = 0; i < fixed.size(); ++i) q(model.joint_index(H::joint_names[static_cast<std::size_t>(i)])) = fixed(i);
+    return q;
+  };
+  collision.update(convert(folded_right_arm(test::model<H>())));
+  std::vector<std::pair<int, int>> pairs;
+  CHECK(collision.self_collision(&pairs));
+  CHECK(collision.describe(pairs).find("torso") != std::string::npos);
+  collision.update(convert(posture_configuration<H>("rest.xml")));
+  CHECK_FALSE(collision.self_collision());
 }

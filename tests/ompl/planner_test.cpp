@@ -4,6 +4,7 @@
 
 #include <taskmatrix/fcl/exclusions_file.hpp>
 #include <taskmatrix/ompl/planner.hpp>
+#include <taskmatrix/runtime_robot.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -225,4 +226,20 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
   options = {};
   options.time_budget = 0;
   CHECK_THROWS_AS(planner.plan(start, wave, options), ModelError);
+}
+
+TEST_CASE("a run-time robot plans like the compiled one", "[ompl]") {
+  const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
+  tmompl::MotionPlanner<RuntimeRobot> planner(model, tmfcl::read_collision_exclusions(model));
+  const auto wave = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/wave-posture.xml");
+  const auto rest_posture = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/rest.xml");
+  Eigen::VectorXd start = model.constant(0);
+  for (int joint : rest_posture.joints) start(joint) = rest_posture.position(joint);
+  tmompl::PlannerOptions options;
+  options.time_budget = 1.0;
+  const auto result = planner.plan(start, wave, options);
+  INFO(result.reason);
+  REQUIRE(result.success);
+  CHECK(planner.path_is_collision_free(result, 0.002));
+  for (int joint : wave.joints) CHECK(result.waypoints.back()(joint) == Approx(wave.position(joint)).margin(1e-9));
 }
