@@ -14,5 +14,9 @@ function(taskmatrix_benchmark name)
 endfunction()
 
 taskmatrix_benchmark(bench_chain_claim core/chain_claim_benchmark.cpp)
+
+find_package(orocos_kdl REQUIRED)
+taskmatrix_benchmark(bench_kinematics skill/kinematics_benchmark.cpp LINK ${orocos_kdl_LIBRARIES})
+target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 taskmatrix_benchmark(bench_self_collision fcl/self_collision_benchmark.cpp LINK TaskMatrix::fcl)
 taskmatrix_benchmark(bench_planning ompl/planning_benchmark.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)

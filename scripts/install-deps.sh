@@ -11,7 +11,7 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # planning adapter
   libpugixml-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev  # XML and URDF input
   catch2                              # tests
-  libbenchmark-dev                    # benchmarks
+  libbenchmark-dev liborocos-kdl-dev  # benchmarks (KDL is the kinematics peer)
 )
 
 missing=()

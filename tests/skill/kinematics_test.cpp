@@ -49,6 +49,19 @@ TEMPLATE_TEST_CASE("Eigen and Simbody kinematics policies agree to 1e-9 (poses a
   CHECK(worst_jacobian < 1e-9);
 }
 
+TEMPLATE_TEST_CASE("one link's pose alone equals its pose from the whole-body pass", "[kinematics]", TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  KinematicsData<TestType> data(m);
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto q = test::random_configuration(m, rng);
+    const BasePose base{1.0, 2.0, -0.4};
+    forward_kinematics(m, data, q, base);
+    for (int l = 0; l < static_cast<int>(m.description.links.size()); ++l)
+      CHECK((link_pose(m, l, q, base).matrix() - data.link_pose[static_cast<std::size_t>(l)].matrix()).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}
+
 TEMPLATE_TEST_CASE("the Jacobian is the derivative of forward kinematics", "[kinematics]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   KinematicsData<TestType> data(m), plus(m), minus(m);

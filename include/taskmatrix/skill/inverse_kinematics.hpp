@@ -12,8 +12,10 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 namespace taskmatrix {
@@ -44,6 +46,9 @@ struct IkOptions {
   double orientation_weight = 0.3; ///< metres per radian: trades orientation against position error
   double damping = 1e-3;           ///< base damping of the least-squares step
   double max_step = 0.2;           ///< rad (or m) per joint per iteration
+  double time_budget = 0;          ///< s; stop with the best found so far after this long (0: no limit)
+  bool random_restarts = true;     ///< with a time budget: restart from random configurations while time remains
+  unsigned seed = 1;               ///< seed of the restarts' random configurations
 };
 
 /// The answer: the best configuration found and how far it is from the goal.
@@ -73,9 +78,42 @@ public:
   /// The joints it moves.
   const std::vector<int>& joints() const noexcept { return joints_; }
 
-  /// Solves from `seed` (full joint vector) with the base at `base`.
+  /// Solves from `seed` (full joint vector) with the base at `base`. With a time budget and
+  /// random restarts on, a stalled descent restarts from a random configuration of the chains'
+  /// joints (as TRAC-IK does), keeping the best answer found.
   IkResult<R> solve(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base = {},
                     const IkOptions& options = {}) {
+    const auto started = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+    IkResult<R> best = descend(goal, seed, base, options, started);
+    if (!(options.time_budget > 0) || !options.random_restarts) return best;
+    std::mt19937 rng(options.seed);
+    const auto& m = *model_;
+    int iterations = best.iterations;
+    while (!best.converged && elapsed() < options.time_budget) {
+      JointVector<R> restart = seed;
+      for (int joint : joints_) {
+        const double lo = std::isfinite(static_cast<double>(m.lower(joint))) ? static_cast<double>(m.lower(joint)) : -M_PI;
+        const double hi = std::isfinite(static_cast<double>(m.upper(joint))) ? static_cast<double>(m.upper(joint)) : M_PI;
+        restart(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
+      }
+      IkResult<R> next = descend(goal, restart, base, options, started);
+      iterations += next.iterations;
+      if (cost_of(next, options) < cost_of(best, options)) best = next;
+    }
+    best.iterations = iterations;
+    return best;
+  }
+
+private:
+  static double cost_of(const IkResult<R>& r, const IkOptions& options) {
+    return r.position_error * r.position_error + std::pow(options.orientation_weight * r.angle_error, 2);
+  }
+
+  // One damped least-squares descent from `seed`; stops on convergence, on stalling, at the
+  // iteration limit or when the budget (counted from `started`) is spent.
+  IkResult<R> descend(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base, const IkOptions& options,
+                      std::chrono::steady_clock::time_point started) {
     const auto& m = *model_;
     if (goal.link < 0 || goal.link >= static_cast<int>(m.description.links.size()))
       throw ModelError("inverse kinematics: goal link index out of range");
@@ -89,6 +127,7 @@ public:
     Eigen::Matrix<double, 6, Eigen::Dynamic> reduced(6, n);
     Eigen::Matrix<double, 6, 6> normal;
     Eigen::VectorXd step(n);
+    int stalled = 0;
     for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
       forward_kinematics(m, data_, q, base);
       task_error(goal, options, error);
@@ -97,6 +136,7 @@ public:
       const double cost = error.squaredNorm();
       if (cost < best_cost) {
         // Progress: keep it, and trust the linearisation more.
+        stalled = cost > best_cost * (1 - 1e-6) ? stalled + 1 : 0;  // creeping counts as stalling
         best_cost = cost;
         best.position = q;
         best.position_error = position_error;
@@ -113,7 +153,10 @@ public:
       }
       best.converged = best.position_error <= options.position_tolerance &&
                        (goal.kind == IkGoalKind::position || best.angle_error <= options.angle_tolerance);
-      if (best.converged || iteration == options.max_iterations) break;
+      if (best.converged || iteration == options.max_iterations || stalled > 20) break;
+      if (options.time_budget > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > options.time_budget)
+        break;
       link_jacobian(m, data_, goal.link, goal.point, jacobian_);
       for (Eigen::Index c = 0; c < n; ++c) {
         reduced.col(c) = jacobian_.col(joints_[static_cast<std::size_t>(c)]).template cast<double>();
@@ -142,7 +185,6 @@ public:
     return best;
   }
 
-private:
   Eigen::Vector3d current_axis(const IkGoal& goal) const {
     return data_.link_pose[static_cast<std::size_t>(goal.link)].linear().template cast<double>() * goal.approach_axis.normalized();
   }

@@ -49,6 +49,29 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
   }
 }
 
+/// World pose of one link for joint positions `q` and base pose `base`, composing only the joints
+/// between it and the root (cheaper than forward_kinematics when one frame is wanted). No allocation.
+template <class R, class Derived>
+typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, int link, const Eigen::MatrixBase<Derived>& q,
+                                               const BasePose& base) {
+  using scalar = robot_scalar<R>;
+  using Transform = typename KinematicsData<R>::Transform;
+  const auto& links = model.description.links;
+  const auto& joints = model.description.joints;
+  Transform pose = Transform::Identity();
+  for (int l = link; l > 0;) {
+    const auto& joint = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)];
+    Transform local = joint.origin.template cast<scalar>();
+    if (joint.type == JointType::revolute)
+      local.rotate(Eigen::AngleAxis<scalar>(q(joint.index), joint.axis.template cast<scalar>()));
+    else if (joint.type == JointType::prismatic)
+      local.translate(joint.axis.template cast<scalar>() * q(joint.index));
+    pose = local * pose;
+    l = joint.parent_link;
+  }
+  return base.transform(model.base.height).template cast<scalar>() * pose;
+}
+
 /// A 6 x dof Jacobian: rows 0-2 linear velocity of a point, rows 3-5 angular velocity, world frame.
 template <class R>
 using LinkJacobian = Eigen::Matrix<robot_scalar<R>, 6, robot_dof<R>>;
