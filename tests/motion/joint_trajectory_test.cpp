@@ -3,6 +3,7 @@
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/motion/path_timing.hpp>
 #include <taskmatrix/motion/trajectory_set.hpp>
 
 #include <catch2/catch.hpp>
@@ -181,4 +182,48 @@ TEST_CASE("trajectory-set file errors name the line and the problem", "[motion][
                       "<waypoint time=\"0\" positions=\"0 0\"/>\n<waypoint time=\"1\" positions=\"0 0.1\"/>\n"
                       "</joint-trajectory>\n</trajectory-set>"),
              Catch::Contains("must end where it starts"));
+}
+
+TEMPLATE_TEST_CASE("a planned path is timed to follow its straight segments within the limits", "[motion][path]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  const ChainSet arms = ChainSet::of(m.chains.at("rightarm")) | ChainSet::of(m.chains.at("leftarm"));
+  std::mt19937 rng(21);
+  std::vector<JointVector<TestType>> path;
+  for (int k = 0; k < 4; ++k) path.push_back(test::random_configuration(m, rng));
+  path.insert(path.begin() + 2, path[1]);  // a repeated way-point is dropped
+  const auto trajectory = time_path(m, arms, path);
+  REQUIRE(trajectory.times().size() == 4);
+  auto q = m.constant(0), qd = q, qdd = q;
+  double worst_v = 0, worst_a = 0;
+  std::vector<double> segment_peak(3, 0.0);
+  for (int k = 0; k <= 6000; ++k) {
+    const double t = trajectory.duration() * k / 6000.0;
+    trajectory.evaluate(t, q, qd, qdd);
+    const auto it = std::upper_bound(trajectory.times().begin(), trajectory.times().end(), t);
+    const std::size_t segment = std::min<std::size_t>(static_cast<std::size_t>(it - trajectory.times().begin()) - 1, 2);
+    const std::size_t from = segment == 0 ? 0 : segment + 1;  // indices into `path` (the repeat skipped)
+    const auto& a = path[from];
+    const auto& b = path[from + 1];
+    // On the straight line from a to b: every joint at the same fraction of its way.
+    double fraction = -1;
+    for (int joint : trajectory.joints()) {
+      const double span = b(joint) - a(joint);
+      if (std::abs(span) < 1e-6) continue;
+      const double f = (q(joint) - a(joint)) / span;
+      if (fraction < 0) fraction = f;
+      CHECK(f == Approx(fraction).margin(1e-9));
+    }
+    for (int joint : trajectory.joints()) {
+      const double v = std::abs(qd(joint)) / m.max_velocity(joint), acc = std::abs(qdd(joint)) / m.max_acceleration(joint);
+      worst_v = std::max(worst_v, v);
+      worst_a = std::max(worst_a, acc);
+      segment_peak[segment] = std::max({segment_peak[segment], v, acc});
+    }
+  }
+  CHECK(worst_v <= 1.0 + 1e-9);
+  CHECK(worst_a <= 1.0 + 1e-6);
+  for (double peak : segment_peak) CHECK(peak > 0.99);  // each segment is as short as its limits allow
+  trajectory.evaluate(trajectory.duration(), q, qd, qdd);
+  for (int joint : trajectory.joints()) CHECK(q(joint) == Approx(path.back()(joint)));
 }

@@ -17,7 +17,8 @@ inline Interpolation parse_interpolation(const XmlDocument& xml, const pugi::xml
   if (text.empty()) return fallback;
   if (text == "cubic") return Interpolation::cubic;
   if (text == "quintic") return Interpolation::quintic;
-  xml.fail(node, "interpolation must be 'cubic' or 'quintic', not '" + text + "'");
+  if (text == "stop-at-waypoints") return Interpolation::stop_at_waypoints;
+  xml.fail(node, "interpolation must be 'cubic', 'quintic' or 'stop-at-waypoints', not '" + text + "'");
 }
 inline Boundary parse_boundary(const XmlDocument& xml, const pugi::xml_node& node, Boundary fallback) {
   const std::string text = node.attribute("boundary").value();

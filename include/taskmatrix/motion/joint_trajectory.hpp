@@ -22,6 +22,8 @@ namespace taskmatrix {
 enum class Interpolation {
   cubic,   ///< C2 cubic spline; zero velocity at the ends (clamped) or periodic
   quintic, ///< C2 quintic segments; zero velocity and acceleration at the ends (rest to rest)
+  stop_at_waypoints, ///< quintic rest-to-rest per segment: follows the straight joint-space
+                     ///< lines between way-points exactly (for planned, collision-checked paths)
 };
 
 /// What happens at the ends of the trajectory.
@@ -234,6 +236,10 @@ private:
     if (interpolation_ == Interpolation::quintic && !periodic) {
       acceleration_.col(0).setZero();
       acceleration_.col(k - 1).setZero();
+    }
+    if (interpolation_ == Interpolation::stop_at_waypoints) {
+      velocity_.setZero();
+      acceleration_.setZero();
     }
   }
 
