@@ -244,7 +244,8 @@ def build_humanoid26():
     R.joint('r_hip_roll', 'revolute', 'r_hip_yaw_link', 'r_hip_roll_link', 0.3, sph(0.05),
             (0, 0, -0.05), X, (-0.8, 0.4), 120.0, 5.0)
     # hip flexion (thigh forward) negative; knee flexion (shin backward) positive
-    R.joint('r_hip_pitch', 'revolute', 'r_hip_roll_link', 'r_thigh', 5.0, cyl(0.4, 0.06, (0, 0, -0.2)),
+    # The thigh cylinder starts 6 cm below the hip so that its flat top clears the pelvis in a bow.
+    R.joint('r_hip_pitch', 'revolute', 'r_hip_roll_link', 'r_thigh', 5.0, cyl(0.34, 0.06, (0, 0, -0.23)),
             (0, 0, 0), Y, (-2.0, 0.5), 150.0, 5.0)
     R.joint('r_knee', 'revolute', 'r_thigh', 'r_shin', 3.0, cyl(0.4, 0.05, (0, 0, -0.2)),
             (0, 0, -0.4), Y, (0.0, 2.5), 200.0, 6.0)

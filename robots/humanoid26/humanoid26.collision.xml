@@ -15,8 +15,6 @@
   <pair a="pelvis" b="head" reason="never"/>
   <pair a="pelvis" b="r_shoulder_roll_link" reason="adjacent"/>
   <pair a="pelvis" b="l_shoulder_roll_link" reason="adjacent"/>
-  <pair a="pelvis" b="r_thigh" reason="user" note="the thigh cylinder's flat top sits 2.5 cm under the pelvis and sweeps into it beyond 0.43 rad of hip pitch (the bow uses 0.55); the two meet only at the hip, through the hip joints"/>
-  <pair a="pelvis" b="l_thigh" reason="user" note="the thigh cylinder's flat top sits 2.5 cm under the pelvis and sweeps into it beyond 0.43 rad of hip pitch (the bow uses 0.55); the two meet only at the hip, through the hip joints"/>
   <pair a="pelvis" b="r_upper_arm" reason="never"/>
   <pair a="pelvis" b="l_upper_arm" reason="never"/>
   <pair a="pelvis" b="r_shin" reason="never"/>

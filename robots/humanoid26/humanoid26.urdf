@@ -412,17 +412,17 @@
   </joint>
   <link name="r_thigh">
     <inertial>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
       <mass value="5"/>
-      <inertia ixx="0.071166666667" ixy="0" ixz="0" iyy="0.071166666667" iyz="0" izz="0.009"/>
+      <inertia ixx="0.052666666667" ixy="0" ixz="0" iyy="0.052666666667" iyz="0" izz="0.009"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.4"/></geometry>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.34"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.4"/></geometry>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.34"/></geometry>
     </collision>
   </link>
   <joint name="r_knee" type="revolute">
@@ -546,17 +546,17 @@
   </joint>
   <link name="l_thigh">
     <inertial>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
       <mass value="5"/>
-      <inertia ixx="0.071166666667" ixy="0" ixz="0" iyy="0.071166666667" iyz="0" izz="0.009"/>
+      <inertia ixx="0.052666666667" ixy="0" ixz="0" iyy="0.052666666667" iyz="0" izz="0.009"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.4"/></geometry>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.34"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.4"/></geometry>
+      <origin xyz="0 0 -0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.34"/></geometry>
     </collision>
   </link>
   <joint name="l_knee" type="revolute">
