@@ -102,6 +102,19 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
     for (int i = 0; i < model.dof(); ++i)
       if (!planned[static_cast<std::size_t>(i)]) REQUIRE(q(i) == start(i));
 
+  // As a timed trajectory: the same collision-free path, within the limits, densely in time.
+  const auto trajectory = tmompl::planned_trajectory(model, wave.chains, result);
+  JointVector<TestType> q = start, qd = model.constant(0), qdd = model.constant(0);
+  for (int k = 0; k <= 2000; ++k) {
+    trajectory.evaluate(trajectory.duration() * k / 2000.0, q, qd, qdd);
+    REQUIRE(planner.valid(q));
+    for (int joint : trajectory.joints()) {
+      REQUIRE(std::abs(qd(joint)) <= model.max_velocity(joint) * (1 + 1e-9));
+      REQUIRE(std::abs(qdd(joint)) <= model.max_acceleration(joint) * (1 + 1e-6));
+    }
+  }
+  for (int joint : wave.joints) CHECK(q(joint) == Approx(goal(joint)));
+
   // Same seed, same path.
   const auto again = planner.plan(start, wave, options);
   REQUIRE(again.success);

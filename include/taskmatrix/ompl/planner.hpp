@@ -4,6 +4,7 @@
 /// model as the state validity checker. Returns way-points only; timing them is the motion layer's
 /// job. This folder is the only place that includes OMPL.
 
+#include <taskmatrix/motion/path_timing.hpp>
 #include <taskmatrix/core/chain_set.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/posture.hpp>
@@ -319,6 +320,15 @@ template <class R>
 bool path_is_collision_free(MotionPlanner<R>& planner, const PlanResult<R>& result, double resolution,
                             std::string* why = nullptr) {
   return planner.path_is_collision_free(result, resolution, why);
+}
+
+/// The planned path as a time-parameterized trajectory of `chains`' joints: the straight segments
+/// the planner checked, followed exactly, at rest at each way-point, within velocity and
+/// acceleration limits (time_path). Throws ModelError for a failed plan.
+template <class R>
+JointTrajectory<R> planned_trajectory(const RobotModel<R>& model, ChainSet chains, const PlanResult<R>& plan) {
+  if (!plan.success) throw ModelError("planned_trajectory: the plan failed: " + plan.reason);
+  return time_path(model, chains, plan.waypoints);
 }
 
 }  // namespace taskmatrix::ompl
