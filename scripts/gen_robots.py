@@ -234,7 +234,9 @@ def build_humanoid26():
     R.comment('right hand')
     R.joint('r_gripper', 'prismatic', 'r_hand', 'r_finger', 0.05, box(0.02, 0.01, 0.06, (0, 0, -0.03)),
             (0, 0, -0.1), Y, (0.0, 0.04), 20.0, 0.1)
-    R.mirror(['r_shoulder_pitch', 'r_shoulder_roll', 'r_shoulder_yaw', 'r_elbow', 'r_wrist', 'r_gripper'],
+    # The fixed jaw the finger closes against: the gap between them equals the gripper position.
+    R.joint('r_jaw_fixed', 'fixed', 'r_hand', 'r_jaw', 0.05, box(0.02, 0.01, 0.06, (0, 0, -0.03)), (0, -0.01, -0.1))
+    R.mirror(['r_shoulder_pitch', 'r_shoulder_roll', 'r_shoulder_yaw', 'r_elbow', 'r_wrist', 'r_gripper', 'r_jaw_fixed'],
              rn, 'left arm and hand (mirror of the right side)')
 
     R.comment('right leg')
@@ -351,7 +353,10 @@ def build_dualarm():
     R.comment('right gripper (gripper_r)')
     R.joint('gripper_r_finger', 'prismatic', 'arm_r_link7', 'gripper_r_finger_link', 0.1,
             box(0.02, 0.01, 0.08, (0, 0, -0.04)), (0, 0, -0.06), Y, (0.0, 0.05), 20.0, 0.1)
-    R.mirror(['arm_r_j%d' % i for i in range(1, 8)] + ['gripper_r_finger'], rn,
+    # The fixed jaw the finger closes against: the gap between them equals the gripper position.
+    R.joint('gripper_r_jaw_fixed', 'fixed', 'arm_r_link7', 'gripper_r_jaw_link', 0.1,
+            box(0.02, 0.01, 0.08, (0, 0, -0.04)), (0, -0.01, -0.06))
+    R.mirror(['arm_r_j%d' % i for i in range(1, 8)] + ['gripper_r_finger', 'gripper_r_jaw_fixed'], rn,
              'left arm and gripper (mirror of the right side)')
 
     chains = [

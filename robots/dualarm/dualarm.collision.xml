@@ -96,18 +96,28 @@
   <pair a="arm_r_link4" b="arm_r_link6" reason="never"/>
   <pair a="arm_r_link4" b="arm_r_link7" reason="never"/>
   <pair a="arm_r_link4" b="gripper_r_finger_link" reason="never"/>
+  <pair a="arm_r_link4" b="gripper_r_jaw_link" reason="never"/>
   <pair a="arm_l_link4" b="arm_l_link5" reason="adjacent"/>
   <pair a="arm_l_link4" b="arm_l_link6" reason="never"/>
   <pair a="arm_l_link4" b="arm_l_link7" reason="never"/>
   <pair a="arm_l_link4" b="gripper_l_finger_link" reason="never"/>
+  <pair a="arm_l_link4" b="gripper_l_jaw_link" reason="never"/>
   <pair a="arm_r_link5" b="arm_r_link6" reason="adjacent"/>
   <pair a="arm_r_link5" b="gripper_r_finger_link" reason="never"/>
+  <pair a="arm_r_link5" b="gripper_r_jaw_link" reason="never"/>
   <pair a="arm_l_link5" b="arm_l_link6" reason="adjacent"/>
   <pair a="arm_l_link5" b="gripper_l_finger_link" reason="never"/>
+  <pair a="arm_l_link5" b="gripper_l_jaw_link" reason="never"/>
   <pair a="arm_r_link6" b="arm_r_link7" reason="adjacent"/>
   <pair a="arm_r_link6" b="gripper_r_finger_link" reason="never"/>
+  <pair a="arm_r_link6" b="gripper_r_jaw_link" reason="adjacent"/>
   <pair a="arm_l_link6" b="arm_l_link7" reason="adjacent"/>
   <pair a="arm_l_link6" b="gripper_l_finger_link" reason="never"/>
+  <pair a="arm_l_link6" b="gripper_l_jaw_link" reason="adjacent"/>
   <pair a="arm_r_link7" b="gripper_r_finger_link" reason="adjacent"/>
+  <pair a="arm_r_link7" b="gripper_r_jaw_link" reason="adjacent"/>
   <pair a="arm_l_link7" b="gripper_l_finger_link" reason="adjacent"/>
+  <pair a="arm_l_link7" b="gripper_l_jaw_link" reason="adjacent"/>
+  <pair a="gripper_r_finger_link" b="gripper_r_jaw_link" reason="adjacent"/>
+  <pair a="gripper_l_finger_link" b="gripper_l_jaw_link" reason="adjacent"/>
 </collision-exclusions>

@@ -269,6 +269,26 @@
       <geometry><box size="0.02 0.01 0.08"/></geometry>
     </collision>
   </link>
+  <joint name="gripper_r_jaw_fixed" type="fixed">
+    <parent link="arm_r_link7"/>
+    <child link="gripper_r_jaw_link"/>
+    <origin xyz="0 -0.01 -0.06" rpy="0 0 0"/>
+  </joint>
+  <link name="gripper_r_jaw_link">
+    <inertial>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <mass value="0.1"/>
+      <inertia ixx="0.000054166667" ixy="0" ixz="0" iyy="0.000056666667" iyz="0" izz="0.000004166667"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.08"/></geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.08"/></geometry>
+    </collision>
+  </link>
 
   <!-- left arm and gripper (mirror of the right side) -->
   <joint name="arm_l_j1" type="revolute">
@@ -433,6 +453,26 @@
     <limit lower="-0.05" upper="0" effort="20" velocity="0.1"/>
   </joint>
   <link name="gripper_l_finger_link">
+    <inertial>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <mass value="0.1"/>
+      <inertia ixx="0.000054166667" ixy="0" ixz="0" iyy="0.000056666667" iyz="0" izz="0.000004166667"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.08"/></geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.08"/></geometry>
+    </collision>
+  </link>
+  <joint name="gripper_l_jaw_fixed" type="fixed">
+    <parent link="arm_l_link7"/>
+    <child link="gripper_l_jaw_link"/>
+    <origin xyz="0 0.01 -0.06" rpy="0 0 0"/>
+  </joint>
+  <link name="gripper_l_jaw_link">
     <inertial>
       <origin xyz="0 0 -0.04" rpy="0 0 0"/>
       <mass value="0.1"/>

@@ -116,7 +116,9 @@
   <pair a="r_shoulder" b="r_foot" reason="never"/>
   <pair a="r_shoulder" b="l_foot" reason="never"/>
   <pair a="r_shoulder" b="r_finger" reason="never"/>
+  <pair a="r_shoulder" b="r_jaw" reason="never"/>
   <pair a="r_shoulder" b="l_finger" reason="never"/>
+  <pair a="r_shoulder" b="l_jaw" reason="never"/>
   <pair a="l_shoulder" b="r_hip_roll_link" reason="never"/>
   <pair a="l_shoulder" b="l_hip_roll_link" reason="never"/>
   <pair a="l_shoulder" b="head" reason="never"/>
@@ -137,7 +139,9 @@
   <pair a="l_shoulder" b="r_foot" reason="never"/>
   <pair a="l_shoulder" b="l_foot" reason="never"/>
   <pair a="l_shoulder" b="r_finger" reason="never"/>
+  <pair a="l_shoulder" b="r_jaw" reason="never"/>
   <pair a="l_shoulder" b="l_finger" reason="never"/>
+  <pair a="l_shoulder" b="l_jaw" reason="never"/>
   <pair a="r_hip_roll_link" b="l_hip_roll_link" reason="never"/>
   <pair a="r_hip_roll_link" b="head" reason="never"/>
   <pair a="r_hip_roll_link" b="r_shoulder_roll_link" reason="never"/>
@@ -195,7 +199,9 @@
   <pair a="r_shoulder_roll_link" b="r_foot" reason="never"/>
   <pair a="r_shoulder_roll_link" b="l_foot" reason="never"/>
   <pair a="r_shoulder_roll_link" b="r_finger" reason="never"/>
+  <pair a="r_shoulder_roll_link" b="r_jaw" reason="never"/>
   <pair a="r_shoulder_roll_link" b="l_finger" reason="never"/>
+  <pair a="r_shoulder_roll_link" b="l_jaw" reason="never"/>
   <pair a="l_shoulder_roll_link" b="r_thigh" reason="never"/>
   <pair a="l_shoulder_roll_link" b="l_thigh" reason="never"/>
   <pair a="l_shoulder_roll_link" b="r_upper_arm" reason="never"/>
@@ -211,7 +217,9 @@
   <pair a="l_shoulder_roll_link" b="r_foot" reason="never"/>
   <pair a="l_shoulder_roll_link" b="l_foot" reason="never"/>
   <pair a="l_shoulder_roll_link" b="r_finger" reason="never"/>
+  <pair a="l_shoulder_roll_link" b="r_jaw" reason="never"/>
   <pair a="l_shoulder_roll_link" b="l_finger" reason="never"/>
+  <pair a="l_shoulder_roll_link" b="l_jaw" reason="never"/>
   <pair a="r_thigh" b="r_upper_arm" reason="never"/>
   <pair a="r_thigh" b="l_upper_arm" reason="never"/>
   <pair a="r_thigh" b="r_shin" reason="adjacent"/>
@@ -234,6 +242,7 @@
   <pair a="r_upper_arm" b="r_foot" reason="never"/>
   <pair a="r_upper_arm" b="l_foot" reason="never"/>
   <pair a="r_upper_arm" b="r_finger" reason="never"/>
+  <pair a="r_upper_arm" b="r_jaw" reason="never"/>
   <pair a="l_upper_arm" b="r_shin" reason="never"/>
   <pair a="l_upper_arm" b="l_shin" reason="never"/>
   <pair a="l_upper_arm" b="r_forearm" reason="never"/>
@@ -244,6 +253,7 @@
   <pair a="l_upper_arm" b="r_foot" reason="never"/>
   <pair a="l_upper_arm" b="l_foot" reason="never"/>
   <pair a="l_upper_arm" b="l_finger" reason="never"/>
+  <pair a="l_upper_arm" b="l_jaw" reason="never"/>
   <pair a="r_shin" b="r_forearm" reason="never"/>
   <pair a="r_shin" b="l_forearm" reason="never"/>
   <pair a="r_shin" b="r_ankle_link" reason="adjacent"/>
@@ -258,24 +268,36 @@
   <pair a="r_forearm" b="r_foot" reason="never"/>
   <pair a="r_forearm" b="l_foot" reason="never"/>
   <pair a="r_forearm" b="r_finger" reason="never"/>
+  <pair a="r_forearm" b="r_jaw" reason="adjacent"/>
   <pair a="l_forearm" b="r_ankle_link" reason="never"/>
   <pair a="l_forearm" b="l_ankle_link" reason="never"/>
   <pair a="l_forearm" b="l_hand" reason="adjacent"/>
   <pair a="l_forearm" b="r_foot" reason="never"/>
   <pair a="l_forearm" b="l_foot" reason="never"/>
   <pair a="l_forearm" b="l_finger" reason="never"/>
+  <pair a="l_forearm" b="l_jaw" reason="adjacent"/>
   <pair a="r_ankle_link" b="r_hand" reason="never"/>
   <pair a="r_ankle_link" b="l_hand" reason="never"/>
   <pair a="r_ankle_link" b="r_foot" reason="adjacent"/>
   <pair a="r_ankle_link" b="r_finger" reason="never"/>
+  <pair a="r_ankle_link" b="r_jaw" reason="never"/>
   <pair a="r_ankle_link" b="l_finger" reason="never"/>
+  <pair a="r_ankle_link" b="l_jaw" reason="never"/>
   <pair a="l_ankle_link" b="r_hand" reason="never"/>
   <pair a="l_ankle_link" b="l_foot" reason="adjacent"/>
   <pair a="l_ankle_link" b="r_finger" reason="never"/>
+  <pair a="l_ankle_link" b="r_jaw" reason="never"/>
   <pair a="l_ankle_link" b="l_finger" reason="never"/>
+  <pair a="l_ankle_link" b="l_jaw" reason="never"/>
   <pair a="r_hand" b="r_finger" reason="adjacent"/>
+  <pair a="r_hand" b="r_jaw" reason="adjacent"/>
   <pair a="l_hand" b="r_foot" reason="never"/>
   <pair a="l_hand" b="l_finger" reason="adjacent"/>
+  <pair a="l_hand" b="l_jaw" reason="adjacent"/>
   <pair a="r_foot" b="l_finger" reason="never"/>
+  <pair a="r_foot" b="l_jaw" reason="never"/>
+  <pair a="l_foot" b="r_jaw" reason="never"/>
   <pair a="l_foot" b="l_finger" reason="never"/>
+  <pair a="r_finger" b="r_jaw" reason="adjacent"/>
+  <pair a="l_finger" b="l_jaw" reason="adjacent"/>
 </collision-exclusions>

@@ -223,6 +223,26 @@
       <geometry><box size="0.02 0.01 0.06"/></geometry>
     </collision>
   </link>
+  <joint name="r_jaw_fixed" type="fixed">
+    <parent link="r_hand"/>
+    <child link="r_jaw"/>
+    <origin xyz="0 -0.01 -0.1" rpy="0 0 0"/>
+  </joint>
+  <link name="r_jaw">
+    <inertial>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="0.000015416667" ixy="0" ixz="0" iyy="0.000016666667" iyz="0" izz="0.000002083333"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.06"/></geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.06"/></geometry>
+    </collision>
+  </link>
 
   <!-- left arm and hand (mirror of the right side) -->
   <joint name="l_shoulder_pitch" type="revolute">
@@ -343,6 +363,26 @@
     <limit lower="-0.04" upper="0" effort="20" velocity="0.1"/>
   </joint>
   <link name="l_finger">
+    <inertial>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <mass value="0.05"/>
+      <inertia ixx="0.000015416667" ixy="0" ixz="0" iyy="0.000016666667" iyz="0" izz="0.000002083333"/>
+    </inertial>
+    <visual>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.06"/></geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.02 0.01 0.06"/></geometry>
+    </collision>
+  </link>
+  <joint name="l_jaw_fixed" type="fixed">
+    <parent link="l_hand"/>
+    <child link="l_jaw"/>
+    <origin xyz="0 0.01 -0.1" rpy="0 0 0"/>
+  </joint>
+  <link name="l_jaw">
     <inertial>
       <origin xyz="0 0 -0.03" rpy="0 0 0"/>
       <mass value="0.05"/>
