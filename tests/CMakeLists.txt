@@ -59,3 +59,4 @@ taskmatrix_test(test_kinematics skill/kinematics_test.cpp LINK TaskMatrix::simbo
 taskmatrix_test(test_dynamic_sim sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::fcl)
 taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
+taskmatrix_test(test_grasp fcl/grasp_test.cpp LINK TaskMatrix::fcl)
