@@ -1,7 +1,7 @@
 // Seeded posture plans (rest to wave-ready, right arm) among a few boxes: TaskMatrix's
 // MotionPlanner against bare OMPL SimpleSetup with RRTConnect and the same state checker (the
 // TaskMatrix collision model on the full joint vector), the same resolution, the same budget and
-// the same simplification. Each benchmark runs a fixed 10 plans, seeds 1..10; success_rate is the
+// the same simplification. Each benchmark runs a fixed 100 plans, seeds 1..100; success_rate is the
 // fraction solved, the time is per plan. Same binary, same flags.
 #include <taskmatrix/fcl/collision_model.hpp>
 #include <taskmatrix/fcl/exclusions_file.hpp>
@@ -31,7 +31,7 @@ namespace {
 
 constexpr double budget = 1.0;
 constexpr double resolution = 0.01;
-constexpr int plans = 10;
+constexpr int plans = 100;
 
 const RobotModel<Humanoid26>& model() {
   static const auto m = io::load_robot_model<Humanoid26>();
