@@ -74,13 +74,20 @@ public:
   /// and integrates the multibody system over it.
   void step(const SimulatorCommand<R>& command) {
     const auto& m = *model_;
+    if (command.position.size() != m.dof())
+      throw ModelError("dynamic simulator: the command has " + std::to_string(command.position.size()) +
+                       " set-points for " + std::to_string(m.dof()) + " joints; start from hold()");
+    const bool velocity_given = command.velocity.size() == m.dof();
+    const bool acceleration_given = command.acceleration.size() == m.dof();
     const double kp = gains_.natural_frequency * gains_.natural_frequency;
     const double kd = 2 * gains_.damping_ratio * gains_.natural_frequency;
     for (int i = 0; i < m.dof(); ++i) {
       const double target = std::clamp(static_cast<double>(command.position(i)), static_cast<double>(m.lower(i)),
                                        static_cast<double>(m.upper(i)));
-      reference_(i) = static_cast<robot_scalar<R>>(command.acceleration(i) + kp * (target - state_.position(i)) +
-                                                   kd * (command.velocity(i) - state_.velocity(i)));
+      const double velocity = velocity_given ? static_cast<double>(command.velocity(i)) : 0.0;
+      const double acceleration = acceleration_given ? static_cast<double>(command.acceleration(i)) : 0.0;
+      reference_(i) = static_cast<robot_scalar<R>>(acceleration + kp * (target - state_.position(i)) +
+                                                   kd * (velocity - state_.velocity(i)));
     }
     controller_->inverse_dynamics(state_.position, state_.velocity, reference_, torque_);
     torque_ = torque_.cwiseMax(-m.max_effort).cwiseMin(m.max_effort);

@@ -8,18 +8,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace taskmatrix {
 
 /// What a simulator is told each step: a set-point for every joint, optional velocity and
 /// acceleration feed-forward (used by the dynamic simulator's controller; the kinematic one moves
 /// to the set-point as its limits allow), and a base velocity.
+/// Build one with the simulator's hold(). Feed-forward vectors left empty (or, for a fixed-dof
+/// robot, left at their zero default) mean "no feed-forward".
 template <class R>
 struct SimulatorCommand {
-  JointVector<R> position;      ///< joint set-points (a joint nobody commands keeps its last one)
-  JointVector<R> velocity;      ///< velocity feed-forward (zero: hold)
-  JointVector<R> acceleration;  ///< acceleration feed-forward (zero: hold)
-  BaseVelocity base_velocity;   ///< base velocity in the base frame
+  JointVector<R> position = none();      ///< joint set-points (a joint nobody commands keeps its last one)
+  JointVector<R> velocity = none();      ///< velocity feed-forward (zero or empty: none)
+  JointVector<R> acceleration = none();  ///< acceleration feed-forward (zero or empty: none)
+  BaseVelocity base_velocity;            ///< base velocity in the base frame
+
+  /// Zero for a fixed-size robot (no uninitialised values), empty for a run-time one.
+  static JointVector<R> none() {
+    if constexpr (has_fixed_dof<R>) return JointVector<R>::Zero();
+    else return JointVector<R>();
+  }
 };
 
 /// A kinematic simulator of one robot. Each joint follows its set-point's velocity feed-forward
@@ -43,6 +52,10 @@ public:
   void step(const SimulatorCommand<R>& command) {
     using scalar = robot_scalar<R>;
     const auto& m = *model_;
+    if (command.position.size() != m.dof())
+      throw ModelError("kinematic simulator: the command has " + std::to_string(command.position.size()) +
+                       " set-points for " + std::to_string(m.dof()) + " joints; start from hold()");
+    const bool feed_forward_given = command.velocity.size() == m.dof();
     const scalar dt = static_cast<scalar>(step_);
     for (int i = 0; i < m.dof(); ++i) {
       const scalar target = std::clamp(command.position(i), m.lower(i), m.upper(i));
@@ -51,7 +64,7 @@ public:
       const scalar v_old = state_.velocity(i);
       // A moving set-point comes with its velocity: follow that, and correct what is left of the
       // error as fast as the joint could still stop on it (no overshoot of a held set-point).
-      const scalar feed_forward = std::clamp(command.velocity(i), -v_max, v_max);
+      const scalar feed_forward = feed_forward_given ? std::clamp(command.velocity(i), -v_max, v_max) : scalar(0);
       const scalar error = target - (state_.position(i) + feed_forward * dt);
       const scalar stopping = std::sqrt(scalar(2) * a_max * std::abs(error));
       const scalar correction = std::copysign(std::min(stopping, std::abs(error) / dt), error);
