@@ -27,6 +27,15 @@ Posture<R> posture(const std::string& file) {
   return io::read_posture(model<R>(), io::robots_directory() + "/" + std::string(R::name) + "/postures/" + file);
 }
 
+/// A full joint vector at the posture in `file` (other joints at zero): `posture_vector<R>("rest.xml")`.
+template <class R>
+JointVector<R> posture_vector(const std::string& file) {
+  const auto p = posture<R>(file);
+  JointVector<R> q = model<R>().constant(0);
+  for (int joint : p.joints) q(joint) = p.position(joint);
+  return q;
+}
+
 /// A deterministic pseudo-random configuration strictly inside the limits.
 template <class R, class Rng>
 JointVector<R> random_configuration(const RobotModel<R>& m, Rng& rng) {

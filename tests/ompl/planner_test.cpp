@@ -24,14 +24,6 @@ tmompl::MotionPlanner<R> make_planner() {
   return tmompl::MotionPlanner<R>(model, tmfcl::read_collision_exclusions(model));
 }
 
-template <class R>
-JointVector<R> rest() {
-  const auto posture = test::posture<R>("rest.xml");
-  JointVector<R> q = test::model<R>().constant(0);
-  for (int joint : posture.joints) q(joint) = posture.position(joint);
-  return q;
-}
-
 /// World position of the centre of `link`'s first primitive at `q`.
 template <class R>
 Eigen::Vector3d link_centre(const JointVector<R>& q, int link) {
@@ -72,7 +64,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
   const auto& model = test::model<TestType>();
   auto planner = make_planner<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
-  const JointVector<TestType> start = rest<TestType>();
+  const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
   for (int joint : wave.joints) goal(joint) = wave.position(joint);
   WorldState world;
@@ -125,7 +117,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
 TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", TASKMATRIX_TEST_ROBOTS) {
   auto planner = make_planner<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
-  const JointVector<TestType> start = rest<TestType>();
+  const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
   for (int joint : wave.joints) goal(joint) = wave.position(joint);
   WorldState world;
@@ -151,7 +143,7 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
   const auto& model = test::model<TestType>();
   auto planner = make_planner<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
-  const JointVector<TestType> start = rest<TestType>();
+  const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
   for (int joint : wave.joints) goal(joint) = wave.position(joint);
   const ChainId rightarm = model.chains.at("rightarm");
@@ -227,7 +219,7 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
   const auto& model = test::model<R>();
   auto planner = make_planner<R>();
   const auto wave = test::posture<R>("wave-posture.xml");
-  const JointVector<R> start = rest<R>();
+  const JointVector<R> start = test::posture_vector<R>("rest.xml");
   tmompl::PlannerOptions options;
   options.planner = "Dijkstra";
   CHECK_THROWS_WITH(planner.plan(start, wave, options),

@@ -12,19 +12,9 @@
 using namespace taskmatrix;
 namespace tmfcl = taskmatrix::fcl;
 
-namespace {
-template <class R>
-JointVector<R> rest_position() {
-  const auto posture = test::posture<R>("rest.xml");
-  JointVector<R> q = test::model<R>().constant(0);
-  for (int joint : posture.joints) q(joint) = posture.position(joint);
-  return q;
-}
-}  // namespace
-
 TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][fcl]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  const JointVector<TestType> q = rest_position<TestType>();
+  const JointVector<TestType> q = test::posture_vector<TestType>("rest.xml");
   WorldState world;
   world.objects.push_back({"crate", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.1, 0.4)), Shape::box(0.6, 0.8, 0.8), {}});
   world.objects.push_back({"lamp", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.0, 2.6)), Shape::sphere(0.1), {}});  // overhead
@@ -75,7 +65,7 @@ TEST_CASE("approach poses stand at the given distance, facing the point", "[loco
 
 TEMPLATE_TEST_CASE("goals inside or walled in by obstacles are refused with a reason", "[locomotion]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  const double radius = footprint_radius(m, rest_position<TestType>());
+  const double radius = footprint_radius(m, test::posture_vector<TestType>("rest.xml"));
   WorldState world;
   world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.4)), Shape::box(1.0, 1.0, 0.8), {}});
   auto inside = plan_base_path(BasePose{}, BasePose{2.0, 0.0, 0}, floor_obstacles(world, 2.0), radius);
