@@ -60,3 +60,4 @@ taskmatrix_test(test_dynamic_sim sim/dynamic_simulator_test.cpp LINK TaskMatrix:
 taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::fcl)
 taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
 taskmatrix_test(test_grasp fcl/grasp_test.cpp LINK TaskMatrix::fcl)
+taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)

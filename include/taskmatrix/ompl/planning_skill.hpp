@@ -1,0 +1,44 @@
+#pragma once
+/// \file planning_skill.hpp
+/// The motion-planning skill bound to OMPL and FCL: what postural tasks plan with.
+
+#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/ompl/planner.hpp>
+#include <taskmatrix/skill/motion_planning.hpp>
+
+namespace taskmatrix::ompl {
+
+/// MotionPlanningSkill<R> over MotionPlanner<R> (RRTConnect by default, FCL validity checks).
+template <class R>
+class PlanningSkill final : public MotionPlanningSkill<R> {
+public:
+  /// A skill for `model` with its stored collision exclusions and `options` for every plan.
+  explicit PlanningSkill(const RobotModel<R>& model, PlannerOptions options = {})
+      : planner_(model, fcl::read_collision_exclusions(model)), options_(options) {}
+  /// A skill with explicit exclusions.
+  PlanningSkill(const RobotModel<R>& model, const fcl::AllowedCollisions& allowed, PlannerOptions options = {})
+      : planner_(model, allowed), options_(options) {}
+
+  PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal, const BasePose& base,
+                      const WorldState& world) override {
+    planner_.set_world(world);
+    PlannerOptions options = options_;
+    options.base = base;
+    auto result = planner_.plan(chains, start, goal, options);
+    PlannedPath<R> out;
+    out.success = result.success;
+    out.reason = std::move(result.reason);
+    out.waypoints = std::move(result.waypoints);
+    out.planning_time = result.planning_time;
+    return out;
+  }
+
+  /// The planner, for settings and checks.
+  MotionPlanner<R>& planner() noexcept { return planner_; }
+
+private:
+  MotionPlanner<R> planner_;
+  PlannerOptions options_;
+};
+
+}  // namespace taskmatrix::ompl
