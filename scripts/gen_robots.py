@@ -319,7 +319,7 @@ def build_humanoid26():
 # ----------------------------------------------------------------------------
 
 def build_dualarm():
-    R = Robot('dualarm', 'base_link', 40.0, box(0.6, 0.3, 0.3, (0, 0, 0.15)))
+    R = Robot('dualarm', 'base_link', 40.0, box(0.6, 0.26, 0.3, (0, 0, 0.15)))
 
     def rn(n):
         return n.replace('arm_r_', 'arm_l_').replace('gripper_r_', 'gripper_l_')
@@ -914,7 +914,7 @@ def make_specs():
                 'prismatic gripper per arm. Chains use the robot\'s own names; the chain map gives each a '
                 '`role` (the standard TaskMatrix chain name).',
         frames=['`base_link` origin is on the floor (base height 0.0); the base box spans z 0..0.3.',
-                'The base is 0.3 m wide so that the arms, hanging at y = +-0.2, pass beside it at any '
+                'The base is 0.26 m wide so that the arms and open grippers, hanging at y = +-0.2, pass beside it at any '
                 'lift height.'])))
 
     return specs

@@ -8,15 +8,15 @@
     <inertial>
       <origin xyz="0 0 0.15" rpy="0 0 0"/>
       <mass value="40"/>
-      <inertia ixx="0.6" ixy="0" ixz="0" iyy="1.5" iyz="0" izz="1.5"/>
+      <inertia ixx="0.525333333333" ixy="0" ixz="0" iyy="1.5" iyz="0" izz="1.425333333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.15" rpy="0 0 0"/>
-      <geometry><box size="0.6 0.3 0.3"/></geometry>
+      <geometry><box size="0.6 0.26 0.3"/></geometry>
     </visual>
     <collision>
       <origin xyz="0 0 0.15" rpy="0 0 0"/>
-      <geometry><box size="0.6 0.3 0.3"/></geometry>
+      <geometry><box size="0.6 0.26 0.3"/></geometry>
     </collision>
   </link>
 

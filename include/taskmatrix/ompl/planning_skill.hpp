@@ -33,6 +33,11 @@ public:
     return out;
   }
 
+  bool valid(const JointVector<R>& q, const BasePose& base, const WorldState& world, std::string* why) override {
+    planner_.set_world(world);
+    return planner_.valid(q, base, why);
+  }
+
   /// The planner, for settings and checks.
   MotionPlanner<R>& planner() noexcept { return planner_; }
 

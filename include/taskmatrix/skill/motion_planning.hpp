@@ -29,6 +29,8 @@ public:
   /// ignored), with the base at `base`, among `world`'s objects.
   virtual PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal, const BasePose& base,
                               const WorldState& world) = 0;
+  /// True when the robot at `q`, `base` touches neither itself nor `world`; `why` names the contacts.
+  virtual bool valid(const JointVector<R>& q, const BasePose& base, const WorldState& world, std::string* why = nullptr) = 0;
 };
 
 }  // namespace taskmatrix

@@ -8,6 +8,7 @@
 #include <taskmatrix/task/task.hpp>
 
 #include <functional>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,8 @@ struct RunReport {
 /// every step.
 template <class R, class Simulator>
 RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world, const Parameters& given, double time_limit,
-                   ChainSet in_use = {}, const std::function<void(const RobotState<R>&)>& observe = nullptr) {
+                   ChainSet in_use = {},
+                   const std::common_type_t<std::function<void(const RobotState<R>&)>>& observe = nullptr) {
   RunReport report;
   const auto& model = simulator.model();
   Parameters bound;

@@ -1,0 +1,75 @@
+#pragma once
+/// \file grasp_skill.hpp
+/// GraspingSkill<R> bound to FCL: GraspPlanner for configurations, CollisionModel for contact.
+
+#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/fcl/grasp.hpp>
+#include <taskmatrix/skill/grasping.hpp>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+namespace taskmatrix::fcl {
+
+/// The grasp skill over FCL for every hand of robot `R`.
+template <class R>
+class GraspSkill final : public GraspingSkill<R> {
+public:
+  /// A skill for `model` (its hands are read lazily, on first use).
+  explicit GraspSkill(const RobotModel<R>& model) : model_(&model), collision_(model, read_collision_exclusions(model)) {}
+
+  GraspPlan configure(ChainId hand, const WorldObject& object, const Eigen::Isometry3d& palm_now) override {
+    const auto grasp = planner(hand).configure(object, palm_now);
+    GraspPlan out;
+    out.success = grasp.success;
+    out.reason = grasp.reason;
+    out.palm_link = grasp.palm_link;
+    out.palm_pose = grasp.palm_pose;
+    out.gripper_position = grasp.gripper_position;
+    return out;
+  }
+
+  double clearance(ChainId hand, const JointVector<R>& q, const BasePose& base, const WorldObject& object) override {
+    WorldState world;
+    world.objects.push_back(object);
+    world.objects.back().held_by.reset();  // measure against the hand, whoever holds it
+    collision_.set_world(world);
+    collision_.update(q, base);
+    const auto links = hand_links(hand);
+    std::vector<WorldContact> contacts;
+    collision_.world_collision(&contacts);
+    for (const auto& contact : contacts)
+      if (std::find(links.begin(), links.end(), contact.link) != links.end()) return -1;  // penetrating
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int link : links)
+      if (!model_->description.links[static_cast<std::size_t>(link)].collision.empty())
+        nearest = std::min(nearest, collision_.distance(link, object.name));
+    return nearest;
+  }
+
+private:
+  // The hand's links, its palm, and everything fixed to them (the jaw).
+  std::vector<int> hand_links(ChainId hand) const {
+    std::vector<int> links = collision_.hand_links(hand);
+    const auto& description = model_->description;
+    for (std::size_t l = 1; l < description.links.size(); ++l) {
+      const auto& joint = description.joints[static_cast<std::size_t>(description.links[l].parent_joint)];
+      if (joint.type == JointType::fixed && std::find(links.begin(), links.end(), joint.parent_link) != links.end() &&
+          std::find(links.begin(), links.end(), static_cast<int>(l)) == links.end())
+        links.push_back(static_cast<int>(l));
+    }
+    return links;
+  }
+
+  GraspPlanner<R>& planner(ChainId hand) {
+    auto it = planners_.find(hand);
+    if (it == planners_.end()) it = planners_.emplace(hand, std::make_unique<GraspPlanner<R>>(*model_, hand)).first;
+    return *it->second;
+  }
+  const RobotModel<R>* model_;
+  CollisionModel<R> collision_;
+  std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;
+};
+
+}  // namespace taskmatrix::fcl

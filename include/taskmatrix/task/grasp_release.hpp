@@ -1,0 +1,170 @@
+#pragma once
+/// \file grasp_release.hpp
+/// The grasp task (paper V-E) and the release task (the paper's `ungrasp`). Chains: `singlehand`.
+/// grasp(object): the grasp-configuration skill gives the opening at which finger and jaw touch
+/// the object; the hand closes to it, and the task succeeds only if the object is then held
+/// (contact, no penetration), recording which hand holds it. The hand must already be at the
+/// object (reach it first): otherwise it fails before moving, saying how far off the palm is.
+/// release(): opens the hand to its release posture; the object stays where it is.
+
+#include <taskmatrix/core/posture.hpp>
+#include <taskmatrix/skill/grasping.hpp>
+#include <taskmatrix/task/task.hpp>
+
+#include <cmath>
+#include <memory>
+
+namespace taskmatrix {
+
+/// The grasp task.
+template <class R>
+class GraspTask : public Task<R> {
+public:
+  /// A grasp task using `skill`.
+  explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp")
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", schema()), skill_(std::move(skill)) {
+    if (!skill_) throw ModelError("task '" + this->name() + "' needs a grasp skill");
+  }
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
+
+private:
+  static ParameterSchema schema() {
+    ParameterSchema s;
+    s.add({"object", ParameterType::object, std::nullopt});
+    s.add({"duration", ParameterType::floating, ParameterValue(1.0), 0.05, 60.0});
+    s.add({"palm-tolerance", ParameterType::floating, ParameterValue(0.01), 1e-4, 0.2});
+    return s;
+  }
+  std::shared_ptr<GraspingSkill<R>> skill_;
+};
+
+namespace detail {
+template <class R>
+class GraspRun final : public TaskRun<R> {
+public:
+  GraspRun(const RobotModel<R>& model, std::shared_ptr<GraspingSkill<R>> skill, std::string object, double duration, double tolerance)
+      : model_(&model), skill_(std::move(skill)), object_(std::move(object)), duration_(duration), tolerance_(tolerance) {}
+
+  StepResult start(TaskContext<R>& context, Outbox&) override {
+    hand_ = context.resolved[0];
+    const WorldObject* object = context.world.find_object(object_);
+    if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
+    if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
+    const int palm = palm_link(*model_, hand_);
+    const Eigen::Isometry3d palm_now = link_pose(*model_, palm, context.robot.position, context.robot.base);
+    const auto plan = skill_->configure(hand_, *object, palm_now);
+    if (!plan.success) return StepResult::failed(plan.reason);
+    const double off = (plan.palm_pose.translation() - palm_now.translation()).norm();
+    if (off > tolerance_)
+      return StepResult::failed("the hand is " + std::to_string(off) + " m from where it must be to grasp '" + object_ +
+                                "': reach it first");
+    joint_ = model_->chains[hand_].joints.front();
+    from_ = static_cast<double>(context.robot.position(joint_));
+    // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
+    to_ = plan.gripper_position + (plan.gripper_position > from_ ? 1 : -1) * -4e-4;
+    start_ = context.time;
+    return StepResult::running();
+  }
+
+  StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+    const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
+    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    command.set(joint_, from_ + (to_ - from_) * s);
+    if (u < 1.0 || std::abs(static_cast<double>(context.robot.velocity(joint_))) > 1e-4) return StepResult::running();
+    WorldObject* object = context.world.find_object(object_);
+    if (!object) return StepResult::failed("object '" + object_ + "' disappeared");
+    const double gap = skill_->clearance(hand_, context.robot.position, context.robot.base, *object);
+    if (gap < 0) return StepResult::failed("the hand penetrates '" + object_ + "'");
+    if (gap > 1e-3) return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) + " m from it");
+    object->held_by = hand_;
+    object->grip = link_pose(*model_, palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
+    this->outputs_.set("object", ParameterValue(object_));
+    return StepResult::completed();
+  }
+
+private:
+  const RobotModel<R>* model_;
+  std::shared_ptr<GraspingSkill<R>> skill_;
+  std::string object_;
+  double duration_, tolerance_;
+  ChainId hand_ = 0;
+  int joint_ = -1;
+  double from_ = 0, to_ = 0, start_ = 0;
+};
+}  // namespace detail
+
+template <class R>
+std::unique_ptr<TaskRun<R>> GraspTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
+  return std::make_unique<detail::GraspRun<R>>(model, skill_, parameters.get<std::string>("object"), parameters.number("duration"),
+                                             parameters.number("palm-tolerance"));
+}
+
+/// The release task: opens the hand to `open` (authored for one hand, mirrored for the other).
+template <class R>
+class ReleaseTask : public Task<R> {
+public:
+  /// A release task opening to `open` (the robot's ungrasp posture).
+  ReleaseTask(Posture<R> open, std::string name = "release")
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", schema()), open_(std::move(open)) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
+
+private:
+  static ParameterSchema schema() {
+    ParameterSchema s;
+    s.add({"duration", ParameterType::floating, ParameterValue(1.0), 0.05, 60.0});
+    return s;
+  }
+  Posture<R> open_;
+};
+
+namespace detail {
+template <class R>
+class ReleaseRun final : public TaskRun<R> {
+public:
+  ReleaseRun(const RobotModel<R>& model, Posture<R> open, double duration) : model_(&model), open_(std::move(open)), duration_(duration) {}
+
+  StepResult start(TaskContext<R>& context, Outbox&) override {
+    hand_ = context.resolved[0];
+    if (!context.granted.contains(open_.chains)) {
+      try {
+        open_ = mirror_posture(*model_, open_);
+      } catch (const ModelError& error) {
+        return StepResult::failed(error.what());
+      }
+      if (!context.granted.contains(open_.chains)) return StepResult::failed("the release posture is for another hand");
+    }
+    // Let go first: from now on the object stays where it is.
+    for (auto& object : context.world.objects)
+      if (object.held_by && *object.held_by == hand_) object.held_by.reset();
+    from_ = context.robot.position;
+    start_ = context.time;
+    return StepResult::running();
+  }
+
+  StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+    const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
+    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    for (int joint : open_.joints)
+      command.set(joint, static_cast<double>(from_(joint) + (open_.position(joint) - from_(joint)) * s));
+    if (u < 1.0) return StepResult::running();
+    for (int joint : open_.joints)
+      if (std::abs(static_cast<double>(context.robot.velocity(joint))) > 1e-4) return StepResult::running();
+    return StepResult::completed();
+  }
+
+private:
+  const RobotModel<R>* model_;
+  Posture<R> open_;
+  double duration_;
+  ChainId hand_ = 0;
+  JointVector<R> from_;
+  double start_ = 0;
+};
+}  // namespace detail
+
+template <class R>
+std::unique_ptr<TaskRun<R>> ReleaseTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
+  return std::make_unique<detail::ReleaseRun<R>>(model, open_, parameters.number("duration"));
+}
+
+}  // namespace taskmatrix
