@@ -37,7 +37,7 @@ add_test(NAME simbody_ndebug_O2_runs_a_model COMMAND test_simbody_ndebug)
 
 # The shared Unitree H1: its own main, which exits 77 (skipped) when the shared folder is absent.
 add_executable(test_unitree_h1 robots/unitree_h1_test.cpp)
-target_link_libraries(test_unitree_h1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody)
+target_link_libraries(test_unitree_h1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody TaskMatrix::ompl TaskMatrix::fcl)
 target_compile_definitions(test_unitree_h1 PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")

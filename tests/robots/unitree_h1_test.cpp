@@ -8,6 +8,15 @@
 #include <taskmatrix/simbody/dynamic_model.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 #include <taskmatrix/condition/chain_free.hpp>
+#include <taskmatrix/condition/postural.hpp>
+#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/io/posture_file.hpp>
+#include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/task/canned.hpp>
+#include <taskmatrix/task/grasp_release.hpp>
+#include <taskmatrix/task/reach.hpp>
+#include <taskmatrix/task/run_task.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -107,6 +116,55 @@ TEST_CASE("H1's mirror map, written by the project, reflects its arms and legs",
     }
   }
   CHECK(mirrored >= 20);
+}
+
+TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no hand", "[h1][task]") {
+  const auto& m = h1();
+  namespace tmfcl = taskmatrix::fcl;
+  namespace tmompl = taskmatrix::ompl;
+  // H1 has no exclusions file in the project: sample a set for it here.
+  const auto allowed = tmfcl::compute_allowed_pairs(m, 3000, 1);
+  const std::string data = std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1";
+  WorldState world;
+
+  // Wave, from its wave-ready posture.
+  const auto ready = io::read_posture(m, data + "/postures/wave-posture.xml");
+  CannedTask<RuntimeRobot> wave("wave", std::make_shared<const TrajectorySet<RuntimeRobot>>(io::read_trajectory_set(m, data + "/motions/wave.xml")),
+                                true, "rightarm");
+  wave.require(postural_condition<RuntimeRobot>("ready-to-wave", ready));
+  RobotState<RuntimeRobot> start(m);
+  for (int joint : ready.joints) start.position(joint) = ready.position(joint);
+  KinematicSimulator<RuntimeRobot> sim(m, 0.002, start);
+  Parameters timing;
+  timing.set("duration", 2.0);
+  timing.set("period", 1.0);
+  const auto waved = run_task(wave, sim, world, timing, 30.0);
+  INFO(waved.reason);
+  CHECK(waved.completed());
+
+  // Reach a point the left arm can reach (the right one is still up).
+  ReachTask<RuntimeRobot> reach(std::make_shared<tmompl::PlanningSkill<RuntimeRobot>>(m, allowed));
+  JointVector<RuntimeRobot> q = sim.state().position;
+  const auto& left = m.chains[m.chains.at("leftarm")].joints;
+  q(left[0]) = -0.7;
+  q(left[3]) = 0.8;
+  const int tip = *m.description.find_link(m.chains[m.chains.at("leftarm")].tip_link);
+  const Eigen::Vector3d point = link_pose(m, tip, q, BasePose{}).translation();
+  Parameters target;
+  target.set("target", ParameterValue(point));
+  const auto reached = run_task(reach, sim, world, target, 30.0, ChainSet::of(m.chains.at("rightarm")));
+  INFO(reached.reason);
+  CHECK(reached.completed());
+  CHECK((link_pose(m, tip, sim.state().position, sim.state().base).translation() - point).norm() <= 0.01);
+
+  // Grasp needs a hand: refused before anything moves.
+  GraspTask<RuntimeRobot> grasp(std::make_shared<tmfcl::GraspSkill<RuntimeRobot>>(m, allowed));
+  world.objects.push_back({"cup", Eigen::Isometry3d::Identity(), Shape::cylinder(0.02, 0.1), {}});
+  Parameters cup;
+  cup.set("object", std::string("cup"));
+  const auto refused = run_task(grasp, sim, world, cup, 5.0);
+  CHECK_FALSE(refused.admitted);
+  CHECK_THAT(refused.reason, Catch::Contains("'singlehand' is absent on this robot"));
 }
 
 int main(int argc, char** argv) {
