@@ -62,3 +62,19 @@ taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
 taskmatrix_test(test_grasp fcl/grasp_test.cpp LINK TaskMatrix::fcl)
 taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
 taskmatrix_test(test_procedural task/procedural_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
+
+# Plugins: a real one (the facing seed task) and two that must be refused.
+add_library(taskmatrix_facing_plugin MODULE plugins/facing_plugin.cpp)
+target_link_libraries(taskmatrix_facing_plugin PRIVATE TaskMatrix::taskmatrix taskmatrix_warnings)
+set_target_properties(taskmatrix_facing_plugin PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX "")
+add_library(taskmatrix_no_entry_plugin MODULE plugins/bad_plugins.cpp)
+target_link_libraries(taskmatrix_no_entry_plugin PRIVATE TaskMatrix::taskmatrix)
+add_library(taskmatrix_bad_version_plugin MODULE plugins/bad_plugins.cpp)
+target_link_libraries(taskmatrix_bad_version_plugin PRIVATE TaskMatrix::taskmatrix)
+target_compile_definitions(taskmatrix_bad_version_plugin PRIVATE BAD_VERSION)
+taskmatrix_test(test_plugin task/plugin_test.cpp LINK ${CMAKE_DL_LIBS})
+add_dependencies(test_plugin taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin)
+target_compile_definitions(test_plugin PRIVATE
+  TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
+  TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
+  TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
