@@ -191,3 +191,66 @@ TEMPLATE_TEST_CASE("a task can never command a joint outside the chains it was g
   CHECK(result.messages.back().kind == MessageKind::task_failed);
   CHECK(sim.state().position == before);  // nothing moved: the command was refused before the step
 }
+
+TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep their own state and chains", "[task][concurrent]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  // One shared, immutable description; declared on `singlearm`, so it plays on either arm.
+  const CannedTask<TestType> wave("wave-any-arm", motion<TestType>("wave.xml"), true, "singlearm");
+  const auto ready = test::posture<TestType>("wave-posture.xml");
+  RobotState<TestType> initial(m);
+  initial.position = test::posture_vector<TestType>("rest.xml");
+  for (int joint : ready.joints) initial.position(joint) = ready.position(joint);
+  const auto left_ready = mirror_posture(m, ready);
+  for (int joint : left_ready.joints) initial.position(joint) = left_ready.position(joint);
+  KinematicSimulator<TestType> sim(m, 0.002, initial);
+  WorldState world;
+  Parameters parameters;
+  parameters.set("duration", 2.0);
+  parameters.set("period", 1.0);
+  const Parameters bound = wave.schema().bind(wave.name(), parameters);
+  const ChainRequest request = wave.chain_request(m);
+
+  struct Slot {
+    std::unique_ptr<TaskRun<TestType>> run;
+    ChainResolution chains;
+    std::unique_ptr<GuardedCommand<TestType>> guard;
+    std::unique_ptr<TaskContext<TestType>> context;
+    RunState state = RunState::running;
+  };
+  std::vector<Slot> slots(2);
+  ChainSet in_use;
+  for (auto& slot : slots) {
+    slot.chains = m.chains.resolve(request, in_use);
+    REQUIRE(slot.chains);
+    in_use |= slot.chains.granted;
+    slot.run = wave.instantiate(m, bound);
+    slot.guard = std::make_unique<GuardedCommand<TestType>>(m, slot.chains.granted);
+    slot.context = std::make_unique<TaskContext<TestType>>(
+        TaskContext<TestType>{m, sim.state(), world, sim.time(), sim.step_size(), slot.chains.granted, slot.chains.chosen});
+    Outbox outbox;
+    REQUIRE(slot.run->start(*slot.context, outbox).state == RunState::running);
+  }
+  CHECK(slots[0].chains.granted == ChainSet::of(m.chains.at("rightarm")));
+  CHECK(slots[1].chains.granted == ChainSet::of(m.chains.at("leftarm")));
+  auto command = sim.hold();
+  double worst_mirror_error = 0;
+  for (int step = 0; step < 3000 && (slots[0].state == RunState::running || slots[1].state == RunState::running); ++step) {
+    for (auto& slot : slots) {
+      if (slot.state != RunState::running) continue;
+      Outbox outbox;
+      slot.context->time = sim.time();
+      slot.guard->bind(command);
+      slot.state = slot.run->step(*slot.context, *slot.guard, outbox).state;
+      REQUIRE(slot.guard->violations() == 0);
+    }
+    sim.step(command);
+    // The left arm plays the mirror image of the right, at the same time.
+    for (int joint : m.chains[m.chains.at("rightarm")].joints)
+      worst_mirror_error = std::max(worst_mirror_error, std::abs(sim.state().position(m.mirror.partner(joint)) -
+                                                                 m.mirror.sign(joint) * sim.state().position(joint)));
+  }
+  CHECK(slots[0].state == RunState::completed);
+  CHECK(slots[1].state == RunState::completed);
+  CHECK(worst_mirror_error < 1e-9);
+}

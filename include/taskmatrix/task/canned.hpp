@@ -25,7 +25,7 @@ public:
   CannedTask(std::string name, std::shared_ptr<const TrajectorySet<R>> motion, bool periodic, std::string chains = {},
              InverseDynamicsFunction<R> inverse_dynamics = nullptr)
       : Task<R>(std::move(name), periodic ? TaskClass::canned_periodic : TaskClass::canned_aperiodic, std::move(chains),
-                schema(periodic)),
+                make_schema(periodic)),
         motion_(std::move(motion)), periodic_(periodic), inverse_dynamics_(std::move(inverse_dynamics)) {
     if (!motion_) throw ModelError("canned task '" + this->name() + "' needs a motion");
   }
@@ -44,7 +44,7 @@ public:
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
-  static ParameterSchema schema(bool periodic) {
+  static ParameterSchema make_schema(bool periodic) {
     ParameterSchema s;
     s.add({"duration", ParameterType::floating, std::nullopt, 1e-3, 3600.0});
     if (periodic) s.add({"period", ParameterType::floating, std::nullopt, 1e-2, 600.0});

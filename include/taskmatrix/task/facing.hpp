@@ -17,11 +17,11 @@ template <class R>
 class FacingTask : public Task<R> {
 public:
   /// A facing task.
-  explicit FacingTask(std::string name = "facing") : Task<R>(std::move(name), TaskClass::procedural, "base", schema()) {}
+  explicit FacingTask(std::string name = "facing") : Task<R>(std::move(name), TaskClass::procedural, "base", make_schema()) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
-  static ParameterSchema schema() {
+  static ParameterSchema make_schema() {
     ParameterSchema s;
     s.add({"person", ParameterType::person, std::nullopt});
     s.add({"tolerance", ParameterType::floating, ParameterValue(0.05), 1e-3, 1.0});

@@ -22,13 +22,13 @@ class GraspTask : public Task<R> {
 public:
   /// A grasp task using `skill`.
   explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp")
-      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", schema()), skill_(std::move(skill)) {
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()), skill_(std::move(skill)) {
     if (!skill_) throw ModelError("task '" + this->name() + "' needs a grasp skill");
   }
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
-  static ParameterSchema schema() {
+  static ParameterSchema make_schema() {
     ParameterSchema s;
     s.add({"object", ParameterType::object, std::nullopt});
     s.add({"duration", ParameterType::floating, ParameterValue(1.0), 0.05, 60.0});
@@ -105,11 +105,11 @@ class ReleaseTask : public Task<R> {
 public:
   /// A release task opening to `open` (the robot's ungrasp posture).
   ReleaseTask(Posture<R> open, std::string name = "release")
-      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", schema()), open_(std::move(open)) {}
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()), open_(std::move(open)) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
-  static ParameterSchema schema() {
+  static ParameterSchema make_schema() {
     ParameterSchema s;
     s.add({"duration", ParameterType::floating, ParameterValue(1.0), 0.05, 60.0});
     return s;

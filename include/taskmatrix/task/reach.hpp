@@ -23,13 +23,13 @@ class ReachTask : public Task<R> {
 public:
   /// A reach task planning with `planner`.
   explicit ReachTask(std::shared_ptr<MotionPlanningSkill<R>> planner, std::string name = "reach")
-      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", schema()), planner_(std::move(planner)) {
+      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()), planner_(std::move(planner)) {
     if (!planner_) throw ModelError("task '" + this->name() + "' needs a motion-planning skill");
   }
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
-  static ParameterSchema schema() {
+  static ParameterSchema make_schema() {
     ParameterSchema s;
     s.add({"target", ParameterType::vector3, std::nullopt});
     s.add({"tolerance", ParameterType::floating, ParameterValue(0.01), 1e-4, 0.5});
