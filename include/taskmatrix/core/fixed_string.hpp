@@ -26,7 +26,7 @@ public:
   /// Replaces the text (cut to fit).
   void assign(std::string_view text) noexcept {
     size_ = std::min(text.size(), N - 1);
-    std::memcpy(text_, text.data(), size_);
+    if (size_ > 0) std::memcpy(text_, text.data(), size_);  // an empty view may hold a null pointer
     text_[size_] = '\0';
   }
   /// printf-style formatting into the buffer (cut to fit).
