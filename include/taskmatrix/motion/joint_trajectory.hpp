@@ -98,18 +98,6 @@ public:
     }
   }
 
-  /// Position only (see evaluate).
-  template <class Q>
-  void position(double t, Eigen::MatrixBase<Q>& q) const {
-    double h = 0, u = 0;
-    const std::size_t segment = locate(t, h, u);
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      scalar p, v, a;
-      evaluate_segment(static_cast<Eigen::Index>(j), segment, h, u, p, v, a);
-      q(joints_[j]) = p;
-    }
-  }
-
   /// The same path played `factor` times slower (factor > 1) or faster (factor < 1).
   JointTrajectory time_scaled(double factor) const {
     if (!(factor > 0) || !std::isfinite(factor)) throw ModelError("time scale factor must be positive and finite");

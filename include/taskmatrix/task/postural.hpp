@@ -70,10 +70,7 @@ public:
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
     const double t = context.time - start_time_;
-    q_ = context.robot.position;
-    trajectory_.evaluate(t, q_, qd_, qdd_);
-    for (int joint : trajectory_.joints())
-      command.set(joint, static_cast<double>(q_(joint)), static_cast<double>(qd_(joint)), static_cast<double>(qdd_(joint)));
+    command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
     if (at_posture_->holds({context.model, context.robot, context.world, context.granted})) return StepResult::completed();
     if (t > trajectory_.duration() + 5.0) return StepResult::failed("the chains did not settle at the posture");

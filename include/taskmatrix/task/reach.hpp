@@ -72,10 +72,7 @@ public:
       return StepResult::running();
     }
     const double t = context.time - start_;
-    q_ = context.robot.position;
-    trajectory_.evaluate(t, q_, qd_, qdd_);
-    for (int joint : trajectory_.joints())
-      command.set(joint, static_cast<double>(q_(joint)), static_cast<double>(qd_(joint)), static_cast<double>(qdd_(joint)));
+    command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
     const Eigen::Vector3d tip = link_pose(*model_, tip_, context.robot.position, context.robot.base).translation();
     bool still = true;

@@ -100,6 +100,16 @@ private:
   int first_violation_ = -1;
 };
 
+/// Writes `trajectory`'s references at time `t` (from its start) through `command`, for its joints
+/// only. `q`, `qd`, `qdd` are the run's scratch vectors, sized once. Allocation-free.
+template <class R, class Trajectory>
+void command_trajectory(GuardedCommand<R>& command, const Trajectory& trajectory, double t, JointVector<R>& q,
+                        JointVector<R>& qd, JointVector<R>& qdd) {
+  trajectory.evaluate(t, q, qd, qdd);
+  for (int joint : trajectory.joints())
+    command.set(joint, static_cast<double>(q(joint)), static_cast<double>(qd(joint)), static_cast<double>(qdd(joint)));
+}
+
 /// One run of a task: its own state, started once, stepped at the control period, maybe stopped.
 template <class R>
 class TaskRun {
