@@ -53,7 +53,7 @@ int run() {
   }
 
   RobotState<R> initial(model);
-  for (int joint : rest.joints) initial.position(joint) = rest.position(joint);
+  rest.apply_to(initial.position);
   KinematicSimulator<R> sim(model, 0.001, initial);
   const WorldState world;
   KinematicsData<R> kinematics(model);
@@ -80,7 +80,7 @@ int run() {
 
   auto drive = [&](const Posture<R>& target, ChainSet in_use, const Condition<R>& until, const char* phase) {
     auto command = sim.hold();
-    for (int joint : target.joints) command.position(joint) = target.position(joint);
+    target.apply_to(command.position);
     double next_report = sim.time();
     const ConditionContext<R> context{model, sim.state(), world, in_use, owners.data()};
     while (!until.holds(context) && sim.time() < 20.0) {

@@ -32,7 +32,7 @@ template <class R>
 JointVector<R> posture_vector(const std::string& file) {
   const auto p = posture<R>(file);
   JointVector<R> q = model<R>().constant(0);
-  for (int joint : p.joints) q(joint) = p.position(joint);
+  p.apply_to(q);
   return q;
 }
 

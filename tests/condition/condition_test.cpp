@@ -18,7 +18,7 @@ TEMPLATE_TEST_CASE("the postural condition holds at the posture, at rest, and sa
   const WorldState world;
   const ConditionContext<TestType> context{m, state, world};
 
-  for (int joint : wave.joints) state.position(joint) = wave.position(joint);
+  wave.apply_to(state.position);
   CHECK(ready.holds(context));
   CHECK(ready.explain(context).reason.empty());
 

@@ -59,7 +59,7 @@ JointVector<R> posture_configuration(const std::string& file) {
   JointVector<R> q = test::model<R>().constant(0);
   for (const std::string& name : {std::string("rest.xml"), file}) {
     const auto posture = test::posture<R>(name);
-    for (int joint : posture.joints) q(joint) = posture.position(joint);
+    posture.apply_to(q);
   }
   return q;
 }

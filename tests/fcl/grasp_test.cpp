@@ -33,7 +33,7 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
     for (int trial = 0; trials < 4 && trial < 40; ++trial) {
       // A palm pose the arm can take, and the object held the way the skill holds it, there.
       JointVector<TestType> q = m.constant(0);
-      for (int joint : rest.joints) q(joint) = rest.position(joint);
+      rest.apply_to(q);
       const auto random = test::random_configuration(m, rng);
       for (int joint : m.chains[arm].joints) q(joint) = 0.5 * random(joint) + 0.5 * q(joint);
       forward_kinematics(m, data, q, BasePose{});
@@ -85,7 +85,7 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
       options.angle_tolerance = 1e-6;
       options.time_budget = 0.05;  // restarts allowed
       JointVector<TestType> seed = q;
-      for (int joint : rest.joints) seed(joint) = rest.position(joint);  // from rest, not from the answer
+      rest.apply_to(seed);  // from rest, not from the answer
       const auto solution = ik.solve(goal, seed, BasePose{}, options);
       ++tried;
       if (!solution.converged) continue;  // a 5-joint arm cannot turn every way: counted below

@@ -47,7 +47,7 @@ TEMPLATE_TEST_CASE("random trajectories respect all three limits after retiming"
   std::mt19937 rng(99);
   const auto rest = test::posture<TestType>("rest.xml");
   JointVector<TestType> context = m.constant(0);
-  for (int joint : rest.joints) context(joint) = rest.position(joint);
+  rest.apply_to(context);
   int slowed = 0;
   for (int trial = 0; trial < 12; ++trial) {
     // Arm trajectories through random configurations, far too fast to be feasible.

@@ -66,7 +66,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
   const auto wave = test::posture<TestType>("wave-posture.xml");
   const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
-  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  wave.apply_to(goal);
   WorldState world;
   REQUIRE(wave_scene(planner, start, goal, world));
   std::string why;
@@ -119,7 +119,7 @@ TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", 
   const auto wave = test::posture<TestType>("wave-posture.xml");
   const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
-  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  wave.apply_to(goal);
   WorldState world;
   REQUIRE(wave_scene(planner, start, goal, world));
   for (const char* name : {"RRT", "PRM", "KPIECE1", "BITstar"}) {
@@ -145,7 +145,7 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
   const auto wave = test::posture<TestType>("wave-posture.xml");
   const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
   JointVector<TestType> goal = start;
-  for (int joint : wave.joints) goal(joint) = wave.position(joint);
+  wave.apply_to(goal);
   const ChainId rightarm = model.chains.at("rightarm");
   const std::string hand_name = model.chains[rightarm].tip_link;
   const int hand = *model.description.find_link(hand_name);
@@ -239,7 +239,7 @@ TEST_CASE("a run-time robot plans like the compiled one", "[ompl]") {
   const auto wave = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/wave-posture.xml");
   const auto rest_posture = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/rest.xml");
   Eigen::VectorXd start = model.constant(0);
-  for (int joint : rest_posture.joints) start(joint) = rest_posture.position(joint);
+  rest_posture.apply_to(start);
   tmompl::PlannerOptions options;
   options.time_budget = 1.0;
   const auto result = planner.plan(start, wave, options);

@@ -133,7 +133,7 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
                                 true, "rightarm");
   wave.require(postural_condition<RuntimeRobot>("ready-to-wave", ready));
   RobotState<RuntimeRobot> start(m);
-  for (int joint : ready.joints) start.position(joint) = ready.position(joint);
+  ready.apply_to(start.position);
   KinematicSimulator<RuntimeRobot> sim(m, 0.002, start);
   Parameters timing;
   timing.set("duration", 2.0);

@@ -14,7 +14,7 @@ using namespace taskmatrix;
 namespace {
 template <class R>
 RobotState<R> at_posture(const Posture<R>& posture, RobotState<R> state) {
-  for (int joint : posture.joints) state.position(joint) = posture.position(joint);
+  posture.apply_to(state.position);
   return state;
 }
 }  // namespace

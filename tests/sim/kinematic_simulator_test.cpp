@@ -85,7 +85,7 @@ TEST_CASE("replaying a posture change makes the postural condition true", "[sim]
   KinematicSimulator<Humanoid26> sim(m, 0.001);
   const WorldState world;
   auto command = sim.hold();
-  for (int joint : wave.joints) command.position(joint) = wave.position(joint);
+  wave.apply_to(command.position);
   CHECK_FALSE(ready.holds({m, sim.state(), world}));
   double became_true = -1;
   for (int step = 0; step < 10000 && became_true < 0; ++step) {

@@ -101,7 +101,7 @@ TEMPLATE_TEST_CASE("IK reaches reachable goals of every kind, within limits, fro
   std::mt19937 rng(17);
   const auto rest = test::posture<TestType>("rest.xml");
   JointVector<TestType> seed = m.constant(0);
-  for (int joint : rest.joints) seed(joint) = rest.position(joint);
+  rest.apply_to(seed);
   int converged[3] = {0, 0, 0};
   const int trials = 30;
   for (int trial = 0; trial < trials; ++trial) {

@@ -200,9 +200,9 @@ TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep t
   const auto ready = test::posture<TestType>("wave-posture.xml");
   RobotState<TestType> initial(m);
   initial.position = test::posture_vector<TestType>("rest.xml");
-  for (int joint : ready.joints) initial.position(joint) = ready.position(joint);
+  ready.apply_to(initial.position);
   const auto left_ready = mirror_posture(m, ready);
-  for (int joint : left_ready.joints) initial.position(joint) = left_ready.position(joint);
+  left_ready.apply_to(initial.position);
   KinematicSimulator<TestType> sim(m, 0.002, initial);
   WorldState world;
   Parameters parameters;

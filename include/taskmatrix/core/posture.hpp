@@ -16,6 +16,12 @@ struct Posture {
   ChainSet chains;             ///< the chains it covers
   std::vector<int> joints;     ///< the joints it sets, in joint-vector indices
   JointVector<R> position;     ///< full-size vector; only the entries of `joints` are meaningful
+
+  /// Sets the posture's joints in the full joint vector `q`; other entries are left as they are.
+  template <class Derived>
+  void apply_to(Eigen::MatrixBase<Derived>& q) const {
+    for (int joint : joints) q(joint) = position(joint);
+  }
 };
 
 /// The same posture on the mirrored chains (a right-arm posture becomes a left-arm one).

@@ -131,15 +131,18 @@ public:
       palm.translation() = target - rotation * middle;
       return palm;
     };
+    // The object's FCL geometry, made once for the whole search.
+    const ::fcl::CollisionObjectd target_object(detail::make_geometry(object.shape, "object '" + object.name + "'"),
+                                                fcl_transform(object.pose));
     auto clearance = [&](double q, double& finger, double& jaw) {
       const Eigen::Isometry3d palm = palm_at(q);
       Eigen::Isometry3d finger_frame = palm * joint.origin;
       finger_frame.translate(joint.axis * q);
-      finger = distance_to(object, finger_frame, finger_.front());
-      jaw = distance_to(object, palm, palm_[static_cast<std::size_t>(jaw_)]);
+      finger = distance_to(target_object, finger_frame, finger_.front());
+      jaw = distance_to(target_object, palm, palm_[static_cast<std::size_t>(jaw_)]);
       double palm_gap = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < palm_.size(); ++k)
-        if (static_cast<int>(k) != jaw_) palm_gap = std::min(palm_gap, distance_to(object, palm, palm_[k]));
+        if (static_cast<int>(k) != jaw_) palm_gap = std::min(palm_gap, distance_to(target_object, palm, palm_[k]));
       return std::min({finger, jaw, palm_gap});
     };
     double lo = static_cast<double>(m.lower(joint.index)), hi = static_cast<double>(m.upper(joint.index));
@@ -184,16 +187,14 @@ private:
   }
 
   // Distance from `piece` to `object` when the frame it is given in sits at `link_pose`; -1 when they overlap.
-  static double distance_to(const WorldObject& object, const Eigen::Isometry3d& link_pose, const Piece& piece) {
-    const auto object_shape = detail::make_geometry(object.shape, "object '" + object.name + "'");
+  static double distance_to(const ::fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose, const Piece& piece) {
     ::fcl::CollisionObjectd a(piece.shape, fcl_transform(link_pose * piece.frame * piece.geometry.origin));
-    ::fcl::CollisionObjectd b(object_shape, fcl_transform(object.pose));
     ::fcl::CollisionRequestd collision_request;
     ::fcl::CollisionResultd collision_result;
-    if (::fcl::collide(&a, &b, collision_request, collision_result) > 0) return -1;
+    if (::fcl::collide(&a, &object, collision_request, collision_result) > 0) return -1;
     ::fcl::DistanceRequestd request;
     ::fcl::DistanceResultd result;
-    ::fcl::distance(&a, &b, request, result);
+    ::fcl::distance(&a, &object, request, result);
     return result.min_distance;
   }
 

@@ -32,6 +32,11 @@ enum class Boundary {
   periodic, ///< the last way-point equals the first and the motion repeats smoothly
 };
 
+/// The quintic rest-to-rest profile on [0, 1]: 0 to 1 with zero rate and acceleration at both ends.
+inline double quintic_ease(double u) noexcept { return u * u * u * (10 - 15 * u + 6 * u * u); }
+/// The derivative of quintic_ease with respect to u.
+inline double quintic_ease_rate(double u) noexcept { return 30 * u * u * (1 - u) * (1 - u); }
+
 /// A trajectory of some joints of robot `R`, immutable once built. evaluate() is allocation-free.
 template <class R>
 class JointTrajectory {

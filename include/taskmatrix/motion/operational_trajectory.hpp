@@ -64,8 +64,8 @@ public:
     k = std::min(k, times_.size() - 2);
     const double h = times_[k + 1] - times_[k];
     const double u = (tc - times_[k]) / h;
-    const double s = u * u * u * (10 - 15 * u + 6 * u * u);  // quintic ease: rest at both keys
-    const double ds = 30 * u * u * (1 - u) * (1 - u) / h;
+    const double s = quintic_ease(u);  // at rest at both keys
+    const double ds = quintic_ease_rate(u) / h;
     const Eigen::Quaterniond q0(poses_[k].linear()), q1(poses_[k + 1].linear());
     const Eigen::AngleAxisd step(q1 * q0.conjugate());
     double angle = step.angle();

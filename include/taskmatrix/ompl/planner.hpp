@@ -245,7 +245,7 @@ public:
         throw ModelError("posture '" + goal.name + "' sets joint '" + model_->joint_names[static_cast<std::size_t>(joint)] +
                          "', which is not in the chains to plan");
     JointVector<R> target = start;
-    for (int joint : goal.joints) target(joint) = goal.position(joint);
+    goal.apply_to(target);
     return plan(chains, start, target, options);
   }
 

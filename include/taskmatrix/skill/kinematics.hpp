@@ -24,28 +24,30 @@ struct KinematicsData {
       : link_pose(model.description.links.size(), Transform::Identity()) {}
 };
 
+/// The child link's frame in the parent link's frame for joint `joint` at joint positions `q`.
+template <class R, class Derived>
+typename KinematicsData<R>::Transform joint_transform(const JointDescription& joint, const Eigen::MatrixBase<Derived>& q) {
+  using scalar = robot_scalar<R>;
+  typename KinematicsData<R>::Transform local = joint.origin.template cast<scalar>();
+  if (joint.type == JointType::revolute)
+    local.rotate(Eigen::AngleAxis<scalar>(q(joint.index), joint.axis.template cast<scalar>()));
+  else if (joint.type == JointType::prismatic)
+    local.translate(joint.axis.template cast<scalar>() * q(joint.index));
+  return local;
+}
+
 /// World poses of every link for joint positions `q` and base pose `base`, into `data.link_pose`.
 /// Visits the links parents-first; no allocation.
 template <class R, class Derived>
 void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, const Eigen::MatrixBase<Derived>& q,
                         const BasePose& base) {
   using scalar = robot_scalar<R>;
-  using Transform = typename KinematicsData<R>::Transform;
-  using Vector3 = Eigen::Matrix<scalar, 3, 1>;
   const auto& links = model.description.links;
   const auto& joints = model.description.joints;
   data.link_pose[0] = base.transform(model.base.height).template cast<scalar>();
   for (std::size_t l = 1; l < links.size(); ++l) {
     const auto& joint = joints[static_cast<std::size_t>(links[l].parent_joint)];
-    Transform pose = data.link_pose[static_cast<std::size_t>(joint.parent_link)] * joint.origin.template cast<scalar>();
-    if (joint.type == JointType::revolute) {
-      const Vector3 axis = joint.axis.template cast<scalar>();
-      pose.rotate(Eigen::AngleAxis<scalar>(q(joint.index), axis));
-    } else if (joint.type == JointType::prismatic) {
-      const Vector3 axis = joint.axis.template cast<scalar>();
-      pose.translate(axis * q(joint.index));
-    }
-    data.link_pose[l] = pose;
+    data.link_pose[l] = data.link_pose[static_cast<std::size_t>(joint.parent_link)] * joint_transform<R>(joint, q);
   }
 }
 
@@ -61,12 +63,7 @@ typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, int 
   Transform pose = Transform::Identity();
   for (int l = link; l > 0;) {
     const auto& joint = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)];
-    Transform local = joint.origin.template cast<scalar>();
-    if (joint.type == JointType::revolute)
-      local.rotate(Eigen::AngleAxis<scalar>(q(joint.index), joint.axis.template cast<scalar>()));
-    else if (joint.type == JointType::prismatic)
-      local.translate(joint.axis.template cast<scalar>() * q(joint.index));
-    pose = local * pose;
+    pose = joint_transform<R>(joint, q) * pose;
     l = joint.parent_link;
   }
   return base.transform(model.base.height).template cast<scalar>() * pose;

@@ -8,6 +8,7 @@
 /// release(): opens the hand to its release posture; the object stays where it is.
 
 #include <taskmatrix/core/posture.hpp>
+#include <taskmatrix/motion/joint_trajectory.hpp>
 #include <taskmatrix/skill/grasping.hpp>
 #include <taskmatrix/task/task.hpp>
 
@@ -68,7 +69,7 @@ public:
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
     const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
-    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    const double s = quintic_ease(u);
     command.set(joint_, from_ + (to_ - from_) * s);
     if (u < 1.0 || std::abs(static_cast<double>(context.robot.velocity(joint_))) > 1e-4) return StepResult::running();
     WorldObject* object = context.world.find_object(object_);
@@ -143,7 +144,7 @@ public:
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
     const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
-    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    const double s = quintic_ease(u);
     for (int joint : open_.joints)
       command.set(joint, static_cast<double>(from_(joint) + (open_.position(joint) - from_(joint)) * s));
     if (u < 1.0) return StepResult::running();

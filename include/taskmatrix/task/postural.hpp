@@ -59,7 +59,7 @@ public:
     else return StepResult::failed("the posture is for chains this run was not granted");
     outbox.post(MessageKind::planning_started, context.time);
     JointVector<R> goal = context.robot.position;
-    for (int joint : target->joints) goal(joint) = target->position(joint);
+    target->apply_to(goal);
     const auto path = planner_->plan(target->chains, context.robot.position, goal, context.robot.base, context.world);
     if (!path.success) return StepResult::failed(path.reason);
     trajectory_ = time_path(context.model, target->chains, path.waypoints);
