@@ -69,6 +69,15 @@ if(pugixml_FOUND AND urdfdom_FOUND)
   list(APPEND _tm_targets taskmatrix_io)
 endif()
 
+# The execution manager and macro tasks: their guards are muParser expressions.
+if(muparser_FOUND)
+  add_library(taskmatrix_exec INTERFACE)
+  add_library(TaskMatrix::exec ALIAS taskmatrix_exec)
+  set_target_properties(taskmatrix_exec PROPERTIES EXPORT_NAME exec)
+  target_link_libraries(taskmatrix_exec INTERFACE taskmatrix muparser::muparser)
+  list(APPEND _tm_targets taskmatrix_exec)
+endif()
+
 # The project's robots: traits headers and their description files, found through
 # TASKMATRIX_ROBOTS_DIR (overridable at run time by the environment variable of that name).
 add_library(taskmatrix_robots INTERFACE)

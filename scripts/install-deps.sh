@@ -9,9 +9,11 @@ packages=(
   libsimbody-dev                      # dynamics adapter
   libfcl-dev                          # collision adapter
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # planning adapter
+  libmuparser-dev                     # macro-task guards (execution manager)
+  graphviz                            # drawing macro tasks (dot -Tsvg)
   libpugixml-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev  # XML and URDF input
   catch2                              # tests
-  libbenchmark-dev liborocos-kdl-dev  # benchmarks (KDL is the kinematics peer)
+  libbenchmark-dev liborocos-kdl-dev libboost-dev  # benchmarks (peers: KDL, Boost.MSM, Boost.Statechart)
 )
 
 missing=()

@@ -78,3 +78,6 @@ target_compile_definitions(test_plugin PRIVATE
   TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
   TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
   TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
+taskmatrix_test(test_exec exec/execution_manager_test.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_mdm mdm/macro_task_test.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)

@@ -64,6 +64,7 @@ public:
     // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
     to_ = plan.gripper_position + (plan.gripper_position > from_ ? 1 : -1) * -4e-4;
     start_ = context.time;
+    this->outputs_.set("object", ParameterValue(object_));  // read by others only once it completes
     return StepResult::running();
   }
 
@@ -79,8 +80,7 @@ public:
     if (gap > 1e-3) return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) + " m from it");
     object->held_by = hand_;
     object->grip = link_pose(*model_, palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
-    this->outputs_.set("object", ParameterValue(object_));
-    return StepResult::completed();
+    return StepResult::completed();  // output `object` was declared in start(): nothing allocates here
   }
 
 private:

@@ -104,7 +104,8 @@ RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world,
     guard.bind(command);
     command.velocity.setZero();
     command.acceleration.setZero();
-    result = run->step(context, guard, outbox);
+    command.base_velocity = BaseVelocity{};
+    result = run->needs_service() ? run->service(context, outbox) : run->step(context, guard, outbox);
     drain();
     if (guard.violations() > 0) {
       const int joint = guard.first_violation();

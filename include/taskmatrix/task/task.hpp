@@ -125,11 +125,25 @@ public:
   virtual StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox& outbox) = 0;
   /// Called when the run is force-quit or preempted.
   virtual void stop() {}
-  /// Results other tasks may be wired to (the grasped object, the reached pose).
+  /// True when the run needs long work done off the control tick (planning after walking, say)
+  /// before its next step. The execution manager then calls service() between ticks, and does not
+  /// step the run until it has; its joints hold still meanwhile.
+  virtual bool needs_service() const noexcept { return false; }
+  /// The long work asked for by needs_service(). May allocate, plan and take time: it never runs
+  /// in the tick.
+  virtual StepResult service(TaskContext<R>& context, Outbox& outbox) {
+    (void)context;
+    (void)outbox;
+    return StepResult::running();
+  }
+  /// Results other tasks may be wired to (the grasped object, the reached pose). Read by others
+  /// once the run has completed.
   const Parameters& outputs() const noexcept { return outputs_; }
 
 protected:
-  Parameters outputs_; ///< filled by the run as it goes
+  /// Filled by the run. Declare each output in the constructor or start(): setting an existing
+  /// number or vector output again in step() does not allocate; adding one there does.
+  Parameters outputs_;
 };
 
 /// The immutable description of a task program, shared by all its runs.

@@ -1,0 +1,711 @@
+#pragma once
+/// \file execution_manager.hpp
+/// The Task Execution Manager (paper IV): runs many tasks at once the way an operating system's
+/// scheduler runs processes, without two ever driving one chain.
+///
+/// - **Admission** (`request()`, between ticks): a request runs only when its parameters bind,
+///   its preconditions hold and *all* of its chains can be granted at once (abstract chains
+///   resolved to free specific ones). No request ever waits holding part of what it needs, so
+///   chains cannot deadlock. A refusal says which condition or chain stopped it, and who holds
+///   the chain. A request may instead be queued until it can run, with a timeout.
+/// - **The tick** (`tick()`, every control period): steps every running task through a command
+///   guard (their commands are disjoint by construction), checks inconditions (a failing one ends
+///   its task as failed), delivers messages to macro tasks (which fire transitions), carries out
+///   preempt and force-quit requests, and releases the chains of every task that ends, for any
+///   reason. The tick allocates nothing and takes no lock: everything it touches was sized when
+///   the manager or the run was made.
+/// - **Service** (`service()`, between ticks): the work that may allocate or take long — admitting
+///   queued requests, making and starting the states macro tasks asked for (planning happens
+///   here), the long work a run asked for (TaskRun::needs_service), and freeing finished runs.
+///   service() and tick() must not run at the same time (call them from one thread, or serialise
+///   them); other threads hand requests in through post().
+/// - **The log** (ExecutionLog): admissions, refusals, grants, messages and endings, with times.
+///
+/// Macro tasks (MacroTask) run as tasks that reserve the union of their states' chains; their
+/// states are admitted inside that reservation, so a machine never waits for a chain another
+/// task holds once it has started.
+
+#include <taskmatrix/exec/execution_log.hpp>
+#include <taskmatrix/mdm/macro_task.hpp>
+#include <taskmatrix/task/task.hpp>
+
+#include <algorithm>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace taskmatrix {
+
+/// How a request is to be handled when it cannot run at once.
+struct RequestOptions {
+  bool queue = false;    ///< wait until it can run, instead of being refused
+  double timeout = 1e9;  ///< s a queued request may wait before it is given up (timed-out)
+};
+
+/// The answer to a request.
+struct Admission {
+  TaskId id = 0;                             ///< the run's id (also for queued and refused requests)
+  TaskStatus status = TaskStatus::refused;   ///< running (admitted), queued or refused
+  std::string reason;                        ///< why it was refused or is waiting
+  ChainSet granted;                          ///< the chains it holds, when admitted
+  /// True when admitted.
+  explicit operator bool() const noexcept { return status == TaskStatus::running; }
+};
+
+/// Sizes fixed when the manager is made.
+struct ManagerOptions {
+  std::size_t capacity = 256;      ///< most runs alive at once (macro tasks and their states count)
+  std::size_t log_capacity = 16384; ///< log entries kept
+  double period = 0.001;           ///< the control period, s (given to tasks as TaskContext::step)
+};
+
+/// The execution manager of robot `R`.
+template <class R>
+class ExecutionManager {
+public:
+  /// A manager for `model`, reading the measured state `robot` (it must outlive the manager and
+  /// hold the state of the current tick) and the shared `world`.
+  ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world, ManagerOptions options = {})
+      : model_(&model), robot_(&robot), world_(&world), options_(options), slots_(options.capacity == 0 ? 1 : options.capacity),
+        log_(options.log_capacity) {
+    owner_.fill(-1);
+  }
+  ExecutionManager(const ExecutionManager&) = delete;
+  ExecutionManager& operator=(const ExecutionManager&) = delete;
+
+  /// The robot.
+  const RobotModel<R>& model() const noexcept { return *model_; }
+  /// The time of the last tick, s.
+  double now() const noexcept { return now_; }
+  /// The log.
+  const ExecutionLog& log() const noexcept { return log_; }
+
+  /// Requests a run of `task` with `parameters` (between ticks, on the control thread). Admitted
+  /// at once when it can be; otherwise refused, or queued when `options.queue`.
+  Admission request(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {}, RequestOptions options = {}) {
+    if (!task) throw ModelError("request: no task");
+    Pending pending{next_id_++, std::move(task), parameters, options, now_};
+    return admit_or_queue(std::move(pending));
+  }
+
+  /// Hands a request in from any thread; service() admits (or queues, or refuses) it. Returns
+  /// its id: see status().
+  TaskId post(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {}, RequestOptions options = {}) {
+    if (!task) throw ModelError("post: no task");
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    const TaskId id = posted_id_++;
+    inbox_.push_back({id, std::move(task), parameters, options, 0.0});
+    return id;
+  }
+
+  /// Between ticks: admits posted and queued requests, starts the states macro tasks asked for,
+  /// does the long work runs asked for, and frees finished runs. May allocate and plan.
+  void service() {
+    take_posted();
+    for (int round = 0; round < 64; ++round) {  // states that end as they start can chain on; bounded
+      bool progress = reap();
+      progress = start_pending_states() || progress;
+      progress = serve_runs() || progress;
+      if (!progress) break;
+    }
+    admit_queued();
+    reap();
+  }
+
+  /// One control period at time `time`: steps every running task into `command` (pass the same
+  /// command every tick, made once from the simulator's hold(): set-points nobody writes are
+  /// held), checks inconditions, delivers messages and releases the chains of ended tasks.
+  /// Allocation-free and lock-free.
+  void tick(double time, SimulatorCommand<R>& command) noexcept {
+    now_ = time;
+    command.velocity.setZero();
+    command.acceleration.setZero();
+    command.base_velocity = BaseVelocity{};
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      Slot& slot = slots_[i];
+      if (slot.phase != Phase::running) continue;
+      const int request = slot.stop_request;
+      if (request != 0) {
+        slot.stop_request = 0;
+        end(static_cast<int>(i), request == 1 ? TaskStatus::preempted : TaskStatus::force_quit,
+            request == 1 ? "preempted" : "force-quit requested");
+        continue;
+      }
+      if (!inconditions_hold(static_cast<int>(i))) continue;
+      if (slot.macro || slot.run->needs_service()) continue;  // machines act on messages; serviced runs wait
+      TaskContext<R> context = context_of(slot);
+      slot.guard->bind(command);
+      slot.outbox.clear();
+      const StepResult result = slot.run->step(context, *slot.guard, slot.outbox);
+      deliver(static_cast<int>(i));
+      if (slot.phase != Phase::running) continue;
+      if (slot.guard->violations() > 0) {
+        FixedString<192> why;
+        const int joint = slot.guard->first_violation();
+        why.format("commanded %s%s%s outside its granted chains", joint == -2 ? "the base" : "joint '",
+                   joint == -2 ? "" : model_->joint_names[static_cast<std::size_t>(joint)].c_str(), joint == -2 ? "" : "'");
+        end(static_cast<int>(i), TaskStatus::failed, why.view());
+        continue;
+      }
+      finish(static_cast<int>(i), result);
+    }
+  }
+
+  /// Ends run `id` as preempted at the next tick; false when it is not running. Lock-free.
+  bool preempt(TaskId id) noexcept { return request_stop(id, 1); }
+  /// Ends run `id` as force-quit at the next tick; false when it is not running. Lock-free.
+  bool force_quit(TaskId id) noexcept { return request_stop(id, 2); }
+
+  /// Where request or run `id` stands.
+  TaskStatus status(TaskId id) const {
+    if (const Slot* slot = find(id)) return slot->status;
+    for (const auto& pending : queue_)
+      if (pending.id == id) return TaskStatus::queued;
+    const auto it = history_.find(id);
+    return it == history_.end() ? TaskStatus::unknown : it->second.status;
+  }
+  /// Why run `id` ended, failed or was refused (empty otherwise).
+  std::string reason(TaskId id) const {
+    if (const Slot* slot = find(id)) return slot->reason.str();
+    const auto it = history_.find(id);
+    return it == history_.end() ? std::string() : it->second.reason;
+  }
+  /// The outputs of run `id` (a macro task: its states' outputs, the last finished last).
+  Parameters outputs(TaskId id) const {
+    if (const Slot* slot = find(id)) {
+      Parameters out = slot->run->outputs();
+      if (slot->macro) {  // states that ended since the last service() have not been handed over yet
+        std::vector<const Slot*> states;
+        for (const auto& s : slots_)
+          if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot && s.status == TaskStatus::completed)
+            states.push_back(&s);
+        std::sort(states.begin(), states.end(), [](const Slot* a, const Slot* b) { return a->ended < b->ended; });
+        for (const Slot* s : states)
+          for (const auto& [name, value] : s->run->outputs().entries()) out.set(name, value);
+      }
+      return out;
+    }
+    const auto it = history_.find(id);
+    return it == history_.end() ? Parameters{} : it->second.outputs;
+  }
+
+  /// The chains held by top-level runs (macro tasks hold their whole reservation).
+  ChainSet chains_in_use() const noexcept { return in_use_; }
+  /// The innermost run holding `chain`, or 0.
+  TaskId holder(ChainId chain) const noexcept {
+    const int slot = owner_[chain];
+    return slot < 0 ? 0 : slots_[static_cast<std::size_t>(slot)].id;
+  }
+  /// Calls `f(id, task name, granted chains, parent id)` for every running run.
+  template <class F>
+  void for_each_running(F&& f) const {
+    for (const auto& slot : slots_)
+      if (slot.phase == Phase::running) f(slot.id, slot.task->name(), slot.granted, slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
+  }
+  /// Runs alive (running or awaiting service).
+  std::size_t running() const noexcept {
+    std::size_t n = 0;
+    for (const auto& slot : slots_) n += slot.phase == Phase::running ? 1 : 0;
+    return n;
+  }
+  /// Requests waiting in the queue.
+  std::size_t queued() const noexcept { return queue_.size(); }
+  /// True when nothing runs, waits or is posted.
+  bool idle() const {
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    return running() == 0 && queue_.empty() && inbox_.empty();
+  }
+
+private:
+  enum class Phase : std::uint8_t { free, running, ended };
+
+  struct Slot {
+    TaskId id = 0;
+    Phase phase = Phase::free;
+    TaskStatus status = TaskStatus::unknown;
+    std::shared_ptr<const Task<R>> task;
+    std::unique_ptr<TaskRun<R>> run;
+    MacroRun<R>* macro = nullptr;              // the run, when it is a machine
+    std::optional<GuardedCommand<R>> guard;
+    ChainSet granted;                          // what it holds (a machine: its reservation)
+    ChainSet children_held;                    // a machine: what its running states hold
+    std::array<ChainId, max_request_terms> resolved{};
+    int parent = -1;                           // the machine it is a state of
+    int state = -1;                            // which state
+    double started = 0, ended = 0;
+    FixedString<64> name;                      // for the log: `machine/state` or the task's name
+    FixedString<192> reason;
+    Outbox outbox;
+    int stop_request = 0;                      // 1 preempt, 2 force-quit (set between ticks)
+  };
+  struct Pending {
+    TaskId id;
+    std::shared_ptr<const Task<R>> task;
+    Parameters parameters;
+    RequestOptions options;
+    double since;
+  };
+  struct Record {
+    TaskStatus status;
+    std::string reason;
+    Parameters outputs;
+  };
+
+  // ---- the tick's helpers (allocation-free) ----
+
+  TaskContext<R> context_of(Slot& slot) noexcept {
+    return TaskContext<R>{*model_, *robot_, *world_, now_, options_.period, slot.granted, slot.resolved};
+  }
+
+  MacroView<R> view_of(const Slot& slot) const noexcept {
+    return MacroView<R>{*world_, slot.granted, now_ - slot.started, slot.macro ? slot.macro->failures() : 0};
+  }
+
+  bool inconditions_hold(int index) noexcept {
+    Slot& slot = slots_[static_cast<std::size_t>(index)];
+    const ConditionContext<R> context{*model_, *robot_, *world_, in_use_};
+    for (const auto& condition : slot.task->inconditions()) {
+      bool holds = false;
+      try {
+        holds = condition.holds(context);
+      } catch (...) {
+        holds = false;
+      }
+      if (!holds) {
+        FixedString<192> why;
+        why.format("incondition '%s' no longer holds", condition.name().c_str());
+        end(index, TaskStatus::failed, why.view());
+        return false;
+      }
+    }
+    return true;
+  }
+
+  LogEntry& log_entry(LogEvent event, TaskId id, TaskId parent, std::string_view name) noexcept {
+    LogEntry& entry = log_.append();
+    entry.time = now_;
+    entry.event = event;
+    entry.task = id;
+    entry.parent = parent;
+    entry.name.assign(name);
+    return entry;
+  }
+
+  TaskId parent_id(const Slot& slot) const noexcept {
+    return slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id;
+  }
+
+  // Logs and routes the messages in a slot's outbox.
+  void deliver(int index) noexcept {
+    Slot& slot = slots_[static_cast<std::size_t>(index)];
+    for (const Message& message : slot.outbox) {
+      LogEntry& entry = log_entry(LogEvent::message, slot.id, parent_id(slot), slot.name.view());
+      entry.message = message.kind;
+      entry.message_name = message.name;
+      entry.detail = message.detail;
+      entry.chains = slot.granted;
+      if (slot.parent >= 0 && slots_[static_cast<std::size_t>(slot.parent)].phase == Phase::running) {
+        Slot& parent = slots_[static_cast<std::size_t>(slot.parent)];
+        parent.macro->on_message(slot.state, message, view_of(parent));
+        act(slot.parent);
+        if (slot.phase != Phase::running) break;  // the machine terminated the sender
+      }
+    }
+    slot.outbox.clear();
+  }
+
+  // Carries out a machine's queued actions, then ends it if it is done.
+  void act(int index) noexcept {
+    Slot& machine = slots_[static_cast<std::size_t>(index)];
+    MacroAction action;
+    while (machine.phase == Phase::running && machine.macro->next_action(action)) {
+      if (action.execute) continue;  // marked pending by the machine; service() starts it
+      for (std::size_t i = 0; i < slots_.size(); ++i)
+        if (slots_[i].phase == Phase::running && slots_[i].parent == index && slots_[i].state == action.state)
+          end(static_cast<int>(i), TaskStatus::force_quit, "terminated by its macro task");
+    }
+    if (machine.phase != Phase::running) return;
+    const MacroOutcome outcome = machine.macro->outcome();
+    if (outcome == MacroOutcome::completed) end(index, TaskStatus::completed, {});
+    else if (outcome == MacroOutcome::failed) end(index, TaskStatus::failed, machine.macro->reason().view());
+  }
+
+  // Ends a running slot: its states first (a machine), then its chains, then tells its machine.
+  void end(int index, TaskStatus status, std::string_view reason) noexcept {
+    Slot& slot = slots_[static_cast<std::size_t>(index)];
+    if (slot.phase != Phase::running) return;
+    slot.phase = Phase::ended;
+    slot.ended = now_;
+    slot.status = status;
+    slot.reason.assign(reason);
+    if (slot.macro)
+      for (std::size_t i = 0; i < slots_.size(); ++i)
+        if (slots_[i].phase == Phase::running && slots_[i].parent == index)
+          end(static_cast<int>(i), TaskStatus::force_quit, "its macro task ended");
+    if (status != TaskStatus::completed) {
+      try {
+        slot.run->stop();
+      } catch (...) {
+      }
+    }
+    release(index);
+    LogEntry& entry = log_entry(LogEvent::ended, slot.id, parent_id(slot), slot.name.view());
+    entry.status = status;
+    entry.chains = slot.granted;
+    entry.detail.assign(reason);
+    if (slot.parent >= 0 && slots_[static_cast<std::size_t>(slot.parent)].phase == Phase::running) {
+      Slot& parent = slots_[static_cast<std::size_t>(slot.parent)];
+      Message message;
+      message.kind = status == TaskStatus::completed ? MessageKind::task_complete
+                     : status == TaskStatus::failed  ? MessageKind::task_failed
+                                                     : MessageKind::force_quit;
+      message.detail.assign(reason);
+      message.time = now_;
+      parent.macro->on_ended(slot.state, message, view_of(parent));
+      act(slot.parent);
+    }
+  }
+
+  // Ends a still-running slot whose start, step or service returned completed or failed.
+  void finish(int index, const StepResult& result) noexcept {
+    if (slots_[static_cast<std::size_t>(index)].phase != Phase::running) return;
+    if (result.state == RunState::completed) end(index, TaskStatus::completed, {});
+    else if (result.state == RunState::failed) end(index, TaskStatus::failed, result.reason.view());
+  }
+
+  void release(int index) noexcept {
+    Slot& slot = slots_[static_cast<std::size_t>(index)];
+    if (slot.parent < 0) in_use_ -= slot.granted;
+    else slots_[static_cast<std::size_t>(slot.parent)].children_held -= slot.granted;
+    slot.granted.for_each([&](ChainId chain) {
+      if (owner_[chain] == index) {
+        const int parent = slot.parent;
+        owner_[chain] = parent >= 0 && slots_[static_cast<std::size_t>(parent)].phase == Phase::running &&
+                                slots_[static_cast<std::size_t>(parent)].granted.contains(chain)
+                            ? parent
+                            : -1;
+      }
+    });
+  }
+
+  bool request_stop(TaskId id, int kind) noexcept {
+    for (auto& slot : slots_)
+      if (slot.id == id && slot.phase == Phase::running) {
+        slot.stop_request = kind;
+        return true;
+      }
+    return false;
+  }
+
+  const Slot* find(TaskId id) const noexcept {
+    for (const auto& slot : slots_)
+      if (slot.id == id && slot.phase != Phase::free) return &slot;
+    return nullptr;
+  }
+
+  // ---- admission and service (may allocate) ----
+
+  std::string holder_name(ChainId chain) const {
+    const int slot = owner_[chain];
+    if (slot < 0) return {};
+    const Slot& s = slots_[static_cast<std::size_t>(slot)];
+    return "task '" + s.name.str() + "' (#" + std::to_string(s.id) + ")";
+  }
+
+  // Admits `pending` at top level (parent < 0) or as state `state` of machine `parent`.
+  // `reserved` chains count as taken (an older queued request waits for them). Refusals are not
+  // logged here: the caller knows whether the request will wait.
+  Admission try_admit(Pending& pending, int parent, int state, ChainSet reserved = {}) {
+    Admission admission;
+    admission.id = pending.id;
+    const Task<R>& task = *pending.task;
+    std::string name = task.name();
+    if (parent >= 0) name = slots_[static_cast<std::size_t>(parent)].name.str() + "/" + slots_[static_cast<std::size_t>(parent)].macro->task().states()[static_cast<std::size_t>(state)].name;
+    queueable_ = false;
+    auto refuse = [&](std::string why) {
+      admission.status = TaskStatus::refused;
+      admission.reason = std::move(why);
+      return admission;
+    };
+    Parameters bound;
+    ChainRequest chains;
+    try {
+      bound = task.schema().bind(task.name(), pending.parameters);
+      chains = task.chain_request(*model_);
+    } catch (const ModelError& error) {
+      return refuse(error.what());
+    }
+    // The chains: all at once, or none.
+    ChainResolution resolution;
+    if (parent < 0) {
+      resolution = model_->chains.resolve(chains, in_use_ | reserved);
+    } else {
+      // Inside the machine's reservation: chains outside it are taken by whoever holds them,
+      // and a candidate outside it is struck off until the choice falls inside.
+      const Slot& machine = slots_[static_cast<std::size_t>(parent)];
+      ChainSet blocked = (in_use_ - machine.granted) | machine.children_held;
+      ChainSet struck;
+      bool inside = false;
+      for (int attempt = 0; attempt < max_chains && !inside; ++attempt) {
+        resolution = model_->chains.resolve(chains, blocked);
+        if (!resolution) break;
+        inside = machine.granted.contains(resolution.granted);
+        struck |= resolution.granted - machine.granted;
+        blocked |= struck;
+      }
+      if (!struck.empty() && !inside) {
+        std::string names;
+        struck.for_each([&](ChainId c) { names += " " + model_->chains[c].name; });
+        return refuse("task '" + task.name() + "' needs chains outside its macro task's '" + machine.task->chains() +
+                      "' (it wanted" + names + "): declare them in the macro task's chains");
+      }
+    }
+    if (!resolution) {
+      queueable_ = true;
+      return refuse("task '" + task.name() + "' cannot have its chains: " +
+                    model_->chains.describe(chains, resolution, [&](ChainId c) { return holder_name(c); }));
+    }
+    {
+      const ConditionContext<R> context{*model_, *robot_, *world_, in_use_};
+      for (const auto& condition : task.preconditions()) {
+        const auto answer = condition.explain(context);
+        if (!answer.holds) {
+          queueable_ = true;
+          return refuse("task '" + task.name() + "' cannot start: precondition " + answer.reason);
+        }
+      }
+    }
+    const int index = free_slot();
+    if (index < 0) {
+      queueable_ = true;
+      return refuse("the execution manager is full (" + std::to_string(slots_.size()) + " runs): raise ManagerOptions::capacity");
+    }
+    std::unique_ptr<TaskRun<R>> run;
+    try {
+      run = task.instantiate(*model_, bound);
+    } catch (const std::exception& error) {
+      return refuse("task '" + task.name() + "' could not be prepared: " + error.what());
+    }
+    // Granted: take the chains, then start.
+    Slot& slot = slots_[static_cast<std::size_t>(index)];
+    slot = Slot{};
+    slot.id = pending.id;
+    slot.phase = Phase::running;
+    slot.status = TaskStatus::running;
+    slot.task = pending.task;
+    slot.run = std::move(run);
+    slot.macro = dynamic_cast<MacroRun<R>*>(slot.run.get());
+    slot.guard.emplace(*model_, resolution.granted);
+    slot.granted = resolution.granted;
+    slot.resolved = resolution.chosen;
+    slot.parent = parent;
+    slot.state = state;
+    slot.started = now_;
+    slot.name.assign(name);
+    if (parent < 0) in_use_ |= resolution.granted;
+    else slots_[static_cast<std::size_t>(parent)].children_held |= resolution.granted;
+    resolution.granted.for_each([&](ChainId c) { owner_[c] = index; });
+    log_entry(LogEvent::admitted, slot.id, parent_id(slot), slot.name.view()).chains = slot.granted;
+    if (parent >= 0) slots_[static_cast<std::size_t>(parent)].macro->on_started(state);
+    admission.status = TaskStatus::running;
+    admission.granted = slot.granted;
+    if (slot.macro) {
+      slot.macro->begin(now_, view_of(slot));
+      act(index);
+    } else {
+      TaskContext<R> context = context_of(slot);
+      StepResult result;
+      try {
+        result = slot.run->start(context, slot.outbox);
+      } catch (const std::exception& error) {
+        result = StepResult::failed(std::string("start threw: ") + error.what());
+      }
+      deliver(index);
+      finish(index, result);
+    }
+    return admission;
+  }
+
+  int free_slot() const noexcept {
+    for (std::size_t i = 0; i < slots_.size(); ++i)
+      if (slots_[i].phase == Phase::free) return static_cast<int>(i);
+    return -1;
+  }
+
+  void remember(TaskId id, TaskStatus status, const std::string& reason, Parameters outputs = {}) {
+    history_[id] = Record{status, reason, std::move(outputs)};
+  }
+
+  // Admits a top-level request, or queues it (when asked to and waiting could help), or refuses it.
+  Admission admit_or_queue(Pending pending) {
+    Admission admission = try_admit(pending, -1, -1);
+    if (admission.status != TaskStatus::refused) return admission;
+    if (pending.options.queue && queueable_) {
+      admission.status = TaskStatus::queued;
+      log_entry(LogEvent::queued, pending.id, 0, pending.task->name()).detail.assign(admission.reason);
+      queue_.push_back(std::move(pending));
+    } else {
+      log_entry(LogEvent::refused, pending.id, 0, pending.task->name()).detail.assign(admission.reason);
+      remember(pending.id, TaskStatus::refused, admission.reason);
+    }
+    return admission;
+  }
+
+  void take_posted() {
+    std::deque<Pending> posted;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      posted.swap(inbox_);
+    }
+    for (auto& p : posted) {
+      p.since = now_;
+      admit_or_queue(std::move(p));
+    }
+  }
+
+  // Queued requests, oldest first. A waiting request keeps the specific chains it names from
+  // younger requests, so a stream of small requests cannot starve a large one.
+  void admit_queued() {
+    ChainSet kept;
+    for (auto it = queue_.begin(); it != queue_.end();) {
+      Pending& p = *it;
+      if (now_ - p.since > p.options.timeout) {
+        const std::string why = "waited " + std::to_string(p.options.timeout) + " s without being admitted";
+        LogEntry& entry = log_entry(LogEvent::ended, p.id, 0, p.task->name());
+        entry.status = TaskStatus::timed_out;
+        entry.detail.assign(why);
+        remember(p.id, TaskStatus::timed_out, why);
+        it = queue_.erase(it);
+        continue;
+      }
+      ChainSet specific;
+      ChainRequest chains;
+      try {
+        chains = p.task->chain_request(*model_);
+      } catch (const ModelError&) {
+      }
+      for (int t = 0; t < chains.size; ++t)
+        if (!chains.terms[static_cast<std::size_t>(t)].abstract) specific.insert(chains.terms[static_cast<std::size_t>(t)].index);
+      bool blocked = false;
+      specific.for_each([&](ChainId c) { blocked = blocked || model_->chains[c].conflicts.intersects(kept); });
+      if (!blocked) {
+        const Admission admission = try_admit(p, -1, -1, kept);  // not what an older request waits for
+        if (admission) {
+          it = queue_.erase(it);
+          continue;
+        }
+        if (!queueable_) {  // it can never run (a parameter is wrong): refuse it now
+          log_entry(LogEvent::refused, p.id, 0, p.task->name()).detail.assign(admission.reason);
+          remember(p.id, TaskStatus::refused, admission.reason);
+          it = queue_.erase(it);
+          continue;
+        }
+      }
+      kept |= specific;
+      ++it;
+    }
+  }
+
+  // Frees ended runs, keeping their outcome (and giving their outputs to their machine).
+  bool reap() {
+    bool any = false;
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      Slot& slot = slots_[i];
+      if (slot.phase != Phase::ended) continue;
+      bool children_left = false;
+      for (const auto& other : slots_) children_left = children_left || (other.phase != Phase::free && other.parent == static_cast<int>(i));
+      if (children_left) continue;  // a machine goes after its states, so their outputs have somewhere to go
+      if (slot.parent >= 0 && slot.status == TaskStatus::completed)
+        slots_[static_cast<std::size_t>(slot.parent)].macro->record_outputs(slot.state, slot.run->outputs());
+      remember(slot.id, slot.status, slot.reason.str(), slot.run->outputs());
+      slot = Slot{};
+      any = true;
+    }
+    return any;
+  }
+
+  // Starts the states machines are waiting for (the reservation is theirs, so only a wrongly
+  // declared machine can fail here; it then hears task-failed from the state).
+  bool start_pending_states() {
+    bool any = false;
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      Slot& machine = slots_[i];
+      if (machine.phase != Phase::running || !machine.macro || !machine.macro->any_pending()) continue;
+      const auto& states = machine.macro->task().states();
+      for (std::size_t k = 0; k < states.size() && machine.phase == Phase::running; ++k) {
+        if (!machine.macro->pending(static_cast<int>(k))) continue;
+        any = true;
+        bool running = false;
+        for (const auto& s : slots_) running = running || (s.phase == Phase::running && s.parent == static_cast<int>(i) && s.state == static_cast<int>(k));
+        if (running) {  // executed again while it runs: it keeps running
+          machine.macro->on_started(static_cast<int>(k));
+          continue;
+        }
+        Pending pending{next_id_++, states[k].task, {}, {}, now_};
+        std::string problem;
+        try {
+          pending.parameters = machine.macro->parameters_for(static_cast<int>(k));
+        } catch (const ModelError& error) {
+          problem = error.what();
+        }
+        Admission admission;
+        if (problem.empty()) admission = try_admit(pending, static_cast<int>(i), static_cast<int>(k));
+        else admission.reason = problem;
+        if (!admission && machine.phase == Phase::running) {
+          log_entry(LogEvent::refused, pending.id, machine.id, machine.name.str() + "/" + states[k].name).detail.assign(admission.reason);
+          remember(pending.id, TaskStatus::refused, admission.reason);
+          Message failed;
+          failed.kind = MessageKind::task_failed;
+          failed.detail.assign("could not start: " + admission.reason);
+          failed.time = now_;
+          machine.macro->on_ended(static_cast<int>(k), failed, view_of(machine));
+          act(static_cast<int>(i));
+        }
+      }
+    }
+    return any;
+  }
+
+  // The long work runs asked for (planning after walking, say).
+  bool serve_runs() {
+    bool any = false;
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      Slot& slot = slots_[i];
+      if (slot.phase != Phase::running || slot.macro || !slot.run->needs_service()) continue;
+      any = true;
+      TaskContext<R> context = context_of(slot);
+      StepResult result;
+      try {
+        result = slot.run->service(context, slot.outbox);
+      } catch (const std::exception& error) {
+        result = StepResult::failed(std::string("service threw: ") + error.what());
+      }
+      deliver(static_cast<int>(i));
+      finish(static_cast<int>(i), result);
+    }
+    return any;
+  }
+
+  const RobotModel<R>* model_;
+  const RobotState<R>* robot_;
+  WorldState* world_;
+  ManagerOptions options_;
+  std::vector<Slot> slots_;
+  ExecutionLog log_;
+  std::array<int, max_chains> owner_{};
+  ChainSet in_use_;
+  double now_ = 0;
+  TaskId next_id_ = 1;
+  TaskId posted_id_ = 1u << 30;  // posted requests: ids of their own range, never clashing
+  bool queueable_ = false;       // the last refusal could clear by waiting (chains, conditions, room)
+  std::deque<Pending> queue_;
+  std::deque<Pending> inbox_;
+  mutable std::mutex inbox_mutex_;
+  std::unordered_map<TaskId, Record> history_;
+};
+
+}  // namespace taskmatrix

@@ -1,0 +1,567 @@
+#pragma once
+/// \file macro_task.hpp
+/// Macro tasks as Message-Driven Machines (paper IV and VI-B). An MDM is a Task: it has its own
+/// parameters, chains (the union its states may need, reserved for its whole run), pre- and
+/// inconditions, and it can be a state of another MDM. Its states map many-to-one onto task
+/// programs; several can be active at once. Transitions fire on a message from a named state
+/// (`task-complete`, `goal-achieved`, `task-failed`, `planning-started`, `force-quit`, user
+/// messages) when their guard holds, and either *execute* (start) or *terminate* (stop) a state.
+/// Marked final states end the machine when they end. Guards are muParser expressions over the
+/// machine's numeric parameters and world state; state parameters are wired from the machine's
+/// parameters and the outputs of finished states.
+///
+/// The ExecutionManager runs the machine: it delivers messages in the tick (allocation-free: the
+/// guards are compiled to muParser byte code when the run is made) and starts the states the
+/// machine asks for between ticks, in service().
+///
+///     auto pick = MacroBuilder<R>("pick-and-place")
+///       .parameter("object", ParameterType::object).parameter("place", ParameterType::vector3)
+///       .state("let-go", release).state("reach", reach).wire("object", from_parameter("object"))
+///       ...
+///       .on_start().execute("let-go").when("holding > 0")
+///       .on_start().execute("reach").when("holding == 0")
+///       .on("let-go", "task-complete").execute("reach")
+///       .build();
+
+#include <taskmatrix/task/task.hpp>
+
+#include <muParser.h>
+
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace taskmatrix {
+
+/// The name transitions use for the machine's own start (`on_start()`).
+inline constexpr const char* macro_start_state = "start";
+
+/// A message a transition listens for: a standard kind, or a user message by name.
+struct MessagePattern {
+  MessageKind kind = MessageKind::task_complete; ///< the kind
+  std::string name;                              ///< for user messages: the name
+  /// Parses `task-complete`, `goal-achieved`, ... ; any other word is a user message of that name.
+  static MessagePattern parse(std::string_view word) {
+    for (auto kind : {MessageKind::task_complete, MessageKind::planning_started, MessageKind::goal_achieved,
+                      MessageKind::task_failed, MessageKind::force_quit})
+      if (word == message_name(kind)) return {kind, {}};
+    if (word.empty()) throw ModelError("a transition needs a message to listen for (task-complete, task-failed, ...)");
+    return {MessageKind::user, std::string(word)};
+  }
+  /// True when `message` matches.
+  bool matches(const Message& message) const noexcept {
+    return message.kind == kind && (kind != MessageKind::user || message.name == name);
+  }
+  /// The pattern as written.
+  std::string text() const { return kind == MessageKind::user ? name : message_name(kind); }
+};
+
+/// Where a state's parameter comes from.
+struct Wire {
+  /// The kinds of source.
+  enum class Source { constant, parameter, output };
+  std::string target;          ///< the state task's parameter
+  Source source = Source::constant; ///< what feeds it
+  std::string name;            ///< the machine's parameter, or the output's name
+  std::string state;           ///< for outputs: the state that produced it
+  ParameterValue value;        ///< for constants
+};
+
+/// A wire source: the machine's parameter `name`.
+struct FromParameter { std::string name; };
+/// A wire source: output `name` of the last finished run of state `state`.
+struct FromOutput { std::string state, name; };
+/// The machine's parameter `name`, for wire().
+inline FromParameter from_parameter(std::string name) { return {std::move(name)}; }
+/// Output `name` of state `state`, for wire().
+inline FromOutput from_output(std::string state, std::string name) { return {std::move(state), std::move(name)}; }
+
+/// One transition: on `message` from `from` (a state, or the start), if `guard` holds, execute or
+/// terminate `target`.
+struct Transition {
+  std::string from;         ///< state name, or `start`
+  MessagePattern message;   ///< what it listens for
+  bool execute = true;      ///< true: start `target`; false: terminate it
+  std::string target;       ///< the state acted on
+  std::string guard;        ///< muParser expression; empty means always
+  int from_index = -1;      ///< resolved: -1 for the start
+  int target_index = -1;    ///< resolved
+};
+
+/// One state: a name, the task it runs, how its parameters are wired, whether it is final.
+template <class R>
+struct MacroState {
+  std::string name;                       ///< unique in the machine
+  std::shared_ptr<const Task<R>> task;    ///< the task program (a primitive task or a macro task)
+  std::vector<Wire> wires;                ///< its parameters
+  bool final = false;                     ///< ending it ends the machine
+};
+
+/// What a guard can read, besides the machine's numeric parameters: the machine's world view.
+template <class R>
+struct MacroView {
+  const WorldState& world;  ///< the world
+  ChainSet granted;         ///< the machine's chains
+  double elapsed = 0;       ///< s since the machine started
+  int failures = 0;         ///< task-failed messages received from states so far
+};
+
+/// A guard variable defined in C++: `double(const MacroView<R>&)`, evaluated before each guard
+/// (in the tick: it must not allocate).
+template <class R>
+using MacroVariable = std::function<double(const MacroView<R>&)>;
+
+template <class R>
+class MacroRun;
+
+/// A macro task: a Message-Driven Machine. Built by MacroBuilder, immutable afterwards.
+template <class R>
+class MacroTask : public Task<R> {
+public:
+  /// The states, in the order declared.
+  const std::vector<MacroState<R>>& states() const noexcept { return states_; }
+  /// The transitions, in the order declared (the order they fire in on one message).
+  const std::vector<Transition>& transitions() const noexcept { return transitions_; }
+  /// The index of state `name`, or -1.
+  int state_index(std::string_view name) const noexcept {
+    for (std::size_t i = 0; i < states_.size(); ++i)
+      if (states_[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+  /// The names guards may use, in the order of the variable table: `t`, `holding`, `failures`,
+  /// the numeric parameters (dashes written as underscores), then the C++ variables.
+  const std::vector<std::string>& variable_names() const noexcept { return variable_names_; }
+  /// The numeric parameters guards read, by parameter name, in table order.
+  const std::vector<std::string>& parameter_variables_of() const noexcept { return parameter_variables_; }
+  /// The C++ variables, in table order.
+  const std::vector<std::pair<std::string, MacroVariable<R>>>& user_variables_of() const noexcept { return user_variables_; }
+
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
+
+private:
+  template <class>
+  friend class MacroBuilder;
+  MacroTask(std::string name, std::string chains, ParameterSchema schema)
+      : Task<R>(std::move(name), TaskClass::macro, std::move(chains), std::move(schema)) {}
+
+  std::vector<MacroState<R>> states_;
+  std::vector<Transition> transitions_;
+  // Guard variables: built-in (t, holding, failures), the numeric parameters, user variables.
+  std::vector<std::string> variable_names_;
+  std::vector<std::string> parameter_variables_;  // parameter name for each parameter variable
+  std::vector<std::pair<std::string, MacroVariable<R>>> user_variables_;
+};
+
+namespace detail {
+// A muParser name for a parameter: dashes become underscores.
+inline std::string guard_name(std::string name) {
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+inline double guard_not(double x) { return x == 0 ? 1.0 : 0.0; }
+
+// Compiles `expression` over `names` bound to `values`; throws ModelError saying where it is wrong.
+inline std::unique_ptr<mu::Parser> compile_guard(const std::string& expression, const std::vector<std::string>& names,
+                                                 std::vector<double>& values, const std::string& where) {
+  auto parser = std::make_unique<mu::Parser>();
+  try {
+    for (std::size_t i = 0; i < names.size(); ++i) parser->DefineVar(names[i], &values[i]);
+    parser->DefineFun("not", &guard_not);
+    parser->SetExpr(expression);
+    parser->Eval();  // parses now, so that the tick only runs byte code
+  } catch (const mu::Parser::exception_type& error) {
+    std::string known;
+    for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;
+    throw ModelError(where + ": guard '" + expression + "' is not valid: " + error.GetMsg() + " (at character " +
+                     std::to_string(error.GetPos() + 1) + "; guards may use " + known +
+                     ", numbers, comparisons, &&, ||, not(x) and muParser's functions)");
+  }
+  return parser;
+}
+}  // namespace detail
+
+/// A readable C++ builder for macro tasks: the transition table reads like the paper's figures.
+template <class R>
+class MacroBuilder {
+public:
+  /// Starts a machine called `name`.
+  explicit MacroBuilder(std::string name) : name_(std::move(name)) {}
+
+  /// The machine's chains (space-separated, specific or abstract). By default: every distinct
+  /// chain word its states' tasks declare.
+  MacroBuilder& chains(std::string chains) { chains_ = std::move(chains); has_chains_ = true; return *this; }
+  /// A parameter of the machine; numeric ones (float, int, bool) can be read by guards.
+  MacroBuilder& parameter(std::string name, ParameterType type, std::optional<ParameterValue> fallback = std::nullopt) {
+    schema_.add({std::move(name), type, std::move(fallback)});
+    return *this;
+  }
+  /// A guard variable computed in C++ (`double(const MacroView<R>&)`; must not allocate).
+  MacroBuilder& variable(std::string name, MacroVariable<R> function) {
+    user_variables_.emplace_back(std::move(name), std::move(function));
+    return *this;
+  }
+  /// A precondition of the machine.
+  MacroBuilder& require(Condition<R> condition) { pre_.push_back(std::move(condition)); return *this; }
+  /// An incondition of the machine.
+  MacroBuilder& maintain(Condition<R> condition) { in_.push_back(std::move(condition)); return *this; }
+
+  /// A state called `name` running `task`. Following wire()/set()/final() calls apply to it.
+  MacroBuilder& state(std::string name, std::shared_ptr<const Task<R>> task) {
+    if (!task) throw ModelError("macro task '" + name_ + "': state '" + name + "' has no task");
+    states_.push_back({std::move(name), std::move(task), {}, false});
+    return *this;
+  }
+  /// Wires the last state's parameter `target` to the machine's parameter.
+  MacroBuilder& wire(std::string target, FromParameter source) {
+    last_state("wire").wires.push_back({std::move(target), Wire::Source::parameter, std::move(source.name), {}, {}});
+    return *this;
+  }
+  /// Wires the last state's parameter `target` to an output of a finished state.
+  MacroBuilder& wire(std::string target, FromOutput source) {
+    last_state("wire").wires.push_back({std::move(target), Wire::Source::output, std::move(source.name), std::move(source.state), {}});
+    return *this;
+  }
+  /// Sets the last state's parameter `target` to a constant.
+  MacroBuilder& set(std::string target, ParameterValue value) {
+    last_state("set").wires.push_back({std::move(target), Wire::Source::constant, {}, {}, std::move(value)});
+    return *this;
+  }
+  /// Marks the last state final: when it ends, the machine ends (completed if it completed).
+  MacroBuilder& final() { last_state("final").final = true; return *this; }
+
+  /// A transition on the machine's start (completes with execute()/terminate()).
+  MacroBuilder& on_start() { return on(macro_start_state, "task-complete"); }
+  /// A transition on `message` from state `from` (completes with execute()/terminate()).
+  MacroBuilder& on(std::string from, std::string_view message) {
+    Transition t;
+    t.from = std::move(from);
+    t.message = MessagePattern::parse(message);
+    t.target.clear();
+    transitions_.push_back(std::move(t));
+    open_ = true;
+    return *this;
+  }
+  /// The last transition starts `state`.
+  MacroBuilder& execute(std::string state) { return act(true, std::move(state)); }
+  /// The last transition stops `state` (if it is running).
+  MacroBuilder& terminate(std::string state) { return act(false, std::move(state)); }
+  /// The last transition fires only when `expression` (muParser) is non-zero.
+  MacroBuilder& when(std::string expression) {
+    if (transitions_.empty()) throw ModelError("macro task '" + name_ + "': when() needs a transition before it");
+    transitions_.back().guard = std::move(expression);
+    return *this;
+  }
+
+  /// Checks everything and makes the machine. Throws ModelError naming the state, transition or
+  /// guard that is wrong and what to do about it.
+  std::shared_ptr<const MacroTask<R>> build() const {
+    const std::string where = "macro task '" + name_ + "'";
+    if (states_.empty()) throw ModelError(where + " has no states");
+    if (open_ && transitions_.back().target.empty())
+      throw ModelError(where + ": the last transition has no execute() or terminate()");
+    std::string chains = chains_;
+    if (!has_chains_) {
+      std::vector<std::string> words;
+      for (const auto& state : states_)
+        ChainTable::for_each_word(state.task->chains(), [&](std::string_view word) {
+          if (std::find(words.begin(), words.end(), word) == words.end()) words.emplace_back(word);
+        });
+      for (const auto& word : words) chains += (chains.empty() ? "" : " ") + word;
+    }
+    auto task = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(name_, chains, schema_));
+    for (const auto& c : pre_) task->require(c);
+    for (const auto& c : in_) task->maintain(c);
+    task->states_ = states_;
+    bool any_final = false;
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      const auto& state = states_[i];
+      if (state.name == macro_start_state) throw ModelError(where + ": 'start' names the machine's start; call the state otherwise");
+      for (std::size_t j = 0; j < i; ++j)
+        if (states_[j].name == state.name) throw ModelError(where + ": state '" + state.name + "' is declared twice");
+      any_final = any_final || state.final;
+      const auto& schema = state.task->schema();
+      for (const auto& wire : state.wires) {
+        const std::string at = where + ", state '" + state.name + "'";
+        if (!schema.find(wire.target))
+          throw ModelError(at + ": task '" + state.task->name() + "' has no parameter '" + wire.target + "'");
+        if (wire.source == Wire::Source::parameter && !schema_.find(wire.name))
+          throw ModelError(at + ": parameter '" + wire.target + "' is wired to '" + wire.name +
+                           "', which is not a parameter of the machine (declare it with parameter())");
+        if (wire.source == Wire::Source::output && !std::any_of(states_.begin(), states_.end(), [&](const auto& s) { return s.name == wire.state; }))
+          throw ModelError(at + ": parameter '" + wire.target + "' is wired to an output of '" + wire.state + "', which is not a state");
+      }
+      for (const auto& spec : schema.specs())
+        if (!spec.fallback && std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
+          throw ModelError(where + ", state '" + state.name + "': task '" + state.task->name() + "' needs parameter '" + spec.name +
+                           "'; wire it (wire(\"" + spec.name + "\", from_parameter(...)) or from_output(...)) or set() it");
+    }
+    if (!any_final) throw ModelError(where + " has no final state: mark the state that ends it with final()");
+    task->transitions_ = transitions_;
+    bool any_start = false;
+    for (auto& t : task->transitions_) {
+      const std::string at = where + ", transition on " + t.message.text() + " from '" + t.from + "'";
+      t.from_index = t.from == macro_start_state ? -1 : task->state_index(t.from);
+      if (t.from != macro_start_state && t.from_index < 0) throw ModelError(at + ": there is no state '" + t.from + "'");
+      t.target_index = task->state_index(t.target);
+      if (t.target_index < 0) throw ModelError(at + ": there is no state '" + t.target + "' to " + (t.execute ? "execute" : "terminate"));
+      any_start = any_start || (t.from_index < 0 && t.execute);
+    }
+    if (!any_start) throw ModelError(where + " never starts a state: add on_start().execute(...)");
+    // The guard variables, and a trial compile of every guard.
+    task->variable_names_ = {"t", "holding", "failures"};
+    for (const auto& spec : schema_.specs())
+      if (spec.type == ParameterType::floating || spec.type == ParameterType::integer || spec.type == ParameterType::boolean) {
+        task->variable_names_.push_back(detail::guard_name(spec.name));
+        task->parameter_variables_.push_back(spec.name);
+      }
+    for (const auto& [name, function] : user_variables_) {
+      if (!function) throw ModelError(where + ": variable '" + name + "' has no function");
+      if (std::find(task->variable_names_.begin(), task->variable_names_.end(), name) != task->variable_names_.end())
+        throw ModelError(where + ": variable '" + name + "' is defined twice");
+      task->variable_names_.push_back(name);
+    }
+    task->user_variables_ = user_variables_;
+    std::vector<double> trial(task->variable_names_.size(), 0.0);
+    for (const auto& t : task->transitions_)
+      if (!t.guard.empty())
+        detail::compile_guard(t.guard, task->variable_names_, trial, where + ", transition on " + t.message.text() + " from '" + t.from + "'");
+    return task;
+  }
+
+private:
+  MacroState<R>& last_state(const char* what) {
+    if (states_.empty()) throw ModelError("macro task '" + name_ + "': " + what + "() needs a state() before it");
+    return states_.back();
+  }
+  MacroBuilder& act(bool execute, std::string state) {
+    if (!open_) throw ModelError("macro task '" + name_ + "': execute()/terminate() needs on() or on_start() before it");
+    transitions_.back().execute = execute;
+    transitions_.back().target = std::move(state);
+    open_ = false;
+    return *this;
+  }
+
+  std::string name_;
+  std::string chains_;
+  bool has_chains_ = false;
+  ParameterSchema schema_;
+  std::vector<Condition<R>> pre_, in_;
+  std::vector<MacroState<R>> states_;
+  std::vector<Transition> transitions_;
+  std::vector<std::pair<std::string, MacroVariable<R>>> user_variables_;
+  bool open_ = false;
+};
+
+/// What a machine asks the manager to do, in order.
+struct MacroAction {
+  bool execute = true; ///< start (true) or terminate (false)
+  int state = -1;      ///< the state
+};
+
+/// How a machine stands.
+enum class MacroOutcome : std::uint8_t { running, completed, failed };
+
+/// One run of a macro task. The ExecutionManager drives it: it tells the run when its states
+/// start and end and what they say, and carries out the actions the run queues. Everything it
+/// does in the tick is allocation-free (queues are sized when the run is made).
+template <class R>
+class MacroRun final : public TaskRun<R> {
+public:
+  /// A run of `task` with bound `parameters`.
+  MacroRun(const MacroTask<R>& task, Parameters parameters)
+      : task_(&task), parameters_(std::move(parameters)), values_(task.variable_names().size(), 0.0),
+        active_(task.states().size(), 0), pending_(task.states().size(), 0), outputs_of_(task.states().size()) {
+    actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
+    guards_.resize(task.transitions().size());
+    for (std::size_t i = 0; i < task.transitions().size(); ++i) {
+      const auto& t = task.transitions()[i];
+      if (!t.guard.empty())
+        guards_[i] = detail::compile_guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
+    }
+    // Numeric parameters are constant for the run: fill them once.
+    const std::size_t first = 3;
+    const auto& names = task.parameter_variables_of();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const ParameterValue* value = parameters_.find(names[i]);
+      if (!value) continue;
+      if (const double* d = std::get_if<double>(value)) values_[first + i] = *d;
+      else if (const long* l = std::get_if<long>(value)) values_[first + i] = static_cast<double>(*l);
+      else if (const bool* b = std::get_if<bool>(value)) values_[first + i] = *b ? 1.0 : 0.0;
+    }
+  }
+
+  /// A macro task only runs under an ExecutionManager (run_task cannot run one).
+  StepResult start(TaskContext<R>&, Outbox&) override {
+    return StepResult::failed("macro task '" + task_->name() + "' runs under an ExecutionManager, not run_task");
+  }
+  /// The machine itself commands nothing; it ends through its states.
+  StepResult step(TaskContext<R>&, GuardedCommand<R>&, Outbox&) override { return StepResult::running(); }
+
+  /// The task.
+  const MacroTask<R>& task() const noexcept { return *task_; }
+  /// The machine's bound parameters.
+  const Parameters& parameters() const noexcept { return parameters_; }
+
+  /// Starts the machine: fires the start transitions. Allocation-free.
+  void begin(double time, const MacroView<R>& view) noexcept {
+    Message start;
+    start.kind = MessageKind::task_complete;
+    start.time = time;
+    fire(-1, start, view);
+    check_stuck();
+  }
+  /// A message from state `state` while it runs (planning-started, goal-achieved, user).
+  void on_message(int state, const Message& message, const MacroView<R>& view) noexcept { fire(state, message, view); }
+  /// State `state` has started.
+  void on_started(int state) noexcept {
+    active_[static_cast<std::size_t>(state)] = 1;
+    pending_[static_cast<std::size_t>(state)] = 0;
+  }
+  /// State `state` has ended (or could not start) with `message` (task-complete, task-failed or
+  /// force-quit). Fires transitions; an uncaught task-failed fails the machine; a final state
+  /// ends it; a machine with nothing left to do fails as stuck.
+  void on_ended(int state, const Message& message, const MacroView<R>& view) noexcept {
+    active_[static_cast<std::size_t>(state)] = 0;
+    pending_[static_cast<std::size_t>(state)] = 0;
+    if (message.kind == MessageKind::task_failed) ++failures_;  // guards see this one counted
+    const bool caught = fire(state, message, view);
+    if (outcome_ != MacroOutcome::running) return;
+    const auto& s = task_->states()[static_cast<std::size_t>(state)];
+    if (message.kind == MessageKind::task_failed && !caught) {
+      outcome_ = MacroOutcome::failed;
+      reason_.format("state '%s' failed and no transition catches it: %s", s.name.c_str(), message.detail.c_str());
+      return;
+    }
+    if (s.final) {
+      outcome_ = message.kind == MessageKind::task_complete ? MacroOutcome::completed : MacroOutcome::failed;
+      if (outcome_ == MacroOutcome::failed)
+        reason_.format("final state '%s' ended with %s", s.name.c_str(), message_name(message.kind));
+      return;
+    }
+    check_stuck();
+  }
+  /// Takes the next queued action; false when there is none.
+  bool next_action(MacroAction& action) noexcept {
+    if (action_first_ == action_size_) return false;
+    action = actions_[action_first_++ % actions_.size()];
+    return true;
+  }
+  /// True when state `state` is waiting to be started (by service()).
+  bool pending(int state) const noexcept { return pending_[static_cast<std::size_t>(state)] != 0; }
+  /// True when some state waits to be started.
+  bool any_pending() const noexcept { return std::any_of(pending_.begin(), pending_.end(), [](char p) { return p != 0; }); }
+  /// Marks `state` pending (the manager calls this for execute actions).
+  void mark_pending(int state) noexcept { pending_[static_cast<std::size_t>(state)] = 1; }
+  /// True when state `state` is running.
+  bool active(int state) const noexcept { return active_[static_cast<std::size_t>(state)] != 0; }
+  /// How the machine stands.
+  MacroOutcome outcome() const noexcept { return outcome_; }
+  /// Why it failed.
+  const FixedString<192>& reason() const noexcept { return reason_; }
+  /// Task-failed messages received from states so far.
+  int failures() const noexcept { return failures_; }
+  /// Actions dropped because the queue was full (a machine that loops on itself).
+  int dropped_actions() const noexcept { return dropped_; }
+
+  /// Records the outputs of a finished run of `state` (between ticks; allocates).
+  void record_outputs(int state, const Parameters& outputs) {
+    outputs_of_[static_cast<std::size_t>(state)] = outputs;
+    for (const auto& [name, value] : outputs.entries()) this->outputs_.set(name, value);
+  }
+  /// The parameters for starting `state`, from its wires (between ticks; allocates). Throws
+  /// ModelError when a wired output does not exist yet.
+  Parameters parameters_for(int state) const {
+    const auto& s = task_->states()[static_cast<std::size_t>(state)];
+    Parameters p;
+    for (const auto& wire : s.wires) {
+      switch (wire.source) {
+        case Wire::Source::constant: p.set(wire.target, wire.value); break;
+        case Wire::Source::parameter: {
+          const ParameterValue* value = parameters_.find(wire.name);
+          if (value) p.set(wire.target, *value);  // absent optional parameters leave the state's default
+          break;
+        }
+        case Wire::Source::output: {
+          const int from = task_->state_index(wire.state);
+          const ParameterValue* value = outputs_of_[static_cast<std::size_t>(from)].find(wire.name);
+          if (!value)
+            throw ModelError("state '" + s.name + "' needs output '" + wire.name + "' of state '" + wire.state +
+                             "', which has not produced it (has it finished?)");
+          p.set(wire.target, *value);
+          break;
+        }
+      }
+    }
+    return p;
+  }
+
+private:
+  // Fires every transition from `state` matching `message` whose guard holds; true if any matched.
+  bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
+    bool refreshed = false, caught = false;
+    const auto& transitions = task_->transitions();
+    for (std::size_t i = 0; i < transitions.size(); ++i) {
+      const auto& t = transitions[i];
+      if (t.from_index != state || !t.message.matches(message)) continue;
+      if (guards_[i]) {
+        if (!refreshed) { refresh(view); refreshed = true; }
+        double value = 0;
+        try {
+          value = guards_[i]->Eval();
+        } catch (...) {
+          value = 0;  // byte code does not throw on numbers; a guard that cannot be evaluated is false
+        }
+        if (value == 0) continue;
+      }
+      caught = true;
+      push({t.execute, t.target_index});
+      if (t.execute) pending_[static_cast<std::size_t>(t.target_index)] = 1;
+    }
+    return caught;
+  }
+  void refresh(const MacroView<R>& view) noexcept {
+    values_[0] = view.elapsed;
+    int holding = 0;
+    for (const auto& object : view.world.objects)
+      if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
+    values_[1] = holding;
+    values_[2] = failures_;
+    const std::size_t first = 3 + task_->parameter_variables_of().size();
+    MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
+    for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i) values_[first + i] = task_->user_variables_of()[i].second(with_failures);
+  }
+  void push(MacroAction action) noexcept {
+    if (action_size_ - action_first_ == actions_.size()) { ++dropped_; return; }
+    actions_[action_size_++ % actions_.size()] = action;
+  }
+  void check_stuck() noexcept {
+    if (outcome_ != MacroOutcome::running) return;
+    const bool busy = std::any_of(active_.begin(), active_.end(), [](char a) { return a != 0; }) || any_pending();
+    if (!busy) {
+      outcome_ = MacroOutcome::failed;
+      reason_.assign("no state is running and none is to start: the machine is stuck (no transition fired)");
+    }
+  }
+
+  const MacroTask<R>* task_;
+  Parameters parameters_;
+  std::vector<double> values_;  // guard variables; the parsers hold pointers into it: never resized
+  std::vector<std::unique_ptr<mu::Parser>> guards_;
+  std::vector<char> active_, pending_;
+  std::vector<Parameters> outputs_of_;
+  std::vector<MacroAction> actions_;
+  std::size_t action_first_ = 0, action_size_ = 0;
+  int dropped_ = 0;
+  int failures_ = 0;
+  MacroOutcome outcome_ = MacroOutcome::running;
+  FixedString<192> reason_;
+};
+
+template <class R>
+std::unique_ptr<TaskRun<R>> MacroTask<R>::instantiate(const RobotModel<R>&, const Parameters& parameters) const {
+  return std::make_unique<MacroRun<R>>(*this, parameters);
+}
+
+}  // namespace taskmatrix

@@ -1,0 +1,262 @@
+// The execution manager: admission all or nothing (with reasons naming the holder), abstract
+// chains resolved to the free limb, queueing with timeouts, the tick's endings (completion,
+// failure, inconditions, commands outside the grant, preempt, force-quit) and a randomized stress
+// test of its invariants.
+#include "rig.hpp"
+#include "scripted_task.hpp"
+
+#include <taskmatrix/condition/condition.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+using namespace taskmatrix;
+using test::params;
+using test::Rig;
+using test::scripted;
+
+TEMPLATE_TEST_CASE("admission grants all chains or none, and a refusal names the chain and its holder", "[exec][admission]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  Rig<TestType> rig;
+  auto& manager = rig.manager;
+  const auto& chains = test::model<TestType>().chains;
+  const std::string right = chains[rig.chain("rightarm")].name, left = chains[rig.chain("leftarm")].name;
+
+  const auto a = manager.request(scripted<TestType>("wave", "rightarm"), params({{"ticks", 0L}}));
+  REQUIRE(a);
+  CHECK(a.granted == ChainSet::of(rig.chain("rightarm")));
+  CHECK(manager.holder(rig.chain("rightarm")) == a.id);
+
+  SECTION("a conflicting request is refused, naming the chain and who holds it") {
+    const auto b = manager.request(scripted<TestType>("point", "rightarm base"));
+    CHECK_FALSE(b);
+    CHECK(b.status == TaskStatus::refused);
+    CHECK_THAT(b.reason, Catch::Contains(right) && Catch::Contains("task 'wave' (#" + std::to_string(a.id) + ")"));
+    // All or nothing: the base it could have had is still free.
+    CHECK_FALSE(manager.chains_in_use().contains(rig.chain("base")));
+    CHECK(manager.status(b.id) == TaskStatus::refused);
+  }
+  SECTION("abstract chains resolve to the free limb; a third single arm is refused, or queued until one frees") {
+    const auto b = manager.request(scripted<TestType>("reach", "singlearm"), params({{"ticks", 0L}}));
+    REQUIRE(b);
+    CHECK(b.granted == ChainSet::of(rig.chain("leftarm")));
+    const auto c = manager.request(scripted<TestType>("reach-too", "singlearm"));
+    CHECK_FALSE(c);
+    CHECK_THAT(c.reason, Catch::Contains("no free chain for 'singlearm'"));
+    const auto d = manager.request(scripted<TestType>("reach-later", "singlearm singlehand"), {}, RequestOptions{true, 10.0});
+    CHECK(d.status == TaskStatus::queued);
+    rig.run(5);
+    CHECK(manager.status(d.id) == TaskStatus::queued);
+    REQUIRE(manager.force_quit(a.id));
+    rig.run(2);
+    CHECK(manager.status(a.id) == TaskStatus::force_quit);
+    CHECK(manager.status(d.id) != TaskStatus::queued);
+    // It got the arm that freed, and the hand on the same side.
+    bool granted = false;
+    manager.log().for_each([&](const LogEntry& e) {
+      if (e.event == LogEvent::admitted && e.task == d.id)
+        granted = e.chains == (ChainSet::of(rig.chain("rightarm")) | ChainSet::of(rig.chain("righthand")));
+    });
+    CHECK(granted);
+  }
+  SECTION("two single-arm tasks get the two arms") {
+    manager.force_quit(a.id);
+    rig.run(1);
+    const auto b = manager.request(scripted<TestType>("one", "singlearm"), params({{"ticks", 0L}}));
+    const auto c = manager.request(scripted<TestType>("two", "singlearm"), params({{"ticks", 0L}}));
+    REQUIRE(b);
+    REQUIRE(c);
+    CHECK((b.granted | c.granted) == (ChainSet::of(rig.chain("rightarm")) | ChainSet::of(rig.chain("leftarm"))));
+    CHECK_FALSE(b.granted.intersects(c.granted));
+  }
+  SECTION("a queued request that waits past its timeout is given up") {
+    const auto b = manager.request(scripted<TestType>("patient", "rightarm"), {}, RequestOptions{true, 0.05});
+    CHECK(b.status == TaskStatus::queued);
+    rig.run(40);
+    CHECK(manager.status(b.id) == TaskStatus::timed_out);
+    CHECK(manager.queued() == 0);
+  }
+  SECTION("a precondition that is false refuses it, saying which") {
+    auto task = scripted<TestType>("careful", "base");
+    task->require(make_condition<TestType>("floor-is-dry", [](const ConditionContext<TestType>&) { return false; }));
+    const auto b = manager.request(task);
+    CHECK_FALSE(b);
+    CHECK_THAT(b.reason, Catch::Contains("precondition") && Catch::Contains("floor-is-dry"));
+  }
+  SECTION("bad parameters are refused, never queued") {
+    const auto b = manager.request(scripted<TestType>("typo", "base"), params({{"tickz", 3L}}), RequestOptions{true, 10});
+    CHECK(b.status == TaskStatus::refused);
+    CHECK_THAT(b.reason, Catch::Contains("no parameter 'tickz'"));
+    CHECK(manager.queued() == 0);
+  }
+}
+
+TEST_CASE("the tick ends runs for every reason and always releases their chains", "[exec][tick]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  auto& manager = rig.manager;
+  const ChainId head = rig.chain("head"), base = rig.chain("base");
+
+  SECTION("completion") {
+    const auto a = manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}, {"value", 2.0}}));
+    REQUIRE(a);
+    rig.run(4);
+    CHECK(manager.status(a.id) == TaskStatus::completed);
+    CHECK(manager.outputs(a.id).number("value") == 3.0);
+    CHECK(manager.chains_in_use().empty());
+  }
+  SECTION("its own failure") {
+    const auto a = manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}, {"fail", true}}));
+    rig.run(4);
+    CHECK(manager.status(a.id) == TaskStatus::failed);
+    CHECK(manager.reason(a.id) == "scripted failure");
+    CHECK(manager.chains_in_use().empty());
+  }
+  SECTION("an incondition that stops holding") {
+    bool fine = true;
+    auto task = scripted<R>("look", "head");
+    task->maintain(make_condition<R>("person-in-view", [&](const ConditionContext<R>&) { return fine; }));
+    const auto a = manager.request(task, params({{"ticks", 0L}}));
+    REQUIRE(a);
+    rig.run(5);
+    CHECK(manager.status(a.id) == TaskStatus::running);
+    fine = false;
+    rig.run(1);
+    CHECK(manager.status(a.id) == TaskStatus::failed);
+    CHECK_THAT(manager.reason(a.id), Catch::Contains("person-in-view"));
+    CHECK(manager.holder(head) == 0);
+  }
+  SECTION("a command outside its chains") {
+    const int arm_joint = test::model<R>().chains[rig.chain("rightarm")].joints[0];
+    const auto a = manager.request(scripted<R>("sneaky", "head"), params({{"ticks", 0L}, {"stray", static_cast<long>(arm_joint)}}));
+    rig.run(2);
+    CHECK(manager.status(a.id) == TaskStatus::failed);
+    CHECK_THAT(manager.reason(a.id), Catch::Contains("outside its granted chains") && Catch::Contains("r_shoulder_pitch"));
+    CHECK(manager.chains_in_use().empty());
+  }
+  SECTION("preempt and force-quit by id") {
+    const auto a = manager.request(scripted<R>("look", "head"), params({{"ticks", 0L}}));
+    const auto b = manager.request(scripted<R>("turn", "base"), params({{"ticks", 0L}}));
+    REQUIRE(a);
+    REQUIRE(b);
+    CHECK(manager.preempt(a.id));
+    CHECK(manager.force_quit(b.id));
+    rig.run(1);
+    CHECK(manager.status(a.id) == TaskStatus::preempted);
+    CHECK(manager.status(b.id) == TaskStatus::force_quit);
+    CHECK(manager.holder(head) == 0);
+    CHECK(manager.holder(base) == 0);
+    CHECK_FALSE(manager.force_quit(b.id));  // not running any more
+    CHECK_FALSE(manager.force_quit(12345));
+  }
+  // Whatever ended, the log has its admission (with the chains) and its ending.
+  std::map<TaskId, int> admitted, ended;
+  manager.log().for_each([&](const LogEntry& e) {
+    if (e.event == LogEvent::admitted) ++admitted[e.task];
+    if (e.event == LogEvent::ended) ++ended[e.task];
+  });
+  for (const auto& [id, n] : admitted) {
+    CHECK(n == 1);
+    CHECK(ended[id] <= 1);
+  }
+}
+
+TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never give a chain two holders", "[exec][stress]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  Rig<TestType> rig(0.002, ManagerOptions{64, 65536, 0.002});
+  auto& manager = rig.manager;
+  std::mt19937 rng(20261212);
+  // Requests over every specific chain, the abstract chains and mixtures of them.
+  std::vector<std::string> words;
+  for (const auto& chain : m.chains.chains()) words.push_back(chain.name);
+  for (const auto& abstract : m.chains.abstract_chains())
+    if (!abstract.candidates.empty()) words.push_back(abstract.name);
+  std::vector<std::shared_ptr<test::ScriptedTask<TestType>>> tasks;
+  for (int i = 0; i < 40; ++i) {
+    std::string chains;
+    const int terms = 1 + static_cast<int>(rng() % 3);
+    std::set<std::string> used;
+    for (int t = 0; t < terms; ++t) {
+      const auto& w = words[rng() % words.size()];
+      if (used.insert(w).second) chains += (chains.empty() ? "" : " ") + w;
+    }
+    tasks.push_back(scripted<TestType>("t" + std::to_string(i), chains));
+  }
+  std::vector<TaskId> ids;
+  std::size_t checks = 0;
+  for (int tick = 0; tick < 6000; ++tick) {
+    if (tick < 5000 && rng() % 3 == 0) {
+      const auto& task = tasks[rng() % tasks.size()];
+      const long ticks = static_cast<long>(1 + rng() % 200);
+      const bool fail = rng() % 7 == 0;
+      const bool queue = rng() % 2 == 0;
+      const auto a = manager.request(task, params({{"ticks", ticks}, {"fail", fail}}), RequestOptions{queue, 0.002 * static_cast<double>(rng() % 300)});
+      ids.push_back(a.id);
+    }
+    if (rng() % 40 == 0) {  // end a running one from outside
+      std::vector<TaskId> alive;
+      manager.for_each_running([&](TaskId id, const std::string&, ChainSet, TaskId) { alive.push_back(id); });
+      if (!alive.empty()) {
+        const TaskId victim = alive[rng() % alive.size()];
+        REQUIRE((rng() % 2 ? manager.force_quit(victim) : manager.preempt(victim)));
+      }
+    }
+    rig.cycle();
+    // After every tick: no chain (or joint) has two holders, and the holders are the runs.
+    std::vector<std::pair<TaskId, ChainSet>> running;
+    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId) { running.emplace_back(id, granted); });
+    ChainSet all;
+    for (std::size_t i = 0; i < running.size(); ++i) {
+      for (std::size_t j = i + 1; j < running.size(); ++j) {
+        ChainSet conflicts;
+        running[i].second.for_each([&](ChainId c) { conflicts |= m.chains[c].conflicts; });
+        REQUIRE_FALSE(conflicts.intersects(running[j].second));
+        ++checks;
+      }
+      all |= running[i].second;
+      running[i].second.for_each([&](ChainId c) { REQUIRE(manager.holder(c) == running[i].first); });
+    }
+    REQUIRE(all == manager.chains_in_use());
+  }
+  // Then everything drains: nothing waits forever, every run ended and released its chains.
+  REQUIRE(rig.run_until([&] { return manager.idle(); }, 2000));
+  CHECK(manager.chains_in_use().empty());
+  std::map<TaskStatus, int> outcomes;
+  for (TaskId id : ids) {
+    const TaskStatus status = manager.status(id);
+    CHECK(ended(status));
+    ++outcomes[status];
+  }
+  INFO("pairs checked " << checks << "; completed " << outcomes[TaskStatus::completed] << ", failed " << outcomes[TaskStatus::failed]
+                          << ", refused " << outcomes[TaskStatus::refused] << ", timed out " << outcomes[TaskStatus::timed_out]
+                          << ", force-quit " << outcomes[TaskStatus::force_quit] << ", preempted " << outcomes[TaskStatus::preempted]);
+  CHECK(outcomes[TaskStatus::completed] > 100);
+  CHECK(outcomes[TaskStatus::failed] > 10);
+  CHECK(outcomes[TaskStatus::refused] > 10);
+  CHECK(outcomes[TaskStatus::timed_out] > 0);
+  CHECK(outcomes[TaskStatus::force_quit] + outcomes[TaskStatus::preempted] > 10);
+  // And the log agrees: every admitted run ended exactly once.
+  std::map<TaskId, int> admitted, ended_entries;
+  manager.log().for_each([&](const LogEntry& e) {
+    if (e.event == LogEvent::admitted) ++admitted[e.task];
+    if (e.event == LogEvent::ended) ++ended_entries[e.task];
+  });
+  if (manager.log().overwritten() == 0)
+    for (const auto& [id, n] : admitted) CHECK(ended_entries[id] == n);
+}
+
+TEST_CASE("requests posted from another thread are admitted by service()", "[exec][post]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  TaskId id = 0;
+  std::thread interface([&] { id = rig.manager.post(scripted<R>("nod", "head"), params({{"ticks", 3L}})); });
+  interface.join();
+  CHECK(rig.manager.status(id) == TaskStatus::unknown);  // not yet seen
+  rig.run(5);
+  CHECK(rig.manager.status(id) == TaskStatus::completed);
+}

@@ -1,0 +1,51 @@
+#pragma once
+// A simulator, a world and an execution manager, stepped together: service, tick, simulate.
+
+#include "../test_robots.hpp"
+
+#include <taskmatrix/exec/execution_manager.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
+
+namespace taskmatrix::test {
+
+template <class R>
+struct Rig {
+  explicit Rig(double step = 0.002, ManagerOptions options = {})
+      : sim(model<R>(), step, rest_state()), manager(model<R>(), sim.state(), world, with_period(options, step)), command(sim.hold()) {}
+
+  static RobotState<R> rest_state() {
+    RobotState<R> state(model<R>());
+    state.position = posture_vector<R>("rest.xml");
+    return state;
+  }
+  static ManagerOptions with_period(ManagerOptions options, double step) {
+    options.period = step;
+    return options;
+  }
+  // One control period.
+  void cycle() {
+    manager.service();
+    manager.tick(sim.time(), command);
+    sim.step(command);
+  }
+  void run(int periods) {
+    for (int i = 0; i < periods; ++i) cycle();
+  }
+  // Cycles until `done()` or `limit` periods; true when done.
+  template <class F>
+  bool run_until(F&& done, int limit = 100000) {
+    for (int i = 0; i < limit; ++i) {
+      if (done()) return true;
+      cycle();
+    }
+    return done();
+  }
+  ChainId chain(const char* name) const { return model<R>().chains.at(name); }
+
+  WorldState world;
+  KinematicSimulator<R> sim;
+  ExecutionManager<R> manager;
+  SimulatorCommand<R> command;
+};
+
+}  // namespace taskmatrix::test
