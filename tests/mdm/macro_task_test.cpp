@@ -97,6 +97,24 @@ TEST_CASE("guards read the world and the machine's parameters", "[mdm][guard]") 
   }
 }
 
+TEST_CASE("guards read whether a state runs and how often it completed", "[mdm][guard]") {
+  Rig<R> rig;
+  // `again` runs three times, then `last` ends the machine.
+  auto machine = MacroBuilder<R>("loop")
+                     .state("again", scripted<R>("again", "head")).set("ticks", 2L)
+                     .state("last", scripted<R>("last", "head")).final()
+                     .on_start().execute("again")
+                     .on("again", "task-complete").execute("again").when("again_done < 3 && not(again_active)")
+                     .on("again", "task-complete").execute("last").when("again_done == 3")
+                     .build();
+  const auto a = rig.manager.request(machine);
+  rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 100);
+  CHECK(rig.manager.status(a.id) == TaskStatus::completed);
+  int runs = 0;
+  rig.manager.log().for_each([&](const LogEntry& e) { runs += e.event == LogEvent::ended && e.name == "loop/again" ? 1 : 0; });
+  CHECK(runs == 3);
+}
+
 TEST_CASE("parameters are wired from the machine and from finished states' outputs", "[mdm][wiring]") {
   Rig<R> rig;
   auto machine = MacroBuilder<R>("chain")

@@ -130,8 +130,11 @@ public:
       if (states_[i].name == name) return static_cast<int>(i);
     return -1;
   }
-  /// The names guards may use, in the order of the variable table: `t`, `holding`, `failures`,
-  /// the numeric parameters (dashes written as underscores), then the C++ variables.
+  /// The names guards may use, in the order of the variable table: `t` (s since the machine
+  /// started), `holding` (objects held by the machine's hands), `failures` (task-failed messages
+  /// from its states so far), the numeric parameters, `<state>_active` (1 while the state runs)
+  /// and `<state>_done` (how often it completed) for each state, then the C++ variables. Dashes
+  /// in names are written as underscores (`get-ready` is `get_ready_done`).
   const std::vector<std::string>& variable_names() const noexcept { return variable_names_; }
   /// The numeric parameters guards read, by parameter name, in table order.
   const std::vector<std::string>& parameter_variables_of() const noexcept { return parameter_variables_; }
@@ -316,6 +319,10 @@ public:
         task->variable_names_.push_back(detail::guard_name(spec.name));
         task->parameter_variables_.push_back(spec.name);
       }
+    for (const auto& state : states_) {
+      task->variable_names_.push_back(detail::guard_name(state.name) + "_active");
+      task->variable_names_.push_back(detail::guard_name(state.name) + "_done");
+    }
     for (const auto& [name, function] : user_variables_) {
       if (!function) throw ModelError(where + ": variable '" + name + "' has no function");
       if (std::find(task->variable_names_.begin(), task->variable_names_.end(), name) != task->variable_names_.end())
@@ -372,7 +379,8 @@ public:
   /// A run of `task` with bound `parameters`.
   MacroRun(const MacroTask<R>& task, Parameters parameters)
       : task_(&task), parameters_(std::move(parameters)), values_(task.variable_names().size(), 0.0),
-        active_(task.states().size(), 0), pending_(task.states().size(), 0), outputs_of_(task.states().size()) {
+        active_(task.states().size(), 0), pending_(task.states().size(), 0), completed_(task.states().size(), 0),
+        outputs_of_(task.states().size()) {
     actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
@@ -426,6 +434,7 @@ public:
     active_[static_cast<std::size_t>(state)] = 0;
     pending_[static_cast<std::size_t>(state)] = 0;
     if (message.kind == MessageKind::task_failed) ++failures_;  // guards see this one counted
+    if (message.kind == MessageKind::task_complete) ++completed_[static_cast<std::size_t>(state)];
     const bool caught = fire(state, message, view);
     if (outcome_ != MacroOutcome::running) return;
     const auto& s = task_->states()[static_cast<std::size_t>(state)];
@@ -528,7 +537,11 @@ private:
       if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
     values_[1] = holding;
     values_[2] = failures_;
-    const std::size_t first = 3 + task_->parameter_variables_of().size();
+    std::size_t first = 3 + task_->parameter_variables_of().size();
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      values_[first++] = active_[k] != 0 ? 1.0 : 0.0;
+      values_[first++] = completed_[k];
+    }
     MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
     for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i) values_[first + i] = task_->user_variables_of()[i].second(with_failures);
   }
@@ -550,6 +563,7 @@ private:
   std::vector<double> values_;  // guard variables; the parsers hold pointers into it: never resized
   std::vector<std::unique_ptr<mu::Parser>> guards_;
   std::vector<char> active_, pending_;
+  std::vector<int> completed_;
   std::vector<Parameters> outputs_of_;
   std::vector<MacroAction> actions_;
   std::size_t action_first_ = 0, action_size_ = 0;
