@@ -81,3 +81,4 @@ target_compile_definitions(test_plugin PRIVATE
 taskmatrix_test(test_exec exec/execution_manager_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_mdm mdm/macro_task_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_timeline exec/timeline_test.cpp LINK TaskMatrix::exec)

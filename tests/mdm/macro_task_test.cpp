@@ -261,6 +261,10 @@ TEST_CASE("the builder refuses machines that cannot work, saying what to do", "[
              Catch::Contains("not a parameter of the machine"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).state("a", nod).final().on_start().execute("a").build(); }),
              Catch::Contains("declared twice"));
+  // Any state name works with guards: its variables are spelt with underscores.
+  CHECK(MacroBuilder<R>("m").state("say \"hi\" 2", nod).final().on_start().execute("say \"hi\" 2").when("say__hi__2_done == 0").build());
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a-b", nod).state("a_b", nod).final().on_start().execute("a-b").build(); }),
+             Catch::Contains("guard variable 'a_b_active' stands for two things"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on("a", "task-complete").build(); }),
              Catch::Contains("no execute() or terminate()"));
   // A macro task cannot be run without the manager.

@@ -28,6 +28,7 @@
 #include <muParser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <functional>
 #include <memory>
 #include <string>
@@ -158,9 +159,12 @@ private:
 };
 
 namespace detail {
-// A muParser name for a parameter: dashes become underscores.
+// A muParser name for a parameter or state: every character muParser does not take in a name
+// (dashes, spaces, quotes...) becomes an underscore, and a leading digit gets one in front.
 inline std::string guard_name(std::string name) {
-  std::replace(name.begin(), name.end(), '-', '_');
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front()))) name.insert(name.begin(), '_');
   return name;
 }
 inline double guard_not(double x) { return x == 0 ? 1.0 : 0.0; }
@@ -325,10 +329,15 @@ public:
     }
     for (const auto& [name, function] : user_variables_) {
       if (!function) throw ModelError(where + ": variable '" + name + "' has no function");
-      if (std::find(task->variable_names_.begin(), task->variable_names_.end(), name) != task->variable_names_.end())
-        throw ModelError(where + ": variable '" + name + "' is defined twice");
+      if (detail::guard_name(name) != name)
+        throw ModelError(where + ": variable '" + name + "' must be a name of letters, digits and underscores");
       task->variable_names_.push_back(name);
     }
+    for (std::size_t i = 0; i < task->variable_names_.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (task->variable_names_[i] == task->variable_names_[j])
+          throw ModelError(where + ": guard variable '" + task->variable_names_[i] +
+                           "' stands for two things (a parameter, a state or a variable): rename one");
     task->user_variables_ = user_variables_;
     std::vector<double> trial(task->variable_names_.size(), 0.0);
     for (const auto& t : task->transitions_)

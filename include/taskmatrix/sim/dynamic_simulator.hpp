@@ -37,9 +37,13 @@ private:
 };
 }  // namespace detail
 
-/// Simulates robot `R` dynamically. Joint limits are stiff stops. The planar base is locked in
-/// place (the paper ignores balance as well: the legs do not hold the robot up); base velocity
-/// commands are not followed here, the kinematic simulator follows them.
+/// Simulates robot `R` dynamically. Joint limits are stiff stops. The planar base is not part of
+/// the multibody system: it is locked there (the paper ignores balance as well: the legs do not
+/// hold the robot up) and moves kinematically by its velocity commands, as a walking or wheeled
+/// base controller would, with the same integration as the kinematic simulator. Its motion is
+/// planar and turns only about the vertical, so gravity acts on the joints as it would; what is
+/// neglected is the inertial push of base accelerations on the arms (at most 0.5 m/s and 1 rad/s
+/// on the project's robots).
 template <class R>
 class DynamicSimulator {
 public:
@@ -67,7 +71,7 @@ public:
   DynamicSimulator(const DynamicSimulator&) = delete;  // Simbody's force refers to this object's torques
   DynamicSimulator& operator=(const DynamicSimulator&) = delete;
 
-  /// A command that holds the current position.
+  /// A command that holds the current position (and the base still).
   SimulatorCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
 
   /// Computes the torques for `command` from the measured state, holds them for one control period
@@ -95,6 +99,7 @@ public:
     integrator_->updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
     time_ += step_;
     integrator_->stepTo(time_);
+    integrate_base(m.base, command.base_velocity, step_, state_.base, state_.base_velocity);
     const SimTK::State& s = integrator_->getState();
     plant_->system().realize(s, SimTK::Stage::Acceleration);
     for (int i = 0; i < m.dof(); ++i) {

@@ -31,6 +31,30 @@ struct SimulatorCommand {
   }
 };
 
+/// Moves a planar base by `command` (body frame) for `dt` seconds: the speed is capped at the
+/// base's limits and the constant twist integrated exactly (a circular arc). Both simulators use it.
+inline void integrate_base(const BaseSpec& base, const BaseVelocity& command, double dt, BasePose& pose, BaseVelocity& velocity) {
+  const double speed = std::hypot(command.forward, command.left);
+  const double scale = speed > base.max_linear_velocity && speed > 0 ? base.max_linear_velocity / speed : 1.0;
+  BaseVelocity v{command.forward * scale, command.left * scale,
+                 std::clamp(command.turn, -base.max_angular_velocity, base.max_angular_velocity)};
+  const double yaw = pose.yaw;
+  const double dtheta = v.turn * dt;
+  double dx_body, dy_body;
+  if (std::abs(dtheta) < 1e-12) {
+    dx_body = v.forward * dt;
+    dy_body = v.left * dt;
+  } else {
+    const double s = std::sin(dtheta) / v.turn, c = (1 - std::cos(dtheta)) / v.turn;
+    dx_body = v.forward * s - v.left * c;
+    dy_body = v.forward * c + v.left * s;
+  }
+  pose.x += std::cos(yaw) * dx_body - std::sin(yaw) * dy_body;
+  pose.y += std::sin(yaw) * dx_body + std::cos(yaw) * dy_body;
+  pose.yaw = std::remainder(yaw + dtheta, 2 * M_PI);
+  velocity = v;
+}
+
 /// A kinematic simulator of one robot. Each joint follows its set-point's velocity feed-forward
 /// and closes the remaining error as fast as its velocity and acceleration limits allow, stopping
 /// on a held set-point without overshoot; positions never leave the limits. No allocation in step().
@@ -101,29 +125,7 @@ public:
   const RobotModel<R>& model() const noexcept { return *model_; }
 
 private:
-  void step_base(const BaseVelocity& command) {
-    const auto& base = model_->base;
-    const double speed = std::hypot(command.forward, command.left);
-    const double scale = speed > base.max_linear_velocity && speed > 0 ? base.max_linear_velocity / speed : 1.0;
-    BaseVelocity v{command.forward * scale, command.left * scale,
-                   std::clamp(command.turn, -base.max_angular_velocity, base.max_angular_velocity)};
-    // Exact integration of a constant body-frame twist over the step (a circular arc).
-    const double yaw = state_.base.yaw;
-    const double dtheta = v.turn * step_;
-    double dx_body, dy_body;
-    if (std::abs(dtheta) < 1e-12) {
-      dx_body = v.forward * step_;
-      dy_body = v.left * step_;
-    } else {
-      const double s = std::sin(dtheta) / v.turn, c = (1 - std::cos(dtheta)) / v.turn;
-      dx_body = v.forward * s - v.left * c;
-      dy_body = v.forward * c + v.left * s;
-    }
-    state_.base.x += std::cos(yaw) * dx_body - std::sin(yaw) * dy_body;
-    state_.base.y += std::sin(yaw) * dx_body + std::cos(yaw) * dy_body;
-    state_.base.yaw = std::remainder(yaw + dtheta, 2 * M_PI);
-    state_.base_velocity = v;
-  }
+  void step_base(const BaseVelocity& command) { integrate_base(model_->base, command, step_, state_.base, state_.base_velocity); }
 
   const RobotModel<R>* model_;
   double step_;
