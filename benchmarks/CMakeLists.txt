@@ -20,3 +20,11 @@ taskmatrix_benchmark(bench_kinematics skill/kinematics_benchmark.cpp LINK ${oroc
 target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 taskmatrix_benchmark(bench_self_collision fcl/self_collision_benchmark.cpp LINK TaskMatrix::fcl)
 taskmatrix_benchmark(bench_planning ompl/planning_benchmark.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
+
+# Message dispatch in a macro task against Boost.MSM and Boost.Statechart (header-only), and the
+# execution manager's tick.
+find_package(Boost 1.66 REQUIRED)
+taskmatrix_benchmark(bench_mdm_dispatch mdm/dispatch.cpp LINK TaskMatrix::exec Boost::headers)
+# Quiets the notes of deprecated headers Boost.MSM still includes (boost/bind.hpp and others).
+target_compile_definitions(bench_mdm_dispatch PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS BOOST_ALLOW_DEPRECATED_HEADERS)
+taskmatrix_benchmark(bench_manager_tick exec/manager_tick.cpp LINK TaskMatrix::exec)

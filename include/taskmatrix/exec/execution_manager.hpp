@@ -71,7 +71,7 @@ public:
   /// hold the state of the current tick) and the shared `world`.
   ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world, ManagerOptions options = {})
       : model_(&model), robot_(&robot), world_(&world), options_(options), slots_(options.capacity == 0 ? 1 : options.capacity),
-        log_(options.log_capacity) {
+        live_(slots_.size(), -1), log_(options.log_capacity) {
     owner_.fill(-1);
   }
   ExecutionManager(const ExecutionManager&) = delete;
@@ -114,6 +114,7 @@ public:
     }
     admit_queued();
     reap();
+    compact_live();
   }
 
   /// One control period at time `time`: steps every running task into `command` (pass the same
@@ -125,7 +126,9 @@ public:
     command.velocity.setZero();
     command.acceleration.setZero();
     command.base_velocity = BaseVelocity{};
-    for (std::size_t i = 0; i < slots_.size(); ++i) {
+    // The running runs only (in admission order), not every slot: the tick costs what runs.
+    for (std::size_t k = 0; k < live_count_; ++k) {
+      const auto i = static_cast<std::size_t>(live_[k]);
       Slot& slot = slots_[i];
       if (slot.phase != Phase::running) continue;
       const int request = slot.stop_request;
@@ -153,6 +156,7 @@ public:
       }
       finish(static_cast<int>(i), result);
     }
+    compact_live();
   }
 
   /// Ends run `id` as preempted at the next tick; false when it is not running. Lock-free.
@@ -370,6 +374,14 @@ private:
     }
   }
 
+  // Drops the runs that ended from the live list (order kept). Allocation-free.
+  void compact_live() noexcept {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < live_count_; ++k)
+      if (slots_[static_cast<std::size_t>(live_[k])].phase == Phase::running) live_[kept++] = live_[k];
+    live_count_ = kept;
+  }
+
   // Ends a still-running slot whose start, step or service returned completed or failed.
   void finish(int index, const StepResult& result) noexcept {
     if (slots_[static_cast<std::size_t>(index)].phase != Phase::running) return;
@@ -491,6 +503,7 @@ private:
       return refuse("task '" + task.name() + "' could not be prepared: " + error.what());
     }
     // Granted: take the chains, then start.
+    compact_live();  // the free slot may still be listed from its last run
     Slot& slot = slots_[static_cast<std::size_t>(index)];
     slot = Slot{};
     slot.id = pending.id;
@@ -506,6 +519,7 @@ private:
     slot.state = state;
     slot.started = now_;
     slot.name.assign(name);
+    live_[live_count_++] = index;  // a free slot existed, so the live list has room
     if (parent < 0) in_use_ |= resolution.granted;
     else slots_[static_cast<std::size_t>(parent)].children_held |= resolution.granted;
     resolution.granted.for_each([&](ChainId c) { owner_[c] = index; });
@@ -655,6 +669,8 @@ private:
         Admission admission;
         if (problem.empty()) admission = try_admit(pending, static_cast<int>(i), static_cast<int>(k));
         else admission.reason = problem;
+        // A precondition still settling: the state waits (its wait, from when it was executed).
+        if (!admission && queueable_ && now_ - machine.macro->pending_since(static_cast<int>(k)) < states[k].wait) continue;
         if (!admission && machine.phase == Phase::running) {
           log_entry(LogEvent::refused, pending.id, machine.id, machine.name.str() + "/" + states[k].name).detail.assign(admission.reason);
           remember(pending.id, TaskStatus::refused, admission.reason);
@@ -695,6 +711,8 @@ private:
   WorldState* world_;
   ManagerOptions options_;
   std::vector<Slot> slots_;
+  std::vector<int> live_;        // indices of the running slots, admission order, first live_count_
+  std::size_t live_count_ = 0;
   ExecutionLog log_;
   std::array<int, max_chains> owner_{};
   ChainSet in_use_;

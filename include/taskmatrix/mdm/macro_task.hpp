@@ -98,6 +98,7 @@ struct MacroState {
   std::shared_ptr<const Task<R>> task;    ///< the task program (a primitive task or a macro task)
   std::vector<Wire> wires;                ///< its parameters
   bool final = false;                     ///< ending it ends the machine
+  double wait = 1.0;                      ///< s it may wait to be admitted (a precondition settling)
 };
 
 /// What a guard can read, besides the machine's numeric parameters: the machine's world view.
@@ -125,6 +126,9 @@ public:
   const std::vector<MacroState<R>>& states() const noexcept { return states_; }
   /// The transitions, in the order declared (the order they fire in on one message).
   const std::vector<Transition>& transitions() const noexcept { return transitions_; }
+  /// The indices of the transitions from state `state` (-1: the start), in declared order: a
+  /// message looks only at these.
+  const std::vector<int>& transitions_from(int state) const noexcept { return by_source_[static_cast<std::size_t>(state + 1)]; }
   /// The index of state `name`, or -1.
   int state_index(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < states_.size(); ++i)
@@ -152,6 +156,7 @@ private:
 
   std::vector<MacroState<R>> states_;
   std::vector<Transition> transitions_;
+  std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
   // Guard variables: built-in (t, holding, failures), the numeric parameters, user variables.
   std::vector<std::string> variable_names_;
   std::vector<std::string> parameter_variables_;  // parameter name for each parameter variable
@@ -217,7 +222,7 @@ public:
   /// A state called `name` running `task`. Following wire()/set()/final() calls apply to it.
   MacroBuilder& state(std::string name, std::shared_ptr<const Task<R>> task) {
     if (!task) throw ModelError("macro task '" + name_ + "': state '" + name + "' has no task");
-    states_.push_back({std::move(name), std::move(task), {}, false});
+    states_.push_back({std::move(name), std::move(task), {}, false, 1.0});
     return *this;
   }
   /// Wires the last state's parameter `target` to the machine's parameter.
@@ -237,6 +242,14 @@ public:
   }
   /// Marks the last state final: when it ends, the machine ends (completed if it completed).
   MacroBuilder& final() { last_state("final").final = true; return *this; }
+  /// How long the last state may wait to be admitted once a transition executes it (default 1 s):
+  /// a precondition that holds only once the robot has settled (a posture's at-rest check). After
+  /// that, not starting is a task-failed of the state.
+  MacroBuilder& wait(double seconds) {
+    if (!(seconds >= 0)) throw ModelError("macro task '" + name_ + "': wait() needs a time of 0 s or more");
+    last_state("wait").wait = seconds;
+    return *this;
+  }
 
   /// A transition on the machine's start (completes with execute()/terminate()).
   MacroBuilder& on_start() { return on(macro_start_state, "task-complete"); }
@@ -316,6 +329,9 @@ public:
       any_start = any_start || (t.from_index < 0 && t.execute);
     }
     if (!any_start) throw ModelError(where + " never starts a state: add on_start().execute(...)");
+    task->by_source_.resize(states_.size() + 1);
+    for (std::size_t i = 0; i < task->transitions_.size(); ++i)
+      task->by_source_[static_cast<std::size_t>(task->transitions_[i].from_index + 1)].push_back(static_cast<int>(i));
     // The guard variables, and a trial compile of every guard.
     task->variable_names_ = {"t", "holding", "failures"};
     for (const auto& spec : schema_.specs())
@@ -389,6 +405,7 @@ public:
   MacroRun(const MacroTask<R>& task, Parameters parameters)
       : task_(&task), parameters_(std::move(parameters)), values_(task.variable_names().size(), 0.0),
         active_(task.states().size(), 0), pending_(task.states().size(), 0), completed_(task.states().size(), 0),
+        pending_since_(task.states().size(), 0.0),
         outputs_of_(task.states().size()) {
     actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
     guards_.resize(task.transitions().size());
@@ -433,15 +450,15 @@ public:
   void on_message(int state, const Message& message, const MacroView<R>& view) noexcept { fire(state, message, view); }
   /// State `state` has started.
   void on_started(int state) noexcept {
-    active_[static_cast<std::size_t>(state)] = 1;
-    pending_[static_cast<std::size_t>(state)] = 0;
+    set_active(state, true);
+    set_pending(state, false);
   }
   /// State `state` has ended (or could not start) with `message` (task-complete, task-failed or
   /// force-quit). Fires transitions; an uncaught task-failed fails the machine; a final state
   /// ends it; a machine with nothing left to do fails as stuck.
   void on_ended(int state, const Message& message, const MacroView<R>& view) noexcept {
-    active_[static_cast<std::size_t>(state)] = 0;
-    pending_[static_cast<std::size_t>(state)] = 0;
+    set_active(state, false);
+    set_pending(state, false);
     if (message.kind == MessageKind::task_failed) ++failures_;  // guards see this one counted
     if (message.kind == MessageKind::task_complete) ++completed_[static_cast<std::size_t>(state)];
     const bool caught = fire(state, message, view);
@@ -468,10 +485,12 @@ public:
   }
   /// True when state `state` is waiting to be started (by service()).
   bool pending(int state) const noexcept { return pending_[static_cast<std::size_t>(state)] != 0; }
+  /// When state `state` was last executed by a transition (for its wait).
+  double pending_since(int state) const noexcept { return pending_since_[static_cast<std::size_t>(state)]; }
   /// True when some state waits to be started.
-  bool any_pending() const noexcept { return std::any_of(pending_.begin(), pending_.end(), [](char p) { return p != 0; }); }
+  bool any_pending() const noexcept { return pending_count_ > 0; }
   /// Marks `state` pending (the manager calls this for execute actions).
-  void mark_pending(int state) noexcept { pending_[static_cast<std::size_t>(state)] = 1; }
+  void mark_pending(int state) noexcept { set_pending(state, true); }
   /// True when state `state` is running.
   bool active(int state) const noexcept { return active_[static_cast<std::size_t>(state)] != 0; }
   /// How the machine stands.
@@ -520,9 +539,10 @@ private:
   bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
     bool refreshed = false, caught = false;
     const auto& transitions = task_->transitions();
-    for (std::size_t i = 0; i < transitions.size(); ++i) {
+    for (const int index : task_->transitions_from(state)) {
+      const auto i = static_cast<std::size_t>(index);
       const auto& t = transitions[i];
-      if (t.from_index != state || !t.message.matches(message)) continue;
+      if (!t.message.matches(message)) continue;
       if (guards_[i]) {
         if (!refreshed) { refresh(view); refreshed = true; }
         double value = 0;
@@ -535,7 +555,10 @@ private:
       }
       caught = true;
       push({t.execute, t.target_index});
-      if (t.execute) pending_[static_cast<std::size_t>(t.target_index)] = 1;
+      if (t.execute && !pending_[static_cast<std::size_t>(t.target_index)]) {
+        set_pending(t.target_index, true);
+        pending_since_[static_cast<std::size_t>(t.target_index)] = message.time;
+      }
     }
     return caught;
   }
@@ -558,9 +581,19 @@ private:
     if (action_size_ - action_first_ == actions_.size()) { ++dropped_; return; }
     actions_[action_size_++ % actions_.size()] = action;
   }
+  void set_active(int state, bool on) noexcept {
+    char& flag = active_[static_cast<std::size_t>(state)];
+    active_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
+    flag = on ? 1 : 0;
+  }
+  void set_pending(int state, bool on) noexcept {
+    char& flag = pending_[static_cast<std::size_t>(state)];
+    pending_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
+    flag = on ? 1 : 0;
+  }
   void check_stuck() noexcept {
     if (outcome_ != MacroOutcome::running) return;
-    const bool busy = std::any_of(active_.begin(), active_.end(), [](char a) { return a != 0; }) || any_pending();
+    const bool busy = active_count_ > 0 || pending_count_ > 0;
     if (!busy) {
       outcome_ = MacroOutcome::failed;
       reason_.assign("no state is running and none is to start: the machine is stuck (no transition fired)");
@@ -572,7 +605,9 @@ private:
   std::vector<double> values_;  // guard variables; the parsers hold pointers into it: never resized
   std::vector<std::unique_ptr<mu::Parser>> guards_;
   std::vector<char> active_, pending_;
+  int active_count_ = 0, pending_count_ = 0;
   std::vector<int> completed_;
+  std::vector<double> pending_since_;
   std::vector<Parameters> outputs_of_;
   std::vector<MacroAction> actions_;
   std::size_t action_first_ = 0, action_size_ = 0;
