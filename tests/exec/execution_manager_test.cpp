@@ -7,6 +7,8 @@
 
 #include <taskmatrix/condition/condition.hpp>
 
+#include <taskmatrix/mdm/macro_task.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <map>
@@ -187,10 +189,31 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     }
     tasks.push_back(scripted<TestType>("t" + std::to_string(i), chains));
   }
+  // And macro tasks on two specific chains: two states at once, a third after the first,
+  // failures caught or not.
+  std::vector<std::shared_ptr<const Task<TestType>>> machines;
+  for (int i = 0; i < 12; ++i) {
+    const auto& chains = m.chains.chains();
+    const std::string one = chains[rng() % chains.size()].name;
+    std::string two = one;
+    while (two == one) two = chains[rng() % chains.size()].name;
+    const long ta = static_cast<long>(1 + rng() % 100), tb = static_cast<long>(1 + rng() % 100);
+    machines.push_back(MacroBuilder<TestType>("m" + std::to_string(i))
+                           .state("a", scripted<TestType>("a", one)).set("ticks", ta).set("fail", rng() % 4 == 0)
+                           .state("b", scripted<TestType>("b", two)).set("ticks", tb)
+                           .state("c", scripted<TestType>("c", one)).set("ticks", 20L).final()
+                           .on_start().execute("a")
+                           .on_start().execute("b")
+                           .on("a", "task-complete").execute("c")
+                           .on("a", "task-failed").execute("c").when(rng() % 2 ? "1" : "0")
+                           .build());
+  }
   std::vector<TaskId> ids;
   std::size_t checks = 0;
   for (int tick = 0; tick < 6000; ++tick) {
-    if (tick < 5000 && rng() % 3 == 0) {
+    if (tick < 5000 && rng() % 9 == 0) {
+      ids.push_back(manager.request(machines[rng() % machines.size()], {}, RequestOptions{rng() % 2 == 0, 0.2}).id);
+    } else if (tick < 5000 && rng() % 3 == 0) {
       const auto& task = tasks[rng() % tasks.size()];
       const long ticks = static_cast<long>(1 + rng() % 200);
       const bool fail = rng() % 7 == 0;
@@ -207,19 +230,41 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
       }
     }
     rig.cycle();
-    // After every tick: no chain (or joint) has two holders, and the holders are the runs.
-    std::vector<std::pair<TaskId, ChainSet>> running;
-    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId) { running.emplace_back(id, granted); });
+    // After every tick: no chain (or joint) has two holders, unless one is the macro task the
+    // other runs in; a state holds only chains of its machine; the innermost holder is the owner.
+    struct Run { TaskId id; ChainSet granted; TaskId parent; };
+    std::vector<Run> running;
+    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) { running.push_back({id, granted, parent}); });
+    auto parent_of = [&](TaskId id) {
+      for (const auto& r : running)
+        if (r.id == id) return r.parent;
+      return TaskId{0};
+    };
+    auto nested = [&](TaskId inner, TaskId outer) {
+      for (TaskId p = parent_of(inner); p != 0; p = parent_of(p))
+        if (p == outer) return true;
+      return false;
+    };
     ChainSet all;
     for (std::size_t i = 0; i < running.size(); ++i) {
       for (std::size_t j = i + 1; j < running.size(); ++j) {
+        if (nested(running[i].id, running[j].id) || nested(running[j].id, running[i].id)) continue;
         ChainSet conflicts;
-        running[i].second.for_each([&](ChainId c) { conflicts |= m.chains[c].conflicts; });
-        REQUIRE_FALSE(conflicts.intersects(running[j].second));
+        running[i].granted.for_each([&](ChainId c) { conflicts |= m.chains[c].conflicts; });
+        REQUIRE_FALSE(conflicts.intersects(running[j].granted));
         ++checks;
       }
-      all |= running[i].second;
-      running[i].second.for_each([&](ChainId c) { REQUIRE(manager.holder(c) == running[i].first); });
+      if (running[i].parent == 0) all |= running[i].granted;
+      else {
+        for (const auto& r : running)
+          if (r.id == running[i].parent) REQUIRE(r.granted.contains(running[i].granted));
+      }
+      const bool has_child_on = [&] {
+        for (const auto& r : running)
+          if (r.parent == running[i].id && r.granted.intersects(running[i].granted)) return true;
+        return false;
+      }();
+      if (!has_child_on) running[i].granted.for_each([&](ChainId c) { REQUIRE(manager.holder(c) == running[i].id); });
     }
     REQUIRE(all == manager.chains_in_use());
   }
@@ -246,8 +291,18 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     if (e.event == LogEvent::admitted) ++admitted[e.task];
     if (e.event == LogEvent::ended) ++ended_entries[e.task];
   });
-  if (manager.log().overwritten() == 0)
-    for (const auto& [id, n] : admitted) CHECK(ended_entries[id] == n);
+  REQUIRE(manager.log().overwritten() == 0);
+  for (const auto& [id, n] : admitted) CHECK(ended_entries[id] == n);
+  // The machines ran their states, and some of them ran to the end.
+  int states = 0, machines_completed = 0;
+  manager.log().for_each([&](const LogEntry& e) {
+    if (e.event != LogEvent::ended) return;
+    if (e.parent != 0) ++states;
+    if (e.name.view().size() > 1 && e.name.view()[0] == 'm' && e.parent == 0 && e.status == TaskStatus::completed) ++machines_completed;
+  });
+  INFO("states ended " << states << ", machines completed " << machines_completed);
+  CHECK(states > 50);
+  CHECK(machines_completed > 5);
 }
 
 TEST_CASE("requests posted from another thread are admitted by service()", "[exec][post]") {
