@@ -19,3 +19,24 @@ add_dependencies(load_plugin look_at_plugin)
 if(TASKMATRIX_BUILD_TESTS)
   add_test(NAME example_load_plugin COMMAND load_plugin $<TARGET_FILE:look_at_plugin>)
 endif()
+
+# The paper's demonstrations, run by the execution manager (the README's main command). They
+# check their own outcome, so ctest runs each scenario as a test.
+foreach(_tm_demo facing_and_waving pick_and_place)
+  add_executable(${_tm_demo} ${_tm_demo}.cpp)
+  target_link_libraries(${_tm_demo} PRIVATE taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
+                        TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody)
+endforeach()
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME example_facing_and_waving COMMAND facing_and_waving ${CMAKE_CURRENT_BINARY_DIR})
+  foreach(_tm_scenario near far too-large)
+    add_test(NAME example_pick_and_place_${_tm_scenario} COMMAND pick_and_place ${CMAKE_CURRENT_BINARY_DIR} ${_tm_scenario})
+  endforeach()
+endif()
+# The same demos in the Simbody dynamic simulator.
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME example_facing_and_waving_dynamic COMMAND facing_and_waving ${CMAKE_CURRENT_BINARY_DIR} --dynamic)
+  foreach(_tm_scenario near far too-large)
+    add_test(NAME example_pick_and_place_${_tm_scenario}_dynamic COMMAND pick_and_place ${CMAKE_CURRENT_BINARY_DIR} ${_tm_scenario} --dynamic)
+  endforeach()
+endif()

@@ -1,8 +1,10 @@
 // The procedural seed tasks in the kinematic simulator on both robots: reach (with and without
-// walking), grasp and release (the object is held, carried, and stays put after release), and
-// facing a person who walks around the robot.
+// walking), grasp and release (the object is held, carried, and stays put after release), reach
+// for an object and carry it to a place (pick and place, with and without walking), and facing a
+// person who walks around the robot.
 #include "../test_robots.hpp"
 
+#include <taskmatrix/fcl/exclusions_file.hpp>
 #include <taskmatrix/fcl/grasp_skill.hpp>
 #include <taskmatrix/ompl/planning_skill.hpp>
 #include <taskmatrix/task/facing.hpp>
@@ -11,6 +13,8 @@
 #include <taskmatrix/task/run_task.hpp>
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 using namespace taskmatrix;
 namespace tmompl = taskmatrix::ompl;  // OMPL and FCL own the global names: spell the adapters out
@@ -38,6 +42,33 @@ Eigen::Vector3d reachable_point() {
 Parameters target(const Eigen::Vector3d& p) {
   Parameters parameters;
   parameters.set("target", ParameterValue(p));
+  return parameters;
+}
+
+// A cup the hand can close on, standing on a table at the right arm's side: level with the shoulder
+// (in x), 25 cm outboard of it, its centre at 60% of the shoulder's height. Both robots can take it
+// from above there: the humanoid's 5-joint arm only with the forearm hanging from an elbow held
+// out to the side (its wrist only turns about the forearm), so its base steps a little first (and
+// sideways along the table to put the cup down upright).
+// `ahead` moves table and cup forward. objects[0] is the table, objects[1] the cup.
+template <class R>
+WorldState table_with_cup(double ahead) {
+  const auto& m = test::model<R>();
+  const int first = m.chains[m.chains.at("rightarm")].joints.front();
+  const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  const Eigen::Vector3d s = link_pose(m, shoulder, test::posture_vector<R>("rest.xml"), BasePose{}).translation();
+  const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
+  const double length = 0.12, top = cup.z() - length / 2;
+  WorldState world;
+  // 1 m along x, 40 cm deep, its near edge 6 cm in from the cup.
+  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
+  world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(0.014, length), {}});
+  return world;
+}
+
+Parameters reach_for(const char* name, ParameterValue value) {
+  Parameters parameters;
+  parameters.set(name, std::move(value));
   return parameters;
 }
 }  // namespace
@@ -143,6 +174,101 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
   const auto refused = run_task(grasp, sim, world, far, 10.0);
   CHECK(refused.state == RunState::failed);
   CHECK_THAT(refused.reason, Catch::Contains("reach it first"));
+}
+
+TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries a held object to a place", "[task][reach][grasp][release]",
+                   TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  auto planner = std::make_shared<tmompl::PlanningSkill<TestType>>(m);
+  auto grasping = std::make_shared<tmfcl::GraspSkill<TestType>>(m);
+  ReachTask<TestType> reach(planner, "reach", grasping);
+  GraspTask<TestType> grasp(grasping);
+  ReleaseTask<TestType> release(test::posture<TestType>("ungrasp-posture.xml"));
+  const ChainId hand = m.chains.at("righthand");
+  const int palm = palm_link(m, hand);
+  KinematicSimulator<TestType> sim(m, 0.005, at_rest<TestType>());
+
+  // After every step: carry what is held, and check the whole robot against itself, the table and
+  // the cup (the hand holding it excepted) with the full collision model. (The held cup itself may
+  // touch the table: it stands on it until it is lifted off.)
+  tmfcl::CollisionModel<TestType> collision(m, tmfcl::read_collision_exclusions(m));
+  KinematicsData<TestType> data(m);
+  WorldState world;
+  int contacts = 0;
+  std::string first_contact;
+  auto observe = [&](const RobotState<TestType>& s) {
+    forward_kinematics(m, data, s.position, s.base);
+    carry_held_objects(m, data, world);
+    collision.set_world(world);
+    collision.update(data);
+    std::vector<tmfcl::WorldContact> touching;
+    collision.world_collision(&touching);
+    touching.erase(std::remove_if(touching.begin(), touching.end(), [](const tmfcl::WorldContact& c) { return !c.held.empty(); }),
+                   touching.end());
+    std::vector<std::pair<int, int>> self;
+    collision.self_collision(&self);
+    if ((!touching.empty() || !self.empty()) && contacts++ == 0)
+      first_contact = collision.describe(touching) + collision.describe(self) + " at t = " + std::to_string(sim.time());
+  };
+  auto pick_and_place = [&](double ahead, double time_limit) {
+    world = table_with_cup<TestType>(ahead);
+    const Eigen::Vector3d place = world.objects[1].pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);  // along the table, just above it
+
+    const auto reached = run_task(reach, sim, world, reach_for("object", std::string("cup")), time_limit, ChainSet{}, observe);
+    INFO("reach the cup: " << reached.reason);
+    REQUIRE(reached.completed());
+    CHECK(reached.sent(MessageKind::planning_started));
+    // The palm is where the grasp skill wants it for the cup (what the grasp task checks first).
+    const Eigen::Isometry3d palm_now = link_pose(m, palm, sim.state().position, sim.state().base);
+    CHECK((grasping->configure(hand, world.objects[1], palm_now).palm_pose.translation() - palm_now.translation()).norm() < 1e-3);
+
+    const auto grasped = run_task(grasp, sim, world, reach_for("object", std::string("cup")), 10.0, ChainSet{}, observe);
+    INFO("grasp: " << grasped.reason);
+    REQUIRE(grasped.completed());
+    REQUIRE(world.objects[1].held_by == hand);
+    // The planner carries it with the hand: held a millimetre lower, it would be in the table.
+    std::string why;
+    WorldState lower = world;
+    lower.objects[1].grip.translation() -= palm_now.linear().transpose() * Eigen::Vector3d(0, 0, 0.001);
+    CHECK_FALSE(planner->valid(sim.state().position, sim.state().base, lower, &why));
+    CHECK_THAT(why, Catch::Contains("'cup' (held by") && Catch::Contains("vs 'table'"));
+
+    const auto carried = run_task(reach, sim, world, reach_for("place", place), time_limit, ChainSet{}, observe);
+    INFO("carry it to the place: " << carried.reason);
+    REQUIRE(carried.completed());
+    CHECK((world.objects[1].pose.translation() - place).norm() < 0.02);
+    CHECK(std::abs(world.objects[1].pose.linear()(2, 2)) > std::cos(0.05));  // still upright
+    CHECK(planner->valid(sim.state().position, sim.state().base, world, &why));  // just above the table
+
+    const auto released = run_task(release, sim, world, Parameters{}, 10.0, ChainSet{}, observe);
+    INFO("release: " << released.reason);
+    REQUIRE(released.completed());
+    CHECK_FALSE(world.objects[1].held_by);
+    CHECK((world.objects[1].pose.translation() - place).norm() < 0.02);
+    INFO("first contact: " << first_contact);
+    CHECK(contacts == 0);
+  };
+
+  SECTION("within reach") {
+    pick_and_place(0.0, 30.0);
+    CHECK(std::hypot(sim.state().base.x, sim.state().base.y) < 0.3);  // a step at most
+  }
+  SECTION("1.5 m further away: it walks, then reaches and grasps") {
+    pick_and_place(1.5, 60.0);
+    CHECK(sim.state().base.x > 1.0);
+  }
+  SECTION("what it refuses, and why") {
+    world = table_with_cup<TestType>(0.0);
+    Parameters both = reach_for("object", std::string("cup"));
+    both.set("target", ParameterValue(Eigen::Vector3d(0.3, -0.2, 1.0)));
+    CHECK_THAT(run_task(reach, sim, world, both, 1.0).reason, Catch::Contains("exactly one of `target`") && Catch::Contains("`place`"));
+    CHECK_THAT(run_task(reach, sim, world, Parameters{}, 1.0).reason, Catch::Contains("exactly one of"));
+    ReachTask<TestType> blind(planner);
+    CHECK_THAT(run_task(blind, sim, world, reach_for("object", std::string("cup")), 1.0).reason, Catch::Contains("needs a grasping skill"));
+    CHECK_THAT(run_task(reach, sim, world, reach_for("object", std::string("mug")), 1.0).reason, Catch::Contains("no object called 'mug'"));
+    CHECK_THAT(run_task(reach, sim, world, reach_for("place", Eigen::Vector3d(0.3, -0.5, 0.9)), 1.0).reason,
+               Catch::Contains("holds nothing to place"));
+  }
 }
 
 TEMPLATE_TEST_CASE("facing turns to a person and keeps facing them as they walk around", "[task][facing]", TASKMATRIX_TEST_ROBOTS) {

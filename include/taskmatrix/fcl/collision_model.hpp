@@ -3,6 +3,8 @@
 /// CollisionModel<R>: the robot's collision primitives as FCL objects, placed from forward
 /// kinematics, checked against themselves (minus an allowed-collision set) and against the world.
 /// compute_allowed_pairs() builds that set by random sampling, as MoveIt's setup assistant does.
+/// Objects a hand holds are carried with it (placed from its palm at every update()) and checked
+/// against the other world objects and the rest of the robot, never against the hand itself.
 ///
 /// This folder is the only place that includes FCL.
 
@@ -36,10 +38,11 @@
 
 namespace taskmatrix::fcl {
 
-/// A robot link touching a world object.
+/// A robot link touching a world object, or an object a hand holds touching another world object.
 struct WorldContact {
-  int link = -1;       ///< link index in the description
+  int link = -1;       ///< link index in the description (for a held object's contact: the palm carrying it)
   std::string object;  ///< world object name
+  std::string held;    ///< empty, or the held object that touches `object` (not `link` itself)
 };
 
 namespace detail {
@@ -159,6 +162,11 @@ public:
       entry.lower = pose.translation() - half;
       entry.upper = pose.translation() + half;
     }
+    for (auto& entry : world_) {
+      if (entry.palm < 0) continue;
+      entry.object->setTransform(data.link_pose[static_cast<std::size_t>(entry.palm)].template cast<double>() * entry.grip);
+      entry.object->computeAABB();
+    }
   }
 
   /// Forward kinematics of `q` at `base` into the model's own data, then update(). No heap allocation.
@@ -195,8 +203,11 @@ public:
   }
 
   /// Builds the world objects (box, sphere, cylinder at `pose`) into a dynamic AABB tree. An object
-  /// held by a hand (`held_by`) is not checked against that hand's links (see hand_links()).
-  /// Throws ModelError for a mesh. Allocates; call it when the world changes, not every tick.
+  /// held by a hand (`held_by`) is not checked against that hand's links (see hand_links()); it
+  /// moves with the hand instead of standing where it was: every update() places it at the palm's
+  /// pose times its `grip` (as carry_held_objects() does), and world_collision() checks it against
+  /// the other world objects and the robot's other links. Until the first update() it stands at
+  /// `pose`. Throws ModelError for a mesh. Allocates; call it when the world changes, not every tick.
   void set_world(const WorldState& world) {
     manager_ = std::make_unique<::fcl::DynamicAABBTreeCollisionManagerd>();
     world_.clear();
@@ -209,14 +220,18 @@ public:
           detail::make_geometry(object.shape, "world object '" + object.name + "'"), object.pose);
       entry.object->computeAABB();
       entry.ignored.assign(link_count, 0);
-      if (object.held_by)
+      if (object.held_by) {
         for (int link : hand_links(*object.held_by)) entry.ignored[static_cast<std::size_t>(link)] = 1;
+        entry.palm = palm_of(*object.held_by);
+        entry.grip = object.grip;
+      }
       world_.push_back(std::move(entry));
     }
+    // Only what stands still goes into the tree; carried objects are checked one by one.
     std::vector<::fcl::CollisionObjectd*> objects;
     for (auto& entry : world_) {
       entry.object->setUserData(&entry);
-      objects.push_back(entry.object.get());
+      if (entry.palm < 0) objects.push_back(entry.object.get());
     }
     manager_->registerObjects(objects);
     manager_->setup();
@@ -225,8 +240,9 @@ public:
   /// Number of world objects from the last set_world().
   int world_object_count() const noexcept { return static_cast<int>(world_.size()); }
 
-  /// True when a robot link touches a world object. With `colliding` null it stops at the first
-  /// contact; otherwise it lists every (link, object) contact, once per pair.
+  /// True when a robot link touches a world object, or a held object touches another world object
+  /// or a link outside its hand. With `colliding` null it stops at the first contact; otherwise it
+  /// lists every contact, once per pair.
   bool world_collision(std::vector<WorldContact>* colliding = nullptr) const {
     if (colliding) colliding->clear();
     if (!manager_ || world_.empty()) return false;
@@ -236,6 +252,34 @@ public:
       query.robot_object = entry.object.get();
       manager_->collide(entry.object.get(), &query, &CollisionModel::world_callback);
       if (query.found && !colliding) return true;
+    }
+    for (std::size_t h = 0; h < world_.size(); ++h) {
+      const WorldEntry& held = world_[h];
+      if (held.palm < 0) continue;
+      // Against what stands still.
+      query.link = held.palm;
+      query.robot_object = held.object.get();
+      query.held = &held;
+      manager_->collide(held.object.get(), &query, &CollisionModel::world_callback);
+      query.held = nullptr;
+      if (query.found && !colliding) return true;
+      // Against the robot, its own hand excepted.
+      const auto& box = held.object->getAABB();
+      for (const auto& robot : robot_) {
+        if (held.ignored[static_cast<std::size_t>(robot.link)]) continue;
+        if ((robot.lower.array() > box.max_.array()).any() || (box.min_.array() > robot.upper.array()).any()) continue;
+        if (!touch(*robot.object, *held.object)) continue;
+        query.found = true;
+        if (!colliding) return true;
+        record(*colliding, {robot.link, held.name, {}});
+      }
+      // Against what another hand holds.
+      for (std::size_t k = h + 1; k < world_.size(); ++k) {
+        if (world_[k].palm < 0 || !touch(*held.object, *world_[k].object)) continue;
+        query.found = true;
+        if (!colliding) return true;
+        record(*colliding, {held.palm, world_[k].name, held.name});
+      }
     }
     return query.found;
   }
@@ -314,11 +358,15 @@ public:
     for (const auto& [a, b] : pairs) out += (out.empty() ? "" : ", ") + link_name(a) + " vs " + link_name(b);
     return out;
   }
-  /// "link vs 'object', ..." for messages.
+  /// "link vs 'object', ..." for messages ("'cup' (held by link) vs 'object'" for a held object).
   std::string describe(const std::vector<WorldContact>& contacts) const {
     std::string out;
-    for (const auto& contact : contacts)
-      out += (out.empty() ? "" : ", ") + link_name(contact.link) + " vs '" + contact.object + "'";
+    for (const auto& contact : contacts) {
+      out += out.empty() ? "" : ", ";
+      if (!contact.held.empty()) out += "'" + contact.held + "' (held by " + link_name(contact.link) + ")";
+      else out += link_name(contact.link);
+      out += " vs '" + contact.object + "'";
+    }
     return out;
   }
   /// Every self and world contact at the current placement as one sentence; empty when free. Allocates.
@@ -354,36 +402,53 @@ private:
     std::string name;
     std::unique_ptr<::fcl::CollisionObjectd> object;
     std::vector<char> ignored;  // per link: 1 when this (held) object may touch it
+    int palm = -1;              // held: the link it moves with; -1: it stands still (in the tree)
+    Eigen::Isometry3d grip = Eigen::Isometry3d::Identity();  // held: its pose in the palm frame
   };
   struct WorldQuery {
     const CollisionModel* self;
     int link;
     std::vector<WorldContact>* out;
     bool found;
-    const ::fcl::CollisionObjectd* robot_object = nullptr;
+    const ::fcl::CollisionObjectd* robot_object = nullptr;  // the object queried against the tree
+    const WorldEntry* held = nullptr;                       // when that object is a held one
   };
 
   static bool world_callback(::fcl::CollisionObjectd* o1, ::fcl::CollisionObjectd* o2, void* cdata) {
     auto& query = *static_cast<WorldQuery*>(cdata);
     ::fcl::CollisionObjectd* world_object = o1 == query.robot_object ? o2 : o1;
     const auto* entry = static_cast<const WorldEntry*>(world_object->getUserData());
-    if (entry->ignored[static_cast<std::size_t>(query.link)]) return false;
+    if (!query.held && entry->ignored[static_cast<std::size_t>(query.link)]) return false;
     auto& result = query.self->result_;
     result.clear();
     if (::fcl::collide(o1, o2, query.self->request_, result) == 0) return false;
-    if (query.out) {
-      const bool seen = std::any_of(query.out->begin(), query.out->end(), [&](const WorldContact& c) {
-        return c.link == query.link && c.object == entry->name;
-      });
-      if (!seen) query.out->push_back({query.link, entry->name});
-    }
+    if (query.out) record(*query.out, {query.link, entry->name, query.held ? query.held->name : std::string()});
     query.found = true;
     return query.out == nullptr;  // stop the traversal when nobody wants the full list
   }
 
-  double pair_distance(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
+  // Adds `contact` to `out` unless it is there already.
+  static void record(std::vector<WorldContact>& out, WorldContact contact) {
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const WorldContact& c) {
+      return c.link == contact.link && c.object == contact.object && c.held == contact.held;
+    });
+    if (!seen) out.push_back(std::move(contact));
+  }
+
+  bool touch(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
     result_.clear();
-    if (::fcl::collide(&a, &b, request_, result_) != 0) return 0.0;
+    return ::fcl::collide(&a, &b, request_, result_) != 0;
+  }
+
+  // The link a hand chain's joints hang from (its palm), or -1 for a chain without joints.
+  int palm_of(ChainId hand) const {
+    const auto& joints = model_->chains[hand].joints;
+    if (joints.empty()) return -1;
+    return model_->description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joints.front())])].parent_link;
+  }
+
+  double pair_distance(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
+    if (touch(a, b)) return 0.0;
     ::fcl::DistanceRequestd request;
     ::fcl::DistanceResultd result;
     return std::max(0.0, ::fcl::distance(&a, &b, request, result));

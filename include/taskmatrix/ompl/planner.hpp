@@ -119,7 +119,8 @@ public:
     collision_.set_world(WorldState{});
   }
 
-  /// Replaces the obstacles.
+  /// Replaces the obstacles. An object a hand holds is carried with the hand in every check, and
+  /// must clear everything but that hand (see fcl::CollisionModel::set_world).
   void set_world(const WorldState& world) { collision_.set_world(world); }
   /// The collision model the planner checks with (placed at the last checked state).
   fcl::CollisionModel<R>& collision() noexcept { return collision_; }

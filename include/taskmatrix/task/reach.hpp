@@ -1,134 +1,636 @@
 #pragma once
 /// \file reach.hpp
-/// The reach task (paper V-C): bring the tip of an arm to a point in the world without collision;
-/// when the point is out of the arm's reach, walk the base closer first (locomotion skill), then
-/// reach (inverse kinematics for the goal, the motion-planning skill for the path). Chains:
-/// `singlearm base`. Parameters: `target` (vector), `tolerance` (float, m, default 0.01).
+/// The reach task (paper V-C): bring a hand somewhere in the world without collision; when it is
+/// out of the arm's reach, walk the base closer first (locomotion skill), then reach (inverse
+/// kinematics for the goal, the motion-planning skill for the path). Chains: `singlearm base`.
+///
+/// Parameters: exactly one of `target`, `object` and `place` says where; `tolerance` (float, m,
+/// default 0.01) is how close the tip, palm or object must end.
+/// - `target` (vector): the arm chain's tip link to that point (position only).
+/// - `object` (object): the palm of the arm's hand to the grasp pose of that world object, as the
+///   grasping skill configures it (the task needs a GraspingSkill for this; run `grasp` next). The
+///   pose is solved to 0.02 mm and 0.2 mrad, which closing on the object needs. When the arm
+///   alone cannot take it from where the robot stands (a 5-joint arm turns only some ways), the
+///   base steps to where it can, or walks there and then steps onto the exact spot. The object
+///   being approached is an obstacle like any other: the grasp pose keeps 0.5 mm from it. Outputs:
+///   `reached` (vector, the palm position) and `object` (string, the object's name).
+/// - `place` (vector): the object the arm's hand holds carried so that its origin ends at that
+///   point. Standing on something (5 mm lower it would touch it), it is lifted 3 cm first. It
+///   arrives turned as it is now, or at least with its z axis kept, from where the robot stands;
+///   else turned as it is, after a step or a walk to where the arm can do that; else tilted
+///   (position-only IK on the object's origin), from here or after walking closer. Put the place
+///   a little above the surface: an object resting on something touches it, and touching counts
+///   as collision. While carried it moves with the hand in the planner's collision checks and
+///   must clear everything but the hand. Output: `reached` (vector, the object's position).
+///
+/// The hand is the `singlehand` chain whose palm is the arm's tip link or hangs below it (else the
+/// one on the arm's side). `target`, `object` and `place` are declared with "not given" defaults
+/// (NaN, "" and NaN): the parameter schema has no optional parameter without a default. What is
+/// planned after walking, stepping or lifting is planned in service() (needs_service()), never
+/// in step().
 
 #include <taskmatrix/motion/path_timing.hpp>
+#include <taskmatrix/skill/grasping.hpp>
 #include <taskmatrix/skill/inverse_kinematics.hpp>
 #include <taskmatrix/skill/locomotion.hpp>
 #include <taskmatrix/skill/motion_planning.hpp>
 #include <taskmatrix/task/task.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace taskmatrix {
+
+/// What a reach run brings where.
+enum class ReachMode {
+  target,  ///< the arm's tip to a point
+  object,  ///< the hand's palm to an object's grasp pose
+  place,   ///< the held object to a point
+};
 
 /// The reach task.
 template <class R>
 class ReachTask : public Task<R> {
 public:
-  /// A reach task planning with `planner`.
-  explicit ReachTask(std::shared_ptr<MotionPlanningSkill<R>> planner, std::string name = "reach")
-      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()), planner_(std::move(planner)) {
+  /// A reach task planning with `planner`; `grasping` (optional) configures grasps for `object`.
+  explicit ReachTask(std::shared_ptr<MotionPlanningSkill<R>> planner, std::string name = "reach",
+                     std::shared_ptr<GraspingSkill<R>> grasping = nullptr)
+      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()), planner_(std::move(planner)),
+        grasping_(std::move(grasping)) {
     if (!planner_) throw ModelError("task '" + this->name() + "' needs a motion-planning skill");
   }
+  /// A run for one of `target`, `object` or `place`; throws ModelError when none or several are
+  /// given, or `object` without a grasping skill.
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
   static ParameterSchema make_schema() {
+    const Eigen::Vector3d none = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     ParameterSchema s;
-    s.add({"target", ParameterType::vector3, std::nullopt});
+    s.add({"target", ParameterType::vector3, ParameterValue(none)});
+    s.add({"object", ParameterType::object, ParameterValue(std::string())});
+    s.add({"place", ParameterType::vector3, ParameterValue(none)});
     s.add({"tolerance", ParameterType::floating, ParameterValue(0.01), 1e-4, 0.5});
     return s;
   }
   std::shared_ptr<MotionPlanningSkill<R>> planner_;
+  std::shared_ptr<GraspingSkill<R>> grasping_;
 };
 
 namespace detail {
 template <class R>
 class ReachRun final : public TaskRun<R> {
 public:
-  ReachRun(const RobotModel<R>& model, std::shared_ptr<MotionPlanningSkill<R>> planner, Eigen::Vector3d target, double tolerance)
-      : model_(&model), planner_(std::move(planner)), target_(target), tolerance_(tolerance), q_(model.constant(0)),
-        qd_(model.constant(0)), qdd_(model.constant(0)) {}
-
-  StepResult start(TaskContext<R>& context, Outbox& outbox) override {
-    arm_ = context.resolved[0];
-    tip_ = *model_->description.find_link(model_->chains[arm_].tip_link);
-    ik_ = std::make_unique<InverseKinematics<R>>(*model_, ChainSet::of(arm_));
-    if (auto failure = try_from_here(context, outbox)) return *failure;
-    if (phase_ == Phase::moving) return StepResult::running();
-    // Out of reach: walk to a place from where it is within reach.
-    const BasePose stand = stand_pose(context);
-    const double radius = footprint_radius(*model_, context.robot.position);
-    BasePath path = plan_base_path(context.robot.base, stand, floor_obstacles(context.world, 2.5), radius);
-    if (!path.success) return StepResult::failed("out of reach, and no way to walk closer: " + path.reason);
-    walker_.emplace(std::move(path), model_->base.max_linear_velocity, model_->base.max_angular_velocity);
-    phase_ = Phase::walking;
-    return StepResult::running();
+  ReachRun(const RobotModel<R>& model, std::shared_ptr<MotionPlanningSkill<R>> planner, std::shared_ptr<GraspingSkill<R>> grasping,
+           ReachMode mode, Eigen::Vector3d point, std::string object, double tolerance)
+      : model_(&model), planner_(std::move(planner)), grasping_(std::move(grasping)), mode_(mode), point_(point),
+        object_(std::move(object)), tolerance_(tolerance), data_(model), q_(model.constant(0)), qd_(model.constant(0)),
+        qdd_(model.constant(0)) {
+    jacobian_.setZero(6, model.dof());
   }
 
-  StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox& outbox) override {
+  StepResult start(TaskContext<R>& context, Outbox& outbox) override {
+    const auto& m = *model_;
+    arm_ = context.resolved[0];
+    tip_ = *m.description.find_link(m.chains[arm_].tip_link);
+    ik_ = std::make_unique<InverseKinematics<R>>(m, ChainSet::of(arm_));
+    this->outputs_.set("reached", ParameterValue(Eigen::Vector3d(Eigen::Vector3d::Zero())));  // declared now: step() only updates it
+    if (mode_ != ReachMode::target) {
+      const auto hand = hand_of_arm();
+      if (!hand)
+        return StepResult::failed("arm '" + m.chains[arm_].name + "' has no hand (no 'singlehand' chain hangs from its tip link '" +
+                                  m.chains[arm_].tip_link + "'): give the reach a `target` instead");
+      hand_ = *hand;
+      palm_ = palm_link(m, hand_);
+    }
+    if (auto failure = set_goals(context)) return *failure;
+    if (mode_ == ReachMode::place) {
+      // A held object standing on something touches it (or all but): lift it clear first, then plan
+      // from there. Standing means: 5 mm lower, it would touch something.
+      std::string why;
+      const Eigen::Matrix3d palm = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>().linear();
+      WorldState lower = context.world;
+      for (auto& object : lower.objects)
+        if (object.held_by && *object.held_by == hand_) object.grip.translation() -= palm.transpose() * Eigen::Vector3d(0, 0, 0.005);
+      if (!planner_->valid(context.robot.position, context.robot.base, lower, &why)) {
+        why.clear();
+        const auto lifted = lift(context, why);
+        if (!lifted) return StepResult::failed("the held object cannot be lifted off what it stands on: " + why);
+        trajectory_ = time_path(m, ChainSet::of(arm_), std::vector<JointVector<R>>{context.robot.position, *lifted});
+        start_ = context.time;
+        phase_ = Phase::lifting;
+        return StepResult::running();
+      }
+    }
+    return begin(context, outbox);
+  }
+
+  StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
     if (phase_ == Phase::walking) {
       command.set_base(walker_->command(context.robot.base));
       if (!walker_->done()) return StepResult::running();
       command.set_base(BaseVelocity{});
-      if (auto failure = try_from_here(context, outbox)) return *failure;
-      if (phase_ != Phase::moving) return StepResult::failed("still out of reach after walking closer");
+      // Within a centimetre of the stand: an exact pose needs the exact spot, the others plan now.
+      if (mode_ != ReachMode::target && walk_first_) {
+        phase_ = Phase::stepping;
+        stepping_since_ = context.time;
+      } else {
+        serviced_ = false;
+      }
+      return StepResult::running();
+    }
+    if (phase_ == Phase::stepping) {
+      if (step_to_stand(context, command)) return StepResult::running();
+      serviced_ = false;  // there: plan (service())
       return StepResult::running();
     }
     const double t = context.time - start_;
     command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
-    const Eigen::Vector3d tip = link_pose(*model_, tip_, context.robot.position, context.robot.base).translation();
     bool still = true;
     for (int joint : trajectory_.joints()) still = still && std::abs(static_cast<double>(context.robot.velocity(joint))) < 1e-3;
-    if (still && (tip - target_).norm() <= tolerance_) {
-      this->outputs_.set("reached", ParameterValue(tip));
+    if (phase_ == Phase::lifting) {
+      if (still) serviced_ = false;  // lifted: plan the rest (service())
+      else if (t > trajectory_.duration() + 5.0) return StepResult::failed("the arm did not come to rest after lifting the object");
+      return StepResult::running();
+    }
+    const Eigen::Vector3d at = reached(context);
+    const double off = (at - aim_).norm();
+    if (still && off <= tolerance_) {
+      this->outputs_.set("reached", ParameterValue(at));
       return StepResult::completed();
     }
-    if (t > trajectory_.duration() + 5.0)
-      return StepResult::failed("the hand stopped " + std::to_string((tip - target_).norm()) + " m from the target");
+    if (t > trajectory_.duration() + 5.0) {
+      const char* what = mode_ == ReachMode::target ? "the hand stopped " : mode_ == ReachMode::object ? "the palm stopped " : "the object stopped ";
+      const char* where = mode_ == ReachMode::target ? " m from the target" : mode_ == ReachMode::object ? " m from the grasp pose" : " m from the place";
+      return StepResult::failed(what + std::to_string(off) + where);
+    }
     return StepResult::running();
   }
 
-private:
-  enum class Phase { idle, walking, moving };
+  /// True after walking, stepping or lifting, until service() has planned what comes next.
+  bool needs_service() const noexcept override { return !serviced_; }
 
-  // IK from the current state; when it reaches, plan the arm there and start moving.
-  std::optional<StepResult> try_from_here(TaskContext<R>& context, Outbox& outbox) {
+  /// Plans from where the robot now is: the arm's motion after walking or stepping; after lifting,
+  /// whatever reaching the place takes.
+  StepResult service(TaskContext<R>& context, Outbox& outbox) override {
+    serviced_ = true;
+    if (phase_ == Phase::lifting) {
+      phase_ = Phase::idle;
+      return begin(context, outbox);
+    }
+    // On the spot found for the exact goal, that goal; after a plain walk, any.
+    const bool stood = phase_ == Phase::stepping;
+    if (auto failure = try_from_here(context, outbox, !stood)) return *failure;
+    if (phase_ == Phase::moving) return StepResult::running();
+    return StepResult::failed(blocked_.empty() ? std::string("still out of reach after walking closer") : blocked_);
+  }
+
+private:
+  enum class Phase { idle, lifting, walking, stepping, moving };
+
+  /// How far a held object is lifted off what it stands on before it is carried, m.
+  static constexpr double lift_height = 0.03;
+
+  // Reach from here; or find where to stand for the exact pose and step (or walk) there; or, for a
+  // place, carry it there anyhow from here; or walk closer.
+  StepResult begin(TaskContext<R>& context, Outbox& outbox) {
+    const auto& m = *model_;
+    if (auto failure = try_from_here(context, outbox, false)) return *failure;
+    if (phase_ == Phase::moving) return StepResult::running();
+    std::string blocked = blocked_;
+    const double radius = footprint_radius(m, context.robot.position);
+    const auto obstacles = floor_obstacles(context.world, 2.5);
+    if (mode_ == ReachMode::target) {
+      if (!blocked.empty()) return StepResult::failed(blocked);
+      stand_ = stand_pose(context, point_);
+    } else {
+      // An exact pose: find where the arm can take it, then step there or walk there.
+      std::string why;
+      if (find_stand(context, radius, obstacles, why)) {
+        if (!walk_first_) {
+          phase_ = Phase::stepping;
+          stepping_since_ = context.time;
+          return StepResult::running();
+        }
+      } else if (mode_ == ReachMode::object) {
+        if (!blocked.empty()) return StepResult::failed(blocked);
+        return StepResult::failed("out of reach, and no place to stand from where the hand reaches the " + goal_name() + ": " + why);
+      } else {
+        // A place: anyhow from here, or walk closer.
+        if (auto failure = try_from_here(context, outbox, true)) return *failure;
+        if (phase_ == Phase::moving) return StepResult::running();
+        if (blocked.empty()) blocked = blocked_;
+        if (!blocked.empty()) return StepResult::failed(blocked);
+        stand_ = stand_pose(context, point_);
+      }
+    }
+    // Out of reach: walk to a place from where it is within reach.
+    BasePath path = plan_base_path(context.robot.base, stand_, obstacles, radius);
+    if (!path.success) return StepResult::failed("out of reach, and no way to walk closer: " + path.reason);
+    walker_.emplace(std::move(path), m.base.max_linear_velocity, m.base.max_angular_velocity);
+    phase_ = Phase::walking;
+    return StepResult::running();
+  }
+
+  // The arm with the palm `lift_height` higher (its orientation kept when the arm can), free of
+  // collision there and halfway up.
+  std::optional<JointVector<R>> lift(const TaskContext<R>& context, std::string& why) {
+    const Eigen::Isometry3d palm = link_pose(*model_, palm_, context.robot.position, context.robot.base).template cast<double>();
     IkGoal goal;
-    goal.kind = IkGoalKind::position;
-    goal.link = tip_;
-    goal.position = target_;
+    goal.kind = IkGoalKind::pose;
+    goal.link = palm_;
+    goal.orientation = palm.linear();
+    goal.position = palm.translation() + Eigen::Vector3d(0, 0, lift_height);
+    for (IkGoalKind kind : {IkGoalKind::pose, IkGoalKind::position}) {
+      goal.kind = kind;
+      IkOptions options = ik_options(goal);
+      options.position_tolerance = 1e-3;
+      const auto ik = ik_->solve(goal, context.robot.position, context.robot.base, options);
+      if (!ik.converged) continue;
+      const JointVector<R> halfway = context.robot.position + 0.5 * (ik.position - context.robot.position);
+      if (planner_->valid(ik.position, context.robot.base, context.world, &why) &&
+          planner_->valid(halfway, context.robot.base, context.world, &why))
+        return ik.position;
+    }
+    if (why.empty()) why = "the arm cannot raise the hand " + std::to_string(lift_height) + " m";
+    return std::nullopt;
+  }
+
+  // The hand on the arm: the `singlehand` candidate whose palm is the arm's tip or below it, else
+  // the one on the arm's side.
+  std::optional<ChainId> hand_of_arm() const {
+    const auto& m = *model_;
+    const auto index = m.chains.find_abstract("singlehand");
+    if (!index) return std::nullopt;
+    const auto& candidates = m.chains.abstract_chains()[*index].candidates;
+    for (ChainId hand : candidates) {
+      if (m.chains[hand].joints.empty()) continue;
+      for (int link = palm_link(m, hand); link >= 0;) {
+        if (link == tip_) return hand;
+        const int joint = m.description.links[static_cast<std::size_t>(link)].parent_joint;
+        link = joint < 0 ? -1 : m.description.joints[static_cast<std::size_t>(joint)].parent_link;
+      }
+    }
+    for (ChainId hand : candidates)
+      if (!m.chains[hand].joints.empty() && m.chains[hand].side != Side::none && m.chains[hand].side == m.chains[arm_].side) return hand;
+    return std::nullopt;
+  }
+
+  // The IK goals to try, in order, and the point `aim_` the run ends at.
+  std::optional<StepResult> set_goals(const TaskContext<R>& context) {
+    const auto& m = *model_;
+    goals_.clear();
+    IkGoal goal;
+    switch (mode_) {
+      case ReachMode::target:
+        goal.kind = IkGoalKind::position;
+        goal.link = tip_;
+        goal.position = point_;
+        goals_.push_back(goal);
+        aim_ = point_;
+        return std::nullopt;
+      case ReachMode::object: {
+        const WorldObject* object = context.world.find_object(object_);
+        if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
+        if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
+        const Eigen::Isometry3d palm_now = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        const GraspPlan plan = grasping_->configure(hand_, *object, palm_now);
+        if (!plan.success) return StepResult::failed("no grasp of '" + object_ + "': " + plan.reason);
+        goal.kind = IkGoalKind::pose;
+        goal.link = palm_;
+        goal.position = plan.palm_pose.translation();
+        goal.orientation = plan.palm_pose.linear();
+        goals_.push_back(goal);
+        aim_ = goal.position;
+        point_ = object->pose.translation();  // where to walk to
+        this->outputs_.set("object", ParameterValue(object_));
+        return std::nullopt;
+      }
+      case ReachMode::place: {
+        const WorldObject* held = context.world.held_by(hand_);
+        if (!held)
+          return StepResult::failed("hand '" + m.chains[hand_].name + "' holds nothing to place: grasp something first");
+        grip_ = held->grip;
+        const Eigen::Isometry3d palm_now = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        // Upright stays upright: the palm keeps its orientation, the object's origin on the place.
+        goal.kind = IkGoalKind::pose;
+        goal.link = palm_;
+        goal.orientation = palm_now.linear();
+        goal.position = point_ - palm_now.linear() * grip_.translation();
+        goals_.push_back(goal);
+        // Or its axis (z) kept, turned about it, the origin (a point on the palm) on the place.
+        IkGoal axis;
+        axis.kind = IkGoalKind::position_approach;
+        axis.link = palm_;
+        axis.point = grip_.translation();
+        axis.position = point_;
+        axis.approach_axis = grip_.linear().col(2);
+        axis.approach_direction = palm_now.linear() * grip_.linear().col(2);
+        goals_.push_back(axis);
+        // Or anyhow (tilted).
+        fallback_ = axis;
+        fallback_->kind = IkGoalKind::position;
+        aim_ = point_;
+        return std::nullopt;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // How the goal is solved: an object's grasp pose exactly, the others within a fifth of the tolerance.
+  IkOptions ik_options(const IkGoal& goal) const {
     IkOptions options;
-    options.position_tolerance = 0.2 * tolerance_;
+    if (mode_ == ReachMode::object) {
+      options.position_tolerance = 2e-5;
+      options.angle_tolerance = 2e-4;
+    } else {
+      options.position_tolerance = 0.2 * tolerance_;
+      options.angle_tolerance = goal.kind == IkGoalKind::pose ? 1e-3 : options.angle_tolerance;
+    }
     options.time_budget = 0.05;
+    return options;
+  }
+
+  // What the run brings to `aim_`, where it is now: the tip, the palm, or the held object.
+  Eigen::Vector3d reached(const TaskContext<R>& context) const {
+    const auto& q = context.robot.position;
+    switch (mode_) {
+      case ReachMode::target: return link_pose(*model_, tip_, q, context.robot.base).template cast<double>().translation();
+      case ReachMode::object: return link_pose(*model_, palm_, q, context.robot.base).template cast<double>().translation();
+      case ReachMode::place: return link_pose(*model_, palm_, q, context.robot.base).template cast<double>() * grip_.translation();
+    }
+    return Eigen::Vector3d::Zero();
+  }
+
+  // IK from the current state, goal by goal (the fallback too, if `anyhow`); when one is reached
+  // free of collision, plan the arm there and start moving. Nothing reached free of collision: no
+  // failure, phase unchanged, and blocked_ says what it touches where it was reached (if it was).
+  std::optional<StepResult> try_from_here(TaskContext<R>& context, Outbox& outbox, bool anyhow) {
     // Several arm configurations put the hand there: take the first that touches nothing.
     std::optional<JointVector<R>> solution;
     std::string collision;
-    bool reached = false;
-    std::mt19937 rng(7);
-    JointVector<R> seed = context.robot.position;
-    for (unsigned attempt = 1; attempt <= 12 && !solution; ++attempt) {
-      if (attempt > 1)  // from here first, then from random arm configurations
-        for (int joint : model_->chains[arm_].joints)
-          seed(joint) = std::uniform_real_distribution<double>(model_->lower(joint), model_->upper(joint))(rng);
-      options.seed = attempt;
-      const auto ik = ik_->solve(goal, seed, context.robot.base, options);
-      if (!ik.converged) continue;
-      reached = true;
-      if (planner_->valid(ik.position, context.robot.base, context.world, &collision)) solution = ik.position;
+    bool converged = false;
+    blocked_.clear();
+    for (std::size_t g = 0; g < goals_.size() + (anyhow && fallback_ ? 1 : 0) && !solution; ++g) {
+      const IkGoal& goal = g < goals_.size() ? goals_[g] : *fallback_;
+      IkOptions options = ik_options(goal);
+      std::mt19937 rng(7);
+      for (unsigned attempt = 1; attempt <= 12 && !solution; ++attempt) {
+        // From the stand's solution (after stepping there) or from here first, then from random arm configurations.
+        JointVector<R> seed = attempt == 1 && seed_ ? *seed_ : context.robot.position;
+        if (attempt > 1) randomise_arm(seed, rng);
+        options.seed = attempt;
+        const auto ik = ik_->solve(goal, seed, context.robot.base, options);
+        if (!ik.converged) continue;
+        converged = true;
+        if (planner_->valid(ik.position, context.robot.base, context.world, &collision)) solution = ik.position;
+      }
     }
-    if (!reached) return std::nullopt;
-    if (!solution) return StepResult::failed("the hand can be there only in collision: " + collision);
+    if (!solution) {
+      if (converged) blocked_ = "the hand can be there only in collision: " + collision;
+      return std::nullopt;
+    }
     outbox.post(MessageKind::planning_started, context.time);
     const auto path = planner_->plan(ChainSet::of(arm_), context.robot.position, *solution, context.robot.base, context.world);
-    if (!path.success) return StepResult::failed("no collision-free way to the target: " + path.reason);
+    if (!path.success) return StepResult::failed("no collision-free way to the " + goal_name() + ": " + path.reason);
     trajectory_ = time_path(*model_, ChainSet::of(arm_), path.waypoints);
     start_ = context.time;
     phase_ = Phase::moving;
     return std::nullopt;
   }
 
-  // Where the base should stand: facing the target (as seen from where it is now), with the
-  // target straight in front of the arm's shoulder (where its first joint is), at 70% of the
-  // straight arm's length ahead of it, or closer when the target's height leaves less.
-  BasePose stand_pose(const TaskContext<R>& context) const {
+  std::string goal_name() const {
+    switch (mode_) {
+      case ReachMode::target: return "target";
+      case ReachMode::object: return "grasp pose of '" + object_ + "'";
+      case ReachMode::place: return "place";
+    }
+    return "goal";
+  }
+
+  template <class Rng>
+  void randomise_arm(JointVector<R>& q, Rng& rng) const {
+    for (int joint : model_->chains[arm_].joints) {
+      const double lo = std::isfinite(static_cast<double>(model_->lower(joint))) ? static_cast<double>(model_->lower(joint)) : -M_PI;
+      const double hi = std::isfinite(static_cast<double>(model_->upper(joint))) ? static_cast<double>(model_->upper(joint)) : M_PI;
+      q(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
+    }
+  }
+
+  // Pose IK over the arm's joints and the planar base together (damped least squares): how to
+  // stand and hold the arm so that the goal link takes the goal pose. A base move costs more than
+  // a joint move (its columns are scaled down), so the base stays near where it starts.
+  bool solve_with_base(const IkGoal& goal, JointVector<R>& q, BasePose& base, const IkOptions& options) {
+    const auto& m = *model_;
+    const auto& joints = m.chains[arm_].joints;
+    const auto n = static_cast<Eigen::Index>(joints.size());
+    constexpr double base_scale = 0.3;
+    const double w = options.orientation_weight;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, n + 3);
+    Eigen::VectorXd step(n + 3);
+    Eigen::Matrix<double, 6, 1> error, next_error;
+    JointVector<R> next = q;
+    auto error_at = [&](const JointVector<R>& x, const BasePose& b, Eigen::Matrix<double, 6, 1>& out) {
+      forward_kinematics(m, data_, x, b);
+      const Eigen::Isometry3d pose = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>();
+      out.head<3>() = goal.position - pose * goal.point;
+      const Eigen::AngleAxisd delta(goal.orientation * pose.linear().transpose());
+      out.tail<3>() = w * delta.angle() * delta.axis();
+      return delta.angle();
+    };
+    auto converged = [&](double angle) { return error.head<3>().norm() <= options.position_tolerance && angle <= options.angle_tolerance; };
+    double angle = error_at(q, base, error), damping = options.damping;
+    for (int iteration = 0; iteration < options.max_iterations && !converged(angle); ++iteration) {
+      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
+      for (Eigen::Index c = 0; c < n; ++c) {
+        jacobian.col(c) = jacobian_.col(joints[static_cast<std::size_t>(c)]).template cast<double>();
+        jacobian.template block<3, 1>(3, c) *= w;
+      }
+      // The base: along x, along y, and turning about its vertical axis.
+      const Eigen::Vector3d p = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
+      jacobian.rightCols(3).setZero();
+      jacobian(0, n) = base_scale;
+      jacobian(1, n + 1) = base_scale;
+      jacobian(0, n + 2) = -(p.y() - base.y) * base_scale;
+      jacobian(1, n + 2) = (p.x() - base.x) * base_scale;
+      jacobian(5, n + 2) = w * base_scale;
+      Eigen::Matrix<double, 6, 6> normal = jacobian * jacobian.transpose();
+      normal.diagonal().array() += damping * damping;
+      step = jacobian.transpose() * normal.ldlt().solve(error);
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > options.max_step) step *= options.max_step / largest;
+      next = q;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const int joint = joints[static_cast<std::size_t>(c)];
+        next(joint) = static_cast<robot_scalar<R>>(
+            std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)), static_cast<double>(m.upper(joint))));
+      }
+      const BasePose moved{base.x + base_scale * step(n), base.y + base_scale * step(n + 1), base.yaw + base_scale * step(n + 2)};
+      const double next_angle = error_at(next, moved, next_error);
+      if (next_error.squaredNorm() < error.squaredNorm()) {
+        q = next;
+        base = moved;
+        error = next_error;
+        angle = next_angle;
+        damping = std::max(options.damping, damping * 0.5);
+      } else {
+        damping *= 4;
+        if (damping > 1e3) break;
+        angle = error_at(q, base, error);  // back at the best point
+      }
+    }
+    base.yaw = std::remainder(base.yaw, 2 * M_PI);
+    return converged(angle);
+  }
+
+  // Where to stand for the exact pose (the first goal), out of the arm's reach from here: first a
+  // step from here (the arm-and-base solve from the current base, the smallest move that works),
+  // then places around the object or place from every side, with it in front or to either side.
+  // A place is taken when the solve converges there, the robot there is free of collision and (to
+  // walk) its footprint clears every floor obstacle and a base path leads there. Sets stand_,
+  // seed_ and walk_first_.
+  bool find_stand(const TaskContext<R>& context, double radius, const std::vector<FloorObstacle>& obstacles, std::string& why) {
+    const auto& m = *model_;
+    const IkGoal& goal = goals_.front();
+    IkOptions options = ik_options(goal);
+    options.max_iterations = 500;
+    std::mt19937 rng(11);
+    const BasePose here = context.robot.base;
+    auto moved = [&](const BasePose& b) { return std::hypot(b.x - here.x, b.y - here.y) + 0.3 * std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI)); };
+    std::string collision;
+    // Carrying, the first guess is the arm as it is and the base moved as far as the object must go.
+    std::optional<BasePose> carried;
+    if (mode_ == ReachMode::place) {
+      const Eigen::Vector3d now = link_pose(m, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
+      carried = BasePose{here.x + point_.x() - now.x(), here.y + point_.y() - now.y(), here.yaw};
+    }
+    // A step: small, and checked along the way with the arm as it is.
+    {
+      double best = std::numeric_limits<double>::infinity();
+      for (int attempt = 0; attempt < 13; ++attempt) {
+        JointVector<R> q = context.robot.position;
+        BasePose b = here;
+        if (attempt == 1) {
+          if (!carried) continue;
+          b = *carried;
+        } else if (attempt > 1) {
+          randomise_arm(q, rng);
+        }
+        if (!solve_with_base(goal, q, b, options)) continue;
+        if (std::hypot(b.x - here.x, b.y - here.y) > 0.3 || std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI)) > 0.6) continue;
+        if (!(moved(b) < best) || !planner_->valid(q, b, context.world, &collision)) continue;
+        bool clear = true;
+        for (double s : {0.25, 0.5, 0.75, 1.0}) {
+          const BasePose between{here.x + s * (b.x - here.x), here.y + s * (b.y - here.y),
+                                 here.yaw + s * std::remainder(b.yaw - here.yaw, 2 * M_PI)};
+          clear = clear && planner_->valid(context.robot.position, between, context.world, &collision);
+        }
+        if (!clear) continue;
+        best = moved(b);
+        stand_ = b;
+        seed_ = q;
+      }
+      if (best < std::numeric_limits<double>::infinity()) {
+        walk_first_ = false;
+        return true;
+      }
+    }
+    // A walk: to where the solve from `b` (the arm from `q`) converges, if the footprint fits there,
+    // the robot there is free of collision and a base path leads there.
+    const double keep = radius + BasePathOptions{}.clearance + 0.01;
+    why = "no arm-and-base configuration found";
+    auto walk_to = [&](BasePose b, JointVector<R> q) {
+      if (!solve_with_base(goal, q, b, options)) return false;
+      for (const auto& obstacle : obstacles)
+        if (obstacle.distance(Eigen::Vector2d(b.x, b.y)) < keep) {
+          why = "every place found is too close to '" + obstacle.name + "'";
+          return false;
+        }
+      if (!planner_->valid(q, b, context.world, &collision)) {
+        why = "the hand reaches the " + goal_name() + " only in collision: " + collision;
+        return false;
+      }
+      if (!plan_base_path(here, b, obstacles, radius).success) {
+        why = "no way to walk to where the hand reaches the " + goal_name();
+        return false;
+      }
+      stand_ = b;
+      seed_ = q;
+      walk_first_ = true;
+      return true;
+    };
+    if (carried && walk_to(*carried, context.robot.position)) return true;
+    // Around the object or place, nearest side first, with it in front or to either side.
+    const int first = m.chains[arm_].joints.front();
+    const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+    const Eigen::Vector3d s = link_pose(m, shoulder, context.robot.position, BasePose{}).template cast<double>().translation();
+    const double side = s.y() < 0 ? 1.0 : -1.0;  // the arm's side is to the right for a right arm
+    const double distance = s.head<2>().norm() + 0.5 * arm_length(context);
+    const Eigen::Vector2d object = point_.head<2>();
+    const double toward = std::atan2(object.y() - here.y, object.x() - here.x);
+    const double deg = M_PI / 180;
+    for (double approach : {0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0}) {
+      const double from = toward + approach * deg;  // the direction the robot comes from, towards the object
+      for (double bearing : {0.0, -45.0, -90.0, 45.0, 90.0}) {  // where the object is, seen from the robot
+        for (int attempt = 0; attempt < 3; ++attempt) {
+          JointVector<R> q = context.robot.position;
+          if (attempt > 0) randomise_arm(q, rng);
+          if (walk_to(BasePose{object.x() - distance * std::cos(from), object.y() - distance * std::sin(from), from - side * bearing * deg}, q))
+            return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // The base onto stand_ exactly (after walking there within a centimetre, or for a step): a
+  // proportional twist in the base frame, the last bit in one control period. False once there
+  // (or after 10 s of trying: then the arm tries from where the base is).
+  bool step_to_stand(const TaskContext<R>& context, GuardedCommand<R>& command) const {
+    const BasePose& b = context.robot.base;
+    const double dx = stand_.x - b.x, dy = stand_.y - b.y, dyaw = std::remainder(stand_.yaw - b.yaw, 2 * M_PI);
+    if ((std::hypot(dx, dy) < 1e-7 && std::abs(dyaw) < 1e-7) || context.time - stepping_since_ > 10.0) {
+      command.set_base(BaseVelocity{});
+      return false;
+    }
+    const double forward = std::cos(b.yaw) * dx + std::sin(b.yaw) * dy, left = -std::sin(b.yaw) * dx + std::cos(b.yaw) * dy;
+    const double dt = context.step > 0 ? context.step : 0.005;
+    const bool last = std::hypot(dx, dy) < 1e-3 && std::abs(dyaw) < 1e-3;
+    const double gain = last ? 1.0 / dt : 3.0;  // 1/s
+    BaseVelocity v{gain * forward, gain * left, gain * dyaw};
+    const double speed = std::hypot(v.forward, v.left), top = 0.5 * model_->base.max_linear_velocity;
+    if (speed > top) {
+      v.forward *= top / speed;
+      v.left *= top / speed;
+    }
+    v.turn = std::clamp(v.turn, -0.5 * model_->base.max_angular_velocity, 0.5 * model_->base.max_angular_velocity);
+    command.set_base(v);
+    return true;
+  }
+
+  // The straight arm's length, shoulder (where its first joint sits) to tip.
+  double arm_length(const TaskContext<R>& context) const {
+    const auto& m = *model_;
+    const int first = m.chains[arm_].joints.front();
+    const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+    JointVector<R> straight = context.robot.position;
+    for (int joint : m.chains[arm_].joints) straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
+    return (link_pose(m, tip_, straight, BasePose{}).translation() - link_pose(m, shoulder, straight, BasePose{}).translation())
+        .template cast<double>()
+        .norm();
+  }
+
+  // Where the base should stand: facing `target` (as seen from where it is now), with it straight
+  // in front of the arm's shoulder (where its first joint is), at 70% of the straight arm's
+  // length ahead of it, or closer when the target's height leaves less.
+  BasePose stand_pose(const TaskContext<R>& context, const Eigen::Vector3d& target) const {
     const auto& m = *model_;
     const int first = m.chains[arm_].joints.front();
     // The shoulder point: where the first joint sits (its child link's frame origin), not the
@@ -138,25 +640,40 @@ private:
     for (int joint : m.chains[arm_].joints) straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
     const Eigen::Vector3d s = link_pose(m, shoulder, straight, BasePose{}).translation();  // in the base frame
     const double length = (link_pose(m, tip_, straight, BasePose{}).translation() - s).norm();
-    const double height = target_.z() - s.z();
+    const double height = target.z() - s.z();
     // Well out in front of the body (70% of the arm), but no farther than the arm reaches at that height.
     const double forward = std::min(0.7 * length, std::sqrt(std::max(0.01, std::pow(0.95 * length, 2) - height * height)));
-    const double yaw = std::atan2(target_.y() - context.robot.base.y, target_.x() - context.robot.base.x);
+    const double yaw = std::atan2(target.y() - context.robot.base.y, target.x() - context.robot.base.x);
     // A little outboard of the shoulder, so the arm swings clear of the body rather than across it.
     const double outboard = s.y() + std::copysign(0.1 * length, s.y());
     const Eigen::Vector2d offset = Eigen::Rotation2Dd(yaw) * Eigen::Vector2d(s.x() + forward, outboard);
-    const Eigen::Vector2d stand = target_.head<2>() - offset;
+    const Eigen::Vector2d stand = target.head<2>() - offset;
     return BasePose{stand.x(), stand.y(), yaw};
   }
 
   const RobotModel<R>* model_;
   std::shared_ptr<MotionPlanningSkill<R>> planner_;
-  Eigen::Vector3d target_;
+  std::shared_ptr<GraspingSkill<R>> grasping_;
+  ReachMode mode_;
+  Eigen::Vector3d point_;  // target or place; for an object, where it stands
+  std::string object_;
   double tolerance_;
-  ChainId arm_ = 0;
-  int tip_ = -1;
+  ChainId arm_ = 0, hand_ = 0;
+  int tip_ = -1, palm_ = -1;
+  Eigen::Isometry3d grip_ = Eigen::Isometry3d::Identity();  // place: the held object in the palm frame
+  std::string blocked_;            // from try_from_here(): reached, but only in collision (why)
+  std::vector<IkGoal> goals_;      // tried from here, in order; the first is the exact one stood for
+  std::optional<IkGoal> fallback_;  // place: the object's origin there, however it turns
+  Eigen::Vector3d aim_ = Eigen::Vector3d::Zero();  // where reached() must end
   std::unique_ptr<InverseKinematics<R>> ik_;
+  KinematicsData<R> data_;
+  LinkJacobian<R> jacobian_;
   std::optional<BaseController> walker_;
+  BasePose stand_;
+  std::optional<JointVector<R>> seed_;  // the arm at stand_
+  bool walk_first_ = false;
+  double stepping_since_ = 0;
+  bool serviced_ = true;
   Phase phase_ = Phase::idle;
   JointTrajectory<R> trajectory_;
   double start_ = 0;
@@ -166,7 +683,20 @@ private:
 
 template <class R>
 std::unique_ptr<TaskRun<R>> ReachTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
-  return std::make_unique<detail::ReachRun<R>>(model, planner_, parameters.get<Eigen::Vector3d>("target"), parameters.number("tolerance"));
+  const Eigen::Vector3d& target = parameters.get<Eigen::Vector3d>("target");
+  const std::string& object = parameters.get<std::string>("object");
+  const Eigen::Vector3d& place = parameters.get<Eigen::Vector3d>("place");
+  const bool has_target = !target.hasNaN(), has_object = !object.empty(), has_place = !place.hasNaN();
+  if (int(has_target) + int(has_object) + int(has_place) != 1)
+    throw ModelError("task '" + this->name() + "' needs exactly one of `target` (a point for the hand), `object` (an object to " +
+                     "reach for) and `place` (where to carry the held object); it was given " +
+                     (has_target || has_object || has_place ? "several" : "none"));
+  if (has_object && !grasping_)
+    throw ModelError("task '" + this->name() + "' needs a grasping skill to reach for `object` '" + object +
+                     "': construct it with one (ReachTask(planner, name, grasping))");
+  const ReachMode mode = has_target ? ReachMode::target : has_object ? ReachMode::object : ReachMode::place;
+  return std::make_unique<detail::ReachRun<R>>(model, planner_, grasping_, mode, has_target ? target : place, object,
+                                               parameters.number("tolerance"));
 }
 
 }  // namespace taskmatrix

@@ -1,0 +1,83 @@
+#pragma once
+// What every demo program prints and writes: the execution trace, the timeline picture (SVG: a
+// row per chain, a bar per task holding it, message marks) and the macro task as a Graphviz
+// drawing (.dot, and .svg when Graphviz's `dot` is installed).
+
+#include <taskmatrix/exec/execution_log.hpp>
+#include <taskmatrix/exec/timeline_svg.hpp>
+#include <taskmatrix/mdm/graphviz.hpp>
+
+#include <fstream>
+#include <iostream>
+#include <string>
+
+namespace taskmatrix::demo {
+
+/// The demos' command line: `[output-directory] [word] [--dynamic]`, in any order after the
+/// directory.
+struct Arguments {
+  /// Parses argv.
+  Arguments(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--dynamic") dynamic = true;
+      else if (!has_output) { output = a; has_output = true; }
+      else word = a;
+    }
+  }
+  std::string output = ".";  ///< where the pictures go
+  std::string word;          ///< the scenario, for programs that have several
+  bool dynamic = false;      ///< the Simbody dynamic simulator instead of the kinematic one
+  bool has_output = false;   ///< an output directory was given
+};
+
+/// The demo's own assertions: each is printed; any failure makes the program exit non-zero, so
+/// the demos double as tests (ctest runs them).
+class Checks {
+public:
+  /// Checks `ok`, printing `what`.
+  void operator()(bool ok, const std::string& what) {
+    std::cout << (ok ? "  ok      " : "  FAILED  ") << what << '\n';
+    failed_ += ok ? 0 : 1;
+  }
+  /// The exit code: 0 when every check passed.
+  int exit_code() const { return failed_ == 0 ? 0 : 1; }
+
+private:
+  int failed_ = 0;
+};
+
+/// The first log entry of `event` for the run called `name` (`machine/state`), or nullptr.
+inline const LogEntry* find_entry(const ExecutionLog& log, LogEvent event, const std::string& name) {
+  for (std::size_t i = 0; i < log.size(); ++i)
+    if (log[i].event == event && log[i].name == name) return &log[i];
+  return nullptr;
+}
+
+/// Prints the log as a trace, with the chains each admission was granted.
+inline void print_trace(const ExecutionLog& log, const ChainTable& chains) {
+  log.for_each([&](const LogEntry& e) {
+    write_trace_line(std::cout, e);
+    if (e.event == LogEvent::admitted) {
+      std::cout << "              granted";
+      e.chains.for_each([&](ChainId c) { std::cout << ' ' << chains[c].name; });
+      std::cout << '\n';
+    }
+  });
+}
+
+/// Writes `<stem>-timeline.svg` and `<stem>-machine.dot` (and `.svg`) into `directory`.
+template <class R>
+void write_pictures(const std::string& directory, const std::string& stem, const ExecutionLog& log, const ChainTable& chains,
+                    const MacroTask<R>& machine) {
+  const std::string timeline = directory + "/" + stem + "-timeline.svg";
+  TimelineOptions options;
+  options.title = stem;
+  write_timeline_svg_file(timeline, log, chains, options);
+  const std::string dot = directory + "/" + stem + "-machine.dot";
+  std::ofstream(dot) << graphviz(machine);
+  const bool drawn = render_graphviz(dot, directory + "/" + stem + "-machine.svg");
+  std::cout << "wrote " << timeline << ", " << dot << (drawn ? " and its .svg" : " (install graphviz to draw it)") << '\n';
+}
+
+}  // namespace taskmatrix::demo

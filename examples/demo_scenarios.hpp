@@ -1,0 +1,243 @@
+#pragma once
+// The paper's two demonstrations as macro tasks run by the execution manager (paper Figs. 4-7),
+// shared by the example programs and the tests that assert on them:
+//
+// - pick-and-place: if already holding something, release it; reach the object (walking when it
+//   is out of reach), grasp it, reach the place, release it. When the object cannot be grasped,
+//   the recovery path lets go and brings the arm back to rest.
+// - facing-and-waving: face a person who keeps walking (recurrent); when facing, get ready to wave
+//   while facing goes on; then wave; when the wave completes, stop facing.
+//
+// The world is checked with FCL at every control period: no link may touch an obstacle, and the
+// robot may not touch itself.
+
+#include <taskmatrix/exec/execution_manager.hpp>
+#include <taskmatrix/fcl/collision_model.hpp>
+#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/io/posture_file.hpp>
+#include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/mdm/macro_task.hpp>
+#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/sim/dynamic_simulator.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/skill/grasping.hpp>
+#include <taskmatrix/task/canned.hpp>
+#include <taskmatrix/task/facing.hpp>
+#include <taskmatrix/task/grasp_release.hpp>
+#include <taskmatrix/task/postural.hpp>
+#include <taskmatrix/task/reach.hpp>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace taskmatrix::demo {
+
+/// The robot's task programs the demos combine, with the skills behind them.
+template <class R>
+struct Library {
+  explicit Library(const RobotModel<R>& m)
+      : model(&m),
+        planner(std::make_shared<ompl::PlanningSkill<R>>(m)),
+        grasping(std::make_shared<fcl::GraspSkill<R>>(m)),
+        reach(std::make_shared<ReachTask<R>>(planner, "reach", grasping)),
+        grasp(std::make_shared<GraspTask<R>>(grasping)),
+        release(std::make_shared<ReleaseTask<R>>(posture("ungrasp-posture.xml"))),
+        rest_arm(std::make_shared<PosturalTask<R>>("arm-to-rest", "singlearm", arm_part(posture("rest.xml")), planner)),
+        get_ready(std::make_shared<PosturalTask<R>>("get-ready-to-wave", "singlearm", posture("wave-posture.xml"), planner)),
+        wave(std::make_shared<CannedTask<R>>("wave", motion("wave.xml"), true, "singlearm")),
+        facing(std::make_shared<FacingTask<R>>()) {
+    wave->require(postural_condition<R>("ready-to-wave", posture("wave-posture.xml")));
+  }
+
+  Posture<R> posture(const std::string& file) const {
+    return io::read_posture(*model, io::robots_directory() + "/" + std::string(R::name) + "/postures/" + file);
+  }
+  std::shared_ptr<const TrajectorySet<R>> motion(const std::string& file) const {
+    return std::make_shared<const TrajectorySet<R>>(
+        io::read_trajectory_set(*model, io::robots_directory() + "/" + std::string(R::name) + "/motions/" + file));
+  }
+  // The right-arm part of a whole-body posture (it is mirrored when the left arm is granted).
+  Posture<R> arm_part(Posture<R> whole) const {
+    const ChainId arm = model->chains.at("rightarm");
+    whole.chains = ChainSet::of(arm);
+    whole.joints = model->chains[arm].joints;
+    whole.name += "-arm";
+    return whole;
+  }
+
+  const RobotModel<R>* model;
+  std::shared_ptr<ompl::PlanningSkill<R>> planner;
+  std::shared_ptr<fcl::GraspSkill<R>> grasping;
+  std::shared_ptr<ReachTask<R>> reach;
+  std::shared_ptr<GraspTask<R>> grasp;
+  std::shared_ptr<ReleaseTask<R>> release;
+  std::shared_ptr<PosturalTask<R>> rest_arm, get_ready;
+  std::shared_ptr<CannedTask<R>> wave;
+  std::shared_ptr<FacingTask<R>> facing;
+};
+
+/// Makes the robot's simulator, the robot at rest: kinematic (5 ms periods) or, when `dynamic`,
+/// Simbody's (2 ms periods, computed-torque tracking). Calls `f(simulator, label suffix)` and
+/// returns what it returns.
+template <class R, class F>
+int with_simulator(bool dynamic, const RobotModel<R>& model, const Library<R>& lib, F&& f) {
+  RobotState<R> start(model);
+  start.position = model.constant(0);
+  lib.posture("rest.xml").apply_to(start.position);
+  std::printf("in the %s simulator\n", dynamic ? "dynamic (Simbody)" : "kinematic");
+  if (dynamic) {
+    DynamicSimulator<R> sim(model, 0.002, start);
+    return f(sim, std::string("-dynamic"));
+  }
+  KinematicSimulator<R> sim(model, 0.005, start);
+  return f(sim, std::string());
+}
+
+/// Pick-and-place (paper Fig. 4), with its recovery path.
+template <class R>
+std::shared_ptr<const MacroTask<R>> pick_and_place(const Library<R>& lib) {
+  return MacroBuilder<R>("pick-and-place")
+      .chains("singlearm singlehand base")
+      .parameter("object", ParameterType::object)
+      .parameter("place", ParameterType::vector3)
+      .state("let-go-first", lib.release)
+      .state("reach-object", lib.reach).wire("object", from_parameter("object"))
+      .state("grasp", lib.grasp).wire("object", from_parameter("object"))
+      .state("reach-place", lib.reach).wire("place", from_parameter("place"))
+      .state("release", lib.release).final()
+      .state("let-go", lib.release)
+      .state("retreat", lib.rest_arm).final()
+      // The paper's figure 4, one line per arrow:
+      .on_start().execute("let-go-first").when("holding > 0")
+      .on_start().execute("reach-object").when("holding == 0")
+      .on("let-go-first", "task-complete").execute("reach-object")
+      .on("reach-object", "task-complete").execute("grasp")
+      .on("grasp", "task-complete").execute("reach-place")
+      .on("reach-place", "task-complete").execute("release")
+      // Recovery: when the object cannot be grasped (the reach for its grasp pose finds none, or
+      // the closing hand does not hold it), let go and bring the arm back to rest.
+      .on("reach-object", "task-failed").execute("let-go")
+      .on("grasp", "task-failed").execute("let-go")
+      .on("let-go", "task-complete").execute("retreat")
+      .build();
+}
+
+/// Facing-and-waving (paper Fig. 6).
+template <class R>
+std::shared_ptr<const MacroTask<R>> facing_and_waving(const Library<R>& lib) {
+  return MacroBuilder<R>("facing-and-waving")
+      .chains("base singlearm")
+      .parameter("person", ParameterType::person)
+      .parameter("waves", ParameterType::floating, ParameterValue(3.0))
+      .state("facing", lib.facing).wire("person", from_parameter("person"))
+      .state("get-ready-to-wave", lib.get_ready)
+      .state("wave", lib.wave).wire("duration", from_parameter("waves")).set("period", 1.0).final()
+      .on_start().execute("facing")
+      // Facing says goal-achieved each time it comes round to the person: get ready only once.
+      .on("facing", "goal-achieved").execute("get-ready-to-wave").when("get_ready_to_wave_done == 0 && not(get_ready_to_wave_active)")
+      .on("get-ready-to-wave", "task-complete").execute("wave")
+      .on("wave", "task-complete").terminate("facing")
+      .build();
+}
+
+/// What a demo run found.
+struct Outcome {
+  TaskId id = 0;                      ///< the macro task's run
+  TaskStatus status = TaskStatus::unknown; ///< how it ended
+  std::string reason;                 ///< why, when it failed
+  double time = 0;                    ///< simulated seconds it took
+  int collisions = 0;                 ///< control periods in which the robot touched an obstacle or itself
+  std::string first_collision;        ///< what touched what, first
+  double worst_facing_error = 0;      ///< facing-and-waving: while waving, how far off facing (rad)
+};
+
+/// Runs `machine` with `parameters` on `sim` in `world` until it ends or `limit` seconds pass:
+/// service, tick, simulate, carry held objects, check collisions with FCL, and call `each(time)`
+/// every period (people walk there). Every robot link is checked against itself and every world
+/// object, and a held object against every other one, except that a held object may rest on
+/// `support` (the table it is picked from and put down on).
+template <class R, class Simulator>
+Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, std::shared_ptr<const MacroTask<R>> machine,
+            const Parameters& parameters, double limit, const std::string& support = {},
+            const std::function<void(double)>& each = nullptr) {
+  const auto& model = sim.model();
+  Outcome outcome;
+  fcl::CollisionModel<R> collision(model, fcl::read_collision_exclusions(model));
+  KinematicsData<R> kinematics(model);
+  auto command = sim.hold();
+  const Admission admission = manager.request(machine, parameters);
+  outcome.id = admission.id;
+  if (!admission) {
+    outcome.status = admission.status;
+    outcome.reason = admission.reason;
+    return outcome;
+  }
+  const double start = sim.time();
+  while (sim.time() - start < limit && !ended(manager.status(admission.id))) {
+    if (each) each(sim.time());
+    manager.service();
+    manager.tick(sim.time(), command);
+    sim.step(command);
+    forward_kinematics(model, kinematics, sim.state().position, sim.state().base);
+    carry_held_objects(model, kinematics, world);
+    // FCL: the robot against itself and the world, held objects against the world.
+    collision.set_world(world);
+    collision.update(kinematics);
+    std::vector<fcl::WorldContact> contacts;
+    std::vector<std::pair<int, int>> self;
+    collision.world_collision(&contacts);
+    collision.self_collision(&self);
+    contacts.erase(std::remove_if(contacts.begin(), contacts.end(),
+                                  [&](const fcl::WorldContact& c) { return !c.held.empty() && c.object == support; }),
+                   contacts.end());
+    if (!contacts.empty() || !self.empty()) {
+      if (outcome.collisions++ == 0) {
+        if (!contacts.empty())
+          outcome.first_collision = (contacts[0].held.empty() ? "link '" + model.description.links[static_cast<std::size_t>(contacts[0].link)].name + "'"
+                                                              : "the held '" + contacts[0].held + "'") +
+                                    " touched '" + contacts[0].object + "' at " + std::to_string(sim.time()) + " s";
+        else
+          outcome.first_collision = "links '" + model.description.links[static_cast<std::size_t>(self[0].first)].name + "' and '" +
+                                    model.description.links[static_cast<std::size_t>(self[0].second)].name + "' touched at " +
+                                    std::to_string(sim.time()) + " s";
+      }
+    }
+  }
+  manager.service();  // hand the last outputs over, free the runs
+  outcome.status = manager.status(admission.id);
+  outcome.reason = manager.reason(admission.id);
+  outcome.time = sim.time() - start;
+  return outcome;
+}
+
+/// The pick-and-place world: a table along the robot's right side, `ahead` metres further
+/// forward, a cup standing on it level with the right shoulder and 25 cm outboard of it (where
+/// the humanoid's five-joint arm can take it from above), and a vase on the table just behind the
+/// cup, which the arm must keep clear of. `cup_radius`: 14 mm fits the hand; 8 cm does not.
+/// objects: table, cup, vase.
+template <class R>
+WorldState table_world(const RobotModel<R>& m, const Posture<R>& rest, double ahead, double cup_radius = 0.014) {
+  const int first = m.chains[m.chains.at("rightarm")].joints.front();
+  const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  JointVector<R> q = m.constant(0);
+  rest.apply_to(q);
+  const Eigen::Vector3d s = link_pose(m, shoulder, q, BasePose{}).translation();
+  const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
+  const double length = 0.12, top = cup.z() - length / 2;
+  WorldState world;
+  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
+  world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(cup_radius, length), {}});
+  world.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
+  return world;
+}
+
+/// Where pick-and-place puts the cup: 25 cm further along the table, just above its top.
+inline Eigen::Vector3d place_for(const WorldState& world) {
+  return world.find_object("cup")->pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);
+}
+
+}  // namespace taskmatrix::demo

@@ -1,0 +1,96 @@
+// The paper's pick-and-place demonstration (Figs. 4-5) on the humanoid in the kinematic
+// simulator, with obstacles on the table, every period checked with FCL:
+//
+//   pick_and_place [output-directory] [near|far|too-large] [--dynamic]
+//     near       the cup is within reach: reach, grasp, carry it to the place, release
+//     far        the cup is 1.5 m further away: the reach walks first
+//     too-large  the cup is too large for the hand: the grasp fails and the recovery path
+//                lets go and brings the arm back to rest
+//     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
+#include "demo_output.hpp"
+#include "demo_scenarios.hpp"
+
+
+#include <humanoid26/humanoid26.hpp>
+
+#include <cstdio>
+#include <cmath>
+#include <cstring>
+#include <string_view>
+
+using namespace taskmatrix;
+using R = robots::Humanoid26;
+
+namespace {
+template <class Simulator>
+int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out, const std::string& scenario,
+        const std::string& label) {
+  {
+    const auto machine = demo::pick_and_place(lib);
+    WorldState world = scenario == "too-large" ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
+                       : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
+    ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
+    Parameters parameters;
+    parameters.set("object", std::string("cup"));
+    const Eigen::Vector3d place = demo::place_for(world);
+    parameters.set("place", place);
+    const auto outcome = demo::run(manager, sim, world, machine, parameters, 120.0, "table");
+
+    demo::print_trace(manager.log(), model.chains);
+    const WorldObject& cup = *world.find_object("cup");
+    std::printf("pick-and-place (%s) %s after %.2f s%s%s\n", scenario.c_str(), status_name(outcome.status), outcome.time,
+                outcome.reason.empty() ? "" : ": ", outcome.reason.c_str());
+    std::printf("  the cup is %.3f m from the place, %s; collisions: %d%s%s; chains held: %s\n", (cup.pose.translation() - place).norm(),
+                cup.held_by ? "still held" : "not held", outcome.collisions, outcome.first_collision.empty() ? "" : ", first: ",
+                outcome.first_collision.c_str(), manager.chains_in_use().empty() ? "none" : "some");
+    demo::write_pictures(out, "pick-and-place-" + label, manager.log(), model.chains, *machine);
+
+    demo::Checks check;
+    const auto& log = manager.log();
+    auto ended_as = [&](const char* state) {
+      const LogEntry* e = demo::find_entry(log, LogEvent::ended, std::string("pick-and-place/") + state);
+      return e ? e->status : TaskStatus::unknown;
+    };
+    check(outcome.status == TaskStatus::completed, "the machine completed");
+    check(ended_as("let-go-first") == TaskStatus::unknown, "nothing was held at the start, so nothing was let go first");
+    if (scenario == "too-large") {
+      const LogEntry* failed = demo::find_entry(log, LogEvent::ended, "pick-and-place/reach-object");
+      const bool refused = failed && failed->status == TaskStatus::failed && failed->detail.view().find("does not fit") != std::string_view::npos;
+      check(refused || ended_as("grasp") == TaskStatus::failed,
+            std::string("the cup could not be grasped: ") + (failed ? failed->detail.c_str() : "?"));
+      check(ended_as("let-go") == TaskStatus::completed && ended_as("retreat") == TaskStatus::completed,
+            "the recovery path let go and brought the arm back to rest");
+      check(!cup.held_by, "nothing is left holding the cup");
+    } else {
+      check(ended_as("reach-object") == TaskStatus::completed && ended_as("grasp") == TaskStatus::completed &&
+                ended_as("reach-place") == TaskStatus::completed && ended_as("release") == TaskStatus::completed,
+            "reach, grasp, reach the place and release all completed");
+      check((cup.pose.translation() - place).norm() < 0.03 && !cup.held_by, "the cup stands released within 3 cm of the place");
+      if (scenario == "far") check(std::hypot(sim.state().base.x, sim.state().base.y) > 1.0, "the robot walked to the table first");
+    }
+    check(outcome.collisions == 0, "no collision with the table, the vase or itself, nor of the carried cup with the vase (FCL, every period)");
+    check(manager.chains_in_use().empty(), "every chain released at the end");
+    return check.exit_code();
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const demo::Arguments args(argc, argv);
+  const std::string scenario = args.word.empty() ? "near" : args.word;
+  if (scenario != "near" && scenario != "far" && scenario != "too-large") {
+    std::fprintf(stderr, "pick_and_place: unknown scenario '%s' (near, far or too-large)\n", scenario.c_str());
+    return 2;
+  }
+  try {
+    const RobotModel<R> model = io::load_robot_model<R>();
+    demo::Library<R> lib(model);
+    std::printf("pick-and-place (%s) ", scenario.c_str());
+    return demo::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
+      return run(model, lib, sim, args.output, scenario, scenario + suffix);
+    });
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "pick_and_place: %s\n", error.what());
+    return 1;
+  }
+}
