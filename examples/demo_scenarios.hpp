@@ -14,6 +14,7 @@
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/fcl/collision_model.hpp>
 #include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/fcl/grasp.hpp>
 #include <taskmatrix/fcl/grasp_skill.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -233,6 +234,27 @@ WorldState table_world(const RobotModel<R>& m, const Posture<R>& rest, double ah
   world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(cup_radius, length), {}});
   world.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
   return world;
+}
+
+/// Puts a pen in the robot's open right hand, held (for the scenario that starts holding
+/// something): where the grasp skill would have the hand close on it, the hand as it is.
+template <class R>
+void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world) {
+  const ChainId hand = m.chains.at("righthand");
+  const int palm = palm_link(m, hand);
+  const Eigen::Isometry3d palm_now = link_pose(m, palm, q, BasePose{});
+  fcl::GraspPlanner<R> planner(m, hand);
+  const Eigen::Vector3d fingers = palm_now.linear() * planner.finger_direction();
+  WorldObject pen{"pen", Eigen::Isometry3d::Identity(), Shape::cylinder(0.01, 0.08), {}};
+  pen.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -fingers).toRotationMatrix();
+  pen.pose.translation() = palm_now.translation() + 0.12 * fingers;
+  fcl::GraspSkill<R> skill(m);
+  const auto plan = skill.configure(hand, pen, palm_now);
+  if (!plan.success) throw ModelError("the pen does not fit the hand: " + plan.reason);
+  pen.pose.translation() += palm_now.translation() - plan.palm_pose.translation();
+  pen.held_by = hand;
+  pen.grip = palm_now.inverse() * pen.pose;
+  world.objects.push_back(pen);
 }
 
 /// Where pick-and-place puts the cup: 25 cm further along the table, just above its top.

@@ -1,9 +1,10 @@
 // The paper's pick-and-place demonstration (Figs. 4-5) on the humanoid in the kinematic
 // simulator, with obstacles on the table, every period checked with FCL:
 //
-//   pick_and_place [output-directory] [near|far|too-large] [--dynamic]
+//   pick_and_place [output-directory] [near|far|holding|too-large] [--dynamic]
 //     near       the cup is within reach: reach, grasp, carry it to the place, release
 //     far        the cup is 1.5 m further away: the reach walks first
+//     holding    the robot starts with a pen in its hand: it lets go of it first
 //     too-large  the cup is too large for the hand: the grasp fails and the recovery path
 //                lets go and brings the arm back to rest
 //     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
@@ -29,6 +30,7 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
     const auto machine = demo::pick_and_place(lib);
     WorldState world = scenario == "too-large" ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
                        : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
+    if (scenario == "holding") demo::hold_pen(model, sim.state().position, world);
     ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
     Parameters parameters;
     parameters.set("object", std::string("cup"));
@@ -52,7 +54,11 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
       return e ? e->status : TaskStatus::unknown;
     };
     check(outcome.status == TaskStatus::completed, "the machine completed");
-    check(ended_as("let-go-first") == TaskStatus::unknown, "nothing was held at the start, so nothing was let go first");
+    if (scenario == "holding")
+      check(ended_as("let-go-first") == TaskStatus::completed && !world.find_object("pen")->held_by,
+            "the pen it held at the start was let go first");
+    else
+      check(ended_as("let-go-first") == TaskStatus::unknown, "nothing was held at the start, so nothing was let go first");
     if (scenario == "too-large") {
       const LogEntry* failed = demo::find_entry(log, LogEvent::ended, "pick-and-place/reach-object");
       const bool refused = failed && failed->status == TaskStatus::failed && failed->detail.view().find("does not fit") != std::string_view::npos;
@@ -78,8 +84,8 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
 int main(int argc, char** argv) {
   const demo::Arguments args(argc, argv);
   const std::string scenario = args.word.empty() ? "near" : args.word;
-  if (scenario != "near" && scenario != "far" && scenario != "too-large") {
-    std::fprintf(stderr, "pick_and_place: unknown scenario '%s' (near, far or too-large)\n", scenario.c_str());
+  if (scenario != "near" && scenario != "far" && scenario != "too-large" && scenario != "holding") {
+    std::fprintf(stderr, "pick_and_place: unknown scenario '%s' (near, far, too-large or holding)\n", scenario.c_str());
     return 2;
   }
   try {
