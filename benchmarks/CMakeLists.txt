@@ -28,3 +28,4 @@ taskmatrix_benchmark(bench_mdm_dispatch mdm/dispatch.cpp LINK TaskMatrix::exec B
 # Quiets the notes of deprecated headers Boost.MSM still includes (boost/bind.hpp and others).
 target_compile_definitions(bench_mdm_dispatch PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS BOOST_ALLOW_DEPRECATED_HEADERS)
 taskmatrix_benchmark(bench_manager_tick exec/manager_tick.cpp LINK TaskMatrix::exec)
+taskmatrix_benchmark(bench_matrix_query matrix/query_benchmark.cpp LINK TaskMatrix::exec)

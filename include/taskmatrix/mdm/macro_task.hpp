@@ -148,6 +148,27 @@ public:
 
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
+  /// The same machine with each state's task looked up again by name (`lookup(name)`, null: keep
+  /// the one it has): how the task matrix makes machines use a task that was replaced. The
+  /// replacement must take the parameters the machine wires; throws ModelError when it does not.
+  std::shared_ptr<const MacroTask<R>> rebound(const std::function<std::shared_ptr<const Task<R>>(const std::string&)>& lookup) const {
+    auto copy = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(*this));
+    for (auto& state : copy->states_) {
+      auto replacement = lookup(state.task->name());
+      if (!replacement || replacement == state.task) continue;
+      for (const auto& wire : state.wires)
+        if (!replacement->schema().find(wire.target))
+          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" + replacement->name() +
+                           "' has no parameter '" + wire.target + "', which the machine sets");
+      for (const auto& spec : replacement->schema().specs())
+        if (!spec.fallback && std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
+          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" + replacement->name() +
+                           "' needs parameter '" + spec.name + "', which the machine does not give it");
+      state.task = std::move(replacement);
+    }
+    return copy;
+  }
+
 private:
   template <class>
   friend class MacroBuilder;
