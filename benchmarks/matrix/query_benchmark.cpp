@@ -90,6 +90,22 @@ void Sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"tasks", "query"})->Unit(benchmark::kMicrosecond);
 }
 
+// One online addition to a matrix of `n` tasks: copy, check, reindex, publish.
+void BM_MatrixEdit(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  matrix_of(n);
+  TaskMatrix<R> matrix(model());
+  matrix.edit([&](MatrixEdit<R>& e) {
+    for (const auto& entry : matrix_of(n).tasks()) e.add_task(entry.task, entry.kind);
+  });
+  long i = 0;
+  for (auto _ : state) {
+    matrix.edit([&](MatrixEdit<R>& e) { e.put_task(std::make_shared<Listed>("added" + std::to_string(i++ % 10), "head", ParameterSchema{})); });
+  }
+  state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
+}
+BENCHMARK(BM_MatrixEdit)->Arg(1000)->Arg(10000)->Arg(100000)->ArgName("tasks")->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_TEMPLATE(BM_Query, true)->Name("BM_MatrixSelect_Indexed")->Apply(Sizes);
