@@ -10,6 +10,7 @@ packages=(
   libfcl-dev                          # collision adapter
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # planning adapter
   libmuparser-dev                     # macro-task guards (execution manager)
+  libcli11-dev                        # the taskmatrix command-line program
   graphviz                            # drawing macro tasks (dot -Tsvg)
   libpugixml-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev  # XML and URDF input
   catch2                              # tests

@@ -5,6 +5,8 @@
 /// the object; the hand closes to it, and the task succeeds only if the object is then held
 /// (contact, no penetration), recording which hand holds it. The hand must already be at the
 /// object (reach it first): otherwise it fails before moving, saying how far off the palm is.
+/// Given a closed-hand posture (the paper's `posture=grasp-posture.xml`), it also fails before
+/// moving when the contact opening lies beyond it: the object is too thin for the hand.
 /// release(): opens the hand to its release posture; the object stays where it is.
 
 #include <taskmatrix/core/posture.hpp>
@@ -14,6 +16,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 namespace taskmatrix {
 
@@ -21,11 +24,17 @@ namespace taskmatrix {
 template <class R>
 class GraspTask : public Task<R> {
 public:
-  /// A grasp task using `skill`.
-  explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp")
-      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()), skill_(std::move(skill)) {
+  /// A grasp task using `skill`. `closed` (optional) is how far the hand can close, a posture of
+  /// one hand chain (authored for one hand, mirrored for the other): a grasp whose contact opening
+  /// lies beyond it fails before the hand moves.
+  explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp", std::optional<Posture<R>> closed = std::nullopt)
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()), skill_(std::move(skill)), closed_(std::move(closed)) {
     if (!skill_) throw ModelError("task '" + this->name() + "' needs a grasp skill");
+    if (closed_ && (closed_->chains.size() != 1 || closed_->joints.empty()))
+      throw ModelError("task '" + this->name() + "': the closed posture '" + closed_->name + "' must cover exactly one hand chain");
   }
+  /// The closed-hand limit, if any.
+  const std::optional<Posture<R>>& closed() const noexcept { return closed_; }
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
@@ -37,14 +46,25 @@ private:
     return s;
   }
   std::shared_ptr<GraspingSkill<R>> skill_;
+  std::optional<Posture<R>> closed_;
 };
 
 namespace detail {
 template <class R>
 class GraspRun final : public TaskRun<R> {
 public:
-  GraspRun(const RobotModel<R>& model, std::shared_ptr<GraspingSkill<R>> skill, std::string object, double duration, double tolerance)
-      : model_(&model), skill_(std::move(skill)), object_(std::move(object)), duration_(duration), tolerance_(tolerance) {}
+  GraspRun(const RobotModel<R>& model, std::shared_ptr<GraspingSkill<R>> skill, std::string object, double duration, double tolerance,
+           std::optional<Posture<R>> closed)
+      : model_(&model), skill_(std::move(skill)), object_(std::move(object)), duration_(duration), tolerance_(tolerance),
+        closed_(std::move(closed)) {
+    if (closed_) {
+      try {
+        mirrored_ = mirror_posture(model, *closed_);
+      } catch (const ModelError&) {
+        // no mirror image: the limit applies to the hand it was authored for only
+      }
+    }
+  }
 
   StepResult start(TaskContext<R>& context, Outbox&) override {
     hand_ = context.resolved[0];
@@ -60,6 +80,18 @@ public:
       return StepResult::failed("the hand is " + std::to_string(off) + " m from where it must be to grasp '" + object_ +
                                 "': reach it first");
     joint_ = model_->chains[hand_].joints.front();
+    if (closed_) {
+      const Posture<R>* closed = closed_->chains.contains(hand_) ? &*closed_ : mirrored_ && mirrored_->chains.contains(hand_) ? &*mirrored_ : nullptr;
+      if (!closed) return StepResult::failed("the closed posture '" + closed_->name + "' is for another hand");
+      // The open side of the closed posture: the joint limit farther from it.
+      const double c = static_cast<double>(closed->position(joint_));
+      const double lo = static_cast<double>(model_->lower(joint_)), hi = static_cast<double>(model_->upper(joint_));
+      const double open = std::abs(hi - c) >= std::abs(c - lo) ? hi : lo;
+      if ((plan.gripper_position - c) * (open - c) < 0)
+        return StepResult::failed("object '" + object_ + "' is too thin for the hand: it touches at opening " +
+                                  std::to_string(plan.gripper_position) + ", beyond the closed posture '" + closed_->name + "' (" +
+                                  std::to_string(c) + ")");
+    }
     from_ = static_cast<double>(context.robot.position(joint_));
     // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
     to_ = plan.gripper_position + (plan.gripper_position > from_ ? 1 : -1) * -4e-4;
@@ -88,6 +120,7 @@ private:
   std::shared_ptr<GraspingSkill<R>> skill_;
   std::string object_;
   double duration_, tolerance_;
+  std::optional<Posture<R>> closed_, mirrored_;
   ChainId hand_ = 0;
   int joint_ = -1;
   double from_ = 0, to_ = 0, start_ = 0;
@@ -97,7 +130,7 @@ private:
 template <class R>
 std::unique_ptr<TaskRun<R>> GraspTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
   return std::make_unique<detail::GraspRun<R>>(model, skill_, parameters.get<std::string>("object"), parameters.number("duration"),
-                                             parameters.number("palm-tolerance"));
+                                             parameters.number("palm-tolerance"), closed_);
 }
 
 /// The release task: opens the hand to `open` (authored for one hand, mirrored for the other).

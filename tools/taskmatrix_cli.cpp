@@ -1,0 +1,479 @@
+// taskmatrix: the Task Selection Interface (paper VI). A command line over the library: query the
+// task matrix, show a task and why it cannot start now, run tasks and macro tasks on a simulated
+// robot, load or add XML while they run, show the execution log, draw the timeline and machines.
+//
+//   taskmatrix [--robot humanoid26|dualarm] [--matrix FILE]... [--dynamic] [-c COMMAND]...
+//
+// With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
+// standard input, one per line (an interactive shell on a terminal, a script otherwise). Type
+// `help` for the commands.
+#include <taskmatrix/exec/execution_manager.hpp>
+#include <taskmatrix/exec/timeline_svg.hpp>
+#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/io/matrix_file.hpp>
+#include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/matrix/task_matrix.hpp>
+#include <taskmatrix/mdm/graphviz.hpp>
+#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/sim/dynamic_simulator.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/skill/grasping.hpp>
+
+#include <dualarm/dualarm.hpp>
+#include <humanoid26/humanoid26.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace taskmatrix;
+
+namespace {
+
+const char* const help_text = R"(commands:
+  list [kind=K] [tag=T] [on=CHAIN] [param=P] [takes=TYPE] [class=CLASS]   tasks matching all given
+  can-start                     the tasks that could be admitted now
+  show TASK                     chains, parameters, conditions, and why it cannot start now
+  run TASK [name=value ...]     request it and simulate until it ends (see `limit`)
+  start TASK [name=value ...]   request it and return (then `step`)
+  step SECONDS                  simulate that long
+  stop ID                       force-quit run ID
+  status                        what runs and what holds each chain
+  load FILE                     load a matrix file into the matrix (while tasks run)
+  add XML                       add the XML fragment on the rest of the line
+  save FILE                     write the matrix as XML
+  log                           the execution log
+  timeline FILE.svg             draw the log, a row per chain
+  draw MACRO FILE.dot           draw a macro task (and FILE.svg when Graphviz is installed)
+  person NAME X Y Z [VX VY]     put a person in the world, walking at (VX, VY) m/s
+  object NAME cylinder|box|sphere SIZES... X Y Z    put an object in the world
+  table                         the pick-and-place table, cup and vase
+  world                         what is in the world
+  limit SECONDS                 how long `run` may simulate (default 120)
+  help, quit)";
+
+// The words of a command line; "quoted words" keep their spaces.
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool quoted = false, any = false;
+  for (char c : line) {
+    if (c == '"') { quoted = !quoted; any = true; continue; }
+    if (!quoted && (c == ' ' || c == '\t')) {
+      if (any || !word.empty()) words.push_back(word);
+      word.clear();
+      any = false;
+      continue;
+    }
+    word += c;
+  }
+  if (any || !word.empty()) words.push_back(word);
+  return words;
+}
+
+// The nearest known word, for "did you mean".
+std::string nearest(const std::string& word, const std::vector<std::string>& known) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const auto& k : known) {
+    const std::size_t d = distance(word, k);
+    if (d < best_distance) { best = k; best_distance = d; }
+  }
+  return best;
+}
+
+struct Options {
+  std::string robot = "humanoid26";
+  std::vector<std::string> matrices;
+  std::vector<std::string> commands;
+  bool dynamic = false;
+};
+
+// One session on robot R in simulator S.
+template <class R, class Simulator>
+class Session {
+public:
+  Session(const RobotModel<R>& model, Simulator& sim, const Options& options)
+      : model_(model), sim_(sim), matrix_(model), context_(model),
+        manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}), command_(sim.hold()) {
+    context_.planner = std::make_shared<taskmatrix::ompl::PlanningSkill<R>>(model);
+    context_.grasping = std::make_shared<taskmatrix::fcl::GraspSkill<R>>(model);
+    io::add_builtin_procedures(context_);
+    for (const auto& file : options.matrices) {
+      io::load_matrix(matrix_, file, context_);
+      std::cout << "loaded " << file << ": the matrix has " << matrix_.snapshot()->tasks().size() << " tasks (version "
+                << matrix_.version() << ")\n";
+    }
+  }
+
+  // Runs one command line; false when it failed (the reason is printed).
+  bool execute(const std::string& line) {
+    const auto words = split(line);
+    if (words.empty() || words[0].front() == '#') return true;
+    try {
+      return dispatch(words, line);
+    } catch (const std::exception& error) {
+      std::cout << "error: " << error.what() << '\n';
+      return false;
+    }
+  }
+  bool done() const noexcept { return quit_; }
+
+private:
+  bool dispatch(const std::vector<std::string>& w, const std::string& line) {
+    const std::string& c = w[0];
+    const std::vector<std::string> known{"list", "can-start", "show", "run", "start", "step", "stop", "status", "load", "add", "save",
+                                         "log", "timeline", "draw", "person", "object", "table", "world", "limit", "help", "quit", "exit"};
+    auto need = [&](std::size_t n, const char* usage) {
+      if (w.size() < n + 1) throw ModelError(std::string("'") + c + "' needs more: type " + usage);
+    };
+    if (c == "help") { std::cout << help_text << '\n'; return true; }
+    if (c == "quit" || c == "exit") { quit_ = true; return true; }
+    if (c == "list") return list(w);
+    if (c == "can-start") return can_start();
+    if (c == "show") { need(1, "show TASK"); return show(w[1]); }
+    if (c == "run" || c == "start") { need(1, (c + " TASK [name=value ...]").c_str()); return run(w, c == "run"); }
+    if (c == "step") { need(1, "step SECONDS"); simulate(number(w[1], "SECONDS"), 0); return true; }
+    if (c == "stop") {
+      need(1, "stop ID");
+      const auto id = static_cast<TaskId>(number(w[1], "ID"));
+      if (!manager_.force_quit(id)) throw ModelError("run " + w[1] + " is not running: type `status` to see what runs");
+      simulate(2 * sim_.step_size(), 0);
+      std::cout << "run " << id << ": " << status_name(manager_.status(id)) << '\n';
+      return true;
+    }
+    if (c == "status") return status();
+    if (c == "load") {
+      need(1, "load FILE");
+      io::load_matrix(matrix_, w[1], context_);
+      std::cout << "loaded " << w[1] << ": " << matrix_.snapshot()->tasks().size() << " tasks (version " << matrix_.version() << ")\n";
+      return true;
+    }
+    if (c == "add") {
+      need(1, "add <tasks>...</tasks>");
+      const std::string xml = line.substr(line.find("add") + 3);
+      io::load_matrix_string(matrix_, "command line", xml, context_);
+      std::cout << "added: " << matrix_.snapshot()->tasks().size() << " tasks (version " << matrix_.version() << ")\n";
+      return true;
+    }
+    if (c == "save") {
+      need(1, "save FILE");
+      io::save_matrix_file(*matrix_.snapshot(), w[1]);
+      std::cout << "wrote " << w[1] << '\n';
+      return true;
+    }
+    if (c == "log") {
+      manager_.log().for_each([&](const LogEntry& e) { write_trace_line(std::cout, e); });
+      return true;
+    }
+    if (c == "timeline") {
+      need(1, "timeline FILE.svg");
+      write_timeline_svg_file(w[1], manager_.log(), model_.chains);
+      std::cout << "wrote " << w[1] << '\n';
+      return true;
+    }
+    if (c == "draw") {
+      need(2, "draw MACRO FILE.dot");
+      const auto* macro = dynamic_cast<const MacroTask<R>*>(matrix_.snapshot()->at(w[1]).task.get());
+      if (!macro) throw ModelError("'" + w[1] + "' is not a macro task: type `list class=macro` to see the macro tasks");
+      std::ofstream(w[2]) << graphviz(*macro);
+      const std::string svg = w[2].size() > 4 && w[2].substr(w[2].size() - 4) == ".dot" ? w[2].substr(0, w[2].size() - 4) + ".svg" : w[2] + ".svg";
+      std::cout << "wrote " << w[2] << (render_graphviz(w[2], svg) ? " and " + svg : std::string(" (install graphviz for the .svg)")) << '\n';
+      return true;
+    }
+    if (c == "person") {
+      need(4, "person NAME X Y Z [VX VY]");
+      Person p{w[1], Eigen::Vector3d(number(w[2], "X"), number(w[3], "Y"), number(w[4], "Z"))};
+      world_.people.erase(std::remove_if(world_.people.begin(), world_.people.end(), [&](const Person& q) { return q.name == p.name; }),
+                          world_.people.end());
+      world_.people.push_back(p);
+      walking_.erase(p.name);
+      if (w.size() >= 7) walking_[p.name] = Eigen::Vector2d(number(w[5], "VX"), number(w[6], "VY"));
+      return true;
+    }
+    if (c == "object") return object(w);
+    if (c == "table") { table(); return true; }
+    if (c == "world") {
+      for (const auto& o : world_.objects)
+        std::cout << "  object " << o.name << " at " << o.pose.translation().transpose() << (o.held_by ? " (held)" : "") << '\n';
+      for (const auto& p : world_.people) std::cout << "  person " << p.name << " at " << p.position.transpose() << '\n';
+      return true;
+    }
+    if (c == "limit") { need(1, "limit SECONDS"); limit_ = number(w[1], "SECONDS"); return true; }
+    const std::string guess = nearest(c, known);
+    throw ModelError("unknown command '" + c + "'" + (guess.empty() ? "" : ": did you mean '" + guess + "'?") + " (type help)");
+  }
+
+  static double number(const std::string& text, const char* what) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') throw ModelError("'" + text + "' is not a number (" + what + ")");
+    return value;
+  }
+
+  bool list(const std::vector<std::string>& w) {
+    TaskQuery q;
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      const auto eq = w[i].find('=');
+      if (eq == std::string::npos) throw ModelError("'" + w[i] + "' is not a filter: write kind=K, tag=T, on=CHAIN, param=P, takes=TYPE or class=CLASS");
+      const std::string key = w[i].substr(0, eq), value = w[i].substr(eq + 1);
+      if (key == "kind") q.of_kind(value);
+      else if (key == "tag") q.tagged(value);
+      else if (key == "on") q.on(value);
+      else if (key == "param") q.with_parameter(value);
+      else if (key == "takes") q.taking(ParameterSchema::parse_type(value));
+      else if (key == "class") q.of_class(class_of(value));
+      else throw ModelError("unknown filter '" + key + "': use kind, tag, on, param, takes or class");
+    }
+    const auto snapshot = matrix_.snapshot();
+    for (const auto* entry : snapshot->select(q)) print_line(*entry);
+    return true;
+  }
+
+  static TaskClass class_of(const std::string& word) {
+    if (word == "pcanned" || word == "periodic") return TaskClass::canned_periodic;
+    if (word == "acanned" || word == "aperiodic") return TaskClass::canned_aperiodic;
+    if (word == "postural") return TaskClass::postural;
+    if (word == "procedural") return TaskClass::procedural;
+    if (word == "macro") return TaskClass::macro;
+    throw ModelError("unknown class '" + word + "': use pcanned, acanned, postural, procedural or macro");
+  }
+  static const char* class_name(TaskClass c) {
+    switch (c) {
+      case TaskClass::canned_periodic: return "pcanned";
+      case TaskClass::canned_aperiodic: return "acanned";
+      case TaskClass::postural: return "postural";
+      case TaskClass::procedural: return "procedural";
+      case TaskClass::macro: return "macro";
+    }
+    return "?";
+  }
+
+  void print_line(const TaskEntry<R>& entry) const {
+    const auto& t = *entry.task;
+    std::cout << "  " << t.name() << "  [" << class_name(t.task_class()) << "]  kind " << entry.kind << "  chains '" << t.chains() << "'";
+    if (!t.tags().empty()) {
+      std::cout << "  tags";
+      for (const auto& tag : t.tags()) std::cout << ' ' << tag;
+    }
+    std::cout << '\n';
+  }
+
+  bool can_start() {
+    const auto snapshot = matrix_.snapshot();
+    for (const auto& entry : snapshot->tasks())
+      if (snapshot->can_start(entry, sim_.state(), world_, manager_.chains_in_use()).can_start) print_line(entry);
+    return true;
+  }
+
+  bool show(const std::string& name) {
+    const auto snapshot = matrix_.snapshot();
+    const auto& entry = snapshot->at(name);
+    const auto& t = *entry.task;
+    print_line(entry);
+    std::cout << "  defined at " << entry.info.origin.describe() << '\n';
+    std::cout << "  parameters:";
+    if (t.schema().specs().empty()) std::cout << " none";
+    for (const auto& spec : t.schema().specs()) std::cout << ' ' << spec.name << '=' << type_name(spec.type) << (spec.fallback ? "" : " (required)");
+    std::cout << "\n  preconditions:";
+    if (t.preconditions().empty()) std::cout << " none";
+    for (const auto& c : t.preconditions()) std::cout << ' ' << c.name();
+    std::cout << "\n  inconditions:";
+    if (t.inconditions().empty()) std::cout << " none";
+    for (const auto& c : t.inconditions()) std::cout << ' ' << c.name();
+    std::cout << '\n';
+    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(&t)) {
+      std::cout << "  states:";
+      for (const auto& s : macro->states()) std::cout << ' ' << s.name << "(" << s.task->name() << ")" << (s.final ? "*" : "");
+      std::cout << "\n  transitions: " << macro->transitions().size() << '\n';
+    }
+    const Startable now = snapshot->can_start(entry, sim_.state(), world_, manager_.chains_in_use());
+    std::cout << "  now: " << (now.can_start ? std::string("it can start") : "it cannot start: " + now.reason) << '\n';
+    return true;
+  }
+
+  Parameters parameters(const Task<R>& task, const std::vector<std::string>& w, std::size_t from) const {
+    Parameters p;
+    for (std::size_t i = from; i < w.size(); ++i) {
+      const auto eq = w[i].find('=');
+      if (eq == std::string::npos) throw ModelError("'" + w[i] + "' is not a parameter: write name=value (vectors quoted: target=\"0.4 -0.2 1.0\")");
+      const std::string name = w[i].substr(0, eq);
+      const ParameterSpec* spec = task.schema().find(name);
+      if (!spec) {
+        std::string known;
+        for (const auto& s : task.schema().specs()) known += " " + s.name + "=" + type_name(s.type);
+        throw ModelError("task '" + task.name() + "' has no parameter '" + name + "' (it takes:" + (known.empty() ? " nothing" : known) + ")");
+      }
+      p.set(name, io::detail::parse_value(spec->type, w[i].substr(eq + 1)));
+    }
+    return p;
+  }
+
+  bool run(const std::vector<std::string>& w, bool wait) {
+    const auto snapshot = matrix_.snapshot();
+    const auto& entry = snapshot->at(w[1]);
+    const Admission admission = manager_.request(entry.task, parameters(*entry.task, w, 2));
+    if (!admission) {
+      std::cout << "refused: " << admission.reason << '\n';
+      return false;
+    }
+    std::cout << "run " << admission.id << " admitted, granted";
+    admission.granted.for_each([&](ChainId id) { std::cout << ' ' << model_.chains[id].name; });
+    std::cout << '\n';
+    if (!wait) return true;
+    simulate(limit_, admission.id);
+    const TaskStatus status = manager_.status(admission.id);
+    std::cout << "run " << admission.id << " " << status_name(status) << " at " << sim_.time() << " s";
+    const std::string why = manager_.reason(admission.id);
+    std::cout << (why.empty() ? "" : ": " + why) << '\n';
+    return status == TaskStatus::completed;
+  }
+
+  // Simulates `seconds` (or until run `until` ends), printing log entries as they come.
+  void simulate(double seconds, TaskId until) {
+    KinematicsData<R> kinematics(model_);
+    const double end = sim_.time() + seconds;
+    while (sim_.time() < end - 1e-9 && !(until != 0 && ended(manager_.status(until)))) {
+      for (auto& person : world_.people)
+        if (const auto it = walking_.find(person.name); it != walking_.end()) person.position.template head<2>() += it->second * sim_.step_size();
+      manager_.service();
+      manager_.tick(sim_.time(), command_);
+      sim_.step(command_);
+      forward_kinematics(model_, kinematics, sim_.state().position, sim_.state().base);
+      carry_held_objects(model_, kinematics, world_);
+      for (; printed_ < manager_.log().size(); ++printed_) write_trace_line(std::cout, manager_.log()[printed_]);
+    }
+    manager_.service();
+    for (; printed_ < manager_.log().size(); ++printed_) write_trace_line(std::cout, manager_.log()[printed_]);
+  }
+
+  bool status() {
+    std::cout << "  t = " << sim_.time() << " s, matrix version " << matrix_.version() << '\n';
+    manager_.for_each_running([&](TaskId id, const std::string& name, ChainSet granted, TaskId parent) {
+      std::cout << "  run " << id << " " << name << (parent ? " (in run " + std::to_string(parent) + ")" : "") << " holds";
+      granted.for_each([&](ChainId c) { std::cout << ' ' << model_.chains[c].name; });
+      std::cout << '\n';
+    });
+    for (int c = 0; c < model_.chains.size(); ++c) {
+      const TaskId holder = manager_.holder(static_cast<ChainId>(c));
+      std::cout << "  " << model_.chains[static_cast<ChainId>(c)].name << ": " << (holder ? "run " + std::to_string(holder) : std::string("free")) << '\n';
+    }
+    return true;
+  }
+
+  bool object(const std::vector<std::string>& w) {
+    if (w.size() < 3) throw ModelError("type: object NAME cylinder RADIUS LENGTH X Y Z (or box SX SY SZ X Y Z, sphere RADIUS X Y Z)");
+    const std::string& kind = w[2];
+    const std::size_t sizes = kind == "box" ? 3 : kind == "cylinder" ? 2 : kind == "sphere" ? 1 : 0;
+    if (sizes == 0) throw ModelError("unknown shape '" + kind + "': use cylinder, box or sphere");
+    if (w.size() != 3 + sizes + 3) throw ModelError("'" + kind + "' needs " + std::to_string(sizes) + " sizes and X Y Z");
+    std::vector<double> v;
+    for (std::size_t i = 3; i < w.size(); ++i) v.push_back(number(w[i], "a size or coordinate"));
+    const Shape shape = kind == "box" ? Shape::box(v[0], v[1], v[2]) : kind == "cylinder" ? Shape::cylinder(v[0], v[1]) : Shape::sphere(v[0]);
+    world_.objects.push_back({w[1], Eigen::Isometry3d(Eigen::Translation3d(v[sizes], v[sizes + 1], v[sizes + 2])), shape, {}});
+    return true;
+  }
+
+  // The demos' table: level with the right shoulder, 25 cm outboard, a cup on it and a vase behind.
+  void table() {
+    const int first = model_.chains[model_.chains.at("rightarm")].joints.front();
+    const int shoulder = model_.description.joints[static_cast<std::size_t>(model_.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+    const Eigen::Vector3d s = link_pose(model_, shoulder, sim_.state().position, BasePose{}).translation();
+    const Eigen::Vector3d cup(s.x(), s.y() - 0.25, 0.6 * s.z());
+    const double top = cup.z() - 0.06;
+    world_.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
+    world_.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(0.014, 0.12), {}});
+    world_.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
+    std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << cup.x() + 0.25 << ' ' << cup.y() << ' '
+              << cup.z() + 0.01 << "\"\n";
+  }
+
+  const RobotModel<R>& model_;
+  Simulator& sim_;
+  WorldState world_;
+  TaskMatrix<R> matrix_;
+  io::MatrixContext<R> context_;
+  ExecutionManager<R> manager_;
+  SimulatorCommand<R> command_;
+  std::map<std::string, Eigen::Vector2d> walking_;
+  std::size_t printed_ = 0;
+  double limit_ = 120;
+  bool quit_ = false;
+};
+
+template <class R, class Simulator>
+int session(const RobotModel<R>& model, Simulator& sim, const Options& options) {
+  Session<R, Simulator> s(model, sim, options);
+  if (!options.commands.empty()) {
+    for (const auto& command : options.commands) {
+      std::cout << "> " << command << '\n';
+      if (!s.execute(command)) return 1;
+      if (s.done()) break;
+    }
+    return 0;
+  }
+  const bool terminal = isatty(STDIN_FILENO);
+  if (terminal) std::cout << "taskmatrix on " << R::name << ": type help for the commands\n";
+  int failures = 0;
+  std::string line;
+  while (!s.done()) {
+    if (terminal) std::cout << "taskmatrix> " << std::flush;
+    if (!std::getline(std::cin, line)) break;
+    if (!terminal) std::cout << "> " << line << '\n';
+    failures += s.execute(line) ? 0 : 1;
+  }
+  return terminal || failures == 0 ? 0 : 1;
+}
+
+template <class R>
+int start(const Options& options) {
+  const RobotModel<R> model = io::load_robot_model<R>();
+  RobotState<R> rest(model);
+  rest.position = model.constant(0);
+  io::read_posture(model, io::robots_directory() + "/" + std::string(R::name) + "/postures/rest.xml").apply_to(rest.position);
+  if (options.dynamic) {
+    DynamicSimulator<R> sim(model, 0.002, rest);
+    return session(model, sim, options);
+  }
+  KinematicSimulator<R> sim(model, 0.005, rest);
+  return session(model, sim, options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"taskmatrix: query the task matrix and run its tasks on a simulated robot (the Task Selection Interface)"};
+  Options options;
+  app.add_option("--robot", options.robot, "the robot: humanoid26 or dualarm")->check(CLI::IsMember({"humanoid26", "dualarm"}));
+  app.add_option("-m,--matrix", options.matrices, "a matrix file to load first (repeatable)")->check(CLI::ExistingFile);
+  app.add_option("-c,--command", options.commands, "a command to run instead of reading standard input (repeatable; `help` lists them)");
+  app.add_flag("--dynamic", options.dynamic, "simulate with Simbody instead of the kinematic simulator");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return options.robot == "dualarm" ? start<robots::DualArm>(options) : start<robots::Humanoid26>(options);
+  } catch (const std::exception& error) {
+    std::cerr << "taskmatrix: " << error.what() << '\n';
+    return 1;
+  }
+}
