@@ -1,6 +1,9 @@
 #pragma once
 // The paper's two demonstrations as macro tasks run by the execution manager (paper Figs. 4-7),
-// shared by the example programs and the tests that assert on them:
+// shared by the example programs and the tests that assert on them. The programs take the
+// machines from the matrix file robots/demos.matrix.xml (`Library::machine`); the same machines
+// are built here in C++ too (`pick_and_place`, `facing_and_waving`), and a test checks the two
+// agree:
 //
 // - pick-and-place: if already holding something, release it; reach the object (walking when it
 //   is out of reach), grasp it, reach the place, release it. When the object cannot be grasped,
@@ -16,6 +19,7 @@
 #include <taskmatrix/fcl/exclusions_file.hpp>
 #include <taskmatrix/fcl/grasp.hpp>
 #include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -52,6 +56,20 @@ struct Library {
         wave(std::make_shared<CannedTask<R>>("wave", motion("wave.xml"), true, "singlearm")),
         facing(std::make_shared<FacingTask<R>>()) {
     wave->require(postural_condition<R>("ready-to-wave", posture("wave-posture.xml")));
+  }
+
+  /// The macro task `name` of the demos' matrix file (robots/demos.matrix.xml), loaded with this
+  /// library's skills.
+  std::shared_ptr<const MacroTask<R>> machine(const std::string& name) const {
+    io::MatrixContext<R> context(*model);
+    context.planner = planner;
+    context.grasping = grasping;
+    io::add_builtin_procedures(context);
+    TaskMatrix<R> matrix(*model);
+    io::load_matrix(matrix, io::robots_directory() + "/demos.matrix.xml", context);
+    auto task = std::dynamic_pointer_cast<const MacroTask<R>>(matrix.snapshot()->at(name).task);
+    if (!task) throw ModelError("'" + name + "' in demos.matrix.xml is not a macro task");
+    return task;
   }
 
   Posture<R> posture(const std::string& file) const {

@@ -23,7 +23,7 @@ namespace {
 template <class Simulator>
 int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out, const std::string& label) {
   {
-    const auto machine = demo::facing_and_waving(lib);
+    const auto machine = lib.machine("facing-and-waving");  // from robots/demos.matrix.xml
     WorldState world;
     world.people.push_back({"alice", Eigen::Vector3d(2.0, 2.5, 1.7)});
     ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});

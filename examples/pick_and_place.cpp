@@ -27,7 +27,7 @@ template <class Simulator>
 int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out, const std::string& scenario,
         const std::string& label) {
   {
-    const auto machine = demo::pick_and_place(lib);
+    const auto machine = lib.machine("pick-and-place");  // from robots/demos.matrix.xml
     WorldState world = scenario == "too-large" ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
                        : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
     if (scenario == "holding") demo::hold_pen(model, sim.state().position, world);

@@ -84,6 +84,9 @@ taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting
 taskmatrix_test(test_timeline exec/timeline_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_task_matrix matrix/task_matrix_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_online_additions matrix/online_additions_test.cpp LINK TaskMatrix::exec)
+add_dependencies(test_online_additions taskmatrix_facing_plugin)
+target_link_libraries(test_online_additions PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(test_online_additions PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
 # Task matrix files (the demos' machines are compared with examples/demo_scenarios.hpp, which needs Simbody).
 taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)

@@ -1,11 +1,13 @@
-// Online additions: a thread adds, replaces and removes tasks continuously while the execution
-// manager runs a macro task at a 1 kHz control period. The run's result is what it is without the
+// Online additions: a thread adds, replaces and removes tasks continuously (from C++, from XML
+// fragments, and from a plugin library) while the execution manager runs a macro task at a 1 kHz
+// control period. The run's result is what it is without the
 // editing thread; requests made meanwhile see the version published when they were made; and the
 // control loop never waits for an edit (a whole run happens while one edit is held open). CI also
 // runs this test under ThreadSanitizer (scripts/test.sh).
 #include "../exec/rig.hpp"
 #include "../exec/scripted_task.hpp"
 
+#include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
 #include <taskmatrix/task/facing.hpp>
 
@@ -83,10 +85,31 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
 
   std::atomic<bool> stop{false};
   std::atomic<long> edits{0};
+  io::MatrixContext<R> context(test::model<R>());
+  io::add_builtin_procedures(context);
+  std::atomic<long> fragments{0}, plugins{0}, refused{0};
   std::thread editor([&] {
     long i = 0;
     while (!stop) {
       ++i;
+      if (i % 3 == 0) {  // an XML fragment: a good one, and now and then one that must change nothing
+        const std::string name = "xml-face" + std::to_string(i % 20);
+        io::load_matrix_string(matrix, "fragment", "<tasks><procedural name=\"" + name + "-" + std::to_string(i) +
+                                                      "\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>", context);
+        ++fragments;
+        try {
+          io::load_matrix_string(matrix, "bad fragment", "<tasks><procedural name=\"x\" library=\"facing.so\" kinematic-chain=\"tail\"/></tasks>", context);
+        } catch (const LoadError&) {
+          ++refused;
+        }
+      }
+      if (i % 10 == 0) {  // a task from a plugin library, added and replaced by path
+        io::load_matrix_string(matrix, "plugin fragment",
+                               "<tasks><procedural name=\"plugin-face" + std::to_string(i % 4) + "-" + std::to_string(i) + "\" library=\"" +
+                                   std::string(TASKMATRIX_FACING_PLUGIN) + "\" task=\"facing\" kinematic-chain=\"base\"/></tasks>",
+                               context);
+        ++plugins;
+      }
       matrix.edit([&](MatrixEdit<R>& e) {
         e.put_task(scripted<R>("extra" + std::to_string(i % 50), i % 2 ? "base" : "singlearm"));  // add, then replace
         e.put_task(scripted<R>("look", "head"));  // a new version of a task the machine uses
@@ -103,11 +126,17 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
       seen.emplace_back(snapshot->version(), snapshot->at("look").task.get());
     }
   });
-  while (edits < 50) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (edits < 50 || plugins < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   stop = true;
   editor.join();
 
-  INFO("edits " << edits << ", ticks " << busy.ticks << ", worst tick " << busy.worst_tick * 1e6 << " us");
+  INFO("edits " << edits << " (XML fragments " << fragments << ", refused " << refused << ", plugin loads " << plugins << "), ticks "
+                << busy.ticks << ", worst tick " << busy.worst_tick * 1e6 << " us");
+  CHECK(refused == fragments);            // every bad fragment was refused...
+  CHECK(matrix.snapshot()->task("x") == nullptr);  // ...and left nothing behind
+  int from_plugins = 0;
+  for (const auto& entry : matrix.snapshot()->tasks()) from_plugins += entry.task->name().rfind("plugin-face", 0) == 0 ? 1 : 0;
+  CHECK(from_plugins == plugins);
   CHECK(busy.status == alone.status);
   CHECK(busy.endings == alone.endings);
   CHECK(busy.ticks == alone.ticks);
