@@ -6,6 +6,7 @@
 
 #include <taskmatrix/task/task.hpp>
 
+#include <algorithm>
 #include <string>
 
 namespace taskmatrix::test {
@@ -40,7 +41,9 @@ public:
     StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox& outbox) override {
       ++count_;
       context.granted.for_each([&](ChainId id) {
-        for (int joint : context.model.chains[id].joints) command.set(joint, 0.01 * static_cast<double>(count_ % 10));
+        for (int joint : context.model.chains[id].joints)  // a small wiggle inside the joint's limits
+          command.set(joint, std::clamp(0.01 * static_cast<double>(count_ % 10), static_cast<double>(context.model.lower(joint)),
+                                        static_cast<double>(context.model.upper(joint))));
       });
       if (stray_ >= 0) command.set(static_cast<int>(stray_), 0.1);
       if (count_ == goal_at_) outbox.post(MessageKind::goal_achieved, context.time);

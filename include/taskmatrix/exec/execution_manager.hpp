@@ -30,6 +30,8 @@
 #include <taskmatrix/task/task.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -61,6 +63,8 @@ struct ManagerOptions {
   std::size_t capacity = 256;      ///< most runs alive at once (macro tasks and their states count)
   std::size_t log_capacity = 16384; ///< log entries kept
   double period = 0.001;           ///< the control period, s (given to tasks as TaskContext::step)
+  double step_budget = 0;          ///< s one task's step() may take before it is ended as failed (0: no limit)
+  double limit_tolerance = 1e-3;   ///< how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
 };
 
 /// The execution manager of robot `R`.
@@ -71,7 +75,7 @@ public:
   /// hold the state of the current tick) and the shared `world`.
   ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world, ManagerOptions options = {})
       : model_(&model), robot_(&robot), world_(&world), options_(options), slots_(options.capacity == 0 ? 1 : options.capacity),
-        live_(slots_.size(), -1), log_(options.log_capacity) {
+        live_(slots_.size(), -1), safe_(model.constant(0)), log_(options.log_capacity) {
     owner_.fill(-1);
   }
   ExecutionManager(const ExecutionManager&) = delete;
@@ -123,6 +127,11 @@ public:
   /// Allocation-free and lock-free.
   void tick(double time, SimulatorCommand<R>& command) noexcept {
     now_ = time;
+    if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
+      safe_ = command.position;
+      have_safe_ = true;
+    }
+    tick_command_ = &command;
     command.velocity.setZero();
     command.acceleration.setZero();
     command.base_velocity = BaseVelocity{};
@@ -143,9 +152,29 @@ public:
       TaskContext<R> context = context_of(slot);
       slot.guard->bind(command);
       slot.outbox.clear();
-      const StepResult result = slot.run->step(context, *slot.guard, slot.outbox);
+      StepResult result;
+      const auto began = std::chrono::steady_clock::now();
+      try {
+        result = slot.run->step(context, *slot.guard, slot.outbox);
+      } catch (const std::exception& error) {
+        result = StepResult::failed(error.what());
+        result.reason.format("step threw: %s", error.what());
+      } catch (...) {
+        result = StepResult::failed("step threw something that is not a std::exception");
+      }
+      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
       deliver(static_cast<int>(i));
       if (slot.phase != Phase::running) continue;
+      if (options_.step_budget > 0 && took > options_.step_budget) {
+        FixedString<192> why;
+        why.format("its step took %.0f us, over its budget of %.0f us", took * 1e6, options_.step_budget * 1e6);
+        end(static_cast<int>(i), TaskStatus::failed, why.view());
+        continue;
+      }
+      if (FixedString<192> why; unsafe_command(slot, command, why)) {
+        end(static_cast<int>(i), TaskStatus::failed, why.view());
+        continue;
+      }
       if (slot.guard->violations() > 0) {
         FixedString<192> why;
         const int joint = slot.guard->first_violation();
@@ -156,6 +185,9 @@ public:
       }
       finish(static_cast<int>(i), result);
     }
+    filter(command);
+    safe_ = command.position;
+    tick_command_ = nullptr;
     compact_live();
   }
 
@@ -355,6 +387,7 @@ private:
         slot.run->stop();
       } catch (...) {
       }
+      hold_safe(slot);
     }
     release(index);
     LogEntry& entry = log_entry(LogEvent::ended, slot.id, parent_id(slot), slot.name.view());
@@ -372,6 +405,92 @@ private:
       parent.macro->on_ended(slot.state, message, view_of(parent));
       act(slot.parent);
     }
+  }
+
+  // A run that did not complete leaves its joints at the last safe set-points (what the robot was
+  // told in the last tick that passed the safety filter), standing still, and the base still.
+  void hold_safe(const Slot& slot) noexcept {
+    if (!tick_command_) return;
+    slot.granted.for_each([&](ChainId c) {
+      const auto& chain = model_->chains[c];
+      for (int joint : chain.joints) {
+        tick_command_->position(joint) = safe_(joint);
+        if (tick_command_->velocity.size() == model_->dof()) tick_command_->velocity(joint) = 0;
+        if (tick_command_->acceleration.size() == model_->dof()) tick_command_->acceleration(joint) = 0;
+      }
+      if (chain.base) tick_command_->base_velocity = BaseVelocity{};
+    });
+  }
+
+  // True (and why) when what `slot` wrote this tick is not finite, or strays past a position limit
+  // by more than the tolerance, or asks for more than a velocity or acceleration limit.
+  bool unsafe_command(const Slot& slot, const SimulatorCommand<R>& command, FixedString<192>& why) const noexcept {
+    const auto& m = *model_;
+    const bool has_velocity = command.velocity.size() == m.dof(), has_acceleration = command.acceleration.size() == m.dof();
+    bool bad = false;
+    slot.granted.for_each([&](ChainId c) {
+      if (bad) return;
+      const auto& chain = m.chains[c];
+      for (int j : chain.joints) {
+        const double q = static_cast<double>(command.position(j));
+        const double v = has_velocity ? static_cast<double>(command.velocity(j)) : 0.0;
+        const double a = has_acceleration ? static_cast<double>(command.acceleration(j)) : 0.0;
+        const char* joint = m.joint_names[static_cast<std::size_t>(j)].c_str();
+        if (!std::isfinite(q) || !std::isfinite(v) || !std::isfinite(a)) {
+          why.format("commanded joint '%s' a value that is not a number", joint);
+        } else if (q < static_cast<double>(m.lower(j)) - options_.limit_tolerance || q > static_cast<double>(m.upper(j)) + options_.limit_tolerance) {
+          why.format("commanded joint '%s' to %.4f, outside its limits [%.4f, %.4f]", joint, q, static_cast<double>(m.lower(j)),
+                     static_cast<double>(m.upper(j)));
+        } else if (std::abs(v) > 1.01 * static_cast<double>(m.max_velocity(j)) + 1e-9) {
+          why.format("commanded joint '%s' a velocity of %.4f, over its limit %.4f", joint, v, static_cast<double>(m.max_velocity(j)));
+        } else if (std::abs(a) > 1.01 * static_cast<double>(m.max_acceleration(j)) + 1e-9) {
+          why.format("commanded joint '%s' an acceleration of %.4f, over its limit %.4f", joint, a, static_cast<double>(m.max_acceleration(j)));
+        } else {
+          continue;
+        }
+        bad = true;
+        return;
+      }
+      if (chain.base) {
+        const BaseVelocity& b = command.base_velocity;
+        if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) {
+          why.assign("commanded the base a velocity that is not a number");
+          bad = true;
+        } else if (std::hypot(b.forward, b.left) > 1.01 * m.base.max_linear_velocity + 1e-9 || std::abs(b.turn) > 1.01 * m.base.max_angular_velocity + 1e-9) {
+          why.format("commanded the base (%.3f, %.3f) m/s and %.3f rad/s, over its limits %.3f m/s and %.3f rad/s", b.forward, b.left, b.turn,
+                     m.base.max_linear_velocity, m.base.max_angular_velocity);
+          bad = true;
+        }
+      }
+    });
+    return bad;
+  }
+
+  // The last word on every command leaving the manager: set-points inside the joint limits,
+  // feed-forward inside the velocity and acceleration limits, the base inside its own.
+  void filter(SimulatorCommand<R>& command) const noexcept {
+    const auto& m = *model_;
+    for (int j = 0; j < m.dof(); ++j) {
+      auto& q = command.position(j);
+      if (!std::isfinite(static_cast<double>(q))) q = safe_(j);
+      q = std::clamp(q, m.lower(j), m.upper(j));
+      if (command.velocity.size() == m.dof()) {
+        auto& v = command.velocity(j);
+        v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j)) : robot_scalar<R>(0);
+      }
+      if (command.acceleration.size() == m.dof()) {
+        auto& a = command.acceleration(j);
+        a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j)) : robot_scalar<R>(0);
+      }
+    }
+    BaseVelocity& b = command.base_velocity;
+    if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) b = BaseVelocity{};
+    const double speed = std::hypot(b.forward, b.left);
+    if (speed > m.base.max_linear_velocity) {
+      b.forward *= m.base.max_linear_velocity / speed;
+      b.left *= m.base.max_linear_velocity / speed;
+    }
+    b.turn = std::clamp(b.turn, -m.base.max_angular_velocity, m.base.max_angular_velocity);
   }
 
   // Drops the runs that ended from the live list (order kept). Allocation-free.
@@ -712,6 +831,9 @@ private:
   ManagerOptions options_;
   std::vector<Slot> slots_;
   std::vector<int> live_;        // indices of the running slots, admission order, first live_count_
+  JointVector<R> safe_;          // the set-points that passed the safety filter last tick
+  bool have_safe_ = false;
+  SimulatorCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   std::size_t live_count_ = 0;
   ExecutionLog log_;
   std::array<int, max_chains> owner_{};

@@ -1,0 +1,218 @@
+// Fault containment: while the facing-and-waving demo runs (from robots/demos.matrix.xml), a task
+// on the head misbehaves in every way a task can: it throws from start or step, commands NaN, a
+// set-point past a joint limit or a velocity past its limit, overruns its step budget, or cannot
+// be constructed; a plugin fails to load. Each time the manager ends the faulty task as failed
+// with the reason, holds the head at its last safe set-point, releases it, and the demo's result
+// is exactly what it is without the fault.
+#include "../../examples/demo_scenarios.hpp"
+#include "../test_robots.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <thread>
+
+using namespace taskmatrix;
+using R = test::Humanoid26;
+
+namespace {
+
+enum class Fault { none, throw_start, throw_step, nan, past_limit, too_fast, overrun, unmakeable };
+
+// A head task that turns the head slowly, then misbehaves at its 50th step as told.
+class FaultyTask final : public Task<R> {
+public:
+  explicit FaultyTask(Fault fault) : Task<R>("faulty", TaskClass::procedural, "head", ParameterSchema{}), fault_(fault) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
+    if (fault_ == Fault::unmakeable) throw ModelError("the faulty task's library could not make it");
+    return std::make_unique<Run>(fault_);
+  }
+
+private:
+  class Run final : public TaskRun<R> {
+  public:
+    explicit Run(Fault fault) : fault_(fault) {}
+    StepResult start(TaskContext<R>&, Outbox&) override {
+      if (fault_ == Fault::throw_start) throw std::runtime_error("start went wrong");
+      return StepResult::running();
+    }
+    StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+      const int pan = context.model.chains[context.model.chains.at("head")].joints.front();
+      ++count_;
+      double q = 0.001 * count_, v = 0.2;
+      if (count_ == 50) {
+        switch (fault_) {
+          case Fault::throw_step: throw std::runtime_error("step went wrong");
+          case Fault::nan: q = std::nan(""); break;
+          case Fault::past_limit: q = static_cast<double>(context.model.upper(pan)) + 0.5; break;
+          case Fault::too_fast: v = 10 * static_cast<double>(context.model.max_velocity(pan)); break;
+          case Fault::overrun: std::this_thread::sleep_for(std::chrono::milliseconds(30)); break;
+          default: break;
+        }
+      }
+      command.set(pan, q, v);
+      return count_ < 400 ? StepResult::running() : StepResult::completed();
+    }
+
+  private:
+    Fault fault_;
+    int count_ = 0;
+  };
+  Fault fault_;
+};
+
+struct Outcome {
+  TaskStatus demo = TaskStatus::unknown;
+  double ended = 0;
+  std::vector<std::pair<std::string, TaskStatus>> states;
+  TaskStatus faulty = TaskStatus::unknown;
+  std::string reason;
+  double head_after = 0, head_at_fault = 0;
+  bool head_released = false;
+};
+
+Outcome run_with(Fault fault) {
+  const auto& m = test::model<R>();
+  static const demo::Library<R> lib(m);
+  static const auto machine = lib.machine("facing-and-waving");
+  RobotState<R> start(m);
+  start.position = test::posture_vector<R>("rest.xml");
+  KinematicSimulator<R> sim(m, 0.005, start);
+  WorldState world;
+  world.people.push_back({"alice", Eigen::Vector3d(2.0, 2.5, 1.7)});
+  ManagerOptions options{64, 16384, sim.step_size()};
+  options.step_budget = 0.010;  // 10 ms: far above what any of these steps takes, below the overrun
+  ExecutionManager<R> manager(m, sim.state(), world, options);
+  auto command = sim.hold();
+  Parameters who;
+  who.set("person", std::string("alice"));
+  const auto demo = manager.request(machine, who);
+  REQUIRE(demo);
+  Outcome out;
+  TaskId faulty = 0;
+  const int pan = m.chains[m.chains.at("head")].joints.front();
+  if (fault != Fault::none) {
+    const auto a = manager.request(std::make_shared<FaultyTask>(fault));
+    faulty = a.id;
+    if (!a) {
+      out.faulty = a.status;
+      out.reason = a.reason;
+    }
+  }
+  double before = 0;
+  for (int i = 0; i < 20000 && !ended(manager.status(demo.id)); ++i) {
+    manager.service();
+    before = command.position(pan);
+    manager.tick(sim.time(), command);
+    if (faulty && ended(manager.status(faulty)) && out.reason.empty()) {
+      out.faulty = manager.status(faulty);
+      out.reason = manager.reason(faulty);
+      out.head_at_fault = before;
+      out.head_after = command.position(pan);
+      out.head_released = manager.holder(m.chains.at("head")) == 0;
+    }
+    sim.step(command);
+    world.people[0].position.y() = 2.5 - 0.25 * sim.time();
+  }
+  manager.service();
+  out.demo = manager.status(demo.id);
+  manager.log().for_each([&](const LogEntry& e) {
+    if (e.event == LogEvent::ended && e.parent == demo.id) {
+      out.states.emplace_back(e.name.str(), e.status);
+      out.ended = e.time;
+    }
+  });
+  if (faulty && out.reason.empty()) {
+    out.faulty = manager.status(faulty);
+    out.reason = manager.reason(faulty);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a failing task is ended, its chains held safe and released, and the demo runs on unchanged", "[exec][faults]") {
+  const Outcome clean = run_with(Fault::none);
+  REQUIRE(clean.demo == TaskStatus::completed);
+  struct Case {
+    Fault fault;
+    const char* reason;
+  };
+  for (const Case c : {Case{Fault::throw_start, "start threw: start went wrong"}, Case{Fault::throw_step, "step threw: step went wrong"},
+                       Case{Fault::nan, "commanded joint 'neck_pan' a value that is not a number"},
+                       Case{Fault::past_limit, "commanded joint 'neck_pan' to"}, Case{Fault::too_fast, "commanded joint 'neck_pan' a velocity of"},
+                       Case{Fault::overrun, "over its budget of 10000 us"}, Case{Fault::unmakeable, "could not be prepared: the faulty task's library could not make it"}}) {
+    const Outcome faulty = run_with(c.fault);
+    INFO("fault " << static_cast<int>(c.fault) << ": " << faulty.reason);
+    CHECK_THAT(faulty.reason, Catch::Contains(c.reason));
+    CHECK((faulty.faulty == TaskStatus::failed || faulty.faulty == TaskStatus::refused));
+    // The demo's result is unchanged: the same states ended the same way at the same time.
+    CHECK(faulty.demo == clean.demo);
+    CHECK(faulty.states == clean.states);
+    CHECK(faulty.ended == Approx(clean.ended).margin(1e-9));
+    if (c.fault != Fault::throw_start && c.fault != Fault::unmakeable) {
+      // Held where it was last safely told to be, not where the fault would have sent it; released.
+      CHECK(faulty.head_after == Approx(faulty.head_at_fault).margin(1e-12));
+      CHECK(faulty.head_released);
+    }
+  }
+}
+
+TEST_CASE("a plugin that cannot be loaded is refused with the reason, and the matrix is unchanged", "[exec][faults][plugin]") {
+  const auto& m = test::model<R>();
+  TaskMatrix<R> matrix(m);
+  io::MatrixContext<R> context(m);
+  io::add_builtin_procedures(context);
+  io::load_matrix_string(matrix, "good", "<tasks><procedural name=\"face\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>", context);
+  const auto before = matrix.snapshot();
+  try {
+    io::load_matrix_string(matrix, "bad.xml",
+                           "<tasks>\n  <procedural name=\"broken\" library=\"/nonexistent/broken.so\" kinematic-chain=\"head\"/>\n</tasks>", context);
+    FAIL("expected a LoadError");
+  } catch (const LoadError& error) {
+    CHECK(error.file() == "bad.xml");
+    CHECK(error.line() == 2);
+    CHECK_THAT(error.what(), Catch::Contains("/nonexistent/broken.so"));
+  }
+  CHECK(matrix.snapshot() == before);
+}
+
+namespace {
+// Strays just past a limit, within what is clamped rather than refused.
+class Overshoot final : public Task<R> {
+public:
+  Overshoot() : Task<R>("overshoot", TaskClass::procedural, "head", ParameterSchema{}) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override { return std::make_unique<Run>(); }
+
+private:
+  class Run final : public TaskRun<R> {
+    StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+      const int pan = context.model.chains[context.model.chains.at("head")].joints.front();
+      command.set(pan, static_cast<double>(context.model.upper(pan)) + 0.0005, 1.005 * static_cast<double>(context.model.max_velocity(pan)));
+      return StepResult::running();
+    }
+  };
+};
+}  // namespace
+
+TEST_CASE("the safety filter clamps what leaves the manager to the limits", "[exec][faults][filter]") {
+  const auto& m = test::model<R>();
+  RobotState<R> start(m);
+  start.position = test::posture_vector<R>("rest.xml");
+  KinematicSimulator<R> sim(m, 0.005, start);
+  WorldState world;
+  ExecutionManager<R> manager(m, sim.state(), world);
+  auto command = sim.hold();
+  const auto run = manager.request(std::make_shared<Overshoot>());
+  REQUIRE(run);
+  manager.tick(0.0, command);
+  const int pan = m.chains[m.chains.at("head")].joints.front();
+  CHECK(manager.status(run.id) == TaskStatus::running);  // within tolerance: clamped, not ended
+  CHECK(command.position(pan) == m.upper(pan));
+  CHECK(command.velocity(pan) == m.max_velocity(pan));
+  // Set-points nobody writes are brought inside the limits too.
+  const int wrist = m.chains[m.chains.at("rightarm")].joints.back();
+  command.position(wrist) = m.upper(wrist) + 1.0;
+  manager.tick(0.005, command);
+  CHECK(command.position(wrist) == m.upper(wrist));
+}
