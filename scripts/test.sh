@@ -14,12 +14,15 @@ echo "test.sh: build took $((built - start)) s"
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure
 echo "test.sh: tests took $(( $(date +%s) - built )) s"
 
-# The online-additions test again under ThreadSanitizer: a thread edits the task matrix while the
-# execution manager runs; any data race fails the run.
+# The concurrency tests again under ThreadSanitizer: a thread edits the task matrix while the
+# execution manager runs; the manager's stress test, with requests posted from another thread. Any
+# data race fails the run.
 tsan=${TSAN_BUILD_DIR:-build-tsan}
 cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=OFF \
   -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=ON \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread"
-cmake --build "$tsan" --target test_online_additions -j "$(nproc)"
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_online_additions
+cmake --build "$tsan" --target test_online_additions test_exec -j "$(nproc)"
+for t in test_online_additions test_exec; do
+  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/$t
+done
 echo "test.sh: ThreadSanitizer run passed; all done in $(( $(date +%s) - start )) s"
