@@ -6,6 +6,7 @@
 #include <taskmatrix/exec/execution_log.hpp>
 #include <taskmatrix/exec/timeline_svg.hpp>
 #include <taskmatrix/mdm/graphviz.hpp>
+#include <taskmatrix/motion/trajectory_plot.hpp>
 
 #include <fstream>
 #include <iostream>
@@ -78,6 +79,18 @@ void write_pictures(const std::string& directory, const std::string& stem, const
   std::ofstream(dot) << graphviz(machine);
   const bool drawn = render_graphviz(dot, directory + "/" + stem + "-machine.svg");
   std::cout << "wrote " << timeline << ", " << dot << (drawn ? " and its .svg" : " (install graphviz to draw it)") << '\n';
+}
+
+/// Writes `<stem>-arm.svg`: the right arm's joints, position and velocity against their limits,
+/// as the simulator measured them.
+template <class R>
+void write_arm_plot(const std::string& directory, const std::string& stem, const RobotModel<R>& model, const JointRecording<R>& arm) {
+  if (arm.time.size() < 2) return;
+  PlotOptions options;
+  options.title = stem + ": the right arm, measured";
+  const std::string path = directory + "/" + stem + "-arm.svg";
+  write_svg_file(path, plot_recording_svg(model, arm, model.chains[model.chains.at("rightarm")].joints, options));
+  std::cout << "wrote " << path << '\n';
 }
 
 }  // namespace taskmatrix::demo

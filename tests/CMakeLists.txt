@@ -92,3 +92,4 @@ taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec T
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
 taskmatrix_test(test_fault_containment exec/fault_containment_test.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody)
+taskmatrix_test(test_trajectory_plot motion/trajectory_plot_test.cpp)
