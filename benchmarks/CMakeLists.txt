@@ -29,3 +29,9 @@ taskmatrix_benchmark(bench_mdm_dispatch mdm/dispatch.cpp LINK TaskMatrix::exec B
 target_compile_definitions(bench_mdm_dispatch PRIVATE BOOST_BIND_GLOBAL_PLACEHOLDERS BOOST_ALLOW_DEPRECATED_HEADERS)
 taskmatrix_benchmark(bench_manager_tick exec/manager_tick.cpp LINK TaskMatrix::exec)
 taskmatrix_benchmark(bench_matrix_query matrix/query_benchmark.cpp LINK TaskMatrix::exec)
+
+# Loading matrix files against a raw pugixml parse, and online additions during a 1 kHz control
+# loop (scripts/benchmark_report.py runs every benchmark and writes docs/benchmarks.md).
+find_package(Threads REQUIRED)
+taskmatrix_benchmark(bench_matrix_load io/matrix_load_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl ${CMAKE_DL_LIBS})
+taskmatrix_benchmark(bench_online_addition matrix/online_addition_benchmark.cpp LINK TaskMatrix::exec Threads::Threads ${CMAKE_DL_LIBS})

@@ -15,6 +15,7 @@ packages=(
   libpugixml-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev  # XML and URDF input
   catch2                              # tests
   libbenchmark-dev liborocos-kdl-dev libboost-dev  # benchmarks (peers: KDL, Boost.MSM, Boost.Statechart)
+  clang-14 libclang-rt-14-dev llvm-14  # fuzzing: libFuzzer, the sanitizer runtimes, llvm-symbolizer (scripts/fuzz.sh, docs/fuzzing.md)
 )
 
 missing=()

@@ -92,4 +92,18 @@ taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec T
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
 taskmatrix_test(test_fault_containment exec/fault_containment_test.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody)
+
+# One matrix, three robots (paper VI-D): the demos' and Figure 2's matrix files on humanoid26,
+# dualarm and the shared Unitree H1. Its own main: without the shared folder it still runs the two
+# project robots and exits 0 on their result, saying why the H1 was left out (77 is kept as the
+# skip code, as for unitree_h1).
+add_executable(test_robot_independence robots/robot_independence_test.cpp)
+target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::ompl
+                      TaskMatrix::fcl TaskMatrix::simbody TaskMatrix::robots)
+target_compile_definitions(test_robot_independence PRIVATE
+  TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
+  TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME robot_independence COMMAND test_robot_independence)
+set_tests_properties(robot_independence PROPERTIES SKIP_RETURN_CODE 77)
 taskmatrix_test(test_trajectory_plot motion/trajectory_plot_test.cpp)

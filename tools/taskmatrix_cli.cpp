@@ -119,6 +119,7 @@ public:
         manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}), command_(sim.hold()) {
     context_.planner = std::make_shared<taskmatrix::ompl::PlanningSkill<R>>(model);
     context_.grasping = std::make_shared<taskmatrix::fcl::GraspSkill<R>>(model);
+    context_.missing_parts = io::MissingParts::keep;  // a task for a part this robot lacks is kept; `show` says why
     io::add_builtin_procedures(context_);
     for (const auto& file : options.matrices) {
       io::load_matrix(matrix_, file, context_);
@@ -248,6 +249,10 @@ private:
     }
     const auto snapshot = matrix_.snapshot();
     for (const auto* entry : snapshot->select(q)) print_line(*entry);
+    std::string others;
+    for (const auto* entry : snapshot->select(q.including_inapplicable()))
+      if (!entry->applicable) others += (others.empty() ? "" : ", ") + entry->task->name();
+    if (!others.empty()) std::cout << "  (not applicable on " << model_.name << ": " << others << "; `show TASK` says why)\n";
     return true;
   }
 
@@ -289,10 +294,12 @@ private:
 
   bool show(const std::string& name) {
     const auto snapshot = matrix_.snapshot();
-    const auto& entry = snapshot->at(name);
+    const auto* found = snapshot->task(name);
+    const auto& entry = found ? *found : snapshot->at(name);  // at(): the error naming what there is
     const auto& t = *entry.task;
     print_line(entry);
     std::cout << "  defined at " << entry.info.origin.describe() << '\n';
+    if (!entry.applicable) std::cout << "  not applicable on " << model_.name << ": " << entry.why_not << '\n';
     std::cout << "  parameters:";
     if (t.schema().specs().empty()) std::cout << " none";
     for (const auto& spec : t.schema().specs()) std::cout << ' ' << spec.name << '=' << type_name(spec.type) << (spec.fallback ? "" : " (required)");
@@ -303,7 +310,8 @@ private:
     if (t.inconditions().empty()) std::cout << " none";
     for (const auto& c : t.inconditions()) std::cout << ' ' << c.name();
     std::cout << '\n';
-    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(&t)) {
+    const auto* kept = dynamic_cast<const NotApplicableTask<R>*>(&t);  // the task as it would be, for its states
+    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(kept && kept->inner() ? kept->inner() : &t)) {
       std::cout << "  states:";
       for (const auto& s : macro->states()) std::cout << ' ' << s.name << "(" << s.task->name() << ")" << (s.final ? "*" : "");
       std::cout << "\n  transitions: " << macro->transitions().size() << '\n';

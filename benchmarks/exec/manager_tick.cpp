@@ -36,6 +36,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <ctime>
 #include <memory>
 #include <string>
@@ -73,7 +74,8 @@ public:
       const double q = 0.001 * static_cast<double>(count_ % 10);
       context.granted.for_each([&](ChainId id) {
         const auto& chain = context.model.chains[id];
-        for (int joint : chain.joints) command.set(joint, q);
+        for (int joint : chain.joints)  // a small wiggle inside the joint's limits (the manager ends tasks that stray)
+          command.set(joint, std::clamp(q, static_cast<double>(context.model.lower(joint)), static_cast<double>(context.model.upper(joint))));
         if (chain.base) command.set_base(BaseVelocity{});
       });
       return StepResult::running();

@@ -128,6 +128,11 @@ public:
   /// The specific chain by name or role; throws ModelError naming what exists when it does not.
   ChainId at(std::string_view name) const {
     if (auto id = find(name)) return *id;
+    if (auto abstract = find_abstract(name); abstract && !abstract_[*abstract].candidates.empty()) {
+      std::string candidates;
+      for (ChainId candidate : abstract_[*abstract].candidates) candidates += " " + chains_.at(candidate).name;
+      throw ModelError("'" + std::string(name) + "' is an abstract chain (one of:" + candidates + "); name a specific chain here");
+    }
     throw ModelError(unknown_message(name));
   }
 

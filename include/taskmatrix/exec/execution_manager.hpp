@@ -153,7 +153,8 @@ public:
       slot.guard->bind(command);
       slot.outbox.clear();
       StepResult result;
-      const auto began = std::chrono::steady_clock::now();
+      const bool timed = options_.step_budget > 0;  // reading the clock twice a task costs: only when asked
+      const auto began = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       try {
         result = slot.run->step(context, *slot.guard, slot.outbox);
       } catch (const std::exception& error) {
@@ -162,10 +163,10 @@ public:
       } catch (...) {
         result = StepResult::failed("step threw something that is not a std::exception");
       }
-      const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+      const double took = timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count() : 0.0;
       deliver(static_cast<int>(i));
       if (slot.phase != Phase::running) continue;
-      if (options_.step_budget > 0 && took > options_.step_budget) {
+      if (timed && took > options_.step_budget) {
         FixedString<192> why;
         why.format("its step took %.0f us, over its budget of %.0f us", took * 1e6, options_.step_budget * 1e6);
         end(static_cast<int>(i), TaskStatus::failed, why.view());

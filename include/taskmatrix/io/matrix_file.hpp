@@ -15,6 +15,12 @@
 ///
 /// The skills are abstract (skill/motion_planning.hpp, skill/grasping.hpp): this header needs
 /// TaskMatrix::io and TaskMatrix::exec (pugixml, muParser), not FCL or OMPL.
+///
+/// One matrix, several robots (paper VI-D): with `context.missing_parts = io::MissingParts::keep`,
+/// a task that needs a standard part the robot lacks (a hand) is kept, not applicable on this
+/// robot, with the reason, instead of failing the load; with `planner_unavailable` (or
+/// `grasping_unavailable`) set and no planner, so are the tasks that need one. The rule, and
+/// which missing files it excuses, is in docs/matrix-format.md, "One matrix, several robots".
 
 #include <taskmatrix/condition/chain_free.hpp>
 #include <taskmatrix/condition/composite.hpp>
@@ -44,6 +50,7 @@
 #include <fstream>
 #include <functional>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -59,6 +66,52 @@ namespace taskmatrix::io {
 template <class R>
 struct MatrixContext;
 
+/// What a task needing a standard part this robot lacks (`singlehand` on a robot without hands,
+/// `head` on one without a neck) does to the load.
+enum class MissingParts {
+  refuse, ///< the load fails, naming the chain (the default, as before)
+  keep,   ///< the task is kept, not applicable on this robot, with the reason (one matrix, several robots)
+};
+
+namespace detail {
+// Stand-ins for a skill this robot cannot have, given to the tasks that are kept not applicable
+// (so that their names, chains and parameters are known); they are never run, and say why if asked.
+template <class R>
+class UnavailablePlanner final : public MotionPlanningSkill<R> {
+public:
+  explicit UnavailablePlanner(std::string reason) : reason_(std::move(reason)) {}
+  PlannedPath<R> plan(ChainSet, const JointVector<R>&, const JointVector<R>&, const BasePose&, const WorldState&) override {
+    PlannedPath<R> path;
+    path.reason = reason_;
+    return path;
+  }
+  bool valid(const JointVector<R>&, const BasePose&, const WorldState&, std::string* why) override {
+    if (why) *why = reason_;
+    return false;
+  }
+
+private:
+  std::string reason_;
+};
+
+template <class R>
+class UnavailableGrasping final : public GraspingSkill<R> {
+public:
+  explicit UnavailableGrasping(std::string reason) : reason_(std::move(reason)) {}
+  GraspPlan configure(ChainId, const WorldObject&, const Eigen::Isometry3d&) override {
+    GraspPlan plan;
+    plan.reason = reason_;
+    return plan;
+  }
+  double clearance(ChainId, const JointVector<R>&, const BasePose&, const WorldObject&) override {
+    return std::numeric_limits<double>::infinity();
+  }
+
+private:
+  std::string reason_;
+};
+}  // namespace detail
+
 /// What a procedural factory is given to make the task of one `<procedural>` element.
 template <class R>
 struct ProceduralSpec {
@@ -71,9 +124,15 @@ struct ProceduralSpec {
   Origin origin;                    ///< where the element is
   /// Reads a posture file of the robot by file name (`grasp-posture.xml`), once per load, and
   /// records it as used by the task. Throws LoadError at the element when it cannot be read.
+  /// With MissingParts::keep, a file the robot does not supply gives a stand-in with no chains
+  /// (`chains.empty()`): make the task anyway; the load then fails on the file unless the task
+  /// turns out not applicable on this robot for a part it lacks.
   std::function<std::shared_ptr<const Posture<R>>(const std::string&)> posture;
-  /// Reads a trajectory-set file of the robot by file name, like `posture`.
+  /// Reads a trajectory-set file of the robot by file name, like `posture` (a stand-in is empty).
   std::function<std::shared_ptr<const TrajectorySet<R>>(const std::string&)> motion;
+  /// Marks the task not applicable on this robot for `reason` (a skill the robot cannot have):
+  /// make it anyway, with a stand-in, and the loader keeps it in the matrix refusing to run it.
+  std::function<void(const std::string&)> not_applicable;
 
   /// The robot.
   const RobotModel<R>& model() const noexcept { return *context->model; }
@@ -85,8 +144,8 @@ struct ProceduralSpec {
   }
   /// Throws ModelError for a procedural parameter not in `keys`, saying which ones the library takes.
   void allow_procedural(std::initializer_list<const char*> keys) const {
-    for (const auto& [k, v] : procedural_parameters) {
-      (void)v;
+    for (const auto& parameter : procedural_parameters) {
+      const std::string& k = parameter.first;  // not a structured binding: C++17 lambdas cannot capture one (clang)
       if (std::none_of(keys.begin(), keys.end(), [&](const char* key) { return k == key; })) {
         std::string list;
         for (const char* key : keys) list += std::string(list.empty() ? "" : ", ") + key;
@@ -120,10 +179,42 @@ struct MatrixContext {
   const RobotModel<R>* model;                        ///< the robot (must outlive the tasks loaded)
   std::string posture_directory;                     ///< where `posture="x.xml"` files are
   std::string motion_directory;                      ///< where `trajectory-set="x.xml"` files are
-  std::shared_ptr<MotionPlanningSkill<R>> planner;   ///< for postural tasks and reach.so; null: they are refused
-  std::shared_ptr<GraspingSkill<R>> grasping;        ///< for grasp.so (and reach.so's `object`); null: grasp.so is refused
+  std::shared_ptr<MotionPlanningSkill<R>> planner;   ///< for postural tasks and reach.so; null: see planner_unavailable
+  std::shared_ptr<GraspingSkill<R>> grasping;        ///< for grasp.so (and reach.so's `object`); null: see grasping_unavailable
   InverseDynamicsFunction<R> inverse_dynamics;       ///< optional: effort limits in canned tasks' retiming
   std::map<std::string, ProceduralFactory<R>> procedures; ///< by library name; any other library is a plugin file
+  /// Tasks needing a standard part this robot lacks: a load error (refuse), or kept not applicable (keep).
+  MissingParts missing_parts = MissingParts::refuse;
+  /// Why this robot can have no planner (its collision geometry is meshes, say). With `planner`
+  /// null: set, the tasks that need one are kept, not applicable, with this reason; empty, they
+  /// are refused at load (a planner left unset is a mistake). try_planner() sets both.
+  std::string planner_unavailable;
+  /// Why this robot can have no grasping skill; as planner_unavailable, for `grasping`.
+  std::string grasping_unavailable;
+
+  /// Sets `planner` to `make()`; when that throws ModelError (a collision model the planner cannot
+  /// use), leaves it null and keeps the message in planner_unavailable.
+  template <class Make>
+  void try_planner(Make&& make) {
+    try {
+      planner = make();
+      planner_unavailable.clear();
+    } catch (const ModelError& error) {
+      planner = nullptr;
+      planner_unavailable = error.what();
+    }
+  }
+  /// Sets `grasping` to `make()`, or leaves it null and keeps why in grasping_unavailable.
+  template <class Make>
+  void try_grasping(Make&& make) {
+    try {
+      grasping = make();
+      grasping_unavailable.clear();
+    } catch (const ModelError& error) {
+      grasping = nullptr;
+      grasping_unavailable = error.what();
+    }
+  }
 };
 
 /// Registers the built-in procedural libraries in `context`: `reach.so` (ReachTask: planner and
@@ -134,16 +225,28 @@ template <class R>
 void add_builtin_procedures(MatrixContext<R>& context) {
   context.procedures["reach.so"] = [](const ProceduralSpec<R>& spec) -> std::shared_ptr<Task<R>> {
     spec.allow_procedural({});
-    if (!spec.context->planner)
-      throw ModelError("library 'reach.so' needs a motion-planning skill: set MatrixContext::planner before loading");
-    return std::make_shared<ReachTask<R>>(spec.context->planner, spec.name, spec.context->grasping);
+    std::shared_ptr<MotionPlanningSkill<R>> planner = spec.context->planner;
+    if (!planner) {
+      if (spec.context->planner_unavailable.empty())
+        throw ModelError("library 'reach.so' needs a motion-planning skill: set MatrixContext::planner before loading");
+      const std::string why = "needs a motion-planning skill, and " + spec.model().name + " can have none: " + spec.context->planner_unavailable;
+      spec.not_applicable(why);
+      planner = std::make_shared<detail::UnavailablePlanner<R>>(why);
+    }
+    return std::make_shared<ReachTask<R>>(planner, spec.name, spec.context->grasping);
   };
   context.procedures["grasp.so"] = [](const ProceduralSpec<R>& spec) -> std::shared_ptr<Task<R>> {
     spec.allow_procedural({"posture"});
-    if (!spec.context->grasping)
-      throw ModelError("library 'grasp.so' needs a grasping skill: set MatrixContext::grasping before loading");
+    std::shared_ptr<GraspingSkill<R>> grasping = spec.context->grasping;
+    if (!grasping) {
+      if (spec.context->grasping_unavailable.empty())
+        throw ModelError("library 'grasp.so' needs a grasping skill: set MatrixContext::grasping before loading");
+      const std::string why = "needs a grasping skill, and " + spec.model().name + " can have none: " + spec.context->grasping_unavailable;
+      spec.not_applicable(why);
+      grasping = std::make_shared<detail::UnavailableGrasping<R>>(why);
+    }
     std::optional<Posture<R>> closed;
-    if (const std::string* file = spec.procedural("posture")) {
+    if (const std::string* file = spec.procedural("posture"); file && !spec.posture(*file)->chains.empty()) {  // empty: not supplied here
       closed = *spec.posture(*file);
       const auto& table = spec.model().chains;
       const auto hands = table.find_abstract("singlehand");
@@ -159,7 +262,7 @@ void add_builtin_procedures(MatrixContext<R>& context) {
                          (candidates.empty() ? std::string("this robot has no singlehand chain") : "one of " + candidates) +
                          "): name a posture of one hand");
     }
-    return std::make_shared<GraspTask<R>>(spec.context->grasping, spec.name, std::move(closed));
+    return std::make_shared<GraspTask<R>>(grasping, spec.name, std::move(closed));
   };
   context.procedures["release.so"] = [](const ProceduralSpec<R>& spec) -> std::shared_ptr<Task<R>> {
     spec.allow_procedural({"posture"});
@@ -203,6 +306,24 @@ inline std::string join_words(const std::vector<std::string>& words, const char*
   std::string out;
   for (const auto& word : words) out += (out.empty() ? "" : separator) + word;
   return out;
+}
+
+// Whether `word` is a standard chain name (paper III-A) or a standard abstract one.
+inline bool is_standard_chain(std::string_view word) {
+  return std::find(standard_chain_names.begin(), standard_chain_names.end(), word) != standard_chain_names.end() ||
+         std::find(standard_abstract_chain_names.begin(), standard_abstract_chain_names.end(), word) != standard_abstract_chain_names.end();
+}
+
+// The part a standard chain is, in words: `singlehand` is "hand", `lefthand` "left hand".
+inline std::string part_name(std::string_view word) {
+  if (word == "base") return "mobile base";
+  if (word == "head" || word == "torso") return std::string(word);
+  for (const char* side : {"left", "right", "single"}) {
+    const std::string_view prefix(side);
+    if (word.substr(0, prefix.size()) == prefix)
+      return (prefix == "single" ? std::string() : std::string(side) + " ") + std::string(word.substr(prefix.size()));
+  }
+  return std::string(word);
 }
 
 // A finite number, the whole of `text`.
@@ -293,22 +414,49 @@ template <class R>
 class MatrixLoader {
 public:
   MatrixLoader(const XmlDocument& xml, const MatrixContext<R>& context, MatrixEdit<R>& edit)
-      : xml_(xml), context_(context), model_(*context.model), edit_(edit) {}
+      : xml_(xml), context_(context), model_(*context.model), edit_(edit), keep_(context.missing_parts == MissingParts::keep) {}
 
   void load() {
     collect();
     for (auto& item : conditions_) resolve_condition(item.name, item.node);
     for (auto& item : tasks_) resolve_task(item.name, item.node);
+    settle_unused_conditions();
     commit();
   }
 
 private:
+  // A file named by an entry that the robot's folder does not have. It fails the load, unless the
+  // entry turns out not applicable on this robot for a part it lacks.
+  struct Unsupplied {
+    pugi::xml_node node;  // where the file is named
+    std::string message;  // the load error, when it is not excused
+    std::string reason;   // the reason the entry does not apply, when it is
+  };
+  // A condition an entry uses that is not applicable on this robot.
+  struct ConditionNeed {
+    std::string reason;
+    bool tentative = false;           // only because a file is not supplied: refused when a task that applies uses it
+    std::vector<std::size_t> roots;   // the conditions of this load whose files are not supplied, that it comes from
+  };
+  // Why an entry cannot apply on this robot, gathered while it is built (all empty: it applies).
+  struct Needs {
+    std::vector<std::string> parts;         // standard parts the robot lacks (and files for them)
+    std::vector<std::string> skills;        // skills the robot can have none of
+    std::vector<std::string> states;        // a macro task's states that are not applicable
+    std::vector<ConditionNeed> conditions;  // conditions it uses that are not applicable
+    std::vector<Unsupplied> unsupplied;     // files the robot does not supply
+    // Not applicable for what it is itself (not only for the conditions it uses).
+    bool own() const noexcept { return !parts.empty() || !skills.empty() || !states.empty(); }
+  };
   struct ConditionItem {
     pugi::xml_node node;
     std::string name;
     int mark = 0;  // 1: being resolved, 2: done
     std::optional<Condition<R>> condition;
     EntryInfo info;
+    Needs needs;
+    std::vector<std::size_t> roots;  // see ConditionNeed::roots (itself, when its own file is not supplied)
+    bool used = false;               // a task of this load uses it
   };
   struct TaskItem {
     pugi::xml_node node;
@@ -317,6 +465,7 @@ private:
     std::shared_ptr<const Task<R>> task;
     std::string kind;
     EntryInfo info;
+    Needs needs;
   };
 
   [[noreturn]] void fail(const pugi::xml_node& node, const std::string& message) const { xml_.fail(node, message); }
@@ -415,7 +564,7 @@ private:
           fail(node, "condition '" + name + "' is already in the matrix (from " + existing->info.origin.describe() +
                          "): give this one another name, or remove the old one first");
         condition_index_.emplace(name, conditions_.size());
-        conditions_.push_back({node, name, 0, std::nullopt, {}});
+        conditions_.push_back({node, name, 0, std::nullopt, {}, {}, {}, false});
       } else {
         if (kind != "postural" && kind != "pcanned" && kind != "acanned" && kind != "procedural" && kind != "macro")
           fail(node, "unknown task element (allowed in <tasks>: postural, pcanned, acanned, procedural, macro)");
@@ -427,48 +576,199 @@ private:
           fail(node, "task '" + name + "' is already in the matrix (from " + existing->info.origin.describe() +
                          "): give this one another name, or remove the old one first");
         task_index_.emplace(name, tasks_.size());
-        tasks_.push_back({node, name, 0, nullptr, {}, {}});
+        tasks_.push_back({node, name, 0, nullptr, {}, {}, {}});
       }
     }
   }
 
   // --- postures and motions -------------------------------------------------------------------
 
-  std::shared_ptr<const Posture<R>> posture(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses) {
-    use(uses, Reference::Kind::posture, file);
-    if (const auto it = postures_.find(file); it != postures_.end()) return it->second.first;
-    if (const auto* existing = edit_.current().posture(file)) return existing->posture;
+  // A posture or trajectory set the robot's folder has (read once per load), or, with
+  // MissingParts::keep, a stand-in for one it does not supply (noted in `needs`, decided when the
+  // entry is built) or that is for chains it lacks (a part it lacks, noted in `needs`).
+  std::shared_ptr<const Posture<R>> posture(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+    if (const auto it = postures_.find(file); it != postures_.end()) {
+      use(uses, Reference::Kind::posture, file);
+      return it->second.first;
+    }
+    if (const auto* existing = edit_.current().posture(file)) {
+      use(uses, Reference::Kind::posture, file);
+      return existing->posture;
+    }
     const std::string path = join_path(context_.posture_directory, file);
     try {
       auto loaded = std::make_shared<const Posture<R>>(read_posture(model_, path));
       postures_.emplace(file, std::make_pair(loaded, path));
+      use(uses, Reference::Kind::posture, file);
       return loaded;
     } catch (const LoadError& error) {
-      fail(node, "posture '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
-                     context_.posture_directory);
+      const std::string message = "posture '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
+                                  context_.posture_directory;
+      if (!excusable(node, path, "posture", file, "postures in " + context_.posture_directory, message, needs)) fail(node, message);
+      return stand_in_posture(file);
     }
   }
 
-  std::shared_ptr<const TrajectorySet<R>> motion(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses) {
-    use(uses, Reference::Kind::motion, file);
-    if (const auto it = motions_.find(file); it != motions_.end()) return it->second.first;
-    if (const auto* existing = edit_.current().motion(file)) return existing->motion;
+  std::shared_ptr<const TrajectorySet<R>> motion(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+    if (const auto it = motions_.find(file); it != motions_.end()) {
+      use(uses, Reference::Kind::motion, file);
+      return it->second.first;
+    }
+    if (const auto* existing = edit_.current().motion(file)) {
+      use(uses, Reference::Kind::motion, file);
+      return existing->motion;
+    }
     const std::string path = join_path(context_.motion_directory, file);
     try {
       auto loaded = std::make_shared<const TrajectorySet<R>>(read_trajectory_set(model_, path));
       motions_.emplace(file, std::make_pair(loaded, path));
+      use(uses, Reference::Kind::motion, file);
       return loaded;
     } catch (const LoadError& error) {
-      fail(node, "trajectory set '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
-                     context_.motion_directory);
+      const std::string message = "trajectory set '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
+                                  context_.motion_directory;
+      if (!excusable(node, path, "trajectory set", file, "motions in " + context_.motion_directory, message, needs)) fail(node, message);
+      return std::make_shared<const TrajectorySet<R>>();
     }
   }
 
+  std::shared_ptr<const Posture<R>> stand_in_posture(const std::string& file) const {
+    return std::make_shared<const Posture<R>>(Posture<R>{file + " (not supplied)", ChainSet{}, {}, model_.constant(0)});
+  }
+
+  // Whether a file that cannot be read may wait for the entry's applicability (MissingParts::keep
+  // only): a file that is not there is noted as not supplied; one that is for standard chains the
+  // robot lacks (its `chains` say so) is a part it lacks. Anything else wrong with a file fails.
+  bool excusable(const pugi::xml_node& node, const std::string& path, const char* what, const std::string& file, const std::string& where,
+                 const std::string& message, Needs& needs) const {
+    if (!keep_) return false;
+    if (!std::ifstream(path)) {
+      needs.unsupplied.push_back({node, message, std::string("needs ") + what + " '" + file + "', which " + model_.name + " does not supply (" + where + ")"});
+      return true;
+    }
+    pugi::xml_document document;
+    if (!document.load_file(path.c_str())) return false;
+    std::vector<std::string> lacking;
+    std::function<void(const pugi::xml_node&)> visit = [&](const pugi::xml_node& element) {
+      for (const char* attribute : {"chains", "chain"})
+        for (const auto& word : words_of(element.attribute(attribute).value()))
+          if (lacks(word) && std::find(lacking.begin(), lacking.end(), word) == lacking.end()) lacking.push_back(word);
+      for (const auto& child : element.children())
+        if (child.type() == pugi::node_element) visit(child);
+    };
+    visit(document.document_element());
+    if (lacking.empty()) return false;
+    std::string parts;
+    for (const auto& word : lacking) parts += std::string(parts.empty() ? "no " : " and no ") + part_name(word);
+    note(needs.parts, std::string("needs ") + what + " '" + file + "', which is for " + join_words(lacking, " and ") + ", and " + model_.name +
+                          " has " + parts);
+    return true;
+  }
+
+  // --- applicability --------------------------------------------------------------------------
+
+  // True for a standard chain (or abstract chain) this robot does not have, or has no candidate of.
+  bool lacks(std::string_view word) const {
+    if (!is_standard_chain(word) || model_.chains.find(word)) return false;
+    const auto abstract = model_.chains.find_abstract(word);
+    return !abstract || model_.chains.abstract_chains()[*abstract].candidates.empty();
+  }
+  // True when a word of `chains` is no chain of this robot and no standard one either (a typo).
+  bool names_unknown(const std::string& chains) const {
+    for (const auto& word : words_of(chains))
+      if (!model_.chains.find(word) && !model_.chains.find_abstract(word) && !is_standard_chain(word)) return true;
+    return false;
+  }
+  // With MissingParts::keep, notes each standard part `chains` names that the robot lacks; true when any.
+  bool note_lacking(const std::string& chains, Needs& needs) const {
+    if (!keep_ || names_unknown(chains)) return false;
+    bool any = false;
+    for (const auto& word : words_of(chains))
+      if (lacks(word)) {
+        note(needs.parts, "needs '" + word + "', and " + model_.name + " has no " + part_name(word));
+        any = true;
+      }
+    return any;
+  }
+  static void note(std::vector<std::string>& reasons, const std::string& reason) {
+    if (std::find(reasons.begin(), reasons.end(), reason) == reasons.end()) reasons.push_back(reason);
+  }
+  // Every reason, in order: parts, skills, states, conditions, then the files not supplied.
+  static std::string why_not(const Needs& needs) {
+    std::vector<std::string> all = needs.parts;
+    all.insert(all.end(), needs.skills.begin(), needs.skills.end());
+    all.insert(all.end(), needs.states.begin(), needs.states.end());
+    for (const auto& c : needs.conditions) note(all, c.reason);
+    for (const auto& u : needs.unsupplied) note(all, u.reason);
+    return join_words(all, "; ");
+  }
+
+  // A condition this entry uses, noted in `needs` when it is not applicable (`role`:
+  // "precondition", "incondition", "condition").
+  void note_condition(const std::string& role, const std::string& name, const Condition<R>& condition, Needs& needs) const {
+    const auto* body = taskmatrix::detail::not_applicable_body(condition);
+    if (!body) return;
+    ConditionNeed need{role + " '" + name + "' is not applicable: " + body->reason, body->tentative, {}};
+    if (const auto it = condition_index_.find(name); it != condition_index_.end()) need.roots = conditions_[it->second].roots;
+    needs.conditions.push_back(std::move(need));
+  }
+
+  // A condition of this load whose posture the robot does not supply is kept not applicable,
+  // tentatively: it may be about a part the robot lacks. A task that applies here and uses it
+  // fails the load (settle()); one nothing here uses is kept, saying so.
+  void settle_unused_conditions() {
+    for (auto& item : conditions_) {
+      if (item.needs.unsupplied.empty() || !item.needs.parts.empty() || item.used) continue;
+      item.condition = Condition<R>(std::make_shared<const taskmatrix::detail::NotApplicableCondition<R>>(
+          item.name, why_not(item.needs) + " (no task that applies on " + model_.name + " uses it; one that does will be refused)", true));
+    }
+  }
+
+  // The task as built, kept as it is when it applies on this robot, else as a NotApplicableTask
+  // saying why. Files the robot does not supply are excused only for a task that needs a part it
+  // lacks; a condition whose file is not supplied fails the load when a task that applies uses it.
+  std::shared_ptr<const Task<R>> settle(TaskItem& item, std::shared_ptr<const Task<R>> task) {
+    Needs& needs = item.needs;
+    for (const auto& c : needs.conditions)
+      for (std::size_t root : c.roots) conditions_[root].used = true;
+    if (!needs.own())
+      for (const auto& c : needs.conditions) {
+        if (!c.tentative) continue;
+        if (!c.roots.empty()) {
+          const Unsupplied& missing = conditions_[c.roots.front()].needs.unsupplied.front();
+          fail(missing.node, missing.message + " (task '" + item.name + "', which applies on " + model_.name + ", uses condition '" +
+                                 conditions_[c.roots.front()].name + "')");
+        }
+        fail(item.node, c.reason + "; task '" + item.name + "' applies on " + model_.name +
+                            " and needs it: supply the file, or remove the condition from the task");
+      }
+    if (!needs.unsupplied.empty() && needs.parts.empty()) fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
+    if (!needs.own() && needs.conditions.empty()) return task;
+    const std::string reason = why_not(needs);
+    if (const auto* placeholder = dynamic_cast<const NotApplicableTask<R>*>(task.get()); placeholder && !placeholder->inner()) {
+      auto out = std::make_shared<NotApplicableTask<R>>(task->name(), task->task_class(), task->chains(), task->schema(), reason);
+      for (const auto& tag : task->tags()) out->tag(tag);
+      for (const auto& c : task->preconditions()) out->require(c);
+      for (const auto& c : task->inconditions()) out->maintain(c);
+      return out;
+    }
+    return std::make_shared<NotApplicableTask<R>>(std::move(task), reason);
+  }
+
+  // A task that could not be made on this robot, known by what its element says (settle() gives
+  // it its reason).
+  static std::shared_ptr<Task<R>> placeholder(const std::string& name, TaskClass task_class, std::string chains, ParameterSchema schema) {
+    return std::make_shared<NotApplicableTask<R>>(name, task_class, std::move(chains), std::move(schema), std::string());
+  }
+
   // The posture named by `posture`, restricted to `posture-chains` when given.
-  Posture<R> target_posture(const pugi::xml_node& node, std::vector<Reference>& uses) {
+  Posture<R> target_posture(const pugi::xml_node& node, std::vector<Reference>& uses, Needs& needs) {
     const std::string file = required(node, "posture", "the posture file (posture=\"wave-posture.xml\")");
-    Posture<R> whole = *posture(node, file, uses);
     const auto part = optional(node, "posture-chains");
+    if (part && note_lacking(*part, needs)) return *stand_in_posture(file);  // a part this robot lacks: not read
+    const auto read = posture(node, file, uses, needs);
+    if (read->chains.empty()) return *read;  // not supplied: decided when the entry is built
+    Posture<R> whole = *read;
     if (!part) return whole;
     ChainSet chains;
     try {
@@ -527,6 +827,17 @@ private:
     } catch (const ModelError& error) {
       fail(item.node, error.what());
     }
+    // Not applicable here: for a part the robot lacks, a file it does not supply (tentatively), or
+    // a condition it combines that is not applicable.
+    Needs& needs = item.needs;
+    if (!needs.unsupplied.empty() && needs.parts.empty()) item.roots.push_back(it->second);
+    for (const auto& c : needs.conditions)
+      for (std::size_t root : c.roots)
+        if (std::find(item.roots.begin(), item.roots.end(), root) == item.roots.end()) item.roots.push_back(root);
+    if (!needs.parts.empty() || !needs.unsupplied.empty() || !needs.conditions.empty()) {
+      const bool tentative = needs.parts.empty() && std::all_of(needs.conditions.begin(), needs.conditions.end(), [](const ConditionNeed& c) { return c.tentative; });
+      item.condition = Condition<R>(std::make_shared<const taskmatrix::detail::NotApplicableCondition<R>>(name, why_not(needs), tentative));
+    }
     condition_path_.pop_back();
     item.mark = 2;
     item.info.origin = origin(item.node);
@@ -542,7 +853,7 @@ private:
     if (element == "postural") {
       allow(node, {{"name", "posture", "posture-chains", "position-tolerance", "velocity-tolerance", "acceleration-tolerance"}});
       const PostureTolerance t = tolerance(node);
-      return postural_condition<R>(item.name, target_posture(node, uses), t);
+      return postural_condition<R>(item.name, target_posture(node, uses, item.needs), t);
     }
     if (element == "chains-free") {
       allow(node, {{"name", "chains"}});
@@ -550,6 +861,7 @@ private:
       try {
         return Condition<R>(std::make_shared<const taskmatrix::detail::ChainsFreeCondition<R>>(item.name, model_.chains.parse(chains)));
       } catch (const ModelError& error) {
+        if (note_lacking(chains, item.needs)) return not_applicable_condition<R>(item.name, "");
         fail(node, std::string("chains: ") + error.what() + ": use chains this robot has");
       }
     }
@@ -560,6 +872,7 @@ private:
     for (const auto& part : names) {
       parts.push_back(resolve_condition(part, node));
       use(uses, Reference::Kind::condition, part);
+      note_condition("condition", part, parts.back(), item.needs);
     }
     if (element == "all") return Condition<R>(std::make_shared<const taskmatrix::detail::AllOf<R>>(item.name, std::move(parts)));
     if (element == "any") return Condition<R>(std::make_shared<const taskmatrix::detail::AnyOf<R>>(item.name, std::move(parts)));
@@ -585,7 +898,7 @@ private:
     item.mark = 1;
     task_path_.push_back(name);
     try {
-      item.task = build_task(item);
+      item.task = settle(item, build_task(item));
     } catch (const ModelError& error) {
       fail(item.node, error.what());
     }
@@ -597,12 +910,14 @@ private:
   }
 
   // The conditions named by `attribute` (preconditions, inconditions), recorded as used.
-  std::vector<Condition<R>> conditions_of(const pugi::xml_node& node, const char* attribute, std::vector<Reference>& uses) {
+  std::vector<Condition<R>> conditions_of(const pugi::xml_node& node, const char* attribute, std::vector<Reference>& uses, Needs& needs) {
     std::vector<Condition<R>> out;
+    const std::string role = std::string_view(attribute) == "preconditions" ? "precondition" : "incondition";
     if (const auto text = optional(node, attribute))
       for (const auto& name : words_of(*text)) {
         out.push_back(resolve_condition(name, node));
         use(uses, Reference::Kind::condition, name);
+        note_condition(role, name, out.back(), needs);
       }
     return out;
   }
@@ -630,12 +945,22 @@ private:
     }
   }
 
-  // The task's chains must exist on this robot.
-  void check_chains(const pugi::xml_node& node, const Task<R>& task) const {
+  // The task's chains must exist on this robot; with MissingParts::keep, standard ones it lacks
+  // (or whose abstract chain has no candidate here) are noted as parts it lacks instead.
+  void check_chains(const pugi::xml_node& node, const Task<R>& task, Needs& needs) const {
+    ChainRequest request;
     try {
-      task.chain_request(model_);
+      request = dynamic_cast<const NotApplicableTask<R>*>(&task) ? model_.chains.parse(task.chains()) : task.chain_request(model_);
     } catch (const ModelError& error) {
+      if (note_lacking(task.chains(), needs) || (keep_ && !needs.parts.empty() && !names_unknown(task.chains()))) return;
+      if (task.chains().empty() && !needs.unsupplied.empty()) fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
       fail(node, std::string("kinematic-chain: ") + error.what() + ": use chains this robot has (specific or abstract)");
+    }
+    if (!keep_) return;
+    for (int t = 0; t < request.size; ++t) {
+      const auto& term = request.terms[static_cast<std::size_t>(t)];
+      if (term.abstract && model_.chains.abstract_chains()[term.index].candidates.empty())
+        note_lacking(model_.chains.abstract_chains()[term.index].name, needs);
     }
   }
 
@@ -652,32 +977,41 @@ private:
     else allow(node, {common, {"kinematic-chain", "trajectory-set", "parameters"}});
     item.kind = optional(node, "kind").value_or(item.name);
     if (item.kind.empty()) fail(node, "kind is empty: leave it out (the kind is then the name) or name the kind");
-    const auto pre = conditions_of(node, "preconditions", uses);
-    const auto in = conditions_of(node, "inconditions", uses);
+    auto& needs = item.needs;
+    const auto pre = conditions_of(node, "preconditions", uses, needs);
+    const auto in = conditions_of(node, "inconditions", uses, needs);
     const auto tags = words_of(optional(node, "tags").value_or(""));
+    if (const auto chains = optional(node, "kinematic-chain")) note_lacking(*chains, needs);
     if (element == "macro") return build_macro(item, pre, in, tags);
     no_children(node);
     std::shared_ptr<Task<R>> task;
     if (element == "postural") {
       const std::string chains = required(node, "kinematic-chain", "the chains it moves (kinematic-chain=\"singlearm\")");
       const PostureTolerance t = tolerance(node);
-      Posture<R> target = target_posture(node, uses);
-      if (!context_.planner)
-        fail(node, "postural task '" + item.name + "' needs a motion-planning skill: set MatrixContext::planner before loading");
-      task = std::make_shared<PosturalTask<R>>(item.name, chains, std::move(target), context_.planner, t);
+      Posture<R> target = target_posture(node, uses, needs);
+      std::shared_ptr<MotionPlanningSkill<R>> planner = context_.planner;
+      if (!planner) {
+        if (context_.planner_unavailable.empty())
+          fail(node, "postural task '" + item.name + "' needs a motion-planning skill: set MatrixContext::planner before loading");
+        const std::string why = "needs a motion-planning skill, and " + model_.name + " can have none: " + context_.planner_unavailable;
+        note(needs.skills, why);
+        planner = std::make_shared<UnavailablePlanner<R>>(why);
+      }
+      task = std::make_shared<PosturalTask<R>>(item.name, chains, std::move(target), planner, t);
     } else if (element == "pcanned" || element == "acanned") {
       const std::string file = required(node, "trajectory-set", "the motion it plays (trajectory-set=\"wave.xml\")");
-      const auto played = motion(node, file, uses);
+      const auto played = motion(node, file, uses, needs);
       task = std::make_shared<CannedTask<R>>(item.name, played, element == "pcanned", optional(node, "kinematic-chain").value_or(""),
                                              context_.inverse_dynamics);
     } else {
       task = build_procedural(item);
-      if (const auto chains = optional(node, "kinematic-chain"); chains && words_of(*chains) != words_of(task->chains()))
+      if (const auto chains = optional(node, "kinematic-chain");
+          chains && !dynamic_cast<const NotApplicableTask<R>*>(task.get()) && words_of(*chains) != words_of(task->chains()))
         fail(node, "kinematic-chain: library '" + required(node, "library", "") + "' makes a task on '" + task->chains() + "', not '" +
                        *chains + "': write kinematic-chain=\"" + task->chains() + "\" or leave it out");
     }
     check_declared(node, *task);
-    check_chains(node, *task);
+    check_chains(node, *task, needs);
     for (const auto& c : pre) task->require(c);
     for (const auto& c : in) task->maintain(c);
     for (const auto& t : tags) task->tag(t);
@@ -707,8 +1041,10 @@ private:
     spec.context = &context_;
     spec.origin = origin(node);
     auto& uses = item.info.uses;
-    spec.posture = [this, node, &uses](const std::string& file) { return posture(node, file, uses); };
-    spec.motion = [this, node, &uses](const std::string& file) { return motion(node, file, uses); };
+    auto& needs = item.needs;
+    spec.posture = [this, node, &uses, &needs](const std::string& file) { return posture(node, file, uses, needs); };
+    spec.motion = [this, node, &uses, &needs](const std::string& file) { return motion(node, file, uses, needs); };
+    spec.not_applicable = [&needs](const std::string& reason) { note(needs.skills, reason); };
     const auto task_attribute = optional(node, "task");
     if (const auto it = context_.procedures.find(spec.library); it != context_.procedures.end()) {
       if (task_attribute) fail(node, "attribute 'task' names a task of a plugin file; '" + spec.library + "' is built in: remove it");
@@ -718,6 +1054,12 @@ private:
       } catch (const LoadError& error) {
         if (error.file() == xml_.file()) throw;
         fail(node, error.what());
+      } catch (const ModelError&) {
+        // A factory may refuse the stand-ins of what this robot lacks: a task already known not to
+        // apply (for a part the robot lacks) is then kept by what its element says.
+        if (!needs.parts.empty()) return placeholder(item.name, TaskClass::procedural, spec.chains, spec.parameters);
+        if (!needs.unsupplied.empty()) fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
+        throw;
       }
       if (!task) fail(node, "library '" + spec.library + "' made no task");
       if (task->name() != item.name)
@@ -787,6 +1129,7 @@ private:
     for (const auto& spec : schema.specs()) builder.parameter(spec.name, spec.type, spec.fallback);
     // States.
     std::vector<std::string> states;
+    std::vector<std::pair<std::string, std::vector<std::string>>> inapplicable_states;  // task, its states
     for (const auto& child : children) {
       const std::string_view element = child.name();
       if (element == "parameter" || element == "transition") continue;
@@ -804,12 +1147,19 @@ private:
       const auto task = resolve_task(task_name, child);
       use(item.info.uses, Reference::Kind::task, task_name);
       builder.state(name, task);
+      const auto* not_applicable = dynamic_cast<const NotApplicableTask<R>*>(task.get());
+      if (not_applicable) {
+        auto group = std::find_if(inapplicable_states.begin(), inapplicable_states.end(), [&](const auto& g) { return g.first == task_name; });
+        if (group == inapplicable_states.end()) group = inapplicable_states.insert(inapplicable_states.end(), {task_name, {}});
+        group->second.push_back(name);
+      }
       for (const auto& wire : elements(child)) {
         const std::string_view element = wire.name();
         if (element != "set" && element != "wire") fail(wire, "unknown element in <state> (allowed: set, wire)");
         no_children(wire);
         const std::string target = required(wire, "parameter", "the state task's parameter it feeds");
         const ParameterSpec* spec = task->schema().find(target);
+        if (!spec && not_applicable && !not_applicable->inner()) continue;  // a task not made here: its parameters are not all known
         if (!spec) {
           std::string takes;
           for (const auto& s : task->schema().specs()) takes += (takes.empty() ? "" : " ") + s.name + "=" + type_name(s.type);
@@ -856,6 +1206,9 @@ private:
         builder.wait(wait);
       }
     }
+    for (const auto& [task_name, names] : inapplicable_states)
+      note(item.needs.states, std::string(names.size() == 1 ? "state " : "states ") + join_words(names, ", ") + (names.size() == 1 ? " runs '" : " run '") +
+                                  task_name + "', which is not applicable on " + model_.name);
     // Transitions.
     for (const auto& child : children) {
       if (std::string_view(child.name()) != "transition") continue;
@@ -888,11 +1241,25 @@ private:
     try {
       macro = builder.build();
     } catch (const ModelError& error) {
+      if (keep_ && item.needs.own()) {  // states not made here: kept by what the element says
+        std::vector<std::string> chains = words_of(optional(node, "kinematic-chain").value_or(""));
+        if (chains.empty())
+          for (const auto& child : children)
+            if (std::string_view(child.name()) == "state")
+              for (const auto& word : words_of(resolve_task(child.attribute("task").value(), child)->chains()))
+                if (std::find(chains.begin(), chains.end(), word) == chains.end()) chains.push_back(word);
+        auto task = placeholder(item.name, TaskClass::macro, join_words(chains), schema);
+        for (const auto& c : pre) task->require(c);
+        for (const auto& c : in) task->maintain(c);
+        for (const auto& tag : tags) task->tag(tag);
+        check_chains(node, *task, item.needs);
+        return task;
+      }
       fail(locate(node, children, error.what()), error.what());
     }
     // The machine was made by build() just now, not as a const object: tagging it is sound.
     for (const auto& tag : tags) const_cast<MacroTask<R>&>(*macro).tag(tag);
-    check_chains(node, *macro);
+    check_chains(node, *macro, item.needs);
     return macro;
   }
 
@@ -934,6 +1301,7 @@ private:
   const MatrixContext<R>& context_;
   const RobotModel<R>& model_;
   MatrixEdit<R>& edit_;
+  const bool keep_;  // MissingParts::keep
   std::vector<ConditionItem> conditions_;
   std::map<std::string, std::size_t> condition_index_;
   std::vector<TaskItem> tasks_;

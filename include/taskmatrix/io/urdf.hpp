@@ -73,6 +73,30 @@ inline Shape to_shape(const urdf::Geometry& geometry, const XmlDocument& xml, co
   throw LoadError(xml.file(), 0, "link", "link '" + link + "' has a collision geometry of unknown type");
 }
 
+// Refuses, before urdfdom sees them, joints that do not make a tree: a link that is the child of
+// two joints, or joints that close a loop. urdfdom links parents to children with shared pointers,
+// so a loop leaks what it made (and a loop beside a tree even loads); a second parent makes a link
+// reachable twice.
+inline void check_tree(const XmlDocument& xml, const pugi::xml_node& robot) {
+  std::map<std::string, std::pair<std::string, pugi::xml_node>> parent_of;  // child link -> parent link, joint
+  for (const auto& joint : robot.children("joint")) {
+    const auto parent = joint.child("parent").attribute("link");
+    const auto child = joint.child("child").attribute("link");
+    if (!parent || !child) continue;  // urdfdom says what is missing
+    if (!parent_of.emplace(child.value(), std::make_pair(std::string(parent.value()), joint)).second)
+      xml.fail(joint, "link '" + std::string(child.value()) + "' is the child of two joints: a URDF is a tree, each link has one parent");
+  }
+  for (const auto& [link, parent] : parent_of) {
+    std::string at = parent.first;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (at == link) xml.fail(parent.second, "the joints make a loop through link '" + link + "': a URDF is a tree");
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;
+      at = up->second.first;
+    }
+  }
+}
+
 }  // namespace detail
 
 /// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
@@ -81,6 +105,7 @@ inline Shape to_shape(const urdf::Geometry& geometry, const XmlDocument& xml, co
 inline RobotDescription read_urdf(const std::string& path) {
   const detail::XmlDocument xml(path);  // well-formedness, with a line number when it is not
   const pugi::xml_node robot = xml.root("robot");
+  detail::check_tree(xml, robot);
 
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;

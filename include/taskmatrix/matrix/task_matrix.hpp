@@ -16,6 +16,12 @@
 ///   first whose preconditions hold and whose chains are free now (paper VI-C).
 /// - **Queries.** By kind, tag, class, parameter name, parameter type and chain, answered by
 ///   intersecting sorted posting lists, not by scanning; then, optionally, what can start now.
+/// - **Applicability** (paper VI-D, one matrix for several robots). An entry may be kept although
+///   it cannot run on this robot (a grasp on a robot without hands): its task is a
+///   NotApplicableTask, its condition a not_applicable_condition(), and its entry says why
+///   (`applicable`, `why_not`). Queries leave such tasks out unless asked; `at()`, `choose()` and
+///   `can_start()` refuse them with the reason. See docs/matrix-format.md, "One matrix, several
+///   robots".
 
 #include <taskmatrix/condition/condition.hpp>
 #include <taskmatrix/core/error.hpp>
@@ -95,6 +101,8 @@ template <class R>
 struct ConditionEntry {
   Condition<R> condition; ///< the condition (its name is the entry's name)
   EntryInfo info;         ///< origin, references, definition
+  bool applicable = true; ///< false: it is about something this robot lacks (set from the condition)
+  std::string why_not;    ///< why it is not applicable; empty when it is
 };
 
 /// A posture entry (named by its file, `wave-posture.xml`, as tasks refer to it).
@@ -117,7 +125,74 @@ struct TaskEntry {
   std::shared_ptr<const Task<R>> task; ///< the task (its name is the entry's name)
   std::string kind;                    ///< what it does; variants share it (default: the name)
   EntryInfo info;                      ///< origin, references, definition
+  bool applicable = true;              ///< false: it cannot run on this robot (its task is a NotApplicableTask)
+  std::string why_not;                 ///< why it is not applicable; empty when it is
 };
+
+/// A task kept in the matrix although it cannot run on this robot: the robot lacks a part it
+/// needs (a hand), a file it names, or a skill. It shows the task's name, class, chains,
+/// parameters, tags and conditions, so that queries see it as they would the task on another
+/// robot; chain_request() and instantiate() refuse with the reason, so it is never admitted.
+/// MatrixEdit marks its entry not applicable.
+template <class R>
+class NotApplicableTask final : public Task<R> {
+public:
+  /// `inner` as it would be, kept for what it shows (made with stand-ins for what the robot
+  /// lacks: never run it), not applicable for `reason`.
+  NotApplicableTask(std::shared_ptr<const Task<R>> inner, std::string reason)
+      : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()), reason_(std::move(reason)), inner_(std::move(inner)) {
+    for (const auto& tag : inner_->tags()) this->tag(tag);
+    for (const auto& c : inner_->preconditions()) this->require(c);
+    for (const auto& c : inner_->inconditions()) this->maintain(c);
+  }
+  /// A task that could not even be made here, known by its name, class, chains and (declared)
+  /// parameters only.
+  NotApplicableTask(std::string name, TaskClass task_class, std::string chains, ParameterSchema schema, std::string reason)
+      : Task<R>(std::move(name), task_class, std::move(chains), std::move(schema)), reason_(std::move(reason)) {}
+
+  /// Why it cannot run on this robot.
+  const std::string& reason() const noexcept { return reason_; }
+  /// The task as made with stand-ins (to show its states, say), or nullptr. Never run it.
+  const Task<R>* inner() const noexcept { return inner_.get(); }
+
+  /// Refuses: the task is not applicable on this robot.
+  ChainRequest chain_request(const RobotModel<R>& model) const override { throw ModelError(refusal(model)); }
+  /// Refuses: the task is not applicable on this robot.
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters&) const override { throw ModelError(refusal(model)); }
+
+private:
+  std::string refusal(const RobotModel<R>& model) const {
+    return "task '" + this->name() + "' is not applicable on robot '" + model.name + "': " + reason_;
+  }
+  std::string reason_;
+  std::shared_ptr<const Task<R>> inner_;
+};
+
+namespace detail {
+// The body of a condition about something the robot lacks: it never holds.
+template <class R>
+struct NotApplicableCondition final : ConditionBase<R> {
+  NotApplicableCondition(std::string n, std::string r, bool t = false) : ConditionBase<R>(std::move(n)), reason(std::move(r)), tentative(t) {}
+  bool evaluate(const ConditionContext<R>&, std::string* why) const override {
+    if (why) *why = "'" + this->name + "' is not applicable on this robot: " + reason;
+    return false;
+  }
+  std::string reason;
+  bool tentative;  // only because a file is not supplied (it may be for a part the robot lacks): a task that applies may not use it
+};
+
+template <class R>
+const NotApplicableCondition<R>* not_applicable_body(const Condition<R>& condition) {
+  return dynamic_cast<const NotApplicableCondition<R>*>(condition.impl().get());
+}
+}  // namespace detail
+
+/// A condition `name` kept although it is about something this robot lacks (a hand posture on a
+/// robot without hands), not applicable for `reason`: it never holds, and its entry says why.
+template <class R>
+Condition<R> not_applicable_condition(std::string name, std::string reason) {
+  return Condition<R>(std::make_shared<const detail::NotApplicableCondition<R>>(std::move(name), std::move(reason)));
+}
 
 /// What to select. Every field set narrows the answer; an empty query selects every task.
 struct TaskQuery {
@@ -127,6 +202,7 @@ struct TaskQuery {
   std::vector<std::string> parameters;      ///< tasks taking every one of these parameters
   std::optional<ParameterType> takes;       ///< tasks taking a parameter of this type (an object reference)
   std::optional<std::string> runs_on;       ///< tasks that can run on this chain (specific or abstract)
+  bool include_inapplicable = false;        ///< also tasks that are not applicable on this robot (left out by default)
 
   /// Tasks of kind `k`.
   TaskQuery& of_kind(std::string k) { kind = std::move(k); return *this; }
@@ -140,6 +216,8 @@ struct TaskQuery {
   TaskQuery& taking(ParameterType t) { takes = t; return *this; }
   /// Tasks that can run on chain `c`.
   TaskQuery& on(std::string c) { runs_on = std::move(c); return *this; }
+  /// Also the tasks that are not applicable on this robot (each entry says why).
+  TaskQuery& including_inapplicable(bool yes = true) { include_inapplicable = yes; return *this; }
 };
 
 /// Whether a task can start now, and why not.
@@ -171,9 +249,14 @@ public:
     const auto it = task_index_.find(std::string(name));
     return it == task_index_.end() ? nullptr : &tasks_[it->second];
   }
-  /// The task `name`; throws ModelError saying which names exist when there is none.
+  /// The task `name`; throws ModelError saying which names exist when there is none, and saying
+  /// why when it is not applicable on this robot (task() still gives its entry).
   const TaskEntry<R>& at(std::string_view name) const {
-    if (const auto* entry = task(name)) return *entry;
+    if (const auto* entry = task(name)) {
+      if (!entry->applicable)
+        throw ModelError("task '" + std::string(name) + "' is not applicable on robot '" + model_->name + "': " + entry->why_not);
+      return *entry;
+    }
     std::string known;
     for (std::size_t i = 0; i < tasks_.size() && i < 20; ++i) known += (i ? ", " : "") + tasks_[i].task->name();
     throw ModelError("the task matrix has no task '" + std::string(name) + "'" +
@@ -188,7 +271,23 @@ public:
   /// Every motion, by name.
   const std::map<std::string, MotionEntry<R>>& motions() const noexcept { return motions_; }
 
+  /// The tasks that are not applicable on this robot, in the order added (each says why).
+  std::vector<const TaskEntry<R>*> inapplicable() const {
+    std::vector<const TaskEntry<R>*> out;
+    for (const auto& entry : tasks_)
+      if (!entry.applicable) out.push_back(&entry);
+    return out;
+  }
+  /// The conditions that are not applicable on this robot, by name (each says why).
+  std::vector<const ConditionEntry<R>*> inapplicable_conditions() const {
+    std::vector<const ConditionEntry<R>*> out;
+    for (const auto& [name, entry] : conditions_)
+      if (!entry.applicable) out.push_back(&entry);
+    return out;
+  }
+
   /// The tasks matching `query`, in the order added: posting lists intersected, smallest first.
+  /// Tasks not applicable on this robot are left out unless `query.include_inapplicable`.
   std::vector<const TaskEntry<R>*> select(const TaskQuery& query) const {
     std::vector<const std::vector<std::uint32_t>*> lists;
     static const std::vector<std::uint32_t> none;
@@ -204,11 +303,13 @@ public:
     if (query.runs_on) add(by_chain_, chain_key(*query.runs_on));
     std::vector<const TaskEntry<R>*> out;
     if (lists.empty()) {
-      for (const auto& entry : tasks_) out.push_back(&entry);
+      for (const auto& entry : tasks_)
+        if (entry.applicable || query.include_inapplicable) out.push_back(&entry);
       return out;
     }
     std::sort(lists.begin(), lists.end(), [](const auto* a, const auto* b) { return a->size() < b->size(); });
     for (std::uint32_t id : *lists.front()) {
+      if (!tasks_[id].applicable && !query.include_inapplicable) continue;
       bool everywhere = true;
       for (std::size_t l = 1; l < lists.size() && everywhere; ++l) everywhere = std::binary_search(lists[l]->begin(), lists[l]->end(), id);
       if (everywhere) out.push_back(&tasks_[id]);
@@ -228,6 +329,10 @@ public:
   /// true), and why not.
   Startable can_start(const TaskEntry<R>& entry, const RobotState<R>& robot, const WorldState& world, ChainSet in_use = {}) const {
     Startable answer;
+    if (!entry.applicable) {
+      answer.reason = "it is not applicable on this robot: " + entry.why_not;
+      return answer;
+    }
     const Task<R>& task = *entry.task;
     ChainRequest request;
     try {
@@ -254,10 +359,12 @@ public:
   }
 
   /// The variant of `kind` to run now: the first (in the order added) that can start; throws
-  /// ModelError listing every variant and why it cannot when none can.
+  /// ModelError listing every variant and why it cannot when none can (variants not applicable on
+  /// this robot are never chosen, and are listed with why).
   const TaskEntry<R>& choose(std::string_view kind, const RobotState<R>& robot, const WorldState& world, ChainSet in_use = {}) const {
     TaskQuery query;
     query.kind = std::string(kind);
+    query.include_inapplicable = true;
     const auto variants = select(query);
     if (variants.empty()) throw ModelError("the task matrix has no task of kind '" + std::string(kind) + "'");
     std::string why;
@@ -291,6 +398,7 @@ private:
   bool matches(std::uint32_t id, const TaskQuery& query) const {
     const TaskEntry<R>& entry = tasks_[id];
     const Task<R>& task = *entry.task;
+    if (!entry.applicable && !query.include_inapplicable) return false;
     if (query.kind && entry.kind != *query.kind) return false;
     for (const auto& tag : query.tags)
       if (std::find(task.tags().begin(), task.tags().end(), tag) == task.tags().end()) return false;
@@ -318,8 +426,24 @@ private:
     try {
       request = task.chain_request(*model_);
     } catch (const ModelError&) {
-      return keys;  // it names a chain this robot lacks: it runs on nothing here
+      // Not applicable here, or it names a chain this robot lacks: index the words it declares,
+      // each as it would be (a word the robot lacks as itself), so that queries still find it.
+      ChainTable::for_each_word(task.chains(), [&](std::string_view word) {
+        try {
+          const ChainRequest one = model_->chains.parse(word);
+          add_keys(one, add);
+        } catch (const ModelError&) {
+          add(std::string(word));
+        }
+      });
+      return keys;
     }
+    add_keys(request, add);
+    return keys;
+  }
+
+  template <class Add>
+  void add_keys(const ChainRequest& request, Add&& add) const {
     const auto& table = model_->chains;
     for (int t = 0; t < request.size; ++t) {
       const auto& term = request.terms[static_cast<std::size_t>(t)];
@@ -333,7 +457,6 @@ private:
           if (std::find(abstract.candidates.begin(), abstract.candidates.end(), term.index) != abstract.candidates.end()) add(abstract.name);
       }
     }
-    return keys;
   }
 
   // Rebuilds every index and the name table from tasks_.
@@ -389,11 +512,12 @@ public:
     if (next_->conditions_.count(name))
       throw ModelError("condition '" + name + "' is already in the matrix (from " + next_->conditions_.at(name).info.origin.describe() +
                        "): replace it, or give this one another name");
-    next_->conditions_.emplace(name, ConditionEntry<R>{std::move(condition), std::move(info)});
+    next_->conditions_.emplace(name, condition_entry(std::move(condition), std::move(info)));
   }
-  /// Adds or replaces condition `condition`.
+  /// Adds or replaces condition `condition`. A not_applicable_condition() makes its entry not applicable.
   void put_condition(Condition<R> condition, EntryInfo info = {}) {
-    next_->conditions_.insert_or_assign(condition.name(), ConditionEntry<R>{condition, std::move(info)});
+    const std::string name = condition.name();
+    next_->conditions_.insert_or_assign(name, condition_entry(std::move(condition), std::move(info)));
   }
   /// Adds posture `name` (a file name, `wave-posture.xml`); an existing one is replaced.
   void put_posture(std::string name, std::shared_ptr<const Posture<R>> posture, EntryInfo info = {}) {
@@ -409,19 +533,23 @@ public:
   /// macro task's states are recorded as references.
   void add_task(std::shared_ptr<const Task<R>> task, std::string kind = {}, EntryInfo info = {}) {
     if (!task) throw ModelError("add_task: no task");
-    if (next_->task(task->name()))
-      throw ModelError("task '" + task->name() + "' is already in the matrix (from " + next_->at(task->name()).info.origin.describe() +
+    if (const auto* existing = next_->task(task->name()))
+      throw ModelError("task '" + task->name() + "' is already in the matrix (from " + existing->info.origin.describe() +
                        "): replace it, or give this one another name");
     put_task(std::move(task), std::move(kind), std::move(info));
   }
-  /// Adds or replaces task `task`. Macro tasks using the task it replaces are rebound to it.
+  /// Adds or replaces task `task`. Macro tasks using the task it replaces are rebound to it. A
+  /// NotApplicableTask makes its entry not applicable, with its reason.
   void put_task(std::shared_ptr<const Task<R>> task, std::string kind = {}, EntryInfo info = {}) {
     if (!task) throw ModelError("put_task: no task");
-    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(task.get()))
+    const auto* not_applicable = dynamic_cast<const NotApplicableTask<R>*>(task.get());
+    const Task<R>* shown = not_applicable && not_applicable->inner() ? not_applicable->inner() : task.get();
+    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(shown))
       for (const auto& state : macro->states())
         if (std::none_of(info.uses.begin(), info.uses.end(), [&](const Reference& r) { return r.kind == Reference::Kind::task && r.name == state.task->name(); }))
           info.uses.push_back({Reference::Kind::task, state.task->name()});
-    TaskEntry<R> entry{task, kind.empty() ? task->name() : std::move(kind), std::move(info)};
+    TaskEntry<R> entry{task, kind.empty() ? task->name() : std::move(kind), std::move(info), !not_applicable,
+                       not_applicable ? not_applicable->reason() : std::string()};
     if (const auto it = next_->task_index_.find(task->name()); it != next_->task_index_.end()) {
       next_->tasks_[it->second] = std::move(entry);
       replaced_.push_back(task->name());
@@ -457,6 +585,11 @@ private:
   template <class>
   friend class TaskMatrix;
   explicit MatrixEdit(std::shared_ptr<MatrixSnapshot<R>> next) : next_(std::move(next)) {}
+  static ConditionEntry<R> condition_entry(Condition<R> condition, EntryInfo info) {
+    const auto* body = detail::not_applicable_body(condition);
+    std::string why_not = body ? body->reason : std::string();
+    return ConditionEntry<R>{std::move(condition), std::move(info), body == nullptr, std::move(why_not)};
+  }
   std::shared_ptr<MatrixSnapshot<R>> next_;
   std::vector<std::string> replaced_;
 };

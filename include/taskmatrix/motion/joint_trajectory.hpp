@@ -68,6 +68,16 @@ public:
         (positions_.col(0) - positions_.col(k - 1)).cwiseAbs().maxCoeff() > scalar(1e-9))
       throw ModelError("a periodic trajectory must end where it starts");
     compute_knot_derivatives();
+    // Way-points far closer in time than their positions are apart overflow the spline (6 dp / h^2).
+    for (std::size_t s = 0; s + 1 < times_.size(); ++s)
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (double u : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+          scalar p, v, a;
+          evaluate_segment(j, s, times_[s + 1] - times_[s], u, p, v, a);
+          if (!std::isfinite(static_cast<double>(p)) || !std::isfinite(static_cast<double>(v)) || !std::isfinite(static_cast<double>(a)))
+            throw ModelError("trajectory way-points " + std::to_string(s + 1) + " and " + std::to_string(s + 2) +
+                             " are too close in time for their positions: the motion's velocity or acceleration is not finite");
+        }
   }
 
   /// The chains the trajectory drives.

@@ -15,6 +15,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <string_view>
 
 namespace taskmatrix::io::detail {
@@ -45,8 +46,10 @@ public:
   /// 1-based line of a byte offset.
   int line_of_offset(std::ptrdiff_t offset) const noexcept {
     if (offset < 0) return 0;
-    const auto end = text_.begin() + std::min<std::ptrdiff_t>(offset, static_cast<std::ptrdiff_t>(text_.size()));
-    return 1 + static_cast<int>(std::count(text_.begin(), end, '\n'));
+    // The newlines' offsets, found once: a lookup is a binary search, not a count from the start
+    // (which made loading a large file quadratic in its size).
+    const std::ptrdiff_t at = std::min<std::ptrdiff_t>(offset, static_cast<std::ptrdiff_t>(text_.size()));
+    return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), at) - newlines_.begin());
   }
   /// 1-based line of a node.
   int line_of(const pugi::xml_node& node) const noexcept { return line_of_offset(node.offset_debug()); }
@@ -108,6 +111,8 @@ private:
   }
 
   void parse() {
+    for (std::size_t i = 0; i < text_.size(); ++i)
+      if (text_[i] == '\n') newlines_.push_back(static_cast<std::ptrdiff_t>(i));
     const pugi::xml_parse_result result =
         document_.load_buffer(text_.data(), text_.size(), pugi::parse_default | pugi::parse_ws_pcdata_single);
     if (!result)
@@ -117,6 +122,7 @@ private:
 
   std::string file_;
   std::string text_;
+  std::vector<std::ptrdiff_t> newlines_;  // offsets of every '\n' in text_, ascending
   pugi::xml_document document_;
 };
 

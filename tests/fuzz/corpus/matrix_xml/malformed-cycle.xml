@@ -1,0 +1,1 @@
+<conditions><all name="a" of="b"/><all name="b" of="a"/></conditions>

@@ -1,0 +1,1 @@
+<task-matrix><tasks><procedural name="x" library="facing.so"

@@ -1,0 +1,1 @@
+<conditions><postural name="p" posture="no-such-posture.xml"/></conditions>

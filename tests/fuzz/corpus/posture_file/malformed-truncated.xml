@@ -1,0 +1,1 @@
+<posture name="head" chains="head"><joint name="neck_pan" position="0"/><joint name="neck_tilt" position="0

@@ -1,0 +1,1 @@
+<trajectory-set name="fast" interpolation="stop-at-waypoints"><joint-trajectory chains="head" joints="neck_tilt"><waypoint time="0" positions="0"/><waypoint time="1e-300" positions="0.1"/><waypoint time="1" positions="0"/></joint-trajectory></trajectory-set>

@@ -1,0 +1,4 @@
+<robot name="two-parents"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+<joint name="ac" type="fixed"><parent link="a"/><child link="c"/></joint>
+<joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint></robot>
