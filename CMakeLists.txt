@@ -117,6 +117,28 @@ endif()
 if(TASKMATRIX_BUILD_TESTS)
   enable_testing()  # before the examples: some of them run as tests
 endif()
+
+# three.js for the replay pages (exec/replay_page.hpp), from the npm registry at build time, into
+# the build tree (never into the sources). Target `threejs`; TASKMATRIX_THREE_MODULE is the file
+# the pages inline. Without npm the demos say why they wrote no replay page.
+if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES)
+  set(TASKMATRIX_THREE_VERSION 0.170.0 CACHE STRING "three.js version the replay pages inline")
+  set(TASKMATRIX_THREE_MODULE ${CMAKE_BINARY_DIR}/web/node_modules/three/build/three.module.min.js)
+  find_program(TASKMATRIX_NPM npm)
+  if(TASKMATRIX_NPM)
+    add_custom_command(OUTPUT ${TASKMATRIX_THREE_MODULE}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/web
+      COMMAND ${TASKMATRIX_NPM} install --prefix ${CMAKE_BINARY_DIR}/web --no-audit --no-fund --no-save --loglevel=error
+              three@${TASKMATRIX_THREE_VERSION}
+      COMMAND ${CMAKE_COMMAND} -E touch_nocreate ${TASKMATRIX_THREE_MODULE}
+      COMMENT "npm: three.js ${TASKMATRIX_THREE_VERSION} for the replay pages"
+      VERBATIM)
+    add_custom_target(threejs ALL DEPENDS ${TASKMATRIX_THREE_MODULE})
+  else()
+    message(STATUS "TaskMatrix: npm not found; the demos will write no replay page (install Debian's npm)")
+    add_custom_target(threejs)
+  endif()
+endif()
 if(TASKMATRIX_BUILD_EXAMPLES)
   add_subdirectory(examples)
   add_subdirectory(tools)

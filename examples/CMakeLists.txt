@@ -26,12 +26,18 @@ foreach(_tm_demo facing_and_waving pick_and_place)
   add_executable(${_tm_demo} ${_tm_demo}.cpp)
   target_link_libraries(${_tm_demo} PRIVATE taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
                         TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody)
+  # The replay page inlines three.js from the build tree.
+  target_compile_definitions(${_tm_demo} PRIVATE TASKMATRIX_THREE_MODULE="${TASKMATRIX_THREE_MODULE}")
+  add_dependencies(${_tm_demo} threejs)
 endforeach()
 if(TASKMATRIX_BUILD_TESTS)
   add_test(NAME example_facing_and_waving COMMAND facing_and_waving ${CMAKE_CURRENT_BINARY_DIR})
   foreach(_tm_scenario near far holding too-large)
     add_test(NAME example_pick_and_place_${_tm_scenario} COMMAND pick_and_place ${CMAKE_CURRENT_BINARY_DIR} ${_tm_scenario})
   endforeach()
+  # They write the replay pages that tests/ renders in Chromium.
+  set_tests_properties(example_facing_and_waving PROPERTIES FIXTURES_SETUP replay_facing-and-waving)
+  set_tests_properties(example_pick_and_place_near PROPERTIES FIXTURES_SETUP replay_pick-and-place-near)
 endif()
 # The same demos in the Simbody dynamic simulator.
 if(TASKMATRIX_BUILD_TESTS)

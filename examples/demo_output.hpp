@@ -1,13 +1,16 @@
 #pragma once
 // What every demo program prints and writes: the execution trace, the timeline picture (SVG: a
 // row per chain, a bar per task holding it, message marks) and the macro task as a Graphviz
-// drawing (.dot, and .svg when Graphviz's `dot` is installed).
+// drawing (.dot, and .svg when Graphviz's `dot` is installed), the right arm's joints against
+// their limits (SVG) and the replay page (HTML: the robot in 3D beside the timeline).
 
 #include <taskmatrix/exec/execution_log.hpp>
+#include <taskmatrix/exec/replay_page.hpp>
 #include <taskmatrix/exec/timeline_svg.hpp>
 #include <taskmatrix/mdm/graphviz.hpp>
 #include <taskmatrix/motion/trajectory_plot.hpp>
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -91,6 +94,26 @@ void write_arm_plot(const std::string& directory, const std::string& stem, const
   const std::string path = directory + "/" + stem + "-arm.svg";
   write_svg_file(path, plot_recording_svg(model, arm, model.chains[model.chains.at("rightarm")].joints, options));
   std::cout << "wrote " << path << '\n';
+}
+
+/// Writes `<stem>-replay.html`: the recorded run in 3D beside its timeline. three.js comes from
+/// the build tree (TASKMATRIX_THREE_MODULE, set by CMake) or the environment variable of that
+/// name; without it the page is not written and the reason is printed (the demo goes on).
+template <class R>
+void write_replay(const std::string& directory, const std::string& stem, const RobotModel<R>& model, const Recording<R>& recording,
+                  const ExecutionLog& log) {
+  ReplayOptions options;
+  options.title = stem;
+#ifdef TASKMATRIX_THREE_MODULE
+  if (!std::getenv("TASKMATRIX_THREE_MODULE")) options.three_module = TASKMATRIX_THREE_MODULE;
+#endif
+  const std::string path = directory + "/" + stem + "-replay.html";
+  try {
+    write_replay_html_file(path, model, recording, &log, options);
+    std::cout << "wrote " << path << '\n';
+  } catch (const std::runtime_error& error) {
+    std::cout << "no replay page: " << error.what() << '\n';
+  }
 }
 
 }  // namespace taskmatrix::demo

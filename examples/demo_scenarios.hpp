@@ -27,6 +27,7 @@
 #include <taskmatrix/ompl/planning_skill.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/sim/recording.hpp>
 #include <taskmatrix/skill/grasping.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/facing.hpp>
@@ -34,6 +35,7 @@
 #include <taskmatrix/task/postural.hpp>
 #include <taskmatrix/task/reach.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -174,21 +176,52 @@ struct Outcome {
   double worst_facing_error = 0;      ///< facing-and-waving: while waving, how far off facing (rad)
 };
 
-/// Runs `machine` with `parameters` on `sim` in `world` until it ends or `limit` seconds pass:
-/// service, tick, simulate, carry held objects, check collisions with FCL, and call `each(time)`
-/// every period (people walk there). Every robot link is checked against itself and every world
-/// object, and a held object against every other one, except that a held object may rest on
-/// `support` (the table it is picked from and put down on).
+/// What demo::run does besides running the task.
+template <class R>
+struct RunSetup {
+  std::string support;                               ///< a held object may rest on this object (the table)
+  std::function<void(double)> each;                  ///< called every period, before the tick (people walk there)
+  const fcl::AllowedCollisions* allowed = nullptr;   ///< the robot's self-collision exclusions; nullptr: robots/<name>/
+  Recording<R>* record = nullptr;                    ///< when set, every period is appended here (for the replay page)
+};
+
+namespace detail {
+// T itself, in a context where no template argument is deduced (R comes from the manager alone, so
+// a MacroTask pointer converts to a Task pointer).
+template <class T>
+struct same { using type = T; };
+template <class T>
+using same_t = typename same<T>::type;
+
+// True when `now` differs from `before` in what the collision world holds: the objects, which
+// hand holds each, and where those that stand still stand (a held one moves with its hand).
+inline bool collision_world_changed(const WorldState& before, const WorldState& now) {
+  if (before.objects.size() != now.objects.size()) return true;
+  for (std::size_t i = 0; i < now.objects.size(); ++i) {
+    const auto& a = before.objects[i];
+    const auto& b = now.objects[i];
+    if (a.name != b.name || a.held_by != b.held_by || a.shape.kind != b.shape.kind) return true;
+    if (!b.held_by && !a.pose.isApprox(b.pose, 0)) return true;
+  }
+  return false;
+}
+}  // namespace detail
+
+/// Runs `task` with `parameters` on `sim` in `world` until it ends or `limit` seconds pass:
+/// service, tick, simulate, carry held objects, check collisions with FCL, and record. Every robot
+/// link is checked against itself and every world object, and a held object against every other
+/// one, except that a held object may rest on `setup.support` (the table it is picked from and
+/// put down on). The FCL world is rebuilt only when the world changes (an object is taken or let
+/// go), not every period.
 template <class R, class Simulator>
-Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, std::shared_ptr<const MacroTask<R>> machine,
-            const Parameters& parameters, double limit, const std::string& support = {},
-            const std::function<void(double)>& each = nullptr) {
+Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, detail::same_t<std::shared_ptr<const Task<R>>> task,
+            const Parameters& parameters, double limit, const detail::same_t<RunSetup<R>>& setup = {}) {
   const auto& model = sim.model();
   Outcome outcome;
-  fcl::CollisionModel<R> collision(model, fcl::read_collision_exclusions(model));
+  fcl::CollisionModel<R> collision(model, setup.allowed ? *setup.allowed : fcl::read_collision_exclusions(model));
   KinematicsData<R> kinematics(model);
   auto command = sim.hold();
-  const Admission admission = manager.request(machine, parameters);
+  const Admission admission = manager.request(std::move(task), parameters);
   outcome.id = admission.id;
   if (!admission) {
     outcome.status = admission.status;
@@ -196,35 +229,35 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, std
     return outcome;
   }
   const double start = sim.time();
+  if (setup.record) setup.record->add(sim.time(), sim.state(), world);
+  WorldState checked = world;
+  collision.set_world(world);
+  std::vector<fcl::WorldContact> contacts;
+  std::vector<std::pair<int, int>> self;
   while (sim.time() - start < limit && !ended(manager.status(admission.id))) {
-    if (each) each(sim.time());
+    if (setup.each) setup.each(sim.time());
     manager.service();
     manager.tick(sim.time(), command);
     sim.step(command);
     forward_kinematics(model, kinematics, sim.state().position, sim.state().base);
     carry_held_objects(model, kinematics, world);
+    if (setup.record) setup.record->add(sim.time(), sim.state(), world);
     // FCL: the robot against itself and the world, held objects against the world.
-    collision.set_world(world);
+    if (detail::collision_world_changed(checked, world)) {
+      collision.set_world(world);
+      checked = world;
+    }
     collision.update(kinematics);
-    std::vector<fcl::WorldContact> contacts;
-    std::vector<std::pair<int, int>> self;
+    contacts.clear();
+    self.clear();
     collision.world_collision(&contacts);
     collision.self_collision(&self);
     contacts.erase(std::remove_if(contacts.begin(), contacts.end(),
-                                  [&](const fcl::WorldContact& c) { return !c.held.empty() && c.object == support; }),
+                                  [&](const fcl::WorldContact& c) { return !c.held.empty() && c.object == setup.support; }),
                    contacts.end());
-    if (!contacts.empty() || !self.empty()) {
-      if (outcome.collisions++ == 0) {
-        if (!contacts.empty())
-          outcome.first_collision = (contacts[0].held.empty() ? "link '" + model.description.links[static_cast<std::size_t>(contacts[0].link)].name + "'"
-                                                              : "the held '" + contacts[0].held + "'") +
-                                    " touched '" + contacts[0].object + "' at " + std::to_string(sim.time()) + " s";
-        else
-          outcome.first_collision = "links '" + model.description.links[static_cast<std::size_t>(self[0].first)].name + "' and '" +
-                                    model.description.links[static_cast<std::size_t>(self[0].second)].name + "' touched at " +
-                                    std::to_string(sim.time()) + " s";
-      }
-    }
+    if ((!contacts.empty() || !self.empty()) && outcome.collisions++ == 0)
+      outcome.first_collision = collision.describe(contacts) + (contacts.empty() || self.empty() ? "" : ", ") +
+                                collision.describe(self) + " at " + std::to_string(sim.time()) + " s";
   }
   manager.service();  // hand the last outputs over, free the runs
   outcome.status = manager.status(admission.id);

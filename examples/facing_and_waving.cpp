@@ -30,21 +30,23 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
     // Alice walks across in front of the robot, from its left to its right, at 0.25 m/s; the
     // facing error is sampled as she goes.
     std::vector<std::pair<double, double>> errors;
-    JointRecording<R> arm;  // for the plot of the arm's joints against their limits
-    const auto walk = [&](double t) {
+    Recording<R> recording;  // for the replay page and the plot of the arm's joints against their limits
+    demo::RunSetup<R> setup;
+    setup.each = [&](double t) {
       world.people[0].position = Eigen::Vector3d(2.0, 2.5 - 0.25 * t, 1.7);
       errors.emplace_back(t, std::abs(facing_error(sim.state().base, world.people[0].position.head<2>())));
-      arm.add(t, sim.state().position, sim.state().velocity);
     };
+    setup.record = &recording;
     Parameters parameters;
     parameters.set("person", std::string("alice"));
-    const auto outcome = demo::run(manager, sim, world, machine, parameters, 60.0, {}, walk);
+    const auto outcome = demo::run(manager, sim, world, machine, parameters, 60.0, setup);
 
     demo::print_trace(manager.log(), model.chains);
     std::printf("facing-and-waving %s after %.2f s; collisions: %d%s%s\n", status_name(outcome.status), outcome.time, outcome.collisions,
                 outcome.first_collision.empty() ? "" : ", first: ", outcome.first_collision.c_str());
     demo::write_pictures(out, label, manager.log(), model.chains, *machine);
-    demo::write_arm_plot(out, label, model, arm);
+    demo::write_arm_plot(out, label, model, recording.joints);
+    demo::write_replay(out, label, model, recording, manager.log());
 
     demo::Checks check;
     const auto& log = manager.log();

@@ -36,9 +36,11 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
     parameters.set("object", std::string("cup"));
     const Eigen::Vector3d place = demo::place_for(world);
     parameters.set("place", place);
-    JointRecording<R> arm;  // for the plot of the arm's joints against their limits
-    const auto outcome = demo::run(manager, sim, world, machine, parameters, 120.0, "table",
-                                   [&](double t) { arm.add(t, sim.state().position, sim.state().velocity); });
+    Recording<R> recording;  // for the replay page and the plot of the arm's joints against their limits
+    demo::RunSetup<R> setup;
+    setup.support = "table";
+    setup.record = &recording;
+    const auto outcome = demo::run(manager, sim, world, machine, parameters, 120.0, setup);
 
     demo::print_trace(manager.log(), model.chains);
     const WorldObject& cup = *world.find_object("cup");
@@ -48,7 +50,8 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
                 cup.held_by ? "still held" : "not held", outcome.collisions, outcome.first_collision.empty() ? "" : ", first: ",
                 outcome.first_collision.c_str(), manager.chains_in_use().empty() ? "none" : "some");
     demo::write_pictures(out, "pick-and-place-" + label, manager.log(), model.chains, *machine);
-    demo::write_arm_plot(out, "pick-and-place-" + label, model, arm);
+    demo::write_arm_plot(out, "pick-and-place-" + label, model, recording.joints);
+    demo::write_replay(out, "pick-and-place-" + label, model, recording, manager.log());
 
     demo::Checks check;
     const auto& log = manager.log();

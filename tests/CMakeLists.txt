@@ -82,6 +82,20 @@ taskmatrix_test(test_exec exec/execution_manager_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_mdm mdm/macro_task_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_timeline exec/timeline_test.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_replay_page exec/replay_page_test.cpp LINK TaskMatrix::exec)
+# The demos' replay pages in headless Chromium: ready, not blank, and the robot moves
+# (exec/replay_render.cmake, exec/check_replay_png.py). Skipped, saying why, without Chromium.
+if(TASKMATRIX_BUILD_EXAMPLES)
+  find_program(TASKMATRIX_CHROMIUM NAMES chromium chromium-browser)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  foreach(_tm_page facing-and-waving pick-and-place-near)
+    add_test(NAME replay_page_renders_${_tm_page}
+             COMMAND ${CMAKE_COMMAND} -DCHROMIUM=${TASKMATRIX_CHROMIUM} -DPYTHON=${Python3_EXECUTABLE}
+                     -DPAGE=${PROJECT_BINARY_DIR}/examples/${_tm_page}-replay.html -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay-${_tm_page}
+                     -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/exec/check_replay_png.py -P ${CMAKE_CURRENT_SOURCE_DIR}/exec/replay_render.cmake)
+    set_tests_properties(replay_page_renders_${_tm_page} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED replay_${_tm_page})
+  endforeach()
+endif()
 taskmatrix_test(test_task_matrix matrix/task_matrix_test.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_online_additions matrix/online_additions_test.cpp LINK TaskMatrix::exec)
 add_dependencies(test_online_additions taskmatrix_facing_plugin)

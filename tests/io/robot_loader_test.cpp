@@ -1,6 +1,7 @@
 // URDF and chain-map import: good files load; bad ones say which file, which line, what is wrong.
 #include "../test_robots.hpp"
 
+#include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/runtime_robot.hpp>
 
 #include <catch2/catch.hpp>
@@ -190,4 +191,32 @@ TEST_CASE("posture-file errors name the joint and the line", "[io][posture]") {
     const TempFile file("torso.xml", "<posture name=\"t\" chains=\"torso\"/>\n");
     CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("'torso' is absent on this robot"));
   }
+  SECTION("stray text, and anything inside a joint, are refused, not skipped") {
+    const TempFile text("text.xml", "<posture name=\"p\" chains=\"head\">\n  neck_pan 0.5\n"
+                                    "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    const auto error = load_error([&] { io::read_posture(m, text.path); });
+    CHECK(error.line() == 2);
+    CHECK_THAT(error.what(), Catch::Contains("unexpected text 'neck_pan 0.5'"));
+    const TempFile inner("inner.xml", "<posture name=\"p\" chains=\"head\">\n  <joint name=\"neck_pan\" position=\"0\">0.5</joint>\n"
+                                      "  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    CHECK(load_error([&] { io::read_posture(m, inner.path); }).line() == 2);
+    const TempFile comment("comment.xml", "<posture name=\"p\" chains=\"head\">\n  <!-- a comment is fine -->\n"
+                                          "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    CHECK_NOTHROW(io::read_posture(m, comment.path));
+  }
+}
+
+TEST_CASE("trajectory-set files refuse stray text and anything inside a waypoint, with the line", "[io][trajectory]") {
+  const auto& m = test::model<Humanoid26>();
+  const std::string head = "<trajectory-set name=\"nod\">\n  <joint-trajectory chains=\"head\">\n";
+  const std::string tail = "  </joint-trajectory>\n</trajectory-set>\n";
+  const std::string a = "    <waypoint time=\"0\" positions=\"0 0\"/>\n", b = "    <waypoint time=\"1\" positions=\"0.2 0\"/>\n";
+  const TempFile good("good.xml", head + a + b + tail);
+  CHECK_NOTHROW(io::read_trajectory_set(m, good.path));
+  const TempFile text("text.xml", head + a + "    0.5 0.5\n" + b + tail);
+  const auto error = load_error([&] { io::read_trajectory_set(m, text.path); });
+  CHECK(error.line() == 4);
+  CHECK_THAT(error.what(), Catch::Contains("unexpected text '0.5 0.5'"));
+  const TempFile inner("inner.xml", head + a + "    <waypoint time=\"1\" positions=\"0.2 0\"><waypoint time=\"2\" positions=\"0 0\"/></waypoint>\n" + tail);
+  CHECK_THAT(load_error([&] { io::read_trajectory_set(m, inner.path); }).what(), Catch::Contains("which takes no children"));
 }

@@ -253,6 +253,15 @@ TEST_CASE("the builder refuses machines that cannot work, saying what to do", "[
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().build(); }), Catch::Contains("never starts a state"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").build(); }),
              Catch::Contains("guard 'holding >> 1' is not valid") && Catch::Contains("at character"));
+  // A guard reads and never writes: muParser's assignments are refused, and so is a list of values.
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding = 0").build(); }),
+             Catch::Contains("guard 'holding = 0' assigns (the '=' at character 9)") && Catch::Contains("compare with =="));
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("t >= 0 && (t += 1) > 0").build(); }),
+             Catch::Contains("assigns (the '=' at character 15)"));
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding, t > 1").build(); }),
+             Catch::Contains("gives 2 values"));
+  CHECK(MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a")
+            .when("holding == 0 && t >= 0 && failures <= 1 && holding != 2 && min(t, 1) < 2").build());
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("weight > 1").build(); }),
              Catch::Contains("guards may use t, holding, failures"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).wire("valu", from_parameter("x")).final().on_start().execute("a").build(); }),

@@ -211,52 +211,6 @@ const LogEntry* find_entry(const ExecutionLog& log, LogEvent event, const std::s
   return nullptr;
 }
 
-// demo::run (examples/demo_scenarios.hpp) with the robot's exclusions passed in: demo::run reads
-// them from robots/<model name>/, which the H1 (not a project robot) does not have. The rest is
-// the same loop: service, tick, step, carry held objects, FCL-check every period.
-template <class R, class Simulator>
-demo::Outcome run_from_matrix(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, std::shared_ptr<const Task<R>> task,
-                              const Parameters& parameters, double limit, const tmfcl::AllowedCollisions& allowed,
-                              const std::string& support = {}, const std::function<void(double)>& each = nullptr) {
-  const auto& model = sim.model();
-  demo::Outcome outcome;
-  tmfcl::CollisionModel<R> collision(model, allowed);
-  KinematicsData<R> kinematics(model);
-  auto command = sim.hold();
-  const Admission admission = manager.request(std::move(task), parameters);
-  outcome.id = admission.id;
-  if (!admission) {
-    outcome.status = admission.status;
-    outcome.reason = admission.reason;
-    return outcome;
-  }
-  const double start = sim.time();
-  while (sim.time() - start < limit && !ended(manager.status(admission.id))) {
-    if (each) each(sim.time());
-    manager.service();
-    manager.tick(sim.time(), command);
-    sim.step(command);
-    forward_kinematics(model, kinematics, sim.state().position, sim.state().base);
-    carry_held_objects(model, kinematics, world);
-    collision.set_world(world);
-    collision.update(kinematics);
-    std::vector<tmfcl::WorldContact> contacts;
-    std::vector<std::pair<int, int>> self;
-    collision.world_collision(&contacts);
-    collision.self_collision(&self);
-    contacts.erase(std::remove_if(contacts.begin(), contacts.end(),
-                                  [&](const tmfcl::WorldContact& c) { return !c.held.empty() && c.object == support; }),
-                   contacts.end());
-    if ((!contacts.empty() || !self.empty()) && outcome.collisions++ == 0)
-      outcome.first_collision = collision.describe(contacts) + collision.describe(self) + " at " + std::to_string(sim.time()) + " s";
-  }
-  manager.service();
-  outcome.status = manager.status(admission.id);
-  outcome.reason = manager.reason(admission.id);
-  outcome.time = sim.time() - start;
-  return outcome;
-}
-
 // The robot standing at its rest posture (other joints at zero).
 template <class R>
 RobotState<R> at_rest(const Robot<R>& robot) {
@@ -295,7 +249,10 @@ void facing_and_waving(const Robot<R>& robot) {
   };
   Parameters parameters;
   parameters.set("person", std::string("alice"));
-  const auto outcome = run_from_matrix(manager, sim, world, entry.task, parameters, 60.0, robot.allowed, {}, walk);
+  demo::RunSetup<R> setup;  // the robot's exclusions passed in: the H1 has no robots/<name>/ folder
+  setup.allowed = &robot.allowed;
+  setup.each = walk;
+  const auto outcome = demo::run(manager, sim, world, entry.task, parameters, 60.0, setup);
   INFO(outcome.reason << " " << outcome.first_collision);
   CHECK(outcome.status == TaskStatus::completed);
   const auto& log = manager.log();
@@ -339,7 +296,10 @@ void pick_and_place(const Robot<R>& robot) {
   parameters.set("object", std::string("cup"));
   const Eigen::Vector3d place = demo::place_for(world);
   parameters.set("place", place);
-  const auto outcome = run_from_matrix(manager, sim, world, entry.task, parameters, 120.0, robot.allowed, "table");
+  demo::RunSetup<R> setup;
+  setup.allowed = &robot.allowed;
+  setup.support = "table";
+  const auto outcome = demo::run(manager, sim, world, entry.task, parameters, 120.0, setup);
   INFO(outcome.reason << " " << outcome.first_collision);
   CHECK(outcome.status == TaskStatus::completed);
   auto ended_as = [&](const char* state) {

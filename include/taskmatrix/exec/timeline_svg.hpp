@@ -408,7 +408,11 @@ inline std::string timeline_svg(const ExecutionLog& log, const ChainTable& chain
   svg.reserve(4096 + 600 * (runs.size() + marks.size()));
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(width) + "\" height=\"" + px(height) +
-         "\" viewBox=\"0 0 " + px(width) + " " + px(height) + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
+         "\" viewBox=\"0 0 " + px(width) + " " + px(height) + "\" font-family=\"Helvetica, Arial, sans-serif\"" +
+         // The time axis, for pages that draw a cursor on the picture (the replay page does).
+         " data-time-lo=\"" + tl::fixed(lo, 6) + "\" data-time-hi=\"" + tl::fixed(hi, 6) + "\" data-plot-left=\"" + px(left) +
+         "\" data-plot-width=\"" + px(plot_width) + "\" data-plot-top=\"" + px(top) + "\" data-plot-bottom=\"" + px(plot_bottom) +
+         "\">\n";
   if (!options.title.empty()) svg += "<title>" + tl::escaped(options.title) + "</title>\n";
   svg += "<defs><pattern id=\"tm-hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\">"
          "<rect width=\"6\" height=\"6\" fill=\"none\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "

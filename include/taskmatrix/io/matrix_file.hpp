@@ -498,26 +498,10 @@ private:
     return attribute.value();
   }
 
-  // The element children of `node`; text other than white space is an error.
-  std::vector<pugi::xml_node> elements(const pugi::xml_node& node) const {
-    std::vector<pugi::xml_node> out;
-    for (const auto& child : node.children()) {
-      if (child.type() == pugi::node_element) {
-        out.push_back(child);
-      } else if (child.type() == pugi::node_pcdata || child.type() == pugi::node_cdata) {
-        const std::string text = child.value();
-        if (text.find_first_not_of(" \t\r\n") != std::string::npos)
-          fail(node, "unexpected text '" + text.substr(0, 40) + "': the format has no text content, only elements and attributes");
-      }
-    }
-    return out;
-  }
+  // The element children of `node`; text is an error (detail::XmlDocument::elements).
+  std::vector<pugi::xml_node> elements(const pugi::xml_node& node) const { return xml_.elements(node); }
 
-  void no_children(const pugi::xml_node& node) const {
-    const auto children = elements(node);
-    if (!children.empty())
-      fail(children.front(), "unexpected element inside <" + std::string(node.name()) + ">, which takes no children: remove it");
-  }
+  void no_children(const pugi::xml_node& node) const { xml_.no_children(node); }
 
   Origin origin(const pugi::xml_node& node) const { return Origin{xml_.file(), xml_.line_of(node)}; }
 

@@ -30,10 +30,10 @@ Posture<R> read_posture(const RobotModel<R>& model, const std::string& path) {
   posture.chains.for_each([&](ChainId id) {
     for (int joint : model.chains[id].joints) expected.push_back(joint);
   });
-  for (const pugi::xml_node& node : root.children()) {
-    if (node.type() != pugi::node_element) continue;
+  for (const pugi::xml_node& node : xml.elements(root)) {
     if (std::string_view(node.name()) != "joint") xml.fail(node, "unknown element (allowed: joint)");
     xml.allow_attributes(node, {"name", "position"});
+    xml.no_children(node);
     const std::string name = xml.required(node, "name");
     const auto index = model.find_joint(name);
     if (!index) xml.fail(node, "robot '" + model.name + "' has no joint '" + name + "'");

@@ -41,8 +41,7 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
   const Interpolation set_interpolation = detail::parse_interpolation(xml, root, Interpolation::cubic);
   const Boundary set_boundary = detail::parse_boundary(xml, root, Boundary::rest);
   std::vector<JointTrajectory<R>> trajectories;
-  for (const pugi::xml_node& node : root.children()) {
-    if (node.type() != pugi::node_element) continue;
+  for (const pugi::xml_node& node : xml.elements(root)) {
     if (std::string_view(node.name()) != "joint-trajectory") xml.fail(node, "unknown element (allowed: joint-trajectory)");
     xml.allow_attributes(node, {"chains", "joints", "interpolation", "boundary"});
     ChainSet chains;
@@ -68,10 +67,10 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
     if (joints.empty()) xml.fail(node, "the trajectory drives no joint");
     std::vector<double> times;
     std::vector<std::vector<double>> columns;
-    for (const pugi::xml_node& waypoint : node.children()) {
-      if (waypoint.type() != pugi::node_element) continue;
+    for (const pugi::xml_node& waypoint : xml.elements(node)) {
       if (std::string_view(waypoint.name()) != "waypoint") xml.fail(waypoint, "unknown element (allowed: waypoint)");
       xml.allow_attributes(waypoint, {"time", "positions"});
+      xml.no_children(waypoint);
       times.push_back(xml.required_number(waypoint, "time"));
       std::vector<double> values;
       std::istringstream in(xml.required(waypoint, "positions"));

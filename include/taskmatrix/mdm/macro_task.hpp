@@ -198,12 +198,27 @@ inline double guard_not(double x) { return x == 0 ? 1.0 : 0.0; }
 // Compiles `expression` over `names` bound to `values`; throws ModelError saying where it is wrong.
 inline std::unique_ptr<mu::Parser> compile_guard(const std::string& expression, const std::vector<std::string>& names,
                                                  std::vector<double>& values, const std::string& where) {
+  // A guard reads; it never writes. muParser would let `holding = 0` (or `t += 1`) assign to the
+  // variable the run reads its state from, so any `=` outside ==, <=, >= and != is refused.
+  for (std::size_t i = 0; i < expression.size(); ++i) {
+    if (expression[i] != '=') continue;
+    if (i + 1 < expression.size() && expression[i + 1] == '=') {
+      ++i;
+      continue;
+    }
+    if (i > 0 && (expression[i - 1] == '<' || expression[i - 1] == '>' || expression[i - 1] == '!')) continue;
+    throw ModelError(where + ": guard '" + expression + "' assigns (the '=' at character " + std::to_string(i + 1) +
+                     "): a guard only reads its variables; compare with ==");
+  }
   auto parser = std::make_unique<mu::Parser>();
   try {
     for (std::size_t i = 0; i < names.size(); ++i) parser->DefineVar(names[i], &values[i]);
     parser->DefineFun("not", &guard_not);
     parser->SetExpr(expression);
     parser->Eval();  // parses now, so that the tick only runs byte code
+    if (parser->GetNumResults() != 1)
+      throw ModelError(where + ": guard '" + expression + "' gives " + std::to_string(parser->GetNumResults()) +
+                       " values (a comma outside a function's arguments?); a guard is one expression");
   } catch (const mu::Parser::exception_type& error) {
     std::string known;
     for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;

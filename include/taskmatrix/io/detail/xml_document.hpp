@@ -80,6 +80,35 @@ public:
     }
   }
 
+  /// The element children of `node`; text other than white space among them is an error (the
+  /// project's formats have no text content, only elements and attributes).
+  std::vector<pugi::xml_node> elements(const pugi::xml_node& node) const {
+    std::vector<pugi::xml_node> out;
+    for (const auto& child : node.children()) {
+      if (child.type() == pugi::node_element) {
+        out.push_back(child);
+      } else if (child.type() == pugi::node_pcdata || child.type() == pugi::node_cdata) {
+        const std::string text = child.value();
+        const auto first = text.find_first_not_of(" \t\r\n");
+        if (first == std::string::npos) continue;
+        const auto last = text.find_last_not_of(" \t\r\n");
+        // Located at the text itself, inside the element that holds it.
+        const std::ptrdiff_t at = child.offset_debug() < 0 ? node.offset_debug() : child.offset_debug() + static_cast<std::ptrdiff_t>(first);
+        throw LoadError(file_, line_of_offset(at), node.name(),
+                        "unexpected text '" + text.substr(first, std::min<std::size_t>(last - first + 1, 40)) +
+                            "': the format has no text content, only elements and attributes");
+      }
+    }
+    return out;
+  }
+
+  /// Refuses any element or text inside `node`, which takes no children.
+  void no_children(const pugi::xml_node& node) const {
+    const auto children = elements(node);
+    if (!children.empty())
+      fail(children.front(), "unexpected element inside <" + std::string(node.name()) + ">, which takes no children: remove it");
+  }
+
   /// The attribute `name` of `node`, which must be present and non-empty.
   std::string required(const pugi::xml_node& node, const char* name) const {
     const auto attribute = node.attribute(name);
