@@ -14,6 +14,8 @@
 // The world is checked with FCL at every control period: no link may touch an obstacle, and the
 // robot may not touch itself.
 
+#include "demo_world.hpp"
+
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/fcl/collision_model.hpp>
 #include <taskmatrix/fcl/exclusions_file.hpp>
@@ -266,27 +268,6 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, det
   return outcome;
 }
 
-/// The pick-and-place world: a table along the robot's right side, `ahead` metres further
-/// forward, a cup standing on it level with the right shoulder and 25 cm outboard of it (where
-/// the humanoid's five-joint arm can take it from above), and a vase on the table just behind the
-/// cup, which the arm must keep clear of. `cup_radius`: 14 mm fits the hand; 8 cm does not.
-/// objects: table, cup, vase.
-template <class R>
-WorldState table_world(const RobotModel<R>& m, const Posture<R>& rest, double ahead, double cup_radius = 0.014) {
-  const int first = m.chains[m.chains.at("rightarm")].joints.front();
-  const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-  JointVector<R> q = m.constant(0);
-  rest.apply_to(q);
-  const Eigen::Vector3d s = link_pose(m, shoulder, q, BasePose{}).translation();
-  const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
-  const double length = 0.12, top = cup.z() - length / 2;
-  WorldState world;
-  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
-  world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(cup_radius, length), {}});
-  world.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
-  return world;
-}
-
 /// Puts a pen in the robot's open right hand, held (for the scenario that starts holding
 /// something): where the grasp skill would have the hand close on it, the hand as it is.
 template <class R>
@@ -306,11 +287,6 @@ void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world
   pen.held_by = hand;
   pen.grip = palm_now.inverse() * pen.pose;
   world.objects.push_back(pen);
-}
-
-/// Where pick-and-place puts the cup: 25 cm further along the table, just above its top.
-inline Eigen::Vector3d place_for(const WorldState& world) {
-  return world.find_object("cup")->pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);
 }
 
 }  // namespace taskmatrix::demo

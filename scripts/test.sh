@@ -30,8 +30,7 @@ echo "test.sh: ThreadSanitizer job passed in $(( $(date +%s) - phase )) s"
 
 # The whole suite again, examples and demos included, under AddressSanitizer (with LeakSanitizer)
 # and UndefinedBehaviorSanitizer: any report fails its test (-fno-sanitize-recover). -O1 keeps the
-# build within CI's time; asserts stay on. Suppressed leaks, all in other libraries, are in
-# tests/sanitizer/lsan.supp with the reason for each.
+# build within CI's time; asserts stay on. No leak is suppressed.
 asan=${ASAN_BUILD_DIR:-build-asan}
 phase=$(date +%s)
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
@@ -42,7 +41,6 @@ cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWIT
 cmake --build "$asan" -j "$(nproc)"
 echo "test.sh: AddressSanitizer+UBSan build took $(( $(date +%s) - phase )) s"
 ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0" \
-LSAN_OPTIONS="suppressions=$(pwd)/tests/sanitizer/lsan.supp:print_suppressions=0" \
 UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
   ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure
 echo "test.sh: AddressSanitizer+UBSan job passed in $(( $(date +%s) - phase )) s"

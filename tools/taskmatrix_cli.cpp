@@ -7,6 +7,8 @@
 // With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
 // standard input, one per line (an interactive shell on a terminal, a script otherwise). Type
 // `help` for the commands.
+#include "../examples/demo_world.hpp"
+
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/exec/timeline_svg.hpp>
 #include <taskmatrix/fcl/grasp_skill.hpp>
@@ -333,7 +335,7 @@ private:
         for (const auto& s : task.schema().specs()) known += " " + s.name + "=" + type_name(s.type);
         throw ModelError("task '" + task.name() + "' has no parameter '" + name + "' (it takes:" + (known.empty() ? " nothing" : known) + ")");
       }
-      p.set(name, io::detail::parse_value(spec->type, w[i].substr(eq + 1)));
+      p.set(name, io::parse_parameter_value(spec->type, w[i].substr(eq + 1)));
     }
     return p;
   }
@@ -403,18 +405,13 @@ private:
     return true;
   }
 
-  // The demos' table: level with the right shoulder, 25 cm outboard, a cup on it and a vase behind.
+  // The demos' table (examples/demo_world.hpp): level with the right shoulder as it is now, 25 cm
+  // outboard, a cup on it and a vase behind.
   void table() {
-    const int first = model_.chains[model_.chains.at("rightarm")].joints.front();
-    const int shoulder = model_.description.joints[static_cast<std::size_t>(model_.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-    const Eigen::Vector3d s = link_pose(model_, shoulder, sim_.state().position, BasePose{}).translation();
-    const Eigen::Vector3d cup(s.x(), s.y() - 0.25, 0.6 * s.z());
-    const double top = cup.z() - 0.06;
-    world_.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
-    world_.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(0.014, 0.12), {}});
-    world_.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
-    std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << cup.x() + 0.25 << ' ' << cup.y() << ' '
-              << cup.z() + 0.01 << "\"\n";
+    for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects) world_.objects.push_back(std::move(object));
+    const Eigen::Vector3d cup = world_.find_object("cup")->pose.translation(), place = demo::place_for(world_);
+    std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << place.x() << ' ' << place.y() << ' '
+              << place.z() << "\"\n";
   }
 
   const RobotModel<R>& model_;

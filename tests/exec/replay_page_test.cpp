@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -311,6 +312,7 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   recording.add(0.0, state, world);
   recording.add(0.1, state, world);
   CHECK_THROWS_AS(recording.add(0.05, state, world), std::invalid_argument);  // time runs forwards
+  CHECK_THROWS_AS(recording.add(std::nan(""), state, world), std::invalid_argument);
   CHECK(recording.size() == 2);
 
   // A robot whose joint count is known only at run time can be handed another robot's recording.

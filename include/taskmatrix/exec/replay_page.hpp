@@ -419,6 +419,7 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 play.addEventListener('click', () => setPlaying(!playing));
+speed.addEventListener('change', () => { from = times[frame]; started = performance.now(); });
 scrub.addEventListener('input', () => { frame = +scrub.value; from = times[frame]; started = performance.now(); draw(); });
 window.addEventListener('resize', () => { resize(); draw(); });
 

@@ -392,6 +392,15 @@ inline ParameterValue parse_value(ParameterType type, const std::string& text) {
   }
   throw bad("a value");
 }
+}  // namespace detail
+
+/// `text` as a value of parameter type `type`, as matrix files and the `taskmatrix` program spell
+/// it: float (a number), int, bool (`true`/`false`), string, object and person (the text), vector
+/// (`x y z`), pose (`x y z` or `x y z roll pitch yaw`, rad, about the fixed x, y and z axes).
+/// Throws ModelError saying what was expected.
+inline ParameterValue parse_parameter_value(ParameterType type, const std::string& text) { return detail::parse_value(type, text); }
+
+namespace detail {
 
 // The declarative form of an element: name, attributes in order, element children recursively.
 inline Definition make_definition(const pugi::xml_node& node) {

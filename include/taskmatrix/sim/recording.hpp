@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,9 +41,11 @@ struct Recording {
   /// True when nothing was recorded.
   bool empty() const noexcept { return joints.time.empty(); }
 
-  /// Appends the sample at time `t`: the robot's `state` and the `world` as they are. Times must not
-  /// decrease (std::invalid_argument otherwise), so a recording always plays forwards.
+  /// Appends the sample at time `t`: the robot's `state` and the `world` as they are. Times must be
+  /// finite and must not decrease (std::invalid_argument otherwise), so a recording always plays
+  /// forwards.
   void add(double t, const RobotState<R>& state, const WorldState& world) {
+    if (!std::isfinite(t)) throw std::invalid_argument("Recording::add: the time is not a finite number");
     if (!joints.time.empty() && !(t >= joints.time.back()))
       throw std::invalid_argument("Recording::add: time " + std::to_string(t) + " s is before the last sample's " +
                                   std::to_string(joints.time.back()) + " s");
