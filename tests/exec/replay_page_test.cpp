@@ -315,6 +315,11 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   CHECK_THROWS_AS(recording.add(std::nan(""), state, world), std::invalid_argument);
   CHECK(recording.size() == 2);
 
+  Recording<R> ragged = recording;  // filled by hand, one column short
+  ragged.base.pop_back();
+  CHECK_THROWS_WITH(replay_html(model, ragged, nullptr, options), Catch::Contains("columns differ in length") &&
+                                                                     Catch::Contains("2 times") && Catch::Contains("1 base poses"));
+
   // A robot whose joint count is known only at run time can be handed another robot's recording.
   const auto runtime = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/dualarm/dualarm.chains.xml");
   Recording<RuntimeRobot> other;

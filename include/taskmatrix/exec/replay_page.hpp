@@ -451,13 +451,22 @@ main { flex: 1; display: flex; min-height: 0; }
 
 /// The replay page of `recording` (made on `model`), with the timeline of `log` beside the view
 /// (nullptr: no timeline, links keep one colour), as HTML text. Throws std::invalid_argument for
-/// an empty recording or one whose joint vectors are not the model's size, and std::runtime_error,
-/// saying how to get it, when three.js cannot be read.
+/// an empty recording, one whose columns differ in length (filled by hand, not by add()) or one
+/// whose joint vectors are not the model's size, and std::runtime_error, saying how to get it,
+/// when three.js cannot be read.
 template <class R>
 std::string replay_html(const RobotModel<R>& model, const Recording<R>& recording, const ExecutionLog* log,
                         const ReplayOptions& options = {}) {
   namespace rp = detail::replay;
   if (recording.empty()) throw std::invalid_argument("replay page: the recording has no samples");
+  const std::size_t samples = recording.size();
+  if (recording.joints.position.size() != samples || recording.base.size() != samples || recording.object_pose.size() != samples ||
+      recording.person_position.size() != samples)
+    throw std::invalid_argument("replay page: the recording's columns differ in length (" + std::to_string(samples) + " times, " +
+                                std::to_string(recording.joints.position.size()) + " joint vectors, " +
+                                std::to_string(recording.base.size()) + " base poses, " + std::to_string(recording.object_pose.size()) +
+                                " object samples, " + std::to_string(recording.person_position.size()) +
+                                " people samples): fill it with Recording::add");
   for (const auto& q : recording.joints.position)
     if (q.size() != model.dof())
       throw std::invalid_argument("replay page: a recorded joint vector has " + std::to_string(q.size()) + " values; robot '" +
