@@ -90,6 +90,21 @@ inline void check_message(const char* target, const std::exception& error) {
   if (verbose()) std::fprintf(stderr, "fuzz %s: refused: %s\n", target, error.what());
 }
 
+/// Runs `body` (one loader call and its checks) under the loaders' contract: a failure is a
+/// LoadError with a message; any other exception escaping `entry` is a finding.
+template <class F>
+void loader_contract(const char* target, const char* entry, F&& body) {
+  try {
+    body();
+  } catch (const LoadError& error) {
+    check_message(target, error);
+  } catch (const std::exception& error) {
+    finding(target, std::string("an exception other than LoadError escaped ") + entry + ": " + error.what());
+  } catch (...) {
+    finding(target, std::string("a non-std::exception escaped ") + entry);
+  }
+}
+
 /// Says, when verbose(), that an input was accepted.
 inline void accepted(const char* target, const std::string& what = {}) {
   if (verbose()) std::fprintf(stderr, "fuzz %s: accepted%s%s\n", target, what.empty() ? "" : ": ", what.c_str());

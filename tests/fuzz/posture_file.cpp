@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace taskmatrix;
   const auto& model = fuzz::model();
   const std::string path = fuzz::scratch_file(target, ".xml", fuzz::text_of(data, size));
-  try {
+  fuzz::loader_contract(target, "read_posture", [&] {
     const Posture<fuzz::Robot> posture = io::read_posture(model, path);
     // What the reader promises.
     std::size_t expected = 0;
@@ -27,12 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!(posture.position(joint) >= model.lower(joint) && posture.position(joint) <= model.upper(joint)))
         fuzz::finding(target, "a posture outside the joint limits");
     fuzz::accepted(target, posture.name);
-  } catch (const LoadError& error) {
-    fuzz::check_message(target, error);
-  } catch (const std::exception& error) {
-    fuzz::finding(target, std::string("an exception other than LoadError escaped read_posture: ") + error.what());
-  } catch (...) {
-    fuzz::finding(target, "a non-std::exception escaped read_posture");
-  }
+  });
   return 0;
 }

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace taskmatrix;
   const auto& model = fuzz::model();
   const std::string path = fuzz::scratch_file(target, ".xml", fuzz::text_of(data, size));
-  try {
+  fuzz::loader_contract(target, "read_trajectory_set", [&] {
     const TrajectorySet<fuzz::Robot> set = io::read_trajectory_set(model, path);
     // What a canned task does with it: sample it over (and a little past) its duration.
     const double duration = set.duration();
@@ -30,12 +30,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                   std::to_string(duration * i / 16.0));
     }
     fuzz::accepted(target, set.name());
-  } catch (const LoadError& error) {
-    fuzz::check_message(target, error);
-  } catch (const std::exception& error) {
-    fuzz::finding(target, std::string("an exception other than LoadError escaped read_trajectory_set: ") + error.what());
-  } catch (...) {
-    fuzz::finding(target, "a non-std::exception escaped read_trajectory_set");
-  }
+  });
   return 0;
 }

@@ -16,7 +16,7 @@ constexpr const char* target = "urdf";
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace taskmatrix;
   const std::string path = fuzz::scratch_file(target, ".urdf", fuzz::text_of(data, size));
-  try {
+  fuzz::loader_contract(target, "read_urdf", [&] {
     const RobotDescription description = io::read_urdf(path);
     const int links = static_cast<int>(description.links.size());
     if (links == 0) fuzz::finding(target, "a description without links");
@@ -35,12 +35,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         fuzz::finding(target, "joint '" + joint.name + "': actuated joints are not numbered in file order");
     }
     fuzz::accepted(target, description.name + ", " + std::to_string(links) + " links");
-  } catch (const LoadError& error) {
-    fuzz::check_message(target, error);
-  } catch (const std::exception& error) {
-    fuzz::finding(target, std::string("an exception other than LoadError escaped read_urdf: ") + error.what());
-  } catch (...) {
-    fuzz::finding(target, "a non-std::exception escaped read_urdf");
-  }
+  });
   return 0;
 }
