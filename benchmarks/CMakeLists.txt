@@ -18,8 +18,8 @@ taskmatrix_benchmark(bench_chain_claim core/chain_claim_benchmark.cpp)
 find_package(orocos_kdl REQUIRED)
 taskmatrix_benchmark(bench_kinematics skill/kinematics_benchmark.cpp LINK ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-taskmatrix_benchmark(bench_self_collision fcl/self_collision_benchmark.cpp LINK TaskMatrix::fcl)
-taskmatrix_benchmark(bench_planning ompl/planning_benchmark.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
+taskmatrix_benchmark(bench_self_collision collision/self_collision_benchmark.cpp LINK TaskMatrix::collision)
+taskmatrix_benchmark(bench_planning planning/planning_benchmark.cpp LINK TaskMatrix::planning TaskMatrix::collision)
 
 # Message dispatch in a macro task against Boost.MSM and Boost.Statechart (header-only), and the
 # execution manager's tick.
@@ -33,5 +33,5 @@ taskmatrix_benchmark(bench_matrix_query matrix/query_benchmark.cpp LINK TaskMatr
 # Loading matrix files against a raw pugixml parse, and online additions during a 1 kHz control
 # loop (scripts/benchmark_report.py runs every benchmark and writes docs/benchmarks.md).
 find_package(Threads REQUIRED)
-taskmatrix_benchmark(bench_matrix_load io/matrix_load_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl ${CMAKE_DL_LIBS})
+taskmatrix_benchmark(bench_matrix_load io/matrix_load_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision ${CMAKE_DL_LIBS})
 taskmatrix_benchmark(bench_online_addition matrix/online_addition_benchmark.cpp LINK TaskMatrix::exec Threads::Threads ${CMAKE_DL_LIBS})

@@ -2,7 +2,7 @@
 # Used by the build and, installed, by TaskMatrixConfig.cmake, so both see the same names.
 #
 # taskmatrix_find_dependencies(<REQUIRED|QUIET> [component...])
-#   components: simbody fcl ompl io exec (the core needs only Eigen, always required).
+#   components: simbody collision planning io exec (the core needs only Eigen, always required).
 
 include(CMakeFindDependencyMacro OPTIONAL)
 
@@ -19,7 +19,7 @@ endmacro()
 macro(taskmatrix_find_dependencies mode)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   set(_tm_components ${ARGN})
-  foreach(_tm_component simbody fcl ompl io exec)
+  foreach(_tm_component simbody collision planning io exec)
     if(_tm_component IN_LIST _tm_components)
       set(_tm_mode REQUIRED)
     else()
@@ -27,9 +27,9 @@ macro(taskmatrix_find_dependencies mode)
     endif()
     if(_tm_component STREQUAL "simbody")
       _taskmatrix_find(${_tm_mode} Simbody)
-    elseif(_tm_component STREQUAL "fcl")
+    elseif(_tm_component STREQUAL "collision")
       _taskmatrix_find(${_tm_mode} fcl)
-    elseif(_tm_component STREQUAL "ompl")
+    elseif(_tm_component STREQUAL "planning")
       _taskmatrix_find(${_tm_mode} ompl)
       # OMPL's config defines variables, not a target.
       if(ompl_FOUND AND NOT TARGET TaskMatrixDeps::ompl)

@@ -6,8 +6,8 @@
 //     output-directory  where the pictures go (default: the current directory)
 //     --dynamic         the Simbody dynamic simulator (computed-torque tracking) instead of the
 //                       kinematic one
-#include "demo_output.hpp"
-#include "demo_scenarios.hpp"
+#include <taskmatrix_demo/demo_output.hpp>
+#include <taskmatrix_demo/demo_scenarios.hpp>
 
 
 #include <humanoid26/humanoid26.hpp>

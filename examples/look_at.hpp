@@ -10,9 +10,7 @@
 #include <memory>
 #include <string>
 
-namespace examples {
-
-using namespace taskmatrix;
+namespace taskmatrix::examples {
 
 /// Points the head's first (pan) joint at a person for `duration` seconds; goal-achieved when on target.
 template <class R>
@@ -56,4 +54,4 @@ private:
   };
 };
 
-}  // namespace examples
+}  // namespace taskmatrix::examples

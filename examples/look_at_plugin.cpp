@@ -11,7 +11,7 @@ const char* const tasks[] = {"look-at"};
 const char* const conditions[] = {"anyone-here"};
 
 taskmatrix::Task<taskmatrix::RuntimeRobot>* create_task(const char* name) {
-  return std::string_view(name) == "look-at" ? new examples::LookAt<taskmatrix::RuntimeRobot>() : nullptr;
+  return std::string_view(name) == "look-at" ? new taskmatrix::examples::LookAt<taskmatrix::RuntimeRobot>() : nullptr;
 }
 
 taskmatrix::Condition<taskmatrix::RuntimeRobot>* create_condition(const char* name) {

@@ -8,8 +8,8 @@
 //     too-large  the cup is too large for the hand: the grasp fails and the recovery path
 //                lets go and brings the arm back to rest
 //     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
-#include "demo_output.hpp"
-#include "demo_scenarios.hpp"
+#include <taskmatrix_demo/demo_output.hpp>
+#include <taskmatrix_demo/demo_scenarios.hpp>
 
 
 #include <humanoid26/humanoid26.hpp>

@@ -11,7 +11,7 @@ set(TASKMATRIX_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" CACHE 
 function(taskmatrix_test name)
   cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE taskmatrix_catch_main taskmatrix_warnings TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
+  target_link_libraries(${name} PRIVATE taskmatrix_catch_main taskmatrix_warnings taskmatrix_demo TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
   target_compile_definitions(${name} PRIVATE
     TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
@@ -25,8 +25,8 @@ taskmatrix_test(test_condition condition/condition_test.cpp)
 taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)
 taskmatrix_test(test_io io/robot_loader_test.cpp)
 taskmatrix_test(test_simbody simbody/dynamic_model_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_fcl fcl/collision_model_test.cpp LINK TaskMatrix::fcl)
-taskmatrix_test(test_ompl ompl/planner_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
+taskmatrix_test(test_collision collision/collision_model_test.cpp LINK TaskMatrix::collision)
+taskmatrix_test(test_planning planning/planner_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
 
 # The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
 add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)
@@ -37,7 +37,7 @@ add_test(NAME simbody_ndebug_O2_runs_a_model COMMAND test_simbody_ndebug)
 
 # The shared Unitree H1: its own main, which exits 77 (skipped) when the shared folder is absent.
 add_executable(test_unitree_h1 robots/unitree_h1_test.cpp)
-target_link_libraries(test_unitree_h1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody TaskMatrix::ompl TaskMatrix::fcl)
+target_link_libraries(test_unitree_h1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody TaskMatrix::planning TaskMatrix::collision)
 target_compile_definitions(test_unitree_h1 PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")
@@ -57,11 +57,11 @@ taskmatrix_test(test_motion motion/joint_trajectory_test.cpp)
 taskmatrix_test(test_retiming motion/retiming_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_kinematics skill/kinematics_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_dynamic_sim sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::fcl)
+taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::collision)
 taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
-taskmatrix_test(test_grasp fcl/grasp_test.cpp LINK TaskMatrix::fcl)
-taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
-taskmatrix_test(test_procedural task/procedural_test.cpp LINK TaskMatrix::ompl TaskMatrix::fcl)
+taskmatrix_test(test_grasp collision/grasp_test.cpp LINK TaskMatrix::collision)
+taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
+taskmatrix_test(test_procedural task/procedural_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
 
 # Plugins: a real one (the facing seed task) and two that must be refused.
 add_library(taskmatrix_facing_plugin MODULE plugins/facing_plugin.cpp)
@@ -101,19 +101,19 @@ taskmatrix_test(test_online_additions matrix/online_additions_test.cpp LINK Task
 add_dependencies(test_online_additions taskmatrix_facing_plugin)
 target_link_libraries(test_online_additions PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(test_online_additions PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
-# Task matrix files (the demos' machines are compared with examples/demo_scenarios.hpp, which needs Simbody).
-taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody ${CMAKE_DL_LIBS})
+# Task matrix files (the demos' machines are compared with examples/common/taskmatrix_demo/demo_scenarios.hpp, which needs Simbody).
+taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
-taskmatrix_test(test_fault_containment exec/fault_containment_test.cpp LINK TaskMatrix::exec TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody)
+taskmatrix_test(test_fault_containment exec/fault_containment_test.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody)
 
 # One matrix, three robots (paper VI-D): the demos' and Figure 2's matrix files on humanoid26,
 # dualarm and the shared Unitree H1. Its own main: without the shared folder it still runs the two
 # project robots and exits 0 on their result, saying why the H1 was left out (77 is kept as the
 # skip code, as for unitree_h1).
 add_executable(test_robot_independence robots/robot_independence_test.cpp)
-target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::ompl
-                      TaskMatrix::fcl TaskMatrix::simbody TaskMatrix::robots)
+target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_warnings taskmatrix_demo TaskMatrix::exec TaskMatrix::io TaskMatrix::planning
+                      TaskMatrix::collision TaskMatrix::simbody TaskMatrix::robots)
 target_compile_definitions(test_robot_independence PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"

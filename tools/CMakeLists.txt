@@ -1,17 +1,17 @@
 # Programs that regenerate checked-in robot files (not needed at run time).
-if(TARGET TaskMatrix::fcl AND TARGET TaskMatrix::io)
+if(TARGET TaskMatrix::collision AND TARGET TaskMatrix::io)
   add_executable(generate_collision_exclusions generate_collision_exclusions.cpp)
-  target_link_libraries(generate_collision_exclusions PRIVATE taskmatrix_warnings TaskMatrix::fcl TaskMatrix::io
+  target_link_libraries(generate_collision_exclusions PRIVATE taskmatrix_warnings TaskMatrix::collision TaskMatrix::io
                         TaskMatrix::robots)
 endif()
 
 # taskmatrix: the Task Selection Interface (a shell over the matrix, the manager and a simulator).
 find_package(CLI11 QUIET CONFIG)
-if(CLI11_FOUND AND TARGET TaskMatrix::exec AND TARGET TaskMatrix::ompl AND TARGET TaskMatrix::fcl AND TARGET TaskMatrix::simbody)
+if(CLI11_FOUND AND TARGET TaskMatrix::exec AND TARGET TaskMatrix::planning AND TARGET TaskMatrix::collision AND TARGET TaskMatrix::simbody)
   add_executable(taskmatrix_cli taskmatrix_cli.cpp)
   set_target_properties(taskmatrix_cli PROPERTIES OUTPUT_NAME taskmatrix)  # the program is `taskmatrix`
-  target_link_libraries(taskmatrix_cli PRIVATE taskmatrix_warnings CLI11::CLI11 TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
-                        TaskMatrix::ompl TaskMatrix::fcl TaskMatrix::simbody ${CMAKE_DL_LIBS})
+  target_link_libraries(taskmatrix_cli PRIVATE taskmatrix_warnings taskmatrix_demo CLI11::CLI11 TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
+                        TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
   install(TARGETS taskmatrix_cli)
 endif()
 if(TARGET taskmatrix_cli AND TASKMATRIX_BUILD_TESTS)

@@ -1,9 +1,9 @@
 // Writes robots/<robot>/<robot>.collision.xml for the project's robots: the link pairs the
 // self-collision check skips, found by sampling random configurations (see
-// taskmatrix::fcl::compute_allowed_pairs). Rerun after changing a robot's URDF:
+// taskmatrix::collision::compute_allowed_pairs). Rerun after changing a robot's URDF:
 //   (in the build folder) make -j1 generate_collision_exclusions && tools/generate_collision_exclusions [samples] [seed]
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 
 #include <dualarm/dualarm.hpp>
@@ -17,28 +17,27 @@
 
 using namespace taskmatrix;
 // FCL owns the global namespace `fcl`, so with `using namespace taskmatrix` spell ours out.
-namespace tmfcl = taskmatrix::fcl;
 
 namespace {
 
 template <class R>
 void generate(int samples, std::uint64_t seed) {
   const auto model = io::load_robot_model<R>();
-  auto allowed = tmfcl::compute_allowed_pairs(model, samples, seed);
-  const std::string path = tmfcl::collision_exclusions_path(model);
+  auto allowed = collision::compute_allowed_pairs(model, samples, seed);
+  const std::string path = collision::collision_exclusions_path(model);
   // Pairs excluded by hand (reason "user", with a note) survive regeneration.
   if (std::ifstream(path).good()) {
-    const auto previous = tmfcl::read_collision_exclusions(model, path);
+    const auto previous = collision::read_collision_exclusions(model, path);
     for (const auto& pair : previous.pairs()) {
-      if (pair.reason != tmfcl::AllowedReason::user) continue;
-      allowed.allow(pair.a, pair.b, tmfcl::AllowedReason::user);
+      if (pair.reason != collision::AllowedReason::user) continue;
+      allowed.allow(pair.a, pair.b, collision::AllowedReason::user);
       allowed.set_note(pair.a, pair.b, previous.note(pair.a, pair.b));
     }
   }
-  tmfcl::write_collision_exclusions(model, allowed, path, "tools/generate_collision_exclusions.cpp");
-  std::cout << path << ": " << allowed.count(tmfcl::AllowedReason::adjacent) << " adjacent, "
-            << allowed.count(tmfcl::AllowedReason::always) << " always, " << allowed.count(tmfcl::AllowedReason::never)
-            << " never, " << allowed.count(tmfcl::AllowedReason::user) << " user (" << samples << " samples, seed " << seed << ")\n";
+  collision::write_collision_exclusions(model, allowed, path, "tools/generate_collision_exclusions.cpp");
+  std::cout << path << ": " << allowed.count(collision::AllowedReason::adjacent) << " adjacent, "
+            << allowed.count(collision::AllowedReason::always) << " always, " << allowed.count(collision::AllowedReason::never)
+            << " never, " << allowed.count(collision::AllowedReason::user) << " user (" << samples << " samples, seed " << seed << ")\n";
 }
 
 }  // namespace

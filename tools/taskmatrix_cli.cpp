@@ -7,16 +7,16 @@
 // With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
 // standard input, one per line (an interactive shell on a terminal, a script otherwise). Type
 // `help` for the commands.
-#include "../examples/demo_world.hpp"
+#include <taskmatrix_demo/demo_world.hpp>
 
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/exec/timeline_svg.hpp>
-#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
 #include <taskmatrix/mdm/graphviz.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
@@ -119,8 +119,8 @@ public:
   Session(const RobotModel<R>& model, Simulator& sim, const Options& options)
       : model_(model), sim_(sim), matrix_(model), context_(model),
         manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}), command_(sim.hold()) {
-    context_.planner = std::make_shared<taskmatrix::ompl::PlanningSkill<R>>(model);
-    context_.grasping = std::make_shared<taskmatrix::fcl::GraspSkill<R>>(model);
+    context_.planner = std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model);
+    context_.grasping = std::make_shared<taskmatrix::collision::GraspSkill<R>>(model);
     context_.missing_parts = io::MissingParts::keep;  // a task for a part this robot lacks is kept; `show` says why
     io::add_builtin_procedures(context_);
     for (const auto& file : options.matrices) {
@@ -405,7 +405,7 @@ private:
     return true;
   }
 
-  // The demos' table (examples/demo_world.hpp): level with the right shoulder as it is now, 25 cm
+  // The demos' table (examples/world/taskmatrix_demo/demo_world.hpp): level with the right shoulder as it is now, 25 cm
   // outboard, a cup on it and a vase behind.
   void table() {
     for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects) world_.objects.push_back(std::move(object));
@@ -420,7 +420,7 @@ private:
   TaskMatrix<R> matrix_;
   io::MatrixContext<R> context_;
   ExecutionManager<R> manager_;
-  SimulatorCommand<R> command_;
+  RobotCommand<R> command_;
   std::map<std::string, Eigen::Vector2d> walking_;
   std::size_t printed_ = 0;
   double limit_ = 120;

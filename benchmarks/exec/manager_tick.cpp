@@ -123,7 +123,7 @@ struct Fixture {
   WorldState world;
   KinematicSimulator<R> sim{model(), period};
   ExecutionManager<R> manager;
-  SimulatorCommand<R> command = sim.hold();
+  RobotCommand<R> command = sim.hold();
 };
 
 void BM_ManagerTick(benchmark::State& state) {

@@ -19,11 +19,11 @@
 // reach.so, grasp.so and postural tasks refuse to load without skills, so the context has real
 // ones (ompl::PlanningSkill, fcl::GraspSkill), made once outside the timed loop; nothing is
 // planned while loading.
-#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 
 #include <humanoid26/humanoid26.hpp>
 
@@ -49,8 +49,8 @@ const RobotModel<R>& model() {
 const io::MatrixContext<R>& context() {
   static const io::MatrixContext<R> c = [] {
     io::MatrixContext<R> out(model());
-    out.planner = std::make_shared<taskmatrix::ompl::PlanningSkill<R>>(model());
-    out.grasping = std::make_shared<taskmatrix::fcl::GraspSkill<R>>(model());
+    out.planner = std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model());
+    out.grasping = std::make_shared<taskmatrix::collision::GraspSkill<R>>(model());
     io::add_builtin_procedures(out);
     return out;
   }();

@@ -154,7 +154,7 @@ private:
     WorldState world;
     KinematicSimulator<R> sim(model(), period);
     ExecutionManager<R> manager(model(), sim.state(), world, ManagerOptions{64, 16384, period});
-    SimulatorCommand<R> command = sim.hold();
+    RobotCommand<R> command = sim.hold();
     for (const auto& task : tasks_)
       if (!manager.request(task)) ok_ = false;
     long window = window_.load();

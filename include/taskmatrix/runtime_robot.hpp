@@ -4,7 +4,7 @@
 /// Eigen::Dynamic sizes through the same machinery as the compile-time robots.
 
 #include <taskmatrix/core/robot_traits.hpp>
-#include <taskmatrix/fcl/fwd.hpp>
+#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
@@ -23,7 +23,7 @@ struct RuntimeRobot {
   /// Forward kinematics in dynamic-size Eigen.
   using kinematics_policy = EigenKinematics<RuntimeRobot>;
   /// Collision geometry in FCL.
-  using collision_policy = fcl::CollisionModel<RuntimeRobot>;
+  using collision_policy = collision::CollisionModel<RuntimeRobot>;
   /// Dynamics in Simbody.
   using dynamics_policy = simbody::DynamicModel<RuntimeRobot>;
 };

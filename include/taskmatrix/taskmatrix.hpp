@@ -6,6 +6,7 @@
 
 #include <taskmatrix/core/chain_set.hpp>
 #include <taskmatrix/core/chain_table.hpp>
+#include <taskmatrix/core/command.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/geometry.hpp>
 #include <taskmatrix/core/mirror.hpp>

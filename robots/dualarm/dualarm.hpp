@@ -5,7 +5,7 @@
 /// mapped to the standard ones by role. Tables from dualarm.urdf and dualarm.chains.xml.
 
 #include <taskmatrix/core/robot_traits.hpp>
-#include <taskmatrix/fcl/fwd.hpp>
+#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
@@ -32,7 +32,7 @@ struct DualArm {
   /// Forward kinematics in fixed-size Eigen.
   using kinematics_policy = EigenKinematics<DualArm>;
   /// Collision geometry in FCL.
-  using collision_policy = fcl::CollisionModel<DualArm>;
+  using collision_policy = collision::CollisionModel<DualArm>;
   /// Dynamics in Simbody.
   using dynamics_policy = simbody::DynamicModel<DualArm>;
 };

@@ -4,7 +4,7 @@
 /// on a planar base. Its tables come from humanoid26.urdf and humanoid26.chains.xml beside this file.
 
 #include <taskmatrix/core/robot_traits.hpp>
-#include <taskmatrix/fcl/fwd.hpp>
+#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
@@ -34,7 +34,7 @@ struct Humanoid26 {
   /// Forward kinematics in fixed-size Eigen.
   using kinematics_policy = EigenKinematics<Humanoid26>;
   /// Collision geometry in FCL, from the URDF's collision primitives.
-  using collision_policy = fcl::CollisionModel<Humanoid26>;
+  using collision_policy = collision::CollisionModel<Humanoid26>;
   /// Dynamics in Simbody, from the URDF's inertias.
   using dynamics_policy = simbody::DynamicModel<Humanoid26>;
 };

@@ -4,7 +4,7 @@
 // be constructed; a plugin fails to load. Each time the manager ends the faulty task as failed
 // with the reason, holds the head at its last safe set-point, releases it, and the demo's result
 // is exactly what it is without the fault.
-#include "../../examples/demo_scenarios.hpp"
+#include <taskmatrix_demo/demo_scenarios.hpp>
 #include "../test_robots.hpp"
 
 #include <catch2/catch.hpp>

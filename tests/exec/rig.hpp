@@ -45,7 +45,7 @@ struct Rig {
   WorldState world;
   KinematicSimulator<R> sim;
   ExecutionManager<R> manager;
-  SimulatorCommand<R> command;
+  RobotCommand<R> command;
 };
 
 }  // namespace taskmatrix::test

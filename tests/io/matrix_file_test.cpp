@@ -3,11 +3,11 @@
 // robots/*.matrix.xml survives load -> save -> load; each kind of error names file, line and
 // element and leaves the matrix as it was; fragments are added online, all or nothing.
 #include "../test_robots.hpp"
-#include "../../examples/demo_scenarios.hpp"
+#include <taskmatrix_demo/demo_scenarios.hpp>
 
-#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/task/run_task.hpp>
 
 #include <catch2/catch.hpp>
@@ -16,19 +16,17 @@
 #include <sstream>
 
 using namespace taskmatrix;
-namespace tmompl = taskmatrix::ompl;  // OMPL and FCL own the global names: spell the adapters out
-namespace tmfcl = taskmatrix::fcl;
 
 namespace {
 
 template <class R>
-std::shared_ptr<tmompl::PlanningSkill<R>> planner() {
-  static const auto skill = std::make_shared<tmompl::PlanningSkill<R>>(test::model<R>());
+std::shared_ptr<planning::PlanningSkill<R>> planner() {
+  static const auto skill = std::make_shared<planning::PlanningSkill<R>>(test::model<R>());
   return skill;
 }
 template <class R>
-std::shared_ptr<tmfcl::GraspSkill<R>> grasping() {
-  static const auto skill = std::make_shared<tmfcl::GraspSkill<R>>(test::model<R>());
+std::shared_ptr<collision::GraspSkill<R>> grasping() {
+  static const auto skill = std::make_shared<collision::GraspSkill<R>>(test::model<R>());
   return skill;
 }
 
@@ -315,7 +313,7 @@ TEMPLATE_TEST_CASE("Figure 2's grasp refuses an object thinner than its closed p
   auto try_grasp = [&](double radius) {
     KinematicSimulator<TestType> sim(m, 0.002, at<TestType>("rest.xml"));
     const Eigen::Isometry3d palm_now = link_pose(m, palm_link(m, hand), sim.state().position, sim.state().base);
-    tmfcl::GraspPlanner<TestType> fingers_of(m, hand);
+    collision::GraspPlanner<TestType> fingers_of(m, hand);
     const Eigen::Vector3d fingers = palm_now.linear() * fingers_of.finger_direction();
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -fingers).toRotationMatrix();

@@ -12,7 +12,7 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
-#include "../../examples/demo_scenarios.hpp"
+#include <taskmatrix_demo/demo_scenarios.hpp>
 
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/runtime_robot.hpp>
@@ -32,8 +32,6 @@
 #include <vector>
 
 using namespace taskmatrix;
-namespace tmfcl = taskmatrix::fcl;    // FCL and OMPL own the global names: spell the adapters out
-namespace tmompl = taskmatrix::ompl;
 
 namespace {
 
@@ -53,14 +51,14 @@ struct Robot {
   std::string label;
   const RobotModel<R>* model = nullptr;
   std::string postures, motions;
-  tmfcl::AllowedCollisions allowed;
+  collision::AllowedCollisions allowed;
 };
 
 template <class R>
 const Robot<R>& project_robot() {
   static const RobotModel<R> model = io::load_robot_model<R>();
   static const Robot<R> robot{std::string(R::name), &model, io::robots_directory() + "/" + std::string(R::name) + "/postures",
-                              io::robots_directory() + "/" + std::string(R::name) + "/motions", tmfcl::read_collision_exclusions(model)};
+                              io::robots_directory() + "/" + std::string(R::name) + "/motions", collision::read_collision_exclusions(model)};
   return robot;
 }
 
@@ -71,7 +69,7 @@ const Robot<RuntimeRobot>& h1() {
       io::load_robot_model<RuntimeRobot>(h1_urdf(), std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1.chains.xml");
   static const Robot<RuntimeRobot> robot{"unitree_h1", &model, std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/postures",
                                          std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/motions",
-                                         tmfcl::compute_allowed_pairs(model, 3000, 1)};
+                                         collision::compute_allowed_pairs(model, 3000, 1)};
   return robot;
 }
 
@@ -81,8 +79,8 @@ template <class R>
 io::MatrixContext<R> context_for(const Robot<R>& robot) {
   io::MatrixContext<R> c(*robot.model, robot.postures, robot.motions);
   c.missing_parts = io::MissingParts::keep;
-  c.try_planner([&] { return std::make_shared<tmompl::PlanningSkill<R>>(*robot.model, robot.allowed); });
-  c.try_grasping([&] { return std::make_shared<tmfcl::GraspSkill<R>>(*robot.model, robot.allowed); });
+  c.try_planner([&] { return std::make_shared<planning::PlanningSkill<R>>(*robot.model, robot.allowed); });
+  c.try_grasping([&] { return std::make_shared<collision::GraspSkill<R>>(*robot.model, robot.allowed); });
   io::add_builtin_procedures(c);
   return c;
 }
@@ -512,7 +510,7 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   std::ofstream(path) << urdf;
   static const RobotModel<R> model = io::load_robot_model<R>(path, robots_file("humanoid26/humanoid26.chains.xml"));
   const Robot<R> robot{"humanoid26_meshes", &model, robots_file("humanoid26/postures"), robots_file("humanoid26/motions"),
-                       tmfcl::adjacent_link_pairs(model.description)};
+                       collision::adjacent_link_pairs(model.description)};
   const auto c = context_for(robot);
   REQUIRE_FALSE(c.planner);
   REQUIRE_FALSE(c.grasping);

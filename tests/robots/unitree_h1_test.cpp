@@ -9,10 +9,10 @@
 #include <taskmatrix/skill/kinematics.hpp>
 #include <taskmatrix/condition/chain_free.hpp>
 #include <taskmatrix/condition/postural.hpp>
-#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/trajectory_set_file.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/grasp_release.hpp>
 #include <taskmatrix/task/reach.hpp>
@@ -120,10 +120,8 @@ TEST_CASE("H1's mirror map, written by the project, reflects its arms and legs",
 
 TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no hand", "[h1][task]") {
   const auto& m = h1();
-  namespace tmfcl = taskmatrix::fcl;
-  namespace tmompl = taskmatrix::ompl;
   // H1 has no exclusions file in the project: sample a set for it here.
-  const auto allowed = tmfcl::compute_allowed_pairs(m, 3000, 1);
+  const auto allowed = collision::compute_allowed_pairs(m, 3000, 1);
   const std::string data = std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1";
   WorldState world;
 
@@ -143,7 +141,7 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
   CHECK(waved.completed());
 
   // Reach a point the left arm can reach (the right one is still up).
-  ReachTask<RuntimeRobot> reach(std::make_shared<tmompl::PlanningSkill<RuntimeRobot>>(m, allowed));
+  ReachTask<RuntimeRobot> reach(std::make_shared<planning::PlanningSkill<RuntimeRobot>>(m, allowed));
   JointVector<RuntimeRobot> q = sim.state().position;
   const auto& left = m.chains[m.chains.at("leftarm")].joints;
   q(left[0]) = -0.7;
@@ -158,7 +156,7 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
   CHECK((link_pose(m, tip, sim.state().position, sim.state().base).translation() - point).norm() <= 0.01);
 
   // Grasp needs a hand: refused before anything moves.
-  GraspTask<RuntimeRobot> grasp(std::make_shared<tmfcl::GraspSkill<RuntimeRobot>>(m, allowed));
+  GraspTask<RuntimeRobot> grasp(std::make_shared<collision::GraspSkill<RuntimeRobot>>(m, allowed));
   world.objects.push_back({"cup", Eigen::Isometry3d::Identity(), Shape::cylinder(0.02, 0.1), {}});
   Parameters cup;
   cup.set("object", std::string("cup"));

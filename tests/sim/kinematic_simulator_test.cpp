@@ -100,7 +100,7 @@ TEST_CASE("a command of the wrong size is refused, and an unset feed-forward mea
   using test::Humanoid26;
   const auto& m = test::model<Humanoid26>();
   KinematicSimulator<Humanoid26> sim(m, 0.001);
-  SimulatorCommand<Humanoid26> command;  // fixed size: set-points and feed-forward start at zero
+  RobotCommand<Humanoid26> command;  // fixed size: set-points and feed-forward start at zero
   CHECK(command.velocity.isZero());
   command.position(m.joint_index("r_elbow")) = -0.5;
   for (int i = 0; i < 2000; ++i) sim.step(command);
@@ -108,7 +108,7 @@ TEST_CASE("a command of the wrong size is refused, and an unset feed-forward mea
 
   const auto h1_like = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/dualarm/dualarm.chains.xml");
   KinematicSimulator<RuntimeRobot> runtime(h1_like, 0.001);
-  SimulatorCommand<RuntimeRobot> empty;  // run-time robot: empty vectors
+  RobotCommand<RuntimeRobot> empty;  // run-time robot: empty vectors
   CHECK_THROWS_WITH(runtime.step(empty), Catch::Contains("start from hold()"));
   auto held = runtime.hold();
   held.velocity.resize(0);  // no feed-forward given

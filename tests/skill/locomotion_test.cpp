@@ -2,15 +2,14 @@
 // with FCL against the robot's geometry at every step; approach poses; unreachable goals refused.
 #include "../test_robots.hpp"
 
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/locomotion.hpp>
 
 #include <catch2/catch.hpp>
 
 using namespace taskmatrix;
-namespace tmfcl = taskmatrix::fcl;
 
 TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][fcl]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
@@ -28,7 +27,7 @@ TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching i
   CHECK(path.waypoints.size() >= 3);  // it had to go around
   CHECK(path.length() > 3.0);
 
-  tmfcl::CollisionModel<TestType> collision(m, tmfcl::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
   collision.set_world(world);
   RobotState<TestType> initial(m);
   initial.position = q;

@@ -4,7 +4,7 @@
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/postural.hpp>
 #include <taskmatrix/task/run_task.hpp>
@@ -13,7 +13,6 @@
 
 using namespace taskmatrix;
 // OMPL owns the global namespace `ompl`: spell the adapter out.
-namespace tmompl = taskmatrix::ompl;
 
 namespace {
 template <class R>
@@ -55,7 +54,7 @@ TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and 
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
   const auto ready = postural_condition<TestType>("ready-to-wave", ready_posture);
-  auto planner = std::make_shared<tmompl::PlanningSkill<TestType>>(m);
+  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m);
   PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture, planner);
   CannedTask<TestType> wave("wave", motion<TestType>("wave.xml"), true, "rightarm");
   wave.require(ready);
@@ -100,7 +99,7 @@ TEMPLATE_TEST_CASE("with the right arm busy, get-ready-to-wave takes the left ar
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
-  PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture, std::make_shared<tmompl::PlanningSkill<TestType>>(m));
+  PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture, std::make_shared<planning::PlanningSkill<TestType>>(m));
   RobotState<TestType> initial(m);
   initial.position = test::posture_vector<TestType>("rest.xml");
   KinematicSimulator<TestType> sim(m, 0.002, initial);

@@ -4,9 +4,9 @@
 // person who walks around the robot.
 #include "../test_robots.hpp"
 
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/fcl/grasp_skill.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/task/facing.hpp>
 #include <taskmatrix/task/grasp_release.hpp>
 #include <taskmatrix/task/reach.hpp>
@@ -17,8 +17,6 @@
 #include <algorithm>
 
 using namespace taskmatrix;
-namespace tmompl = taskmatrix::ompl;  // OMPL and FCL own the global names: spell the adapters out
-namespace tmfcl = taskmatrix::fcl;
 
 namespace {
 template <class R>
@@ -75,7 +73,7 @@ Parameters reach_for(const char* name, ParameterValue value) {
 
 TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is out of reach", "[task][reach]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  ReachTask<TestType> reach(std::make_shared<tmompl::PlanningSkill<TestType>>(m));
+  ReachTask<TestType> reach(std::make_shared<planning::PlanningSkill<TestType>>(m));
   const int tip = *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link);
   WorldState world;
   double worst_velocity = 0;
@@ -115,7 +113,7 @@ TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is o
 TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves it where it is", "[task][grasp][release]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  auto skill = std::make_shared<tmfcl::GraspSkill<TestType>>(m);
+  auto skill = std::make_shared<collision::GraspSkill<TestType>>(m);
   GraspTask<TestType> grasp(skill);
   ReleaseTask<TestType> release(test::posture<TestType>("ungrasp-posture.xml"));
   const ChainId hand = m.chains.at("righthand");
@@ -123,7 +121,7 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
   // A cylinder in the open hand, placed where the grasp skill wants it for the palm as it is.
   const int palm = palm_link(m, hand);
   const Eigen::Isometry3d palm_now = link_pose(m, palm, sim.state().position, sim.state().base);
-  tmfcl::GraspPlanner<TestType> planner(m, hand);
+  collision::GraspPlanner<TestType> planner(m, hand);
   const Eigen::Vector3d fingers = palm_now.linear() * planner.finger_direction();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -fingers).toRotationMatrix();
@@ -179,8 +177,8 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
 TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries a held object to a place", "[task][reach][grasp][release]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  auto planner = std::make_shared<tmompl::PlanningSkill<TestType>>(m);
-  auto grasping = std::make_shared<tmfcl::GraspSkill<TestType>>(m);
+  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m);
+  auto grasping = std::make_shared<collision::GraspSkill<TestType>>(m);
   ReachTask<TestType> reach(planner, "reach", grasping);
   GraspTask<TestType> grasp(grasping);
   ReleaseTask<TestType> release(test::posture<TestType>("ungrasp-posture.xml"));
@@ -191,7 +189,7 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
   // After every step: carry what is held, and check the whole robot against itself, the table and
   // the cup (the hand holding it excepted) with the full collision model. (The held cup itself may
   // touch the table: it stands on it until it is lifted off.)
-  tmfcl::CollisionModel<TestType> collision(m, tmfcl::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
   KinematicsData<TestType> data(m);
   WorldState world;
   int contacts = 0;
@@ -201,9 +199,9 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
     carry_held_objects(m, data, world);
     collision.set_world(world);
     collision.update(data);
-    std::vector<tmfcl::WorldContact> touching;
+    std::vector<collision::WorldContact> touching;
     collision.world_collision(&touching);
-    touching.erase(std::remove_if(touching.begin(), touching.end(), [](const tmfcl::WorldContact& c) { return !c.held.empty(); }),
+    touching.erase(std::remove_if(touching.begin(), touching.end(), [](const collision::WorldContact& c) { return !c.held.empty(); }),
                    touching.end());
     std::vector<std::pair<int, int>> self;
     collision.self_collision(&self);

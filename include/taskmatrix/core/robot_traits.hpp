@@ -10,7 +10,7 @@
 ///   static constexpr std::string_view name = "myrobot";
 ///   static constexpr std::array<std::string_view, dof> joint_names = {...};  // fixed dof only
 ///   using kinematics_policy = taskmatrix::EigenKinematics<MyRobot>;
-///   using collision_policy  = taskmatrix::fcl::CollisionModel<MyRobot>;
+///   using collision_policy  = taskmatrix::collision::CollisionModel<MyRobot>;
 ///   using dynamics_policy   = taskmatrix::simbody::DynamicModel<MyRobot>;
 /// };
 /// \endcode
@@ -120,7 +120,7 @@ constexpr bool check_robot_traits() {
   } else if constexpr (!is_detected<R, collision_member>::value) {
     static_assert(dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_COLLISION_POLICY: the robot traits type must choose a "
-                  "collision policy; write `using collision_policy = taskmatrix::fcl::CollisionModel<MyRobot>;`");
+                  "collision policy; write `using collision_policy = taskmatrix::collision::CollisionModel<MyRobot>;`");
     return false;
   } else if constexpr (!is_detected<R, dynamics_member>::value) {
     static_assert(dependent_false<R>,

@@ -125,7 +125,7 @@ public:
   /// command every tick, made once from the simulator's hold(): set-points nobody writes are
   /// held), checks inconditions, delivers messages and releases the chains of ended tasks.
   /// Allocation-free and lock-free.
-  void tick(double time, SimulatorCommand<R>& command) noexcept {
+  void tick(double time, RobotCommand<R>& command) noexcept {
     now_ = time;
     if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
       safe_ = command.position;
@@ -425,7 +425,7 @@ private:
 
   // True (and why) when what `slot` wrote this tick is not finite, or strays past a position limit
   // by more than the tolerance, or asks for more than a velocity or acceleration limit.
-  bool unsafe_command(const Slot& slot, const SimulatorCommand<R>& command, FixedString<192>& why) const noexcept {
+  bool unsafe_command(const Slot& slot, const RobotCommand<R>& command, FixedString<192>& why) const noexcept {
     const auto& m = *model_;
     const bool has_velocity = command.velocity.size() == m.dof(), has_acceleration = command.acceleration.size() == m.dof();
     bool bad = false;
@@ -469,7 +469,7 @@ private:
 
   // The last word on every command leaving the manager: set-points inside the joint limits,
   // feed-forward inside the velocity and acceleration limits, the base inside its own.
-  void filter(SimulatorCommand<R>& command) const noexcept {
+  void filter(RobotCommand<R>& command) const noexcept {
     const auto& m = *model_;
     for (int j = 0; j < m.dof(); ++j) {
       auto& q = command.position(j);
@@ -834,7 +834,7 @@ private:
   std::vector<int> live_;        // indices of the running slots, admission order, first live_count_
   JointVector<R> safe_;          // the set-points that passed the safety filter last tick
   bool have_safe_ = false;
-  SimulatorCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
+  RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   std::size_t live_count_ = 0;
   ExecutionLog log_;
   std::array<int, max_chains> owner_{};

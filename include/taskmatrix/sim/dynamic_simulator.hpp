@@ -72,11 +72,11 @@ public:
   DynamicSimulator& operator=(const DynamicSimulator&) = delete;
 
   /// A command that holds the current position (and the base still).
-  SimulatorCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
+  RobotCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
 
   /// Computes the torques for `command` from the measured state, holds them for one control period
   /// and integrates the multibody system over it.
-  void step(const SimulatorCommand<R>& command) {
+  void step(const RobotCommand<R>& command) {
     const auto& m = *model_;
     if (command.position.size() != m.dof())
       throw ModelError("dynamic simulator: the command has " + std::to_string(command.position.size()) +

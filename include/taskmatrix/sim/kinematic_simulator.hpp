@@ -3,6 +3,7 @@
 /// A kinematic simulator: advances robot state from joint set-points at a fixed step, honouring
 /// position, velocity and acceleration limits, and moves the planar base by commanded velocity.
 
+#include <taskmatrix/core/command.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
 
@@ -11,25 +12,6 @@
 #include <string>
 
 namespace taskmatrix {
-
-/// What a simulator is told each step: a set-point for every joint, optional velocity and
-/// acceleration feed-forward (used by the dynamic simulator's controller; the kinematic one moves
-/// to the set-point as its limits allow), and a base velocity.
-/// Build one with the simulator's hold(). Feed-forward vectors left empty (or, for a fixed-dof
-/// robot, left at their zero default) mean "no feed-forward".
-template <class R>
-struct SimulatorCommand {
-  JointVector<R> position = none();      ///< joint set-points (a joint nobody commands keeps its last one)
-  JointVector<R> velocity = none();      ///< velocity feed-forward (zero or empty: none)
-  JointVector<R> acceleration = none();  ///< acceleration feed-forward (zero or empty: none)
-  BaseVelocity base_velocity;            ///< base velocity in the base frame
-
-  /// Zero for a fixed-size robot (no uninitialised values), empty for a run-time one.
-  static JointVector<R> none() {
-    if constexpr (has_fixed_dof<R>) return JointVector<R>::Zero();
-    else return JointVector<R>();
-  }
-};
 
 /// Moves a planar base by `command` (body frame) for `dt` seconds: the speed is capped at the
 /// base's limits and the constant twist integrated exactly (a circular arc). Both simulators use it.
@@ -70,10 +52,10 @@ public:
   KinematicSimulator(const RobotModel<R>& model, double step) : KinematicSimulator(model, step, RobotState<R>(model)) {}
 
   /// A command that holds the current position and base.
-  SimulatorCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
+  RobotCommand<R> hold() const { return {state_.position, model_->constant(0), model_->constant(0), {}}; }
 
   /// Advances one step toward `command`.
-  void step(const SimulatorCommand<R>& command) {
+  void step(const RobotCommand<R>& command) {
     using scalar = robot_scalar<R>;
     const auto& m = *model_;
     if (command.position.size() != m.dof())

@@ -6,7 +6,7 @@
 /// computed-torque controller uses all three. A task never knows which one it drives.
 
 #include <taskmatrix/motion/trajectory_set.hpp>
-#include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/core/command.hpp>
 
 namespace taskmatrix {
 
@@ -18,7 +18,7 @@ public:
   TrajectoryTracker(const TrajectorySet<R>& motion, double start) : motion_(&motion), start_(start) {}
 
   /// Writes the motion's references at time `now` into `command` (its joints only). Allocation-free.
-  void command_at(double now, SimulatorCommand<R>& command) const {
+  void command_at(double now, RobotCommand<R>& command) const {
     motion_->evaluate(now - start_, command.position, command.velocity, command.acceleration);
   }
 

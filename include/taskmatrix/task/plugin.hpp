@@ -170,7 +170,7 @@ private:
   std::shared_ptr<const RobotModel<RuntimeRobot>> view_;
   std::unique_ptr<TaskRun<RuntimeRobot>> inner_;
   RobotState<RuntimeRobot> state_;
-  SimulatorCommand<RuntimeRobot> command_;
+  RobotCommand<RuntimeRobot> command_;
   std::unique_ptr<GuardedCommand<RuntimeRobot>> guard_;
   std::unique_ptr<TaskContext<RuntimeRobot>> context_;
 };

@@ -6,8 +6,8 @@
 
 #include <taskmatrix/condition/condition.hpp>
 #include <taskmatrix/core/chain_table.hpp>
+#include <taskmatrix/core/command.hpp>
 #include <taskmatrix/core/fixed_string.hpp>
-#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/task/message.hpp>
 #include <taskmatrix/task/parameters.hpp>
 
@@ -60,7 +60,7 @@ public:
     });
   }
   /// Points the guard at this step's command.
-  void bind(SimulatorCommand<R>& command) noexcept { command_ = &command; }
+  void bind(RobotCommand<R>& command) noexcept { command_ = &command; }
   /// Sets joint `joint`'s reference; false (and a violation) when the joint is not granted.
   bool set(int joint, double position, double velocity = 0, double acceleration = 0) noexcept {
     if (joint < 0 || joint >= model_->dof() || !allowed_[static_cast<std::size_t>(joint)]) {
@@ -95,7 +95,7 @@ private:
   ChainSet granted_;
   std::vector<char> allowed_;
   bool base_ = false;
-  SimulatorCommand<R>* command_ = nullptr;
+  RobotCommand<R>* command_ = nullptr;
   int violations_ = 0;
   int first_violation_ = -1;
 };

@@ -11,7 +11,7 @@
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/fcl/collision_model.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 
 /// A grasp: where the palm goes and how far the gripper opens.
 struct GraspConfiguration {
@@ -132,7 +132,7 @@ public:
       return palm;
     };
     // The object's FCL geometry, made once for the whole search.
-    const ::fcl::CollisionObjectd target_object(detail::make_geometry(object.shape, "object '" + object.name + "'"),
+    const fcl::CollisionObjectd target_object(detail::make_geometry(object.shape, "object '" + object.name + "'"),
                                                 fcl_transform(object.pose));
     auto clearance = [&](double q, double& finger, double& jaw) {
       const Eigen::Isometry3d palm = palm_at(q);
@@ -176,25 +176,25 @@ private:
   struct Piece {
     Eigen::Isometry3d frame;  // of the link carrying it: in the palm frame (identity for the finger, placed per opening)
     CollisionGeometry geometry;
-    std::shared_ptr<::fcl::CollisionGeometryd> shape;
+    std::shared_ptr<fcl::CollisionGeometryd> shape;
   };
 
-  static ::fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
-    ::fcl::Transform3d out = ::fcl::Transform3d::Identity();
+  static fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
+    fcl::Transform3d out = fcl::Transform3d::Identity();
     out.linear() = t.linear();
     out.translation() = t.translation();
     return out;
   }
 
   // Distance from `piece` to `object` when the frame it is given in sits at `link_pose`; -1 when they overlap.
-  static double distance_to(const ::fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose, const Piece& piece) {
-    ::fcl::CollisionObjectd a(piece.shape, fcl_transform(link_pose * piece.frame * piece.geometry.origin));
-    ::fcl::CollisionRequestd collision_request;
-    ::fcl::CollisionResultd collision_result;
-    if (::fcl::collide(&a, &object, collision_request, collision_result) > 0) return -1;
-    ::fcl::DistanceRequestd request;
-    ::fcl::DistanceResultd result;
-    ::fcl::distance(&a, &object, request, result);
+  static double distance_to(const fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose, const Piece& piece) {
+    fcl::CollisionObjectd a(piece.shape, fcl_transform(link_pose * piece.frame * piece.geometry.origin));
+    fcl::CollisionRequestd collision_request;
+    fcl::CollisionResultd collision_result;
+    if (fcl::collide(&a, &object, collision_request, collision_result) > 0) return -1;
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    fcl::distance(&a, &object, request, result);
     return result.min_distance;
   }
 
@@ -209,4 +209,4 @@ private:
   double finger_length_ = 0;
 };
 
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

@@ -10,7 +10,7 @@
 #include <taskmatrix/core/posture.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/fcl/collision_model.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -39,7 +39,7 @@
 #include <utility>
 #include <vector>
 
-namespace taskmatrix::ompl {
+namespace taskmatrix::planning {
 
 /// The outcome of one planning request.
 template <class R>
@@ -65,21 +65,21 @@ struct PlannerOptions {
 
 namespace detail {
 
-using PlannerFactory = std::function<::ompl::base::PlannerPtr(const ::ompl::base::SpaceInformationPtr&)>;
+using PlannerFactory = std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)>;
 
 template <class P>
 PlannerFactory factory() {
-  return [](const ::ompl::base::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
+  return [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
 }
 
 inline const std::vector<std::pair<std::string, PlannerFactory>>& planner_table() {
-  namespace og = ::ompl::geometric;
+  namespace og = ompl::geometric;
   static const std::vector<std::pair<std::string, PlannerFactory>> table = {
       {"RRTConnect", factory<og::RRTConnect>()}, {"RRT", factory<og::RRT>()},         {"RRTstar", factory<og::RRTstar>()},
       {"PRM", factory<og::PRM>()},               {"KPIECE1", factory<og::KPIECE1>()}, {"BKPIECE1", factory<og::BKPIECE1>()},
       {"EST", factory<og::EST>()},               {"SBL", factory<og::SBL>()},
       // OMPL's BIT* defaults to k-nearest and warns unless it is given that variant's name.
-      {"BITstar", [](const ::ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
+      {"BITstar", [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
   };
   return table;
 }
@@ -87,15 +87,15 @@ inline const std::vector<std::pair<std::string, PlannerFactory>>& planner_table(
 /// Sets OMPL's global log level for a scope and puts it back.
 class LogLevelScope {
 public:
-  explicit LogLevelScope(::ompl::msg::LogLevel level) : previous_(::ompl::msg::getLogLevel()) {
-    ::ompl::msg::setLogLevel(level);
+  explicit LogLevelScope(ompl::msg::LogLevel level) : previous_(ompl::msg::getLogLevel()) {
+    ompl::msg::setLogLevel(level);
   }
-  ~LogLevelScope() { ::ompl::msg::setLogLevel(previous_); }
+  ~LogLevelScope() { ompl::msg::setLogLevel(previous_); }
   LogLevelScope(const LogLevelScope&) = delete;
   LogLevelScope& operator=(const LogLevelScope&) = delete;
 
 private:
-  ::ompl::msg::LogLevel previous_;
+  ompl::msg::LogLevel previous_;
 };
 
 }  // namespace detail
@@ -171,14 +171,14 @@ public:
     collision_.update(target, base_);
     if (collision_.in_collision()) return finish("goal in collision: " + collision_.collisions());
 
-    namespace ob = ::ompl::base;
-    namespace og = ::ompl::geometric;
-    const detail::LogLevelScope quiet(::ompl::msg::LOG_WARN);
+    namespace ob = ompl::base;
+    namespace og = ompl::geometric;
+    const detail::LogLevelScope quiet(ompl::msg::LOG_WARN);
     {
       // OMPL complains when re-seeding after its first random number, yet re-seeds correctly: every
       // RNG made afterwards (samplers, simplifier) draws its seed from the re-seeded generator.
-      const detail::LogLevelScope silent(::ompl::msg::LOG_NONE);
-      ::ompl::RNG::setSeed(options.seed);
+      const detail::LogLevelScope silent(ompl::msg::LOG_NONE);
+      ompl::RNG::setSeed(options.seed);
     }
     const auto dimension = static_cast<unsigned int>(joints.size());
     auto space = std::make_shared<ob::RealVectorStateSpace>(dimension);
@@ -303,8 +303,8 @@ private:
     throw ModelError("unknown planner '" + name + "' (known: " + list + ")");
   }
 
-  bool valid_state(const std::vector<int>& joints, const ::ompl::base::State* state) {
-    const auto* values = state->as<::ompl::base::RealVectorStateSpace::StateType>()->values;
+  bool valid_state(const std::vector<int>& joints, const ompl::base::State* state) {
+    const auto* values = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
     for (std::size_t k = 0; k < joints.size(); ++k) scratch_(joints[k]) = static_cast<robot_scalar<R>>(values[k]);
     collision_.update(scratch_, base_);
     return !collision_.in_collision();
@@ -332,4 +332,4 @@ JointTrajectory<R> planned_trajectory(const RobotModel<R>& model, ChainSet chain
   return time_path(model, chains, plan.waypoints);
 }
 
-}  // namespace taskmatrix::ompl
+}  // namespace taskmatrix::planning

@@ -3,8 +3,8 @@
 // with the full collision model.
 #include "../test_robots.hpp"
 
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/fcl/grasp.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/collision/grasp.hpp>
 #include <taskmatrix/skill/inverse_kinematics.hpp>
 
 #include <catch2/catch.hpp>
@@ -12,16 +12,15 @@
 #include <random>
 
 using namespace taskmatrix;
-namespace tmfcl = taskmatrix::fcl;
 
 TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penetrating, and are reachable", "[grasp][fcl][ik]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId hand = m.chains.at("righthand");
   const ChainId arm = m.chains.at("rightarm");
-  tmfcl::GraspPlanner<TestType> grasps(m, hand);
+  collision::GraspPlanner<TestType> grasps(m, hand);
   InverseKinematics<TestType> ik(m, ChainSet::of(arm));
-  tmfcl::CollisionModel<TestType> collision(m, tmfcl::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
   KinematicsData<TestType> data(m);
   const int hand_joint = m.chains[hand].joints.front();
   const int finger = *m.description.find_link(m.chains[hand].tip_link);
@@ -55,10 +54,10 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
         scene.objects.push_back(object);
         collision.set_world(scene);
         collision.update(q, BasePose{});
-        std::vector<tmfcl::WorldContact> contacts;
+        std::vector<collision::WorldContact> contacts;
         collision.world_collision(&contacts);
         const auto hand_links = collision.chain_links(hand);
-        const bool inside_body = std::any_of(contacts.begin(), contacts.end(), [&](const tmfcl::WorldContact& c) {
+        const bool inside_body = std::any_of(contacts.begin(), contacts.end(), [&](const collision::WorldContact& c) {
           return std::find(hand_links.begin(), hand_links.end(), c.link) == hand_links.end() && c.link != grasps.palm_link();
         });
         if (inside_body) continue;
@@ -96,7 +95,7 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
       world.objects.push_back(object);
       collision.set_world(world);
       collision.update(grasping, BasePose{});
-      std::vector<tmfcl::WorldContact> contacts;
+      std::vector<collision::WorldContact> contacts;
       const bool penetrating = collision.world_collision(&contacts);
       INFO("contacts: " << collision.describe(contacts) << "; trial " << trial);
       CHECK_FALSE(penetrating);  // no penetration anywhere on the robot
@@ -112,7 +111,7 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
 TEST_CASE("objects too wide or too thin for the hand are refused with a reason", "[grasp][fcl]") {
   using test::Humanoid26;
   const auto& m = test::model<Humanoid26>();
-  tmfcl::GraspPlanner<Humanoid26> grasps(m, m.chains.at("righthand"));
+  collision::GraspPlanner<Humanoid26> grasps(m, m.chains.at("righthand"));
   const WorldObject wide{"crate", Eigen::Isometry3d::Identity(), Shape::box(0.2, 0.3, 0.2), {}};
   const auto too_wide = grasps.configure(wide, Eigen::Isometry3d::Identity());
   CHECK_FALSE(too_wide.success);
@@ -122,5 +121,5 @@ TEST_CASE("objects too wide or too thin for the hand are refused with a reason",
   const auto straw = grasps.configure(thin, Eigen::Isometry3d::Identity());
   CHECK(straw.success);
   CHECK(straw.gripper_position == Approx(0.002 + 2 * 5e-4).margin(1e-4));
-  CHECK_THROWS_AS(tmfcl::GraspPlanner<Humanoid26>(m, m.chains.at("rightarm")), ModelError);
+  CHECK_THROWS_AS(collision::GraspPlanner<Humanoid26>(m, m.chains.at("rightarm")), ModelError);
 }

@@ -3,11 +3,11 @@
 // TaskMatrix collision model on the full joint vector), the same resolution, the same budget and
 // the same simplification. Each benchmark runs a fixed 100 plans, seeds 1..100; success_rate is the
 // fraction solved, the time is per plan. Same binary, same flags.
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
-#include <taskmatrix/ompl/planner.hpp>
+#include <taskmatrix/planning/planner.hpp>
 
 #include <humanoid26/humanoid26.hpp>
 
@@ -24,8 +24,6 @@
 
 using namespace taskmatrix;
 using robots::Humanoid26;
-namespace tmfcl = taskmatrix::fcl;
-namespace tmompl = taskmatrix::ompl;
 
 namespace {
 
@@ -57,13 +55,13 @@ const Problem& problem() {
     for (int j : rest.joints) out.start(j) = rest.position(j);
     out.goal = out.start;
     for (int j : out.wave.joints) out.goal(j) = out.wave.position(j);
-    tmfcl::CollisionModel<Humanoid26> check(m, tmfcl::read_collision_exclusions(m));
+    collision::CollisionModel<Humanoid26> check(m, collision::read_collision_exclusions(m));
     const int hand = *m.description.find_link("r_hand");
     check.update(((out.start + out.goal) / 2).eval());
     const Eigen::Vector3d mid = check.kinematics().link_pose[static_cast<std::size_t>(hand)].translation();
     out.world.objects.push_back({"block", Eigen::Isometry3d(Eigen::Translation3d(mid)), Shape::box(0.09, 0.09, 0.09), {}});
     std::mt19937_64 rng(3);
-    auto unit = [&] { return tmfcl::detail::unit_interval(rng); };
+    auto unit = [&] { return collision::detail::unit_interval(rng); };
     while (out.world.objects.size() < 4) {
       WorldState trial = out.world;
       const Eigen::Vector3d at = mid + Eigen::Vector3d(0.5 * unit() - 0.25, 0.5 * unit() - 0.25, 0.5 * unit() - 0.25);
@@ -82,11 +80,11 @@ const Problem& problem() {
 
 void BM_TaskMatrix_MotionPlanner(benchmark::State& state) {
   const auto& p = problem();
-  tmompl::MotionPlanner<Humanoid26> planner(model(), tmfcl::read_collision_exclusions(model()));
+  planning::MotionPlanner<Humanoid26> planner(model(), collision::read_collision_exclusions(model()));
   planner.set_world(p.world);
   int solved = 0, run = 0;
   for (auto _ : state) {
-    tmompl::PlannerOptions options;
+    planning::PlannerOptions options;
     options.time_budget = budget;
     options.resolution = resolution;
     options.seed = static_cast<std::uint32_t>(++run);
@@ -99,18 +97,18 @@ void BM_TaskMatrix_MotionPlanner(benchmark::State& state) {
 BENCHMARK(BM_TaskMatrix_MotionPlanner)->Iterations(plans)->Unit(benchmark::kMillisecond);
 
 void BM_BareOmpl_SimpleSetup(benchmark::State& state) {
-  namespace ob = ::ompl::base;
-  namespace og = ::ompl::geometric;
+  namespace ob = ompl::base;
+  namespace og = ompl::geometric;
   const auto& p = problem();
   const auto& m = model();
-  tmfcl::CollisionModel<Humanoid26> check(m, tmfcl::read_collision_exclusions(m));
+  collision::CollisionModel<Humanoid26> check(m, collision::read_collision_exclusions(m));
   check.set_world(p.world);
   const std::vector<int> joints = p.wave.joints;
   JointVector<Humanoid26> q = p.start;
   int solved = 0, run = 0;
-  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   for (auto _ : state) {
-    ::ompl::RNG::setSeed(static_cast<std::uint32_t>(++run));
+    ompl::RNG::setSeed(static_cast<std::uint32_t>(++run));
     const auto n = static_cast<unsigned int>(joints.size());
     auto space = std::make_shared<ob::RealVectorStateSpace>(n);
     ob::RealVectorBounds bounds(n);
@@ -140,7 +138,7 @@ void BM_BareOmpl_SimpleSetup(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(setup.getProblemDefinition().get());
   }
-  ::ompl::msg::setLogLevel(::ompl::msg::LOG_WARN);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   state.counters["success_rate"] = static_cast<double>(solved) / run;
 }
 BENCHMARK(BM_BareOmpl_SimpleSetup)->Iterations(plans)->Unit(benchmark::kMillisecond);

@@ -2,8 +2,8 @@
 // line to the wave-ready posture, clean failures for blocked and unreachable goals, planner choice.
 #include "../test_robots.hpp"
 
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/ompl/planner.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/planning/planner.hpp>
 #include <taskmatrix/runtime_robot.hpp>
 
 #include <catch2/catch.hpp>
@@ -13,15 +13,13 @@
 #include <vector>
 
 using namespace taskmatrix;
-namespace tmfcl = taskmatrix::fcl;
-namespace tmompl = taskmatrix::ompl;
 
 namespace {
 
 template <class R>
-tmompl::MotionPlanner<R> make_planner() {
+planning::MotionPlanner<R> make_planner() {
   const auto& model = test::model<R>();
-  return tmompl::MotionPlanner<R>(model, tmfcl::read_collision_exclusions(model));
+  return planning::MotionPlanner<R>(model, collision::read_collision_exclusions(model));
 }
 
 /// World position of the centre of `link`'s first primitive at `q`.
@@ -35,8 +33,8 @@ Eigen::Vector3d link_centre(const JointVector<R>& q, int link) {
 
 /// A straight two-way-point "plan", to check the joint-space line densely.
 template <class R>
-tmompl::PlanResult<R> straight_line(const JointVector<R>& a, const JointVector<R>& b) {
-  tmompl::PlanResult<R> line;
+planning::PlanResult<R> straight_line(const JointVector<R>& a, const JointVector<R>& b) {
+  planning::PlanResult<R> line;
   line.waypoints = {a, b};
   return line;
 }
@@ -44,7 +42,7 @@ tmompl::PlanResult<R> straight_line(const JointVector<R>& a, const JointVector<R
 /// The wave scene: a box on the hand's path half-way along the straight line from rest to
 /// wave-ready, as large as start and goal allow. Returns false when no size works.
 template <class R>
-bool wave_scene(tmompl::MotionPlanner<R>& planner, const JointVector<R>& start, const JointVector<R>& goal, WorldState& world) {
+bool wave_scene(planning::MotionPlanner<R>& planner, const JointVector<R>& start, const JointVector<R>& goal, WorldState& world) {
   const auto& model = test::model<R>();
   const int hand = *model.description.find_link(model.chains[model.chains.at("rightarm")].tip_link);
   const Eigen::Vector3d centre = link_centre<R>((start + goal) / 2, hand);
@@ -73,7 +71,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
   CHECK_FALSE(planner.path_is_collision_free(straight_line<TestType>(start, goal), 0.002, &why));
   CHECK(why.find("'block'") != std::string::npos);
 
-  tmompl::PlannerOptions options;
+  planning::PlannerOptions options;
   options.time_budget = 2.0;
   options.seed = 7;
   const auto result = planner.plan(start, wave, options);
@@ -95,7 +93,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
       if (!planned[static_cast<std::size_t>(i)]) REQUIRE(q(i) == start(i));
 
   // As a timed trajectory: the same collision-free path, within the limits, densely in time.
-  const auto trajectory = tmompl::planned_trajectory(model, wave.chains, result);
+  const auto trajectory = planning::planned_trajectory(model, wave.chains, result);
   JointVector<TestType> q = start, qd = model.constant(0), qdd = model.constant(0);
   for (int k = 0; k <= 2000; ++k) {
     trajectory.evaluate(trajectory.duration() * k / 2000.0, q, qd, qdd);
@@ -123,7 +121,7 @@ TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", 
   WorldState world;
   REQUIRE(wave_scene(planner, start, goal, world));
   for (const char* name : {"RRT", "PRM", "KPIECE1", "BITstar"}) {
-    tmompl::PlannerOptions options;
+    planning::PlannerOptions options;
     options.planner = name;
     options.time_budget = 1.0;
     const auto result = planner.plan(start, wave, options);
@@ -203,7 +201,7 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
     planner.set_world(world);
     REQUIRE(planner.valid(open));
     REQUIRE(planner.valid(closed));
-    tmompl::PlannerOptions options;
+    planning::PlannerOptions options;
     options.time_budget = 0.5;
     const auto result = planner.plan(ChainSet::of(hand_chain), open, closed, options);
     CHECK_FALSE(result.success);
@@ -220,12 +218,12 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
   auto planner = make_planner<R>();
   const auto wave = test::posture<R>("wave-posture.xml");
   const JointVector<R> start = test::posture_vector<R>("rest.xml");
-  tmompl::PlannerOptions options;
+  planning::PlannerOptions options;
   options.planner = "Dijkstra";
   CHECK_THROWS_WITH(planner.plan(start, wave, options),
                     Catch::Contains("unknown planner 'Dijkstra'") && Catch::Contains("RRTConnect") &&
                         Catch::Contains("PRM") && Catch::Contains("KPIECE1") && Catch::Contains("BITstar"));
-  CHECK(tmompl::known_planners().front() == "RRTConnect");
+  CHECK(planning::known_planners().front() == "RRTConnect");
   CHECK_THROWS_WITH(planner.plan(ChainSet::of(model.chains.at("leftarm")), start, wave),
                     Catch::Contains("not in the chains to plan"));
   options = {};
@@ -235,12 +233,12 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
 
 TEST_CASE("a run-time robot plans like the compiled one", "[ompl]") {
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
-  tmompl::MotionPlanner<RuntimeRobot> planner(model, tmfcl::read_collision_exclusions(model));
+  planning::MotionPlanner<RuntimeRobot> planner(model, collision::read_collision_exclusions(model));
   const auto wave = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/wave-posture.xml");
   const auto rest_posture = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/rest.xml");
   Eigen::VectorXd start = model.constant(0);
   rest_posture.apply_to(start);
-  tmompl::PlannerOptions options;
+  planning::PlannerOptions options;
   options.time_budget = 1.0;
   const auto result = planner.plan(start, wave, options);
   INFO(result.reason);

@@ -2,11 +2,11 @@
 /// \file planning_skill.hpp
 /// The motion-planning skill bound to OMPL and FCL: what postural tasks plan with.
 
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/ompl/planner.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/planning/planner.hpp>
 #include <taskmatrix/skill/motion_planning.hpp>
 
-namespace taskmatrix::ompl {
+namespace taskmatrix::planning {
 
 /// MotionPlanningSkill<R> over MotionPlanner<R> (RRTConnect by default, FCL validity checks).
 template <class R>
@@ -46,4 +46,4 @@ private:
   PlannerOptions options_;
 };
 
-}  // namespace taskmatrix::ompl
+}  // namespace taskmatrix::planning

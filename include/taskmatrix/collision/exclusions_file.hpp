@@ -2,10 +2,10 @@
 /// \file exclusions_file.hpp
 /// Reads and writes a robot's collision exclusions (`<robot>.collision.xml`), the pairs a
 /// self-collision check skips. The format is in docs/file-formats.md; tools/ regenerates the files.
-/// Needs TaskMatrix::io (pugixml) besides TaskMatrix::fcl; includes no FCL header itself.
+/// Needs TaskMatrix::io (pugixml) besides TaskMatrix::collision; includes no FCL header itself.
 
 #include <taskmatrix/core/robot_model.hpp>
-#include <taskmatrix/fcl/allowed_collisions.hpp>
+#include <taskmatrix/collision/allowed_collisions.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 
@@ -16,7 +16,7 @@
 #include <fstream>
 #include <string>
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 
 /// Where a project robot's exclusion file lives: `<robots_directory()>/<robot>/<robot>.collision.xml`.
 template <class R>
@@ -106,4 +106,4 @@ void write_collision_exclusions(const RobotModel<R>& model, const AllowedCollisi
   if (!out) throw LoadError(path, 0, "", "writing failed");
 }
 
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

@@ -7,8 +7,8 @@
 
 #include "../test_robots.hpp"
 
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/runtime_robot.hpp>
 
 #include <catch2/catch.hpp>
@@ -49,7 +49,6 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace taskmatrix;
-namespace tmfcl = taskmatrix::fcl;
 
 namespace {
 
@@ -66,9 +65,9 @@ JointVector<R> posture_configuration(const std::string& file) {
 
 /// The robot's collision model with its checked-in exclusions.
 template <class R>
-tmfcl::CollisionModel<R> collision_model() {
+collision::CollisionModel<R> collision_model() {
   const auto& model = test::model<R>();
-  return tmfcl::CollisionModel<R>(model, tmfcl::read_collision_exclusions(model));
+  return collision::CollisionModel<R>(model, collision::read_collision_exclusions(model));
 }
 
 /// Distance from point `p` (world) to primitive `shape` placed at `pose`, from the textbook formulas.
@@ -167,13 +166,13 @@ TEMPLATE_TEST_CASE("world objects around and away from the hand", "[fcl]", TASKM
   Eigen::Vector3d out = pose.translation() - collision.kinematics().link_pose[0].translation();
   out.z() = 0;
   out.normalize();
-  const double hand_radius = tmfcl::detail::half_extents(geometry.shape).norm();
+  const double hand_radius = collision::detail::half_extents(geometry.shape).norm();
 
   WorldState world;
   WorldObject around{"around", pose, Shape::box(2 * hand_radius + 0.02, 2 * hand_radius + 0.02, 2 * hand_radius + 0.02), {}};
   world.objects.push_back(around);
   collision.set_world(world);
-  std::vector<tmfcl::WorldContact> contacts;
+  std::vector<collision::WorldContact> contacts;
   REQUIRE(collision.world_collision(&contacts));
   CHECK(std::any_of(contacts.begin(), contacts.end(), [&](const auto& c) { return c.link == hand && c.object == "around"; }));
   CHECK(collision.distance(hand, "around") == 0.0);
@@ -216,7 +215,7 @@ TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand
   WorldState world;
   world.objects.push_back(held);
   collision.set_world(world);
-  std::vector<tmfcl::WorldContact> contacts;
+  std::vector<collision::WorldContact> contacts;
   REQUIRE(collision.world_collision(&contacts));
   CHECK(collision.describe(contacts).find(model.chains[hand_chain].tip_link) != std::string::npos);
   world.objects[0].held_by = hand_chain;
@@ -231,24 +230,24 @@ TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand
 
 TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
-  const auto from_file = tmfcl::read_collision_exclusions(model);
+  const auto from_file = collision::read_collision_exclusions(model);
   REQUIRE(from_file.samples > 0);
-  const auto computed = tmfcl::compute_allowed_pairs(model, from_file.samples, from_file.seed);
+  const auto computed = collision::compute_allowed_pairs(model, from_file.samples, from_file.seed);
   // Hand-written pairs aside (each must say why), the file is exactly what sampling gives.
   auto sampled = from_file;
   for (const auto& pair : from_file.pairs()) {
-    if (pair.reason != tmfcl::AllowedReason::user) continue;
+    if (pair.reason != collision::AllowedReason::user) continue;
     CHECK_FALSE(from_file.note(pair.a, pair.b).empty());
-    sampled.allow(pair.a, pair.b, tmfcl::AllowedReason::none);
+    sampled.allow(pair.a, pair.b, collision::AllowedReason::none);
   }
   CHECK(sampled == computed);
-  CHECK(from_file.count(tmfcl::AllowedReason::user) <= 2);
-  const auto adjacent = tmfcl::adjacent_link_pairs(model.description);
-  for (const auto& pair : adjacent.pairs()) CHECK(from_file.reason(pair.a, pair.b) == tmfcl::AllowedReason::adjacent);
+  CHECK(from_file.count(collision::AllowedReason::user) <= 2);
+  const auto adjacent = collision::adjacent_link_pairs(model.description);
+  for (const auto& pair : adjacent.pairs()) CHECK(from_file.reason(pair.a, pair.b) == collision::AllowedReason::adjacent);
   // Parent and child of every moving joint are adjacent.
   for (const auto& joint : model.description.joints) CHECK(adjacent.allowed(joint.parent_link, joint.child_link));
   // Sampling never turns an adjacent pair into another reason.
-  CHECK(from_file.count(tmfcl::AllowedReason::adjacent) == adjacent.count(tmfcl::AllowedReason::adjacent));
+  CHECK(from_file.count(collision::AllowedReason::adjacent) == adjacent.count(collision::AllowedReason::adjacent));
 }
 
 TEMPLATE_TEST_CASE("update and self_collision allocate nothing", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
@@ -276,20 +275,20 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   };
   write("<collision-exclusions robot=\"humanoid26\">\n  <pair a=\"torso\" b=\"nope\" reason=\"never\"/>\n</collision-exclusions>\n");
   try {
-    tmfcl::read_collision_exclusions(model, path);
+    collision::read_collision_exclusions(model, path);
     FAIL("no error");
   } catch (const LoadError& error) {
     CHECK(error.line() == 2);
     CHECK(std::string(error.what()).find("no link 'nope'") != std::string::npos);
   }
   write("<collision-exclusions robot=\"dualarm\"/>");
-  CHECK_THROWS_WITH(tmfcl::read_collision_exclusions(model, path), Catch::Contains("not 'humanoid26'"));
+  CHECK_THROWS_WITH(collision::read_collision_exclusions(model, path), Catch::Contains("not 'humanoid26'"));
   write("<collision-exclusions robot=\"humanoid26\"><pair a=\"torso\" b=\"head\" reason=\"sometimes\"/></collision-exclusions>");
-  CHECK_THROWS_WITH(tmfcl::read_collision_exclusions(model, path), Catch::Contains("adjacent, always, never or user"));
+  CHECK_THROWS_WITH(collision::read_collision_exclusions(model, path), Catch::Contains("adjacent, always, never or user"));
   // Round trip through the writer.
-  const auto computed = tmfcl::compute_allowed_pairs(model, 200, 7);
-  tmfcl::write_collision_exclusions(model, computed, path);
-  const auto back = tmfcl::read_collision_exclusions(model, path);
+  const auto computed = collision::compute_allowed_pairs(model, 200, 7);
+  collision::write_collision_exclusions(model, computed, path);
+  const auto back = collision::read_collision_exclusions(model, path);
   CHECK(back == computed);
   CHECK(back.samples == 200);
   CHECK(back.seed == 7);
@@ -298,13 +297,13 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   auto& shape = with_mesh.description.links[1].collision.at(0).shape;
   shape.kind = Shape::Kind::mesh;
   shape.mesh_file = "torso.stl";
-  CHECK_THROWS_WITH(tmfcl::CollisionModel<R>(with_mesh), Catch::Contains("not supported yet") && Catch::Contains("primitives"));
+  CHECK_THROWS_WITH(collision::CollisionModel<R>(with_mesh), Catch::Contains("not supported yet") && Catch::Contains("primitives"));
 }
 
 TEST_CASE("a run-time robot gets the same collision model", "[fcl]") {
   using H = test::Humanoid26;
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
-  tmfcl::CollisionModel<RuntimeRobot> collision(model, tmfcl::read_collision_exclusions(model));
+  collision::CollisionModel<RuntimeRobot> collision(model, collision::read_collision_exclusions(model));
   // The compiled robot's configurations, moved over joint by joint by name.
   auto convert = [&](const JointVector<H>& fixed) {
     Eigen::VectorXd q = model.constant(0);

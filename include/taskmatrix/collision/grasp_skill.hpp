@@ -2,15 +2,15 @@
 /// \file grasp_skill.hpp
 /// GraspingSkill<R> bound to FCL: GraspPlanner for configurations, CollisionModel for contact.
 
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/fcl/grasp.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/collision/grasp.hpp>
 #include <taskmatrix/skill/grasping.hpp>
 
 #include <algorithm>
 #include <map>
 #include <memory>
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 
 /// The grasp skill over FCL for every hand of robot `R`.
 template <class R>
@@ -74,4 +74,4 @@ private:
   std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;
 };
 
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

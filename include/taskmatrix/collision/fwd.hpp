@@ -3,7 +3,7 @@
 /// Forward declarations of the FCL adapter, so robot traits can name its policies without
 /// pulling in FCL.
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 template <class R>
 class CollisionModel;
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

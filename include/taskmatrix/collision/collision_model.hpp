@@ -11,8 +11,8 @@
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/fcl/allowed_collisions.hpp>
-#include <taskmatrix/fcl/fwd.hpp>
+#include <taskmatrix/collision/allowed_collisions.hpp>
+#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -36,7 +36,7 @@
 #include <utility>
 #include <vector>
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 
 /// A robot link touching a world object, or an object a hand holds touching another world object.
 struct WorldContact {
@@ -48,18 +48,18 @@ struct WorldContact {
 namespace detail {
 
 /// An FCL geometry for `shape`; meshes are refused with a ModelError naming `owner`.
-inline std::shared_ptr<::fcl::CollisionGeometryd> make_geometry(const Shape& shape, const std::string& owner) {
+inline std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Shape& shape, const std::string& owner) {
   switch (shape.kind) {
     case Shape::Kind::box:
       if (!(shape.size.minCoeff() > 0)) throw ModelError(owner + ": a box needs three positive extents");
-      return std::make_shared<::fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+      return std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
     case Shape::Kind::sphere:
       if (!(shape.radius > 0)) throw ModelError(owner + ": a sphere needs a positive radius");
-      return std::make_shared<::fcl::Sphered>(shape.radius);
+      return std::make_shared<fcl::Sphered>(shape.radius);
     case Shape::Kind::cylinder:
       if (!(shape.radius > 0) || !(shape.length > 0))
         throw ModelError(owner + ": a cylinder needs a positive radius and length");
-      return std::make_shared<::fcl::Cylinderd>(shape.radius, shape.length);
+      return std::make_shared<fcl::Cylinderd>(shape.radius, shape.length);
     case Shape::Kind::mesh:
       break;
   }
@@ -105,7 +105,7 @@ public:
       for (std::size_t g = 0; g < links[l].collision.size(); ++g) {
         const auto& geometry = links[l].collision[g];
         const std::string owner = "robot '" + model.name + "', link '" + links[l].name + "'";
-        auto object = std::make_unique<::fcl::CollisionObjectd>(detail::make_geometry(geometry.shape, owner));
+        auto object = std::make_unique<fcl::CollisionObjectd>(detail::make_geometry(geometry.shape, owner));
         robot_.push_back({static_cast<int>(l), geometry.origin, detail::half_extents(geometry.shape), std::move(object),
                           Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
       }
@@ -114,7 +114,7 @@ public:
     // The first contact FCL reports grows its result vector; do it now so later checks reuse it.
     if (!robot_.empty()) {
       result_.clear();
-      ::fcl::collide(robot_[0].object.get(), robot_[0].object.get(), request_, result_);
+      fcl::collide(robot_[0].object.get(), robot_[0].object.get(), request_, result_);
       result_.clear();
     }
     update(data_);
@@ -153,7 +153,7 @@ public:
   /// Places every object from the link world poses in `data`. No heap allocation.
   void update(const KinematicsData<R>& data) {
     for (auto& entry : robot_) {
-      const ::fcl::Transform3d pose =
+      const fcl::Transform3d pose =
           data.link_pose[static_cast<std::size_t>(entry.link)].template cast<double>() * entry.origin;
       entry.object->setTransform(pose);
       entry.object->computeAABB();
@@ -194,7 +194,7 @@ public:
       if (colliding && std::find(colliding->begin(), colliding->end(), std::pair<int, int>(a.link, b.link)) != colliding->end())
         continue;
       result_.clear();
-      if (::fcl::collide(a.object.get(), b.object.get(), request_, result_) == 0) continue;
+      if (fcl::collide(a.object.get(), b.object.get(), request_, result_) == 0) continue;
       any = true;
       if (!colliding) return true;
       colliding->emplace_back(a.link, b.link);
@@ -209,14 +209,14 @@ public:
   /// the other world objects and the robot's other links. Until the first update() it stands at
   /// `pose`. Throws ModelError for a mesh. Allocates; call it when the world changes, not every tick.
   void set_world(const WorldState& world) {
-    manager_ = std::make_unique<::fcl::DynamicAABBTreeCollisionManagerd>();
+    manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
     world_.clear();
     world_.reserve(world.objects.size());
     const std::size_t link_count = model_->description.links.size();
     for (const auto& object : world.objects) {
       WorldEntry entry;
       entry.name = object.name;
-      entry.object = std::make_unique<::fcl::CollisionObjectd>(
+      entry.object = std::make_unique<fcl::CollisionObjectd>(
           detail::make_geometry(object.shape, "world object '" + object.name + "'"), object.pose);
       entry.object->computeAABB();
       entry.ignored.assign(link_count, 0);
@@ -228,7 +228,7 @@ public:
       world_.push_back(std::move(entry));
     }
     // Only what stands still goes into the tree; carried objects are checked one by one.
-    std::vector<::fcl::CollisionObjectd*> objects;
+    std::vector<fcl::CollisionObjectd*> objects;
     for (auto& entry : world_) {
       entry.object->setUserData(&entry);
       if (entry.palm < 0) objects.push_back(entry.object.get());
@@ -395,12 +395,12 @@ private:
     int link;
     Eigen::Isometry3d origin;  // primitive in the link frame
     Eigen::Vector3d half;      // local half extents
-    std::unique_ptr<::fcl::CollisionObjectd> object;
+    std::unique_ptr<fcl::CollisionObjectd> object;
     Eigen::Vector3d lower, upper;  // world bounding box from the last update()
   };
   struct WorldEntry {
     std::string name;
-    std::unique_ptr<::fcl::CollisionObjectd> object;
+    std::unique_ptr<fcl::CollisionObjectd> object;
     std::vector<char> ignored;  // per link: 1 when this (held) object may touch it
     int palm = -1;              // held: the link it moves with; -1: it stands still (in the tree)
     Eigen::Isometry3d grip = Eigen::Isometry3d::Identity();  // held: its pose in the palm frame
@@ -410,18 +410,18 @@ private:
     int link;
     std::vector<WorldContact>* out;
     bool found;
-    const ::fcl::CollisionObjectd* robot_object = nullptr;  // the object queried against the tree
+    const fcl::CollisionObjectd* robot_object = nullptr;  // the object queried against the tree
     const WorldEntry* held = nullptr;                       // when that object is a held one
   };
 
-  static bool world_callback(::fcl::CollisionObjectd* o1, ::fcl::CollisionObjectd* o2, void* cdata) {
+  static bool world_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
     auto& query = *static_cast<WorldQuery*>(cdata);
-    ::fcl::CollisionObjectd* world_object = o1 == query.robot_object ? o2 : o1;
+    fcl::CollisionObjectd* world_object = o1 == query.robot_object ? o2 : o1;
     const auto* entry = static_cast<const WorldEntry*>(world_object->getUserData());
     if (!query.held && entry->ignored[static_cast<std::size_t>(query.link)]) return false;
     auto& result = query.self->result_;
     result.clear();
-    if (::fcl::collide(o1, o2, query.self->request_, result) == 0) return false;
+    if (fcl::collide(o1, o2, query.self->request_, result) == 0) return false;
     if (query.out) record(*query.out, {query.link, entry->name, query.held ? query.held->name : std::string()});
     query.found = true;
     return query.out == nullptr;  // stop the traversal when nobody wants the full list
@@ -435,9 +435,9 @@ private:
     if (!seen) out.push_back(std::move(contact));
   }
 
-  bool touch(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
+  bool touch(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
     result_.clear();
-    return ::fcl::collide(&a, &b, request_, result_) != 0;
+    return fcl::collide(&a, &b, request_, result_) != 0;
   }
 
   // The link a hand chain's joints hang from (its palm), or -1 for a chain without joints.
@@ -447,11 +447,11 @@ private:
     return model_->description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joints.front())])].parent_link;
   }
 
-  double pair_distance(const ::fcl::CollisionObjectd& a, const ::fcl::CollisionObjectd& b) const {
+  double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
     if (touch(a, b)) return 0.0;
-    ::fcl::DistanceRequestd request;
-    ::fcl::DistanceResultd result;
-    return std::max(0.0, ::fcl::distance(&a, &b, request, result));
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    return std::max(0.0, fcl::distance(&a, &b, request, result));
   }
 
   const WorldEntry& world_entry(std::string_view object) const {
@@ -478,9 +478,9 @@ private:
   std::vector<RobotEntry> robot_;
   std::vector<std::pair<int, int>> pairs_;  // object pairs a self check visits
   std::vector<WorldEntry> world_;
-  std::unique_ptr<::fcl::DynamicAABBTreeCollisionManagerd> manager_;
-  ::fcl::CollisionRequestd request_;
-  mutable ::fcl::CollisionResultd result_;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager_;
+  fcl::CollisionRequestd request_;
+  mutable fcl::CollisionResultd result_;
 };
 
 /// Samples `samples` random configurations (seeded, reproducible on every platform) and returns
@@ -532,4 +532,4 @@ AllowedCollisions compute_allowed_pairs(const RobotModel<R>& model, int samples 
   return allowed;
 }
 
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

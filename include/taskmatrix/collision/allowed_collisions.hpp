@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-namespace taskmatrix::fcl {
+namespace taskmatrix::collision {
 
 /// Why a link pair is excluded from self-collision checks.
 enum class AllowedReason : std::uint8_t {
@@ -194,4 +194,4 @@ inline AllowedCollisions adjacent_link_pairs(const RobotDescription& description
   return allowed;
 }
 
-}  // namespace taskmatrix::fcl
+}  // namespace taskmatrix::collision

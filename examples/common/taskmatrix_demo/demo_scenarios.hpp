@@ -14,19 +14,19 @@
 // The world is checked with FCL at every control period: no link may touch an obstacle, and the
 // robot may not touch itself.
 
-#include "demo_world.hpp"
+#include <taskmatrix_demo/demo_world.hpp>
 
 #include <taskmatrix/exec/execution_manager.hpp>
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
-#include <taskmatrix/fcl/grasp.hpp>
-#include <taskmatrix/fcl/grasp_skill.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/collision/grasp.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
-#include <taskmatrix/ompl/planning_skill.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/sim/recording.hpp>

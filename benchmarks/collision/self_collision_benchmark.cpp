@@ -3,8 +3,8 @@
 // two ways an FCL user would: every allowed object pair through fcl::collide, and a dynamic AABB
 // tree broadphase with the exclusions in its callback. Same binary, same flags. Before timing, all
 // three must agree on every configuration, or the benchmark reports an error.
-#include <taskmatrix/fcl/collision_model.hpp>
-#include <taskmatrix/fcl/exclusions_file.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 
 #include <humanoid26/humanoid26.hpp>
@@ -19,7 +19,6 @@
 
 using namespace taskmatrix;
 using robots::Humanoid26;
-namespace tmfcl = taskmatrix::fcl;
 
 namespace {
 
@@ -27,21 +26,21 @@ const RobotModel<Humanoid26>& model() {
   static const auto m = io::load_robot_model<Humanoid26>();
   return m;
 }
-const tmfcl::AllowedCollisions& exclusions() {
-  static const auto allowed = tmfcl::read_collision_exclusions(model());
+const collision::AllowedCollisions& exclusions() {
+  static const auto allowed = collision::read_collision_exclusions(model());
   return allowed;
 }
 
 /// Link poses of seeded random configurations; `free_only` keeps those without self-collision.
 std::vector<KinematicsData<Humanoid26>> poses(bool free_only) {
   const auto& m = model();
-  tmfcl::CollisionModel<Humanoid26> check(m, exclusions());
+  collision::CollisionModel<Humanoid26> check(m, exclusions());
   std::mt19937_64 rng(42);
   std::vector<KinematicsData<Humanoid26>> out;
   while (out.size() < 256) {
     JointVector<Humanoid26> q = m.constant(0);
     for (int i = 0; i < m.dof(); ++i)
-      q(i) = m.lower(i) + tmfcl::detail::unit_interval(rng) * (m.upper(i) - m.lower(i));
+      q(i) = m.lower(i) + collision::detail::unit_interval(rng) * (m.upper(i) - m.lower(i));
     KinematicsData<Humanoid26> data(m);
     forward_kinematics(m, data, q, BasePose{});
     check.update(data);
@@ -55,9 +54,9 @@ std::vector<KinematicsData<Humanoid26>> poses(bool free_only) {
 struct RawFcl {
   std::vector<int> link;
   std::vector<Eigen::Isometry3d> origin;
-  std::vector<std::unique_ptr<::fcl::CollisionObjectd>> objects;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   std::vector<std::pair<int, int>> pairs;
-  ::fcl::DynamicAABBTreeCollisionManagerd manager;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
 
   RawFcl() {
     const auto& links = model().description.links;
@@ -65,7 +64,7 @@ struct RawFcl {
       for (const auto& g : links[l].collision) {
         link.push_back(static_cast<int>(l));
         origin.push_back(g.origin);
-        objects.push_back(std::make_unique<::fcl::CollisionObjectd>(tmfcl::detail::make_geometry(g.shape, links[l].name)));
+        objects.push_back(std::make_unique<fcl::CollisionObjectd>(collision::detail::make_geometry(g.shape, links[l].name)));
       }
     for (std::size_t i = 0; i < objects.size(); ++i) {
       objects[i]->setUserData(&link[i]);
@@ -82,10 +81,10 @@ struct RawFcl {
     }
   }
   bool pairwise() const {
-    ::fcl::CollisionRequestd request;
+    fcl::CollisionRequestd request;
     for (const auto& [i, j] : pairs) {
-      ::fcl::CollisionResultd result;
-      if (::fcl::collide(objects[static_cast<std::size_t>(i)].get(), objects[static_cast<std::size_t>(j)].get(), request, result))
+      fcl::CollisionResultd result;
+      if (fcl::collide(objects[static_cast<std::size_t>(i)].get(), objects[static_cast<std::size_t>(j)].get(), request, result))
         return true;
     }
     return false;
@@ -93,13 +92,13 @@ struct RawFcl {
   struct Query {
     bool hit = false;
   };
-  static bool callback(::fcl::CollisionObjectd* a, ::fcl::CollisionObjectd* b, void* data) {
+  static bool callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
     auto& query = *static_cast<Query*>(data);
     const int la = *static_cast<int*>(a->getUserData()), lb = *static_cast<int*>(b->getUserData());
     if (la == lb || exclusions().allowed(la, lb)) return false;
-    ::fcl::CollisionRequestd request;
-    ::fcl::CollisionResultd result;
-    if (::fcl::collide(a, b, request, result)) query.hit = true;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    if (fcl::collide(a, b, request, result)) query.hit = true;
     return query.hit;
   }
   bool broadphase() {
@@ -111,7 +110,7 @@ struct RawFcl {
 };
 
 bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
-  tmfcl::CollisionModel<Humanoid26> ours(model(), exclusions());
+  collision::CollisionModel<Humanoid26> ours(model(), exclusions());
   RawFcl raw;
   for (const auto& data : set) {
     ours.update(data);
@@ -125,7 +124,7 @@ bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
 void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
   const auto set = poses(state.range(0) != 0);
   if (!agree(set)) return state.SkipWithError("TaskMatrix and raw FCL disagree");
-  tmfcl::CollisionModel<Humanoid26> ours(model(), exclusions());
+  collision::CollisionModel<Humanoid26> ours(model(), exclusions());
   std::size_t i = 0;
   for (auto _ : state) {
     ours.update(set[i++ & 255]);
