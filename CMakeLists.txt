@@ -9,6 +9,7 @@ endif()
 option(TASKMATRIX_BUILD_TESTS "Build the tests" ${_tm_top_level})
 option(TASKMATRIX_BUILD_EXAMPLES "Build the examples" ${_tm_top_level})
 option(TASKMATRIX_BUILD_BENCHMARKS "Build the benchmarks" OFF)
+option(TASKMATRIX_BUILD_COMPILE_BENCHMARKS "Configure the compile-time benchmark (scripts/compile_time.py)" OFF)
 option(TASKMATRIX_BUILD_TOOLS "Build the taskmatrix program and the robot-file generators" ${_tm_top_level})
 option(TASKMATRIX_WERROR "Treat warnings as errors in the project's own targets" OFF)
 
@@ -29,6 +30,7 @@ taskmatrix_find_dependencies(QUIET)
 
 set(TASKMATRIX_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/TaskMatrix)
 set(TASKMATRIX_INSTALL_ROBOTSDIR ${CMAKE_INSTALL_DATADIR}/taskmatrix/robots)
+set(TASKMATRIX_INSTALL_VIZDIR ${CMAKE_INSTALL_INCLUDEDIR}/taskmatrix/viz)  # the replay page's script, with the headers
 
 # --- The exported INTERFACE targets. No warning flags here: they are the user's to choose. ---
 add_library(taskmatrix INTERFACE)
@@ -77,6 +79,17 @@ if(muparser_FOUND)
   set_target_properties(taskmatrix_exec PROPERTIES EXPORT_NAME exec)
   target_link_libraries(taskmatrix_exec INTERFACE taskmatrix muparser::muparser)
   list(APPEND _tm_targets taskmatrix_exec)
+
+  # The pictures (viz/): timeline, replay page, trajectory plots, Graphviz drawings. The replay
+  # page's script is a file beside its header, found through TASKMATRIX_VIZ_DIR (overridable at
+  # run time by the environment variable of that name); installed, TaskMatrixConfig.cmake sets it.
+  add_library(taskmatrix_viz INTERFACE)
+  add_library(TaskMatrix::viz ALIAS taskmatrix_viz)
+  set_target_properties(taskmatrix_viz PROPERTIES EXPORT_NAME viz)
+  target_compile_definitions(taskmatrix_viz INTERFACE
+    $<BUILD_INTERFACE:TASKMATRIX_VIZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/include/taskmatrix/viz">)
+  target_link_libraries(taskmatrix_viz INTERFACE taskmatrix_exec)
+  list(APPEND _tm_targets taskmatrix_viz)
 endif()
 
 # The project's robots: traits headers and their description files, found through
@@ -102,7 +115,7 @@ install(EXPORT TaskMatrixTargets NAMESPACE TaskMatrix:: DESTINATION ${TASKMATRIX
 configure_package_config_file(cmake/TaskMatrixConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfig.cmake
   INSTALL_DESTINATION ${TASKMATRIX_INSTALL_CMAKEDIR}
-  PATH_VARS TASKMATRIX_INSTALL_ROBOTSDIR)
+  PATH_VARS TASKMATRIX_INSTALL_ROBOTSDIR TASKMATRIX_INSTALL_VIZDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfigVersion.cmake
   COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfig.cmake
@@ -119,7 +132,7 @@ if(TASKMATRIX_BUILD_TESTS)
   enable_testing()  # before the examples: some of them run as tests
 endif()
 
-# three.js for the replay pages (exec/replay_page.hpp), from the npm registry at build time, into
+# three.js for the replay pages (viz/replay_page.hpp), from the npm registry at build time, into
 # the build tree (never into the sources). Target `threejs`; TASKMATRIX_THREE_MODULE is the file
 # the pages inline. Without npm the demos say why they wrote no replay page.
 if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES)
@@ -158,4 +171,7 @@ if(TASKMATRIX_BUILD_TESTS)
 endif()
 if(TASKMATRIX_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(TASKMATRIX_BUILD_COMPILE_BENCHMARKS)
+  add_subdirectory(benchmarks/compile)
 endif()

@@ -4,6 +4,7 @@ find_package(benchmark REQUIRED)
 function(taskmatrix_benchmark name)
   cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_link_libraries(${name} PRIVATE benchmark::benchmark taskmatrix_warnings TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
   # A short run under ctest keeps every benchmark building and running; the figures come from
   # running the binaries themselves (see docs/benchmarks.md).

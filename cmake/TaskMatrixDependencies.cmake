@@ -2,7 +2,7 @@
 # Used by the build and, installed, by TaskMatrixConfig.cmake, so both see the same names.
 #
 # taskmatrix_find_dependencies(<REQUIRED|QUIET> [component...])
-#   components: simbody collision planning io exec (the core needs only Eigen, always required).
+#   components: simbody collision planning io exec viz (the core needs only Eigen, always required).
 
 include(CMakeFindDependencyMacro OPTIONAL)
 
@@ -19,7 +19,7 @@ endmacro()
 macro(taskmatrix_find_dependencies mode)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   set(_tm_components ${ARGN})
-  foreach(_tm_component simbody collision planning io exec)
+  foreach(_tm_component simbody collision planning io exec viz)
     if(_tm_component IN_LIST _tm_components)
       set(_tm_mode REQUIRED)
     else()
@@ -38,7 +38,7 @@ macro(taskmatrix_find_dependencies mode)
           INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
           INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
       endif()
-    elseif(_tm_component STREQUAL "exec")
+    elseif(_tm_component STREQUAL "exec" OR _tm_component STREQUAL "viz")
       _taskmatrix_find(${_tm_mode} muparser)
     elseif(_tm_component STREQUAL "io")
       _taskmatrix_find(${_tm_mode} pugixml)

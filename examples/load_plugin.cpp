@@ -2,6 +2,7 @@
 // robots: one plugin binary, two robots of different structure.
 //   load_plugin path/to/look_at_plugin.so
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/task/plugin.hpp>
 #include <taskmatrix/task/run_task.hpp>
 

@@ -1,6 +1,7 @@
 // A task written in C++ (see docs/writing-a-task.md): turn the head to look at a person, on any
 // robot that has a head chain. It runs on both project robots through run_task.
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 #include <taskmatrix/task/run_task.hpp>
 

@@ -2,14 +2,18 @@
 """Checks the size rules of docs/architecture.md on the headers under include/: no header over
 700 lines, no function body over 120 lines (80 in io/matrix_*). Prints each offender and exits 1
 if there is one. A function is a brace block opened after a parameter list (lambdas included);
-comments and string literals are skipped."""
+comments and string literals are skipped. Sizes are those of the file as the project's
+.clang-format lays it out (clang-format is run on a copy when it is installed), so a file that
+passes here still passes once formatted."""
 import pathlib
 import re
+import shutil
+import subprocess
 import sys
 
 HEADER_LIMIT = 700
 FUNCTION_LIMIT = 120
-STRICT = {"io/matrix": 80}  # prefix under include/taskmatrix/ -> limit
+STRICT = {"io/matrix": 80, "io/detail/matrix": 80}  # prefix under include/taskmatrix/ -> limit
 CONTROL = re.compile(r"\b(if|for|while|switch|catch|do|else)\s*(\(.*\))?\s*$", re.S)
 FUNCTION_HEAD = re.compile(
     r"\)\s*((const|noexcept|override|final|mutable|volatile|&|&&)\s*(\([^()]*\))?\s*)*"
@@ -76,12 +80,23 @@ def functions(text):
             last_stop = i + 1
 
 
+def formatted(path):
+    """The file's text as clang-format would write it (as it is, without clang-format)."""
+    raw = path.read_text(encoding="utf-8")
+    tool = shutil.which("clang-format")
+    if not tool:
+        return raw
+    done = subprocess.run([tool, "--style=file", f"--assume-filename={path}"], input=raw, capture_output=True,
+                          text=True, check=False, cwd=path.parent)
+    return done.stdout if done.returncode == 0 else raw
+
+
 def main():
     root = pathlib.Path(__file__).resolve().parent.parent / "include" / "taskmatrix"
     bad = 0
     for path in sorted(root.rglob("*.hpp")):
         rel = path.relative_to(root).as_posix()
-        raw = path.read_text(encoding="utf-8")
+        raw = formatted(path)
         lines = raw.count("\n")
         if lines > HEADER_LIMIT:
             print(f"include/taskmatrix/{rel}: {lines} lines (at most {HEADER_LIMIT}): split it by idea")

@@ -32,9 +32,14 @@ Conventions
     (outward for a right limb).
 
 Standard library only.  Regenerate with:  python3 scripts/gen_robots.py
+Check that the committed files are what this script writes (CI, scripts/check.sh):
+python3 scripts/gen_robots.py --check  (writes into a temporary folder, compares, exits 1 on a
+difference).  The traits headers (robots/*/*.hpp), the motions and the collision exclusions
+(tools/generate_collision_exclusions) are not written by this script.
 """
 
 import math
+import sys
 import os
 import random
 import xml.etree.ElementTree as ET
@@ -921,12 +926,40 @@ def make_specs():
 
 
 def main():
+    import argparse
+    import filecmp
+    import tempfile
+    parser = argparse.ArgumentParser(description='Writes (or checks) the project robots\' generated files.')
+    parser.add_argument('--check', action='store_true',
+                        help='write into a temporary folder and fail if any committed file differs')
+    args = parser.parse_args()
     specs = make_specs()
-    write_all(specs, ROBOTS_DIR)
-    report, _results = validate_all(specs, ROBOTS_DIR)
-    for line in report:
-        print(line)
-    print('semantic posture checks OK')
+    if not args.check:
+        write_all(specs, ROBOTS_DIR)
+        report, _results = validate_all(specs, ROBOTS_DIR)
+        for line in report:
+            print(line)
+        print('semantic posture checks OK')
+        return 0
+    with tempfile.TemporaryDirectory() as scratch:
+        write_all(specs, scratch)
+        validate_all(specs, scratch)
+        differ = []
+        count = 0
+        for folder, _dirs, files in os.walk(scratch):
+            for name in sorted(files):
+                fresh = os.path.join(folder, name)
+                rel = os.path.relpath(fresh, scratch)
+                committed = os.path.join(ROBOTS_DIR, rel)
+                count += 1
+                if not os.path.isfile(committed) or not filecmp.cmp(fresh, committed, shallow=False):
+                    differ.append('robots/' + rel)
+        if differ:
+            print('gen_robots: %d of %d generated files differ from the committed ones: %s' % (len(differ), count, ', '.join(differ)))
+            print('gen_robots: run `python3 scripts/gen_robots.py` and commit the result, or change the script instead of the files')
+            return 1
+        print('gen_robots: the %d committed generated files match the script' % count)
+        return 0
 
 
 def write_all(specs, robots_dir):
@@ -1011,4 +1044,4 @@ def semantic_checks(results):
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

@@ -4,7 +4,8 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake make ccache pkg-config
+  g++ cmake make ccache pkg-config ninja-build
+  clang-format python3                # scripts/check.sh: the format and the generated robot files
   libeigen3-dev                       # core
   libsimbody-dev                      # dynamics adapter
   libfcl-dev                          # collision adapter

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds everything with warnings as errors, and runs the whole test
-# suite through ctest (see README.md). CI runs exactly this.
+# The README's test command: installs what is missing, builds the library's tests, examples,
+# tools and benchmarks with warnings as errors, and runs the whole ctest suite (unit tests, the
+# demos, the taskmatrix program's sessions, the must-not-compile checks, the package consumers,
+# the benchmarks' short runs and the replay pages in headless Chromium). About 15 minutes on a
+# fresh 2-core machine. The longer checks (sanitizers, fuzzing) are scripts/long-checks.sh;
+# .ci/run runs scripts/check.sh, this, then that (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -12,43 +16,4 @@ cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
 echo "test.sh: build took $((built - start)) s"
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure
-echo "test.sh: tests took $(( $(date +%s) - built )) s"
-
-# The concurrency tests again under ThreadSanitizer: a thread edits the task matrix while the
-# execution manager runs; the manager's stress test, with requests posted from another thread. Any
-# data race fails the run.
-tsan=${TSAN_BUILD_DIR:-build-tsan}
-phase=$(date +%s)
-cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=OFF \
-  -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=ON \
-  -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread"
-cmake --build "$tsan" --target test_online_additions test_exec -j "$(nproc)"
-for t in test_online_additions test_exec; do
-  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/$t
-done
-echo "test.sh: ThreadSanitizer job passed in $(( $(date +%s) - phase )) s"
-
-# The whole suite again, examples and demos included, under AddressSanitizer (with LeakSanitizer)
-# and UndefinedBehaviorSanitizer: any report fails its test (-fno-sanitize-recover). -O1 keeps the
-# build within CI's time; asserts stay on. No leak is suppressed.
-asan=${ASAN_BUILD_DIR:-build-asan}
-phase=$(date +%s)
-sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=OFF \
-  -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined"
-cmake --build "$asan" -j "$(nproc)"
-echo "test.sh: AddressSanitizer+UBSan build took $(( $(date +%s) - phase )) s"
-ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0" \
-UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-  ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure
-echo "test.sh: AddressSanitizer+UBSan job passed in $(( $(date +%s) - phase )) s"
-
-# The fuzz targets (tests/fuzz/, docs/fuzzing.md): every corpus file once, then each target for a
-# short bounded time (FUZZ_SECONDS, default 15 s each).
-phase=$(date +%s)
-bash scripts/fuzz.sh --regress
-bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
-echo "test.sh: fuzzing passed in $(( $(date +%s) - phase )) s"
-echo "test.sh: all done in $(( $(date +%s) - start )) s"
+echo "test.sh: tests took $(( $(date +%s) - built )) s; all done in $(( $(date +%s) - start )) s (install not counted)"

@@ -58,6 +58,7 @@ taskmatrix_test(test_retiming motion/retiming_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_kinematics skill/kinematics_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_dynamic_sim sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::collision)
+taskmatrix_test(test_base_placement skill/base_placement_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
 taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
 taskmatrix_test(test_grasp collision/grasp_test.cpp LINK TaskMatrix::collision)
 taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
@@ -79,12 +80,12 @@ target_compile_definitions(test_plugin PRIVATE
   TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
   TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
 taskmatrix_test(test_exec exec/execution_manager_test.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_mdm mdm/macro_task_test.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_mdm mdm/macro_task_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_timeline exec/timeline_test.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_replay_page exec/replay_page_test.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_timeline viz/timeline_test.cpp LINK TaskMatrix::viz)
+taskmatrix_test(test_replay_page viz/replay_page_test.cpp LINK TaskMatrix::viz)
 # The demos' replay pages in headless Chromium: ready, not blank, and the robot moves
-# (exec/replay_render.cmake, exec/check_replay_png.py). Skipped, saying why, without Chromium.
+# (viz/replay_render.cmake, viz/check_replay_png.py). Skipped, saying why, without Chromium.
 if(TASKMATRIX_BUILD_EXAMPLES)
   find_program(TASKMATRIX_CHROMIUM NAMES chromium chromium-browser)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -92,7 +93,7 @@ if(TASKMATRIX_BUILD_EXAMPLES)
     add_test(NAME replay_page_renders_${_tm_page}
              COMMAND ${CMAKE_COMMAND} -DCHROMIUM=${TASKMATRIX_CHROMIUM} -DPYTHON=${Python3_EXECUTABLE}
                      -DPAGE=${PROJECT_BINARY_DIR}/examples/${_tm_page}-replay.html -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay-${_tm_page}
-                     -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/exec/check_replay_png.py -P ${CMAKE_CURRENT_SOURCE_DIR}/exec/replay_render.cmake)
+                     -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/viz/check_replay_png.py -P ${CMAKE_CURRENT_SOURCE_DIR}/viz/replay_render.cmake)
     set_tests_properties(replay_page_renders_${_tm_page} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED replay_${_tm_page})
   endforeach()
 endif()
@@ -120,4 +121,4 @@ target_compile_definitions(test_robot_independence PRIVATE
   TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME robot_independence COMMAND test_robot_independence)
 set_tests_properties(robot_independence PROPERTIES SKIP_RETURN_CODE 77)
-taskmatrix_test(test_trajectory_plot motion/trajectory_plot_test.cpp)
+taskmatrix_test(test_trajectory_plot viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)

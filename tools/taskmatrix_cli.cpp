@@ -10,16 +10,16 @@
 #include <taskmatrix_demo/demo_world.hpp>
 
 #include <taskmatrix/exec/execution_manager.hpp>
-#include <taskmatrix/exec/timeline_svg.hpp>
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
-#include <taskmatrix/mdm/graphviz.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
+#include <taskmatrix/viz/graphviz.hpp>
+#include <taskmatrix/viz/timeline_svg.hpp>
 
 #include <dualarm/dualarm.hpp>
 #include <humanoid26/humanoid26.hpp>

@@ -3,6 +3,8 @@
 // two ways an FCL user would: every allowed object pair through fcl::collide, and a dynamic AABB
 // tree broadphase with the exclusions in its callback. Same binary, same flags. Before timing, all
 // three must agree on every configuration, or the benchmark reports an error.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -22,10 +24,7 @@ using robots::Humanoid26;
 
 namespace {
 
-const RobotModel<Humanoid26>& model() {
-  static const auto m = io::load_robot_model<Humanoid26>();
-  return m;
-}
+const RobotModel<Humanoid26>& model() { return bench::model<Humanoid26>(); }
 const collision::AllowedCollisions& exclusions() {
   static const auto allowed = collision::read_collision_exclusions(model());
   return allowed;
@@ -123,7 +122,7 @@ bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
 
 void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
   const auto set = poses(state.range(0) != 0);
-  if (!agree(set)) return state.SkipWithError("TaskMatrix and raw FCL disagree");
+  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
   collision::CollisionModel<Humanoid26> ours(model(), exclusions());
   std::size_t i = 0;
   for (auto _ : state) {
@@ -163,4 +162,4 @@ BENCHMARK(BM_RawFcl_DynamicAABBTree)->Arg(0)->Arg(1)->ArgName("free_only");
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

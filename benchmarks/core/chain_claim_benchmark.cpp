@@ -1,6 +1,8 @@
 // Claiming chains for a task, as the scheduler will every tick: TaskMatrix's bitset resolution
 // against the string-keyed claiming of resource managers such as ros2_control's (a set of
 // interface names checked one by one against the names in use). Same binary, same flags.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/io/robot_loader.hpp>
 
 #include <humanoid26/humanoid26.hpp>
@@ -16,10 +18,7 @@ using robots::Humanoid26;
 
 namespace {
 
-const RobotModel<Humanoid26>& model() {
-  static const auto m = io::load_robot_model<Humanoid26>();
-  return m;
-}
+const RobotModel<Humanoid26>& model() { return bench::model<Humanoid26>(); }
 
 // The peer: every joint of every candidate chain is a string claimed in a std::set, all or nothing,
 // with the abstract "singlearm" tried as rightarm then leftarm.
@@ -85,4 +84,4 @@ BENCHMARK(BM_StringSet_ClaimSingleArmBase)->Arg(0)->Arg(1)->ArgName("right_arm_b
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

@@ -27,6 +27,8 @@
 // not count) divided by 1 ms (the console prints it with SI prefixes:
 // 250u is 0.025 %; --benchmark_format=json gives the plain number). There is no peer in this
 // binary: the figure of merit is the share of the period.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
@@ -48,10 +50,7 @@ using R = Humanoid26;
 
 namespace {
 
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 constexpr double period = 0.001;
 
@@ -132,7 +131,7 @@ void BM_ManagerTick(benchmark::State& state) {
   Fixture f(static_cast<std::size_t>(state.range(2)));
   if (with_macro) {
     if (!f.manager.request(four_state_machine())) {
-      state.SkipWithError("the macro task was refused");
+      bench::fail(state, "the macro task was refused");
       return;
     }
     f.manager.service();  // starts its four states
@@ -147,7 +146,7 @@ void BM_ManagerTick(benchmark::State& state) {
     const std::string chain = next_chain < chains.size() ? chains[next_chain++] : std::string();
     const auto admission = f.manager.request(forever("task-" + std::to_string(f.manager.running()), chain));
     if (!admission) {
-      state.SkipWithError(("a task was refused: " + admission.reason).c_str());
+      bench::fail(state, ("a task was refused: " + admission.reason).c_str());
       return;
     }
   }
@@ -162,7 +161,7 @@ void BM_ManagerTick(benchmark::State& state) {
   }
   const double elapsed = thread_cpu_seconds() - begin;
   if (f.manager.running() != runs) {
-    state.SkipWithError("a task ended during the benchmark");
+    bench::fail(state, "a task ended during the benchmark");
     return;
   }
   state.counters["runs"] = static_cast<double>(runs);
@@ -183,4 +182,4 @@ BENCHMARK(BM_ManagerTick)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

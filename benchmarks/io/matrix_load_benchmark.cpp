@@ -17,8 +17,10 @@
 // motions are read from disk on every load (a load reads the files it names once).
 //
 // reach.so, grasp.so and postural tasks refuse to load without skills, so the context has real
-// ones (ompl::PlanningSkill, fcl::GraspSkill), made once outside the timed loop; nothing is
+// ones (planning::PlanningSkill, collision::GraspSkill), made once outside the timed loop; nothing is
 // planned while loading.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -40,10 +42,7 @@ using R = robots::Humanoid26;
 
 namespace {
 
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 // The context every load uses: the robot's folders, real skills, the built-in libraries.
 const io::MatrixContext<R>& context() {
@@ -99,7 +98,7 @@ void BM_TaskMatrix_LoadMatrix(benchmark::State& state, const std::string& which)
       benchmark::DoNotOptimize(snapshot.get());
     }
   } catch (const std::exception& error) {
-    state.SkipWithError(error.what());
+    bench::fail(state, error.what());
     return;
   }
   state.counters["tasks"] = static_cast<double>(tasks);
@@ -115,7 +114,7 @@ void BM_RawPugixml_Parse(benchmark::State& state, const std::string& which) {
     // The options ours parses with (XmlDocument): pugixml's defaults and single whitespace PCDATA kept.
     const pugi::xml_parse_result result = document.load_string(text.c_str(), pugi::parse_default | pugi::parse_ws_pcdata_single);
     if (!result) {
-      state.SkipWithError(result.description());
+      bench::fail(state, result.description());
       return;
     }
     elements = static_cast<std::size_t>(std::distance(document.first_child().begin(), document.first_child().end()));
@@ -134,4 +133,4 @@ BENCHMARK_CAPTURE(BM_RawPugixml_Parse, figure2, std::string("paper-figure2.matri
 BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

@@ -25,6 +25,8 @@
 //   (the wake-up latency of sleep_until, then service + tick + step: what a 1 kHz loop sees);
 // - missed_deadlines: periods whose work ended after the period's end (worst_period_us > 1000);
 // - ticks: the periods in the window; worst_addition_us: the longest addition (additions only).
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -49,10 +51,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 constexpr double period = 0.001;
 constexpr auto period_duration = std::chrono::microseconds(1000);
@@ -220,11 +219,11 @@ void BM_OnlineAddition_Xml(benchmark::State& state) {
       matrix.edit([&](MatrixEdit<R>& e) { e.remove(Reference::Kind::task, name); });  // untimed: the next addition's name is new again
     }
   } catch (const std::exception& error) {
-    state.SkipWithError(error.what());
+    bench::fail(state, error.what());
     return;
   }
   loop.report(state);
-  if (!loop.ok()) return state.SkipWithError("a control-loop task was refused or ended");
+  if (!loop.ok()) return bench::fail(state, "a control-loop task was refused or ended");
   state.counters["worst_addition_us"] = worst * 1e6;
   state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
 }
@@ -247,7 +246,7 @@ void BM_OnlineAddition_Cpp(benchmark::State& state) {
     worst = std::max(worst, took);
   }
   loop.report(state);
-  if (!loop.ok()) return state.SkipWithError("a control-loop task was refused or ended");
+  if (!loop.ok()) return bench::fail(state, "a control-loop task was refused or ended");
   state.counters["worst_addition_us"] = worst * 1e6;
   state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
 }
@@ -265,10 +264,10 @@ void BM_TickLoop_NoAddition(benchmark::State& state) {
     state.SetIterationTime(std::chrono::duration<double>(Clock::now() - start).count());
   }
   loop.report(state);
-  if (!loop.ok()) state.SkipWithError("a control-loop task was refused or ended");
+  if (!loop.ok()) bench::fail(state, "a control-loop task was refused or ended");
 }
 BENCHMARK(BM_TickLoop_NoAddition)->Arg(100)->Arg(10000)->ArgName("tasks")->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

@@ -2,6 +2,8 @@
 // of every task (select_by_scan()), same queries, same answers, one binary.
 //
 //   build/benchmarks/bench_matrix_query
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
 
@@ -19,10 +21,7 @@ using R = robots::Humanoid26;
 
 namespace {
 
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 // A task that is only ever queried.
 class Listed final : public Task<R> {
@@ -111,4 +110,4 @@ BENCHMARK(BM_MatrixEdit)->Arg(1000)->Arg(10000)->Arg(100000)->ArgName("tasks")->
 BENCHMARK_TEMPLATE(BM_Query, true)->Name("BM_MatrixSelect_Indexed")->Apply(Sizes);
 BENCHMARK_TEMPLATE(BM_Query, false)->Name("BM_MatrixSelect_Scan")->Apply(Sizes);
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

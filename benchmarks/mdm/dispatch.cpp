@@ -44,6 +44,8 @@
 // Compile cost: this file takes about a minute and 2.7 GB with GCC 12 -O3, most of it the large
 // Boost.MSM machine (one mpl::vector of 192 rows, built by push_back so that
 // BOOST_MPL_LIMIT_VECTOR_SIZE does not apply; 64 template states).
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 
@@ -78,10 +80,7 @@ using R = Humanoid26;
 
 namespace {
 
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 // ---------------------------------------------------------------------------------------------
 // What every implementation shares: the message kinds sent, the world the guards read.
@@ -235,7 +234,7 @@ private:
 
 bool ours_ok(benchmark::State& state, const OursHarness& h, int expected) {
   if (h.run().outcome() != MacroOutcome::running || h.run().dropped_actions() != 0 || h.current() != expected) {
-    state.SkipWithError("the machine did not follow the expected path");
+    bench::fail(state, "the machine did not follow the expected path");
     return false;
   }
   return true;
@@ -362,7 +361,7 @@ void BM_Small_BoostMSM(benchmark::State& state) {
     for (auto _ : state)
       for (std::size_t k = 0; k < small_cycle.size(); ++k) send(m, kinds[k]);
     using M = std::decay_t<decltype(m)>;
-    if (m.unexpected != 0 || m.current_state()[0] != id_of<M, Reach>()) state.SkipWithError("the machine did not follow the expected path");
+    if (m.unexpected != 0 || m.current_state()[0] != id_of<M, Reach>()) bench::fail(state, "the machine did not follow the expected path");
     else report(state, small_cycle.size());
   };
   if (guarded) {
@@ -382,7 +381,7 @@ void BM_Large_BoostMSM(benchmark::State& state) {
     for (std::size_t k = 0; k < large_cycle.size(); ++k) send(m, kinds[k]);
   static const auto ids = large_ids(std::make_integer_sequence<int, large_states>{});
   const auto expected = static_cast<std::size_t>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (m.unexpected != 0 || m.current_state()[0] != ids[expected]) state.SkipWithError("the machine did not follow the expected path");
+  if (m.unexpected != 0 || m.current_state()[0] != ids[expected]) bench::fail(state, "the machine did not follow the expected path");
   else report(state, large_cycle.size());
 }
 }  // namespace msm_peer
@@ -488,7 +487,7 @@ void small_run(benchmark::State& state) {
   const Kind* kinds = runtime_kinds(small_cycle);
   for (auto _ : state)
     for (std::size_t k = 0; k < small_cycle.size(); ++k) events.send(m, kinds[k]);
-  if (!m.template state_cast<const Reach<G>*>()) state.SkipWithError("the machine did not follow the expected path");
+  if (!m.template state_cast<const Reach<G>*>()) bench::fail(state, "the machine did not follow the expected path");
   else report(state, small_cycle.size());
 }
 void BM_Small_BoostStatechart(benchmark::State& state) {
@@ -504,7 +503,7 @@ void BM_Large_BoostStatechart(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < large_cycle.size(); ++k) events.send(m, kinds[k]);
   const int expected = static_cast<int>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (large_state(m) != expected) state.SkipWithError("the machine did not follow the expected path");
+  if (large_state(m) != expected) bench::fail(state, "the machine did not follow the expected path");
   else report(state, large_cycle.size());
 }
 }  // namespace sc_peer
@@ -544,7 +543,7 @@ void small_run(benchmark::State& state) {
   const Kind* kinds = runtime_kinds(small_cycle);
   for (auto _ : state)
     for (std::size_t k = 0; k < small_cycle.size(); ++k) s = next<G>(s, kinds[k], g);
-  if (s != St::reach) state.SkipWithError("the machine did not follow the expected path");
+  if (s != St::reach) bench::fail(state, "the machine did not follow the expected path");
   else report(state, small_cycle.size());
 }
 void BM_Small_Switch(benchmark::State& state) {
@@ -572,7 +571,7 @@ void BM_Large_Switch(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < large_cycle.size(); ++k) s = next_large(s, kinds[k]);
   const int expected = static_cast<int>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (s != expected) state.SkipWithError("the machine did not follow the expected path");
+  if (s != expected) bench::fail(state, "the machine did not follow the expected path");
   else report(state, large_cycle.size());
 }
 }  // namespace switch_peer
@@ -588,4 +587,4 @@ BENCHMARK(switch_peer::BM_Large_Switch);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

@@ -3,6 +3,8 @@
 // TaskMatrix collision model on the full joint vector), the same resolution, the same budget and
 // the same simplification. Each benchmark runs a fixed 100 plans, seeds 1..100; success_rate is the
 // fraction solved, the time is per plan. Same binary, same flags.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/posture_file.hpp>
@@ -31,10 +33,7 @@ constexpr double budget = 1.0;
 constexpr double resolution = 0.01;
 constexpr int plans = 100;
 
-const RobotModel<Humanoid26>& model() {
-  static const auto m = io::load_robot_model<Humanoid26>();
-  return m;
-}
+const RobotModel<Humanoid26>& model() { return bench::model<Humanoid26>(); }
 
 struct Problem {
   JointVector<Humanoid26> start, goal;
@@ -145,4 +144,4 @@ BENCHMARK(BM_BareOmpl_SimpleSetup)->Iterations(plans)->Unit(benchmark::kMillisec
 
 }  // namespace
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

@@ -4,6 +4,8 @@
 // IK follows the TRAC-IK protocol: random reachable poses of one arm (forward kinematics of random
 // configurations), tolerance 1e-5, 5 ms budget, seed at mid-range. Counters: success rate; the
 // benchmark time is the mean time per solve.
+#include <taskmatrix_bench/common.hpp>
+
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/skill/inverse_kinematics.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
@@ -29,10 +31,7 @@ using namespace taskmatrix;
 namespace {
 
 template <class R>
-const RobotModel<R>& model() {
-  static const auto m = io::load_robot_model<R>();
-  return m;
-}
+const RobotModel<R>& model() { return bench::model<R>(); }
 
 KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
   KDL::Frame f;
@@ -300,4 +299,4 @@ BENCHMARK_TEMPLATE(BM_Ours_IK_Pose, Humanoid26)->Iterations(200)->Unit(benchmark
 BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, false)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_NR_JL_IK_Pose<Humanoid26>");
 BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, true)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_LMA_IK_Pose<Humanoid26>");
 
-BENCHMARK_MAIN();
+TASKMATRIX_BENCHMARK_MAIN()

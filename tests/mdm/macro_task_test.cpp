@@ -1,13 +1,20 @@
 // Macro tasks (Message-Driven Machines) under the execution manager: concurrent states, execute
 // and terminate transitions, muParser guards, parameter wiring, caught and uncaught failures,
 // machines nested in machines, and the builder's errors.
+// The allocation check of C++ guards counts with tests/exec/counting_allocator.cpp, linked in.
+#include "../exec/counting_allocator.hpp"
 #include "../exec/rig.hpp"
 #include "../exec/scripted_task.hpp"
 
 #include <taskmatrix/mdm/macro_task.hpp>
+#include <taskmatrix/runtime_robot.hpp>
 #include <taskmatrix/task/run_task.hpp>
 
 #include <catch2/catch.hpp>
+
+#include <array>
+#include <stdexcept>
+#include <tuple>
 
 using namespace taskmatrix;
 using R = test::Humanoid26;
@@ -280,4 +287,303 @@ TEST_CASE("the builder refuses machines that cannot work, saying what to do", "[
   Rig<R> rig;
   auto machine = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").build();
   CHECK_THAT(run_task(*machine, rig.sim, rig.world, Parameters{}, 1.0).reason, Catch::Contains("runs under an ExecutionManager"));
+}
+
+namespace {
+// Every entry of the log as (event, name, status, time): two runs that did the same are equal.
+std::vector<std::tuple<int, std::string, int, double>> trace_of(const ExecutionLog& log) {
+  std::vector<std::tuple<int, std::string, int, double>> trace;
+  log.for_each([&](const LogEntry& e) { trace.emplace_back(static_cast<int>(e.event), e.name.str(), static_cast<int>(e.status), e.time); });
+  return trace;
+}
+
+// Drives a run by hand, without a manager: every state it starts completes at once, in the order
+// started; terminated states end as force-quit. The states started go to `started` (reserve it:
+// nothing else allocates, so the whole drive can be counted).
+template <class Robot>
+MacroOutcome drive(MacroRun<Robot>& run, std::vector<int>& started, int limit = 32) {
+  const WorldState world;
+  std::array<int, 64> queue{};
+  std::size_t head = 0, tail = 0;
+  MacroView<Robot> view{world, ChainSet{}, 0.0, 0};
+  run.begin(0.0, view);
+  for (int step = 1; step <= limit && run.outcome() == MacroOutcome::running; ++step) {
+    MacroAction action;
+    while (run.next_action(action)) {
+      if (action.execute && !run.active(action.state)) {
+        run.on_started(action.state);
+        queue[tail++ % queue.size()] = action.state;
+        started.push_back(action.state);
+      } else if (!action.execute && run.active(action.state)) {
+        Message quit;
+        quit.kind = MessageKind::force_quit;
+        run.on_ended(action.state, quit, view);
+      }
+    }
+    if (head == tail) break;
+    const int state = queue[head++ % queue.size()];
+    if (!run.active(state)) continue;
+    view.elapsed = 0.1 * step;
+    Message done;
+    done.kind = MessageKind::task_complete;
+    done.time = view.elapsed;
+    run.on_ended(state, done, view);
+  }
+  return run.outcome();
+}
+
+// The loop of "guards read whether a state runs and how often it completed", with a parameter
+// and dashed names, its guards as strings or as C++.
+template <class Robot>
+std::shared_ptr<const MacroTask<Robot>> loop_machine(bool callable) {
+  MacroBuilder<Robot> b("loop");
+  b.parameter("max-runs", ParameterType::integer, ParameterValue(3L))
+      .state("go-again", scripted<Robot>("again", "head")).set("ticks", 2L)
+      .state("last", scripted<Robot>("last", "head")).final()
+      .on_start().execute("go-again")
+      .on("go-again", messages::task_complete).execute("go-again");
+  if (callable) b.when([](const GuardVariables& v) { return v.done("go-again") < v.parameter("max-runs") && !v.active("go-again"); });
+  else b.when("go_again_done < max_runs && not(go_again_active)");
+  b.on("go-again", messages::task_complete).execute("last");
+  if (callable) b.when([](const GuardVariables& v) { return v["go_again_done"] == v.parameter("max_runs"); });
+  else b.when("go_again_done == max_runs");
+  return b.build();
+}
+}  // namespace
+
+TEST_CASE("a C++ guard behaves like the equivalent string guard", "[mdm][guard][callable]") {
+  const auto strings = loop_machine<R>(false);
+  const auto callables = loop_machine<R>(true);
+  CHECK_FALSE(strings->has_callable_guard());
+  CHECK(callables->has_callable_guard());
+  CHECK(callables->transitions()[1].guard_is_callable());
+  CHECK(callables->transitions()[1].guard.empty());
+  CHECK_FALSE(callables->transitions()[0].has_guard());
+  CHECK(callables->variable_names() == strings->variable_names());
+  for (const long runs : {3L, 2L}) {
+    INFO("max-runs " << runs);
+    Rig<R> with_strings, with_callables;
+    const auto a = with_strings.manager.request(strings, params({{"max-runs", runs}}));
+    const auto b = with_callables.manager.request(callables, params({{"max-runs", runs}}));
+    REQUIRE(a);
+    REQUIRE(b);
+    with_strings.run_until([&] { return ended(with_strings.manager.status(a.id)); }, 200);
+    with_callables.run_until([&] { return ended(with_callables.manager.status(b.id)); }, 200);
+    CHECK(with_callables.manager.status(b.id) == TaskStatus::completed);
+    int again = 0;
+    with_callables.manager.log().for_each([&](const LogEntry& e) { again += e.event == LogEvent::ended && e.name == "loop/go-again" ? 1 : 0; });
+    CHECK(again == runs);
+    CHECK(trace_of(with_callables.manager.log()) == trace_of(with_strings.manager.log()));
+  }
+}
+
+TEST_CASE("a C++ guard reads the guard variables by name, as string guards spell them or as declared", "[mdm][guard][callable]") {
+  auto nod = scripted<R>("nod", "head");
+  std::vector<double> seen;
+  auto machine = MacroBuilder<R>("m")
+                     .parameter("top-speed", ParameterType::floating, ParameterValue(0.5))
+                     .parameter("loud", ParameterType::boolean, ParameterValue(true))
+                     .parameter("who", ParameterType::person, ParameterValue(std::string("alice")))
+                     .variable("distance", [](const MacroView<R>& view) { return 2.0 + view.elapsed; })
+                     .state("say \"hi\" 2", nod).final()
+                     .state("2go", nod)
+                     .on_start().execute("say \"hi\" 2")
+                     .when([&](const GuardVariables& v) {
+                       seen = {v.t(), v.holding(), v.failures(), v.parameter("top-speed"), v.parameter("top_speed"), v["loud"],
+                               v.active("say \"hi\" 2"), v.done("say__hi__2"), v.active("2go"), v["_2go_done"], v["distance"]};
+                       return v.find("who") == nullptr && v.find("nothing") == nullptr && v.names() == std::vector<std::string>{"t", "holding", "failures", "top_speed", "loud", "say__hi__2_active", "say__hi__2_done", "_2go_active", "_2go_done", "distance"};
+                     })
+                     .build();
+  const GuardLayout& layout = machine->guard_layout();
+  CHECK(layout.parameters == 2);
+  CHECK(layout.states == 2);
+  CHECK(layout.variables == 1);
+  CHECK(layout.size() == machine->variable_names().size());
+  CHECK(machine->variable_names()[layout.done(1)] == "_2go_done");
+  CHECK(machine->variable_names()[layout.variable(0)] == "distance");
+  MacroRun<R> run(*machine, machine->schema().bind(machine->name(), params({{"top-speed", 1.5}})));
+  const WorldState world;
+  run.begin(0.25, MacroView<R>{world, ChainSet{}, 0.25, 0});
+  CHECK(run.guard_errors() == 0);
+  CHECK(seen == std::vector<double>{0.25, 0, 0, 1.5, 1.5, 1, 0, 0, 0, 0, 2.25});
+  MacroAction action;
+  REQUIRE(run.next_action(action));  // the guard held
+  CHECK(action.state == 0);
+}
+
+TEST_CASE("a throwing C++ guard is contained like a guard that cannot be evaluated", "[mdm][guard][callable][failure]") {
+  // Under the manager: the transition does not fire, the machine goes on, like with a false guard.
+  auto make = [](auto guard) {
+    return MacroBuilder<R>("careful")
+        .state("risky", scripted<R>("risky", "head")).final()
+        .state("safe", scripted<R>("safe", "rightarm")).final()
+        .on_start().execute("risky").when(guard)
+        .on_start().execute("safe")
+        .build();
+  };
+  const std::string never = "0";
+  for (const auto& machine : {make(never), make([](const GuardVariables&) -> bool { throw std::runtime_error("no"); }),
+                              make([](const GuardVariables&) -> bool { throw 7; }),
+                              make([](const GuardVariables& v) { return v["no_such_variable"] > 0; }),
+                              make([](const GuardVariables& v) { return v.done("no-such-state") > 0; })}) {
+    Rig<R> rig;
+    const auto a = rig.manager.request(machine);
+    REQUIRE(a);
+    rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 200);
+    CHECK(rig.manager.status(a.id) == TaskStatus::completed);
+    CHECK(ended_as(rig.manager.log(), "careful/safe") == TaskStatus::completed);
+    CHECK(ended_as(rig.manager.log(), "careful/risky") == TaskStatus::unknown);
+    // By hand: the run counts the throw as a guard error.
+    MacroRun<R> run(*machine, Parameters{});
+    std::vector<int> started;
+    started.reserve(8);
+    CHECK(drive(run, started) == MacroOutcome::completed);
+    CHECK(started == std::vector<int>{1});
+    CHECK(run.guard_errors() == (machine->has_callable_guard() ? 1 : 0));
+  }
+  // A machine whose only start throws is stuck, as with a false string guard.
+  auto stuck = MacroBuilder<R>("stuck")
+                   .state("a", scripted<R>("a", "head")).final()
+                   .on_start().execute("a").when([](const GuardVariables&) -> bool { throw std::logic_error("no"); })
+                   .build();
+  Rig<R> rig;
+  const auto s = rig.manager.request(stuck);
+  REQUIRE(s);
+  rig.run_until([&] { return ended(rig.manager.status(s.id)); }, 50);
+  CHECK(rig.manager.status(s.id) == TaskStatus::failed);
+  CHECK_THAT(rig.manager.reason(s.id), Catch::Contains("stuck"));
+}
+
+TEST_CASE("C++ guards are evaluated without heap allocation", "[mdm][guard][callable][realtime]") {
+  test::reset_allocations();
+  test::count_allocations(true);
+  ::operator delete(::operator new(16));  // the counter counts: the check can fail
+  test::count_allocations(false);
+  REQUIRE(test::allocations() == 1);
+  test::reset_allocations();
+
+  long calls = 0;
+  auto machine = MacroBuilder<R>("busy")
+                     .parameter("rounds", ParameterType::integer, ParameterValue(4L))
+                     .variable("twice", [](const MacroView<R>& view) { return 2.0 * view.elapsed; })
+                     .state("tick-tock", scripted<R>("tick", "head")).set("ticks", 1L)
+                     .state("other", scripted<R>("other", "rightarm")).set("ticks", 1L)
+                     .state("end", scripted<R>("end", "head")).final()
+                     .on_start().execute("tick-tock").when([&calls](const GuardVariables& v) { return ++calls > 0 && v.t() >= 0; })
+                     .on("tick-tock", messages::task_complete).execute("other").when("tick_tock_done < rounds && twice >= 0")
+                     .on("tick-tock", messages::task_complete).execute("tick-tock")
+                     .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.done("tick-tock") < v.parameter("rounds") && v["twice"] >= 0; })
+                     .on("other", messages::task_complete).terminate("other").when([](const GuardVariables& v) { return v.find("nothing") == nullptr; })
+                     .on("tick-tock", messages::task_complete).execute("end")
+                     .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.done("tick_tock") == v["rounds"]; })
+                     .build();
+  SECTION("driven by hand") {
+    MacroRun<R> run(*machine, machine->schema().bind(machine->name(), Parameters{}));
+    std::vector<int> started;
+    started.reserve(64);
+    test::count_allocations(true);
+    const MacroOutcome outcome = drive(run, started);
+    test::count_allocations(false);
+    CHECK(test::allocations() == 0);
+    CHECK(outcome == MacroOutcome::completed);
+    CHECK(run.guard_errors() == 0);
+    CHECK(std::count(started.begin(), started.end(), 0) == 4);
+    CHECK(calls == 1 + 4 + 4);
+  }
+  SECTION("under the manager's tick") {
+    Rig<R> rig;
+    const auto a = rig.manager.request(machine);
+    REQUIRE(a);
+    for (int i = 0; i < 400 && rig.manager.status(a.id) == TaskStatus::running; ++i) {
+      rig.manager.service();
+      test::count_allocations(true);
+      rig.manager.tick(rig.sim.time(), rig.command);
+      test::count_allocations(false);
+      rig.sim.step(rig.command);
+    }
+    CHECK(test::allocations() == 0);
+    CHECK(rig.manager.status(a.id) == TaskStatus::completed);
+    CHECK(calls == 1 + 4 + 4);
+  }
+}
+
+TEST_CASE("C++ guards work on a robot known only at run time", "[mdm][guard][callable]") {
+  const auto strings = loop_machine<RuntimeRobot>(false);
+  const auto callables = loop_machine<RuntimeRobot>(true);
+  for (const long runs : {1L, 3L}) {
+    MacroRun<RuntimeRobot> a(*strings, strings->schema().bind("loop", params({{"max-runs", runs}})));
+    MacroRun<RuntimeRobot> b(*callables, callables->schema().bind("loop", params({{"max-runs", runs}})));
+    std::vector<int> started_a, started_b;
+    CHECK(drive(a, started_a) == MacroOutcome::completed);
+    CHECK(drive(b, started_b) == MacroOutcome::completed);
+    CHECK(started_b == started_a);
+    CHECK(std::count(started_b.begin(), started_b.end(), 0) == runs);
+    CHECK(b.guard_errors() == 0);
+  }
+}
+
+TEST_CASE("the standard messages' constants parse to their kinds, other words to user messages", "[mdm][messages]") {
+  const std::vector<std::pair<std::string_view, MessageKind>> standard = {
+      {messages::task_complete, MessageKind::task_complete},   {messages::planning_started, MessageKind::planning_started},
+      {messages::goal_achieved, MessageKind::goal_achieved},   {messages::task_failed, MessageKind::task_failed},
+      {messages::force_quit, MessageKind::force_quit}};
+  for (const auto& [word, kind] : standard) {
+    INFO(word);
+    CHECK(MessagePattern::parse(word).kind == kind);
+    CHECK(MessagePattern::parse(word).text() == word);
+    CHECK(standard_message_kind(word) == kind);
+    CHECK(std::string_view(message_name(kind)) == word);
+    CHECK(message_name(kind)[word.size()] == '\0');
+  }
+  CHECK(messages::task_complete == "task-complete");
+  CHECK(messages::planning_started == "planning-started");
+  CHECK(messages::goal_achieved == "goal-achieved");
+  CHECK(messages::task_failed == "task-failed");
+  CHECK(messages::force_quit == "force-quit");
+  for (const std::string_view word : {"wave", "user", "Task-Complete", "task-completed"}) {
+    INFO(word);
+    CHECK_FALSE(standard_message_kind(word));
+    CHECK(MessagePattern::parse(word).kind == MessageKind::user);
+    CHECK(MessagePattern::parse(word).name == word);
+  }
+  // The builder takes a constant or the word alike.
+  auto nod = scripted<R>("nod", "head");
+  auto machine = MacroBuilder<R>("m")
+                     .state("a", nod).state("b", nod).final()
+                     .on_start().execute("a")
+                     .on("a", messages::goal_achieved).execute("b")
+                     .on("a", "goal-achieved").execute("b")
+                     .on("a", messages::task_failed).execute("b")
+                     .build();
+  CHECK(machine->transitions()[1].message.kind == MessageKind::goal_achieved);
+  CHECK(machine->transitions()[2].message.kind == MessageKind::goal_achieved);
+  CHECK(machine->transitions()[3].message.kind == MessageKind::task_failed);
+}
+
+TEST_CASE("when(callable) in the builder: replaces a guard, refuses an empty one", "[mdm][builder][callable]") {
+  auto nod = scripted<R>("nod", "head");
+  auto error_of = [](auto&& make) {
+    try {
+      make();
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(GuardFunction()).build(); }),
+             Catch::Contains("empty C++ guard"));
+  bool (*none)(const GuardVariables&) = nullptr;
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(none).build(); }),
+             Catch::Contains("empty C++ guard"));
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().when([](const GuardVariables&) { return true; }); }),
+             Catch::Contains("when() needs a transition before it"));
+  const auto yes = [](const GuardVariables&) { return true; };
+  auto later_string = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(yes).when("holding == 0").build();
+  CHECK_FALSE(later_string->has_callable_guard());
+  CHECK(later_string->transitions()[0].guard == "holding == 0");
+  auto later_callable = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").when(yes).build();
+  CHECK(later_callable->has_callable_guard());  // the bad string was replaced, so it is not compiled
+  CHECK(later_callable->transitions()[0].guard.empty());
+  // A rebound machine keeps its C++ guards.
+  CHECK(later_callable->rebound([](const std::string&) { return std::shared_ptr<const Task<R>>(); })->has_callable_guard());
 }

@@ -5,6 +5,7 @@
 
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/runtime_robot.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/simbody/dynamic_model.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 #include <taskmatrix/condition/chain_free.hpp>

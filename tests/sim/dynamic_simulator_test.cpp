@@ -5,6 +5,7 @@
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/motion/retiming.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/tracking.hpp>
 
 #include <catch2/catch.hpp>

@@ -5,6 +5,7 @@
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/postural.hpp>
 #include <taskmatrix/task/run_task.hpp>

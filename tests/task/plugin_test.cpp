@@ -2,6 +2,7 @@
 // facing task and a condition to both project robots; bad libraries are refused with reasons.
 #include "../test_robots.hpp"
 
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/locomotion.hpp>
 #include <taskmatrix/task/plugin.hpp>
 #include <taskmatrix/task/run_task.hpp>

@@ -7,6 +7,7 @@
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/task/facing.hpp>
 #include <taskmatrix/task/grasp_release.hpp>
 #include <taskmatrix/task/reach.hpp>

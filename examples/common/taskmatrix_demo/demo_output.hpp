@@ -5,10 +5,10 @@
 // their limits (SVG) and the replay page (HTML: the robot in 3D beside the timeline).
 
 #include <taskmatrix/exec/execution_log.hpp>
-#include <taskmatrix/exec/replay_page.hpp>
-#include <taskmatrix/exec/timeline_svg.hpp>
-#include <taskmatrix/mdm/graphviz.hpp>
-#include <taskmatrix/motion/trajectory_plot.hpp>
+#include <taskmatrix/viz/graphviz.hpp>
+#include <taskmatrix/viz/replay_page.hpp>
+#include <taskmatrix/viz/timeline_svg.hpp>
+#include <taskmatrix/viz/trajectory_plot.hpp>
 
 #include <cstdlib>
 #include <fstream>

@@ -50,8 +50,8 @@ template <class R>
 struct Library {
   explicit Library(const RobotModel<R>& m)
       : model(&m),
-        planner(std::make_shared<ompl::PlanningSkill<R>>(m)),
-        grasping(std::make_shared<fcl::GraspSkill<R>>(m)),
+        planner(std::make_shared<planning::PlanningSkill<R>>(m)),
+        grasping(std::make_shared<collision::GraspSkill<R>>(m)),
         reach(std::make_shared<ReachTask<R>>(planner, "reach", grasping)),
         grasp(std::make_shared<GraspTask<R>>(grasping)),
         release(std::make_shared<ReleaseTask<R>>(posture("ungrasp-posture.xml"))),
@@ -93,8 +93,8 @@ struct Library {
   }
 
   const RobotModel<R>* model;
-  std::shared_ptr<ompl::PlanningSkill<R>> planner;
-  std::shared_ptr<fcl::GraspSkill<R>> grasping;
+  std::shared_ptr<planning::PlanningSkill<R>> planner;
+  std::shared_ptr<collision::GraspSkill<R>> grasping;
   std::shared_ptr<ReachTask<R>> reach;
   std::shared_ptr<GraspTask<R>> grasp;
   std::shared_ptr<ReleaseTask<R>> release;
@@ -183,7 +183,7 @@ template <class R>
 struct RunSetup {
   std::string support;                               ///< a held object may rest on this object (the table)
   std::function<void(double)> each;                  ///< called every period, before the tick (people walk there)
-  const fcl::AllowedCollisions* allowed = nullptr;   ///< the robot's self-collision exclusions; nullptr: robots/<name>/
+  const collision::AllowedCollisions* allowed = nullptr;   ///< the robot's self-collision exclusions; nullptr: robots/<name>/
   Recording<R>* record = nullptr;                    ///< when set, every period is appended here (for the replay page)
 };
 
@@ -220,7 +220,7 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, det
             const Parameters& parameters, double limit, const detail::same_t<RunSetup<R>>& setup = {}) {
   const auto& model = sim.model();
   Outcome outcome;
-  fcl::CollisionModel<R> collision(model, setup.allowed ? *setup.allowed : fcl::read_collision_exclusions(model));
+  collision::CollisionModel<R> collision(model, setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
   KinematicsData<R> kinematics(model);
   auto command = sim.hold();
   const Admission admission = manager.request(std::move(task), parameters);
@@ -234,7 +234,7 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, det
   if (setup.record) setup.record->add(sim.time(), sim.state(), world);
   WorldState checked = world;
   collision.set_world(world);
-  std::vector<fcl::WorldContact> contacts;
+  std::vector<collision::WorldContact> contacts;
   std::vector<std::pair<int, int>> self;
   while (sim.time() - start < limit && !ended(manager.status(admission.id))) {
     if (setup.each) setup.each(sim.time());
@@ -255,7 +255,7 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, det
     collision.world_collision(&contacts);
     collision.self_collision(&self);
     contacts.erase(std::remove_if(contacts.begin(), contacts.end(),
-                                  [&](const fcl::WorldContact& c) { return !c.held.empty() && c.object == setup.support; }),
+                                  [&](const collision::WorldContact& c) { return !c.held.empty() && c.object == setup.support; }),
                    contacts.end());
     if ((!contacts.empty() || !self.empty()) && outcome.collisions++ == 0)
       outcome.first_collision = collision.describe(contacts) + (contacts.empty() || self.empty() ? "" : ", ") +
@@ -275,12 +275,12 @@ void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world
   const ChainId hand = m.chains.at("righthand");
   const int palm = palm_link(m, hand);
   const Eigen::Isometry3d palm_now = link_pose(m, palm, q, BasePose{});
-  fcl::GraspPlanner<R> planner(m, hand);
+  collision::GraspPlanner<R> planner(m, hand);
   const Eigen::Vector3d fingers = palm_now.linear() * planner.finger_direction();
   WorldObject pen{"pen", Eigen::Isometry3d::Identity(), Shape::cylinder(0.01, 0.08), {}};
   pen.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -fingers).toRotationMatrix();
   pen.pose.translation() = palm_now.translation() + 0.12 * fingers;
-  fcl::GraspSkill<R> skill(m);
+  collision::GraspSkill<R> skill(m);
   const auto plan = skill.configure(hand, pen, palm_now);
   if (!plan.success) throw ModelError("the pen does not fit the hand: " + plan.reason);
   pen.pose.translation() += palm_now.translation() - plan.palm_pose.translation();

@@ -24,8 +24,15 @@
 /// Macro tasks (MacroTask) run as tasks that reserve the union of their states' chains; their
 /// states are admitted inside that reservation, so a machine never waits for a chain another
 /// task holds once it has started.
+///
+/// This header is the entry point; its parts are exec/manager_options.hpp (what a request asks
+/// and is answered), exec/detail/run_table.hpp (the slots, the live list, who holds each chain)
+/// and exec/detail/safety.hpp (the checks and the filter every command goes through).
 
+#include <taskmatrix/exec/detail/run_table.hpp>
+#include <taskmatrix/exec/detail/safety.hpp>
 #include <taskmatrix/exec/execution_log.hpp>
+#include <taskmatrix/exec/manager_options.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/task/task.hpp>
 
@@ -42,42 +49,20 @@
 
 namespace taskmatrix {
 
-/// How a request is to be handled when it cannot run at once.
-struct RequestOptions {
-  bool queue = false;    ///< wait until it can run, instead of being refused
-  double timeout = 1e9;  ///< s a queued request may wait before it is given up (timed-out)
-};
-
-/// The answer to a request.
-struct Admission {
-  TaskId id = 0;                             ///< the run's id (also for queued and refused requests)
-  TaskStatus status = TaskStatus::refused;   ///< running (admitted), queued or refused
-  std::string reason;                        ///< why it was refused or is waiting
-  ChainSet granted;                          ///< the chains it holds, when admitted
-  /// True when admitted.
-  explicit operator bool() const noexcept { return status == TaskStatus::running; }
-};
-
-/// Sizes fixed when the manager is made.
-struct ManagerOptions {
-  std::size_t capacity = 256;      ///< most runs alive at once (macro tasks and their states count)
-  std::size_t log_capacity = 16384; ///< log entries kept
-  double period = 0.001;           ///< the control period, s (given to tasks as TaskContext::step)
-  double step_budget = 0;          ///< s one task's step() may take before it is ended as failed (0: no limit)
-  double limit_tolerance = 1e-3;   ///< how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
-};
-
 /// The execution manager of robot `R`.
 template <class R>
-class ExecutionManager {
+class ExecutionManager : private detail::manager::RunTable<R> {
+  using Table = detail::manager::RunTable<R>;
+  using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_;
+  using Table::compact_live, Table::find, Table::free_slot, Table::holder_name, Table::parent_id, Table::release,
+      Table::request_stop;
+
 public:
   /// A manager for `model`, reading the measured state `robot` (it must outlive the manager and
   /// hold the state of the current tick) and the shared `world`.
   ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world, ManagerOptions options = {})
-      : model_(&model), robot_(&robot), world_(&world), options_(options), slots_(options.capacity == 0 ? 1 : options.capacity),
-        live_(slots_.size(), -1), safe_(model.constant(0)), log_(options.log_capacity) {
-    owner_.fill(-1);
-  }
+      : Table(options.capacity == 0 ? 1 : options.capacity), model_(&model), robot_(&robot), world_(&world), options_(options),
+        safe_(model.constant(0)), log_(options.log_capacity) {}
   ExecutionManager(const ExecutionManager&) = delete;
   ExecutionManager& operator=(const ExecutionManager&) = delete;
 
@@ -166,27 +151,17 @@ public:
       const double took = timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count() : 0.0;
       deliver(static_cast<int>(i));
       if (slot.phase != Phase::running) continue;
-      if (timed && took > options_.step_budget) {
-        FixedString<192> why;
-        why.format("its step took %.0f us, over its budget of %.0f us", took * 1e6, options_.step_budget * 1e6);
-        end(static_cast<int>(i), TaskStatus::failed, why.view());
-        continue;
-      }
-      if (FixedString<192> why; unsafe_command(slot, command, why)) {
-        end(static_cast<int>(i), TaskStatus::failed, why.view());
-        continue;
-      }
-      if (slot.guard->violations() > 0) {
-        FixedString<192> why;
-        const int joint = slot.guard->first_violation();
-        why.format("commanded %s%s%s outside its granted chains", joint == -2 ? "the base" : "joint '",
-                   joint == -2 ? "" : model_->joint_names[static_cast<std::size_t>(joint)].c_str(), joint == -2 ? "" : "'");
+      // The faults that end it: over its time budget, an unsafe command, a chain it was not granted.
+      namespace mg = detail::manager;
+      if (FixedString<192> why; (timed && mg::over_budget(took, options_.step_budget, why)) ||
+                                mg::unsafe_command(*model_, slot.granted, command, options_.limit_tolerance, why) ||
+                                mg::outside_grant(*model_, *slot.guard, why)) {
         end(static_cast<int>(i), TaskStatus::failed, why.view());
         continue;
       }
       finish(static_cast<int>(i), result);
     }
-    filter(command);
+    detail::manager::filter_command(*model_, safe_, command);
     safe_ = command.position;
     tick_command_ = nullptr;
     compact_live();
@@ -258,39 +233,10 @@ public:
   }
 
 private:
-  enum class Phase : std::uint8_t { free, running, ended };
-
-  struct Slot {
-    TaskId id = 0;
-    Phase phase = Phase::free;
-    TaskStatus status = TaskStatus::unknown;
-    std::shared_ptr<const Task<R>> task;
-    std::unique_ptr<TaskRun<R>> run;
-    MacroRun<R>* macro = nullptr;              // the run, when it is a machine
-    std::optional<GuardedCommand<R>> guard;
-    ChainSet granted;                          // what it holds (a machine: its reservation)
-    ChainSet children_held;                    // a machine: what its running states hold
-    std::array<ChainId, max_request_terms> resolved{};
-    int parent = -1;                           // the machine it is a state of
-    int state = -1;                            // which state
-    double started = 0, ended = 0;
-    FixedString<64> name;                      // for the log: `machine/state` or the task's name
-    FixedString<192> reason;
-    Outbox outbox;
-    int stop_request = 0;                      // 1 preempt, 2 force-quit (set between ticks)
-  };
-  struct Pending {
-    TaskId id;
-    std::shared_ptr<const Task<R>> task;
-    Parameters parameters;
-    RequestOptions options;
-    double since;
-  };
-  struct Record {
-    TaskStatus status;
-    std::string reason;
-    Parameters outputs;
-  };
+  using Phase = detail::manager::Phase;
+  using Slot = detail::manager::Slot<R>;
+  using Pending = detail::manager::Pending<R>;
+  using Record = detail::manager::Record;
 
   // ---- the tick's helpers (allocation-free) ----
 
@@ -330,10 +276,6 @@ private:
     entry.parent = parent;
     entry.name.assign(name);
     return entry;
-  }
-
-  TaskId parent_id(const Slot& slot) const noexcept {
-    return slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id;
   }
 
   // Logs and routes the messages in a slot's outbox.
@@ -388,7 +330,7 @@ private:
         slot.run->stop();
       } catch (...) {
       }
-      hold_safe(slot);
+      if (tick_command_) detail::manager::hold_safe(*model_, slot.granted, safe_, *tick_command_);
     }
     release(index);
     LogEntry& entry = log_entry(LogEvent::ended, slot.id, parent_id(slot), slot.name.view());
@@ -408,100 +350,6 @@ private:
     }
   }
 
-  // A run that did not complete leaves its joints at the last safe set-points (what the robot was
-  // told in the last tick that passed the safety filter), standing still, and the base still.
-  void hold_safe(const Slot& slot) noexcept {
-    if (!tick_command_) return;
-    slot.granted.for_each([&](ChainId c) {
-      const auto& chain = model_->chains[c];
-      for (int joint : chain.joints) {
-        tick_command_->position(joint) = safe_(joint);
-        if (tick_command_->velocity.size() == model_->dof()) tick_command_->velocity(joint) = 0;
-        if (tick_command_->acceleration.size() == model_->dof()) tick_command_->acceleration(joint) = 0;
-      }
-      if (chain.base) tick_command_->base_velocity = BaseVelocity{};
-    });
-  }
-
-  // True (and why) when what `slot` wrote this tick is not finite, or strays past a position limit
-  // by more than the tolerance, or asks for more than a velocity or acceleration limit.
-  bool unsafe_command(const Slot& slot, const RobotCommand<R>& command, FixedString<192>& why) const noexcept {
-    const auto& m = *model_;
-    const bool has_velocity = command.velocity.size() == m.dof(), has_acceleration = command.acceleration.size() == m.dof();
-    bool bad = false;
-    slot.granted.for_each([&](ChainId c) {
-      if (bad) return;
-      const auto& chain = m.chains[c];
-      for (int j : chain.joints) {
-        const double q = static_cast<double>(command.position(j));
-        const double v = has_velocity ? static_cast<double>(command.velocity(j)) : 0.0;
-        const double a = has_acceleration ? static_cast<double>(command.acceleration(j)) : 0.0;
-        const char* joint = m.joint_names[static_cast<std::size_t>(j)].c_str();
-        if (!std::isfinite(q) || !std::isfinite(v) || !std::isfinite(a)) {
-          why.format("commanded joint '%s' a value that is not a number", joint);
-        } else if (q < static_cast<double>(m.lower(j)) - options_.limit_tolerance || q > static_cast<double>(m.upper(j)) + options_.limit_tolerance) {
-          why.format("commanded joint '%s' to %.4f, outside its limits [%.4f, %.4f]", joint, q, static_cast<double>(m.lower(j)),
-                     static_cast<double>(m.upper(j)));
-        } else if (std::abs(v) > 1.01 * static_cast<double>(m.max_velocity(j)) + 1e-9) {
-          why.format("commanded joint '%s' a velocity of %.4f, over its limit %.4f", joint, v, static_cast<double>(m.max_velocity(j)));
-        } else if (std::abs(a) > 1.01 * static_cast<double>(m.max_acceleration(j)) + 1e-9) {
-          why.format("commanded joint '%s' an acceleration of %.4f, over its limit %.4f", joint, a, static_cast<double>(m.max_acceleration(j)));
-        } else {
-          continue;
-        }
-        bad = true;
-        return;
-      }
-      if (chain.base) {
-        const BaseVelocity& b = command.base_velocity;
-        if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) {
-          why.assign("commanded the base a velocity that is not a number");
-          bad = true;
-        } else if (std::hypot(b.forward, b.left) > 1.01 * m.base.max_linear_velocity + 1e-9 || std::abs(b.turn) > 1.01 * m.base.max_angular_velocity + 1e-9) {
-          why.format("commanded the base (%.3f, %.3f) m/s and %.3f rad/s, over its limits %.3f m/s and %.3f rad/s", b.forward, b.left, b.turn,
-                     m.base.max_linear_velocity, m.base.max_angular_velocity);
-          bad = true;
-        }
-      }
-    });
-    return bad;
-  }
-
-  // The last word on every command leaving the manager: set-points inside the joint limits,
-  // feed-forward inside the velocity and acceleration limits, the base inside its own.
-  void filter(RobotCommand<R>& command) const noexcept {
-    const auto& m = *model_;
-    for (int j = 0; j < m.dof(); ++j) {
-      auto& q = command.position(j);
-      if (!std::isfinite(static_cast<double>(q))) q = safe_(j);
-      q = std::clamp(q, m.lower(j), m.upper(j));
-      if (command.velocity.size() == m.dof()) {
-        auto& v = command.velocity(j);
-        v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j)) : robot_scalar<R>(0);
-      }
-      if (command.acceleration.size() == m.dof()) {
-        auto& a = command.acceleration(j);
-        a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j)) : robot_scalar<R>(0);
-      }
-    }
-    BaseVelocity& b = command.base_velocity;
-    if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) b = BaseVelocity{};
-    const double speed = std::hypot(b.forward, b.left);
-    if (speed > m.base.max_linear_velocity) {
-      b.forward *= m.base.max_linear_velocity / speed;
-      b.left *= m.base.max_linear_velocity / speed;
-    }
-    b.turn = std::clamp(b.turn, -m.base.max_angular_velocity, m.base.max_angular_velocity);
-  }
-
-  // Drops the runs that ended from the live list (order kept). Allocation-free.
-  void compact_live() noexcept {
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < live_count_; ++k)
-      if (slots_[static_cast<std::size_t>(live_[k])].phase == Phase::running) live_[kept++] = live_[k];
-    live_count_ = kept;
-  }
-
   // Ends a still-running slot whose start, step or service returned completed or failed.
   void finish(int index, const StepResult& result) noexcept {
     if (slots_[static_cast<std::size_t>(index)].phase != Phase::running) return;
@@ -509,44 +357,7 @@ private:
     else if (result.state == RunState::failed) end(index, TaskStatus::failed, result.reason.view());
   }
 
-  void release(int index) noexcept {
-    Slot& slot = slots_[static_cast<std::size_t>(index)];
-    if (slot.parent < 0) in_use_ -= slot.granted;
-    else slots_[static_cast<std::size_t>(slot.parent)].children_held -= slot.granted;
-    slot.granted.for_each([&](ChainId chain) {
-      if (owner_[chain] == index) {
-        const int parent = slot.parent;
-        owner_[chain] = parent >= 0 && slots_[static_cast<std::size_t>(parent)].phase == Phase::running &&
-                                slots_[static_cast<std::size_t>(parent)].granted.contains(chain)
-                            ? parent
-                            : -1;
-      }
-    });
-  }
-
-  bool request_stop(TaskId id, int kind) noexcept {
-    for (auto& slot : slots_)
-      if (slot.id == id && slot.phase == Phase::running) {
-        slot.stop_request = kind;
-        return true;
-      }
-    return false;
-  }
-
-  const Slot* find(TaskId id) const noexcept {
-    for (const auto& slot : slots_)
-      if (slot.id == id && slot.phase != Phase::free) return &slot;
-    return nullptr;
-  }
-
   // ---- admission and service (may allocate) ----
-
-  std::string holder_name(ChainId chain) const {
-    const int slot = owner_[chain];
-    if (slot < 0) return {};
-    const Slot& s = slots_[static_cast<std::size_t>(slot)];
-    return "task '" + s.name.str() + "' (#" + std::to_string(s.id) + ")";
-  }
 
   // Admits `pending` at top level (parent < 0) or as state `state` of machine `parent`.
   // `reserved` chains count as taken (an older queued request waits for them). Refusals are not
@@ -571,30 +382,15 @@ private:
     } catch (const ModelError& error) {
       return refuse(error.what());
     }
-    // The chains: all at once, or none.
-    ChainResolution resolution;
-    if (parent < 0) {
-      resolution = model_->chains.resolve(chains, in_use_ | reserved);
-    } else {
-      // Inside the machine's reservation: chains outside it are taken by whoever holds them,
-      // and a candidate outside it is struck off until the choice falls inside.
-      const Slot& machine = slots_[static_cast<std::size_t>(parent)];
-      ChainSet blocked = (in_use_ - machine.granted) | machine.children_held;
-      ChainSet struck;
-      bool inside = false;
-      for (int attempt = 0; attempt < max_chains && !inside; ++attempt) {
-        resolution = model_->chains.resolve(chains, blocked);
-        if (!resolution) break;
-        inside = machine.granted.contains(resolution.granted);
-        struck |= resolution.granted - machine.granted;
-        blocked |= struck;
-      }
-      if (!struck.empty() && !inside) {
-        std::string names;
-        struck.for_each([&](ChainId c) { names += " " + model_->chains[c].name; });
-        return refuse("task '" + task.name() + "' needs chains outside its macro task's '" + machine.task->chains() +
-                      "' (it wanted" + names + "): declare them in the macro task's chains");
-      }
+    // The chains: all at once, or none (inside a machine, all inside its reservation).
+    const detail::manager::Grant grant = this->resolve_chains(model_->chains, chains, parent, reserved);
+    const ChainResolution& resolution = grant.resolution;
+    if (!grant.struck.empty() && !grant.inside) {
+      std::string names;
+      grant.struck.for_each([&](ChainId c) { names += " " + model_->chains[c].name; });
+      return refuse("task '" + task.name() + "' needs chains outside its macro task's '" +
+                    slots_[static_cast<std::size_t>(parent)].task->chains() + "' (it wanted" + names +
+                    "): declare them in the macro task's chains");
     }
     if (!resolution) {
       queueable_ = true;
@@ -639,10 +435,7 @@ private:
     slot.state = state;
     slot.started = now_;
     slot.name.assign(name);
-    live_[live_count_++] = index;  // a free slot existed, so the live list has room
-    if (parent < 0) in_use_ |= resolution.granted;
-    else slots_[static_cast<std::size_t>(parent)].children_held |= resolution.granted;
-    resolution.granted.for_each([&](ChainId c) { owner_[c] = index; });
+    this->grant_chains(index, resolution.granted);
     log_entry(LogEvent::admitted, slot.id, parent_id(slot), slot.name.view()).chains = slot.granted;
     if (parent >= 0) slots_[static_cast<std::size_t>(parent)].macro->on_started(state);
     admission.status = TaskStatus::running;
@@ -662,12 +455,6 @@ private:
       finish(index, result);
     }
     return admission;
-  }
-
-  int free_slot() const noexcept {
-    for (std::size_t i = 0; i < slots_.size(); ++i)
-      if (slots_[i].phase == Phase::free) return static_cast<int>(i);
-    return -1;
   }
 
   void remember(TaskId id, TaskStatus status, const std::string& reason, Parameters outputs = {}) {
@@ -830,15 +617,10 @@ private:
   const RobotState<R>* robot_;
   WorldState* world_;
   ManagerOptions options_;
-  std::vector<Slot> slots_;
-  std::vector<int> live_;        // indices of the running slots, admission order, first live_count_
   JointVector<R> safe_;          // the set-points that passed the safety filter last tick
   bool have_safe_ = false;
   RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
-  std::size_t live_count_ = 0;
   ExecutionLog log_;
-  std::array<int, max_chains> owner_{};
-  ChainSet in_use_;
   double now_ = 0;
   TaskId next_id_ = 1;
   TaskId posted_id_ = 1u << 30;  // posted requests: ids of their own range, never clashing

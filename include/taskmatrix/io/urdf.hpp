@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -97,21 +98,14 @@ inline void check_tree(const XmlDocument& xml, const pugi::xml_node& robot) {
   }
 }
 
-}  // namespace detail
-
-/// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
-/// base is the robot's root pose in its state, not a joint); continuous joints become revolute
-/// joints without position limits. Every non-fixed joint gets `index` in file order.
-inline RobotDescription read_urdf(const std::string& path) {
-  const detail::XmlDocument xml(path);  // well-formedness, with a line number when it is not
-  const pugi::xml_node robot = xml.root("robot");
-  detail::check_tree(xml, robot);
-
+// Parses the text of `xml` with urdfdom, its complaints (through console_bridge) kept for the
+// LoadError when it gives no model.
+inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const XmlDocument& xml) {
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
-    std::lock_guard<std::mutex> lock(detail::urdfdom_mutex());
-    detail::UrdfdomMessages capture;
+    std::lock_guard<std::mutex> lock(urdfdom_mutex());
+    UrdfdomMessages capture;
     console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
     console_bridge::useOutputHandler(&capture);
     try {
@@ -124,7 +118,106 @@ inline RobotDescription read_urdf(const std::string& path) {
     messages = capture.messages;
   }
   if (!model)
-    throw LoadError(path, 0, "robot", "urdfdom could not read the robot: " + (messages.empty() ? "no reason given" : messages));
+    throw LoadError(xml.file(), 0, "robot", "urdfdom could not read the robot: " + (messages.empty() ? "no reason given" : messages));
+  return model;
+}
+
+// The links of `model` into `description`, parents first: breadth-first from the root, children in
+// file order (`joint_order`). Returns each link's index by name.
+inline std::map<std::string, int> add_links(RobotDescription& description, const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& root,
+                                            const std::vector<std::string>& joint_order, const XmlDocument& xml) {
+  std::vector<urdf::LinkConstSharedPtr> queue{root};
+  std::map<std::string, int> link_index;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto& link = queue[head];
+    LinkDescription out;
+    out.name = link->name;
+    if (link->inertial) {
+      const Eigen::Isometry3d frame = to_isometry(link->inertial->origin);
+      const auto& i = *link->inertial;
+      Eigen::Matrix3d inertia;
+      inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+      out.inertial.mass = i.mass;
+      out.inertial.com = frame.translation();
+      out.inertial.inertia = frame.linear() * inertia * frame.linear().transpose();
+      if (i.mass < 0 || !std::isfinite(i.mass))
+        throw LoadError(xml.file(), 0, "inertial", "link '" + link->name + "' has a negative or non-finite mass");
+    }
+    for (const auto& collision : link->collision_array)
+      if (collision && collision->geometry)
+        out.collision.push_back({to_isometry(collision->origin), to_shape(*collision->geometry, xml, link->name)});
+    link_index[link->name] = static_cast<int>(description.links.size());
+    description.links.push_back(std::move(out));
+
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
+      return std::find(joint_order.begin(), joint_order.end(), a->name) <
+             std::find(joint_order.begin(), joint_order.end(), b->name);
+    });
+    for (const auto& joint : children) {
+      const auto child = model.getLink(joint->child_link_name);
+      if (child) queue.push_back(child);
+    }
+  }
+  return link_index;
+}
+
+// The description of `joint`, called `name` (at `line` of `path`), its links by `link_index`; `index` is its
+// place among the actuated joints when it is not fixed.
+inline JointDescription joint_description(const urdf::Joint& joint, const std::string& name, const std::string& path, int line,
+                                          const std::map<std::string, int>& link_index, int index) {
+  JointDescription out;
+  out.name = name;
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS: out.type = JointType::revolute; break;
+    case urdf::Joint::PRISMATIC: out.type = JointType::prismatic; break;
+    case urdf::Joint::FIXED: out.type = JointType::fixed; break;
+    case urdf::Joint::FLOATING:
+    case urdf::Joint::PLANAR:
+      throw LoadError(path, line, "joint",
+                      "joint '" + name + "' is floating or planar: the planar base is the robot's root pose in "
+                      "its state, so remove the joint (or comment it out) and name the root link in the chain map");
+    default: throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
+  }
+  out.parent_link = link_index.at(joint.parent_link_name);
+  out.child_link = link_index.at(joint.child_link_name);
+  out.origin = to_isometry(joint.parent_to_joint_origin_transform);
+  if (out.type == JointType::fixed) return out;
+  Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!(axis.norm() > 1e-9)) throw LoadError(path, line, "axis", "joint '" + name + "' has a zero axis");
+  out.axis = axis.normalized();
+  if (joint.type == urdf::Joint::CONTINUOUS) {
+    out.lower = -std::numeric_limits<double>::infinity();
+    out.upper = std::numeric_limits<double>::infinity();
+  } else if (!joint.limits) {
+    throw LoadError(path, line, "limit", "joint '" + name + "' has no <limit>; give lower, upper, effort and velocity");
+  } else {
+    out.lower = joint.limits->lower;
+    out.upper = joint.limits->upper;
+  }
+  if (joint.limits) {
+    out.velocity = joint.limits->velocity;
+    out.effort = joint.limits->effort;
+  }
+  if (!(out.velocity > 0))
+    throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
+  if (!(out.lower <= out.upper))
+    throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
+  out.index = index;
+  return out;
+}
+
+}  // namespace detail
+
+/// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
+/// base is the robot's root pose in its state, not a joint); continuous joints become revolute
+/// joints without position limits. Every non-fixed joint gets `index` in file order.
+inline RobotDescription read_urdf(const std::string& path) {
+  const detail::XmlDocument xml(path);  // well-formedness, with a line number when it is not
+  const pugi::xml_node robot = xml.root("robot");
+  detail::check_tree(xml, robot);
+  const urdf::ModelInterfaceSharedPtr model = detail::parse_with_urdfdom(xml);
 
   // urdfdom keeps joints in a name-ordered map; the file order comes from the XML itself.
   std::vector<std::string> joint_order;
@@ -139,87 +232,13 @@ inline RobotDescription read_urdf(const std::string& path) {
   description.source = path;
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw LoadError(path, xml.line_of(robot), "robot", "the robot has no root link");
-
-  // Parents first: breadth-first from the root, children in file order.
-  std::vector<urdf::LinkConstSharedPtr> queue{root};
-  std::map<std::string, int> link_index;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const auto& link = queue[head];
-    LinkDescription out;
-    out.name = link->name;
-    if (link->inertial) {
-      const Eigen::Isometry3d frame = detail::to_isometry(link->inertial->origin);
-      const auto& i = *link->inertial;
-      Eigen::Matrix3d inertia;
-      inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-      out.inertial.mass = i.mass;
-      out.inertial.com = frame.translation();
-      out.inertial.inertia = frame.linear() * inertia * frame.linear().transpose();
-      if (i.mass < 0 || !std::isfinite(i.mass))
-        throw LoadError(path, 0, "inertial", "link '" + link->name + "' has a negative or non-finite mass");
-    }
-    for (const auto& collision : link->collision_array)
-      if (collision && collision->geometry)
-        out.collision.push_back({detail::to_isometry(collision->origin), detail::to_shape(*collision->geometry, xml, link->name)});
-    link_index[link->name] = static_cast<int>(description.links.size());
-    description.links.push_back(std::move(out));
-
-    std::vector<urdf::JointSharedPtr> children = link->child_joints;
-    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
-      return std::find(joint_order.begin(), joint_order.end(), a->name) <
-             std::find(joint_order.begin(), joint_order.end(), b->name);
-    });
-    for (const auto& joint : children) {
-      const auto child = model->getLink(joint->child_link_name);
-      if (child) queue.push_back(child);
-    }
-  }
+  const std::map<std::string, int> link_index = detail::add_links(description, *model, root, joint_order, xml);
 
   // Joints, in file order.
   for (const auto& name : joint_order) {
     const auto joint = model->getJoint(name);
     if (!joint) continue;
-    const int line = joint_line[name];
-    JointDescription out;
-    out.name = name;
-    switch (joint->type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: out.type = JointType::revolute; break;
-      case urdf::Joint::PRISMATIC: out.type = JointType::prismatic; break;
-      case urdf::Joint::FIXED: out.type = JointType::fixed; break;
-      case urdf::Joint::FLOATING:
-      case urdf::Joint::PLANAR:
-        throw LoadError(path, line, "joint",
-                        "joint '" + name + "' is floating or planar: the planar base is the robot's root pose in "
-                        "its state, so remove the joint (or comment it out) and name the root link in the chain map");
-      default: throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
-    }
-    out.parent_link = link_index.at(joint->parent_link_name);
-    out.child_link = link_index.at(joint->child_link_name);
-    out.origin = detail::to_isometry(joint->parent_to_joint_origin_transform);
-    if (out.type != JointType::fixed) {
-      Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!(axis.norm() > 1e-9)) throw LoadError(path, line, "axis", "joint '" + name + "' has a zero axis");
-      out.axis = axis.normalized();
-      if (joint->type == urdf::Joint::CONTINUOUS) {
-        out.lower = -std::numeric_limits<double>::infinity();
-        out.upper = std::numeric_limits<double>::infinity();
-      } else if (!joint->limits) {
-        throw LoadError(path, line, "limit", "joint '" + name + "' has no <limit>; give lower, upper, effort and velocity");
-      } else {
-        out.lower = joint->limits->lower;
-        out.upper = joint->limits->upper;
-      }
-      if (joint->limits) {
-        out.velocity = joint->limits->velocity;
-        out.effort = joint->limits->effort;
-      }
-      if (!(out.velocity > 0))
-        throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
-      if (!(out.lower <= out.upper))
-        throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
-      out.index = description.actuated_joint_count();
-    }
+    JointDescription out = detail::joint_description(*joint, name, path, joint_line[name], link_index, description.actuated_joint_count());
     description.links[static_cast<std::size_t>(out.child_link)].parent_joint = static_cast<int>(description.joints.size());
     description.joints.push_back(std::move(out));
   }

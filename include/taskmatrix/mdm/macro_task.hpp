@@ -6,12 +6,13 @@
 /// programs; several can be active at once. Transitions fire on a message from a named state
 /// (`task-complete`, `goal-achieved`, `task-failed`, `planning-started`, `force-quit`, user
 /// messages) when their guard holds, and either *execute* (start) or *terminate* (stop) a state.
-/// Marked final states end the machine when they end. Guards are muParser expressions over the
-/// machine's numeric parameters and world state; state parameters are wired from the machine's
-/// parameters and the outputs of finished states.
+/// Marked final states end the machine when they end. Guards are muParser expressions
+/// (`when("holding > 0")`) or C++ callables (`when(callable)`) over the machine's guard variables
+/// (mdm/guard_variables.hpp): its numeric parameters, its states' progress and its world view;
+/// state parameters are wired from the machine's parameters and the outputs of finished states.
 ///
 /// The ExecutionManager runs the machine: it delivers messages in the tick (allocation-free: the
-/// guards are compiled to muParser byte code when the run is made) and starts the states the
+/// string guards are compiled to byte code when the run is made) and starts the states the
 /// machine asks for between ticks, in service().
 ///
 ///     auto pick = MacroBuilder<R>("pick-and-place")
@@ -20,44 +21,22 @@
 ///       ...
 ///       .on_start().execute("let-go").when("holding > 0")
 ///       .on_start().execute("reach").when("holding == 0")
-///       .on("let-go", "task-complete").execute("reach")
+///       .on("let-go", messages::task_complete).execute("reach")
 ///       .build();
 
+#include <taskmatrix/mdm/detail/guard.hpp>
+#include <taskmatrix/mdm/guard_variables.hpp>
+#include <taskmatrix/mdm/transition.hpp>
 #include <taskmatrix/task/task.hpp>
 
-#include <muParser.h>
-
 #include <algorithm>
-#include <cctype>
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace taskmatrix {
-
-/// The name transitions use for the machine's own start (`on_start()`).
-inline constexpr const char* macro_start_state = "start";
-
-/// A message a transition listens for: a standard kind, or a user message by name.
-struct MessagePattern {
-  MessageKind kind = MessageKind::task_complete; ///< the kind
-  std::string name;                              ///< for user messages: the name
-  /// Parses `task-complete`, `goal-achieved`, ... ; any other word is a user message of that name.
-  static MessagePattern parse(std::string_view word) {
-    for (auto kind : {MessageKind::task_complete, MessageKind::planning_started, MessageKind::goal_achieved,
-                      MessageKind::task_failed, MessageKind::force_quit})
-      if (word == message_name(kind)) return {kind, {}};
-    if (word.empty()) throw ModelError("a transition needs a message to listen for (task-complete, task-failed, ...)");
-    return {MessageKind::user, std::string(word)};
-  }
-  /// True when `message` matches.
-  bool matches(const Message& message) const noexcept {
-    return message.kind == kind && (kind != MessageKind::user || message.name == name);
-  }
-  /// The pattern as written.
-  std::string text() const { return kind == MessageKind::user ? name : message_name(kind); }
-};
 
 /// Where a state's parameter comes from.
 struct Wire {
@@ -78,18 +57,6 @@ struct FromOutput { std::string state, name; };
 inline FromParameter from_parameter(std::string name) { return {std::move(name)}; }
 /// Output `name` of state `state`, for wire().
 inline FromOutput from_output(std::string state, std::string name) { return {std::move(state), std::move(name)}; }
-
-/// One transition: on `message` from `from` (a state, or the start), if `guard` holds, execute or
-/// terminate `target`.
-struct Transition {
-  std::string from;         ///< state name, or `start`
-  MessagePattern message;   ///< what it listens for
-  bool execute = true;      ///< true: start `target`; false: terminate it
-  std::string target;       ///< the state acted on
-  std::string guard;        ///< muParser expression; empty means always
-  int from_index = -1;      ///< resolved: -1 for the start
-  int target_index = -1;    ///< resolved
-};
 
 /// One state: a name, the task it runs, how its parameters are wired, whether it is final.
 template <class R>
@@ -141,6 +108,13 @@ public:
   /// and `<state>_done` (how often it completed) for each state, then the C++ variables. Dashes
   /// in names are written as underscores (`get-ready` is `get_ready_done`).
   const std::vector<std::string>& variable_names() const noexcept { return variable_names_; }
+  /// Where each kind of variable sits in that table.
+  const GuardLayout& guard_layout() const noexcept { return layout_; }
+  /// True when some transition of this machine (not of machines among its states) has a C++
+  /// guard: such a machine cannot be written as a matrix file.
+  bool has_callable_guard() const noexcept {
+    return std::any_of(transitions_.begin(), transitions_.end(), [](const Transition& t) { return t.guard_is_callable(); });
+  }
   /// The numeric parameters guards read, by parameter name, in table order.
   const std::vector<std::string>& parameter_variables_of() const noexcept { return parameter_variables_; }
   /// The C++ variables, in table order.
@@ -178,57 +152,13 @@ private:
   std::vector<MacroState<R>> states_;
   std::vector<Transition> transitions_;
   std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
-  // Guard variables: built-in (t, holding, failures), the numeric parameters, user variables.
+  // Guard variables: built-in (t, holding, failures), the numeric parameters, the states', the
+  // user variables (GuardLayout).
   std::vector<std::string> variable_names_;
+  GuardLayout layout_;
   std::vector<std::string> parameter_variables_;  // parameter name for each parameter variable
   std::vector<std::pair<std::string, MacroVariable<R>>> user_variables_;
 };
-
-namespace detail {
-// A muParser name for a parameter or state: every character muParser does not take in a name
-// (dashes, spaces, quotes...) becomes an underscore, and a leading digit gets one in front.
-inline std::string guard_name(std::string name) {
-  for (char& c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front()))) name.insert(name.begin(), '_');
-  return name;
-}
-inline double guard_not(double x) { return x == 0 ? 1.0 : 0.0; }
-
-// Compiles `expression` over `names` bound to `values`; throws ModelError saying where it is wrong.
-inline std::unique_ptr<mu::Parser> compile_guard(const std::string& expression, const std::vector<std::string>& names,
-                                                 std::vector<double>& values, const std::string& where) {
-  // A guard reads; it never writes. muParser would let `holding = 0` (or `t += 1`) assign to the
-  // variable the run reads its state from, so any `=` outside ==, <=, >= and != is refused.
-  for (std::size_t i = 0; i < expression.size(); ++i) {
-    if (expression[i] != '=') continue;
-    if (i + 1 < expression.size() && expression[i + 1] == '=') {
-      ++i;
-      continue;
-    }
-    if (i > 0 && (expression[i - 1] == '<' || expression[i - 1] == '>' || expression[i - 1] == '!')) continue;
-    throw ModelError(where + ": guard '" + expression + "' assigns (the '=' at character " + std::to_string(i + 1) +
-                     "): a guard only reads its variables; compare with ==");
-  }
-  auto parser = std::make_unique<mu::Parser>();
-  try {
-    for (std::size_t i = 0; i < names.size(); ++i) parser->DefineVar(names[i], &values[i]);
-    parser->DefineFun("not", &guard_not);
-    parser->SetExpr(expression);
-    parser->Eval();  // parses now, so that the tick only runs byte code
-    if (parser->GetNumResults() != 1)
-      throw ModelError(where + ": guard '" + expression + "' gives " + std::to_string(parser->GetNumResults()) +
-                       " values (a comma outside a function's arguments?); a guard is one expression");
-  } catch (const mu::Parser::exception_type& error) {
-    std::string known;
-    for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;
-    throw ModelError(where + ": guard '" + expression + "' is not valid: " + error.GetMsg() + " (at character " +
-                     std::to_string(error.GetPos() + 1) + "; guards may use " + known +
-                     ", numbers, comparisons, &&, ||, not(x) and muParser's functions)");
-  }
-  return parser;
-}
-}  // namespace detail
 
 /// A readable C++ builder for macro tasks: the transition table reads like the paper's figures.
 template <class R>
@@ -288,7 +218,7 @@ public:
   }
 
   /// A transition on the machine's start (completes with execute()/terminate()).
-  MacroBuilder& on_start() { return on(macro_start_state, "task-complete"); }
+  MacroBuilder& on_start() { return on(macro_start_state, messages::task_complete); }
   /// A transition on `message` from state `from` (completes with execute()/terminate()).
   MacroBuilder& on(std::string from, std::string_view message) {
     Transition t;
@@ -303,10 +233,26 @@ public:
   MacroBuilder& execute(std::string state) { return act(true, std::move(state)); }
   /// The last transition stops `state` (if it is running).
   MacroBuilder& terminate(std::string state) { return act(false, std::move(state)); }
-  /// The last transition fires only when `expression` (muParser) is non-zero.
+  /// The last transition fires only when `expression` (muParser) is non-zero. Replaces a guard
+  /// set before.
   MacroBuilder& when(std::string expression) {
-    if (transitions_.empty()) throw ModelError("macro task '" + name_ + "': when() needs a transition before it");
-    transitions_.back().guard = std::move(expression);
+    Transition& t = last_transition();
+    t.guard = std::move(expression);
+    t.function.reset();
+    return *this;
+  }
+  /// The last transition fires only when `guard(variables)` is true: a C++ guard, called with a
+  /// GuardVariables view of the same variables a string guard reads (`v.done("wave") < 3`,
+  /// `v["holding"] == 0`). Called in the tick: it must not allocate, block or do I/O; a throw
+  /// counts as a guard that does not hold. Replaces a guard set before. Such a machine cannot be
+  /// written as a matrix file (has_callable_guard()).
+  template <class F, class = std::enable_if_t<std::is_invocable_r_v<bool, const std::decay_t<F>&, const GuardVariables&>>>
+  MacroBuilder& when(F&& guard) {
+    Transition& t = last_transition();
+    auto function = std::make_shared<const GuardFunction>(std::forward<F>(guard));
+    if (!*function) throw ModelError("macro task '" + name_ + "': when() was given an empty C++ guard");
+    t.function = std::move(function);
+    t.guard.clear();
     return *this;
   }
 
@@ -368,37 +314,44 @@ public:
     task->by_source_.resize(states_.size() + 1);
     for (std::size_t i = 0; i < task->transitions_.size(); ++i)
       task->by_source_[static_cast<std::size_t>(task->transitions_[i].from_index + 1)].push_back(static_cast<int>(i));
-    // The guard variables, and a trial compile of every guard.
-    task->variable_names_ = {"t", "holding", "failures"};
+    define_variables(*task, where);
+    for (const auto& t : task->transitions_)
+      if (!t.guard.empty())
+        detail::Guard::check(t.guard, task->variable_names_, where + ", transition on " + t.message.text() + " from '" + t.from + "'");
+    return task;
+  }
+
+private:
+  // The guard variables, in GuardLayout's order.
+  void define_variables(MacroTask<R>& task, const std::string& where) const {
+    task.variable_names_ = {"t", "holding", "failures"};  // GuardLayout::time, ::holding, ::failures
     for (const auto& spec : schema_.specs())
       if (spec.type == ParameterType::floating || spec.type == ParameterType::integer || spec.type == ParameterType::boolean) {
-        task->variable_names_.push_back(detail::guard_name(spec.name));
-        task->parameter_variables_.push_back(spec.name);
+        task.variable_names_.push_back(detail::guard_name(spec.name));
+        task.parameter_variables_.push_back(spec.name);
       }
     for (const auto& state : states_) {
-      task->variable_names_.push_back(detail::guard_name(state.name) + "_active");
-      task->variable_names_.push_back(detail::guard_name(state.name) + "_done");
+      task.variable_names_.push_back(detail::guard_name(state.name) + "_active");
+      task.variable_names_.push_back(detail::guard_name(state.name) + "_done");
     }
     for (const auto& [name, function] : user_variables_) {
       if (!function) throw ModelError(where + ": variable '" + name + "' has no function");
       if (detail::guard_name(name) != name)
         throw ModelError(where + ": variable '" + name + "' must be a name of letters, digits and underscores");
-      task->variable_names_.push_back(name);
+      task.variable_names_.push_back(name);
     }
-    for (std::size_t i = 0; i < task->variable_names_.size(); ++i)
+    for (std::size_t i = 0; i < task.variable_names_.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)
-        if (task->variable_names_[i] == task->variable_names_[j])
-          throw ModelError(where + ": guard variable '" + task->variable_names_[i] +
+        if (task.variable_names_[i] == task.variable_names_[j])
+          throw ModelError(where + ": guard variable '" + task.variable_names_[i] +
                            "' stands for two things (a parameter, a state or a variable): rename one");
-    task->user_variables_ = user_variables_;
-    std::vector<double> trial(task->variable_names_.size(), 0.0);
-    for (const auto& t : task->transitions_)
-      if (!t.guard.empty())
-        detail::compile_guard(t.guard, task->variable_names_, trial, where + ", transition on " + t.message.text() + " from '" + t.from + "'");
-    return task;
+    task.user_variables_ = user_variables_;
+    task.layout_ = GuardLayout{task.parameter_variables_.size(), states_.size(), user_variables_.size()};
   }
-
-private:
+  Transition& last_transition() {
+    if (transitions_.empty()) throw ModelError("macro task '" + name_ + "': when() needs a transition before it");
+    return transitions_.back();
+  }
   MacroState<R>& last_state(const char* what) {
     if (states_.empty()) throw ModelError("macro task '" + name_ + "': " + what + "() needs a state() before it");
     return states_.back();
@@ -447,18 +400,18 @@ public:
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
       const auto& t = task.transitions()[i];
-      if (!t.guard.empty())
-        guards_[i] = detail::compile_guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
+      if (!t.guard.empty()) guards_[i] = detail::Guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
     }
     // Numeric parameters are constant for the run: fill them once.
-    const std::size_t first = 3;
+    const GuardLayout& layout = task.guard_layout();
     const auto& names = task.parameter_variables_of();
     for (std::size_t i = 0; i < names.size(); ++i) {
       const ParameterValue* value = parameters_.find(names[i]);
       if (!value) continue;
-      if (const double* d = std::get_if<double>(value)) values_[first + i] = *d;
-      else if (const long* l = std::get_if<long>(value)) values_[first + i] = static_cast<double>(*l);
-      else if (const bool* b = std::get_if<bool>(value)) values_[first + i] = *b ? 1.0 : 0.0;
+      double& slot = values_[layout.parameter(i)];
+      if (const double* d = std::get_if<double>(value)) slot = *d;
+      else if (const long* l = std::get_if<long>(value)) slot = static_cast<double>(*l);
+      else if (const bool* b = std::get_if<bool>(value)) slot = *b ? 1.0 : 0.0;
     }
   }
 
@@ -537,6 +490,9 @@ public:
   int failures() const noexcept { return failures_; }
   /// Actions dropped because the queue was full (a machine that loops on itself).
   int dropped_actions() const noexcept { return dropped_; }
+  /// Guard evaluations that threw (a C++ guard's exception, a muParser error): each counted as
+  /// a guard that does not hold.
+  int guard_errors() const noexcept { return guard_errors_; }
 
   /// Records the outputs of a finished run of `state` (between ticks; allocates).
   void record_outputs(int state, const Parameters& outputs) {
@@ -579,15 +535,9 @@ private:
       const auto i = static_cast<std::size_t>(index);
       const auto& t = transitions[i];
       if (!t.message.matches(message)) continue;
-      if (guards_[i]) {
+      if (guards_[i] || t.function) {
         if (!refreshed) { refresh(view); refreshed = true; }
-        double value = 0;
-        try {
-          value = guards_[i]->Eval();
-        } catch (...) {
-          value = 0;  // byte code does not throw on numbers; a guard that cannot be evaluated is false
-        }
-        if (value == 0) continue;
+        if (!holds(i, t)) continue;
       }
       caught = true;
       push({t.execute, t.target_index});
@@ -598,20 +548,32 @@ private:
     }
     return caught;
   }
+  // Whether transition `i`'s guard (string or C++) holds over the refreshed variables. A guard
+  // that throws does not hold, and is counted.
+  bool holds(std::size_t i, const Transition& t) noexcept {
+    try {
+      if (t.function) return (*t.function)(GuardVariables(task_->variable_names(), values_.data(), task_->guard_layout()));
+      return guards_[i].evaluate() != 0;  // byte code does not throw on numbers
+    } catch (...) {
+      ++guard_errors_;
+      return false;
+    }
+  }
   void refresh(const MacroView<R>& view) noexcept {
-    values_[0] = view.elapsed;
+    const GuardLayout& layout = task_->guard_layout();
+    values_[GuardLayout::time] = view.elapsed;
     int holding = 0;
     for (const auto& object : view.world.objects)
       if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
-    values_[1] = holding;
-    values_[2] = failures_;
-    std::size_t first = 3 + task_->parameter_variables_of().size();
+    values_[GuardLayout::holding] = holding;
+    values_[GuardLayout::failures] = failures_;
     for (std::size_t k = 0; k < active_.size(); ++k) {
-      values_[first++] = active_[k] != 0 ? 1.0 : 0.0;
-      values_[first++] = completed_[k];
+      values_[layout.active(k)] = active_[k] != 0 ? 1.0 : 0.0;
+      values_[layout.done(k)] = completed_[k];
     }
     MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
-    for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i) values_[first + i] = task_->user_variables_of()[i].second(with_failures);
+    for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i)
+      values_[layout.variable(i)] = task_->user_variables_of()[i].second(with_failures);
   }
   void push(MacroAction action) noexcept {
     if (action_size_ - action_first_ == actions_.size()) { ++dropped_; return; }
@@ -639,7 +601,7 @@ private:
   const MacroTask<R>* task_;
   Parameters parameters_;
   std::vector<double> values_;  // guard variables; the parsers hold pointers into it: never resized
-  std::vector<std::unique_ptr<mu::Parser>> guards_;
+  std::vector<detail::Guard> guards_;  // the string guards, by transition (empty: none)
   std::vector<char> active_, pending_;
   int active_count_ = 0, pending_count_ = 0;
   std::vector<int> completed_;
@@ -648,6 +610,7 @@ private:
   std::vector<MacroAction> actions_;
   std::size_t action_first_ = 0, action_size_ = 0;
   int dropped_ = 0;
+  int guard_errors_ = 0;
   int failures_ = 0;
   MacroOutcome outcome_ = MacroOutcome::running;
   FixedString<192> reason_;

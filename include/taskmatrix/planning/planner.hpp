@@ -113,17 +113,17 @@ template <class R>
 class MotionPlanner {
 public:
   /// A planner for `model` whose self-collision check skips `allowed` (load the robot's file with
-  /// fcl::read_collision_exclusions()). `model` must outlive the planner.
-  MotionPlanner(const RobotModel<R>& model, const fcl::AllowedCollisions& allowed)
+  /// collision::read_collision_exclusions()). `model` must outlive the planner.
+  MotionPlanner(const RobotModel<R>& model, const collision::AllowedCollisions& allowed)
       : model_(&model), collision_(model, allowed), scratch_(model.constant(0)) {
     collision_.set_world(WorldState{});
   }
 
   /// Replaces the obstacles. An object a hand holds is carried with the hand in every check, and
-  /// must clear everything but that hand (see fcl::CollisionModel::set_world).
+  /// must clear everything but that hand (see collision::CollisionModel::set_world).
   void set_world(const WorldState& world) { collision_.set_world(world); }
   /// The collision model the planner checks with (placed at the last checked state).
-  fcl::CollisionModel<R>& collision() noexcept { return collision_; }
+  collision::CollisionModel<R>& collision() noexcept { return collision_; }
 
   /// Plans from `start` to `goal` moving only the joints of `chains`; `goal`'s other entries are
   /// ignored. Fails with a reason (never a straight line) when the start or goal is invalid or no
@@ -311,7 +311,7 @@ private:
   }
 
   const RobotModel<R>* model_;
-  fcl::CollisionModel<R> collision_;
+  collision::CollisionModel<R> collision_;
   JointVector<R> scratch_;  // the state being checked: frozen joints at the start, planned ones from OMPL
   BasePose base_;
 };

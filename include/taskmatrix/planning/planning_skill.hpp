@@ -14,9 +14,9 @@ class PlanningSkill final : public MotionPlanningSkill<R> {
 public:
   /// A skill for `model` with its stored collision exclusions and `options` for every plan.
   explicit PlanningSkill(const RobotModel<R>& model, PlannerOptions options = {})
-      : planner_(model, fcl::read_collision_exclusions(model)), options_(options) {}
+      : planner_(model, collision::read_collision_exclusions(model)), options_(options) {}
   /// A skill with explicit exclusions.
-  PlanningSkill(const RobotModel<R>& model, const fcl::AllowedCollisions& allowed, PlannerOptions options = {})
+  PlanningSkill(const RobotModel<R>& model, const collision::AllowedCollisions& allowed, PlannerOptions options = {})
       : planner_(model, allowed), options_(options) {}
 
   PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal, const BasePose& base,

@@ -5,10 +5,10 @@
 /// every world object's pose and every person's position, by name. Objects and people that appear
 /// part-way through are added when they first appear; one that is gone from the world is marked
 /// absent in the samples it is missing from. Written by a simulation loop between control periods
-/// (it allocates); read by the replay page (exec/replay_page.hpp) and the trajectory plots.
+/// (it allocates); read by the replay page and the trajectory plots (viz/replay_page.hpp,
+/// viz/trajectory_plot.hpp), which depend on it, never the other way round.
 
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/motion/trajectory_plot.hpp>
 
 #include <Eigen/Geometry>
 
@@ -19,6 +19,20 @@
 #include <vector>
 
 namespace taskmatrix {
+
+/// A recorded run: times and, at each, every joint's position and velocity.
+template <class R>
+struct JointRecording {
+  std::vector<double> time;           ///< s
+  std::vector<JointVector<R>> position; ///< per sample
+  std::vector<JointVector<R>> velocity; ///< per sample
+  /// Appends one sample.
+  void add(double t, const JointVector<R>& q, const JointVector<R>& qd) {
+    time.push_back(t);
+    position.push_back(q);
+    velocity.push_back(qd);
+  }
+};
 
 /// A recorded run of one robot in its world.
 template <class R>

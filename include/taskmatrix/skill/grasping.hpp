@@ -2,7 +2,7 @@
 /// \file grasping.hpp
 /// The grasp-configuration skill as tasks see it (robot-independent): the palm pose and opening
 /// for an object, and whether a hand is in contact with it. The FCL adapter provides it
-/// (fcl::GraspSkill). Also: carrying held objects along with the hand.
+/// (collision::GraspSkill). Also: carrying held objects along with the hand.
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>

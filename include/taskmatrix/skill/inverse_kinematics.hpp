@@ -3,7 +3,8 @@
 /// Inverse kinematics for one link: position, full pose, or position plus approach direction, by
 /// damped least squares over the joints of some chains, within joint limits, warm-started.
 /// When the goal is out of reach (a 5-joint arm asked for a full 6-D pose) it returns the
-/// closest configuration it found and says how far off it is.
+/// closest configuration it found and says how far off it is. With the planar base as three more
+/// unknowns (solve_with_base), it also says where to stand for a pose the joints alone cannot take.
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
@@ -49,6 +50,7 @@ struct IkOptions {
   double time_budget = 0;          ///< s; stop with the best found so far after this long (0: no limit)
   bool random_restarts = true;     ///< with a time budget: restart from random configurations while time remains
   unsigned seed = 1;               ///< seed of the restarts' random configurations
+  double base_scale = 0.3;         ///< solve_with_base: m (or rad of turn) of base per unit of step; below 1 a base move costs more than a joint move
 };
 
 /// The answer: the best configuration found and how far it is from the goal.
@@ -60,6 +62,23 @@ struct IkResult {
   double angle_error = 0;        ///< rad (pose: rotation angle; approach: angle between axes)
   int iterations = 0;            ///< iterations used
 };
+
+/// The answer of an IK solve that moves the planar base too: the joints, and where the base stands.
+template <class R>
+struct BaseIkResult : IkResult<R> {
+  BasePose base;  ///< the base pose at `position` (yaw in [-pi, pi])
+};
+
+/// Sets the `joints` of `q` to uniformly random positions within their limits (within [-pi, pi]
+/// where a limit is infinite), drawing one number from `rng` per joint, in order.
+template <class R, class Rng>
+void randomise_joints(const RobotModel<R>& model, const std::vector<int>& joints, JointVector<R>& q, Rng& rng) {
+  for (int joint : joints) {
+    const double lo = std::isfinite(static_cast<double>(model.lower(joint))) ? static_cast<double>(model.lower(joint)) : -M_PI;
+    const double hi = std::isfinite(static_cast<double>(model.upper(joint))) ? static_cast<double>(model.upper(joint)) : M_PI;
+    q(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
+  }
+}
 
 /// IK for robot `R` over the joints of a set of chains; holds its workspace, so repeated solves do
 /// not allocate.
@@ -92,17 +111,95 @@ public:
     int iterations = best.iterations;
     while (!best.converged && elapsed() < options.time_budget) {
       JointVector<R> restart = seed;
-      for (int joint : joints_) {
-        const double lo = std::isfinite(static_cast<double>(m.lower(joint))) ? static_cast<double>(m.lower(joint)) : -M_PI;
-        const double hi = std::isfinite(static_cast<double>(m.upper(joint))) ? static_cast<double>(m.upper(joint)) : M_PI;
-        restart(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
-      }
+      randomise_joints(m, joints_, restart, rng);
       IkResult<R> next = descend(goal, restart, base, options, started);
       iterations += next.iterations;
       if (cost_of(next, options) < cost_of(best, options)) best = next;
     }
     best.iterations = iterations;
     return best;
+  }
+
+  /// Solves a pose goal (position and full orientation; other kinds throw ModelError) over the
+  /// joints and the planar base together, by damped least squares from `seed` and `base`: how to
+  /// stand and hold the chains so that the goal link takes the goal pose. The base moves along x,
+  /// along y and turns about the vertical; a base move costs more than a joint move
+  /// (IkOptions::base_scale), so the base stays near where it starts. Every step keeps the joints
+  /// within their limits (a seed outside them is not clamped first); the time budget and restarts
+  /// of `options` are not used.
+  BaseIkResult<R> solve_with_base(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base, const IkOptions& options = {}) {
+    const auto& m = *model_;
+    if (goal.kind != IkGoalKind::pose) throw ModelError("inverse kinematics with the base: only pose goals are supported");
+    if (goal.link < 0 || goal.link >= static_cast<int>(m.description.links.size()))
+      throw ModelError("inverse kinematics: goal link index out of range");
+    const auto n = static_cast<Eigen::Index>(joints_.size());
+    const double base_scale = options.base_scale;
+    const double w = options.orientation_weight;
+    BaseIkResult<R> result;
+    JointVector<R>& q = result.position;
+    BasePose& b = result.base;
+    q = seed;
+    b = base;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, n + 3);
+    Eigen::VectorXd step(n + 3);
+    Eigen::Matrix<double, 6, 1> error, next_error;
+    JointVector<R> next = q;
+    auto error_at = [&](const JointVector<R>& x, const BasePose& at, Eigen::Matrix<double, 6, 1>& out) {
+      forward_kinematics(m, data_, x, at);
+      const Eigen::Isometry3d pose = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>();
+      out.head<3>() = goal.position - pose * goal.point;
+      const Eigen::AngleAxisd delta(goal.orientation * pose.linear().transpose());
+      out.tail<3>() = w * delta.angle() * delta.axis();
+      return delta.angle();
+    };
+    auto converged = [&](double angle) { return error.head<3>().norm() <= options.position_tolerance && angle <= options.angle_tolerance; };
+    double angle = error_at(q, b, error), damping = options.damping;
+    int iteration = 0;
+    for (; iteration < options.max_iterations && !converged(angle); ++iteration) {
+      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
+      for (Eigen::Index c = 0; c < n; ++c) {
+        jacobian.col(c) = jacobian_.col(joints_[static_cast<std::size_t>(c)]).template cast<double>();
+        jacobian.template block<3, 1>(3, c) *= w;
+      }
+      // The base: along x, along y, and turning about its vertical axis.
+      const Eigen::Vector3d p = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
+      jacobian.rightCols(3).setZero();
+      jacobian(0, n) = base_scale;
+      jacobian(1, n + 1) = base_scale;
+      jacobian(0, n + 2) = -(p.y() - b.y) * base_scale;
+      jacobian(1, n + 2) = (p.x() - b.x) * base_scale;
+      jacobian(5, n + 2) = w * base_scale;
+      Eigen::Matrix<double, 6, 6> normal = jacobian * jacobian.transpose();
+      normal.diagonal().array() += damping * damping;
+      step = jacobian.transpose() * normal.ldlt().solve(error);
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > options.max_step) step *= options.max_step / largest;
+      next = q;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const int joint = joints_[static_cast<std::size_t>(c)];
+        next(joint) = static_cast<robot_scalar<R>>(
+            std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)), static_cast<double>(m.upper(joint))));
+      }
+      const BasePose moved{b.x + base_scale * step(n), b.y + base_scale * step(n + 1), b.yaw + base_scale * step(n + 2)};
+      const double next_angle = error_at(next, moved, next_error);
+      if (next_error.squaredNorm() < error.squaredNorm()) {
+        q = next;
+        b = moved;
+        error = next_error;
+        angle = next_angle;
+        damping = std::max(options.damping, damping * 0.5);
+      } else {
+        damping *= 4;
+        if (damping > 1e3) break;
+        angle = error_at(q, b, error);  // back at the best point
+      }
+    }
+    b.yaw = std::remainder(b.yaw, 2 * M_PI);
+    result.converged = converged(angle);
+    result.position_error = error.head<3>().norm();
+    result.angle_error = angle;
+    result.iterations = iteration;
+    return result;
   }
 
 private:

@@ -1,7 +1,7 @@
 #pragma once
 /// \file motion_planning.hpp
 /// The motion-planning skill as tasks see it: robot-independent, planner-independent. The OMPL
-/// adapter provides it (ompl::PlanningSkill); tests may provide their own.
+/// adapter provides it (planning::PlanningSkill); tests may provide their own.
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>

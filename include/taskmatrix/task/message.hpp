@@ -8,23 +8,49 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
+#include <string_view>
 
 namespace taskmatrix {
 
 /// The kinds of message.
 enum class MessageKind { task_complete, planning_started, goal_achieved, task_failed, force_quit, user };
 
-/// The name of a message kind as written in the matrix file (`task-complete`).
+/// The standard messages' names, as transitions and matrix files write them: usable wherever a
+/// message word is taken (`.on("wave", messages::task_complete)`). Each is NUL-terminated.
+namespace messages {
+/// A task did what it was asked to do (and ended).
+inline constexpr std::string_view task_complete = "task-complete";
+/// A task has started planning its motion.
+inline constexpr std::string_view planning_started = "planning-started";
+/// A recurrent task reached its goal (and goes on running).
+inline constexpr std::string_view goal_achieved = "goal-achieved";
+/// A task could not do what it was asked to do (and ended).
+inline constexpr std::string_view task_failed = "task-failed";
+/// A task was stopped from outside (and ended).
+inline constexpr std::string_view force_quit = "force-quit";
+}  // namespace messages
+
+/// The name of a message kind as written in the matrix file (`task-complete`; `user` for users').
 inline const char* message_name(MessageKind kind) noexcept {
   switch (kind) {
-    case MessageKind::task_complete: return "task-complete";
-    case MessageKind::planning_started: return "planning-started";
-    case MessageKind::goal_achieved: return "goal-achieved";
-    case MessageKind::task_failed: return "task-failed";
-    case MessageKind::force_quit: return "force-quit";
+    case MessageKind::task_complete: return messages::task_complete.data();
+    case MessageKind::planning_started: return messages::planning_started.data();
+    case MessageKind::goal_achieved: return messages::goal_achieved.data();
+    case MessageKind::task_failed: return messages::task_failed.data();
+    case MessageKind::force_quit: return messages::force_quit.data();
     case MessageKind::user: return "user";
   }
   return "?";
+}
+
+/// The standard kind called `name` (`task-complete`, ...), or nothing for any other word (a user
+/// message's name, `user` included).
+inline std::optional<MessageKind> standard_message_kind(std::string_view name) noexcept {
+  for (auto kind : {MessageKind::task_complete, MessageKind::planning_started, MessageKind::goal_achieved,
+                    MessageKind::task_failed, MessageKind::force_quit})
+    if (name == message_name(kind)) return kind;
+  return std::nullopt;
 }
 
 /// One message.

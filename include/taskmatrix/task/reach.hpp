@@ -1,8 +1,9 @@
 #pragma once
 /// \file reach.hpp
 /// The reach task (paper V-C): bring a hand somewhere in the world without collision; when it is
-/// out of the arm's reach, walk the base closer first (locomotion skill), then reach (inverse
-/// kinematics for the goal, the motion-planning skill for the path). Chains: `singlearm base`.
+/// out of the arm's reach, walk the base closer first (where to: the base-placement skill; how: the
+/// locomotion skill), then reach (inverse kinematics for the goal, the motion-planning skill for
+/// the path). Chains: `singlearm base`.
 ///
 /// Parameters: exactly one of `target`, `object` and `place` says where; `tolerance` (float, m,
 /// default 0.01) is how close the tip, palm or object must end.
@@ -30,6 +31,7 @@
 /// in step().
 
 #include <taskmatrix/motion/path_timing.hpp>
+#include <taskmatrix/skill/base_placement.hpp>
 #include <taskmatrix/skill/grasping.hpp>
 #include <taskmatrix/skill/inverse_kinematics.hpp>
 #include <taskmatrix/skill/locomotion.hpp>
@@ -90,16 +92,14 @@ public:
   ReachRun(const RobotModel<R>& model, std::shared_ptr<MotionPlanningSkill<R>> planner, std::shared_ptr<GraspingSkill<R>> grasping,
            ReachMode mode, Eigen::Vector3d point, std::string object, double tolerance)
       : model_(&model), planner_(std::move(planner)), grasping_(std::move(grasping)), mode_(mode), point_(point),
-        object_(std::move(object)), tolerance_(tolerance), data_(model), q_(model.constant(0)), qd_(model.constant(0)),
-        qdd_(model.constant(0)) {
-    jacobian_.setZero(6, model.dof());
-  }
+        object_(std::move(object)), tolerance_(tolerance), q_(model.constant(0)), qd_(model.constant(0)), qdd_(model.constant(0)) {}
 
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
     const auto& m = *model_;
     arm_ = context.resolved[0];
     tip_ = *m.description.find_link(m.chains[arm_].tip_link);
     ik_ = std::make_unique<InverseKinematics<R>>(m, ChainSet::of(arm_));
+    placement_ = std::make_unique<BasePlacement<R>>(m, arm_);
     this->outputs_.set("reached", ParameterValue(Eigen::Vector3d(Eigen::Vector3d::Zero())));  // declared now: step() only updates it
     if (mode_ != ReachMode::target) {
       const auto hand = hand_of_arm();
@@ -146,7 +146,10 @@ public:
       return StepResult::running();
     }
     if (phase_ == Phase::stepping) {
-      if (step_to_stand(context, command)) return StepResult::running();
+      // Onto the stand exactly; when that takes too long (step_timeout), the arm tries from where the base is.
+      const auto twist = placement_->step_to_stand(context.robot.base, stand_, context.time - stepping_since_, context.step);
+      command.set_base(twist ? *twist : BaseVelocity{});
+      if (twist) return StepResult::running();
       serviced_ = false;  // there: plan (service())
       return StepResult::running();
     }
@@ -209,11 +212,14 @@ private:
     const auto obstacles = floor_obstacles(context.world, 2.5);
     if (mode_ == ReachMode::target) {
       if (!blocked.empty()) return StepResult::failed(blocked);
-      stand_ = stand_pose(context, point_);
+      stand_ = placement_->stand_pose(context.robot.position, context.robot.base, point_);
     } else {
       // An exact pose: find where the arm can take it, then step there or walk there.
-      std::string why;
-      if (find_stand(context, radius, obstacles, why)) {
+      const Stand<R> stand = placement_->find_stand(stand_request(context), context.world, *planner_, obstacles, radius);
+      if (stand.success) {
+        stand_ = stand.base;
+        seed_ = stand.position;
+        walk_first_ = stand.walk;
         if (!walk_first_) {
           phase_ = Phase::stepping;
           stepping_since_ = context.time;
@@ -221,18 +227,18 @@ private:
         }
       } else if (mode_ == ReachMode::object) {
         if (!blocked.empty()) return StepResult::failed(blocked);
-        return StepResult::failed("out of reach, and no place to stand from where the hand reaches the " + goal_name() + ": " + why);
+        return StepResult::failed("out of reach, and no place to stand from where the hand reaches the " + goal_name() + ": " + stand.reason);
       } else {
         // A place: anyhow from here, or walk closer.
         if (auto failure = try_from_here(context, outbox, true)) return *failure;
         if (phase_ == Phase::moving) return StepResult::running();
         if (blocked.empty()) blocked = blocked_;
         if (!blocked.empty()) return StepResult::failed(blocked);
-        stand_ = stand_pose(context, point_);
+        stand_ = placement_->stand_pose(context.robot.position, context.robot.base, point_);
       }
     }
     // Out of reach: walk to a place from where it is within reach.
-    BasePath path = plan_base_path(context.robot.base, stand_, obstacles, radius);
+    BasePath path = plan_base_path(context.robot.base, stand_, obstacles, radius, placement_->options().path);
     if (!path.success) return StepResult::failed("out of reach, and no way to walk closer: " + path.reason);
     walker_.emplace(std::move(path), m.base.max_linear_velocity, m.base.max_angular_velocity);
     phase_ = Phase::walking;
@@ -385,7 +391,7 @@ private:
       for (unsigned attempt = 1; attempt <= 12 && !solution; ++attempt) {
         // From the stand's solution (after stepping there) or from here first, then from random arm configurations.
         JointVector<R> seed = attempt == 1 && seed_ ? *seed_ : context.robot.position;
-        if (attempt > 1) randomise_arm(seed, rng);
+        if (attempt > 1) randomise_joints(*model_, model_->chains[arm_].joints, seed, rng);
         options.seed = attempt;
         const auto ik = ik_->solve(goal, seed, context.robot.base, options);
         if (!ik.converged) continue;
@@ -415,240 +421,23 @@ private:
     return "goal";
   }
 
-  template <class Rng>
-  void randomise_arm(JointVector<R>& q, Rng& rng) const {
-    for (int joint : model_->chains[arm_].joints) {
-      const double lo = std::isfinite(static_cast<double>(model_->lower(joint))) ? static_cast<double>(model_->lower(joint)) : -M_PI;
-      const double hi = std::isfinite(static_cast<double>(model_->upper(joint))) ? static_cast<double>(model_->upper(joint)) : M_PI;
-      q(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
-    }
-  }
-
-  // Pose IK over the arm's joints and the planar base together (damped least squares): how to
-  // stand and hold the arm so that the goal link takes the goal pose. A base move costs more than
-  // a joint move (its columns are scaled down), so the base stays near where it starts.
-  bool solve_with_base(const IkGoal& goal, JointVector<R>& q, BasePose& base, const IkOptions& options) {
-    const auto& m = *model_;
-    const auto& joints = m.chains[arm_].joints;
-    const auto n = static_cast<Eigen::Index>(joints.size());
-    constexpr double base_scale = 0.3;
-    const double w = options.orientation_weight;
-    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, n + 3);
-    Eigen::VectorXd step(n + 3);
-    Eigen::Matrix<double, 6, 1> error, next_error;
-    JointVector<R> next = q;
-    auto error_at = [&](const JointVector<R>& x, const BasePose& b, Eigen::Matrix<double, 6, 1>& out) {
-      forward_kinematics(m, data_, x, b);
-      const Eigen::Isometry3d pose = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>();
-      out.head<3>() = goal.position - pose * goal.point;
-      const Eigen::AngleAxisd delta(goal.orientation * pose.linear().transpose());
-      out.tail<3>() = w * delta.angle() * delta.axis();
-      return delta.angle();
-    };
-    auto converged = [&](double angle) { return error.head<3>().norm() <= options.position_tolerance && angle <= options.angle_tolerance; };
-    double angle = error_at(q, base, error), damping = options.damping;
-    for (int iteration = 0; iteration < options.max_iterations && !converged(angle); ++iteration) {
-      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
-      for (Eigen::Index c = 0; c < n; ++c) {
-        jacobian.col(c) = jacobian_.col(joints[static_cast<std::size_t>(c)]).template cast<double>();
-        jacobian.template block<3, 1>(3, c) *= w;
-      }
-      // The base: along x, along y, and turning about its vertical axis.
-      const Eigen::Vector3d p = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
-      jacobian.rightCols(3).setZero();
-      jacobian(0, n) = base_scale;
-      jacobian(1, n + 1) = base_scale;
-      jacobian(0, n + 2) = -(p.y() - base.y) * base_scale;
-      jacobian(1, n + 2) = (p.x() - base.x) * base_scale;
-      jacobian(5, n + 2) = w * base_scale;
-      Eigen::Matrix<double, 6, 6> normal = jacobian * jacobian.transpose();
-      normal.diagonal().array() += damping * damping;
-      step = jacobian.transpose() * normal.ldlt().solve(error);
-      const double largest = step.cwiseAbs().maxCoeff();
-      if (largest > options.max_step) step *= options.max_step / largest;
-      next = q;
-      for (Eigen::Index c = 0; c < n; ++c) {
-        const int joint = joints[static_cast<std::size_t>(c)];
-        next(joint) = static_cast<robot_scalar<R>>(
-            std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)), static_cast<double>(m.upper(joint))));
-      }
-      const BasePose moved{base.x + base_scale * step(n), base.y + base_scale * step(n + 1), base.yaw + base_scale * step(n + 2)};
-      const double next_angle = error_at(next, moved, next_error);
-      if (next_error.squaredNorm() < error.squaredNorm()) {
-        q = next;
-        base = moved;
-        error = next_error;
-        angle = next_angle;
-        damping = std::max(options.damping, damping * 0.5);
-      } else {
-        damping *= 4;
-        if (damping > 1e3) break;
-        angle = error_at(q, base, error);  // back at the best point
-      }
-    }
-    base.yaw = std::remainder(base.yaw, 2 * M_PI);
-    return converged(angle);
-  }
-
-  // Where to stand for the exact pose (the first goal), out of the arm's reach from here: first a
-  // step from here (the arm-and-base solve from the current base, the smallest move that works),
-  // then places around the object or place from every side, with it in front or to either side.
-  // A place is taken when the solve converges there, the robot there is free of collision and (to
-  // walk) its footprint clears every floor obstacle and a base path leads there. Sets stand_,
-  // seed_ and walk_first_.
-  bool find_stand(const TaskContext<R>& context, double radius, const std::vector<FloorObstacle>& obstacles, std::string& why) {
-    const auto& m = *model_;
-    const IkGoal& goal = goals_.front();
-    IkOptions options = ik_options(goal);
-    options.max_iterations = 500;
-    std::mt19937 rng(11);
-    const BasePose here = context.robot.base;
-    auto moved = [&](const BasePose& b) { return std::hypot(b.x - here.x, b.y - here.y) + 0.3 * std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI)); };
-    std::string collision;
-    // Carrying, the first guess is the arm as it is and the base moved as far as the object must go.
-    std::optional<BasePose> carried;
+  // What the stand search looks for: the exact pose (the first goal), solved as from here, around
+  // the object or place; carrying, first tried with the arm as it is and the base moved as far as
+  // the object must go.
+  StandRequest<R> stand_request(const TaskContext<R>& context) const {
+    StandRequest<R> request;
+    request.goal = goals_.front();
+    request.ik = ik_options(request.goal);
+    request.position = context.robot.position;
+    request.base = context.robot.base;
+    request.around = point_;
+    request.goal_name = goal_name();
     if (mode_ == ReachMode::place) {
-      const Eigen::Vector3d now = link_pose(m, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
-      carried = BasePose{here.x + point_.x() - now.x(), here.y + point_.y() - now.y(), here.yaw};
+      const BasePose& here = context.robot.base;
+      const Eigen::Vector3d now = link_pose(*model_, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
+      request.guess = BasePose{here.x + point_.x() - now.x(), here.y + point_.y() - now.y(), here.yaw};
     }
-    // A step: small, and checked along the way with the arm as it is.
-    {
-      double best = std::numeric_limits<double>::infinity();
-      for (int attempt = 0; attempt < 13; ++attempt) {
-        JointVector<R> q = context.robot.position;
-        BasePose b = here;
-        if (attempt == 1) {
-          if (!carried) continue;
-          b = *carried;
-        } else if (attempt > 1) {
-          randomise_arm(q, rng);
-        }
-        if (!solve_with_base(goal, q, b, options)) continue;
-        if (std::hypot(b.x - here.x, b.y - here.y) > 0.3 || std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI)) > 0.6) continue;
-        if (!(moved(b) < best) || !planner_->valid(q, b, context.world, &collision)) continue;
-        bool clear = true;
-        for (double s : {0.25, 0.5, 0.75, 1.0}) {
-          const BasePose between{here.x + s * (b.x - here.x), here.y + s * (b.y - here.y),
-                                 here.yaw + s * std::remainder(b.yaw - here.yaw, 2 * M_PI)};
-          clear = clear && planner_->valid(context.robot.position, between, context.world, &collision);
-        }
-        if (!clear) continue;
-        best = moved(b);
-        stand_ = b;
-        seed_ = q;
-      }
-      if (best < std::numeric_limits<double>::infinity()) {
-        walk_first_ = false;
-        return true;
-      }
-    }
-    // A walk: to where the solve from `b` (the arm from `q`) converges, if the footprint fits there,
-    // the robot there is free of collision and a base path leads there.
-    const double keep = radius + BasePathOptions{}.clearance + 0.01;
-    why = "no arm-and-base configuration found";
-    auto walk_to = [&](BasePose b, JointVector<R> q) {
-      if (!solve_with_base(goal, q, b, options)) return false;
-      for (const auto& obstacle : obstacles)
-        if (obstacle.distance(Eigen::Vector2d(b.x, b.y)) < keep) {
-          why = "every place found is too close to '" + obstacle.name + "'";
-          return false;
-        }
-      if (!planner_->valid(q, b, context.world, &collision)) {
-        why = "the hand reaches the " + goal_name() + " only in collision: " + collision;
-        return false;
-      }
-      if (!plan_base_path(here, b, obstacles, radius).success) {
-        why = "no way to walk to where the hand reaches the " + goal_name();
-        return false;
-      }
-      stand_ = b;
-      seed_ = q;
-      walk_first_ = true;
-      return true;
-    };
-    if (carried && walk_to(*carried, context.robot.position)) return true;
-    // Around the object or place, nearest side first, with it in front or to either side.
-    const int first = m.chains[arm_].joints.front();
-    const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-    const Eigen::Vector3d s = link_pose(m, shoulder, context.robot.position, BasePose{}).template cast<double>().translation();
-    const double side = s.y() < 0 ? 1.0 : -1.0;  // the arm's side is to the right for a right arm
-    const double distance = s.head<2>().norm() + 0.5 * arm_length(context);
-    const Eigen::Vector2d object = point_.head<2>();
-    const double toward = std::atan2(object.y() - here.y, object.x() - here.x);
-    const double deg = M_PI / 180;
-    for (double approach : {0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0}) {
-      const double from = toward + approach * deg;  // the direction the robot comes from, towards the object
-      for (double bearing : {0.0, -45.0, -90.0, 45.0, 90.0}) {  // where the object is, seen from the robot
-        for (int attempt = 0; attempt < 3; ++attempt) {
-          JointVector<R> q = context.robot.position;
-          if (attempt > 0) randomise_arm(q, rng);
-          if (walk_to(BasePose{object.x() - distance * std::cos(from), object.y() - distance * std::sin(from), from - side * bearing * deg}, q))
-            return true;
-        }
-      }
-    }
-    return false;
-  }
-
-  // The base onto stand_ exactly (after walking there within a centimetre, or for a step): a
-  // proportional twist in the base frame, the last bit in one control period. False once there
-  // (or after 10 s of trying: then the arm tries from where the base is).
-  bool step_to_stand(const TaskContext<R>& context, GuardedCommand<R>& command) const {
-    const BasePose& b = context.robot.base;
-    const double dx = stand_.x - b.x, dy = stand_.y - b.y, dyaw = std::remainder(stand_.yaw - b.yaw, 2 * M_PI);
-    if ((std::hypot(dx, dy) < 1e-7 && std::abs(dyaw) < 1e-7) || context.time - stepping_since_ > 10.0) {
-      command.set_base(BaseVelocity{});
-      return false;
-    }
-    const double forward = std::cos(b.yaw) * dx + std::sin(b.yaw) * dy, left = -std::sin(b.yaw) * dx + std::cos(b.yaw) * dy;
-    const double dt = context.step > 0 ? context.step : 0.005;
-    const bool last = std::hypot(dx, dy) < 1e-3 && std::abs(dyaw) < 1e-3;
-    const double gain = last ? 1.0 / dt : 3.0;  // 1/s
-    BaseVelocity v{gain * forward, gain * left, gain * dyaw};
-    const double speed = std::hypot(v.forward, v.left), top = 0.5 * model_->base.max_linear_velocity;
-    if (speed > top) {
-      v.forward *= top / speed;
-      v.left *= top / speed;
-    }
-    v.turn = std::clamp(v.turn, -0.5 * model_->base.max_angular_velocity, 0.5 * model_->base.max_angular_velocity);
-    command.set_base(v);
-    return true;
-  }
-
-  // The straight arm's length, shoulder (where its first joint sits) to tip.
-  double arm_length(const TaskContext<R>& context) const {
-    const auto& m = *model_;
-    const int first = m.chains[arm_].joints.front();
-    const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-    JointVector<R> straight = context.robot.position;
-    for (int joint : m.chains[arm_].joints) straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
-    return (link_pose(m, tip_, straight, BasePose{}).translation() - link_pose(m, shoulder, straight, BasePose{}).translation())
-        .template cast<double>()
-        .norm();
-  }
-
-  // Where the base should stand: facing `target` (as seen from where it is now), with it straight
-  // in front of the arm's shoulder (where its first joint is), at 70% of the straight arm's
-  // length ahead of it, or closer when the target's height leaves less.
-  BasePose stand_pose(const TaskContext<R>& context, const Eigen::Vector3d& target) const {
-    const auto& m = *model_;
-    const int first = m.chains[arm_].joints.front();
-    // The shoulder point: where the first joint sits (its child link's frame origin), not the
-    // link it hangs from, which may be the whole torso.
-    const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-    JointVector<R> straight = context.robot.position;
-    for (int joint : m.chains[arm_].joints) straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
-    const Eigen::Vector3d s = link_pose(m, shoulder, straight, BasePose{}).translation();  // in the base frame
-    const double length = (link_pose(m, tip_, straight, BasePose{}).translation() - s).norm();
-    const double height = target.z() - s.z();
-    // Well out in front of the body (70% of the arm), but no farther than the arm reaches at that height.
-    const double forward = std::min(0.7 * length, std::sqrt(std::max(0.01, std::pow(0.95 * length, 2) - height * height)));
-    const double yaw = std::atan2(target.y() - context.robot.base.y, target.x() - context.robot.base.x);
-    // A little outboard of the shoulder, so the arm swings clear of the body rather than across it.
-    const double outboard = s.y() + std::copysign(0.1 * length, s.y());
-    const Eigen::Vector2d offset = Eigen::Rotation2Dd(yaw) * Eigen::Vector2d(s.x() + forward, outboard);
-    const Eigen::Vector2d stand = target.head<2>() - offset;
-    return BasePose{stand.x(), stand.y(), yaw};
+    return request;
   }
 
   const RobotModel<R>* model_;
@@ -666,8 +455,7 @@ private:
   std::optional<IkGoal> fallback_;  // place: the object's origin there, however it turns
   Eigen::Vector3d aim_ = Eigen::Vector3d::Zero();  // where reached() must end
   std::unique_ptr<InverseKinematics<R>> ik_;
-  KinematicsData<R> data_;
-  LinkJacobian<R> jacobian_;
+  std::unique_ptr<BasePlacement<R>> placement_;
   std::optional<BaseController> walker_;
   BasePose stand_;
   std::optional<JointVector<R>> seed_;  // the arm at stand_

@@ -6,7 +6,7 @@ project(taskmatrix_consumer LANGUAGES CXX)
 if(TASKMATRIX_SOURCE_DIR)
   add_subdirectory(${TASKMATRIX_SOURCE_DIR} taskmatrix)
 else()
-  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody)
+  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody viz)
 endif()
 
 # Core only: the scheduler-side user pays for Eigen and nothing else.
@@ -16,3 +16,12 @@ target_link_libraries(core_only PRIVATE TaskMatrix::taskmatrix)
 # A robot from files, checked against Simbody.
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE TaskMatrix::io TaskMatrix::simbody TaskMatrix::robots)
+
+# The pictures: the timeline, and the replay page's script found where the package put it.
+add_executable(viz viz.cpp)
+target_link_libraries(viz PRIVATE TaskMatrix::viz)
+if(TASKMATRIX_SOURCE_DIR)
+  target_compile_definitions(viz PRIVATE TASKMATRIX_CONSUMER_VIZ_UNDER="${TASKMATRIX_SOURCE_DIR}/include/taskmatrix/viz")
+else()
+  target_compile_definitions(viz PRIVATE TASKMATRIX_CONSUMER_VIZ_UNDER="${CMAKE_PREFIX_PATH}")
+endif()

@@ -3,10 +3,11 @@
 /// Plots of joint trajectories as standalone SVG: for every joint, its position between its lower
 /// and upper limits and its velocity between plus and minus its velocity limit, against time. Any
 /// sampled motion can be drawn: a JointTrajectory or TrajectorySet (as planned or retimed), or a
-/// recording of a run (JointRecording: what the simulator measured). Samples past a limit are
+/// recording of a run (JointRecording, sim/recording.hpp: what the simulator measured). Samples past a limit are
 /// drawn in red, so a plot shows at a glance whether a motion keeps to the robot's limits.
 
 #include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/sim/recording.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -28,20 +29,6 @@ struct PlotOptions {
   int panel_height = 110;     ///< px per panel (a joint has two: position and velocity)
   int samples = 400;          ///< samples across the duration
   std::string title = "joint trajectories"; ///< the heading
-};
-
-/// A recorded run: times and, at each, every joint's position and velocity.
-template <class R>
-struct JointRecording {
-  std::vector<double> time;           ///< s
-  std::vector<JointVector<R>> position; ///< per sample
-  std::vector<JointVector<R>> velocity; ///< per sample
-  /// Appends one sample.
-  void add(double t, const JointVector<R>& q, const JointVector<R>& qd) {
-    time.push_back(t);
-    position.push_back(q);
-    velocity.push_back(qd);
-  }
 };
 
 namespace detail {

@@ -1,11 +1,11 @@
 // Pictures of what ran: the execution log as an SVG timeline (rows per chain, a bar per run and
 // chain, macro reservations, end caps, message marks, escaping) and macro tasks as Graphviz DOT
 // (states, final states, execute and terminate edges, guards, nested machines, rendering by `dot`).
-#include "rig.hpp"
-#include "scripted_task.hpp"
+#include "../exec/rig.hpp"
+#include "../exec/scripted_task.hpp"
 
-#include <taskmatrix/exec/timeline_svg.hpp>
-#include <taskmatrix/mdm/graphviz.hpp>
+#include <taskmatrix/viz/timeline_svg.hpp>
+#include <taskmatrix/viz/graphviz.hpp>
 
 #include <catch2/catch.hpp>
 #include <pugixml.hpp>
@@ -58,7 +58,7 @@ std::string read(const std::string& path) {
 }  // namespace
 
 TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, reservations, end caps and message marks",
-                   "[exec][timeline]", TASKMATRIX_TEST_ROBOTS) {
+                   "[viz][timeline]", TASKMATRIX_TEST_ROBOTS) {
   Rig<TestType> rig;
   auto& manager = rig.manager;
   const ChainTable& table = test::model<TestType>().chains;
@@ -200,7 +200,7 @@ TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, r
   }
 }
 
-TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut UTF-8 and control characters", "[exec][timeline]") {
+TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut UTF-8 and control characters", "[viz][timeline]") {
   using R = test::Humanoid26;
   const ChainTable& table = test::model<R>().chains;
   const auto parses = [](const std::string& svg) {
@@ -240,7 +240,7 @@ TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut 
   CHECK(svg.find("a &lt; b &amp;&amp; c &gt; d") != std::string::npos);
 }
 
-TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines", "[mdm][graphviz]") {
+TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines", "[viz][graphviz]") {
   using R = test::Humanoid26;
   const auto machine = look_and_roll<R>();
   const std::string dot = graphviz(*machine);

@@ -1,4 +1,4 @@
-# Renders a replay page (exec/replay_page.hpp) in headless Chromium and checks the picture:
+# Renders a replay page (viz/replay_page.hpp) in headless Chromium and checks the picture:
 #   cmake -DCHROMIUM=... -DPYTHON=... -DPAGE=<page.html> -DWORK=<scratch dir> -DCHECK=<check_replay_png.py> -P replay_render.cmake
 # 1. The page, opened from disk, reaches <body data-state="ready"> (three.js loaded from the page
 #    itself, WebGL up, the first frame drawn) and not "error".

@@ -1,20 +1,24 @@
-// The replay page's content (exec/replay_page.hpp): its data, read back with a JSON parser, holds
+// The replay page's content (viz/replay_page.hpp): its data, read back with a JSON parser, holds
 // every kept sample's link poses as forward kinematics gives them, each link's chain, the objects
 // and people with their poses (absent before they appear), names that cannot end the <script>
-// they sit in, the timeline inline with its time axis, and three.js inlined byte for byte. And the
-// errors: no samples, the wrong robot, no three.js. That the page draws the robot is
-// tests/exec/replay_render.cmake's part, in headless Chromium.
-#include "rig.hpp"
-#include "scripted_task.hpp"
+// they sit in, the timeline inline with its time axis, three.js and the page's script
+// (viz/replay_page.js) inlined byte for byte. And the errors: no samples, the wrong robot, no
+// three.js, no script. That the page draws the robot is tests/viz/replay_render.cmake's part, in
+// headless Chromium.
+#include "../exec/rig.hpp"
+#include "../exec/scripted_task.hpp"
 
-#include <taskmatrix/exec/replay_page.hpp>
 #include <taskmatrix/runtime_robot.hpp>
+#include <taskmatrix/viz/replay_page.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -178,7 +182,7 @@ const std::string odd_object = "late </script> & <co>";
 }  // namespace
 
 TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forward kinematics, chains, objects, people, the timeline",
-                   "[exec][replay]", TASKMATRIX_TEST_ROBOTS) {
+                   "[viz][replay]", TASKMATRIX_TEST_ROBOTS) {
   using R = TestType;
   Rig<R> rig;
   const RobotModel<R>& model = test::model<R>();
@@ -286,7 +290,7 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   CHECK(JsonReader(script_text(bare, "<script id=\"tm-data\" type=\"application/json\">")).document()["t"].items.size() == 21);
 }
 
-TEST_CASE("base64 as RFC 4648 gives it", "[exec][replay]") {
+TEST_CASE("base64 as RFC 4648 gives it", "[viz][replay]") {
   using detail::replay::base64;
   CHECK(base64("").empty());
   CHECK(base64("f") == "Zg==");
@@ -297,7 +301,7 @@ TEST_CASE("base64 as RFC 4648 gives it", "[exec][replay]") {
   CHECK(base64(std::string("\0\xff\xfe", 3)) == "AP/+");
 }
 
-TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot or no three.js", "[exec][replay]") {
+TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot or no three.js", "[viz][replay]") {
   using R = robots::Humanoid26;
   const RobotModel<R>& model = test::model<R>();
   RobotState<R> state(model);
@@ -339,5 +343,52 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   std::ofstream(not_three.three_module) << "console.log('hello');\n";
   CHECK_THROWS_WITH(replay_html(model, recording, nullptr, not_three), Catch::Contains("not three.js's module build"));
 
+  CHECK_NOTHROW(replay_html(model, recording, nullptr, options));
+}
+
+TEST_CASE("the replay page inlines its script from replay_page.js, and is refused, naming the path, without it", "[viz][replay]") {
+  using R = robots::Humanoid26;
+  const RobotModel<R>& model = test::model<R>();
+  RobotState<R> state(model);
+  WorldState world;
+  Recording<R> recording;
+  recording.add(0.0, state, world);
+  recording.add(0.1, state, world);
+  ReplayOptions options;
+  options.three_module = fake_three();
+
+  // By default the script is the file beside the header (TASKMATRIX_VIZ_DIR, from TaskMatrix::viz), inlined byte for byte.
+  REQUIRE(std::getenv("TASKMATRIX_VIZ_DIR") == nullptr);
+  REQUIRE(viz_directory() == TASKMATRIX_VIZ_DIR);
+  std::ifstream file(viz_directory() + "/replay_page.js", std::ios::binary);
+  const std::string script((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  REQUIRE(script.find("body.dataset.state = 'ready'") != std::string::npos);
+  const std::string html = replay_html(model, recording, nullptr, options);
+  CHECK(script_text(html, "<script type=\"module\">") == "\n" + script);
+
+  // Given a script, the page inlines that one.
+  ReplayOptions mine = options;
+  mine.script = std::string(TASKMATRIX_TEST_TMP_DIR) + "/my-replay.js";
+  std::ofstream(mine.script, std::ios::binary) << "console.log('mine');\n";
+  CHECK(script_text(replay_html(model, recording, nullptr, mine), "<script type=\"module\">") == "\nconsole.log('mine');\n");
+
+  // A missing script, given or found through $TASKMATRIX_VIZ_DIR, is refused, naming the path and what to do.
+  ReplayOptions missing = options;
+  missing.script = "/nonexistent/replay_page.js";
+  CHECK_THROWS_AS(replay_html(model, recording, nullptr, missing), std::runtime_error);
+  CHECK_THROWS_WITH(replay_html(model, recording, nullptr, missing),
+                    Catch::Contains("'/nonexistent/replay_page.js'") && Catch::Contains("TASKMATRIX_VIZ_DIR") &&
+                        Catch::Contains("ReplayOptions::script"));
+  const std::string empty_dir = std::string(TASKMATRIX_TEST_TMP_DIR) + "/no-viz-files";
+  std::filesystem::create_directories(empty_dir);
+  ::setenv("TASKMATRIX_VIZ_DIR", empty_dir.c_str(), 1);
+  CHECK(viz_directory() == empty_dir);
+  CHECK_THROWS_WITH(replay_html(model, recording, nullptr, options),
+                    Catch::Contains("'" + empty_dir + "/replay_page.js'") && Catch::Contains("TASKMATRIX_VIZ_DIR"));
+  CHECK_NOTHROW(replay_html(model, recording, nullptr, mine));  // a script given still wins
+  ReplayOptions folder = options;
+  folder.script = empty_dir;  // not a file
+  CHECK_THROWS_WITH(replay_html(model, recording, nullptr, folder), Catch::Contains("'" + empty_dir + "'"));
+  ::unsetenv("TASKMATRIX_VIZ_DIR");
   CHECK_NOTHROW(replay_html(model, recording, nullptr, options));
 }

@@ -4,7 +4,7 @@
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/motion/retiming.hpp>
-#include <taskmatrix/motion/trajectory_plot.hpp>
+#include <taskmatrix/viz/trajectory_plot.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 
 #include <catch2/catch.hpp>
@@ -31,7 +31,7 @@ Parsed parse(const std::string& svg) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("trajectory plots show position and velocity against the limits", "[motion][plot]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("trajectory plots show position and velocity against the limits", "[viz][plot]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto wave = io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
   std::size_t joints = 0;

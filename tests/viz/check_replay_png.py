@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks screenshots of a replay page (tests/exec/replay_render.cmake): in each, the 3D view (the
+"""Checks screenshots of a replay page (tests/viz/replay_render.cmake): in each, the 3D view (the
 left 58% of the page, below its 48 px header) must not be blank, and the robot must have moved
 between the first screenshot and the others. Standard library only: PNG decoded with zlib.
 

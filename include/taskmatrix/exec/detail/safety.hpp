@@ -1,0 +1,126 @@
+#pragma once
+/// \file safety.hpp
+/// The execution manager's safety checks on commands, all allocation-free and noexcept for the
+/// tick: what a run wrote this tick (finite, within the joint limits give or take a tolerance,
+/// within the velocity, acceleration and base limits, only on its granted chains, within its
+/// step's time budget), the filter every command leaves the manager through, and the safe hold a
+/// run that did not complete leaves its joints in.
+
+#include <taskmatrix/core/chain_set.hpp>
+#include <taskmatrix/core/command.hpp>
+#include <taskmatrix/core/fixed_string.hpp>
+#include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/task/task.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace taskmatrix::detail::manager {
+
+// True (and why) when a run's step took `took` s, over its `budget`.
+inline bool over_budget(double took, double budget, FixedString<192>& why) noexcept {
+  if (!(took > budget)) return false;
+  why.format("its step took %.0f us, over its budget of %.0f us", took * 1e6, budget * 1e6);
+  return true;
+}
+
+// True (and why) when the run `guard` watched commanded a joint or the base outside its granted
+// chains.
+template <class R>
+bool outside_grant(const RobotModel<R>& m, const GuardedCommand<R>& guard, FixedString<192>& why) noexcept {
+  if (guard.violations() <= 0) return false;
+  const int joint = guard.first_violation();
+  why.format("commanded %s%s%s outside its granted chains", joint == -2 ? "the base" : "joint '",
+             joint == -2 ? "" : m.joint_names[static_cast<std::size_t>(joint)].c_str(), joint == -2 ? "" : "'");
+  return true;
+}
+
+// True (and why) when what a run holding `granted` wrote this tick is not finite, or strays past
+// a position limit by more than `tolerance`, or asks for more than a velocity or acceleration limit.
+template <class R>
+bool unsafe_command(const RobotModel<R>& m, ChainSet granted, const RobotCommand<R>& command, double tolerance,
+                    FixedString<192>& why) noexcept {
+  const bool has_velocity = command.velocity.size() == m.dof(), has_acceleration = command.acceleration.size() == m.dof();
+  bool bad = false;
+  granted.for_each([&](ChainId c) {
+    if (bad) return;
+    const auto& chain = m.chains[c];
+    for (int j : chain.joints) {
+      const double q = static_cast<double>(command.position(j));
+      const double v = has_velocity ? static_cast<double>(command.velocity(j)) : 0.0;
+      const double a = has_acceleration ? static_cast<double>(command.acceleration(j)) : 0.0;
+      const char* joint = m.joint_names[static_cast<std::size_t>(j)].c_str();
+      if (!std::isfinite(q) || !std::isfinite(v) || !std::isfinite(a)) {
+        why.format("commanded joint '%s' a value that is not a number", joint);
+      } else if (q < static_cast<double>(m.lower(j)) - tolerance || q > static_cast<double>(m.upper(j)) + tolerance) {
+        why.format("commanded joint '%s' to %.4f, outside its limits [%.4f, %.4f]", joint, q, static_cast<double>(m.lower(j)),
+                   static_cast<double>(m.upper(j)));
+      } else if (std::abs(v) > 1.01 * static_cast<double>(m.max_velocity(j)) + 1e-9) {
+        why.format("commanded joint '%s' a velocity of %.4f, over its limit %.4f", joint, v, static_cast<double>(m.max_velocity(j)));
+      } else if (std::abs(a) > 1.01 * static_cast<double>(m.max_acceleration(j)) + 1e-9) {
+        why.format("commanded joint '%s' an acceleration of %.4f, over its limit %.4f", joint, a, static_cast<double>(m.max_acceleration(j)));
+      } else {
+        continue;
+      }
+      bad = true;
+      return;
+    }
+    if (chain.base) {
+      const BaseVelocity& b = command.base_velocity;
+      if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) {
+        why.assign("commanded the base a velocity that is not a number");
+        bad = true;
+      } else if (std::hypot(b.forward, b.left) > 1.01 * m.base.max_linear_velocity + 1e-9 || std::abs(b.turn) > 1.01 * m.base.max_angular_velocity + 1e-9) {
+        why.format("commanded the base (%.3f, %.3f) m/s and %.3f rad/s, over its limits %.3f m/s and %.3f rad/s", b.forward, b.left, b.turn,
+                   m.base.max_linear_velocity, m.base.max_angular_velocity);
+        bad = true;
+      }
+    }
+  });
+  return bad;
+}
+
+// The last word on every command leaving the manager: set-points inside the joint limits (one
+// that is not a number takes its `safe` value), feed-forward inside the velocity and acceleration
+// limits, the base inside its own.
+template <class R>
+void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, RobotCommand<R>& command) noexcept {
+  for (int j = 0; j < m.dof(); ++j) {
+    auto& q = command.position(j);
+    if (!std::isfinite(static_cast<double>(q))) q = safe(j);
+    q = std::clamp(q, m.lower(j), m.upper(j));
+    if (command.velocity.size() == m.dof()) {
+      auto& v = command.velocity(j);
+      v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j)) : robot_scalar<R>(0);
+    }
+    if (command.acceleration.size() == m.dof()) {
+      auto& a = command.acceleration(j);
+      a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j)) : robot_scalar<R>(0);
+    }
+  }
+  BaseVelocity& b = command.base_velocity;
+  if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) b = BaseVelocity{};
+  const double speed = std::hypot(b.forward, b.left);
+  if (speed > m.base.max_linear_velocity) {
+    b.forward *= m.base.max_linear_velocity / speed;
+    b.left *= m.base.max_linear_velocity / speed;
+  }
+  b.turn = std::clamp(b.turn, -m.base.max_angular_velocity, m.base.max_angular_velocity);
+}
+
+// Leaves the joints of the `granted` chains at their `safe` set-points (what the robot was told in
+// the last tick that passed the safety filter), standing still, and the base still.
+template <class R>
+void hold_safe(const RobotModel<R>& m, ChainSet granted, const JointVector<R>& safe, RobotCommand<R>& command) noexcept {
+  granted.for_each([&](ChainId c) {
+    const auto& chain = m.chains[c];
+    for (int joint : chain.joints) {
+      command.position(joint) = safe(joint);
+      if (command.velocity.size() == m.dof()) command.velocity(joint) = 0;
+      if (command.acceleration.size() == m.dof()) command.acceleration(joint) = 0;
+    }
+    if (chain.base) command.base_velocity = BaseVelocity{};
+  });
+}
+
+}  // namespace taskmatrix::detail::manager

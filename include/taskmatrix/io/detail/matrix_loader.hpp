@@ -1,0 +1,395 @@
+#pragma once
+/// \file matrix_loader.hpp
+/// The loader of one matrix document into one MatrixEdit: it collects the entries of the
+/// sections, resolves them in dependency order (building each by its row of the element tables,
+/// detail/matrix_elements.hpp), reads the postures and trajectory sets they name once, and puts
+/// everything in the edit, or fails at the first error and leaves the edit to be dropped.
+
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/io/detail/matrix_elements.hpp>
+#include <taskmatrix/io/detail/matrix_entries.hpp>
+#include <taskmatrix/io/detail/matrix_reader.hpp>
+#include <taskmatrix/io/detail/word_lists.hpp>
+#include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/io/matrix_applicability.hpp>
+#include <taskmatrix/io/matrix_context.hpp>
+#include <taskmatrix/io/posture_file.hpp>
+#include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/matrix/task_matrix.hpp>
+#include <taskmatrix/task/plugin.hpp>
+
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace taskmatrix::io::detail {
+
+/// The declarative form of an element: name, attributes in order, element children recursively.
+inline Definition make_definition(const pugi::xml_node& node) {
+  Definition definition;
+  definition.element = node.name();
+  for (const auto& attribute : node.attributes()) definition.attributes.emplace_back(attribute.name(), attribute.value());
+  for (const auto& child : node.children())
+    if (child.type() == pugi::node_element) definition.children.push_back(make_definition(child));
+  return definition;
+}
+
+/// The loader of one document into one edit. The element builders use its public members.
+template <class R>
+class MatrixLoader {
+public:
+  /// The loader of `xml` against `context` into `edit`.
+  MatrixLoader(const XmlDocument& xml, const MatrixContext<R>& context, MatrixEdit<R>& edit)
+      : reader_(xml), context_(context), model_(*context.model), edit_(edit), rules_(reader_, model_, context.missing_parts == MissingParts::keep, entries_) {}
+  MatrixLoader(const MatrixLoader&) = delete;
+  MatrixLoader& operator=(const MatrixLoader&) = delete;
+
+  /// Reads the whole document into the edit; throws LoadError at the first error.
+  void load() {
+    collect();
+    for (auto& item : entries_.conditions) resolve_condition(item.name, item.node);
+    for (auto& item : entries_.tasks) resolve_task(item.name, item.node);
+    rules_.settle_unused_conditions();
+    commit();
+  }
+
+  /// The document's elements and attributes.
+  const ElementReader& reader() const noexcept { return reader_; }
+  /// The context loaded against.
+  const MatrixContext<R>& context() const noexcept { return context_; }
+  /// The robot.
+  const RobotModel<R>& model() const noexcept { return model_; }
+  /// The applicability rules (MissingParts).
+  const Applicability<R>& rules() const noexcept { return rules_; }
+
+  /// The condition `name`, defined in this load (resolved now if need be) or in the matrix.
+  Condition<R> resolve_condition(const std::string& name, const pugi::xml_node& from) {
+    const auto it = entries_.condition_index.find(name);
+    if (it == entries_.condition_index.end()) {
+      if (const auto* existing = edit_.current().condition(name)) return existing->condition;
+      reader_.fail(from, "there is no condition '" + name + "' in this file or in the matrix: define it in <conditions>, or correct the name");
+    }
+    ConditionItem<R>& item = entries_.conditions[it->second];
+    if (item.mark == 2) return *item.condition;
+    if (item.mark == 1) reader_.fail(from, "conditions refer to themselves: " + loop(condition_path_, name) + ": break the cycle");
+    item.mark = 1;
+    condition_path_.push_back(name);
+    try {
+      item.condition = build_condition(item);
+    } catch (const ModelError& error) {
+      reader_.fail(item.node, error.what());
+    }
+    rules_.settle_condition(it->second);
+    condition_path_.pop_back();
+    item.mark = 2;
+    item.info.origin = reader_.origin(item.node);
+    item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
+    return *item.condition;
+  }
+
+  /// The task `name`, defined in this load (built now if need be) or in the matrix.
+  std::shared_ptr<const Task<R>> resolve_task(const std::string& name, const pugi::xml_node& from) {
+    const auto it = entries_.task_index.find(name);
+    if (it == entries_.task_index.end()) {
+      if (const auto* existing = edit_.current().task(name)) return existing->task;
+      reader_.fail(from, "there is no task '" + name + "' in this file or in the matrix: define it in <tasks>, or correct the name");
+    }
+    TaskItem<R>& item = entries_.tasks[it->second];
+    if (item.mark == 2) return item.task;
+    if (item.mark == 1)
+      reader_.fail(from, "macro tasks contain themselves: " + loop(task_path_, name) +
+                             ": a macro task cannot be a state of itself, directly or through others");
+    item.mark = 1;
+    task_path_.push_back(name);
+    try {
+      item.task = rules_.settle(item, build_task(item));
+    } catch (const ModelError& error) {
+      reader_.fail(item.node, error.what());
+    }
+    task_path_.pop_back();
+    item.mark = 2;
+    item.info.origin = reader_.origin(item.node);
+    item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
+    return item.task;
+  }
+
+  /// A posture the robot's folder has (read once per load), or, with MissingParts::keep, a
+  /// stand-in for one it does not supply (noted in `needs`, decided when the entry is built) or
+  /// that is for chains it lacks (a part it lacks, noted in `needs`).
+  std::shared_ptr<const Posture<R>> posture(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+    if (const auto it = postures_.find(file); it != postures_.end()) {
+      use(uses, Reference::Kind::posture, file);
+      return it->second.first;
+    }
+    if (const auto* existing = edit_.current().posture(file)) {
+      use(uses, Reference::Kind::posture, file);
+      return existing->posture;
+    }
+    const std::string path = join_path(context_.posture_directory, file);
+    try {
+      auto loaded = std::make_shared<const Posture<R>>(read_posture(model_, path));
+      postures_.emplace(file, std::make_pair(loaded, path));
+      use(uses, Reference::Kind::posture, file);
+      return loaded;
+    } catch (const LoadError& error) {
+      const std::string message = "posture '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
+                                  context_.posture_directory;
+      if (!rules_.excusable(node, path, "posture", file, "postures in " + context_.posture_directory, message, needs)) reader_.fail(node, message);
+      return stand_in_posture(file);
+    }
+  }
+
+  /// A trajectory set the robot's folder has, like posture() (a stand-in is empty).
+  std::shared_ptr<const TrajectorySet<R>> motion(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+    if (const auto it = motions_.find(file); it != motions_.end()) {
+      use(uses, Reference::Kind::motion, file);
+      return it->second.first;
+    }
+    if (const auto* existing = edit_.current().motion(file)) {
+      use(uses, Reference::Kind::motion, file);
+      return existing->motion;
+    }
+    const std::string path = join_path(context_.motion_directory, file);
+    try {
+      auto loaded = std::make_shared<const TrajectorySet<R>>(read_trajectory_set(model_, path));
+      motions_.emplace(file, std::make_pair(loaded, path));
+      use(uses, Reference::Kind::motion, file);
+      return loaded;
+    } catch (const LoadError& error) {
+      const std::string message = "trajectory set '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
+                                  context_.motion_directory;
+      if (!rules_.excusable(node, path, "trajectory set", file, "motions in " + context_.motion_directory, message, needs)) reader_.fail(node, message);
+      return std::make_shared<const TrajectorySet<R>>();
+    }
+  }
+
+  /// The posture named by `posture`, restricted to `posture-chains` when given.
+  Posture<R> target_posture(const pugi::xml_node& node, std::vector<Reference>& uses, Needs& needs) {
+    const std::string file = reader_.required(node, "posture", "the posture file (posture=\"wave-posture.xml\")");
+    const auto part = reader_.optional(node, "posture-chains");
+    if (part && rules_.note_lacking(*part, needs)) return *stand_in_posture(file);  // a part this robot lacks: not read
+    const auto read = posture(node, file, uses, needs);
+    if (read->chains.empty()) return *read;  // not supplied: decided when the entry is built
+    Posture<R> whole = *read;
+    if (!part) return whole;
+    ChainSet chains;
+    try {
+      chains = model_.chains.set_of(*part);
+    } catch (const ModelError& error) {
+      reader_.fail(node, std::string("posture-chains: ") + error.what());
+    }
+    if (chains.size() == 0 || !whole.chains.contains(chains)) {
+      std::string covered;
+      whole.chains.for_each([&](ChainId id) { covered += (covered.empty() ? "" : " ") + model_.chains[id].name; });
+      reader_.fail(node, "posture-chains '" + *part + "' are not all chains of posture '" + file + "' (it covers " + covered +
+                             "): name chains the posture sets");
+    }
+    Posture<R> restricted = whole;
+    restricted.chains = chains;
+    restricted.joints.clear();
+    chains.for_each([&](ChainId id) {
+      for (int joint : model_.chains[id].joints) restricted.joints.push_back(joint);
+    });
+    restricted.name = whole.name + "-" + join_words(words_of(*part), "-");
+    return restricted;
+  }
+
+  /// The tolerances `position-tolerance`, `velocity-tolerance`, `acceleration-tolerance` (positive).
+  PostureTolerance tolerance(const pugi::xml_node& node) const {
+    PostureTolerance t;
+    auto read = [&](const char* name, double& value) {
+      value = reader_.number(node, name, value);
+      if (!(value > 0)) reader_.fail(node, "attribute '" + std::string(name) + "' must be a positive number");
+    };
+    read("position-tolerance", t.position);
+    read("velocity-tolerance", t.velocity);
+    read("acceleration-tolerance", t.acceleration);
+    return t;
+  }
+
+  /// The plugin file `library`, relative to the matrix file, opened once per load.
+  std::shared_ptr<const PluginLibrary> plugin(const pugi::xml_node& node, const std::string& library) {
+    const std::string path = join_path(directory_of(reader_.file()), library);
+    if (const auto it = plugins_.find(path); it != plugins_.end()) return it->second;
+    std::shared_ptr<const PluginLibrary> opened;
+    try {
+      opened = PluginLibrary::open(path);
+    } catch (const LoadError& error) {
+      std::string known;
+      for (const auto& [name, factory] : context_.procedures) {
+        (void)factory;
+        known += (known.empty() ? "" : ", ") + name;
+      }
+      reader_.fail(node, "library '" + library + "' is not built in (" + (known.empty() ? std::string("none are registered") : "built in: " + known) +
+                             ") and cannot be loaded as a plugin: " + error.message() + " (" + path + ")");
+    }
+    plugins_.emplace(path, opened);
+    return opened;
+  }
+
+private:
+  friend struct MatrixElements<R>;  // the section rows name collect_condition and collect_task
+
+  // The top level: a <task-matrix> root holding the sections, or the sections themselves.
+  void collect() {
+    const auto top = reader_.elements(reader_.document().document());
+    for (const auto& node : top) {
+      if (node.name() != MatrixElements<R>::root) {
+        collect_section(node);
+        continue;
+      }
+      if (top.size() > 1) reader_.fail(node, "a file with a <task-matrix> root has nothing else at the top level: put every section inside it");
+      reader_.check_attributes(node, {});
+      for (const auto& section : reader_.elements(node)) collect_section(section);
+    }
+    if (top.empty()) throw LoadError(reader_.file(), 1, "", "the file has no elements: write <conditions> and <tasks> sections, or a <task-matrix> holding them");
+  }
+
+  void collect_section(const pugi::xml_node& section) {
+    const auto& table = MatrixElements<R>::sections();
+    const auto* row = find_element(table, section.name());
+    if (!row)
+      reader_.fail(section, section.name() == MatrixElements<R>::root
+                                ? "<task-matrix> must be the root element, once"
+                                : "unknown element (allowed here: " + element_names(table) + ", or a task-matrix root holding them)");
+    reader_.check_attributes(section, {row->attributes});
+    for (const auto& node : reader_.elements(section)) (this->*row->build)(node);
+  }
+
+  void collect_condition(const pugi::xml_node& node) {
+    const std::string name = new_entry(node, MatrixElements<R>::conditions(), "condition", entries_.conditions, entries_.condition_index,
+                                       [&](const std::string& n) { return edit_.current().condition(n); });
+    entries_.condition_index.emplace(name, entries_.conditions.size());
+    entries_.conditions.emplace_back();
+    entries_.conditions.back().node = node;
+    entries_.conditions.back().name = name;
+  }
+
+  void collect_task(const pugi::xml_node& node) {
+    const std::string name = new_entry(node, MatrixElements<R>::tasks(), "task", entries_.tasks, entries_.task_index,
+                                       [&](const std::string& n) { return edit_.current().task(n); });
+    entries_.task_index.emplace(name, entries_.tasks.size());
+    entries_.tasks.emplace_back();
+    entries_.tasks.back().node = node;
+    entries_.tasks.back().name = name;
+  }
+
+  // The name of a `what` element (condition, task) of a section: its element must be a row of
+  // `table`, its name new to the load (`items`, `index`) and to the matrix (`existing(name)`).
+  template <class Table, class Items, class Existing>
+  std::string new_entry(const pugi::xml_node& node, const Table& table, const std::string& what, const Items& items,
+                        const std::map<std::string, std::size_t>& index, Existing existing) const {
+    if (!find_element(table, node.name()))
+      reader_.fail(node, "unknown " + what + " element (allowed in <" + what + "s>: " + element_names(table) + ")");
+    const std::string name = reader_.required(node, "name", ("the " + what + " a name").c_str());
+    if (const auto it = index.find(name); it != index.end())
+      reader_.fail(node, what + " '" + name + "' is defined twice (first at line " + std::to_string(reader_.line_of(items[it->second].node)) +
+                             "): give this one another name");
+    if (const auto* entry = existing(name))
+      reader_.fail(node, what + " '" + name + "' is already in the matrix (from " + entry->info.origin.describe() +
+                             "): give this one another name, or remove the old one first");
+    return name;
+  }
+
+  // A condition element, by its row of MatrixElements<R>::conditions().
+  Condition<R> build_condition(ConditionItem<R>& item) {
+    const auto& row = *find_element(MatrixElements<R>::conditions(), item.node.name());  // collect_condition checked the name
+    reader_.no_children(item.node);
+    reader_.check_attributes(item.node, {row.attributes});
+    return row.build(*this, item);
+  }
+
+  // A task element, by its row of MatrixElements<R>::tasks(), after what every task says.
+  std::shared_ptr<const Task<R>> build_task(TaskItem<R>& item) {
+    const pugi::xml_node& node = item.node;
+    const auto& row = *find_element(MatrixElements<R>::tasks(), node.name());  // collect_task checked the name
+    reader_.check_attributes(node, {MatrixElements<R>::task_attributes, row.attributes});
+    item.kind = reader_.optional(node, "kind").value_or(item.name);
+    if (item.kind.empty()) reader_.fail(node, "kind is empty: leave it out (the kind is then the name) or name the kind");
+    TaskCommon<R> common;
+    common.pre = conditions_of(node, "preconditions", item.info.uses, item.needs);
+    common.in = conditions_of(node, "inconditions", item.info.uses, item.needs);
+    common.tags = words_of(reader_.optional(node, "tags").value_or(""));
+    if (const auto chains = reader_.optional(node, "kinematic-chain")) rules_.note_lacking(*chains, item.needs);
+    return row.build(*this, item, common);
+  }
+
+  // The conditions named by `attribute` (preconditions, inconditions), recorded as used.
+  std::vector<Condition<R>> conditions_of(const pugi::xml_node& node, const char* attribute, std::vector<Reference>& uses, Needs& needs) {
+    std::vector<Condition<R>> out;
+    const std::string role = std::string_view(attribute) == "preconditions" ? "precondition" : "incondition";
+    if (const auto text = reader_.optional(node, attribute))
+      for (const auto& name : words_of(*text)) {
+        out.push_back(resolve_condition(name, node));
+        use(uses, Reference::Kind::condition, name);
+        rules_.note_condition(role, name, out.back(), needs);
+      }
+    return out;
+  }
+
+  // The cycle through `name` in `path`, written a -> b -> a.
+  static std::string loop(const std::vector<std::string>& path, const std::string& name) {
+    std::string out;
+    for (auto p = std::find(path.begin(), path.end(), name); p != path.end(); ++p) out += *p + " -> ";
+    return out + name;
+  }
+
+  std::shared_ptr<const Posture<R>> stand_in_posture(const std::string& file) const {
+    return std::make_shared<const Posture<R>>(Posture<R>{file + " (not supplied)", ChainSet{}, {}, model_.constant(0)});
+  }
+
+  // Puts the postures and trajectory sets read, then the conditions and tasks, in the edit.
+  void commit() {
+    for (const auto& [file, loaded] : postures_) edit_.put_posture(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
+    for (const auto& [file, loaded] : motions_) edit_.put_motion(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
+    for (auto& item : entries_.conditions) {
+      try {
+        edit_.add_condition(*item.condition, item.info);
+      } catch (const ModelError& error) {
+        reader_.fail(item.node, error.what());
+      }
+    }
+    for (auto& item : entries_.tasks) {
+      try {
+        edit_.add_task(item.task, item.kind, item.info);
+      } catch (const ModelError& error) {
+        reader_.fail(item.node, error.what());
+      }
+    }
+  }
+
+  const ElementReader reader_;
+  const MatrixContext<R>& context_;
+  const RobotModel<R>& model_;
+  MatrixEdit<R>& edit_;
+  LoadEntries<R> entries_;
+  Applicability<R> rules_;
+  std::vector<std::string> condition_path_, task_path_;  // the entries being resolved, outermost first
+  std::map<std::string, std::pair<std::shared_ptr<const Posture<R>>, std::string>> postures_;        // new ones: entry, path
+  std::map<std::string, std::pair<std::shared_ptr<const TrajectorySet<R>>, std::string>> motions_;  // new ones: entry, path
+  std::map<std::string, std::shared_ptr<const PluginLibrary>> plugins_;
+};
+
+/// Loads `xml` into `matrix` in one edit, against `context`; a ModelError from the edit becomes a
+/// LoadError of the file.
+template <class R>
+void load_matrix_document(TaskMatrix<R>& matrix, const XmlDocument& xml, const MatrixContext<R>& context) {
+  if (!context.model || &matrix.snapshot()->model() != context.model)
+    throw LoadError(xml.file(), 0, "", "the context is for another robot model than the matrix's: make the MatrixContext with the matrix's model");
+  try {
+    matrix.edit([&](MatrixEdit<R>& edit) { MatrixLoader<R>(xml, context, edit).load(); });
+  } catch (const LoadError&) {
+    throw;
+  } catch (const ModelError& error) {
+    throw LoadError(xml.file(), 0, "", error.what());
+  }
+}
+
+}  // namespace taskmatrix::io::detail

@@ -1,0 +1,109 @@
+#pragma once
+/// \file matrix_reader.hpp
+/// Reading one element of a matrix file: its attributes (required, optional, numbers) and element
+/// children, every error a LoadError at the element; and the rows of the element tables
+/// (ElementSpec, detail/matrix_elements.hpp) with the check of an element's attributes against
+/// its row, whose "allowed: ..." is written from the row.
+
+#include <taskmatrix/core/chain_table.hpp>
+#include <taskmatrix/core/error.hpp>
+#include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/matrix/entries.hpp>
+
+#include <pugixml.hpp>
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace taskmatrix::io::detail {
+
+/// One row of an element table: an element, the attributes it takes, and what reads it.
+template <class Builder>
+struct ElementSpec {
+  std::string_view name;        ///< the element's name
+  std::string_view attributes;  ///< the attributes it takes, space-separated, in the order messages list them
+  Builder build;                ///< what reads the element (a function, or a member of the reader of its parent)
+};
+
+/// The row of `table` for the element called `name`, or nullptr.
+template <class Table>
+const typename Table::value_type* find_element(const Table& table, std::string_view name) {
+  for (const auto& row : table)
+    if (row.name == name) return &row;
+  return nullptr;
+}
+
+/// The names of the elements of `table`, in order, joined by ", " (`parameter, state, transition`).
+template <class Table>
+std::string element_names(const Table& table) {
+  std::string out;
+  for (const auto& row : table) out += std::string(out.empty() ? "" : ", ") + std::string(row.name);
+  return out;
+}
+
+/// The elements and attributes of one matrix document, read with errors located at the element.
+class ElementReader {
+public:
+  /// Reads elements of `xml`, which must outlive the reader.
+  explicit ElementReader(const XmlDocument& xml) : xml_(xml) {}
+
+  /// The document.
+  const XmlDocument& document() const noexcept { return xml_; }
+  /// The file name used in messages.
+  const std::string& file() const noexcept { return xml_.file(); }
+  /// 1-based line of `node`.
+  int line_of(const pugi::xml_node& node) const noexcept { return xml_.line_of(node); }
+  /// Where `node` is, for the entry it defines.
+  Origin origin(const pugi::xml_node& node) const { return Origin{xml_.file(), xml_.line_of(node)}; }
+
+  /// Throws LoadError at `node`.
+  [[noreturn]] void fail(const pugi::xml_node& node, const std::string& message) const { xml_.fail(node, message); }
+
+  /// Refuses an attribute of `node` that no word of `lists` names; the message lists them all, in
+  /// order ("allowed: name, of"), or says the element takes none.
+  void check_attributes(const pugi::xml_node& node, std::initializer_list<std::string_view> lists) const {
+    for (const auto& attribute : node.attributes()) {
+      bool ok = false;
+      for (const auto list : lists)
+        ChainTable::for_each_word(list, [&](std::string_view name) { ok = ok || name == attribute.name(); });
+      if (ok) continue;
+      std::string names;
+      for (const auto list : lists)
+        ChainTable::for_each_word(list, [&](std::string_view name) { names += std::string(names.empty() ? "" : ", ") + std::string(name); });
+      fail(node, "unknown attribute '" + std::string(attribute.name()) + "' (" + (names.empty() ? std::string("it takes none") : "allowed: " + names) +
+                     "): remove it or correct its spelling");
+    }
+  }
+
+  /// The attribute `name` of `node`, when it has one (perhaps empty).
+  std::optional<std::string> optional(const pugi::xml_node& node, const char* name) const {
+    const auto attribute = node.attribute(name);
+    if (!attribute) return std::nullopt;
+    return std::string(attribute.value());
+  }
+
+  /// The attribute `name` of `node`, which must be there and not empty: else "give `what`".
+  std::string required(const pugi::xml_node& node, const char* name, const char* what) const {
+    const auto attribute = node.attribute(name);
+    if (!attribute || std::string_view(attribute.value()).empty())
+      fail(node, "missing attribute '" + std::string(name) + "': give " + what);
+    return attribute.value();
+  }
+
+  /// The attribute `name` of `node` as a finite number, or `fallback` when absent.
+  double number(const pugi::xml_node& node, const char* name, double fallback) const { return xml_.number(node, name, fallback); }
+
+  /// The element children of `node`; text is an error (XmlDocument::elements).
+  std::vector<pugi::xml_node> elements(const pugi::xml_node& node) const { return xml_.elements(node); }
+
+  /// Refuses any element or text inside `node`.
+  void no_children(const pugi::xml_node& node) const { xml_.no_children(node); }
+
+private:
+  const XmlDocument& xml_;
+};
+
+}  // namespace taskmatrix::io::detail

@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""Compile-time benchmark (docs/benchmarks.md, "Compile time").
+
+For each set of headers a user includes (benchmarks/compile/: core only; core + io; the execution
+manager with the matrix XML, FCL, OMPL and Simbody), times the compilation of one translation
+unit that instantiates them for Humanoid26 and RuntimeRobot, beside one that includes only the
+dependencies' own headers that those headers include (Eigen, pugixml, urdfdom, FCL, OMPL,
+Simbody, muParser, and the standard library) and instantiates nothing of ours. Both are compiled
+with the same command (the build's, at -O2, without ccache), each several times; the figure is
+the least CPU time (user + system) of the compiler, which a busy machine disturbs far less than
+wall time, and its peak memory.
+
+    python3 scripts/compile_time.py            # configure build-compile/, 3 runs each, print a table
+    python3 scripts/compile_time.py --runs 5 --build-dir /tmp/bc
+    python3 scripts/compile_time.py --sets full --keep   # keep the generated baseline files
+
+Prints a Markdown table; exits 1 if a translation unit fails to compile.
+"""
+import argparse
+import json
+import os
+import pathlib
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+SETS = {
+    "core": ("benchmarks/compile/core.cpp", "core only (Eigen)"),
+    "io": ("benchmarks/compile/io.cpp", "core + io (pugixml, urdfdom)"),
+    "full": ("benchmarks/compile/full.cpp", "exec + matrix XML + FCL + OMPL + Simbody"),
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
+
+
+def configure(build):
+    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
+                    "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG", "-DCMAKE_EXPORT_COMPILE_COMMANDS=ON",
+                    "-DCMAKE_CXX_COMPILER_LAUNCHER=", "-DTASKMATRIX_BUILD_TESTS=OFF",
+                    "-DTASKMATRIX_BUILD_EXAMPLES=OFF", "-DTASKMATRIX_BUILD_TOOLS=OFF",
+                    "-DTASKMATRIX_BUILD_COMPILE_BENCHMARKS=ON"], check=True, stdout=subprocess.DEVNULL)
+    return json.loads((build / "compile_commands.json").read_text())
+
+
+def ours(path):
+    """True for the project's own files (its headers, its robots' headers, the benchmark's own)."""
+    path = pathlib.Path(path).resolve()
+    return any(path.is_relative_to(ROOT / d) for d in ("include", "robots", "benchmarks/compile"))
+
+
+def headers_reached(args, source):
+    """Every header the translation unit reaches, from the compiler's dependency list."""
+    deps = subprocess.run(args + ["-M", "-MF", "/dev/stdout", "-E", "-o", "/dev/null", source], check=True,
+                          capture_output=True, text=True).stdout
+    return [p for p in deps.replace("\\\n", " ").split()[1:] if p.endswith((".hpp", ".h", ".hxx")) or "/c++/" in p]
+
+
+def dependency_includes(args, source):
+    """The #include lines of the project's files that name a header that is not the project's:
+    the dependencies' (and the standard library's) headers the project's headers bring in."""
+    found = []
+    for header in [source] + [h for h in headers_reached(args, source) if ours(h)]:
+        text = pathlib.Path(header).read_text()
+        for quote, name in INCLUDE.findall(text):
+            if quote == '"':
+                continue  # the project's own (relative) headers
+            if name.startswith(("taskmatrix/", "humanoid26/", "dualarm/")):
+                continue
+            line = f"#include <{name}>"
+            if line not in found:
+                found.append(line)
+    return found
+
+
+def compile_args(entry):
+    args = shlex.split(entry["command"]) if "command" in entry else list(entry["arguments"])
+    # Drop the output and the source: the script supplies both.
+    out, skip = [], False
+    for a in args:
+        if skip:
+            skip = False
+            continue
+        if a == "-o":
+            skip = True
+            continue
+        if a in ("-c",) or a == entry["file"] or a.endswith(entry["file"]):
+            continue
+        out.append(a)
+    return out
+
+
+def measure(args, source, runs):
+    """Least user+system CPU seconds and the peak RSS (MiB) of compiling `source`, over `runs`."""
+    best, rss = None, 0.0
+    for _ in range(runs):
+        proc = subprocess.Popen(args + ["-c", source, "-o", "/dev/null"], cwd=ROOT)
+        _pid, status, usage = os.wait4(proc.pid, 0)
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise RuntimeError(f"compiling {source} failed")
+        cpu = usage.ru_utime + usage.ru_stime
+        best = cpu if best is None else min(best, cpu)
+        rss = max(rss, usage.ru_maxrss / 1024.0)
+    return best, rss
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--build-dir", default=str(ROOT / "build-compile"))
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--sets", nargs="*", default=list(SETS))
+    parser.add_argument("--keep", action="store_true", help="keep the generated baseline translation units")
+    options = parser.parse_args()
+    commands = {pathlib.Path(e["file"]).resolve(): e for e in configure(pathlib.Path(options.build_dir))}
+    rows = []
+    scratch = pathlib.Path(tempfile.mkdtemp(prefix="taskmatrix-compile-"))
+    for name in options.sets:
+        relative, label = SETS[name]
+        source = str(ROOT / relative)
+        args = compile_args(commands[pathlib.Path(source).resolve()])
+        baseline = scratch / f"{name}_dependencies_only.cpp"
+        includes = dependency_includes(args, source)
+        baseline.write_text(f"// The dependencies' headers that {relative} reaches through TaskMatrix, alone.\n"
+                            + "\n".join(includes) + "\nint main() { return 0; }\n")
+        ours_cpu, ours_rss = measure(args, source, options.runs)
+        deps_cpu, deps_rss = measure(args, str(baseline), options.runs)
+        rows.append((name, label, len(includes), ours_cpu, ours_rss, deps_cpu, deps_rss))
+        print(f"{name}: ours {ours_cpu:.2f} s, dependencies alone {deps_cpu:.2f} s, ratio {ours_cpu / deps_cpu:.2f}",
+              file=sys.stderr)
+    print("| set | what it includes | dependency headers | ours: CPU s | ours: peak MiB | dependencies alone: CPU s "
+          "| dependencies alone: peak MiB | ratio |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    for name, label, count, oc, orss, dc, drss in rows:
+        print(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} |")
+    if options.keep:
+        print(f"baseline translation units kept in {scratch}", file=sys.stderr)
+    else:
+        for f in scratch.iterdir():
+            f.unlink()
+        scratch.rmdir()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
