@@ -6,8 +6,8 @@
     python3 scripts/benchmark_report.py --build-dir /tmp/b --only bench_matrix_load bench_online_addition
     python3 scripts/benchmark_report.py --report-only   # rewrite the report from the last run (after editing notes)
 
-Builds the benchmark targets in the build directory (default build/, configured with
-TASKMATRIX_BUILD_BENCHMARKS=ON; Release when the directory is new), one job at a time; waits for a
+Builds the benchmark targets in the build directory (default build-bench/, configured Release with
+TASKMATRIX_BUILD_BENCHMARKS=ON), one job at a time; waits for a
 quiet machine (1-minute load average at most --max-load, for up to --wait minutes); runs each
 binary with --benchmark_format=json --benchmark_out=<build>/benchmark-results/<binary>.json,
 3 repetitions, and reports the median of each.
@@ -441,9 +441,8 @@ def log(message: str) -> None:
 
 def configure_and_build(build: Path, targets: list[str], jobs: int) -> dict[str, str]:
     """Configures `build` and builds `targets`; returns the targets that failed to build, with the error."""
-    cmd = ["cmake", "-S", str(ROOT), "-B", str(build), "-DTASKMATRIX_BUILD_BENCHMARKS=ON"]
-    if not (build / "CMakeCache.txt").exists():
-        cmd.append("-DCMAKE_BUILD_TYPE=Release")
+    # Always Release: scripts/test.sh builds build/ at -O1 for speed, and figures need -O3.
+    cmd = ["cmake", "-S", str(ROOT), "-B", str(build), "-DTASKMATRIX_BUILD_BENCHMARKS=ON", "-DCMAKE_BUILD_TYPE=Release"]
     log("configuring: " + shlex.join(cmd))
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     cmd = ["cmake", "--build", str(build), "--target", *targets, f"-j{jobs}"]
@@ -652,7 +651,7 @@ def write_report(args: argparse.Namespace, build: Path, results: Results, ran: s
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build-dir", default="build", help="the CMake build directory (default: build)")
+    parser.add_argument("--build-dir", default="build-bench", help="the CMake build directory, built Release (default: build-bench)")
     parser.add_argument("--quick", action="store_true", help="a short run: --benchmark_min_time=0.05")
     parser.add_argument("--repetitions", type=int, default=3, help="repetitions of each benchmark; the median is reported (default 3)")
     parser.add_argument("--only", nargs="+", metavar="BINARY", choices=BINARIES, help="run only these benchmark binaries")

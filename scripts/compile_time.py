@@ -13,6 +13,7 @@ wall time, and its peak memory.
     python3 scripts/compile_time.py            # configure build-compile/, 3 runs each, print a table
     python3 scripts/compile_time.py --runs 5 --build-dir /tmp/bc
     python3 scripts/compile_time.py --sets full --keep   # keep the generated baseline files
+    python3 scripts/compile_time.py --breakdown          # also each piece of the full set alone
 
 Prints a Markdown table; exits 1 if a translation unit fails to compile.
 """
@@ -32,6 +33,11 @@ SETS = {
     "io": ("benchmarks/compile/io.cpp", "core + io (pugixml, urdfdom)"),
     "full": ("benchmarks/compile/full.cpp", "exec + matrix XML + FCL + OMPL + Simbody"),
 }
+PIECES = {1: "conditions (postural, chains free, composite)", 2: "forward kinematics and IK",
+          3: "a canned task in the kinematic simulator", 4: "URDF, chain map, posture and trajectory files",
+          5: "the matrix XML loader and the built-in procedures", 6: "the execution manager and a macro task",
+          7: "FCL self-collision", 8: "the OMPL planning and FCL grasping skills",
+          9: "the Simbody dynamic simulator"}
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 
 
@@ -111,6 +117,8 @@ def main():
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--sets", nargs="*", default=list(SETS))
     parser.add_argument("--keep", action="store_true", help="keep the generated baseline translation units")
+    parser.add_argument("--breakdown", action="store_true",
+                        help="also time the full set with one piece instantiated at a time (what each costs)")
     options = parser.parse_args()
     commands = {pathlib.Path(e["file"]).resolve(): e for e in configure(pathlib.Path(options.build_dir))}
     rows = []
@@ -133,6 +141,24 @@ def main():
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     for name, label, count, oc, orss, dc, drss in rows:
         print(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} |")
+    if options.breakdown:
+        source = str(ROOT / SETS["full"][0])
+        args = compile_args(commands[pathlib.Path(source).resolve()])
+        baseline = scratch / "full_dependencies_only.cpp"
+        if not baseline.exists():
+            baseline.write_text("\n".join(dependency_includes(args, source)) + "\nint main() { return 0; }\n")
+        deps_cpu, _ = measure(args, str(baseline), options.runs)
+        none_cpu, _ = measure(args + ["-DTASKMATRIX_COMPILE_PIECE=-1"], source, options.runs)
+        print()
+        print(f"Each piece of the full set alone, for both robots (CPU s over the dependencies' headers alone, "
+              f"{deps_cpu:.2f} s; our headers included but nothing instantiated: +{none_cpu - deps_cpu:.2f} s):")
+        print()
+        print("| piece | what it instantiates | CPU s | over the dependencies alone |")
+        print("|---|---|---:|---:|")
+        for number, what in PIECES.items():
+            cpu, _ = measure(args + [f"-DTASKMATRIX_COMPILE_PIECE={number}"], source, options.runs)
+            print(f"| {number} | {what} | {cpu:.2f} | +{cpu - deps_cpu:.2f} |")
+            print(f"piece {number}: {cpu:.2f} s", file=sys.stderr)
     if options.keep:
         print(f"baseline translation units kept in {scratch}", file=sys.stderr)
     else:

@@ -19,6 +19,9 @@ if(ccache)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${ccache})
 endif()
 
+# The consumer checks packaging, not speed: -O1 keeps its builds short.
+list(APPEND launcher "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG")
+
 if(MODE STREQUAL "installed")
   run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
   run(${CMAKE_COMMAND} -S ${consumer} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release

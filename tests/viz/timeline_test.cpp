@@ -268,6 +268,20 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
                            .on_start().execute("say \"hi\"\\")
                            .build();
 
+  SECTION("a C++ guard (when(callable)) is drawn as such, beside the message") {
+    const auto guarded = MacroBuilder<R>("guarded")
+                             .state("say-hi", scripted<R>("greet", "rightarm"))
+                             .state("again", scripted<R>("greet", "rightarm")).final()
+                             .on_start().execute("say-hi")
+                             .on("say-hi", "task-complete").execute("again").when([](const GuardVariables& v) {
+                               return v.t() > 1;
+                             })
+                             .build();
+    const std::string drawn = graphviz(*guarded);
+    INFO(drawn);
+    CHECK_THAT(drawn, Catch::Contains("\"say-hi\" -> \"again\" [label=\"task-complete [C++ guard]\"];"));
+    CHECK_THAT(drawn, Catch::Contains("\"start\" -> \"say-hi\" [label=\"\"];"));
+  }
   SECTION("quotes are escaped, and a nested machine is a cluster with prefixed names") {
     const std::string nested = graphviz(*outer);
     INFO(nested);

@@ -170,6 +170,11 @@ public:
   /// The machine's chains (space-separated, specific or abstract). By default: every distinct
   /// chain word its states' tasks declare.
   MacroBuilder& chains(std::string chains) { chains_ = std::move(chains); has_chains_ = true; return *this; }
+  /// A semantic tag of the machine, for queries of the task matrix (`tagged("greeting")`).
+  MacroBuilder& tag(std::string word) {
+    tags_.push_back(std::move(word));
+    return *this;
+  }
   /// A parameter of the machine; numeric ones (float, int, bool) can be read by guards.
   MacroBuilder& parameter(std::string name, ParameterType type, std::optional<ParameterValue> fallback = std::nullopt) {
     schema_.add({std::move(name), type, std::move(fallback)});
@@ -275,6 +280,7 @@ public:
     auto task = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(name_, chains, schema_));
     for (const auto& c : pre_) task->require(c);
     for (const auto& c : in_) task->maintain(c);
+    for (const auto& word : tags_) task->tag(word);
     task->states_ = states_;
     bool any_final = false;
     for (std::size_t i = 0; i < states_.size(); ++i) {
@@ -365,6 +371,7 @@ private:
   }
 
   std::string name_;
+  std::vector<std::string> tags_;
   std::string chains_;
   bool has_chains_ = false;
   ParameterSchema schema_;

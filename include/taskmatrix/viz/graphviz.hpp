@@ -5,7 +5,7 @@
 ///
 /// The start is a point; each state is a box `name` over `(task name)`, final states with a
 /// double border; *execute* transitions are solid edges labelled with the message they fire on
-/// (and `[guard]` when they have one), *terminate* transitions dashed red edges labelled
+/// (and `[guard]` when they have one, `[C++ guard]` for a when(callable) guard), *terminate* transitions dashed red edges labelled
 /// `terminate on <message>`. A state whose task is itself a macro task is drawn as a cluster
 /// holding that machine, its node names prefixed with the state's path so they cannot clash.
 ///
@@ -88,6 +88,7 @@ void write_machine(std::ostream& out, const MacroTask<R>& task, const std::strin
     if (t.target_index < 0) continue;  // build() resolves every transition; a guard for hand-made ones
     std::string label = t.execute ? (t.from_index < 0 ? std::string() : t.message.text()) : "terminate on " + t.message.text();
     if (!t.guard.empty()) label += (label.empty() ? "[" : " [") + t.guard + "]";
+    if (t.guard_is_callable()) label += label.empty() ? "[C++ guard]" : " [C++ guard]";
     out << indent << dot_string(anchor_of(t.from_index)) << " -> " << dot_string(anchor_of(t.target_index)) << " [label=" << dot_string(label);
     if (!t.execute) out << ", style=dashed, color=\"#d62728\", fontcolor=\"#d62728\"";
     const bool from_cluster = t.from_index >= 0 && nested[static_cast<std::size_t>(t.from_index)];

@@ -211,16 +211,15 @@ private:
   // MacroBuilder::build(), tagged and with its chains checked; an error at the child it is about.
   std::shared_ptr<const Task<R>> build() {
     std::shared_ptr<const MacroTask<R>> built;
+    for (const auto& tag : common_.tags) builder_.tag(tag);
     try {
       built = builder_.build();
     } catch (const ModelError& error) {
       if (loader_.rules().keep() && item_.needs.own()) return kept_not_applicable();  // states not made here
       reader_.fail(locate(error.what()), error.what());
     }
-    auto macro = std::make_shared<MacroTask<R>>(*built);  // MacroBuilder takes no tags: they go on this copy
-    for (const auto& tag : common_.tags) macro->tag(tag);
-    loader_.rules().check_chains(node_, *macro, item_.needs);
-    return macro;
+    loader_.rules().check_chains(node_, *built, item_.needs);
+    return built;
   }
 
   // A machine that cannot be built here (its states are not made on this robot), kept by what
