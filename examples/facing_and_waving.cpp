@@ -9,7 +9,6 @@
 #include <taskmatrix_demo/demo_output.hpp>
 #include <taskmatrix_demo/demo_scenarios.hpp>
 
-
 #include <humanoid26/humanoid26.hpp>
 
 #include <cmath>
@@ -21,7 +20,8 @@ using R = robots::Humanoid26;
 
 namespace {
 template <class Simulator>
-int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out, const std::string& label) {
+int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out,
+        const std::string& label) {
   {
     const auto machine = lib.machine("facing-and-waving");  // from robots/demos.matrix.xml
     WorldState world;
@@ -42,7 +42,8 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
     const auto outcome = demo::run(manager, sim, world, machine, parameters, 60.0, setup);
 
     demo::print_trace(manager.log(), model.chains);
-    std::printf("facing-and-waving %s after %.2f s; collisions: %d%s%s\n", status_name(outcome.status), outcome.time, outcome.collisions,
+    std::printf("facing-and-waving %s after %.2f s; collisions: %d%s%s\n", status_name(outcome.status), outcome.time,
+                outcome.collisions,
                 outcome.first_collision.empty() ? "" : ", first: ", outcome.first_collision.c_str());
     demo::write_pictures(out, label, manager.log(), model.chains, *machine);
     demo::write_arm_plot(out, label, model, recording.joints);
@@ -58,8 +59,10 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
     check(outcome.status == TaskStatus::completed, "the machine completed");
     check(facing_start && ready && wave_start && wave_end && facing_end, "facing, get-ready-to-wave and wave all ran");
     if (facing_start && ready && wave_start && wave_end && facing_end) {
-      check(ready->time > facing_start->time && wave_start->time < facing_end->time, "the arm tasks ran while facing went on");
-      check(wave_end->status == TaskStatus::completed && facing_end->status == TaskStatus::force_quit && facing_end->time == wave_end->time,
+      check(ready->time > facing_start->time && wave_start->time < facing_end->time,
+            "the arm tasks ran while facing went on");
+      check(wave_end->status == TaskStatus::completed && facing_end->status == TaskStatus::force_quit &&
+                facing_end->time == wave_end->time,
             "facing was terminated when the wave completed");
       check(!facing_start->chains.intersects(wave_start->chains), "facing and waving held disjoint chains");
       double worst = 0;

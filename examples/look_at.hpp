@@ -24,7 +24,8 @@ public:
 
 private:
   struct Run final : TaskRun<R> {
-    Run(const RobotModel<R>& m, double duration, std::string who) : model(&m), duration(duration), who(std::move(who)) {}
+    Run(const RobotModel<R>& m, double duration, std::string who)
+        : model(&m), duration(duration), who(std::move(who)) {}
 
     StepResult start(TaskContext<R>& context, Outbox&) override {
       if (!context.world.find_person(who)) return StepResult::failed("nobody called '" + who + "' is here");
@@ -37,7 +38,8 @@ private:
       const Eigen::Vector3d person = context.world.find_person(who)->position;
       const auto& base = context.robot.base;
       const double bearing = std::remainder(std::atan2(person.y() - base.y, person.x() - base.x) - base.yaw, 2 * M_PI);
-      const double target = std::clamp(bearing, static_cast<double>(model->lower(pan)), static_cast<double>(model->upper(pan)));
+      const double target =
+          std::clamp(bearing, static_cast<double>(model->lower(pan)), static_cast<double>(model->upper(pan)));
       command.set(pan, target);
       const bool on_target = std::abs(static_cast<double>(context.robot.position(pan)) - target) < 0.02;
       if (on_target && !announced) outbox.post(MessageKind::goal_achieved, context.time);

@@ -17,7 +17,8 @@ taskmatrix::Task<taskmatrix::RuntimeRobot>* create_task(const char* name) {
 taskmatrix::Condition<taskmatrix::RuntimeRobot>* create_condition(const char* name) {
   if (std::string_view(name) != "anyone-here") return nullptr;
   return new taskmatrix::Condition<taskmatrix::RuntimeRobot>(taskmatrix::make_condition<taskmatrix::RuntimeRobot>(
-      "anyone-here", [](const taskmatrix::ConditionContext<taskmatrix::RuntimeRobot>& c) { return !c.world.people.empty(); }));
+      "anyone-here",
+      [](const taskmatrix::ConditionContext<taskmatrix::RuntimeRobot>& c) { return !c.world.people.empty(); }));
 }
 }  // namespace
 

@@ -11,11 +11,10 @@
 #include <taskmatrix_demo/demo_output.hpp>
 #include <taskmatrix_demo/demo_scenarios.hpp>
 
-
 #include <humanoid26/humanoid26.hpp>
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string_view>
 
@@ -24,12 +23,13 @@ using R = robots::Humanoid26;
 
 namespace {
 template <class Simulator>
-int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out, const std::string& scenario,
-        const std::string& label) {
+int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out,
+        const std::string& scenario, const std::string& label) {
   {
     const auto machine = lib.machine("pick-and-place");  // from robots/demos.matrix.xml
-    WorldState world = scenario == "too-large" ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
-                       : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
+    WorldState world = scenario == "too-large"
+                           ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
+                           : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
     if (scenario == "holding") demo::hold_pen(model, sim.state().position, world);
     ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
     Parameters parameters;
@@ -44,11 +44,12 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
 
     demo::print_trace(manager.log(), model.chains);
     const WorldObject& cup = *world.find_object("cup");
-    std::printf("pick-and-place (%s) %s after %.2f s%s%s\n", scenario.c_str(), status_name(outcome.status), outcome.time,
-                outcome.reason.empty() ? "" : ": ", outcome.reason.c_str());
-    std::printf("  the cup is %.3f m from the place, %s; collisions: %d%s%s; chains held: %s\n", (cup.pose.translation() - place).norm(),
-                cup.held_by ? "still held" : "not held", outcome.collisions, outcome.first_collision.empty() ? "" : ", first: ",
-                outcome.first_collision.c_str(), manager.chains_in_use().empty() ? "none" : "some");
+    std::printf("pick-and-place (%s) %s after %.2f s%s%s\n", scenario.c_str(), status_name(outcome.status),
+                outcome.time, outcome.reason.empty() ? "" : ": ", outcome.reason.c_str());
+    std::printf("  the cup is %.3f m from the place, %s; collisions: %d%s%s; chains held: %s\n",
+                (cup.pose.translation() - place).norm(), cup.held_by ? "still held" : "not held", outcome.collisions,
+                outcome.first_collision.empty() ? "" : ", first: ", outcome.first_collision.c_str(),
+                manager.chains_in_use().empty() ? "none" : "some");
     demo::write_pictures(out, "pick-and-place-" + label, manager.log(), model.chains, *machine);
     demo::write_arm_plot(out, "pick-and-place-" + label, model, recording.joints);
     demo::write_replay(out, "pick-and-place-" + label, model, recording, manager.log());
@@ -64,10 +65,12 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
       check(ended_as("let-go-first") == TaskStatus::completed && !world.find_object("pen")->held_by,
             "the pen it held at the start was let go first");
     else
-      check(ended_as("let-go-first") == TaskStatus::unknown, "nothing was held at the start, so nothing was let go first");
+      check(ended_as("let-go-first") == TaskStatus::unknown,
+            "nothing was held at the start, so nothing was let go first");
     if (scenario == "too-large") {
       const LogEntry* failed = demo::find_entry(log, LogEvent::ended, "pick-and-place/reach-object");
-      const bool refused = failed && failed->status == TaskStatus::failed && failed->detail.view().find("does not fit") != std::string_view::npos;
+      const bool refused = failed && failed->status == TaskStatus::failed &&
+                           failed->detail.view().find("does not fit") != std::string_view::npos;
       check(refused || ended_as("grasp") == TaskStatus::failed,
             std::string("the cup could not be grasped: ") + (failed ? failed->detail.c_str() : "?"));
       check(ended_as("let-go") == TaskStatus::completed && ended_as("retreat") == TaskStatus::completed,
@@ -77,10 +80,13 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
       check(ended_as("reach-object") == TaskStatus::completed && ended_as("grasp") == TaskStatus::completed &&
                 ended_as("reach-place") == TaskStatus::completed && ended_as("release") == TaskStatus::completed,
             "reach, grasp, reach the place and release all completed");
-      check((cup.pose.translation() - place).norm() < 0.03 && !cup.held_by, "the cup stands released within 3 cm of the place");
-      if (scenario == "far") check(std::hypot(sim.state().base.x, sim.state().base.y) > 1.0, "the robot walked to the table first");
+      check((cup.pose.translation() - place).norm() < 0.03 && !cup.held_by,
+            "the cup stands released within 3 cm of the place");
+      if (scenario == "far")
+        check(std::hypot(sim.state().base.x, sim.state().base.y) > 1.0, "the robot walked to the table first");
     }
-    check(outcome.collisions == 0, "no collision with the table, the vase or itself, nor of the carried cup with the vase (FCL, every period)");
+    check(outcome.collisions == 0,
+          "no collision with the table, the vase or itself, nor of the carried cup with the vase (FCL, every period)");
     check(manager.chains_in_use().empty(), "every chain released at the end");
     return check.exit_code();
   }

@@ -97,9 +97,11 @@ int run() {
   std::printf("\n-- rest to wave-ready on the right arm --\n");
   const bool right_ok = drive(wave, ChainSet::of(right_arm), ready_right, "moving right arm");
   std::printf("\n-- the same posture mirrored onto the left arm, the right arm still held --\n");
-  const bool left_ok = drive(wave_left, ChainSet::of(right_arm) | ChainSet::of(left_arm), ready_left, "moving left arm");
-  std::printf("\n%s\n", right_ok && left_ok ? "both postures reached; every condition above was evaluated on the simulated state"
-                                             : "a posture was not reached");
+  const bool left_ok =
+      drive(wave_left, ChainSet::of(right_arm) | ChainSet::of(left_arm), ready_left, "moving left arm");
+  std::printf("\n%s\n", right_ok && left_ok
+                            ? "both postures reached; every condition above was evaluated on the simulated state"
+                            : "a posture was not reached");
   return right_ok && left_ok ? 0 : 1;
 }
 

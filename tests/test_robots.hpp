@@ -1,8 +1,8 @@
 #pragma once
 // The robots every robot-generic test runs on, loaded once per test executable.
 
-#include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/io/posture_file.hpp>
+#include <taskmatrix/io/robot_loader.hpp>
 
 #include <dualarm/dualarm.hpp>
 #include <humanoid26/humanoid26.hpp>

@@ -36,8 +36,10 @@ void generate(int samples, std::uint64_t seed) {
   }
   collision::write_collision_exclusions(model, allowed, path, "tools/generate_collision_exclusions.cpp");
   std::cout << path << ": " << allowed.count(collision::AllowedReason::adjacent) << " adjacent, "
-            << allowed.count(collision::AllowedReason::always) << " always, " << allowed.count(collision::AllowedReason::never)
-            << " never, " << allowed.count(collision::AllowedReason::user) << " user (" << samples << " samples, seed " << seed << ")\n";
+            << allowed.count(collision::AllowedReason::always) << " always, "
+            << allowed.count(collision::AllowedReason::never) << " never, "
+            << allowed.count(collision::AllowedReason::user) << " user (" << samples << " samples, seed " << seed
+            << ")\n";
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 // `help` for the commands.
 #include <taskmatrix_demo/demo_world.hpp>
 
-#include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
@@ -67,7 +67,11 @@ std::vector<std::string> split(const std::string& line) {
   std::string word;
   bool quoted = false, any = false;
   for (char c : line) {
-    if (c == '"') { quoted = !quoted; any = true; continue; }
+    if (c == '"') {
+      quoted = !quoted;
+      any = true;
+      continue;
+    }
     if (!quoted && (c == ' ' || c == '\t')) {
       if (any || !word.empty()) words.push_back(word);
       word.clear();
@@ -100,7 +104,10 @@ std::string nearest(const std::string& word, const std::vector<std::string>& kno
   std::size_t best_distance = 3;
   for (const auto& k : known) {
     const std::size_t d = distance(word, k);
-    if (d < best_distance) { best = k; best_distance = d; }
+    if (d < best_distance) {
+      best = k;
+      best_distance = d;
+    }
   }
   return best;
 }
@@ -117,8 +124,12 @@ template <class R, class Simulator>
 class Session {
 public:
   Session(const RobotModel<R>& model, Simulator& sim, const Options& options)
-      : model_(model), sim_(sim), matrix_(model), context_(model),
-        manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}), command_(sim.hold()) {
+      : model_(model),
+        sim_(sim),
+        matrix_(model),
+        context_(model),
+        manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}),
+        command_(sim.hold()) {
     context_.planner = std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model);
     context_.grasping = std::make_shared<taskmatrix::collision::GraspSkill<R>>(model);
     context_.missing_parts = io::MissingParts::keep;  // a task for a part this robot lacks is kept; `show` says why
@@ -146,18 +157,35 @@ public:
 private:
   bool dispatch(const std::vector<std::string>& w, const std::string& line) {
     const std::string& c = w[0];
-    const std::vector<std::string> known{"list", "can-start", "show", "run", "start", "step", "stop", "status", "load", "add", "save",
-                                         "log", "timeline", "draw", "person", "object", "table", "world", "limit", "help", "quit", "exit"};
+    const std::vector<std::string> known{"list",  "can-start", "show",  "run",  "start",    "step", "stop",   "status",
+                                         "load",  "add",       "save",  "log",  "timeline", "draw", "person", "object",
+                                         "table", "world",     "limit", "help", "quit",     "exit"};
     auto need = [&](std::size_t n, const char* usage) {
       if (w.size() < n + 1) throw ModelError(std::string("'") + c + "' needs more: type " + usage);
     };
-    if (c == "help") { std::cout << help_text << '\n'; return true; }
-    if (c == "quit" || c == "exit") { quit_ = true; return true; }
+    if (c == "help") {
+      std::cout << help_text << '\n';
+      return true;
+    }
+    if (c == "quit" || c == "exit") {
+      quit_ = true;
+      return true;
+    }
     if (c == "list") return list(w);
     if (c == "can-start") return can_start();
-    if (c == "show") { need(1, "show TASK"); return show(w[1]); }
-    if (c == "run" || c == "start") { need(1, (c + " TASK [name=value ...]").c_str()); return run(w, c == "run"); }
-    if (c == "step") { need(1, "step SECONDS"); simulate(number(w[1], "SECONDS"), 0); return true; }
+    if (c == "show") {
+      need(1, "show TASK");
+      return show(w[1]);
+    }
+    if (c == "run" || c == "start") {
+      need(1, (c + " TASK [name=value ...]").c_str());
+      return run(w, c == "run");
+    }
+    if (c == "step") {
+      need(1, "step SECONDS");
+      simulate(number(w[1], "SECONDS"), 0);
+      return true;
+    }
     if (c == "stop") {
       need(1, "stop ID");
       const auto id = static_cast<TaskId>(number(w[1], "ID"));
@@ -170,7 +198,8 @@ private:
     if (c == "load") {
       need(1, "load FILE");
       io::load_matrix(matrix_, w[1], context_);
-      std::cout << "loaded " << w[1] << ": " << matrix_.snapshot()->tasks().size() << " tasks (version " << matrix_.version() << ")\n";
+      std::cout << "loaded " << w[1] << ": " << matrix_.snapshot()->tasks().size() << " tasks (version "
+                << matrix_.version() << ")\n";
       return true;
     }
     if (c == "add") {
@@ -199,33 +228,49 @@ private:
     if (c == "draw") {
       need(2, "draw MACRO FILE.dot");
       const auto* macro = dynamic_cast<const MacroTask<R>*>(matrix_.snapshot()->at(w[1]).task.get());
-      if (!macro) throw ModelError("'" + w[1] + "' is not a macro task: type `list class=macro` to see the macro tasks");
+      if (!macro)
+        throw ModelError("'" + w[1] + "' is not a macro task: type `list class=macro` to see the macro tasks");
       std::ofstream(w[2]) << graphviz(*macro);
-      const std::string svg = w[2].size() > 4 && w[2].substr(w[2].size() - 4) == ".dot" ? w[2].substr(0, w[2].size() - 4) + ".svg" : w[2] + ".svg";
-      std::cout << "wrote " << w[2] << (render_graphviz(w[2], svg) ? " and " + svg : std::string(" (install graphviz for the .svg)")) << '\n';
+      const std::string svg = w[2].size() > 4 && w[2].substr(w[2].size() - 4) == ".dot"
+                                  ? w[2].substr(0, w[2].size() - 4) + ".svg"
+                                  : w[2] + ".svg";
+      std::cout << "wrote " << w[2]
+                << (render_graphviz(w[2], svg) ? " and " + svg : std::string(" (install graphviz for the .svg)"))
+                << '\n';
       return true;
     }
     if (c == "person") {
       need(4, "person NAME X Y Z [VX VY]");
       Person p{w[1], Eigen::Vector3d(number(w[2], "X"), number(w[3], "Y"), number(w[4], "Z"))};
-      world_.people.erase(std::remove_if(world_.people.begin(), world_.people.end(), [&](const Person& q) { return q.name == p.name; }),
-                          world_.people.end());
+      world_.people.erase(
+          std::remove_if(world_.people.begin(), world_.people.end(), [&](const Person& q) { return q.name == p.name; }),
+          world_.people.end());
       world_.people.push_back(p);
       walking_.erase(p.name);
       if (w.size() >= 7) walking_[p.name] = Eigen::Vector2d(number(w[5], "VX"), number(w[6], "VY"));
       return true;
     }
     if (c == "object") return object(w);
-    if (c == "table") { table(); return true; }
-    if (c == "world") {
-      for (const auto& o : world_.objects)
-        std::cout << "  object " << o.name << " at " << o.pose.translation().transpose() << (o.held_by ? " (held)" : "") << '\n';
-      for (const auto& p : world_.people) std::cout << "  person " << p.name << " at " << p.position.transpose() << '\n';
+    if (c == "table") {
+      table();
       return true;
     }
-    if (c == "limit") { need(1, "limit SECONDS"); limit_ = number(w[1], "SECONDS"); return true; }
+    if (c == "world") {
+      for (const auto& o : world_.objects)
+        std::cout << "  object " << o.name << " at " << o.pose.translation().transpose() << (o.held_by ? " (held)" : "")
+                  << '\n';
+      for (const auto& p : world_.people)
+        std::cout << "  person " << p.name << " at " << p.position.transpose() << '\n';
+      return true;
+    }
+    if (c == "limit") {
+      need(1, "limit SECONDS");
+      limit_ = number(w[1], "SECONDS");
+      return true;
+    }
     const std::string guess = nearest(c, known);
-    throw ModelError("unknown command '" + c + "'" + (guess.empty() ? "" : ": did you mean '" + guess + "'?") + " (type help)");
+    throw ModelError("unknown command '" + c + "'" + (guess.empty() ? "" : ": did you mean '" + guess + "'?") +
+                     " (type help)");
   }
 
   static double number(const std::string& text, const char* what) {
@@ -239,22 +284,32 @@ private:
     TaskQuery q;
     for (std::size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
-      if (eq == std::string::npos) throw ModelError("'" + w[i] + "' is not a filter: write kind=K, tag=T, on=CHAIN, param=P, takes=TYPE or class=CLASS");
+      if (eq == std::string::npos)
+        throw ModelError("'" + w[i] +
+                         "' is not a filter: write kind=K, tag=T, on=CHAIN, param=P, takes=TYPE or class=CLASS");
       const std::string key = w[i].substr(0, eq), value = w[i].substr(eq + 1);
-      if (key == "kind") q.of_kind(value);
-      else if (key == "tag") q.tagged(value);
-      else if (key == "on") q.on(value);
-      else if (key == "param") q.with_parameter(value);
-      else if (key == "takes") q.taking(ParameterSchema::parse_type(value));
-      else if (key == "class") q.of_class(class_of(value));
-      else throw ModelError("unknown filter '" + key + "': use kind, tag, on, param, takes or class");
+      if (key == "kind")
+        q.of_kind(value);
+      else if (key == "tag")
+        q.tagged(value);
+      else if (key == "on")
+        q.on(value);
+      else if (key == "param")
+        q.with_parameter(value);
+      else if (key == "takes")
+        q.taking(ParameterSchema::parse_type(value));
+      else if (key == "class")
+        q.of_class(class_of(value));
+      else
+        throw ModelError("unknown filter '" + key + "': use kind, tag, on, param, takes or class");
     }
     const auto snapshot = matrix_.snapshot();
     for (const auto* entry : snapshot->select(q)) print_line(*entry);
     std::string others;
     for (const auto* entry : snapshot->select(q.including_inapplicable()))
       if (!entry->applicable) others += (others.empty() ? "" : ", ") + entry->task->name();
-    if (!others.empty()) std::cout << "  (not applicable on " << model_.name << ": " << others << "; `show TASK` says why)\n";
+    if (!others.empty())
+      std::cout << "  (not applicable on " << model_.name << ": " << others << "; `show TASK` says why)\n";
     return true;
   }
 
@@ -268,18 +323,24 @@ private:
   }
   static const char* class_name(TaskClass c) {
     switch (c) {
-      case TaskClass::canned_periodic: return "pcanned";
-      case TaskClass::canned_aperiodic: return "acanned";
-      case TaskClass::postural: return "postural";
-      case TaskClass::procedural: return "procedural";
-      case TaskClass::macro: return "macro";
+      case TaskClass::canned_periodic:
+        return "pcanned";
+      case TaskClass::canned_aperiodic:
+        return "acanned";
+      case TaskClass::postural:
+        return "postural";
+      case TaskClass::procedural:
+        return "procedural";
+      case TaskClass::macro:
+        return "macro";
     }
     return "?";
   }
 
   void print_line(const TaskEntry<R>& entry) const {
     const auto& t = *entry.task;
-    std::cout << "  " << t.name() << "  [" << class_name(t.task_class()) << "]  kind " << entry.kind << "  chains '" << t.chains() << "'";
+    std::cout << "  " << t.name() << "  [" << class_name(t.task_class()) << "]  kind " << entry.kind << "  chains '"
+              << t.chains() << "'";
     if (!t.tags().empty()) {
       std::cout << "  tags";
       for (const auto& tag : t.tags()) std::cout << ' ' << tag;
@@ -304,7 +365,8 @@ private:
     if (!entry.applicable) std::cout << "  not applicable on " << model_.name << ": " << entry.why_not << '\n';
     std::cout << "  parameters:";
     if (t.schema().specs().empty()) std::cout << " none";
-    for (const auto& spec : t.schema().specs()) std::cout << ' ' << spec.name << '=' << type_name(spec.type) << (spec.fallback ? "" : " (required)");
+    for (const auto& spec : t.schema().specs())
+      std::cout << ' ' << spec.name << '=' << type_name(spec.type) << (spec.fallback ? "" : " (required)");
     std::cout << "\n  preconditions:";
     if (t.preconditions().empty()) std::cout << " none";
     for (const auto& c : t.preconditions()) std::cout << ' ' << c.name();
@@ -315,7 +377,8 @@ private:
     const auto* kept = dynamic_cast<const NotApplicableTask<R>*>(&t);  // the task as it would be, for its states
     if (const auto* macro = dynamic_cast<const MacroTask<R>*>(kept && kept->inner() ? kept->inner() : &t)) {
       std::cout << "  states:";
-      for (const auto& s : macro->states()) std::cout << ' ' << s.name << "(" << s.task->name() << ")" << (s.final ? "*" : "");
+      for (const auto& s : macro->states())
+        std::cout << ' ' << s.name << "(" << s.task->name() << ")" << (s.final ? "*" : "");
       std::cout << "\n  transitions: " << macro->transitions().size() << '\n';
     }
     const Startable now = snapshot->can_start(entry, sim_.state(), world_, manager_.chains_in_use());
@@ -327,13 +390,16 @@ private:
     Parameters p;
     for (std::size_t i = from; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
-      if (eq == std::string::npos) throw ModelError("'" + w[i] + "' is not a parameter: write name=value (vectors quoted: target=\"0.4 -0.2 1.0\")");
+      if (eq == std::string::npos)
+        throw ModelError("'" + w[i] +
+                         "' is not a parameter: write name=value (vectors quoted: target=\"0.4 -0.2 1.0\")");
       const std::string name = w[i].substr(0, eq);
       const ParameterSpec* spec = task.schema().find(name);
       if (!spec) {
         std::string known;
         for (const auto& s : task.schema().specs()) known += " " + s.name + "=" + type_name(s.type);
-        throw ModelError("task '" + task.name() + "' has no parameter '" + name + "' (it takes:" + (known.empty() ? " nothing" : known) + ")");
+        throw ModelError("task '" + task.name() + "' has no parameter '" + name +
+                         "' (it takes:" + (known.empty() ? " nothing" : known) + ")");
       }
       p.set(name, io::parse_parameter_value(spec->type, w[i].substr(eq + 1)));
     }
@@ -366,7 +432,8 @@ private:
     const double end = sim_.time() + seconds;
     while (sim_.time() < end - 1e-9 && !(until != 0 && ended(manager_.status(until)))) {
       for (auto& person : world_.people)
-        if (const auto it = walking_.find(person.name); it != walking_.end()) person.position.template head<2>() += it->second * sim_.step_size();
+        if (const auto it = walking_.find(person.name); it != walking_.end())
+          person.position.template head<2>() += it->second * sim_.step_size();
       manager_.service();
       manager_.tick(sim_.time(), command_);
       sim_.step(command_);
@@ -381,37 +448,45 @@ private:
   bool status() {
     std::cout << "  t = " << sim_.time() << " s, matrix version " << matrix_.version() << '\n';
     manager_.for_each_running([&](TaskId id, const std::string& name, ChainSet granted, TaskId parent) {
-      std::cout << "  run " << id << " " << name << (parent ? " (in run " + std::to_string(parent) + ")" : "") << " holds";
+      std::cout << "  run " << id << " " << name << (parent ? " (in run " + std::to_string(parent) + ")" : "")
+                << " holds";
       granted.for_each([&](ChainId c) { std::cout << ' ' << model_.chains[c].name; });
       std::cout << '\n';
     });
     for (int c = 0; c < model_.chains.size(); ++c) {
       const TaskId holder = manager_.holder(static_cast<ChainId>(c));
-      std::cout << "  " << model_.chains[static_cast<ChainId>(c)].name << ": " << (holder ? "run " + std::to_string(holder) : std::string("free")) << '\n';
+      std::cout << "  " << model_.chains[static_cast<ChainId>(c)].name << ": "
+                << (holder ? "run " + std::to_string(holder) : std::string("free")) << '\n';
     }
     return true;
   }
 
   bool object(const std::vector<std::string>& w) {
-    if (w.size() < 3) throw ModelError("type: object NAME cylinder RADIUS LENGTH X Y Z (or box SX SY SZ X Y Z, sphere RADIUS X Y Z)");
+    if (w.size() < 3)
+      throw ModelError("type: object NAME cylinder RADIUS LENGTH X Y Z (or box SX SY SZ X Y Z, sphere RADIUS X Y Z)");
     const std::string& kind = w[2];
     const std::size_t sizes = kind == "box" ? 3 : kind == "cylinder" ? 2 : kind == "sphere" ? 1 : 0;
     if (sizes == 0) throw ModelError("unknown shape '" + kind + "': use cylinder, box or sphere");
-    if (w.size() != 3 + sizes + 3) throw ModelError("'" + kind + "' needs " + std::to_string(sizes) + " sizes and X Y Z");
+    if (w.size() != 3 + sizes + 3)
+      throw ModelError("'" + kind + "' needs " + std::to_string(sizes) + " sizes and X Y Z");
     std::vector<double> v;
     for (std::size_t i = 3; i < w.size(); ++i) v.push_back(number(w[i], "a size or coordinate"));
-    const Shape shape = kind == "box" ? Shape::box(v[0], v[1], v[2]) : kind == "cylinder" ? Shape::cylinder(v[0], v[1]) : Shape::sphere(v[0]);
-    world_.objects.push_back({w[1], Eigen::Isometry3d(Eigen::Translation3d(v[sizes], v[sizes + 1], v[sizes + 2])), shape, {}});
+    const Shape shape = kind == "box"        ? Shape::box(v[0], v[1], v[2])
+                        : kind == "cylinder" ? Shape::cylinder(v[0], v[1])
+                                             : Shape::sphere(v[0]);
+    world_.objects.push_back(
+        {w[1], Eigen::Isometry3d(Eigen::Translation3d(v[sizes], v[sizes + 1], v[sizes + 2])), shape, {}});
     return true;
   }
 
   // The demos' table (examples/world/taskmatrix_demo/demo_world.hpp): level with the right shoulder as it is now, 25 cm
   // outboard, a cup on it and a vase behind.
   void table() {
-    for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects) world_.objects.push_back(std::move(object));
+    for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects)
+      world_.objects.push_back(std::move(object));
     const Eigen::Vector3d cup = world_.find_object("cup")->pose.translation(), place = demo::place_for(world_);
-    std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << place.x() << ' ' << place.y() << ' '
-              << place.z() << "\"\n";
+    std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << place.x() << ' '
+              << place.y() << ' ' << place.z() << "\"\n";
   }
 
   const RobotModel<R>& model_;
@@ -456,7 +531,8 @@ int start(const Options& options) {
   const RobotModel<R> model = io::load_robot_model<R>();
   RobotState<R> rest(model);
   rest.position = model.constant(0);
-  io::read_posture(model, io::robots_directory() + "/" + std::string(R::name) + "/postures/rest.xml").apply_to(rest.position);
+  io::read_posture(model, io::robots_directory() + "/" + std::string(R::name) + "/postures/rest.xml")
+      .apply_to(rest.position);
   if (options.dynamic) {
     DynamicSimulator<R> sim(model, 0.002, rest);
     return session(model, sim, options);
@@ -468,11 +544,14 @@ int start(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"taskmatrix: query the task matrix and run its tasks on a simulated robot (the Task Selection Interface)"};
+  CLI::App app{
+      "taskmatrix: query the task matrix and run its tasks on a simulated robot (the Task Selection Interface)"};
   Options options;
-  app.add_option("--robot", options.robot, "the robot: humanoid26 or dualarm")->check(CLI::IsMember({"humanoid26", "dualarm"}));
+  app.add_option("--robot", options.robot, "the robot: humanoid26 or dualarm")
+      ->check(CLI::IsMember({"humanoid26", "dualarm"}));
   app.add_option("-m,--matrix", options.matrices, "a matrix file to load first (repeatable)")->check(CLI::ExistingFile);
-  app.add_option("-c,--command", options.commands, "a command to run instead of reading standard input (repeatable; `help` lists them)");
+  app.add_option("-c,--command", options.commands,
+                 "a command to run instead of reading standard input (repeatable; `help` lists them)");
   app.add_flag("--dynamic", options.dynamic, "simulate with Simbody instead of the kinematic simulator");
   CLI11_PARSE(app, argc, argv);
   try {

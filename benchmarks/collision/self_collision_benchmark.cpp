@@ -63,13 +63,15 @@ struct RawFcl {
       for (const auto& g : links[l].collision) {
         link.push_back(static_cast<int>(l));
         origin.push_back(g.origin);
-        objects.push_back(std::make_unique<fcl::CollisionObjectd>(collision::detail::make_geometry(g.shape, links[l].name)));
+        objects.push_back(
+            std::make_unique<fcl::CollisionObjectd>(collision::detail::make_geometry(g.shape, links[l].name)));
       }
     for (std::size_t i = 0; i < objects.size(); ++i) {
       objects[i]->setUserData(&link[i]);
       manager.registerObject(objects[i].get());
       for (std::size_t j = i + 1; j < objects.size(); ++j)
-        if (!exclusions().allowed(link[i], link[j]) && link[i] != link[j]) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+        if (!exclusions().allowed(link[i], link[j]) && link[i] != link[j])
+          pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
     manager.setup();
   }
@@ -83,7 +85,8 @@ struct RawFcl {
     fcl::CollisionRequestd request;
     for (const auto& [i, j] : pairs) {
       fcl::CollisionResultd result;
-      if (fcl::collide(objects[static_cast<std::size_t>(i)].get(), objects[static_cast<std::size_t>(j)].get(), request, result))
+      if (fcl::collide(objects[static_cast<std::size_t>(i)].get(), objects[static_cast<std::size_t>(j)].get(), request,
+                       result))
         return true;
     }
     return false;
@@ -130,7 +133,8 @@ void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
     bool hit = ours.self_collision();
     benchmark::DoNotOptimize(hit);
   }
-  state.counters["checks_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["checks_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TaskMatrix_SelfCollision)->Arg(0)->Arg(1)->ArgName("free_only");
 
@@ -143,7 +147,8 @@ void BM_RawFcl_PairwiseCollide(benchmark::State& state) {
     bool hit = raw.pairwise();
     benchmark::DoNotOptimize(hit);
   }
-  state.counters["checks_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["checks_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RawFcl_PairwiseCollide)->Arg(0)->Arg(1)->ArgName("free_only");
 
@@ -156,7 +161,8 @@ void BM_RawFcl_DynamicAABBTree(benchmark::State& state) {
     bool hit = raw.broadphase();
     benchmark::DoNotOptimize(hit);
   }
-  state.counters["checks_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["checks_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RawFcl_DynamicAABBTree)->Arg(0)->Arg(1)->ArgName("free_only");
 

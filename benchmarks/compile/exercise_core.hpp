@@ -68,13 +68,15 @@ template bool taskmatrix::compile_benchmark::conditions(const taskmatrix::RobotM
                                                         const taskmatrix::Posture<taskmatrix::RuntimeRobot>&);
 #endif
 #if TASKMATRIX_COMPILE_PIECE_WANTED(2)
-template double taskmatrix::compile_benchmark::kinematics(const taskmatrix::RobotModel<taskmatrix::robots::Humanoid26>&);
+template double taskmatrix::compile_benchmark::kinematics(
+    const taskmatrix::RobotModel<taskmatrix::robots::Humanoid26>&);
 template double taskmatrix::compile_benchmark::kinematics(const taskmatrix::RobotModel<taskmatrix::RuntimeRobot>&);
 #endif
 #if TASKMATRIX_COMPILE_PIECE_WANTED(3)
 template double taskmatrix::compile_benchmark::simulation(
     const taskmatrix::RobotModel<taskmatrix::robots::Humanoid26>&,
     std::shared_ptr<const taskmatrix::TrajectorySet<taskmatrix::robots::Humanoid26>>);
-template double taskmatrix::compile_benchmark::simulation(const taskmatrix::RobotModel<taskmatrix::RuntimeRobot>&,
-                                                          std::shared_ptr<const taskmatrix::TrajectorySet<taskmatrix::RuntimeRobot>>);
+template double taskmatrix::compile_benchmark::simulation(
+    const taskmatrix::RobotModel<taskmatrix::RuntimeRobot>&,
+    std::shared_ptr<const taskmatrix::TrajectorySet<taskmatrix::RuntimeRobot>>);
 #endif

@@ -34,8 +34,15 @@ int manager(const RobotModel<R>& model, const TaskMatrix<R>& matrix, const std::
   WorldState world;
   ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{16, 1024, 0.001});
   const auto step = matrix.snapshot()->at(task).task;
-  const auto machine = MacroBuilder<R>("twice").state("first", step).state("second", step).final()
-                           .on_start().execute("first").on("first", "task-complete").execute("second").build();
+  const auto machine = MacroBuilder<R>("twice")
+                           .state("first", step)
+                           .state("second", step)
+                           .final()
+                           .on_start()
+                           .execute("first")
+                           .on("first", "task-complete")
+                           .execute("second")
+                           .build();
   const Admission one = manager.request(step);
   const Admission two = manager.request(machine);
   auto command = sim.hold();

@@ -49,7 +49,8 @@ StringClaims string_claims(bool right_arm_busy) {
   StringClaims claims;
   for (const char* arm : {"rightarm", "leftarm"}) {
     std::vector<std::string> names;
-    for (int joint : m.chains[m.chains.at(arm)].joints) names.push_back(m.joint_names[static_cast<std::size_t>(joint)] + "/position");
+    for (int joint : m.chains[m.chains.at(arm)].joints)
+      names.push_back(m.joint_names[static_cast<std::size_t>(joint)] + "/position");
     claims.arm_candidates.push_back(names);
   }
   if (right_arm_busy)

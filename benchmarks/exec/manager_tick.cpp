@@ -74,7 +74,8 @@ public:
       context.granted.for_each([&](ChainId id) {
         const auto& chain = context.model.chains[id];
         for (int joint : chain.joints)  // a small wiggle inside the joint's limits (the manager ends tasks that stray)
-          command.set(joint, std::clamp(q, static_cast<double>(context.model.lower(joint)), static_cast<double>(context.model.upper(joint))));
+          command.set(joint, std::clamp(q, static_cast<double>(context.model.lower(joint)),
+                                        static_cast<double>(context.model.upper(joint))));
         if (chain.base) command.set_base(BaseVelocity{});
       });
       return StepResult::running();
@@ -83,7 +84,9 @@ public:
   private:
     long count_ = 0;
   };
-  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override { return std::make_unique<Run>(); }
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
+    return std::make_unique<Run>();
+  }
 
 private:
   bool chainless_;
@@ -102,11 +105,16 @@ std::shared_ptr<const MacroTask<R>> four_state_machine() {
       .state("right-hand", forever("hold-right-hand", "righthand"))
       .state("left-arm", forever("hold-left-arm", "leftarm"))
       .state("left-hand", forever("hold-left-hand", "lefthand"))
-      .state("done", forever("done", "rightarm")).final()
-      .on_start().execute("right-arm")
-      .on_start().execute("right-hand")
-      .on_start().execute("left-arm")
-      .on_start().execute("left-hand")
+      .state("done", forever("done", "rightarm"))
+      .final()
+      .on_start()
+      .execute("right-arm")
+      .on_start()
+      .execute("right-hand")
+      .on_start()
+      .execute("left-arm")
+      .on_start()
+      .execute("left-hand")
       .build();
 }
 
@@ -118,7 +126,8 @@ double thread_cpu_seconds() noexcept {
 
 // The robot, the world and the manager, as the control loop has them.
 struct Fixture {
-  explicit Fixture(std::size_t capacity) : manager(model(), sim.state(), world, ManagerOptions{capacity, 16384, period}) {}
+  explicit Fixture(std::size_t capacity)
+      : manager(model(), sim.state(), world, ManagerOptions{capacity, 16384, period}) {}
   WorldState world;
   KinematicSimulator<R> sim{model(), period};
   ExecutionManager<R> manager;
@@ -142,7 +151,8 @@ void BM_ManagerTick(benchmark::State& state) {
     if (chain.name != "rightarm") chains.push_back(chain.name);
   std::size_t next_chain = 0;
   while (f.manager.running() < tasks) {
-    while (next_chain < chains.size() && f.manager.chains_in_use().contains(model().chains.at(chains[next_chain]))) ++next_chain;
+    while (next_chain < chains.size() && f.manager.chains_in_use().contains(model().chains.at(chains[next_chain])))
+      ++next_chain;
     const std::string chain = next_chain < chains.size() ? chains[next_chain++] : std::string();
     const auto admission = f.manager.request(forever("task-" + std::to_string(f.manager.running()), chain));
     if (!admission) {

@@ -70,11 +70,14 @@ std::string generated_matrix() {
   x << "<task-matrix>\n  <conditions>\n";
   for (int i = 0; i < 40; ++i) x << "    <chains-free name=\"free-" << i << "\" chains=\"" << chains[i % 8] << "\"/>\n";
   for (int i = 0; i < 30; ++i) x << "    <not name=\"not-" << i << "\" of=\"free-" << (i + 3) % 40 << "\"/>\n";
-  for (int i = 0; i < 30; ++i) x << "    <all name=\"all-" << i << "\" of=\"free-" << i % 40 << " not-" << (i + 7) % 30 << "\"/>\n";
+  for (int i = 0; i < 30; ++i)
+    x << "    <all name=\"all-" << i << "\" of=\"free-" << i % 40 << " not-" << (i + 7) % 30 << "\"/>\n";
   x << "  </conditions>\n  <tasks>\n";
   for (int i = 0; i < 1000; ++i)
-    x << "    <procedural name=\"face-" << i << "\" kind=\"face-kind-" << i % 50 << "\" library=\"facing.so\" kinematic-chain=\"base\""
-      << " tags=\"social group-" << i % 20 << "\" preconditions=\"all-" << i % 30 << "\" inconditions=\"free-" << i % 40 << "\"/>\n";
+    x << "    <procedural name=\"face-" << i << "\" kind=\"face-kind-" << i % 50
+      << "\" library=\"facing.so\" kinematic-chain=\"base\""
+      << " tags=\"social group-" << i % 20 << "\" preconditions=\"all-" << i % 30 << "\" inconditions=\"free-" << i % 40
+      << "\"/>\n";
   x << "  </tasks>\n</task-matrix>\n";
   return x.str();
 }
@@ -112,7 +115,8 @@ void BM_RawPugixml_Parse(benchmark::State& state, const std::string& which) {
   for (auto _ : state) {
     pugi::xml_document document;
     // The options ours parses with (XmlDocument): pugixml's defaults and single whitespace PCDATA kept.
-    const pugi::xml_parse_result result = document.load_string(text.c_str(), pugi::parse_default | pugi::parse_ws_pcdata_single);
+    const pugi::xml_parse_result result =
+        document.load_string(text.c_str(), pugi::parse_default | pugi::parse_ws_pcdata_single);
     if (!result) {
       bench::fail(state, result.description());
       return;
@@ -128,7 +132,8 @@ void BM_RawPugixml_Parse(benchmark::State& state, const std::string& which) {
 
 BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, demos, std::string("demos.matrix.xml"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, demos, std::string("demos.matrix.xml"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, figure2, std::string("paper-figure2.matrix.xml"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, figure2, std::string("paper-figure2.matrix.xml"))
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, figure2, std::string("paper-figure2.matrix.xml"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);

@@ -60,7 +60,8 @@ constexpr auto period_duration = std::chrono::microseconds(1000);
 // limits of every joint it holds (after tests/exec/scripted_task.hpp).
 class Wiggle final : public Task<R> {
 public:
-  Wiggle(std::string name, std::string chains) : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), schema()) {}
+  Wiggle(std::string name, std::string chains)
+      : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), schema()) {}
 
   static ParameterSchema schema() {
     ParameterSchema s;
@@ -76,7 +77,8 @@ public:
       ++count_;
       context.granted.for_each([&](ChainId id) {
         for (int joint : context.model.chains[id].joints)
-          command.set(joint, std::clamp(0.01 * static_cast<double>(count_ % 10), static_cast<double>(context.model.lower(joint)),
+          command.set(joint, std::clamp(0.01 * static_cast<double>(count_ % 10),
+                                        static_cast<double>(context.model.lower(joint)),
                                         static_cast<double>(context.model.upper(joint))));
       });
       if (ticks_ > 0 && count_ >= ticks_) return StepResult::completed();
@@ -98,7 +100,8 @@ const char* const running_tasks[] = {"look", "gesture", "left-arm", "right-hand"
 // A matrix of `n` tasks: the four the control loop runs, and n - 4 more of 100 kinds, 40 tags and
 // 8 chain requests.
 void fill(TaskMatrix<R>& matrix, int n) {
-  const char* chains[] = {"head", "singlearm", "rightarm", "leftarm", "singlehand", "righthand", "base", "singlearm base"};
+  const char* chains[] = {"head",       "singlearm", "rightarm", "leftarm",
+                          "singlehand", "righthand", "base",     "singlearm base"};
   matrix.edit([&](MatrixEdit<R>& e) {
     e.add_task(std::make_shared<Wiggle>("look", "head"));
     e.add_task(std::make_shared<Wiggle>("gesture", "rightarm"));
@@ -137,7 +140,7 @@ public:
   }
   long ticks() const { return ticks_.load(); }
   long missed() const { return missed_.load(); }
-  double worst_tick() const { return worst_tick_.load(); }  // s
+  double worst_tick() const { return worst_tick_.load(); }      // s
   double worst_period() const { return worst_period_.load(); }  // s
 
   void report(benchmark::State& state) const {
@@ -205,7 +208,9 @@ void BM_OnlineAddition_Xml(benchmark::State& state) {
   io::MatrixContext<R> context(model());
   io::add_builtin_procedures(context);
   const std::string name = "online-face";
-  const std::string fragment = "<tasks><procedural name=\"" + name + "\" kind=\"face\" library=\"facing.so\" kinematic-chain=\"base\" tags=\"social online\"/></tasks>";
+  const std::string fragment =
+      "<tasks><procedural name=\"" + name +
+      "\" kind=\"face\" library=\"facing.so\" kinematic-chain=\"base\" tags=\"social online\"/></tasks>";
   double worst = 0;
   ControlLoop loop(matrix);
   loop.open_window();
@@ -216,7 +221,9 @@ void BM_OnlineAddition_Xml(benchmark::State& state) {
       const double took = std::chrono::duration<double>(Clock::now() - start).count();
       state.SetIterationTime(took);
       worst = std::max(worst, took);
-      matrix.edit([&](MatrixEdit<R>& e) { e.remove(Reference::Kind::task, name); });  // untimed: the next addition's name is new again
+      matrix.edit([&](MatrixEdit<R>& e) {
+        e.remove(Reference::Kind::task, name);
+      });  // untimed: the next addition's name is new again
     }
   } catch (const std::exception& error) {
     bench::fail(state, error.what());
@@ -227,7 +234,12 @@ void BM_OnlineAddition_Xml(benchmark::State& state) {
   state.counters["worst_addition_us"] = worst * 1e6;
   state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
 }
-BENCHMARK(BM_OnlineAddition_Xml)->Arg(100)->Arg(10000)->ArgName("tasks")->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OnlineAddition_Xml)
+    ->Arg(100)
+    ->Arg(10000)
+    ->ArgName("tasks")
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_OnlineAddition_Cpp(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -238,7 +250,8 @@ void BM_OnlineAddition_Cpp(benchmark::State& state) {
   ControlLoop loop(matrix);
   loop.open_window();
   for (auto _ : state) {
-    auto task = std::make_shared<Wiggle>("added-" + std::to_string(i++ % 10), "head");  // made before the edit, as a caller would
+    auto task = std::make_shared<Wiggle>("added-" + std::to_string(i++ % 10),
+                                         "head");  // made before the edit, as a caller would
     const auto start = Clock::now();
     matrix.edit([&](MatrixEdit<R>& e) { e.put_task(std::move(task), "added"); });
     const double took = std::chrono::duration<double>(Clock::now() - start).count();
@@ -250,7 +263,12 @@ void BM_OnlineAddition_Cpp(benchmark::State& state) {
   state.counters["worst_addition_us"] = worst * 1e6;
   state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
 }
-BENCHMARK(BM_OnlineAddition_Cpp)->Arg(100)->Arg(10000)->ArgName("tasks")->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OnlineAddition_Cpp)
+    ->Arg(100)
+    ->Arg(10000)
+    ->ArgName("tasks")
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // The peer: the control loop with no addition (a matrix of `n` tasks exists, untouched).
 void BM_TickLoop_NoAddition(benchmark::State& state) {
@@ -266,7 +284,12 @@ void BM_TickLoop_NoAddition(benchmark::State& state) {
   loop.report(state);
   if (!loop.ok()) bench::fail(state, "a control-loop task was refused or ended");
 }
-BENCHMARK(BM_TickLoop_NoAddition)->Arg(100)->Arg(10000)->ArgName("tasks")->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TickLoop_NoAddition)
+    ->Arg(100)
+    ->Arg(10000)
+    ->ArgName("tasks")
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

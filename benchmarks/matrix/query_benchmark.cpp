@@ -26,7 +26,8 @@ const RobotModel<R>& model() { return bench::model<R>(); }
 // A task that is only ever queried.
 class Listed final : public Task<R> {
 public:
-  Listed(std::string name, std::string chains, ParameterSchema schema) : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), std::move(schema)) {}
+  Listed(std::string name, std::string chains, ParameterSchema schema)
+      : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), std::move(schema)) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override { return nullptr; }
 };
 
@@ -38,8 +39,9 @@ const MatrixSnapshot<R>& matrix_of(int n) {
   if (!slot) {
     slot = std::make_unique<TaskMatrix<R>>(model());
     std::mt19937 rng(static_cast<unsigned>(n));
-    const std::vector<std::string> chains{"singlehand", "righthand", "lefthand", "singlearm", "rightarm", "leftarm",
-                                          "singlearm base", "singlearm singlehand", "head", "base", "singleleg", "rightarm leftarm"};
+    const std::vector<std::string> chains{"singlehand", "righthand", "lefthand",       "singlearm",
+                                          "rightarm",   "leftarm",   "singlearm base", "singlearm singlehand",
+                                          "head",       "base",      "singleleg",      "rightarm leftarm"};
     slot->edit([&](MatrixEdit<R>& e) {
       for (int i = 0; i < n; ++i) {
         ParameterSchema schema;
@@ -49,7 +51,8 @@ const MatrixSnapshot<R>& matrix_of(int n) {
           if (!schema.find(name)) schema.add({name, ParameterType::floating, ParameterValue(0.0)});
         }
         if (rng() % 10 == 0) schema.add({"object", ParameterType::object, ParameterValue(std::string())});
-        auto task = std::make_shared<Listed>("task" + std::to_string(i), chains[rng() % chains.size()], std::move(schema));
+        auto task =
+            std::make_shared<Listed>("task" + std::to_string(i), chains[rng() % chains.size()], std::move(schema));
         task->tag("tag" + std::to_string(rng() % 200));
         task->tag("tag" + std::to_string(200 + rng() % 200));
         e.add_task(std::move(task), "kind" + std::to_string(rng() % 1000));
@@ -63,9 +66,12 @@ const MatrixSnapshot<R>& matrix_of(int n) {
 // that take an object, can run on a single hand and carry a tag).
 TaskQuery query(int which) {
   switch (which) {
-    case 0: return TaskQuery{}.of_kind("kind17");
-    case 1: return TaskQuery{}.tagged("tag42").on("singlearm");
-    default: return TaskQuery{}.taking(ParameterType::object).on("singlehand").tagged("tag210");
+    case 0:
+      return TaskQuery{}.of_kind("kind17");
+    case 1:
+      return TaskQuery{}.tagged("tag42").on("singlearm");
+    default:
+      return TaskQuery{}.taking(ParameterType::object).on("singlehand").tagged("tag210");
   }
 }
 
@@ -99,7 +105,9 @@ void BM_MatrixEdit(benchmark::State& state) {
   });
   long i = 0;
   for (auto _ : state) {
-    matrix.edit([&](MatrixEdit<R>& e) { e.put_task(std::make_shared<Listed>("added" + std::to_string(i++ % 10), "head", ParameterSchema{})); });
+    matrix.edit([&](MatrixEdit<R>& e) {
+      e.put_task(std::make_shared<Listed>("added" + std::to_string(i++ % 10), "head", ParameterSchema{}));
+    });
   }
   state.counters["tasks"] = static_cast<double>(matrix.snapshot()->tasks().size());
 }

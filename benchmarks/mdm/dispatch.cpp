@@ -137,8 +137,8 @@ const Kind* runtime_kinds(const std::array<Kind, N>& cycle) {
 // per message (per_message, printed as e.g. 17.2ns), both from CPU time.
 void report(benchmark::State& state, std::size_t messages) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(messages));
-  state.counters["per_message"] =
-      benchmark::Counter(static_cast<double>(messages), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_message"] = benchmark::Counter(
+      static_cast<double>(messages), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -148,7 +148,8 @@ void report(benchmark::State& state, std::size_t messages) {
 // start and end, so no run of it is ever made.
 class StandIn final : public Task<R> {
 public:
-  StandIn(std::string name, std::string chains) : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), ParameterSchema{}) {}
+  StandIn(std::string name, std::string chains)
+      : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), ParameterSchema{}) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
     throw std::logic_error("stand-in tasks are never run");
   }
@@ -161,18 +162,36 @@ std::shared_ptr<const MacroTask<R>> small_machine(bool guarded) {
   auto arm = stand_in("move-arm", "rightarm");
   auto hand = stand_in("move-hand", "righthand");
   MacroBuilder<R> b("pick-and-place");
-  b.state("release-first", hand).state("reach", arm).state("grasp", hand).state("reach-place", arm).state("release", hand)
-      .state("done", hand).final()  // nothing reaches it: the machine cycles
-      .on_start().execute("release-first").when("holding > 0")
-      .on_start().execute("reach").when("holding == 0")
-      .on("release-first", "task-complete").execute("reach")
-      .on("reach", "task-complete").execute("grasp")
-      .on("grasp", "task-complete").execute("reach-place")
-      .on("grasp", "task-failed").execute("release-first")
-      .on("reach-place", "task-complete").execute("release");
+  b.state("release-first", hand)
+      .state("reach", arm)
+      .state("grasp", hand)
+      .state("reach-place", arm)
+      .state("release", hand)
+      .state("done", hand)
+      .final()  // nothing reaches it: the machine cycles
+      .on_start()
+      .execute("release-first")
+      .when("holding > 0")
+      .on_start()
+      .execute("reach")
+      .when("holding == 0")
+      .on("release-first", "task-complete")
+      .execute("reach")
+      .on("reach", "task-complete")
+      .execute("grasp")
+      .on("grasp", "task-complete")
+      .execute("reach-place")
+      .on("grasp", "task-failed")
+      .execute("release-first")
+      .on("reach-place", "task-complete")
+      .execute("release");
   if (guarded)
-    b.on("release", "task-complete").execute("release-first").when("holding > 0")
-        .on("release", "task-complete").execute("reach").when("holding == 0");
+    b.on("release", "task-complete")
+        .execute("release-first")
+        .when("holding > 0")
+        .on("release", "task-complete")
+        .execute("reach")
+        .when("holding == 0");
   else
     b.on("release", "task-complete").execute("reach");
   return b.build();
@@ -197,7 +216,9 @@ std::shared_ptr<const MacroTask<R>> large_machine() {
 class OursHarness {
 public:
   explicit OursHarness(std::shared_ptr<const MacroTask<R>> task)
-      : task_(std::move(task)), owner_(task_->instantiate(model(), Parameters{})), run_(dynamic_cast<MacroRun<R>*>(owner_.get())),
+      : task_(std::move(task)),
+        owner_(task_->instantiate(model(), Parameters{})),
+        run_(dynamic_cast<MacroRun<R>*>(owner_.get())),
         view_{guard_world().world, guard_world().granted, 0.0, 0} {
     if (!run_) throw std::logic_error("a MacroTask's run is a MacroRun");
     messages_[complete].kind = MessageKind::task_complete;
@@ -282,11 +303,15 @@ struct Release : msmf::state<> {};
 
 struct HoldingPositive {
   template <class E, class M, class S, class T>
-  bool operator()(const E&, M& fsm, S&, T&) const noexcept { return holding(*fsm.world, fsm.granted) > 0; }
+  bool operator()(const E&, M& fsm, S&, T&) const noexcept {
+    return holding(*fsm.world, fsm.granted) > 0;
+  }
 };
 struct HoldingZero {
   template <class E, class M, class S, class T>
-  bool operator()(const E&, M& fsm, S&, T&) const noexcept { return holding(*fsm.world, fsm.granted) == 0; }
+  bool operator()(const E&, M& fsm, S&, T&) const noexcept {
+    return holding(*fsm.world, fsm.granted) == 0;
+  }
 };
 
 template <bool Guarded>
@@ -296,19 +321,20 @@ struct Small_ : msmf::state_machine_def<Small_<Guarded>> {
   using initial_state = Start;
   using common = mpl::vector<
       //  source        event     target        action guard
-      Row<Start, Begin, ReleaseFirst, none, HoldingPositive>,
-      Row<Start, Begin, Reach, none, HoldingZero>,
-      Row<ReleaseFirst, Complete, Reach, none, none>,
-      Row<Reach, Complete, Grasp, none, none>,
-      Row<Grasp, Complete, ReachPlace, none, none>,
-      Row<Grasp, Failed, ReleaseFirst, none, none>,
+      Row<Start, Begin, ReleaseFirst, none, HoldingPositive>, Row<Start, Begin, Reach, none, HoldingZero>,
+      Row<ReleaseFirst, Complete, Reach, none, none>, Row<Reach, Complete, Grasp, none, none>,
+      Row<Grasp, Complete, ReachPlace, none, none>, Row<Grasp, Failed, ReleaseFirst, none, none>,
       Row<ReachPlace, Complete, Release, none, none>>;
-  using guarded_loop = mpl::vector<Row<Release, Complete, ReleaseFirst, none, HoldingPositive>, Row<Release, Complete, Reach, none, HoldingZero>>;
+  using guarded_loop = mpl::vector<Row<Release, Complete, ReleaseFirst, none, HoldingPositive>,
+                                   Row<Release, Complete, Reach, none, HoldingZero>>;
   using plain_loop = mpl::vector<Row<Release, Complete, Reach, none, none>>;
-  using transition_table = typename mpl::fold<std::conditional_t<Guarded, guarded_loop, plain_loop>, common, mpl::push_back<mpl::_1, mpl::_2>>::type;
+  using transition_table = typename mpl::fold<std::conditional_t<Guarded, guarded_loop, plain_loop>, common,
+                                              mpl::push_back<mpl::_1, mpl::_2>>::type;
 
   template <class M, class E>
-  void no_transition(const E&, M&, int) noexcept { ++unexpected; }
+  void no_transition(const E&, M&, int) noexcept {
+    ++unexpected;
+  }
   const WorldState* world = nullptr;
   ChainSet granted;
   long unexpected = 0;
@@ -329,9 +355,12 @@ struct Large_ : msmf::state_machine_def<Large_> {
   typedef int no_exception_thrown;
   typedef int no_message_queue;
   using initial_state = S<0>;
-  using transition_table = mpl::fold<mpl::range_c<int, 0, large_states>, mpl::vector0<>, add_rows<mpl::_1, mpl::_2>>::type;
+  using transition_table =
+      mpl::fold<mpl::range_c<int, 0, large_states>, mpl::vector0<>, add_rows<mpl::_1, mpl::_2>>::type;
   template <class M, class E>
-  void no_transition(const E&, M&, int) noexcept { ++unexpected; }
+  void no_transition(const E&, M&, int) noexcept {
+    ++unexpected;
+  }
   long unexpected = 0;
 };
 using Large = msm::back::state_machine<Large_>;
@@ -339,16 +368,26 @@ using Large = msm::back::state_machine<Large_>;
 template <class M>
 inline void send(M& m, Kind kind) {
   switch (kind) {
-    case complete: m.process_event(Complete{}); break;
-    case failed: m.process_event(Failed{}); break;
-    case quit: m.process_event(Quit{}); break;
+    case complete:
+      m.process_event(Complete{});
+      break;
+    case failed:
+      m.process_event(Failed{});
+      break;
+    case quit:
+      m.process_event(Quit{});
+      break;
   }
 }
 
 template <class M, class State>
-int id_of() { return msm::back::get_state_id<typename M::stt, State>::value; }
+int id_of() {
+  return msm::back::get_state_id<typename M::stt, State>::value;
+}
 template <int... I>
-std::array<int, sizeof...(I)> large_ids(std::integer_sequence<int, I...>) { return {id_of<Large, S<I>>()...}; }
+std::array<int, sizeof...(I)> large_ids(std::integer_sequence<int, I...>) {
+  return {id_of<Large, S<I>>()...};
+}
 
 void BM_Small_BoostMSM(benchmark::State& state) {
   const bool guarded = state.range(0) != 0;
@@ -361,8 +400,10 @@ void BM_Small_BoostMSM(benchmark::State& state) {
     for (auto _ : state)
       for (std::size_t k = 0; k < small_cycle.size(); ++k) send(m, kinds[k]);
     using M = std::decay_t<decltype(m)>;
-    if (m.unexpected != 0 || m.current_state()[0] != id_of<M, Reach>()) bench::fail(state, "the machine did not follow the expected path");
-    else report(state, small_cycle.size());
+    if (m.unexpected != 0 || m.current_state()[0] != id_of<M, Reach>())
+      bench::fail(state, "the machine did not follow the expected path");
+    else
+      report(state, small_cycle.size());
   };
   if (guarded) {
     Small<true> m;
@@ -380,9 +421,12 @@ void BM_Large_BoostMSM(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < large_cycle.size(); ++k) send(m, kinds[k]);
   static const auto ids = large_ids(std::make_integer_sequence<int, large_states>{});
-  const auto expected = static_cast<std::size_t>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (m.unexpected != 0 || m.current_state()[0] != ids[expected]) bench::fail(state, "the machine did not follow the expected path");
-  else report(state, large_cycle.size());
+  const auto expected =
+      static_cast<std::size_t>((static_cast<long>(state.iterations()) * large_advance) % large_states);
+  if (m.unexpected != 0 || m.current_state()[0] != ids[expected])
+    bench::fail(state, "the machine did not follow the expected path");
+  else
+    report(state, large_cycle.size());
 }
 }  // namespace msm_peer
 
@@ -398,12 +442,18 @@ struct Complete : sc::event<Complete> {};
 struct Failed : sc::event<Failed> {};
 struct Quit : sc::event<Quit> {};
 
-template <bool G> struct Start;
-template <bool G> struct ReleaseFirst;
-template <bool G> struct Reach;
-template <bool G> struct Grasp;
-template <bool G> struct ReachPlace;
-template <bool G> struct Release;
+template <bool G>
+struct Start;
+template <bool G>
+struct ReleaseFirst;
+template <bool G>
+struct Reach;
+template <bool G>
+struct Grasp;
+template <bool G>
+struct ReachPlace;
+template <bool G>
+struct Release;
 
 template <bool G>
 struct Small : sc::state_machine<Small<G>, Start<G>> {
@@ -447,17 +497,21 @@ struct Release : sc::simple_state<Release<G>, Small<G>> {
   }
 };
 
-template <int I> struct S;
+template <int I>
+struct S;
 struct Large : sc::state_machine<Large, S<0>> {};
 template <int I>
 struct S : sc::simple_state<S<I>, Large> {
-  using reactions = mpl::list<sc::transition<Complete, S<(I + 1) % large_states>>, sc::transition<Failed, S<(I + 7) % large_states>>,
-                              sc::transition<Quit, S<(I + 13) % large_states>>>;
+  using reactions =
+      mpl::list<sc::transition<Complete, S<(I + 1) % large_states>>, sc::transition<Failed, S<(I + 7) % large_states>>,
+                sc::transition<Quit, S<(I + 13) % large_states>>>;
 };
 template <int I = 0>
 int large_state(const Large& m) {
-  if constexpr (I == large_states) return -1;
-  else return m.state_cast<const S<I>*>() ? I : large_state<I + 1>(m);
+  if constexpr (I == large_states)
+    return -1;
+  else
+    return m.state_cast<const S<I>*>() ? I : large_state<I + 1>(m);
 }
 
 // Events are made once (Statechart events are intrusively counted; on the stack they are never
@@ -469,9 +523,15 @@ struct Events {
   template <class M>
   void send(M& m, Kind kind) {
     switch (kind) {
-      case complete: m.process_event(c); break;
-      case failed: m.process_event(f); break;
-      case quit: m.process_event(q); break;
+      case complete:
+        m.process_event(c);
+        break;
+      case failed:
+        m.process_event(f);
+        break;
+      case quit:
+        m.process_event(q);
+        break;
     }
   }
 };
@@ -487,12 +547,16 @@ void small_run(benchmark::State& state) {
   const Kind* kinds = runtime_kinds(small_cycle);
   for (auto _ : state)
     for (std::size_t k = 0; k < small_cycle.size(); ++k) events.send(m, kinds[k]);
-  if (!m.template state_cast<const Reach<G>*>()) bench::fail(state, "the machine did not follow the expected path");
-  else report(state, small_cycle.size());
+  if (!m.template state_cast<const Reach<G>*>())
+    bench::fail(state, "the machine did not follow the expected path");
+  else
+    report(state, small_cycle.size());
 }
 void BM_Small_BoostStatechart(benchmark::State& state) {
-  if (state.range(0) != 0) small_run<true>(state);
-  else small_run<false>(state);
+  if (state.range(0) != 0)
+    small_run<true>(state);
+  else
+    small_run<false>(state);
 }
 
 void BM_Large_BoostStatechart(benchmark::State& state) {
@@ -503,8 +567,10 @@ void BM_Large_BoostStatechart(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < large_cycle.size(); ++k) events.send(m, kinds[k]);
   const int expected = static_cast<int>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (large_state(m) != expected) bench::fail(state, "the machine did not follow the expected path");
-  else report(state, large_cycle.size());
+  if (large_state(m) != expected)
+    bench::fail(state, "the machine did not follow the expected path");
+  else
+    report(state, large_cycle.size());
 }
 }  // namespace sc_peer
 
@@ -518,11 +584,16 @@ enum class St : std::uint8_t { start, release_first, reach, grasp, reach_place, 
 template <bool G>
 [[gnu::noinline]] St next(St s, Kind kind, const GuardWorld& g) noexcept {
   switch (s) {
-    case St::start: return s;  // begin() is not timed
-    case St::release_first: return kind == complete ? St::reach : s;
-    case St::reach: return kind == complete ? St::grasp : s;
-    case St::grasp: return kind == complete ? St::reach_place : kind == failed ? St::release_first : s;
-    case St::reach_place: return kind == complete ? St::release : s;
+    case St::start:
+      return s;  // begin() is not timed
+    case St::release_first:
+      return kind == complete ? St::reach : s;
+    case St::reach:
+      return kind == complete ? St::grasp : s;
+    case St::grasp:
+      return kind == complete ? St::reach_place : kind == failed ? St::release_first : s;
+    case St::reach_place:
+      return kind == complete ? St::release : s;
     case St::release:
       if (kind != complete) return s;
       if constexpr (G) {
@@ -543,12 +614,16 @@ void small_run(benchmark::State& state) {
   const Kind* kinds = runtime_kinds(small_cycle);
   for (auto _ : state)
     for (std::size_t k = 0; k < small_cycle.size(); ++k) s = next<G>(s, kinds[k], g);
-  if (s != St::reach) bench::fail(state, "the machine did not follow the expected path");
-  else report(state, small_cycle.size());
+  if (s != St::reach)
+    bench::fail(state, "the machine did not follow the expected path");
+  else
+    report(state, small_cycle.size());
 }
 void BM_Small_Switch(benchmark::State& state) {
-  if (state.range(0) != 0) small_run<true>(state);
-  else small_run<false>(state);
+  if (state.range(0) != 0)
+    small_run<true>(state);
+  else
+    small_run<false>(state);
 }
 
 struct Table {
@@ -563,7 +638,9 @@ struct Table {
 };
 constexpr Table large_table{};
 
-[[gnu::noinline]] int next_large(int s, Kind kind) noexcept { return large_table.next[static_cast<std::size_t>(s)][kind]; }
+[[gnu::noinline]] int next_large(int s, Kind kind) noexcept {
+  return large_table.next[static_cast<std::size_t>(s)][kind];
+}
 
 void BM_Large_Switch(benchmark::State& state) {
   int s = 0;
@@ -571,8 +648,10 @@ void BM_Large_Switch(benchmark::State& state) {
   for (auto _ : state)
     for (std::size_t k = 0; k < large_cycle.size(); ++k) s = next_large(s, kinds[k]);
   const int expected = static_cast<int>((static_cast<long>(state.iterations()) * large_advance) % large_states);
-  if (s != expected) bench::fail(state, "the machine did not follow the expected path");
-  else report(state, large_cycle.size());
+  if (s != expected)
+    bench::fail(state, "the machine did not follow the expected path");
+  else
+    report(state, large_cycle.size());
 }
 }  // namespace switch_peer
 

@@ -58,14 +58,17 @@ const Problem& problem() {
     const int hand = *m.description.find_link("r_hand");
     check.update(((out.start + out.goal) / 2).eval());
     const Eigen::Vector3d mid = check.kinematics().link_pose[static_cast<std::size_t>(hand)].translation();
-    out.world.objects.push_back({"block", Eigen::Isometry3d(Eigen::Translation3d(mid)), Shape::box(0.09, 0.09, 0.09), {}});
+    out.world.objects.push_back(
+        {"block", Eigen::Isometry3d(Eigen::Translation3d(mid)), Shape::box(0.09, 0.09, 0.09), {}});
     std::mt19937_64 rng(3);
     auto unit = [&] { return collision::detail::unit_interval(rng); };
     while (out.world.objects.size() < 4) {
       WorldState trial = out.world;
       const Eigen::Vector3d at = mid + Eigen::Vector3d(0.5 * unit() - 0.25, 0.5 * unit() - 0.25, 0.5 * unit() - 0.25);
-      trial.objects.push_back({"clutter" + std::to_string(trial.objects.size()), Eigen::Isometry3d(Eigen::Translation3d(at)),
-                               Shape::box(0.06, 0.06, 0.06), {}});
+      trial.objects.push_back({"clutter" + std::to_string(trial.objects.size()),
+                               Eigen::Isometry3d(Eigen::Translation3d(at)),
+                               Shape::box(0.06, 0.06, 0.06),
+                               {}});
       check.set_world(trial);
       check.update(out.start);
       const bool start_free = !check.in_collision();

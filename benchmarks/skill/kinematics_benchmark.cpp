@@ -31,7 +31,9 @@ using namespace taskmatrix;
 namespace {
 
 template <class R>
-const RobotModel<R>& model() { return bench::model<R>(); }
+const RobotModel<R>& model() {
+  return bench::model<R>();
+}
 
 KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
   KDL::Frame f;
@@ -48,8 +50,10 @@ KDL::Segment segment_of(const RobotModel<R>& m, const JointDescription& joint) {
   const KDL::Frame origin = to_kdl(joint.origin);
   const KDL::Vector axis(joint.axis.x(), joint.axis.y(), joint.axis.z());
   KDL::Joint kdl_joint(joint.name, KDL::Joint::None);
-  if (joint.type == JointType::revolute) kdl_joint = KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::RotAxis);
-  if (joint.type == JointType::prismatic) kdl_joint = KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::TransAxis);
+  if (joint.type == JointType::revolute)
+    kdl_joint = KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::RotAxis);
+  if (joint.type == JointType::prismatic)
+    kdl_joint = KDL::Joint(joint.name, origin.p, origin.M * axis, KDL::Joint::TransAxis);
   return KDL::Segment(m.description.links[static_cast<std::size_t>(joint.child_link)].name, kdl_joint, origin);
 }
 
@@ -59,7 +63,8 @@ template <class R>
 KDL::Chain kdl_chain(const RobotModel<R>& m, int tip, std::vector<int>& indices, int root = 0) {
   std::vector<const JointDescription*> path;
   for (int l = tip; l != root && l > 0;) {
-    const auto& joint = m.description.joints[static_cast<std::size_t>(m.description.links[static_cast<std::size_t>(l)].parent_joint)];
+    const auto& joint =
+        m.description.joints[static_cast<std::size_t>(m.description.links[static_cast<std::size_t>(l)].parent_joint)];
     path.push_back(&joint);
     l = joint.parent_link;
   }
@@ -83,7 +88,9 @@ KDL::Tree kdl_tree(const RobotModel<R>& m) {
 }
 
 template <class R>
-int arm_tip(const RobotModel<R>& m) { return *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link); }
+int arm_tip(const RobotModel<R>& m) {
+  return *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link);
+}
 
 // The link the arm hangs from (the parent of its first joint): IK chains start there, so KDL
 // solves for exactly the arm's joints, as ours does.
@@ -188,8 +195,8 @@ void BM_KDL_Jacobian_ArmEnd(benchmark::State& state) {
 // --- IK, TRAC-IK protocol ---
 template <class R>
 struct IkProblems {
-  std::vector<Eigen::Isometry3d> goals;       // world frame, for ours
-  std::vector<Eigen::Isometry3d> local_goals; // in the arm root's frame, for KDL's arm chain
+  std::vector<Eigen::Isometry3d> goals;        // world frame, for ours
+  std::vector<Eigen::Isometry3d> local_goals;  // in the arm root's frame, for KDL's arm chain
   JointVector<R> seed;
   std::vector<int> indices;
   KDL::Chain chain;
@@ -268,8 +275,10 @@ void BM_KDL_IK_Pose(benchmark::State& state) {
     fk.JntToCart(out, reached);
     const KDL::Twist error = KDL::diff(reached, target);
     bool within_limits = true;
-    for (unsigned i = 0; i < n; ++i) within_limits = within_limits && out(i) >= lower(i) - 1e-9 && out(i) <= upper(i) + 1e-9;
-    const bool reached_goal = status >= 0 && took <= ik_budget && error.vel.Norm() <= ik_tolerance && error.rot.Norm() <= ik_tolerance;
+    for (unsigned i = 0; i < n; ++i)
+      within_limits = within_limits && out(i) >= lower(i) - 1e-9 && out(i) <= upper(i) + 1e-9;
+    const bool reached_goal =
+        status >= 0 && took <= ik_budget && error.vel.Norm() <= ik_tolerance && error.rot.Norm() <= ik_tolerance;
     solved += reached_goal && within_limits;
     outside_limits += reached_goal && !within_limits;  // LMA ignores joint limits
     ++tried;
@@ -293,10 +302,22 @@ BENCHMARK_TEMPLATE(BM_KDL_Jacobian_ArmEnd, Humanoid26);
 BENCHMARK_TEMPLATE(BM_Ours_Jacobian_ArmEnd, DualArm);
 BENCHMARK_TEMPLATE(BM_KDL_Jacobian_ArmEnd, DualArm);
 BENCHMARK_TEMPLATE(BM_Ours_IK_Pose, DualArm)->Iterations(200)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, false)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_NR_JL_IK_Pose<DualArm>");
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, true)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_LMA_IK_Pose<DualArm>");
+BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, false)
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond)
+    ->Name("BM_KDL_NR_JL_IK_Pose<DualArm>");
+BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, true)
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond)
+    ->Name("BM_KDL_LMA_IK_Pose<DualArm>");
 BENCHMARK_TEMPLATE(BM_Ours_IK_Pose, Humanoid26)->Iterations(200)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, false)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_NR_JL_IK_Pose<Humanoid26>");
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, true)->Iterations(200)->Unit(benchmark::kMicrosecond)->Name("BM_KDL_LMA_IK_Pose<Humanoid26>");
+BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, false)
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond)
+    ->Name("BM_KDL_NR_JL_IK_Pose<Humanoid26>");
+BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, true)
+    ->Iterations(200)
+    ->Unit(benchmark::kMicrosecond)
+    ->Name("BM_KDL_LMA_IK_Pose<Humanoid26>");
 
 TASKMATRIX_BENCHMARK_MAIN()

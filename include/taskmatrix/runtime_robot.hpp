@@ -3,8 +3,8 @@
 /// RuntimeRobot: the traits of a robot known only at run time (a URDF loaded by path), with
 /// Eigen::Dynamic sizes through the same machinery as the compile-time robots.
 
-#include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 

@@ -4,6 +4,10 @@
 /// forward kinematics and the kinematic simulator. Eigen only; the adapters (Simbody, FCL, OMPL,
 /// XML and URDF input) have their own headers and CMake targets.
 
+#include <taskmatrix/condition/chain_free.hpp>
+#include <taskmatrix/condition/composite.hpp>
+#include <taskmatrix/condition/condition.hpp>
+#include <taskmatrix/condition/postural.hpp>
 #include <taskmatrix/core/chain_set.hpp>
 #include <taskmatrix/core/chain_table.hpp>
 #include <taskmatrix/core/command.hpp>
@@ -15,9 +19,5 @@
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/condition/chain_free.hpp>
-#include <taskmatrix/condition/composite.hpp>
-#include <taskmatrix/condition/condition.hpp>
-#include <taskmatrix/condition/postural.hpp>
-#include <taskmatrix/skill/kinematics.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/skill/kinematics.hpp>

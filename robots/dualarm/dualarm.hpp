@@ -4,8 +4,8 @@
 /// a torso lift and a 2-joint neck, whose chains carry its own names (arm_r, gripper_l, neck, ...)
 /// mapped to the standard ones by role. Tables from dualarm.urdf and dualarm.chains.xml.
 
-#include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
@@ -26,9 +26,9 @@ struct DualArm {
   static constexpr std::string_view chain_map_file = "dualarm/dualarm.chains.xml";
   /// The joint-vector order (the URDF's).
   static constexpr std::array<std::string_view, dof> joint_names = {
-      "torso_lift", "neck_yaw", "neck_pitch",
-      "arm_r_j1", "arm_r_j2", "arm_r_j3", "arm_r_j4", "arm_r_j5", "arm_r_j6", "arm_r_j7", "gripper_r_finger",
-      "arm_l_j1", "arm_l_j2", "arm_l_j3", "arm_l_j4", "arm_l_j5", "arm_l_j6", "arm_l_j7", "gripper_l_finger"};
+      "torso_lift", "neck_yaw", "neck_pitch", "arm_r_j1",         "arm_r_j2",        "arm_r_j3", "arm_r_j4",
+      "arm_r_j5",   "arm_r_j6", "arm_r_j7",   "gripper_r_finger", "arm_l_j1",        "arm_l_j2", "arm_l_j3",
+      "arm_l_j4",   "arm_l_j5", "arm_l_j6",   "arm_l_j7",         "gripper_l_finger"};
   /// Forward kinematics in fixed-size Eigen.
   using kinematics_policy = EigenKinematics<DualArm>;
   /// Collision geometry in FCL.

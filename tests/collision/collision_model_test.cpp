@@ -74,14 +74,17 @@ collision::CollisionModel<R> collision_model() {
 double analytic_distance(const Shape& shape, const Eigen::Isometry3d& pose, const Eigen::Vector3d& p) {
   const Eigen::Vector3d local = pose.inverse() * p;
   switch (shape.kind) {
-    case Shape::Kind::box: return (local.cwiseAbs() - shape.size / 2).cwiseMax(0.0).norm();
-    case Shape::Kind::sphere: return std::max(0.0, local.norm() - shape.radius);
+    case Shape::Kind::box:
+      return (local.cwiseAbs() - shape.size / 2).cwiseMax(0.0).norm();
+    case Shape::Kind::sphere:
+      return std::max(0.0, local.norm() - shape.radius);
     case Shape::Kind::cylinder: {
       const double radial = std::max(0.0, std::hypot(local.x(), local.y()) - shape.radius);
       const double axial = std::max(0.0, std::abs(local.z()) - shape.length / 2);
       return std::hypot(radial, axial);
     }
-    case Shape::Kind::mesh: break;
+    case Shape::Kind::mesh:
+      break;
   }
   return -1;
 }
@@ -91,7 +94,8 @@ template <class R>
 bool moved_by(const RobotModel<R>& model, int link, int joint) {
   const auto& d = model.description;
   const int j = model.joint_of_index[static_cast<std::size_t>(joint)];
-  for (int l = link; l > 0; l = d.joints[static_cast<std::size_t>(d.links[static_cast<std::size_t>(l)].parent_joint)].parent_link)
+  for (int l = link; l > 0;
+       l = d.joints[static_cast<std::size_t>(d.links[static_cast<std::size_t>(l)].parent_joint)].parent_link)
     if (d.links[static_cast<std::size_t>(l)].parent_joint == j) return true;
   return false;
 }
@@ -116,7 +120,8 @@ TEMPLATE_TEST_CASE("every posture is free of self-collision and of the empty wor
   auto collision = collision_model<TestType>();
   collision.set_world(WorldState{});
   int postures = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(io::robots_directory() + "/" + model.name + "/postures")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(io::robots_directory() + "/" + model.name + "/postures")) {
     const std::string file = entry.path().filename().string();
     collision.update(posture_configuration<TestType>(file));
     std::vector<std::pair<int, int>> pairs;
@@ -142,9 +147,11 @@ TEMPLATE_TEST_CASE("a forearm folded into the torso is reported with the link pa
   const int elbow = arm[3];
   // The torso: the link the arm's first joint hangs from.
   const int torso =
-      model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(arm[0])])].parent_link;
+      model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(arm[0])])]
+          .parent_link;
   const bool named = std::any_of(pairs.begin(), pairs.end(), [&](const std::pair<int, int>& p) {
-    return (p.first == torso && moved_by(model, p.second, elbow)) || (p.second == torso && moved_by(model, p.first, elbow));
+    return (p.first == torso && moved_by(model, p.second, elbow)) ||
+           (p.second == torso && moved_by(model, p.first, elbow));
   });
   INFO(collision.describe(pairs));
   CHECK(named);
@@ -169,12 +176,14 @@ TEMPLATE_TEST_CASE("world objects around and away from the hand", "[fcl]", TASKM
   const double hand_radius = collision::detail::half_extents(geometry.shape).norm();
 
   WorldState world;
-  WorldObject around{"around", pose, Shape::box(2 * hand_radius + 0.02, 2 * hand_radius + 0.02, 2 * hand_radius + 0.02), {}};
+  WorldObject around{
+      "around", pose, Shape::box(2 * hand_radius + 0.02, 2 * hand_radius + 0.02, 2 * hand_radius + 0.02), {}};
   world.objects.push_back(around);
   collision.set_world(world);
   std::vector<collision::WorldContact> contacts;
   REQUIRE(collision.world_collision(&contacts));
-  CHECK(std::any_of(contacts.begin(), contacts.end(), [&](const auto& c) { return c.link == hand && c.object == "around"; }));
+  CHECK(std::any_of(contacts.begin(), contacts.end(),
+                    [&](const auto& c) { return c.link == hand && c.object == "around"; }));
   CHECK(collision.distance(hand, "around") == 0.0);
 
   const double size = 0.05;
@@ -210,8 +219,11 @@ TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand
   const ChainId hand_chain = model.chains.at("righthand");
   const int finger = *model.description.find_link(model.chains[hand_chain].tip_link);
   const auto& geometry = model.description.links[static_cast<std::size_t>(finger)].collision.at(0);
-  WorldObject held{"cup", collision.kinematics().link_pose[static_cast<std::size_t>(finger)] * geometry.origin,
-                   Shape::box(geometry.shape.size.x() + 0.004, geometry.shape.size.y() + 0.004, geometry.shape.size.z() + 0.004), {}};
+  WorldObject held{
+      "cup",
+      collision.kinematics().link_pose[static_cast<std::size_t>(finger)] * geometry.origin,
+      Shape::box(geometry.shape.size.x() + 0.004, geometry.shape.size.y() + 0.004, geometry.shape.size.z() + 0.004),
+      {}};
   WorldState world;
   world.objects.push_back(held);
   collision.set_world(world);
@@ -243,7 +255,8 @@ TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[fcl]", T
   CHECK(sampled == computed);
   CHECK(from_file.count(collision::AllowedReason::user) <= 2);
   const auto adjacent = collision::adjacent_link_pairs(model.description);
-  for (const auto& pair : adjacent.pairs()) CHECK(from_file.reason(pair.a, pair.b) == collision::AllowedReason::adjacent);
+  for (const auto& pair : adjacent.pairs())
+    CHECK(from_file.reason(pair.a, pair.b) == collision::AllowedReason::adjacent);
   // Parent and child of every moving joint are adjacent.
   for (const auto& joint : model.description.joints) CHECK(adjacent.allowed(joint.parent_link, joint.child_link));
   // Sampling never turns an adjacent pair into another reason.
@@ -270,10 +283,10 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   const auto& model = test::model<R>();
   const std::string dir = TASKMATRIX_TEST_TMP_DIR;
   const std::string path = dir + "/bad.collision.xml";
-  auto write = [&](const std::string& text) {
-    std::ofstream(path) << text;
-  };
-  write("<collision-exclusions robot=\"humanoid26\">\n  <pair a=\"torso\" b=\"nope\" reason=\"never\"/>\n</collision-exclusions>\n");
+  auto write = [&](const std::string& text) { std::ofstream(path) << text; };
+  write(
+      "<collision-exclusions robot=\"humanoid26\">\n  <pair a=\"torso\" b=\"nope\" "
+      "reason=\"never\"/>\n</collision-exclusions>\n");
   try {
     collision::read_collision_exclusions(model, path);
     FAIL("no error");
@@ -283,8 +296,11 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   }
   write("<collision-exclusions robot=\"dualarm\"/>");
   CHECK_THROWS_WITH(collision::read_collision_exclusions(model, path), Catch::Contains("not 'humanoid26'"));
-  write("<collision-exclusions robot=\"humanoid26\"><pair a=\"torso\" b=\"head\" reason=\"sometimes\"/></collision-exclusions>");
-  CHECK_THROWS_WITH(collision::read_collision_exclusions(model, path), Catch::Contains("adjacent, always, never or user"));
+  write(
+      "<collision-exclusions robot=\"humanoid26\"><pair a=\"torso\" b=\"head\" "
+      "reason=\"sometimes\"/></collision-exclusions>");
+  CHECK_THROWS_WITH(collision::read_collision_exclusions(model, path),
+                    Catch::Contains("adjacent, always, never or user"));
   // Round trip through the writer.
   const auto computed = collision::compute_allowed_pairs(model, 200, 7);
   collision::write_collision_exclusions(model, computed, path);
@@ -297,7 +313,8 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
   auto& shape = with_mesh.description.links[1].collision.at(0).shape;
   shape.kind = Shape::Kind::mesh;
   shape.mesh_file = "torso.stl";
-  CHECK_THROWS_WITH(collision::CollisionModel<R>(with_mesh), Catch::Contains("not supported yet") && Catch::Contains("primitives"));
+  CHECK_THROWS_WITH(collision::CollisionModel<R>(with_mesh),
+                    Catch::Contains("not supported yet") && Catch::Contains("primitives"));
 }
 
 TEST_CASE("a run-time robot gets the same collision model", "[fcl]") {

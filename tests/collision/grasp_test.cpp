@@ -13,8 +13,8 @@
 
 using namespace taskmatrix;
 
-TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penetrating, and are reachable", "[grasp][fcl][ik]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penetrating, and are reachable",
+                   "[grasp][fcl][ik]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId hand = m.chains.at("righthand");
   const ChainId arm = m.chains.at("rightarm");
@@ -58,7 +58,8 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
         collision.world_collision(&contacts);
         const auto hand_links = collision.chain_links(hand);
         const bool inside_body = std::any_of(contacts.begin(), contacts.end(), [&](const collision::WorldContact& c) {
-          return std::find(hand_links.begin(), hand_links.end(), c.link) == hand_links.end() && c.link != grasps.palm_link();
+          return std::find(hand_links.begin(), hand_links.end(), c.link) == hand_links.end() &&
+                 c.link != grasps.palm_link();
         });
         if (inside_body) continue;
       }
@@ -71,7 +72,8 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
       CHECK(grasp.gripper_position >= m.lower(hand_joint));
       CHECK(grasp.gripper_position <= m.upper(hand_joint));
       // Turned as little as possible: round objects keep the palm's orientation.
-      if (shape.kind != Shape::Kind::box) CHECK((grasp.palm_pose.linear() - palm_now.linear()).cwiseAbs().maxCoeff() < 1e-9);
+      if (shape.kind != Shape::Kind::box)
+        CHECK((grasp.palm_pose.linear() - palm_now.linear()).cwiseAbs().maxCoeff() < 1e-9);
 
       // Reach it: IK for the palm pose, then close to the grasp opening.
       IkGoal goal;

@@ -9,8 +9,8 @@
 
 using namespace taskmatrix;
 
-TEMPLATE_TEST_CASE("the postural condition holds at the posture, at rest, and says which joint is off",
-                   "[condition]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("the postural condition holds at the posture, at rest, and says which joint is off", "[condition]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
   const auto ready = postural_condition<TestType>("ready-to-wave", wave);
@@ -54,8 +54,8 @@ TEMPLATE_TEST_CASE("the postural condition holds at the posture, at rest, and sa
   }
 }
 
-TEMPLATE_TEST_CASE("chains-free holds when the request can be granted, and names the holder when not",
-                   "[condition]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("chains-free holds when the request can be granted, and names the holder when not", "[condition]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   RobotState<TestType> state(m);
   const WorldState world;
@@ -79,15 +79,15 @@ TEMPLATE_TEST_CASE("and, or and not compose and explain", "[condition]", TASKMAT
   world.people.push_back({"alice", Eigen::Vector3d(2, 0, 1.7)});
   const ConditionContext<TestType> context{m, state, world};
 
-  const auto yes = make_condition<TestType>("person-present", [](const ConditionContext<TestType>& c) {
-    return !c.world.people.empty();
-  });
-  const auto no = make_condition<TestType>("holding-something", [](const ConditionContext<TestType>& c, std::string* why) {
-    for (const auto& object : c.world.objects)
-      if (object.held_by) return true;
-    if (why) *why = "no object is held";
-    return false;
-  });
+  const auto yes = make_condition<TestType>(
+      "person-present", [](const ConditionContext<TestType>& c) { return !c.world.people.empty(); });
+  const auto no =
+      make_condition<TestType>("holding-something", [](const ConditionContext<TestType>& c, std::string* why) {
+        for (const auto& object : c.world.objects)
+          if (object.held_by) return true;
+        if (why) *why = "no object is held";
+        return false;
+      });
 
   CHECK(yes.holds(context));
   CHECK_FALSE(no.holds(context));
@@ -99,8 +99,8 @@ TEMPLATE_TEST_CASE("and, or and not compose and explain", "[condition]", TASKMAT
   CHECK((yes && no).explain(context).reason == "no object is held");
   CHECK_THAT((!yes).explain(context).reason, Catch::Contains("'person-present' holds"));
   const auto neither = any_of<TestType>({no, !yes});
-  CHECK_THAT(neither.explain(context).reason,
-             Catch::Contains("none holds") && Catch::Contains("no object is held") && Catch::Contains("'person-present' holds"));
+  CHECK_THAT(neither.explain(context).reason, Catch::Contains("none holds") && Catch::Contains("no object is held") &&
+                                                  Catch::Contains("'person-present' holds"));
   CHECK((yes && no).name() == "(person-present and holding-something)");
 
   world.objects.push_back({"cup", Eigen::Isometry3d::Identity(), Shape::sphere(0.04), m.chains.at("righthand")});

@@ -46,9 +46,8 @@ TEMPLATE_TEST_CASE("abstract chains resolve to a free specific chain", "[chain]"
     CHECK(r.granted.empty());
     CHECK(r.failure == ChainFailure::in_use);
     CHECK(r.blocking_chain == base);
-    const std::string why = chains.describe(request, r, [&](ChainId id) {
-      return id == base ? std::string("task 'walk'") : std::string();
-    });
+    const std::string why = chains.describe(
+        request, r, [&](ChainId id) { return id == base ? std::string("task 'walk'") : std::string(); });
     CHECK(why.find("'" + chains[base].name + "' is in use by task 'walk'") != std::string::npos);
   }
   SECTION("both arms in use: no free arm, and the reason says so") {
@@ -62,8 +61,8 @@ TEMPLATE_TEST_CASE("abstract chains resolve to a free specific chain", "[chain]"
     CHECK_FALSE(chains.resolve("rightarm rightarm", ChainSet{}));
   }
   SECTION("unknown names fail at parse time, listing what exists") {
-    CHECK_THROWS_WITH(chains.parse("tentacle"), Catch::Contains("unknown chain 'tentacle'") &&
-                                                    Catch::Contains(chains[right].name));
+    CHECK_THROWS_WITH(chains.parse("tentacle"),
+                      Catch::Contains("unknown chain 'tentacle'") && Catch::Contains(chains[right].name));
   }
 }
 

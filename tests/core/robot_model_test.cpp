@@ -15,7 +15,8 @@ TEST_CASE("the humanoid has exactly 26 joints, ordered as its traits say", "[mod
   const auto& m = test::model<Humanoid26>();
   static_assert(RobotModel<Humanoid26>::Vector::RowsAtCompileTime == 26, "fixed-size vectors end to end");
   REQUIRE(m.dof() == 26);
-  for (int i = 0; i < 26; ++i) CHECK(m.joint_names[static_cast<std::size_t>(i)] == Humanoid26::joint_names[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 26; ++i)
+    CHECK(m.joint_names[static_cast<std::size_t>(i)] == Humanoid26::joint_names[static_cast<std::size_t>(i)]);
   // The URDF lists r_gripper right after r_wrist; the traits put the hands after both arms.
   CHECK(m.joint_index("r_gripper") == 12);
   const auto& joint = m.description.joints[static_cast<std::size_t>(m.joint_of_index[12])];
@@ -41,13 +42,15 @@ TEMPLATE_TEST_CASE("limits come from the URDF and the chain map", "[model]", TAS
   CHECK_THROWS_WITH(m.joint_index("no_such_joint"), Catch::Contains("has no joint 'no_such_joint'"));
 }
 
-TEMPLATE_TEST_CASE("a mirrored arm configuration is the mirror image in space", "[model][mirror]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a mirrored arm configuration is the mirror image in space", "[model][mirror]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId right = m.chains.at("rightarm");
   const ChainId left = m.chains.at("leftarm");
   REQUIRE(m.mirror.mirror_chain(m.chains, right) == left);
   REQUIRE(m.mirror.mirror_chain(m.chains, left) == right);
-  REQUIRE(m.mirror.mirror_chains(m.chains, ChainSet::of(m.chains.at("righthand"))) == ChainSet::of(m.chains.at("lefthand")));
+  REQUIRE(m.mirror.mirror_chains(m.chains, ChainSet::of(m.chains.at("righthand"))) ==
+          ChainSet::of(m.chains.at("lefthand")));
 
   const int right_tip = *m.description.find_link(m.chains[right].tip_link);
   const int left_tip = *m.description.find_link(m.chains[left].tip_link);
@@ -67,7 +70,8 @@ TEMPLATE_TEST_CASE("a mirrored arm configuration is the mirror image in space", 
 
 TEMPLATE_TEST_CASE("postures load per robot and mirror to the other limb", "[model][posture]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  for (const char* file : {"rest.xml", "wave-posture.xml", "hand-pregrasp.xml", "grasp-posture.xml", "ungrasp-posture.xml", "bow.xml"})
+  for (const char* file :
+       {"rest.xml", "wave-posture.xml", "hand-pregrasp.xml", "grasp-posture.xml", "ungrasp-posture.xml", "bow.xml"})
     CHECK_NOTHROW(test::posture<TestType>(file));
 
   const auto rest = test::posture<TestType>("rest.xml");

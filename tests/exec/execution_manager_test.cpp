@@ -21,8 +21,8 @@ using test::params;
 using test::Rig;
 using test::scripted;
 
-TEMPLATE_TEST_CASE("admission grants all chains or none, and a refusal names the chain and its holder", "[exec][admission]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("admission grants all chains or none, and a refusal names the chain and its holder",
+                   "[exec][admission]", TASKMATRIX_TEST_ROBOTS) {
   Rig<TestType> rig;
   auto& manager = rig.manager;
   const auto& chains = test::model<TestType>().chains;
@@ -49,7 +49,8 @@ TEMPLATE_TEST_CASE("admission grants all chains or none, and a refusal names the
     const auto c = manager.request(scripted<TestType>("reach-too", "singlearm"));
     CHECK_FALSE(c);
     CHECK_THAT(c.reason, Catch::Contains("no free chain for 'singlearm'"));
-    const auto d = manager.request(scripted<TestType>("reach-later", "singlearm singlehand"), {}, RequestOptions{true, 10.0});
+    const auto d =
+        manager.request(scripted<TestType>("reach-later", "singlearm singlehand"), {}, RequestOptions{true, 10.0});
     CHECK(d.status == TaskStatus::queued);
     rig.run(5);
     CHECK(manager.status(d.id) == TaskStatus::queued);
@@ -90,7 +91,8 @@ TEMPLATE_TEST_CASE("admission grants all chains or none, and a refusal names the
     CHECK_THAT(b.reason, Catch::Contains("precondition") && Catch::Contains("floor-is-dry"));
   }
   SECTION("bad parameters are refused, never queued") {
-    const auto b = manager.request(scripted<TestType>("typo", "base"), params({{"tickz", 3L}}), RequestOptions{true, 10});
+    const auto b =
+        manager.request(scripted<TestType>("typo", "base"), params({{"tickz", 3L}}), RequestOptions{true, 10});
     CHECK(b.status == TaskStatus::refused);
     CHECK_THAT(b.reason, Catch::Contains("no parameter 'tickz'"));
     CHECK(manager.queued() == 0);
@@ -134,10 +136,12 @@ TEST_CASE("the tick ends runs for every reason and always releases their chains"
   }
   SECTION("a command outside its chains") {
     const int arm_joint = test::model<R>().chains[rig.chain("rightarm")].joints[0];
-    const auto a = manager.request(scripted<R>("sneaky", "head"), params({{"ticks", 0L}, {"stray", static_cast<long>(arm_joint)}}));
+    const auto a = manager.request(scripted<R>("sneaky", "head"),
+                                   params({{"ticks", 0L}, {"stray", static_cast<long>(arm_joint)}}));
     rig.run(2);
     CHECK(manager.status(a.id) == TaskStatus::failed);
-    CHECK_THAT(manager.reason(a.id), Catch::Contains("outside its granted chains") && Catch::Contains("r_shoulder_pitch"));
+    CHECK_THAT(manager.reason(a.id),
+               Catch::Contains("outside its granted chains") && Catch::Contains("r_shoulder_pitch"));
     CHECK(manager.chains_in_use().empty());
   }
   SECTION("preempt and force-quit by id") {
@@ -167,8 +171,8 @@ TEST_CASE("the tick ends runs for every reason and always releases their chains"
   }
 }
 
-TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never give a chain two holders", "[exec][stress]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never give a chain two holders",
+                   "[exec][stress]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   Rig<TestType> rig(0.002, ManagerOptions{64, 65536, 0.002});
   auto& manager = rig.manager;
@@ -199,13 +203,23 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     while (two == one) two = chains[rng() % chains.size()].name;
     const long ta = static_cast<long>(1 + rng() % 100), tb = static_cast<long>(1 + rng() % 100);
     machines.push_back(MacroBuilder<TestType>("m" + std::to_string(i))
-                           .state("a", scripted<TestType>("a", one)).set("ticks", ta).set("fail", rng() % 4 == 0)
-                           .state("b", scripted<TestType>("b", two)).set("ticks", tb)
-                           .state("c", scripted<TestType>("c", one)).set("ticks", 20L).final()
-                           .on_start().execute("a")
-                           .on_start().execute("b")
-                           .on("a", "task-complete").execute("c")
-                           .on("a", "task-failed").execute("c").when(rng() % 2 ? "1" : "0")
+                           .state("a", scripted<TestType>("a", one))
+                           .set("ticks", ta)
+                           .set("fail", rng() % 4 == 0)
+                           .state("b", scripted<TestType>("b", two))
+                           .set("ticks", tb)
+                           .state("c", scripted<TestType>("c", one))
+                           .set("ticks", 20L)
+                           .final()
+                           .on_start()
+                           .execute("a")
+                           .on_start()
+                           .execute("b")
+                           .on("a", "task-complete")
+                           .execute("c")
+                           .on("a", "task-failed")
+                           .execute("c")
+                           .when(rng() % 2 ? "1" : "0")
                            .build());
   }
   std::vector<TaskId> ids;
@@ -218,7 +232,8 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
       const long ticks = static_cast<long>(1 + rng() % 200);
       const bool fail = rng() % 7 == 0;
       const bool queue = rng() % 2 == 0;
-      const auto a = manager.request(task, params({{"ticks", ticks}, {"fail", fail}}), RequestOptions{queue, 0.002 * static_cast<double>(rng() % 300)});
+      const auto a = manager.request(task, params({{"ticks", ticks}, {"fail", fail}}),
+                                     RequestOptions{queue, 0.002 * static_cast<double>(rng() % 300)});
       ids.push_back(a.id);
     }
     if (rng() % 40 == 0) {  // end a running one from outside
@@ -232,9 +247,15 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     rig.cycle();
     // After every tick: no chain (or joint) has two holders, unless one is the macro task the
     // other runs in; a state holds only chains of its machine; the innermost holder is the owner.
-    struct Run { TaskId id; ChainSet granted; TaskId parent; };
+    struct Run {
+      TaskId id;
+      ChainSet granted;
+      TaskId parent;
+    };
     std::vector<Run> running;
-    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) { running.push_back({id, granted, parent}); });
+    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) {
+      running.push_back({id, granted, parent});
+    });
     auto parent_of = [&](TaskId id) {
       for (const auto& r : running)
         if (r.id == id) return r.parent;
@@ -254,7 +275,8 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
         REQUIRE_FALSE(conflicts.intersects(running[j].granted));
         ++checks;
       }
-      if (running[i].parent == 0) all |= running[i].granted;
+      if (running[i].parent == 0)
+        all |= running[i].granted;
       else {
         for (const auto& r : running)
           if (r.id == running[i].parent) REQUIRE(r.granted.contains(running[i].granted));
@@ -277,9 +299,10 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     CHECK(ended(status));
     ++outcomes[status];
   }
-  INFO("pairs checked " << checks << "; completed " << outcomes[TaskStatus::completed] << ", failed " << outcomes[TaskStatus::failed]
-                          << ", refused " << outcomes[TaskStatus::refused] << ", timed out " << outcomes[TaskStatus::timed_out]
-                          << ", force-quit " << outcomes[TaskStatus::force_quit] << ", preempted " << outcomes[TaskStatus::preempted]);
+  INFO("pairs checked " << checks << "; completed " << outcomes[TaskStatus::completed] << ", failed "
+                        << outcomes[TaskStatus::failed] << ", refused " << outcomes[TaskStatus::refused]
+                        << ", timed out " << outcomes[TaskStatus::timed_out] << ", force-quit "
+                        << outcomes[TaskStatus::force_quit] << ", preempted " << outcomes[TaskStatus::preempted]);
   CHECK(outcomes[TaskStatus::completed] > 100);
   CHECK(outcomes[TaskStatus::failed] > 10);
   CHECK(outcomes[TaskStatus::refused] > 10);
@@ -298,7 +321,8 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
   manager.log().for_each([&](const LogEntry& e) {
     if (e.event != LogEvent::ended) return;
     if (e.parent != 0) ++states;
-    if (e.name.view().size() > 1 && e.name.view()[0] == 'm' && e.parent == 0 && e.status == TaskStatus::completed) ++machines_completed;
+    if (e.name.view().size() > 1 && e.name.view()[0] == 'm' && e.parent == 0 && e.status == TaskStatus::completed)
+      ++machines_completed;
   });
   INFO("states ended " << states << ", machines completed " << machines_completed);
   CHECK(states > 50);

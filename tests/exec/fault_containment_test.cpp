@@ -4,8 +4,8 @@
 // be constructed; a plugin fails to load. Each time the manager ends the faulty task as failed
 // with the reason, holds the head at its last safe set-point, releases it, and the demo's result
 // is exactly what it is without the fault.
-#include <taskmatrix_demo/demo_scenarios.hpp>
 #include "../test_robots.hpp"
+#include <taskmatrix_demo/demo_scenarios.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -22,7 +22,8 @@ enum class Fault { none, throw_start, throw_step, nan, past_limit, too_fast, ove
 // A head task that turns the head slowly, then misbehaves at its 50th step as told.
 class FaultyTask final : public Task<R> {
 public:
-  explicit FaultyTask(Fault fault) : Task<R>("faulty", TaskClass::procedural, "head", ParameterSchema{}), fault_(fault) {}
+  explicit FaultyTask(Fault fault)
+      : Task<R>("faulty", TaskClass::procedural, "head", ParameterSchema{}), fault_(fault) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
     if (fault_ == Fault::unmakeable) throw ModelError("the faulty task's library could not make it");
     return std::make_unique<Run>(fault_);
@@ -42,12 +43,22 @@ private:
       double q = 0.001 * count_, v = 0.2;
       if (count_ == 50) {
         switch (fault_) {
-          case Fault::throw_step: throw std::runtime_error("step went wrong");
-          case Fault::nan: q = std::nan(""); break;
-          case Fault::past_limit: q = static_cast<double>(context.model.upper(pan)) + 0.5; break;
-          case Fault::too_fast: v = 10 * static_cast<double>(context.model.max_velocity(pan)); break;
-          case Fault::overrun: std::this_thread::sleep_for(std::chrono::milliseconds(30)); break;
-          default: break;
+          case Fault::throw_step:
+            throw std::runtime_error("step went wrong");
+          case Fault::nan:
+            q = std::nan("");
+            break;
+          case Fault::past_limit:
+            q = static_cast<double>(context.model.upper(pan)) + 0.5;
+            break;
+          case Fault::too_fast:
+            v = 10 * static_cast<double>(context.model.max_velocity(pan));
+            break;
+          case Fault::overrun:
+            std::this_thread::sleep_for(std::chrono::milliseconds(30));
+            break;
+          default:
+            break;
         }
       }
       command.set(pan, q, v);
@@ -131,17 +142,21 @@ Outcome run_with(Fault fault) {
 
 }  // namespace
 
-TEST_CASE("a failing task is ended, its chains held safe and released, and the demo runs on unchanged", "[exec][faults]") {
+TEST_CASE("a failing task is ended, its chains held safe and released, and the demo runs on unchanged",
+          "[exec][faults]") {
   const Outcome clean = run_with(Fault::none);
   REQUIRE(clean.demo == TaskStatus::completed);
   struct Case {
     Fault fault;
     const char* reason;
   };
-  for (const Case c : {Case{Fault::throw_start, "start threw: start went wrong"}, Case{Fault::throw_step, "step threw: step went wrong"},
+  for (const Case c : {Case{Fault::throw_start, "start threw: start went wrong"},
+                       Case{Fault::throw_step, "step threw: step went wrong"},
                        Case{Fault::nan, "commanded joint 'neck_pan' a value that is not a number"},
-                       Case{Fault::past_limit, "commanded joint 'neck_pan' to"}, Case{Fault::too_fast, "commanded joint 'neck_pan' a velocity of"},
-                       Case{Fault::overrun, "over its budget of 10000 us"}, Case{Fault::unmakeable, "could not be prepared: the faulty task's library could not make it"}}) {
+                       Case{Fault::past_limit, "commanded joint 'neck_pan' to"},
+                       Case{Fault::too_fast, "commanded joint 'neck_pan' a velocity of"},
+                       Case{Fault::overrun, "over its budget of 10000 us"},
+                       Case{Fault::unmakeable, "could not be prepared: the faulty task's library could not make it"}}) {
     const Outcome faulty = run_with(c.fault);
     INFO("fault " << static_cast<int>(c.fault) << ": " << faulty.reason);
     CHECK_THAT(faulty.reason, Catch::Contains(c.reason));
@@ -158,16 +173,21 @@ TEST_CASE("a failing task is ended, its chains held safe and released, and the d
   }
 }
 
-TEST_CASE("a plugin that cannot be loaded is refused with the reason, and the matrix is unchanged", "[exec][faults][plugin]") {
+TEST_CASE("a plugin that cannot be loaded is refused with the reason, and the matrix is unchanged",
+          "[exec][faults][plugin]") {
   const auto& m = test::model<R>();
   TaskMatrix<R> matrix(m);
   io::MatrixContext<R> context(m);
   io::add_builtin_procedures(context);
-  io::load_matrix_string(matrix, "good", "<tasks><procedural name=\"face\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>", context);
+  io::load_matrix_string(matrix, "good",
+                         "<tasks><procedural name=\"face\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>",
+                         context);
   const auto before = matrix.snapshot();
   try {
     io::load_matrix_string(matrix, "bad.xml",
-                           "<tasks>\n  <procedural name=\"broken\" library=\"/nonexistent/broken.so\" kinematic-chain=\"head\"/>\n</tasks>", context);
+                           "<tasks>\n  <procedural name=\"broken\" library=\"/nonexistent/broken.so\" "
+                           "kinematic-chain=\"head\"/>\n</tasks>",
+                           context);
     FAIL("expected a LoadError");
   } catch (const LoadError& error) {
     CHECK(error.file() == "bad.xml");
@@ -182,13 +202,16 @@ namespace {
 class Overshoot final : public Task<R> {
 public:
   Overshoot() : Task<R>("overshoot", TaskClass::procedural, "head", ParameterSchema{}) {}
-  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override { return std::make_unique<Run>(); }
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
+    return std::make_unique<Run>();
+  }
 
 private:
   class Run final : public TaskRun<R> {
     StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
       const int pan = context.model.chains[context.model.chains.at("head")].joints.front();
-      command.set(pan, static_cast<double>(context.model.upper(pan)) + 0.0005, 1.005 * static_cast<double>(context.model.max_velocity(pan)));
+      command.set(pan, static_cast<double>(context.model.upper(pan)) + 0.0005,
+                  1.005 * static_cast<double>(context.model.max_velocity(pan)));
       return StepResult::running();
     }
   };

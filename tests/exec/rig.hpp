@@ -11,7 +11,9 @@ namespace taskmatrix::test {
 template <class R>
 struct Rig {
   explicit Rig(double step = 0.002, ManagerOptions options = {})
-      : sim(model<R>(), step, rest_state()), manager(model<R>(), sim.state(), world, with_period(options, step)), command(sim.hold()) {}
+      : sim(model<R>(), step, rest_state()),
+        manager(model<R>(), sim.state(), world, with_period(options, step)),
+        command(sim.hold()) {}
 
   static RobotState<R> rest_state() {
     RobotState<R> state(model<R>());

@@ -14,7 +14,8 @@ namespace taskmatrix::test {
 template <class R>
 class ScriptedTask : public Task<R> {
 public:
-  ScriptedTask(std::string name, std::string chains) : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), schema()) {}
+  ScriptedTask(std::string name, std::string chains)
+      : Task<R>(std::move(name), TaskClass::procedural, std::move(chains), schema()) {}
 
   static ParameterSchema schema() {
     ParameterSchema s;
@@ -32,8 +33,14 @@ public:
   class Run final : public TaskRun<R> {
   public:
     explicit Run(const Parameters& p)
-        : ticks_(p.get<long>("ticks")), fail_(p.get<bool>("fail")), goal_at_(p.get<long>("goal-at")), say_(p.get<std::string>("say")),
-          say_at_(p.get<long>("say-at")), value_(p.number("value")), object_(p.get<std::string>("object")), stray_(p.get<long>("stray")) {
+        : ticks_(p.get<long>("ticks")),
+          fail_(p.get<bool>("fail")),
+          goal_at_(p.get<long>("goal-at")),
+          say_(p.get<std::string>("say")),
+          say_at_(p.get<long>("say-at")),
+          value_(p.number("value")),
+          object_(p.get<std::string>("object")),
+          stray_(p.get<long>("stray")) {
       // Outputs are declared here, off the tick: setting them again in step() does not allocate.
       this->outputs_.set("value", ParameterValue(0.0));
       if (!object_.empty()) this->outputs_.set("object", ParameterValue(object_));
@@ -42,7 +49,8 @@ public:
       ++count_;
       context.granted.for_each([&](ChainId id) {
         for (int joint : context.model.chains[id].joints)  // a small wiggle inside the joint's limits
-          command.set(joint, std::clamp(0.01 * static_cast<double>(count_ % 10), static_cast<double>(context.model.lower(joint)),
+          command.set(joint, std::clamp(0.01 * static_cast<double>(count_ % 10),
+                                        static_cast<double>(context.model.lower(joint)),
                                         static_cast<double>(context.model.upper(joint))));
       });
       if (stray_ >= 0) command.set(static_cast<int>(stray_), 0.1);

@@ -3,8 +3,8 @@
 // does: stepping canned, facing and scripted tasks, messages routed to a macro task whose guards
 // (muParser byte code) fire execute and terminate transitions, a caught failure, a failing
 // incondition, a command outside the grant, preemption and force-quit.
-#include "rig.hpp"
 #include "counting_allocator.hpp"
+#include "rig.hpp"
 #include "scripted_task.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -30,9 +30,10 @@ TEST_CASE("the tick performs no heap allocation", "[exec][realtime]") {
   test::Rig<R> rig(0.005);
   const auto& m = test::model<R>();
   rig.world.people.push_back({"alice", Eigen::Vector3d(1.0, 2.0, 1.7)});
-  auto wave = std::make_shared<CannedTask<R>>(
-      "wave", std::make_shared<const TrajectorySet<R>>(io::read_trajectory_set(m, io::robots_directory() + "/humanoid26/motions/wave.xml")),
-      true, "rightarm");
+  auto wave = std::make_shared<CannedTask<R>>("wave",
+                                              std::make_shared<const TrajectorySet<R>>(io::read_trajectory_set(
+                                                  m, io::robots_directory() + "/humanoid26/motions/wave.xml")),
+                                              true, "rightarm");
   auto facing = std::make_shared<FacingTask<R>>();
   bool in_view = true;
   auto look = scripted<R>("look", "head");
@@ -40,18 +41,39 @@ TEST_CASE("the tick performs no heap allocation", "[exec][realtime]") {
   auto machine = MacroBuilder<R>("greet")
                      .parameter("person", ParameterType::person)
                      .parameter("retries", ParameterType::integer, ParameterValue(2L))
-                     .state("face", facing).wire("person", from_parameter("person"))
-                     .state("wave", wave).set("duration", 1.0).set("period", 1.0)
-                     .state("slip", scripted<R>("slip", "lefthand")).set("fail", true).set("ticks", 3L)
-                     .state("shrug", scripted<R>("shrug", "lefthand")).set("ticks", 2L)
-                     .state("bye", scripted<R>("bye", "leftarm")).set("say", std::string("bye")).set("say-at", 5L).set("ticks", 10L).final()
-                     .on_start().execute("face")
-                     .on("face", "goal-achieved").execute("wave").when("t >= 0 && holding == 0")
-                     .on("face", "goal-achieved").execute("slip").when("failures < retries")
-                     .on("slip", "task-failed").execute("slip").when("failures < retries")
-                     .on("slip", "task-failed").execute("shrug").when("failures >= retries")
-                     .on("wave", "task-complete").terminate("face")
-                     .on("wave", "task-complete").execute("bye")
+                     .state("face", facing)
+                     .wire("person", from_parameter("person"))
+                     .state("wave", wave)
+                     .set("duration", 1.0)
+                     .set("period", 1.0)
+                     .state("slip", scripted<R>("slip", "lefthand"))
+                     .set("fail", true)
+                     .set("ticks", 3L)
+                     .state("shrug", scripted<R>("shrug", "lefthand"))
+                     .set("ticks", 2L)
+                     .state("bye", scripted<R>("bye", "leftarm"))
+                     .set("say", std::string("bye"))
+                     .set("say-at", 5L)
+                     .set("ticks", 10L)
+                     .final()
+                     .on_start()
+                     .execute("face")
+                     .on("face", "goal-achieved")
+                     .execute("wave")
+                     .when("t >= 0 && holding == 0")
+                     .on("face", "goal-achieved")
+                     .execute("slip")
+                     .when("failures < retries")
+                     .on("slip", "task-failed")
+                     .execute("slip")
+                     .when("failures < retries")
+                     .on("slip", "task-failed")
+                     .execute("shrug")
+                     .when("failures >= retries")
+                     .on("wave", "task-complete")
+                     .terminate("face")
+                     .on("wave", "task-complete")
+                     .execute("bye")
                      .build();
 
   const auto greet = rig.manager.request(machine, params({{"person", std::string("alice")}}));
@@ -69,7 +91,9 @@ TEST_CASE("the tick performs no heap allocation", "[exec][realtime]") {
     if (i == 50) in_view = false;
     if (i == 60) rig.manager.preempt(nod.id);
     if (i == 70) rig.manager.force_quit(shake.id);
-    if (i == 80) rig.manager.request(scripted<R>("stray", "rightleg"), params({{"ticks", 0L}, {"stray", static_cast<long>(arm_joint)}}));
+    if (i == 80)
+      rig.manager.request(scripted<R>("stray", "rightleg"),
+                          params({{"ticks", 0L}, {"stray", static_cast<long>(arm_joint)}}));
     rig.manager.service();
     test::count_allocations(true);
     rig.manager.tick(rig.sim.time(), rig.command);

@@ -21,7 +21,9 @@ constexpr const char* target = "guard";
 class Idle final : public Task<Robot> {
 public:
   explicit Idle(std::string name) : Task<Robot>(std::move(name), TaskClass::canned_aperiodic, "rightarm", {}) {}
-  std::unique_ptr<TaskRun<Robot>> instantiate(const RobotModel<Robot>&, const Parameters&) const override { return nullptr; }
+  std::unique_ptr<TaskRun<Robot>> instantiate(const RobotModel<Robot>&, const Parameters&) const override {
+    return nullptr;
+  }
 };
 
 }  // namespace
@@ -85,8 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       done.kind = MessageKind::task_complete;
       done.time = 1.0;
       macro->on_ended(started, done, view);  // the state's transitions fire
-      while (macro->next_action(action)) {
-      }
+      while (macro->next_action(action)) {}
     }
     fuzz::accepted(target, std::string("outcome ") + std::to_string(static_cast<int>(macro->outcome())));
   } catch (const std::exception& error) {

@@ -123,7 +123,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     io::load_matrix_string(*reloaded, input_name, saved.str(), context());
   } catch (const std::exception& error) {
-    fuzz::finding(target, std::string("a saved matrix does not load again: ") + error.what() + "\n--- saved ---\n" + saved.str());
+    fuzz::finding(
+        target, std::string("a saved matrix does not load again: ") + error.what() + "\n--- saved ---\n" + saved.str());
   }
   if (!known_entries_present(*reloaded->snapshot())) fuzz::finding(target, "a saved matrix lost the known entries");
   matrix = fresh_matrix(true);  // the next input starts from the known entries only

@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // What the reader promises.
     std::size_t expected = 0;
     posture.chains.for_each([&](ChainId id) { expected += model.chains[id].joints.size(); });
-    if (posture.joints.size() != expected) fuzz::finding(target, "a posture that does not set exactly its chains' joints");
+    if (posture.joints.size() != expected)
+      fuzz::finding(target, "a posture that does not set exactly its chains' joints");
     for (int joint : posture.joints)
       if (!(posture.position(joint) >= model.lower(joint) && posture.position(joint) <= model.upper(joint)))
         fuzz::finding(target, "a posture outside the joint limits");

@@ -27,9 +27,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& joint : description.joints) {
       if (joint.parent_link < 0 || joint.parent_link >= links || joint.child_link <= 0 || joint.child_link >= links)
         fuzz::finding(target, "joint '" + joint.name + "' names a link the description does not have");
-      if (joint.parent_link >= joint.child_link) fuzz::finding(target, "joint '" + joint.name + "': links are not parents first");
-      if (!joint.origin.matrix().allFinite() || !joint.axis.allFinite() || std::isnan(joint.lower) || std::isnan(joint.upper) ||
-          !std::isfinite(joint.velocity) || std::isnan(joint.effort))
+      if (joint.parent_link >= joint.child_link)
+        fuzz::finding(target, "joint '" + joint.name + "': links are not parents first");
+      if (!joint.origin.matrix().allFinite() || !joint.axis.allFinite() || std::isnan(joint.lower) ||
+          std::isnan(joint.upper) || !std::isfinite(joint.velocity) || std::isnan(joint.effort))
         fuzz::finding(target, "joint '" + joint.name + "' has a non-finite origin, axis or limit");
       if (joint.type != JointType::fixed && joint.index != actuated++)
         fuzz::finding(target, "joint '" + joint.name + "': actuated joints are not numbered in file order");

@@ -58,7 +58,8 @@ void same_schema(const ParameterSchema& a, const ParameterSchema& b) {
       if (const double* d = std::get_if<double>(&*x.fallback)) {
         if (!std::isnan(*d)) CHECK(*d == std::get<double>(*y.fallback));
       }
-      if (const std::string* s = std::get_if<std::string>(&*x.fallback)) CHECK(*s == std::get<std::string>(*y.fallback));
+      if (const std::string* s = std::get_if<std::string>(&*x.fallback))
+        CHECK(*s == std::get<std::string>(*y.fallback));
     }
   }
 }
@@ -168,8 +169,8 @@ std::string saved(const MatrixSnapshot<R>& snapshot) {
 // Loads `text` as `name` into `matrix`, which must refuse it with a LoadError at `line` and
 // `element`, and stay as it was. Returns the message.
 template <class R>
-std::string refused(TaskMatrix<R>& matrix, const io::MatrixContext<R>& c, const std::string& text, int line, const std::string& element,
-                    const std::string& name = "fragment.matrix.xml") {
+std::string refused(TaskMatrix<R>& matrix, const io::MatrixContext<R>& c, const std::string& text, int line,
+                    const std::string& element, const std::string& name = "fragment.matrix.xml") {
   const auto before = matrix.snapshot();
   const std::string before_text = saved(*before);
   try {
@@ -234,7 +235,8 @@ TEMPLATE_TEST_CASE("the paper's Figure 2 loads as printed", "[io][matrix]", TASK
   CHECK(s->condition("ready-to-grasp")->info.origin.line == 3);
 
   // The postures and the motion, by file name, each loaded once.
-  for (const char* file : {"wave-posture.xml", "hand-pregrasp.xml", "ungrasp-posture.xml", "grasp-posture.xml"}) CHECK(s->posture(file));
+  for (const char* file : {"wave-posture.xml", "hand-pregrasp.xml", "ungrasp-posture.xml", "grasp-posture.xml"})
+    CHECK(s->posture(file));
   CHECK(s->postures().size() == 4);
   REQUIRE(s->motion("wave.xml"));
   CHECK(s->motions().size() == 1);
@@ -300,7 +302,8 @@ TEMPLATE_TEST_CASE("the paper's Figure 2 loads as printed", "[io][matrix]", TASK
   CHECK(s->select(TaskQuery().of_class(TaskClass::procedural)).size() == 2);
 }
 
-TEMPLATE_TEST_CASE("Figure 2's grasp refuses an object thinner than its closed posture", "[io][matrix][grasp]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("Figure 2's grasp refuses an object thinner than its closed posture", "[io][matrix][grasp]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   TaskMatrix<TestType> matrix(m);
   io::load_matrix(matrix, robots_file("paper-figure2.matrix.xml"), context<TestType>());
@@ -337,7 +340,8 @@ TEMPLATE_TEST_CASE("Figure 2's grasp refuses an object thinner than its closed p
   CHECK_THAT(thin.reason, Catch::Contains("too thin") && Catch::Contains("closed posture 'grasp'"));
 }
 
-TEMPLATE_TEST_CASE("demos.matrix.xml gives the machines of the C++ demos", "[io][matrix][demo]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("demos.matrix.xml gives the machines of the C++ demos", "[io][matrix][demo]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   TaskMatrix<TestType> matrix(m);
   io::load_matrix(matrix, robots_file("demos.matrix.xml"), context<TestType>());
@@ -358,13 +362,15 @@ TEMPLATE_TEST_CASE("demos.matrix.xml gives the machines of the C++ demos", "[io]
   const auto& rest_arm = dynamic_cast<const PosturalTask<TestType>&>(*s->at("arm-to-rest").task);
   CHECK(rest_arm.posture().chains == lib.rest_arm->posture().chains);
   CHECK(rest_arm.posture().joints == lib.rest_arm->posture().joints);
-  for (int joint : rest_arm.posture().joints) CHECK(rest_arm.posture().position(joint) == lib.rest_arm->posture().position(joint));
+  for (int joint : rest_arm.posture().joints)
+    CHECK(rest_arm.posture().position(joint) == lib.rest_arm->posture().position(joint));
   // The matrix records that the machines use the tasks, so they cannot be removed under them.
   CHECK_THROWS_WITH(matrix.edit([](MatrixEdit<TestType>& e) { e.remove(Reference::Kind::task, "grasp"); }),
                     Catch::Contains("pick-and-place") && Catch::Contains("grasp"));
 }
 
-TEMPLATE_TEST_CASE("every robots/*.matrix.xml survives load, save, load", "[io][matrix][roundtrip]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("every robots/*.matrix.xml survives load, save, load", "[io][matrix][roundtrip]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto c = context<TestType>();
   int files = 0;
@@ -376,14 +382,15 @@ TEMPLATE_TEST_CASE("every robots/*.matrix.xml survives load, save, load", "[io][
     TaskMatrix<TestType> first(m);
     io::load_matrix(first, path, c);
     const std::string text = saved(*first.snapshot());
-    CHECK_THAT(text, Catch::StartsWith("<?xml") && Catch::Contains("<task-matrix>") && Catch::Contains("<conditions>") &&
-                         Catch::Contains("<tasks>"));
+    CHECK_THAT(text, Catch::StartsWith("<?xml") && Catch::Contains("<task-matrix>") &&
+                         Catch::Contains("<conditions>") && Catch::Contains("<tasks>"));
     TaskMatrix<TestType> second(m);
     io::load_matrix_string(second, "saved.matrix.xml", text, c);
     same_matrix(*first.snapshot(), *second.snapshot());
     CHECK(saved(*second.snapshot()) == text);
     // Through a file, too.
-    const std::string out = std::string(TASKMATRIX_TEST_TMP_DIR) + "/roundtrip-" + std::string(TestType::name) + "-" + file.path().filename().string();
+    const std::string out = std::string(TASKMATRIX_TEST_TMP_DIR) + "/roundtrip-" + std::string(TestType::name) + "-" +
+                            file.path().filename().string();
     io::save_matrix_file(*first.snapshot(), out);
     TaskMatrix<TestType> third(m);
     io::load_matrix(third, out, c);
@@ -402,7 +409,8 @@ TEST_CASE("entries made in C++ are not written, and are listed in a comment", "[
     e.add_condition(chains_free(m, "base"));
   });
   const std::string text = saved(*matrix.snapshot());
-  CHECK_THAT(text, Catch::Contains("<!-- Not written (made in C++, without a definition): condition 'chains-free(base)', task 'face-in-cpp' -->"));
+  CHECK_THAT(text, Catch::Contains("<!-- Not written (made in C++, without a definition): condition "
+                                   "'chains-free(base)', task 'face-in-cpp' -->"));
   CHECK_THAT(text, !Catch::Contains("name=\"face-in-cpp\""));
   TaskMatrix<R> again(m);
   io::load_matrix_string(again, "saved.matrix.xml", text, context<R>());
@@ -442,7 +450,8 @@ TEST_CASE("conditions and tasks may be written in any order; composites resolve 
   REQUIRE(s->tasks().size() == 4);
   CHECK(s->tasks()[0].task->name() == "outer");  // in the order written, though built last
   CHECK(s->tasks()[1].task->name() == "greet");
-  CHECK(dynamic_cast<const MacroTask<R>&>(*s->at("outer").task).states()[0].task == s->at("greet").task);  // a macro in a macro
+  CHECK(dynamic_cast<const MacroTask<R>&>(*s->at("outer").task).states()[0].task ==
+        s->at("greet").task);  // a macro in a macro
   const auto& greet = s->at("greet");
   CHECK(greet.kind == "greeting");
   CHECK(greet.task->tags() == std::vector<std::string>{"social", "gesture"});
@@ -460,7 +469,9 @@ TEST_CASE("conditions and tasks may be written in any order; composites resolve 
   CHECK(s->condition("arm-ready")->condition.holds(rest));
   CHECK(s->condition("either")->condition.holds(rest));
   CHECK_FALSE(s->condition("arm-ready")->condition.holds({m, at<R>("wave-posture.xml"), world}));
-  CHECK_FALSE(s->condition("arm-ready")->condition.holds({m, at<R>("rest.xml"), world, ChainSet::of(m.chains.at("rightarm")) | ChainSet::of(m.chains.at("leftarm"))}));
+  CHECK_FALSE(s->condition("arm-ready")
+                  ->condition.holds({m, at<R>("rest.xml"), world,
+                                     ChainSet::of(m.chains.at("rightarm")) | ChainSet::of(m.chains.at("leftarm"))}));
   CHECK(s->condition("arm-ready")->condition.name() == "arm-ready");
   // Each records what it uses.
   const auto& uses = s->condition("arm-ready")->info.uses;
@@ -469,16 +480,19 @@ TEST_CASE("conditions and tasks may be written in any order; composites resolve 
   CHECK(uses[1].name == "not-waving");
 }
 
-TEMPLATE_TEST_CASE("a chain this robot lacks is an error on that robot only", "[io][matrix][errors]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a chain this robot lacks is an error on that robot only", "[io][matrix][errors]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   TaskMatrix<TestType> matrix(m);
   const auto c = context<TestType>();
-  const std::string text = "<tasks>\n<acanned name=\"kick\" trajectory-set=\"bow.xml\" kinematic-chain=\"leftleg\"/>\n</tasks>\n";
+  const std::string text =
+      "<tasks>\n<acanned name=\"kick\" trajectory-set=\"bow.xml\" kinematic-chain=\"leftleg\"/>\n</tasks>\n";
   if (m.chains.find("leftleg")) {
     io::load_matrix_string(matrix, "legs.matrix.xml", text, c);
     CHECK(matrix.snapshot()->at("kick").task->task_class() == TaskClass::canned_aperiodic);
   } else {
-    CHECK_THAT(refused(matrix, c, text, 2, "acanned", "legs.matrix.xml"), Catch::Contains("leftleg") && Catch::Contains("use chains this robot has"));
+    CHECK_THAT(refused(matrix, c, text, 2, "acanned", "legs.matrix.xml"),
+               Catch::Contains("leftleg") && Catch::Contains("use chains this robot has"));
   }
 }
 
@@ -505,123 +519,200 @@ TEST_CASE("each kind of error names file, line and element, and changes nothing"
     CHECK(matrix.snapshot() == before);
   }
   SECTION("unknown element") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"a\" trajectory-set=\"wave.xml\"/>\n<juggle name=\"j\"/>\n</tasks>", 3, "juggle"),
-               Catch::Contains("unknown task element") && Catch::Contains("pcanned"));
+    CHECK_THAT(
+        refused(matrix, c, "<tasks>\n<pcanned name=\"a\" trajectory-set=\"wave.xml\"/>\n<juggle name=\"j\"/>\n</tasks>",
+                3, "juggle"),
+        Catch::Contains("unknown task element") && Catch::Contains("pcanned"));
     CHECK_THAT(refused(matrix, c, "<stuff/>", 1, "stuff"), Catch::Contains("unknown element"));
-    CHECK_THAT(refused(matrix, c, "<task-matrix>\n</task-matrix>\n<tasks/>", 1, "task-matrix"), Catch::Contains("nothing else at the top level"));
+    CHECK_THAT(refused(matrix, c, "<task-matrix>\n</task-matrix>\n<tasks/>", 1, "task-matrix"),
+               Catch::Contains("nothing else at the top level"));
     CHECK_THAT(refused(matrix, c, "<task-matrix>\n<tasks>\n<task-matrix/>\n</tasks>\n</task-matrix>", 3, "task-matrix"),
                Catch::Contains("unknown task element"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<sometimes name=\"s\"/>\n</conditions>", 2, "sometimes"), Catch::Contains("unknown condition element"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<stat name=\"s\" task=\"wave\"/>\n</macro>\n</tasks>", 3, "stat"),
+    CHECK_THAT(refused(matrix, c, "<conditions>\n<sometimes name=\"s\"/>\n</conditions>", 2, "sometimes"),
+               Catch::Contains("unknown condition element"));
+    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<stat name=\"s\" task=\"wave\"/>\n</macro>\n</tasks>",
+                       3, "stat"),
                Catch::Contains("allowed: parameter, state, transition"));
   }
   SECTION("unknown attribute") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\"\n speed=\"2\"/>\n</tasks>", 2, "pcanned"),
+    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\"\n speed=\"2\"/>\n</tasks>",
+                       2, "pcanned"),
                Catch::Contains("unknown attribute 'speed'") && Catch::Contains("kinematic-chain"));
-    CHECK_THAT(refused(matrix, c, "<task-matrix version=\"2\">\n</task-matrix>", 1, "task-matrix"), Catch::Contains("it takes none"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\" final=\"yes\"/>\n</macro>\n</tasks>", 3, "state"),
-               Catch::Contains("final must be true or false"));
+    CHECK_THAT(refused(matrix, c, "<task-matrix version=\"2\">\n</task-matrix>", 1, "task-matrix"),
+               Catch::Contains("it takes none"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\" final=\"yes\"/>\n</macro>\n</tasks>", 3,
+                "state"),
+        Catch::Contains("final must be true or false"));
   }
   SECTION("missing attribute") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\"/>\n</tasks>", 2, "pcanned"), Catch::Contains("missing attribute 'trajectory-set'"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<postural posture=\"rest.xml\"/>\n</conditions>", 2, "postural"), Catch::Contains("missing attribute 'name'"));
+    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\"/>\n</tasks>", 2, "pcanned"),
+               Catch::Contains("missing attribute 'trajectory-set'"));
+    CHECK_THAT(refused(matrix, c, "<conditions>\n<postural posture=\"rest.xml\"/>\n</conditions>", 2, "postural"),
+               Catch::Contains("missing attribute 'name'"));
   }
   SECTION("wrong parameter type or value") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" parameters=\"duration=int\"/>\n</tasks>", 2, "pcanned"),
-               Catch::Contains("'duration' is declared int but the task takes it as float"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<acanned name=\"b\" trajectory-set=\"bow.xml\" parameters=\"duration=float period=float\"/>\n</tasks>", 2, "acanned"),
-               Catch::Contains("no parameter 'period'") && Catch::Contains("it takes duration=float"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" parameters=\"duration=number\"/>\n</tasks>", 2, "pcanned"),
-               Catch::Contains("unknown parameter type 'number'"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" parameters=\"duration=int\"/>\n</tasks>", 2,
+                "pcanned"),
+        Catch::Contains("'duration' is declared int but the task takes it as float"));
     CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"m\">\n<state name=\"w\" task=\"wave\" final=\"true\">\n<set parameter=\"duration\" value=\"2\"/>\n"
-                       "<set parameter=\"period\" value=\"fast\"/>\n</state>\n<transition from=\"start\" execute=\"w\"/>\n</macro>\n</tasks>",
+                       "<tasks>\n<acanned name=\"b\" trajectory-set=\"bow.xml\" parameters=\"duration=float "
+                       "period=float\"/>\n</tasks>",
+                       2, "acanned"),
+               Catch::Contains("no parameter 'period'") && Catch::Contains("it takes duration=float"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" parameters=\"duration=number\"/>\n</tasks>",
+                2, "pcanned"),
+        Catch::Contains("unknown parameter type 'number'"));
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"w\" task=\"wave\" final=\"true\">\n<set "
+                       "parameter=\"duration\" value=\"2\"/>\n"
+                       "<set parameter=\"period\" value=\"fast\"/>\n</state>\n<transition from=\"start\" "
+                       "execute=\"w\"/>\n</macro>\n</tasks>",
                        5, "set"),
                Catch::Contains("'fast' is not a valid float"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<parameter name=\"n\" type=\"int\" default=\"2.5\"/>\n</macro>\n</tasks>", 3, "parameter"),
-               Catch::Contains("'2.5' is not a valid int"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<macro name=\"m\">\n<parameter name=\"n\" type=\"int\" default=\"2.5\"/>\n</macro>\n</tasks>",
+                3, "parameter"),
+        Catch::Contains("'2.5' is not a valid int"));
     CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\">\n<set parameter=\"colour\" value=\"red\"/>\n"
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\">\n<set "
+                       "parameter=\"colour\" value=\"red\"/>\n"
                        "</state>\n</macro>\n</tasks>",
                        4, "set"),
                Catch::Contains("task 'grasp' has no parameter 'colour'"));
   }
   SECTION("dangling references") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" preconditions=\"ready-to-wave no-such\"/>\n</tasks>", 2, "pcanned"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" preconditions=\"ready-to-wave "
+                       "no-such\"/>\n</tasks>",
+                       2, "pcanned"),
                Catch::Contains("no condition 'no-such'"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n\n<postural name=\"p\" posture=\"no-such-posture.xml\"/>\n</conditions>", 3, "postural"),
-               Catch::Contains("posture 'no-such-posture.xml' cannot be read") && Catch::Contains("add the file to"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"no-such.xml\"/>\n</tasks>", 2, "pcanned"),
-               Catch::Contains("trajectory set 'no-such.xml' cannot be read"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"juggle\" final=\"true\"/>\n</macro>\n</tasks>", 3, "state"),
-               Catch::Contains("no task 'juggle'"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<all name=\"both\" of=\"ready-to-wave missing\"/>\n</conditions>", 2, "all"),
-               Catch::Contains("no condition 'missing'"));
+    CHECK_THAT(
+        refused(matrix, c, "<conditions>\n\n<postural name=\"p\" posture=\"no-such-posture.xml\"/>\n</conditions>", 3,
+                "postural"),
+        Catch::Contains("posture 'no-such-posture.xml' cannot be read") && Catch::Contains("add the file to"));
+    CHECK_THAT(
+        refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"no-such.xml\"/>\n</tasks>", 2, "pcanned"),
+        Catch::Contains("trajectory set 'no-such.xml' cannot be read"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"juggle\" final=\"true\"/>\n</macro>\n</tasks>",
+                3, "state"),
+        Catch::Contains("no task 'juggle'"));
+    CHECK_THAT(
+        refused(matrix, c, "<conditions>\n<all name=\"both\" of=\"ready-to-wave missing\"/>\n</conditions>", 2, "all"),
+        Catch::Contains("no condition 'missing'"));
   }
   SECTION("unknown chain") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<postural name=\"p\" kinematic-chain=\"tail\" posture=\"rest.xml\"/>\n</tasks>", 2, "postural"),
-               Catch::Contains("kinematic-chain") && Catch::Contains("tail"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<chains-free name=\"f\" chains=\"singlearm wings\"/>\n</conditions>", 2, "chains-free"),
+    CHECK_THAT(
+        refused(matrix, c, "<tasks>\n<postural name=\"p\" kinematic-chain=\"tail\" posture=\"rest.xml\"/>\n</tasks>", 2,
+                "postural"),
+        Catch::Contains("kinematic-chain") && Catch::Contains("tail"));
+    CHECK_THAT(refused(matrix, c, "<conditions>\n<chains-free name=\"f\" chains=\"singlearm wings\"/>\n</conditions>",
+                       2, "chains-free"),
                Catch::Contains("wings"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"r\" library=\"reach.so\" kinematic-chain=\"singlearm\"/>\n</tasks>", 2, "procedural"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<procedural name=\"r\" library=\"reach.so\" kinematic-chain=\"singlearm\"/>\n</tasks>",
+                       2, "procedural"),
                Catch::Contains("makes a task on 'singlearm base'"));
   }
   SECTION("duplicate names") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"wave\" trajectory-set=\"wave.xml\"/>\n</tasks>", 2, "pcanned"),
-               Catch::Contains("task 'wave' is already in the matrix") && Catch::Contains("paper-figure2.matrix.xml:9"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\"/>\n\n<acanned name=\"w2\" trajectory-set=\"bow.xml\"/>\n</tasks>", 4, "acanned"),
+    CHECK_THAT(
+        refused(matrix, c, "<tasks>\n<pcanned name=\"wave\" trajectory-set=\"wave.xml\"/>\n</tasks>", 2, "pcanned"),
+        Catch::Contains("task 'wave' is already in the matrix") && Catch::Contains("paper-figure2.matrix.xml:9"));
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\"/>\n\n<acanned name=\"w2\" "
+                       "trajectory-set=\"bow.xml\"/>\n</tasks>",
+                       4, "acanned"),
                Catch::Contains("defined twice (first at line 2)"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<postural name=\"ready-to-grasp\" posture=\"rest.xml\"/>\n</conditions>", 2, "postural"),
-               Catch::Contains("condition 'ready-to-grasp' is already in the matrix"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\"/>\n<state name=\"s\" task=\"wave\"/>\n</macro>\n</tasks>", 4, "state"),
+    CHECK_THAT(
+        refused(matrix, c, "<conditions>\n<postural name=\"ready-to-grasp\" posture=\"rest.xml\"/>\n</conditions>", 2,
+                "postural"),
+        Catch::Contains("condition 'ready-to-grasp' is already in the matrix"));
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\"/>\n<state name=\"s\" "
+                       "task=\"wave\"/>\n</macro>\n</tasks>",
+                       4, "state"),
                Catch::Contains("declared twice"));
   }
   SECTION("a guard that does not compile") {
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition "
+                "from=\"start\" execute=\"r\"/>\n"
+                "<transition from=\"r\" on=\"task-failed\" execute=\"r\" when=\"failures &lt;\"/>\n</macro>\n</tasks>",
+                5, "transition"),
+        Catch::Contains("guard 'failures <' is not valid"));
     CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition from=\"start\" execute=\"r\"/>\n"
-                       "<transition from=\"r\" on=\"task-failed\" execute=\"r\" when=\"failures &lt;\"/>\n</macro>\n</tasks>",
-                       5, "transition"),
-               Catch::Contains("guard 'failures <' is not valid"));
-    CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition from=\"start\" execute=\"r\" when=\"speed > 1\"/>\n"
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition "
+                       "from=\"start\" execute=\"r\" when=\"speed > 1\"/>\n"
                        "</macro>\n</tasks>",
                        4, "transition"),
                Catch::Contains("speed") && Catch::Contains("guards may use"));
   }
   SECTION("a machine that is wrong otherwise") {
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\"/>\n<transition from=\"start\" execute=\"r\"/>\n</macro>\n</tasks>", 2, "macro"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\"/>\n<transition from=\"start\" "
+                       "execute=\"r\"/>\n</macro>\n</tasks>",
+                       2, "macro"),
                Catch::Contains("no final state"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\"/>\n<transition from=\"start\" execute=\"g\"/>\n</macro>\n</tasks>", 3, "state"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\"/>\n<transition "
+                       "from=\"start\" execute=\"g\"/>\n</macro>\n</tasks>",
+                       3, "state"),
                Catch::Contains("needs parameter 'object'"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition from=\"start\" execute=\"x\"/>\n</macro>\n</tasks>", 4, "transition"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"r\" task=\"ungrasp\" final=\"true\"/>\n<transition "
+                       "from=\"start\" execute=\"x\"/>\n</macro>\n</tasks>",
+                       4, "transition"),
                Catch::Contains("there is no state 'x'"));
     CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\">\n<wire parameter=\"object\" from-parameter=\"thing\"/>\n"
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"g\" task=\"grasp\" final=\"true\">\n<wire "
+                       "parameter=\"object\" from-parameter=\"thing\"/>\n"
                        "</state>\n</macro>\n</tasks>",
                        4, "wire"),
                Catch::Contains("'thing' is not a parameter of macro task 'm'"));
   }
   SECTION("cycles") {
     CHECK_THAT(refused(matrix, c,
-                       "<tasks>\n<macro name=\"a\">\n<state name=\"s\" task=\"b\" final=\"true\"/>\n<transition from=\"start\" execute=\"s\"/>\n</macro>\n"
-                       "<macro name=\"b\">\n<state name=\"s\" task=\"a\" final=\"true\"/>\n<transition from=\"start\" execute=\"s\"/>\n</macro>\n</tasks>",
+                       "<tasks>\n<macro name=\"a\">\n<state name=\"s\" task=\"b\" final=\"true\"/>\n<transition "
+                       "from=\"start\" execute=\"s\"/>\n</macro>\n"
+                       "<macro name=\"b\">\n<state name=\"s\" task=\"a\" final=\"true\"/>\n<transition from=\"start\" "
+                       "execute=\"s\"/>\n</macro>\n</tasks>",
                        7, "state"),
                Catch::Contains("macro tasks contain themselves: a -> b -> a"));
-    CHECK_THAT(refused(matrix, c, "<conditions>\n<all name=\"x\" of=\"y\"/>\n<not name=\"y\" of=\"x\"/>\n</conditions>", 3, "not"),
+    CHECK_THAT(refused(matrix, c, "<conditions>\n<all name=\"x\" of=\"y\"/>\n<not name=\"y\" of=\"x\"/>\n</conditions>",
+                       3, "not"),
                Catch::Contains("conditions refer to themselves: x -> y -> x"));
   }
   SECTION("missing skills and unknown libraries") {
     const auto bare = context<R>(false);
-    CHECK_THAT(refused(matrix, bare, "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"rest.xml\" posture-chains=\"rightarm\"/>\n</tasks>", 2, "postural"),
+    CHECK_THAT(refused(matrix, bare,
+                       "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"rest.xml\" "
+                       "posture-chains=\"rightarm\"/>\n</tasks>",
+                       2, "postural"),
                Catch::Contains("needs a motion-planning skill") && Catch::Contains("MatrixContext::planner"));
-    CHECK_THAT(refused(matrix, bare, "<tasks>\n<procedural name=\"g\" library=\"grasp.so\"/>\n</tasks>", 2, "procedural"),
-               Catch::Contains("needs a grasping skill"));
+    CHECK_THAT(
+        refused(matrix, bare, "<tasks>\n<procedural name=\"g\" library=\"grasp.so\"/>\n</tasks>", 2, "procedural"),
+        Catch::Contains("needs a grasping skill"));
     CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"j\" library=\"juggle.so\"/>\n</tasks>", 2, "procedural"),
                Catch::Contains("'juggle.so' is not built in") && Catch::Contains("reach.so"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"g\" library=\"grasp.so\" procedural-parameters=\"posture=rest.xml\"/>\n</tasks>", 2, "procedural"),
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<procedural name=\"g\" library=\"grasp.so\" "
+                       "procedural-parameters=\"posture=rest.xml\"/>\n</tasks>",
+                       2, "procedural"),
                Catch::Contains("must cover a single hand chain"));
-    CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"g\" library=\"grasp.so\" procedural-parameters=\"force=3\"/>\n</tasks>", 2, "procedural"),
-               Catch::Contains("no procedural parameter 'force'") && Catch::Contains("it takes posture"));
+    CHECK_THAT(
+        refused(matrix, c,
+                "<tasks>\n<procedural name=\"g\" library=\"grasp.so\" procedural-parameters=\"force=3\"/>\n</tasks>", 2,
+                "procedural"),
+        Catch::Contains("no procedural parameter 'force'") && Catch::Contains("it takes posture"));
   }
 }
 
@@ -652,11 +743,14 @@ TEST_CASE("a fragment added online adds its task; a bad fragment changes nothing
   CHECK(after->task("bow")->info.origin.line == 2);
   const auto& greet = dynamic_cast<const MacroTask<R>&>(*after->at("greet").task);
   CHECK(greet.states()[1].task == after->at("wave").task);  // the task already in the matrix
-  CHECK(after->posture("wave-posture.xml")->posture == before->posture("wave-posture.xml")->posture);  // shared, not read again
+  CHECK(after->posture("wave-posture.xml")->posture ==
+        before->posture("wave-posture.xml")->posture);  // shared, not read again
   REQUIRE(after->motion("bow.xml"));
 
   // A bad fragment: its first task is fine, its second is not; neither is added.
-  const std::string bad = "<tasks>\n<acanned name=\"bow-again\" trajectory-set=\"bow.xml\"/>\n<postural name=\"x\" kinematic-chain=\"singlearm\"/>\n</tasks>";
+  const std::string bad =
+      "<tasks>\n<acanned name=\"bow-again\" trajectory-set=\"bow.xml\"/>\n<postural name=\"x\" "
+      "kinematic-chain=\"singlearm\"/>\n</tasks>";
   CHECK_THAT(refused(matrix, c, bad, 3, "postural"), Catch::Contains("missing attribute 'posture'"));
   CHECK_FALSE(matrix.snapshot()->task("bow-again"));
   CHECK(matrix.snapshot() == after);
@@ -672,7 +766,8 @@ TEST_CASE("a library that is not built in is loaded as a plugin, relative to the
   io::load_matrix_string(matrix, fragment,
                          "<tasks>\n<procedural name=\"facing\" library=\"" + plugin.filename().string() +
                              "\" kinematic-chain=\"base\" parameters=\"person=person\"/>\n"
-                             "<procedural name=\"turn-to\" task=\"facing\" library=\"" + plugin.string() + "\" tags=\"social\"/>\n</tasks>",
+                             "<procedural name=\"turn-to\" task=\"facing\" library=\"" +
+                             plugin.string() + "\" tags=\"social\"/>\n</tasks>",
                          c);
   const auto s = matrix.snapshot();
   REQUIRE(s->task("facing"));
@@ -694,6 +789,7 @@ TEST_CASE("a library that is not built in is loaded as a plugin, relative to the
   INFO(result.reason);
   CHECK(result.completed());
   CHECK(result.sent(MessageKind::goal_achieved));
-  CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"juggle\" library=\"" + plugin.string() + "\"/>\n</tasks>", 2, "procedural"),
+  CHECK_THAT(refused(matrix, c, "<tasks>\n<procedural name=\"juggle\" library=\"" + plugin.string() + "\"/>\n</tasks>",
+                     2, "procedural"),
              Catch::Contains("has no task 'juggle'") && Catch::Contains("task=\""));
 }

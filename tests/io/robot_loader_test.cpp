@@ -91,7 +91,8 @@ TEST_CASE("a floating joint is refused with the line and what to do", "[io][urdf
 TEST_CASE("the traits' joint count is checked against the file at load", "[io][urdf]") {
   // The dual-arm URDF has 19 joints; the humanoid's traits fix 26 with other names.
   const auto error = load_error([] {
-    io::load_robot_model<Humanoid26>(robots_dir() + "/dualarm/dualarm.urdf", robots_dir() + "/dualarm/dualarm.chains.xml");
+    io::load_robot_model<Humanoid26>(robots_dir() + "/dualarm/dualarm.urdf",
+                                     robots_dir() + "/dualarm/dualarm.chains.xml");
   });
   CHECK_THAT(error.what(), Catch::Contains("fix 26 joints but the file has 19") && Catch::Contains("neck_pan"));
 }
@@ -101,7 +102,8 @@ TEST_CASE("a run-time robot takes its joint count and order from the file", "[io
   static_assert(RobotModel<RuntimeRobot>::Vector::RowsAtCompileTime == Eigen::Dynamic);
   CHECK(m.dof() == 19);
   CHECK(m.lower.size() == 19);
-  for (int i = 0; i < 19; ++i) CHECK(m.joint_names[static_cast<std::size_t>(i)] == DualArm::joint_names[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 19; ++i)
+    CHECK(m.joint_names[static_cast<std::size_t>(i)] == DualArm::joint_names[static_cast<std::size_t>(i)]);
 }
 
 TEST_CASE("chain-map errors name the file, the line and the element", "[io][chainmap]") {
@@ -148,7 +150,8 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
                Catch::Contains("duplicate chain 'rightarm'"));
   }
   SECTION("a joint mirrored twice") {
-    const std::string text = with("</chain-map>", "  <mirror right=\"r_elbow\" left=\"l_wrist\" sign=\"1\"/>\n</chain-map>");
+    const std::string text =
+        with("</chain-map>", "  <mirror right=\"r_elbow\" left=\"l_wrist\" sign=\"1\"/>\n</chain-map>");
     const TempFile file("mirror_twice.chains.xml", text);
     CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
                Catch::Contains("already has a mirror partner"));
@@ -170,38 +173,49 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
 TEST_CASE("posture-file errors name the joint and the line", "[io][posture]") {
   const auto& m = test::model<Humanoid26>();
   SECTION("outside the joint's limits") {
-    const TempFile file("far.xml", "<posture name=\"far\" chains=\"head\">\n"
-                                   "  <joint name=\"neck_pan\" position=\"0\"/>\n"
-                                   "  <joint name=\"neck_tilt\" position=\"99\"/>\n</posture>\n");
+    const TempFile file("far.xml",
+                        "<posture name=\"far\" chains=\"head\">\n"
+                        "  <joint name=\"neck_pan\" position=\"0\"/>\n"
+                        "  <joint name=\"neck_tilt\" position=\"99\"/>\n</posture>\n");
     const auto error = load_error([&] { io::read_posture(m, file.path); });
     CHECK(error.line() == 3);
     CHECK_THAT(error.what(), Catch::Contains("'neck_tilt' position 99") && Catch::Contains("outside its limits"));
   }
   SECTION("a joint of the chain left out") {
-    const TempFile file("short.xml", "<posture name=\"short\" chains=\"head\">\n"
-                                     "  <joint name=\"neck_pan\" position=\"0\"/>\n</posture>\n");
-    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("'neck_tilt' but it is not set"));
+    const TempFile file("short.xml",
+                        "<posture name=\"short\" chains=\"head\">\n"
+                        "  <joint name=\"neck_pan\" position=\"0\"/>\n</posture>\n");
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(),
+               Catch::Contains("'neck_tilt' but it is not set"));
   }
   SECTION("a joint outside the posture's chains") {
-    const TempFile file("stray.xml", "<posture name=\"stray\" chains=\"head\">\n"
-                                     "  <joint name=\"r_elbow\" position=\"0\"/>\n</posture>\n");
-    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("not in the posture's chains"));
+    const TempFile file("stray.xml",
+                        "<posture name=\"stray\" chains=\"head\">\n"
+                        "  <joint name=\"r_elbow\" position=\"0\"/>\n</posture>\n");
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(),
+               Catch::Contains("not in the posture's chains"));
   }
   SECTION("a chain the robot lacks") {
     const TempFile file("torso.xml", "<posture name=\"t\" chains=\"torso\"/>\n");
-    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(), Catch::Contains("'torso' is absent on this robot"));
+    CHECK_THAT(load_error([&] { io::read_posture(m, file.path); }).what(),
+               Catch::Contains("'torso' is absent on this robot"));
   }
   SECTION("stray text, and anything inside a joint, are refused, not skipped") {
-    const TempFile text("text.xml", "<posture name=\"p\" chains=\"head\">\n  neck_pan 0.5\n"
-                                    "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    const TempFile text(
+        "text.xml",
+        "<posture name=\"p\" chains=\"head\">\n  neck_pan 0.5\n"
+        "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
     const auto error = load_error([&] { io::read_posture(m, text.path); });
     CHECK(error.line() == 2);
     CHECK_THAT(error.what(), Catch::Contains("unexpected text 'neck_pan 0.5'"));
-    const TempFile inner("inner.xml", "<posture name=\"p\" chains=\"head\">\n  <joint name=\"neck_pan\" position=\"0\">0.5</joint>\n"
-                                      "  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    const TempFile inner("inner.xml",
+                         "<posture name=\"p\" chains=\"head\">\n  <joint name=\"neck_pan\" position=\"0\">0.5</joint>\n"
+                         "  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
     CHECK(load_error([&] { io::read_posture(m, inner.path); }).line() == 2);
-    const TempFile comment("comment.xml", "<posture name=\"p\" chains=\"head\">\n  <!-- a comment is fine -->\n"
-                                          "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
+    const TempFile comment(
+        "comment.xml",
+        "<posture name=\"p\" chains=\"head\">\n  <!-- a comment is fine -->\n"
+        "  <joint name=\"neck_pan\" position=\"0\"/>\n  <joint name=\"neck_tilt\" position=\"0\"/>\n</posture>\n");
     CHECK_NOTHROW(io::read_posture(m, comment.path));
   }
 }
@@ -210,13 +224,18 @@ TEST_CASE("trajectory-set files refuse stray text and anything inside a waypoint
   const auto& m = test::model<Humanoid26>();
   const std::string head = "<trajectory-set name=\"nod\">\n  <joint-trajectory chains=\"head\">\n";
   const std::string tail = "  </joint-trajectory>\n</trajectory-set>\n";
-  const std::string a = "    <waypoint time=\"0\" positions=\"0 0\"/>\n", b = "    <waypoint time=\"1\" positions=\"0.2 0\"/>\n";
+  const std::string a = "    <waypoint time=\"0\" positions=\"0 0\"/>\n",
+                    b = "    <waypoint time=\"1\" positions=\"0.2 0\"/>\n";
   const TempFile good("good.xml", head + a + b + tail);
   CHECK_NOTHROW(io::read_trajectory_set(m, good.path));
   const TempFile text("text.xml", head + a + "    0.5 0.5\n" + b + tail);
   const auto error = load_error([&] { io::read_trajectory_set(m, text.path); });
   CHECK(error.line() == 4);
   CHECK_THAT(error.what(), Catch::Contains("unexpected text '0.5 0.5'"));
-  const TempFile inner("inner.xml", head + a + "    <waypoint time=\"1\" positions=\"0.2 0\"><waypoint time=\"2\" positions=\"0 0\"/></waypoint>\n" + tail);
-  CHECK_THAT(load_error([&] { io::read_trajectory_set(m, inner.path); }).what(), Catch::Contains("which takes no children"));
+  const TempFile inner(
+      "inner.xml",
+      head + a + "    <waypoint time=\"1\" positions=\"0.2 0\"><waypoint time=\"2\" positions=\"0 0\"/></waypoint>\n" +
+          tail);
+  CHECK_THAT(load_error([&] { io::read_trajectory_set(m, inner.path); }).what(),
+             Catch::Contains("which takes no children"));
 }

@@ -14,8 +14,8 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
-#include <set>
 #include <chrono>
+#include <set>
 #include <thread>
 
 using namespace taskmatrix;
@@ -32,13 +32,22 @@ void fill(MatrixEdit<R>& e) {
   e.add_task(scripted<R>("gesture", "rightarm"));
   e.add_task(MacroBuilder<R>("greet")
                  .parameter("person", ParameterType::person)
-                 .state("facing", e.current().at("facing").task).wire("person", from_parameter("person"))
-                 .state("look", e.current().at("look").task).set("ticks", 300L)
-                 .state("gesture", e.current().at("gesture").task).set("ticks", 600L).final()
-                 .on_start().execute("facing")
-                 .on("facing", "goal-achieved").execute("look").when("look_done == 0 && not(look_active)")
-                 .on("look", "task-complete").execute("gesture")
-                 .on("gesture", "task-complete").terminate("facing")
+                 .state("facing", e.current().at("facing").task)
+                 .wire("person", from_parameter("person"))
+                 .state("look", e.current().at("look").task)
+                 .set("ticks", 300L)
+                 .state("gesture", e.current().at("gesture").task)
+                 .set("ticks", 600L)
+                 .final()
+                 .on_start()
+                 .execute("facing")
+                 .on("facing", "goal-achieved")
+                 .execute("look")
+                 .when("look_done == 0 && not(look_active)")
+                 .on("look", "task-complete")
+                 .execute("gesture")
+                 .on("gesture", "task-complete")
+                 .terminate("facing")
                  .build());
 }
 
@@ -64,7 +73,8 @@ Result run(TaskMatrix<R>& matrix, F&& during) {
     during(rig, result.ticks);
     const auto start = std::chrono::steady_clock::now();
     rig.manager.tick(rig.sim.time(), rig.command);
-    result.worst_tick = std::max(result.worst_tick, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    result.worst_tick =
+        std::max(result.worst_tick, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     ++result.ticks;
     rig.sim.step(rig.command);
   }
@@ -77,7 +87,8 @@ Result run(TaskMatrix<R>& matrix, F&& during) {
 }
 }  // namespace
 
-TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothing it runs changes", "[matrix][online][threads]") {
+TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothing it runs changes",
+          "[matrix][online][threads]") {
   TaskMatrix<R> matrix(test::model<R>());
   matrix.edit(fill);
   const Result alone = run(matrix, [](test::Rig<R>&, long) {});
@@ -94,19 +105,24 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
       ++i;
       if (i % 3 == 0) {  // an XML fragment: a good one, and now and then one that must change nothing
         const std::string name = "xml-face" + std::to_string(i % 20);
-        io::load_matrix_string(matrix, "fragment", "<tasks><procedural name=\"" + name + "-" + std::to_string(i) +
-                                                      "\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>", context);
+        io::load_matrix_string(matrix, "fragment",
+                               "<tasks><procedural name=\"" + name + "-" + std::to_string(i) +
+                                   "\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>",
+                               context);
         ++fragments;
         try {
-          io::load_matrix_string(matrix, "bad fragment", "<tasks><procedural name=\"x\" library=\"facing.so\" kinematic-chain=\"tail\"/></tasks>", context);
+          io::load_matrix_string(
+              matrix, "bad fragment",
+              "<tasks><procedural name=\"x\" library=\"facing.so\" kinematic-chain=\"tail\"/></tasks>", context);
         } catch (const LoadError&) {
           ++refused;
         }
       }
       if (i % 10 == 0) {  // a task from a plugin library, added and replaced by path
         io::load_matrix_string(matrix, "plugin fragment",
-                               "<tasks><procedural name=\"plugin-face" + std::to_string(i % 4) + "-" + std::to_string(i) + "\" library=\"" +
-                                   std::string(TASKMATRIX_FACING_PLUGIN) + "\" task=\"facing\" kinematic-chain=\"base\"/></tasks>",
+                               "<tasks><procedural name=\"plugin-face" + std::to_string(i % 4) + "-" +
+                                   std::to_string(i) + "\" library=\"" + std::string(TASKMATRIX_FACING_PLUGIN) +
+                                   "\" task=\"facing\" kinematic-chain=\"base\"/></tasks>",
                                context);
         ++plugins;
       }
@@ -130,12 +146,13 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
   stop = true;
   editor.join();
 
-  INFO("edits " << edits << " (XML fragments " << fragments << ", refused " << refused << ", plugin loads " << plugins << "), ticks "
-                << busy.ticks << ", worst tick " << busy.worst_tick * 1e6 << " us");
-  CHECK(refused == fragments);            // every bad fragment was refused...
+  INFO("edits " << edits << " (XML fragments " << fragments << ", refused " << refused << ", plugin loads " << plugins
+                << "), ticks " << busy.ticks << ", worst tick " << busy.worst_tick * 1e6 << " us");
+  CHECK(refused == fragments);                     // every bad fragment was refused...
   CHECK(matrix.snapshot()->task("x") == nullptr);  // ...and left nothing behind
   int from_plugins = 0;
-  for (const auto& entry : matrix.snapshot()->tasks()) from_plugins += entry.task->name().rfind("plugin-face", 0) == 0 ? 1 : 0;
+  for (const auto& entry : matrix.snapshot()->tasks())
+    from_plugins += entry.task->name().rfind("plugin-face", 0) == 0 ? 1 : 0;
   CHECK(from_plugins == plugins);
   CHECK(busy.status == alone.status);
   CHECK(busy.endings == alone.endings);

@@ -17,7 +17,8 @@ using test::scripted;
 
 namespace {
 template <class R>
-std::shared_ptr<test::ScriptedTask<R>> tagged(std::string name, std::string chains, std::initializer_list<const char*> tags) {
+std::shared_ptr<test::ScriptedTask<R>> tagged(std::string name, std::string chains,
+                                              std::initializer_list<const char*> tags) {
   auto task = scripted<R>(std::move(name), std::move(chains));
   for (const char* t : tags) task->tag(t);
   return task;
@@ -31,8 +32,8 @@ std::vector<std::string> names(const std::vector<const TaskEntry<R>*>& entries) 
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("queries select by kind, tags, class, parameters and chains, indexed, and agree with a scan", "[matrix][query]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("queries select by kind, tags, class, parameters and chains, indexed, and agree with a scan",
+                   "[matrix][query]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   TaskMatrix<TestType> matrix(m);
   matrix.edit([&](MatrixEdit<TestType>& e) {
@@ -44,22 +45,28 @@ TEMPLATE_TEST_CASE("queries select by kind, tags, class, parameters and chains, 
   });
   const auto snapshot = matrix.snapshot();
   CHECK(snapshot->version() == 1);
-  CHECK(names<TestType>(snapshot->select(TaskQuery{}.of_kind("grasp"))) == std::vector<std::string>{"grasp-top", "grasp-side"});
-  CHECK(names<TestType>(snapshot->select(TaskQuery{}.tagged("manipulation").tagged("slow"))) == std::vector<std::string>{"grasp-side"});
+  CHECK(names<TestType>(snapshot->select(TaskQuery{}.of_kind("grasp"))) ==
+        std::vector<std::string>{"grasp-top", "grasp-side"});
+  CHECK(names<TestType>(snapshot->select(TaskQuery{}.tagged("manipulation").tagged("slow"))) ==
+        std::vector<std::string>{"grasp-side"});
   // "Can run on singlehand": the abstract one and the specific hand that singlehand stands for.
-  CHECK(names<TestType>(snapshot->select(TaskQuery{}.on("singlehand"))) == std::vector<std::string>{"grasp-top", "grasp-side"});
+  CHECK(names<TestType>(snapshot->select(TaskQuery{}.on("singlehand"))) ==
+        std::vector<std::string>{"grasp-top", "grasp-side"});
   CHECK(names<TestType>(snapshot->select(TaskQuery{}.on("lefthand"))) == std::vector<std::string>{"grasp-top"});
   CHECK(names<TestType>(snapshot->select(TaskQuery{}.on("base"))) == std::vector<std::string>{"walk", "reach"});
   CHECK(names<TestType>(snapshot->select(TaskQuery{}.on("rightarm"))) == std::vector<std::string>{"wave", "reach"});
   CHECK(snapshot->select(TaskQuery{}.with_parameter("ticks")).size() == 5);
   CHECK(snapshot->select(TaskQuery{}.with_parameter("no-such")).empty());
-  CHECK(snapshot->select(TaskQuery{}.of_class(TaskClass::procedural).taking(ParameterType::text).tagged("gesture")).size() == 1);
+  CHECK(snapshot->select(TaskQuery{}.of_class(TaskClass::procedural).taking(ParameterType::text).tagged("gesture"))
+            .size() == 1);
   CHECK(snapshot->select(TaskQuery{}.on("no-such-chain")).empty());
 
   // Random queries: the indexes give exactly what looking at every task gives.
   std::mt19937 rng(7);
-  const std::vector<std::string> kinds{"grasp", "wave", "walk", "reach", "x"}, tags{"manipulation", "slow", "gesture", "locomotion", "x"},
-      chains{"singlehand", "righthand", "lefthand", "rightarm", "leftarm", "singlearm", "base", "head"}, parameters{"ticks", "fail", "x"};
+  const std::vector<std::string> kinds{"grasp", "wave", "walk", "reach", "x"},
+      tags{"manipulation", "slow", "gesture", "locomotion", "x"},
+      chains{"singlehand", "righthand", "lefthand", "rightarm", "leftarm", "singlearm", "base", "head"},
+      parameters{"ticks", "fail", "x"};
   for (int i = 0; i < 500; ++i) {
     TaskQuery q;
     if (rng() % 2) q.of_kind(kinds[rng() % kinds.size()]);
@@ -97,7 +104,8 @@ TEST_CASE("a request by kind takes the variant whose preconditions hold now", "[
     CHECK_THAT(error.what(), Catch::Contains("'grasp-two-handed': its chains are not free") &&
                                  Catch::Contains("'grasp-one-handed': precondition 'object-is-small' is false"));
   }
-  CHECK_THROWS_WITH(snapshot->choose("juggle", rig.sim.state(), rig.world), Catch::Contains("no task of kind 'juggle'"));
+  CHECK_THROWS_WITH(snapshot->choose("juggle", rig.sim.state(), rig.world),
+                    Catch::Contains("no task of kind 'juggle'"));
   // And it runs.
   const auto run = rig.manager.request(snapshot->choose("grasp", rig.sim.state(), rig.world).task);
   CHECK(run);
@@ -122,14 +130,15 @@ TEST_CASE("edits are all or nothing: dangling references, duplicates and cycles 
     CHECK(now->conditions().size() == 1);
   };
   SECTION("a task naming a missing condition") {
-    CHECK_THROWS_WITH(matrix.edit([&](MatrixEdit<R>& e) {
-      e.add_task(scripted<R>("shake", "head"));
-      EntryInfo info;
-      info.origin = {"more.xml", 3};
-      info.uses.push_back({Reference::Kind::motion, "shake.xml"});
-      e.add_task(scripted<R>("shrug", "base"), {}, info);
-    }),
-                      Catch::Contains("task 'shrug' (more.xml:3) uses trajectory set 'shake.xml', which is not in the matrix"));
+    CHECK_THROWS_WITH(
+        matrix.edit([&](MatrixEdit<R>& e) {
+          e.add_task(scripted<R>("shake", "head"));
+          EntryInfo info;
+          info.origin = {"more.xml", 3};
+          info.uses.push_back({Reference::Kind::motion, "shake.xml"});
+          e.add_task(scripted<R>("shrug", "base"), {}, info);
+        }),
+        Catch::Contains("task 'shrug' (more.xml:3) uses trajectory set 'shake.xml', which is not in the matrix"));
     unchanged();
   }
   SECTION("removing a condition a task still uses") {
@@ -161,7 +170,8 @@ TEST_CASE("edits are all or nothing: dangling references, duplicates and cycles 
   }
 }
 
-TEST_CASE("replacing a task: new requests see it, macro tasks are rebound, running ones keep their version", "[matrix][online]") {
+TEST_CASE("replacing a task: new requests see it, macro tasks are rebound, running ones keep their version",
+          "[matrix][online]") {
   using R = test::Humanoid26;
   Rig<R> rig;
   TaskMatrix<R> matrix(test::model<R>());
@@ -169,8 +179,11 @@ TEST_CASE("replacing a task: new requests see it, macro tasks are rebound, runni
     e.add_task(scripted<R>("look", "head"));
     e.add_task(MacroBuilder<R>("greet")
                    .chains("head base")
-                   .state("look", e.current().at("look").task).set("ticks", 50L).final()
-                   .on_start().execute("look")
+                   .state("look", e.current().at("look").task)
+                   .set("ticks", 50L)
+                   .final()
+                   .on_start()
+                   .execute("look")
                    .build());
   });
   const auto running = rig.manager.request(matrix.snapshot()->at("greet").task);

@@ -45,13 +45,22 @@ TEST_CASE("states run concurrently; goal-achieved starts one while another runs;
   // Facing-and-waving in miniature: `face` is recurrent; its goal-achieved starts `ready`, whose
   // completion starts `wave`; when the wave completes, `face` is terminated and the machine ends.
   auto machine = MacroBuilder<R>("face-and-wave")
-                     .state("face", scripted<R>("facing", "base")).set("ticks", 0L).set("goal-at", 10L)
-                     .state("ready", scripted<R>("get-ready", "rightarm")).set("ticks", 20L)
-                     .state("wave", scripted<R>("wave", "rightarm")).set("ticks", 30L).final()
-                     .on_start().execute("face")
-                     .on("face", "goal-achieved").execute("ready")
-                     .on("ready", "task-complete").execute("wave")
-                     .on("wave", "task-complete").terminate("face")
+                     .state("face", scripted<R>("facing", "base"))
+                     .set("ticks", 0L)
+                     .set("goal-at", 10L)
+                     .state("ready", scripted<R>("get-ready", "rightarm"))
+                     .set("ticks", 20L)
+                     .state("wave", scripted<R>("wave", "rightarm"))
+                     .set("ticks", 30L)
+                     .final()
+                     .on_start()
+                     .execute("face")
+                     .on("face", "goal-achieved")
+                     .execute("ready")
+                     .on("ready", "task-complete")
+                     .execute("wave")
+                     .on("wave", "task-complete")
+                     .terminate("face")
                      .build();
   CHECK(machine->chains() == "base rightarm");
   const auto a = rig.manager.request(machine);
@@ -75,12 +84,21 @@ TEST_CASE("guards read the world and the machine's parameters", "[mdm][guard]") 
   auto build = [] {
     return MacroBuilder<R>("choose")
         .parameter("speed", ParameterType::floating, ParameterValue(1.0))
-        .state("let-go", scripted<R>("release", "singlehand")).final()
-        .state("slow", scripted<R>("slow", "head")).final()
-        .state("fast", scripted<R>("fast", "head")).final()
-        .on_start().execute("let-go").when("holding > 0")
-        .on_start().execute("slow").when("holding == 0 && speed <= 1")
-        .on_start().execute("fast").when("not(holding) && speed > 1")
+        .state("let-go", scripted<R>("release", "singlehand"))
+        .final()
+        .state("slow", scripted<R>("slow", "head"))
+        .final()
+        .state("fast", scripted<R>("fast", "head"))
+        .final()
+        .on_start()
+        .execute("let-go")
+        .when("holding > 0")
+        .on_start()
+        .execute("slow")
+        .when("holding == 0 && speed <= 1")
+        .on_start()
+        .execute("fast")
+        .when("not(holding) && speed > 1")
         .build();
   };
   auto machine = build();
@@ -108,17 +126,25 @@ TEST_CASE("guards read whether a state runs and how often it completed", "[mdm][
   Rig<R> rig;
   // `again` runs three times, then `last` ends the machine.
   auto machine = MacroBuilder<R>("loop")
-                     .state("again", scripted<R>("again", "head")).set("ticks", 2L)
-                     .state("last", scripted<R>("last", "head")).final()
-                     .on_start().execute("again")
-                     .on("again", "task-complete").execute("again").when("again_done < 3 && not(again_active)")
-                     .on("again", "task-complete").execute("last").when("again_done == 3")
+                     .state("again", scripted<R>("again", "head"))
+                     .set("ticks", 2L)
+                     .state("last", scripted<R>("last", "head"))
+                     .final()
+                     .on_start()
+                     .execute("again")
+                     .on("again", "task-complete")
+                     .execute("again")
+                     .when("again_done < 3 && not(again_active)")
+                     .on("again", "task-complete")
+                     .execute("last")
+                     .when("again_done == 3")
                      .build();
   const auto a = rig.manager.request(machine);
   rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 100);
   CHECK(rig.manager.status(a.id) == TaskStatus::completed);
   int runs = 0;
-  rig.manager.log().for_each([&](const LogEntry& e) { runs += e.event == LogEvent::ended && e.name == "loop/again" ? 1 : 0; });
+  rig.manager.log().for_each(
+      [&](const LogEntry& e) { runs += e.event == LogEvent::ended && e.name == "loop/again" ? 1 : 0; });
   CHECK(runs == 3);
 }
 
@@ -127,10 +153,17 @@ TEST_CASE("parameters are wired from the machine and from finished states' outpu
   auto machine = MacroBuilder<R>("chain")
                      .parameter("start-value", ParameterType::floating)
                      .parameter("thing", ParameterType::object)
-                     .state("first", scripted<R>("first", "head")).wire("value", from_parameter("start-value")).wire("object", from_parameter("thing"))
-                     .state("second", scripted<R>("second", "head")).wire("value", from_output("first", "value")).wire("object", from_output("first", "object")).final()
-                     .on_start().execute("first")
-                     .on("first", "task-complete").execute("second")
+                     .state("first", scripted<R>("first", "head"))
+                     .wire("value", from_parameter("start-value"))
+                     .wire("object", from_parameter("thing"))
+                     .state("second", scripted<R>("second", "head"))
+                     .wire("value", from_output("first", "value"))
+                     .wire("object", from_output("first", "object"))
+                     .final()
+                     .on_start()
+                     .execute("first")
+                     .on("first", "task-complete")
+                     .execute("second")
                      .build();
   const auto a = rig.manager.request(machine, params({{"start-value", 40.0}, {"thing", std::string("cup")}}));
   REQUIRE(a);
@@ -143,16 +176,24 @@ TEST_CASE("parameters are wired from the machine and from finished states' outpu
   CHECK_THAT(rig.manager.request(machine).reason, Catch::Contains("needs parameter 'start-value'"));
 }
 
-TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails the machine and frees everything", "[mdm][failure]") {
+TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails the machine and frees everything",
+          "[mdm][failure]") {
   Rig<R> rig;
   SECTION("caught") {
     auto machine = MacroBuilder<R>("pick")
-                       .state("grasp", scripted<R>("grasp", "singlehand")).set("fail", true)
-                       .state("recover", scripted<R>("release", "singlehand")).final()
-                       .state("done", scripted<R>("done", "singlehand")).final()
-                       .on_start().execute("grasp")
-                       .on("grasp", "task-failed").execute("recover").when("failures == 1")
-                       .on("grasp", "task-complete").execute("done")
+                       .state("grasp", scripted<R>("grasp", "singlehand"))
+                       .set("fail", true)
+                       .state("recover", scripted<R>("release", "singlehand"))
+                       .final()
+                       .state("done", scripted<R>("done", "singlehand"))
+                       .final()
+                       .on_start()
+                       .execute("grasp")
+                       .on("grasp", "task-failed")
+                       .execute("recover")
+                       .when("failures == 1")
+                       .on("grasp", "task-complete")
+                       .execute("done")
                        .build();
     const auto a = rig.manager.request(machine);
     rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 100);
@@ -162,10 +203,15 @@ TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails th
   }
   SECTION("uncaught, with another state running") {
     auto machine = MacroBuilder<R>("pick")
-                       .state("look", scripted<R>("look", "head")).set("ticks", 0L)
-                       .state("grasp", scripted<R>("grasp", "singlehand")).set("fail", true).final()
-                       .on_start().execute("look")
-                       .on_start().execute("grasp")
+                       .state("look", scripted<R>("look", "head"))
+                       .set("ticks", 0L)
+                       .state("grasp", scripted<R>("grasp", "singlehand"))
+                       .set("fail", true)
+                       .final()
+                       .on_start()
+                       .execute("look")
+                       .on_start()
+                       .execute("grasp")
                        .build();
     const auto a = rig.manager.request(machine);
     rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 100);
@@ -177,8 +223,11 @@ TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails th
   }
   SECTION("force-quit from outside ends the machine and its states") {
     auto machine = MacroBuilder<R>("forever")
-                       .state("look", scripted<R>("look", "head")).set("ticks", 0L).final()
-                       .on_start().execute("look")
+                       .state("look", scripted<R>("look", "head"))
+                       .set("ticks", 0L)
+                       .final()
+                       .on_start()
+                       .execute("look")
                        .build();
     const auto a = rig.manager.request(machine);
     rig.run(3);
@@ -191,8 +240,10 @@ TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails th
   SECTION("a state the machine cannot start is a failure of that state") {
     auto machine = MacroBuilder<R>("greedy")
                        .chains("head")
-                       .state("walk", scripted<R>("walk", "base")).final()
-                       .on_start().execute("walk")
+                       .state("walk", scripted<R>("walk", "base"))
+                       .final()
+                       .on_start()
+                       .execute("walk")
                        .build();
     const auto a = rig.manager.request(machine);
     rig.run(2);
@@ -205,22 +256,41 @@ TEST_CASE("user messages trigger transitions, and machines nest", "[mdm][nested]
   Rig<R> rig;
   auto inner = MacroBuilder<R>("inner")
                    .parameter("fail-inner", ParameterType::boolean, ParameterValue(false))
-                   .state("talk", scripted<R>("talk", "head")).set("ticks", 0L).set("say", std::string("ping")).set("say-at", 5L)
-                   .state("answer", scripted<R>("answer", "rightarm")).final()
-                   .state("sulk", scripted<R>("sulk", "rightarm")).set("fail", true).final()
-                   .on_start().execute("talk")
-                   .on("talk", "ping").execute("answer").when("not(fail_inner)")
-                   .on("talk", "ping").execute("sulk").when("fail_inner")
-                   .on("answer", "task-complete").terminate("talk")
+                   .state("talk", scripted<R>("talk", "head"))
+                   .set("ticks", 0L)
+                   .set("say", std::string("ping"))
+                   .set("say-at", 5L)
+                   .state("answer", scripted<R>("answer", "rightarm"))
+                   .final()
+                   .state("sulk", scripted<R>("sulk", "rightarm"))
+                   .set("fail", true)
+                   .final()
+                   .on_start()
+                   .execute("talk")
+                   .on("talk", "ping")
+                   .execute("answer")
+                   .when("not(fail_inner)")
+                   .on("talk", "ping")
+                   .execute("sulk")
+                   .when("fail_inner")
+                   .on("answer", "task-complete")
+                   .terminate("talk")
                    .build();
   auto outer = MacroBuilder<R>("outer")
                    .parameter("fail-inner", ParameterType::boolean, ParameterValue(false))
-                   .state("inner", inner).wire("fail-inner", from_parameter("fail-inner"))
-                   .state("after", scripted<R>("after", "base")).final()
-                   .state("mend", scripted<R>("mend", "base")).set("value", 7.0).final()
-                   .on_start().execute("inner")
-                   .on("inner", "task-complete").execute("after")
-                   .on("inner", "task-failed").execute("mend")
+                   .state("inner", inner)
+                   .wire("fail-inner", from_parameter("fail-inner"))
+                   .state("after", scripted<R>("after", "base"))
+                   .final()
+                   .state("mend", scripted<R>("mend", "base"))
+                   .set("value", 7.0)
+                   .final()
+                   .on_start()
+                   .execute("inner")
+                   .on("inner", "task-complete")
+                   .execute("after")
+                   .on("inner", "task-failed")
+                   .execute("mend")
                    .build();
   CHECK(outer->chains() == "head rightarm base");
   SECTION("the inner machine completes, then the outer goes on") {
@@ -257,43 +327,78 @@ TEST_CASE("the builder refuses machines that cannot work, saying what to do", "[
              Catch::Contains("no final state"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("b").build(); }),
              Catch::Contains("there is no state 'b' to execute"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().build(); }), Catch::Contains("never starts a state"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").build(); }),
+  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().build(); }),
+             Catch::Contains("never starts a state"));
+  CHECK_THAT(error_of([&] {
+               MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").build();
+             }),
              Catch::Contains("guard 'holding >> 1' is not valid") && Catch::Contains("at character"));
   // A guard reads and never writes: muParser's assignments are refused, and so is a list of values.
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding = 0").build(); }),
-             Catch::Contains("guard 'holding = 0' assigns (the '=' at character 9)") && Catch::Contains("compare with =="));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("t >= 0 && (t += 1) > 0").build(); }),
-             Catch::Contains("assigns (the '=' at character 15)"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding, t > 1").build(); }),
+  CHECK_THAT(
+      error_of(
+          [&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding = 0").build(); }),
+      Catch::Contains("guard 'holding = 0' assigns (the '=' at character 9)") && Catch::Contains("compare with =="));
+  CHECK_THAT(
+      error_of([&] {
+        MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("t >= 0 && (t += 1) > 0").build();
+      }),
+      Catch::Contains("assigns (the '=' at character 15)"));
+  CHECK_THAT(error_of([&] {
+               MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding, t > 1").build();
+             }),
              Catch::Contains("gives 2 values"));
-  CHECK(MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a")
-            .when("holding == 0 && t >= 0 && failures <= 1 && holding != 2 && min(t, 1) < 2").build());
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("weight > 1").build(); }),
+  CHECK(MacroBuilder<R>("m")
+            .state("a", nod)
+            .final()
+            .on_start()
+            .execute("a")
+            .when("holding == 0 && t >= 0 && failures <= 1 && holding != 2 && min(t, 1) < 2")
+            .build());
+  CHECK_THAT(error_of([&] {
+               MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("weight > 1").build();
+             }),
              Catch::Contains("guards may use t, holding, failures"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).wire("valu", from_parameter("x")).final().on_start().execute("a").build(); }),
-             Catch::Contains("task 'nod' has no parameter 'valu'"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).wire("value", from_parameter("x")).final().on_start().execute("a").build(); }),
-             Catch::Contains("not a parameter of the machine"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).state("a", nod).final().on_start().execute("a").build(); }),
-             Catch::Contains("declared twice"));
+  CHECK_THAT(
+      error_of([&] {
+        MacroBuilder<R>("m").state("a", nod).wire("valu", from_parameter("x")).final().on_start().execute("a").build();
+      }),
+      Catch::Contains("task 'nod' has no parameter 'valu'"));
+  CHECK_THAT(
+      error_of([&] {
+        MacroBuilder<R>("m").state("a", nod).wire("value", from_parameter("x")).final().on_start().execute("a").build();
+      }),
+      Catch::Contains("not a parameter of the machine"));
+  CHECK_THAT(
+      error_of([&] { MacroBuilder<R>("m").state("a", nod).state("a", nod).final().on_start().execute("a").build(); }),
+      Catch::Contains("declared twice"));
   // Any state name works with guards: its variables are spelt with underscores.
-  CHECK(MacroBuilder<R>("m").state("say \"hi\" 2", nod).final().on_start().execute("say \"hi\" 2").when("say__hi__2_done == 0").build());
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a-b", nod).state("a_b", nod).final().on_start().execute("a-b").build(); }),
+  CHECK(MacroBuilder<R>("m")
+            .state("say \"hi\" 2", nod)
+            .final()
+            .on_start()
+            .execute("say \"hi\" 2")
+            .when("say__hi__2_done == 0")
+            .build());
+  CHECK_THAT(error_of([&] {
+               MacroBuilder<R>("m").state("a-b", nod).state("a_b", nod).final().on_start().execute("a-b").build();
+             }),
              Catch::Contains("guard variable 'a_b_active' stands for two things"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on("a", "task-complete").build(); }),
              Catch::Contains("no execute() or terminate()"));
   // A macro task cannot be run without the manager.
   Rig<R> rig;
   auto machine = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").build();
-  CHECK_THAT(run_task(*machine, rig.sim, rig.world, Parameters{}, 1.0).reason, Catch::Contains("runs under an ExecutionManager"));
+  CHECK_THAT(run_task(*machine, rig.sim, rig.world, Parameters{}, 1.0).reason,
+             Catch::Contains("runs under an ExecutionManager"));
 }
 
 namespace {
 // Every entry of the log as (event, name, status, time): two runs that did the same are equal.
 std::vector<std::tuple<int, std::string, int, double>> trace_of(const ExecutionLog& log) {
   std::vector<std::tuple<int, std::string, int, double>> trace;
-  log.for_each([&](const LogEntry& e) { trace.emplace_back(static_cast<int>(e.event), e.name.str(), static_cast<int>(e.status), e.time); });
+  log.for_each([&](const LogEntry& e) {
+    trace.emplace_back(static_cast<int>(e.event), e.name.str(), static_cast<int>(e.status), e.time);
+  });
   return trace;
 }
 
@@ -338,15 +443,24 @@ template <class Robot>
 std::shared_ptr<const MacroTask<Robot>> loop_machine(bool callable) {
   MacroBuilder<Robot> b("loop");
   b.parameter("max-runs", ParameterType::integer, ParameterValue(3L))
-      .state("go-again", scripted<Robot>("again", "head")).set("ticks", 2L)
-      .state("last", scripted<Robot>("last", "head")).final()
-      .on_start().execute("go-again")
-      .on("go-again", messages::task_complete).execute("go-again");
-  if (callable) b.when([](const GuardVariables& v) { return v.done("go-again") < v.parameter("max-runs") && !v.active("go-again"); });
-  else b.when("go_again_done < max_runs && not(go_again_active)");
+      .state("go-again", scripted<Robot>("again", "head"))
+      .set("ticks", 2L)
+      .state("last", scripted<Robot>("last", "head"))
+      .final()
+      .on_start()
+      .execute("go-again")
+      .on("go-again", messages::task_complete)
+      .execute("go-again");
+  if (callable)
+    b.when(
+        [](const GuardVariables& v) { return v.done("go-again") < v.parameter("max-runs") && !v.active("go-again"); });
+  else
+    b.when("go_again_done < max_runs && not(go_again_active)");
   b.on("go-again", messages::task_complete).execute("last");
-  if (callable) b.when([](const GuardVariables& v) { return v["go_again_done"] == v.parameter("max_runs"); });
-  else b.when("go_again_done == max_runs");
+  if (callable)
+    b.when([](const GuardVariables& v) { return v["go_again_done"] == v.parameter("max_runs"); });
+  else
+    b.when("go_again_done == max_runs");
   return b.build();
 }
 }  // namespace
@@ -371,13 +485,15 @@ TEST_CASE("a C++ guard behaves like the equivalent string guard", "[mdm][guard][
     with_callables.run_until([&] { return ended(with_callables.manager.status(b.id)); }, 200);
     CHECK(with_callables.manager.status(b.id) == TaskStatus::completed);
     int again = 0;
-    with_callables.manager.log().for_each([&](const LogEntry& e) { again += e.event == LogEvent::ended && e.name == "loop/go-again" ? 1 : 0; });
+    with_callables.manager.log().for_each(
+        [&](const LogEntry& e) { again += e.event == LogEvent::ended && e.name == "loop/go-again" ? 1 : 0; });
     CHECK(again == runs);
     CHECK(trace_of(with_callables.manager.log()) == trace_of(with_strings.manager.log()));
   }
 }
 
-TEST_CASE("a C++ guard reads the guard variables by name, as string guards spell them or as declared", "[mdm][guard][callable]") {
+TEST_CASE("a C++ guard reads the guard variables by name, as string guards spell them or as declared",
+          "[mdm][guard][callable]") {
   auto nod = scripted<R>("nod", "head");
   std::vector<double> seen;
   auto machine = MacroBuilder<R>("m")
@@ -385,13 +501,28 @@ TEST_CASE("a C++ guard reads the guard variables by name, as string guards spell
                      .parameter("loud", ParameterType::boolean, ParameterValue(true))
                      .parameter("who", ParameterType::person, ParameterValue(std::string("alice")))
                      .variable("distance", [](const MacroView<R>& view) { return 2.0 + view.elapsed; })
-                     .state("say \"hi\" 2", nod).final()
+                     .state("say \"hi\" 2", nod)
+                     .final()
                      .state("2go", nod)
-                     .on_start().execute("say \"hi\" 2")
+                     .on_start()
+                     .execute("say \"hi\" 2")
                      .when([&](const GuardVariables& v) {
-                       seen = {v.t(), v.holding(), v.failures(), v.parameter("top-speed"), v.parameter("top_speed"), v["loud"],
-                               v.active("say \"hi\" 2"), v.done("say__hi__2"), v.active("2go"), v["_2go_done"], v["distance"]};
-                       return v.find("who") == nullptr && v.find("nothing") == nullptr && v.names() == std::vector<std::string>{"t", "holding", "failures", "top_speed", "loud", "say__hi__2_active", "say__hi__2_done", "_2go_active", "_2go_done", "distance"};
+                       seen = {v.t(),
+                               v.holding(),
+                               v.failures(),
+                               v.parameter("top-speed"),
+                               v.parameter("top_speed"),
+                               v["loud"],
+                               v.active("say \"hi\" 2"),
+                               v.done("say__hi__2"),
+                               v.active("2go"),
+                               v["_2go_done"],
+                               v["distance"]};
+                       return v.find("who") == nullptr && v.find("nothing") == nullptr &&
+                              v.names() == std::vector<std::string>{
+                                               "t",         "holding",           "failures",        "top_speed",
+                                               "loud",      "say__hi__2_active", "say__hi__2_done", "_2go_active",
+                                               "_2go_done", "distance"};
                      })
                      .build();
   const GuardLayout& layout = machine->guard_layout();
@@ -411,14 +542,20 @@ TEST_CASE("a C++ guard reads the guard variables by name, as string guards spell
   CHECK(action.state == 0);
 }
 
-TEST_CASE("a throwing C++ guard is contained like a guard that cannot be evaluated", "[mdm][guard][callable][failure]") {
+TEST_CASE("a throwing C++ guard is contained like a guard that cannot be evaluated",
+          "[mdm][guard][callable][failure]") {
   // Under the manager: the transition does not fire, the machine goes on, like with a false guard.
   auto make = [](auto guard) {
     return MacroBuilder<R>("careful")
-        .state("risky", scripted<R>("risky", "head")).final()
-        .state("safe", scripted<R>("safe", "rightarm")).final()
-        .on_start().execute("risky").when(guard)
-        .on_start().execute("safe")
+        .state("risky", scripted<R>("risky", "head"))
+        .final()
+        .state("safe", scripted<R>("safe", "rightarm"))
+        .final()
+        .on_start()
+        .execute("risky")
+        .when(guard)
+        .on_start()
+        .execute("safe")
         .build();
   };
   const std::string never = "0";
@@ -443,8 +580,11 @@ TEST_CASE("a throwing C++ guard is contained like a guard that cannot be evaluat
   }
   // A machine whose only start throws is stuck, as with a false string guard.
   auto stuck = MacroBuilder<R>("stuck")
-                   .state("a", scripted<R>("a", "head")).final()
-                   .on_start().execute("a").when([](const GuardVariables&) -> bool { throw std::logic_error("no"); })
+                   .state("a", scripted<R>("a", "head"))
+                   .final()
+                   .on_start()
+                   .execute("a")
+                   .when([](const GuardVariables&) -> bool { throw std::logic_error("no"); })
                    .build();
   Rig<R> rig;
   const auto s = rig.manager.request(stuck);
@@ -463,20 +603,34 @@ TEST_CASE("C++ guards are evaluated without heap allocation", "[mdm][guard][call
   test::reset_allocations();
 
   long calls = 0;
-  auto machine = MacroBuilder<R>("busy")
-                     .parameter("rounds", ParameterType::integer, ParameterValue(4L))
-                     .variable("twice", [](const MacroView<R>& view) { return 2.0 * view.elapsed; })
-                     .state("tick-tock", scripted<R>("tick", "head")).set("ticks", 1L)
-                     .state("other", scripted<R>("other", "rightarm")).set("ticks", 1L)
-                     .state("end", scripted<R>("end", "head")).final()
-                     .on_start().execute("tick-tock").when([&calls](const GuardVariables& v) { return ++calls > 0 && v.t() >= 0; })
-                     .on("tick-tock", messages::task_complete).execute("other").when("tick_tock_done < rounds && twice >= 0")
-                     .on("tick-tock", messages::task_complete).execute("tick-tock")
-                     .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.done("tick-tock") < v.parameter("rounds") && v["twice"] >= 0; })
-                     .on("other", messages::task_complete).terminate("other").when([](const GuardVariables& v) { return v.find("nothing") == nullptr; })
-                     .on("tick-tock", messages::task_complete).execute("end")
-                     .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.done("tick_tock") == v["rounds"]; })
-                     .build();
+  auto machine =
+      MacroBuilder<R>("busy")
+          .parameter("rounds", ParameterType::integer, ParameterValue(4L))
+          .variable("twice", [](const MacroView<R>& view) { return 2.0 * view.elapsed; })
+          .state("tick-tock", scripted<R>("tick", "head"))
+          .set("ticks", 1L)
+          .state("other", scripted<R>("other", "rightarm"))
+          .set("ticks", 1L)
+          .state("end", scripted<R>("end", "head"))
+          .final()
+          .on_start()
+          .execute("tick-tock")
+          .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.t() >= 0; })
+          .on("tick-tock", messages::task_complete)
+          .execute("other")
+          .when("tick_tock_done < rounds && twice >= 0")
+          .on("tick-tock", messages::task_complete)
+          .execute("tick-tock")
+          .when([&calls](const GuardVariables& v) {
+            return ++calls > 0 && v.done("tick-tock") < v.parameter("rounds") && v["twice"] >= 0;
+          })
+          .on("other", messages::task_complete)
+          .terminate("other")
+          .when([](const GuardVariables& v) { return v.find("nothing") == nullptr; })
+          .on("tick-tock", messages::task_complete)
+          .execute("end")
+          .when([&calls](const GuardVariables& v) { return ++calls > 0 && v.done("tick_tock") == v["rounds"]; })
+          .build();
   SECTION("driven by hand") {
     MacroRun<R> run(*machine, machine->schema().bind(machine->name(), Parameters{}));
     std::vector<int> started;
@@ -524,8 +678,10 @@ TEST_CASE("C++ guards work on a robot known only at run time", "[mdm][guard][cal
 
 TEST_CASE("the standard messages' constants parse to their kinds, other words to user messages", "[mdm][messages]") {
   const std::vector<std::pair<std::string_view, MessageKind>> standard = {
-      {messages::task_complete, MessageKind::task_complete},   {messages::planning_started, MessageKind::planning_started},
-      {messages::goal_achieved, MessageKind::goal_achieved},   {messages::task_failed, MessageKind::task_failed},
+      {messages::task_complete, MessageKind::task_complete},
+      {messages::planning_started, MessageKind::planning_started},
+      {messages::goal_achieved, MessageKind::goal_achieved},
+      {messages::task_failed, MessageKind::task_failed},
       {messages::force_quit, MessageKind::force_quit}};
   for (const auto& [word, kind] : standard) {
     INFO(word);
@@ -549,11 +705,17 @@ TEST_CASE("the standard messages' constants parse to their kinds, other words to
   // The builder takes a constant or the word alike.
   auto nod = scripted<R>("nod", "head");
   auto machine = MacroBuilder<R>("m")
-                     .state("a", nod).state("b", nod).final()
-                     .on_start().execute("a")
-                     .on("a", messages::goal_achieved).execute("b")
-                     .on("a", "goal-achieved").execute("b")
-                     .on("a", messages::task_failed).execute("b")
+                     .state("a", nod)
+                     .state("b", nod)
+                     .final()
+                     .on_start()
+                     .execute("a")
+                     .on("a", messages::goal_achieved)
+                     .execute("b")
+                     .on("a", "goal-achieved")
+                     .execute("b")
+                     .on("a", messages::task_failed)
+                     .execute("b")
                      .build();
   CHECK(machine->transitions()[1].message.kind == MessageKind::goal_achieved);
   CHECK(machine->transitions()[2].message.kind == MessageKind::goal_achieved);
@@ -570,20 +732,26 @@ TEST_CASE("when(callable) in the builder: replaces a guard, refuses an empty one
     }
     return std::string("(no error)");
   };
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(GuardFunction()).build(); }),
+  CHECK_THAT(error_of([&] {
+               MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(GuardFunction()).build();
+             }),
              Catch::Contains("empty C++ guard"));
   bool (*none)(const GuardVariables&) = nullptr;
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(none).build(); }),
              Catch::Contains("empty C++ guard"));
-  CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().when([](const GuardVariables&) { return true; }); }),
-             Catch::Contains("when() needs a transition before it"));
+  CHECK_THAT(
+      error_of([&] { MacroBuilder<R>("m").state("a", nod).final().when([](const GuardVariables&) { return true; }); }),
+      Catch::Contains("when() needs a transition before it"));
   const auto yes = [](const GuardVariables&) { return true; };
-  auto later_string = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(yes).when("holding == 0").build();
+  auto later_string =
+      MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(yes).when("holding == 0").build();
   CHECK_FALSE(later_string->has_callable_guard());
   CHECK(later_string->transitions()[0].guard == "holding == 0");
-  auto later_callable = MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").when(yes).build();
+  auto later_callable =
+      MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when("holding >> 1").when(yes).build();
   CHECK(later_callable->has_callable_guard());  // the bad string was replaced, so it is not compiled
   CHECK(later_callable->transitions()[0].guard.empty());
   // A rebound machine keeps its C++ guards.
-  CHECK(later_callable->rebound([](const std::string&) { return std::shared_ptr<const Task<R>>(); })->has_callable_guard());
+  CHECK(later_callable->rebound([](const std::string&) { return std::shared_ptr<const Task<R>>(); })
+            ->has_callable_guard());
 }

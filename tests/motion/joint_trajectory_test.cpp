@@ -16,11 +16,13 @@ using namespace taskmatrix;
 namespace {
 template <class R>
 TrajectorySet<R> motion(const std::string& file) {
-  return io::read_trajectory_set(test::model<R>(), io::robots_directory() + "/" + std::string(R::name) + "/motions/" + file);
+  return io::read_trajectory_set(test::model<R>(),
+                                 io::robots_directory() + "/" + std::string(R::name) + "/motions/" + file);
 }
 
 template <class R>
-JointTrajectory<R> random_trajectory(const RobotModel<R>& m, std::mt19937& rng, Interpolation interpolation, Boundary boundary) {
+JointTrajectory<R> random_trajectory(const RobotModel<R>& m, std::mt19937& rng, Interpolation interpolation,
+                                     Boundary boundary) {
   const ChainId arm = m.chains.at("rightarm");
   const auto& joints = m.chains[arm].joints;
   const int k = 5;
@@ -50,7 +52,9 @@ TEMPLATE_TEST_CASE("splines pass through their way-points, are C2, and have cons
       for (std::size_t c = 0; c < trajectory.times().size(); ++c) {
         trajectory.evaluate(trajectory.times()[c], q, qd, qdd);
         for (std::size_t j = 0; j < joints.size(); ++j)
-          CHECK(q(joints[j]) == Approx(trajectory.positions()(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c))).margin(1e-12));
+          CHECK(
+              q(joints[j]) ==
+              Approx(trajectory.positions()(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c))).margin(1e-12));
       }
       // C2 across every interior knot, and across the wrap for periodic ones.
       const double eps = 1e-7;
@@ -101,7 +105,8 @@ TEMPLATE_TEST_CASE("splines pass through their way-points, are C2, and have cons
   }
 }
 
-TEMPLATE_TEST_CASE("time scaling stretches velocity by 1/s and acceleration by 1/s^2", "[motion]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("time scaling stretches velocity by 1/s and acceleration by 1/s^2", "[motion]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   std::mt19937 rng(4);
   const auto trajectory = random_trajectory(m, rng, Interpolation::cubic, Boundary::rest);
@@ -169,10 +174,11 @@ TEST_CASE("trajectory-set file errors name the line and the problem", "[motion][
   CHECK_THAT(error_of("<trajectory-set name=\"w\">\n<joint-trajectory chains=\"head\">\n"
                       "<waypoint time=\"0\" positions=\"0\"/>\n</joint-trajectory>\n</trajectory-set>"),
              Catch::Contains("bad_motion.xml:3") && Catch::Contains("expected 2 positions"));
-  CHECK_THAT(error_of("<trajectory-set name=\"w\">\n<joint-trajectory chains=\"head\">\n"
-                      "<waypoint time=\"0\" positions=\"0 9\"/>\n<waypoint time=\"1\" positions=\"0 0\"/>\n"
-                      "</joint-trajectory>\n</trajectory-set>"),
-             Catch::Contains(":3") && Catch::Contains("'neck_tilt' position 9") && Catch::Contains("outside its limits"));
+  CHECK_THAT(
+      error_of("<trajectory-set name=\"w\">\n<joint-trajectory chains=\"head\">\n"
+               "<waypoint time=\"0\" positions=\"0 9\"/>\n<waypoint time=\"1\" positions=\"0 0\"/>\n"
+               "</joint-trajectory>\n</trajectory-set>"),
+      Catch::Contains(":3") && Catch::Contains("'neck_tilt' position 9") && Catch::Contains("outside its limits"));
   CHECK_THAT(error_of("<trajectory-set name=\"w\">\n<joint-trajectory chains=\"head\">\n"
                       "<waypoint time=\"0\" positions=\"0 0\"/>\n<waypoint time=\"0\" positions=\"0 0.1\"/>\n"
                       "</joint-trajectory>\n</trajectory-set>"),
@@ -215,7 +221,8 @@ TEMPLATE_TEST_CASE("a planned path is timed to follow its straight segments with
       CHECK(f == Approx(fraction).margin(1e-9));
     }
     for (int joint : trajectory.joints()) {
-      const double v = std::abs(qd(joint)) / m.max_velocity(joint), acc = std::abs(qdd(joint)) / m.max_acceleration(joint);
+      const double v = std::abs(qd(joint)) / m.max_velocity(joint),
+                   acc = std::abs(qdd(joint)) / m.max_acceleration(joint);
       worst_v = std::max(worst_v, v);
       worst_a = std::max(worst_a, acc);
       segment_peak[segment] = std::max({segment_peak[segment], v, acc});

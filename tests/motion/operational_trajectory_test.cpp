@@ -51,8 +51,8 @@ TEST_CASE("operational trajectories meet their key poses with consistent velocit
   CHECK(trajectory.time_scaled(2).duration() == Approx(5.0));
 }
 
-TEMPLATE_TEST_CASE("a hand motion described in operational space plays on each robot through IK", "[motion][operational][ik]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a hand motion described in operational space plays on each robot through IK",
+                   "[motion][operational][ik]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   const int tip = *m.description.find_link(m.chains[arm].tip_link);
@@ -65,8 +65,9 @@ TEMPLATE_TEST_CASE("a hand motion described in operational space plays on each r
   forward_kinematics(m, data, q, BasePose{});
   const Eigen::Isometry3d start = data.link_pose[static_cast<std::size_t>(tip)];
   std::vector<Eigen::Isometry3d> keys;
-  for (const Eigen::Vector3d& offset : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, -0.1, 0), Eigen::Vector3d(0, -0.1, 0.1),
-                                       Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0)}) {
+  for (const Eigen::Vector3d& offset :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, -0.1, 0), Eigen::Vector3d(0, -0.1, 0.1),
+        Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0, 0, 0)}) {
     Eigen::Isometry3d key = start;
     key.translation() += offset;
     keys.push_back(key);

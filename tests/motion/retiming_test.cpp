@@ -67,7 +67,8 @@ TEMPLATE_TEST_CASE("random trajectories respect all three limits after retiming"
       }
     }
     const Interpolation interpolation = trial % 3 ? Interpolation::cubic : Interpolation::quintic;
-    const TrajectorySet<TestType> motion("random", {JointTrajectory<TestType>(ChainSet::of(arm), joints, times, positions, interpolation)});
+    const TrajectorySet<TestType> motion(
+        "random", {JointTrajectory<TestType>(ChainSet::of(arm), joints, times, positions, interpolation)});
 
     const auto before = worst_ratios(m, motion, context, dynamics);
     const auto result = retime_to_limits(m, motion, context, dynamics.inverse_dynamics_function());
@@ -86,10 +87,12 @@ TEMPLATE_TEST_CASE("random trajectories respect all three limits after retiming"
   CHECK(slowed == 12);
 }
 
-TEMPLATE_TEST_CASE("a motion already within its limits is not slowed down", "[motion][retiming]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a motion already within its limits is not slowed down", "[motion][retiming]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   simbody::DynamicModel<TestType> dynamics(m);
-  const auto wave = io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
+  const auto wave =
+      io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
   const auto slow = wave.with_duration(60.0);  // a wave a minute long is gentle
   const auto result = retime_to_limits(m, slow, m.constant(0), dynamics.inverse_dynamics_function());
   CHECK(result.factor == 1.0);
@@ -113,7 +116,10 @@ TEST_CASE("inverse dynamics of a still arm is gravity, and matches a hand comput
   KinematicsData<Humanoid26> data(m);
   forward_kinematics(m, data, q, BasePose{});
   // Hand computation: sum over the links outboard of the shoulder of m_i g * horizontal lever.
-  const int shoulder_link = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(m.joint_index("r_shoulder_pitch"))])].child_link;
+  const int shoulder_link = m.description
+                                .joints[static_cast<std::size_t>(
+                                    m.joint_of_index[static_cast<std::size_t>(m.joint_index("r_shoulder_pitch"))])]
+                                .child_link;
   const Eigen::Vector3d pivot = data.link_pose[static_cast<std::size_t>(shoulder_link)].translation();
   double expected = 0;
   for (std::size_t l = 0; l < m.description.links.size(); ++l) {
@@ -121,7 +127,10 @@ TEST_CASE("inverse dynamics of a still arm is gravity, and matches a hand comput
     int k = static_cast<int>(l);
     bool outboard = false;
     while (k >= 0) {
-      if (k == shoulder_link) { outboard = true; break; }
+      if (k == shoulder_link) {
+        outboard = true;
+        break;
+      }
       const int j = m.description.links[static_cast<std::size_t>(k)].parent_joint;
       k = j < 0 ? -1 : m.description.joints[static_cast<std::size_t>(j)].parent_link;
     }

@@ -28,7 +28,8 @@ Eigen::Vector3d link_centre(const JointVector<R>& q, int link) {
   const auto& model = test::model<R>();
   KinematicsData<R> data(model);
   forward_kinematics(model, data, q, BasePose{});
-  return data.link_pose[static_cast<std::size_t>(link)] * model.description.links[static_cast<std::size_t>(link)].collision.at(0).origin.translation();
+  return data.link_pose[static_cast<std::size_t>(link)] *
+         model.description.links[static_cast<std::size_t>(link)].collision.at(0).origin.translation();
 }
 
 /// A straight two-way-point "plan", to check the joint-space line densely.
@@ -42,14 +43,17 @@ planning::PlanResult<R> straight_line(const JointVector<R>& a, const JointVector
 /// The wave scene: a box on the hand's path half-way along the straight line from rest to
 /// wave-ready, as large as start and goal allow. Returns false when no size works.
 template <class R>
-bool wave_scene(planning::MotionPlanner<R>& planner, const JointVector<R>& start, const JointVector<R>& goal, WorldState& world) {
+bool wave_scene(planning::MotionPlanner<R>& planner, const JointVector<R>& start, const JointVector<R>& goal,
+                WorldState& world) {
   const auto& model = test::model<R>();
   const int hand = *model.description.find_link(model.chains[model.chains.at("rightarm")].tip_link);
   const Eigen::Vector3d centre = link_centre<R>((start + goal) / 2, hand);
   for (double size : {0.15, 0.12, 0.09, 0.06}) {
-    world.objects = {WorldObject{"block", Eigen::Isometry3d(Eigen::Translation3d(centre)), Shape::box(size, size, size), {}}};
+    world.objects = {
+        WorldObject{"block", Eigen::Isometry3d(Eigen::Translation3d(centre)), Shape::box(size, size, size), {}}};
     planner.set_world(world);
-    if (planner.valid(start) && planner.valid(goal) && !planner.path_is_collision_free(straight_line<R>(start, goal), 0.002))
+    if (planner.valid(start) && planner.valid(goal) &&
+        !planner.path_is_collision_free(straight_line<R>(start, goal), 0.002))
       return true;
   }
   return false;
@@ -137,7 +141,8 @@ TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", 
   }
 }
 
-TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the budget", "[ompl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the budget", "[ompl]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto planner = make_planner<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
@@ -150,8 +155,10 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
 
   SECTION("goal inside an obstacle") {
     WorldState world;
-    world.objects = {WorldObject{"crate", Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(goal, hand))),
-                                 Shape::box(0.2, 0.2, 0.2), {}}};
+    world.objects = {WorldObject{"crate",
+                                 Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(goal, hand))),
+                                 Shape::box(0.2, 0.2, 0.2),
+                                 {}}};
     planner.set_world(world);
     const auto result = planner.plan(start, wave);
     CHECK_FALSE(result.success);
@@ -162,8 +169,10 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
   }
   SECTION("start inside an obstacle") {
     WorldState world;
-    world.objects = {WorldObject{"crate", Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(start, hand))),
-                                 Shape::box(0.12, 0.12, 0.12), {}}};
+    world.objects = {WorldObject{"crate",
+                                 Eigen::Isometry3d(Eigen::Translation3d(link_centre<TestType>(start, hand))),
+                                 Shape::box(0.12, 0.12, 0.12),
+                                 {}}};
     planner.set_world(world);
     const auto result = planner.plan(start, wave);
     CHECK_FALSE(result.success);
@@ -197,7 +206,8 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
     const Eigen::Vector3d travel = pa.linear().transpose() * (pb.translation() - pa.translation());
     REQUIRE(std::abs(travel.y()) > 0.02);  // the finger moves along its own y axis
     WorldState world;
-    world.objects = {WorldObject{"plate", plate, Shape::box(geometry.shape.size.x(), 0.004, 0.8 * geometry.shape.size.z()), {}}};
+    world.objects = {
+        WorldObject{"plate", plate, Shape::box(geometry.shape.size.x(), 0.004, 0.8 * geometry.shape.size.z()), {}}};
     planner.set_world(world);
     REQUIRE(planner.valid(open));
     REQUIRE(planner.valid(closed));
@@ -220,9 +230,9 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
   const JointVector<R> start = test::posture_vector<R>("rest.xml");
   planning::PlannerOptions options;
   options.planner = "Dijkstra";
-  CHECK_THROWS_WITH(planner.plan(start, wave, options),
-                    Catch::Contains("unknown planner 'Dijkstra'") && Catch::Contains("RRTConnect") &&
-                        Catch::Contains("PRM") && Catch::Contains("KPIECE1") && Catch::Contains("BITstar"));
+  CHECK_THROWS_WITH(planner.plan(start, wave, options), Catch::Contains("unknown planner 'Dijkstra'") &&
+                                                            Catch::Contains("RRTConnect") && Catch::Contains("PRM") &&
+                                                            Catch::Contains("KPIECE1") && Catch::Contains("BITstar"));
   CHECK(planning::known_planners().front() == "RRTConnect");
   CHECK_THROWS_WITH(planner.plan(ChainSet::of(model.chains.at("leftarm")), start, wave),
                     Catch::Contains("not in the chains to plan"));

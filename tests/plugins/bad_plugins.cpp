@@ -7,7 +7,8 @@ namespace {
 const char* const none[] = {"nothing"};
 }
 extern "C" __attribute__((visibility("default"))) const taskmatrix::PluginDescriptor* taskmatrix_plugin() {
-  static const taskmatrix::PluginDescriptor descriptor{999u, __VERSION__, "from-the-future", none, 0, nullptr, none, 0, nullptr};
+  static const taskmatrix::PluginDescriptor descriptor{999u, __VERSION__, "from-the-future", none, 0, nullptr, none,
+                                                       0,    nullptr};
   return &descriptor;
 }
 #else

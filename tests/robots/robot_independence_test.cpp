@@ -57,8 +57,9 @@ struct Robot {
 template <class R>
 const Robot<R>& project_robot() {
   static const RobotModel<R> model = io::load_robot_model<R>();
-  static const Robot<R> robot{std::string(R::name), &model, io::robots_directory() + "/" + std::string(R::name) + "/postures",
-                              io::robots_directory() + "/" + std::string(R::name) + "/motions", collision::read_collision_exclusions(model)};
+  static const Robot<R> robot{
+      std::string(R::name), &model, io::robots_directory() + "/" + std::string(R::name) + "/postures",
+      io::robots_directory() + "/" + std::string(R::name) + "/motions", collision::read_collision_exclusions(model)};
   return robot;
 }
 
@@ -67,9 +68,9 @@ const Robot<R>& project_robot() {
 const Robot<RuntimeRobot>& h1() {
   static const RobotModel<RuntimeRobot> model =
       io::load_robot_model<RuntimeRobot>(h1_urdf(), std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1.chains.xml");
-  static const Robot<RuntimeRobot> robot{"unitree_h1", &model, std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/postures",
-                                         std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/motions",
-                                         collision::compute_allowed_pairs(model, 3000, 1)};
+  static const Robot<RuntimeRobot> robot{
+      "unitree_h1", &model, std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/postures",
+      std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1/motions", collision::compute_allowed_pairs(model, 3000, 1)};
   return robot;
 }
 
@@ -102,9 +103,9 @@ const char* const head_fragment = R"(<task-matrix>
 
 // One matrix file on one robot, as the table shows it.
 struct FileReport {
-  std::vector<std::string> tasks;                  // in the order of the file
-  std::map<std::string, std::string> why_not;      // task -> why it is not applicable
-  std::map<std::string, std::string> conditions;   // condition -> why it is not applicable
+  std::vector<std::string> tasks;                                           // in the order of the file
+  std::map<std::string, std::string> why_not;                               // task -> why it is not applicable
+  std::map<std::string, std::string> conditions;                            // condition -> why it is not applicable
   std::map<std::string, std::vector<std::string>> applies, not_applicable;  // query -> tasks
 };
 
@@ -113,7 +114,8 @@ struct Query {
   TaskQuery query;
 };
 std::vector<Query> queries() {
-  return {{"tasks on singlearm", TaskQuery{}.on("singlearm")}, {"tasks taking an object", TaskQuery{}.taking(ParameterType::object)}};
+  return {{"tasks on singlearm", TaskQuery{}.on("singlearm")},
+          {"tasks taking an object", TaskQuery{}.taking(ParameterType::object)}};
 }
 
 template <class R>
@@ -179,7 +181,8 @@ void print_table(const std::string& file, const std::vector<std::pair<std::strin
     for (const auto& [label, r] : robots) {
       const auto it = r.not_applicable.find(q.label);
       std::printf("    %-12s %s%s%s\n", label.c_str(), joined(r.applies.at(q.label)).c_str(),
-                  it == r.not_applicable.end() ? "" : "   (not applicable here: ", it == r.not_applicable.end() ? "" : (joined(it->second) + ")").c_str());
+                  it == r.not_applicable.end() ? "" : "   (not applicable here: ",
+                  it == r.not_applicable.end() ? "" : (joined(it->second) + ")").c_str());
     }
   }
 }
@@ -199,7 +202,6 @@ std::map<std::string, FileReport> load_all(const Robot<R>& robot) {
   out["head-and-hand"] = report_of(*matrix.snapshot());
   return out;
 }
-
 
 // --- the demos --------------------------------------------------------------------------------
 
@@ -272,8 +274,8 @@ void facing_and_waving(const Robot<R>& robot) {
   CHECK(outcome.collisions == 0);
   CHECK(manager.chains_in_use().empty());
   char line[160];
-  std::snprintf(line, sizeof line, "%s after %.2f s, worst facing error %.3f rad, %d collisions", status_name(outcome.status), outcome.time, worst,
-                outcome.collisions);
+  std::snprintf(line, sizeof line, "%s after %.2f s, worst facing error %.3f rad, %d collisions",
+                status_name(outcome.status), outcome.time, worst, outcome.collisions);
   demo_results["facing-and-waving"][robot.label] = line;
 }
 
@@ -316,14 +318,15 @@ void pick_and_place(const Robot<R>& robot) {
   CHECK(outcome.collisions == 0);  // table, vase, itself, and the carried cup against the vase
   CHECK(manager.chains_in_use().empty());
   char line[160];
-  std::snprintf(line, sizeof line, "%s after %.2f s, cup %.3f m from the place, %d collisions", status_name(outcome.status), outcome.time, off,
-                outcome.collisions);
+  std::snprintf(line, sizeof line, "%s after %.2f s, cup %.3f m from the place, %d collisions",
+                status_name(outcome.status), outcome.time, off, outcome.collisions);
   demo_results["pick-and-place"][robot.label] = line;
 }
 
 }  // namespace
 
-TEST_CASE("one matrix, several robots: the same files load on each, and each says what does not apply and why", "[robots][applicability]") {
+TEST_CASE("one matrix, several robots: the same files load on each, and each says what does not apply and why",
+          "[robots][applicability]") {
   std::vector<std::pair<std::string, std::map<std::string, FileReport>>> all;
   all.emplace_back("humanoid26", load_all(project_robot<robots::Humanoid26>()));
   all.emplace_back("dualarm", load_all(project_robot<robots::DualArm>()));
@@ -331,7 +334,8 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
   for (const char* file : {"demos.matrix.xml", "paper-figure2.matrix.xml", "head-and-hand"}) {
     std::vector<std::pair<std::string, FileReport>> column;
     for (const auto& [label, files] : all) column.emplace_back(label, files.at(file));
-    print_table(std::string(file) == "head-and-hand" ? "a head task and a hand condition (a fragment in this test)" : "robots/" + std::string(file),
+    print_table(std::string(file) == "head-and-hand" ? "a head task and a hand condition (a fragment in this test)"
+                                                     : "robots/" + std::string(file),
                 column);
   }
   if (!h1_present()) std::printf("\nunitree_h1 SKIPPED: %s\n", h1_skipped().c_str());
@@ -344,8 +348,9 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
       CHECK(report.conditions.empty());
     }
   const auto& demos = all[0].second.at("demos.matrix.xml");
-  CHECK(demos.applies.at("tasks on singlearm") ==
-        std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave", "wave", "pick-and-place", "facing-and-waving"});
+  CHECK(demos.applies.at("tasks on singlearm") == std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave",
+                                                                           "wave", "pick-and-place",
+                                                                           "facing-and-waving"});
   CHECK(demos.applies.at("tasks taking an object") == std::vector<std::string>{"reach", "grasp", "pick-and-place"});
   CHECK(all[1].second.at("demos.matrix.xml").applies == demos.applies);  // the same answers on the dual-arm robot
   if (!h1_present()) return;
@@ -360,11 +365,13 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
     REQUIRE(hd.why_not.count(task));
     CHECK_THAT(hd.why_not.at(task), Catch::Contains("needs 'singlehand', and h1_description has no hand"));
   }
-  CHECK_THAT(hd.why_not.at("release"), Catch::Contains("needs posture 'ungrasp-posture.xml', which h1_description does not supply"));
+  CHECK_THAT(hd.why_not.at("release"),
+             Catch::Contains("needs posture 'ungrasp-posture.xml', which h1_description does not supply"));
   // The machine says which of its states cannot run here.
   CHECK_THAT(hd.why_not.at("pick-and-place"), Catch::Contains("states let-go-first, release, let-go run 'release'") &&
                                                   Catch::Contains("state grasp runs 'grasp'"));
-  CHECK(hd.applies.at("tasks on singlearm") == std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave", "wave", "facing-and-waving"});
+  CHECK(hd.applies.at("tasks on singlearm") ==
+        std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave", "wave", "facing-and-waving"});
   CHECK(hd.not_applicable.at("tasks on singlearm") == std::vector<std::string>{"pick-and-place"});
   CHECK(hd.applies.at("tasks taking an object") == std::vector<std::string>{"reach"});
   CHECK(hd.not_applicable.at("tasks taking an object") == std::vector<std::string>{"grasp", "pick-and-place"});
@@ -374,14 +381,16 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
   CHECK_THAT(hf.why_not.at("grasp"), Catch::Contains("has no hand") && Catch::Contains("'grasp-posture.xml'"));
   // ready-to-grasp names a hand posture the H1 does not supply, and no task here uses it.
   REQUIRE(hf.conditions.size() == 1);
-  CHECK_THAT(hf.conditions.at("ready-to-grasp"), Catch::Contains("'hand-pregrasp.xml', which h1_description does not supply") &&
-                                                     Catch::Contains("no task that applies"));
+  CHECK_THAT(hf.conditions.at("ready-to-grasp"),
+             Catch::Contains("'hand-pregrasp.xml', which h1_description does not supply") &&
+                 Catch::Contains("no task that applies"));
   const auto& hh = h.at("head-and-hand");
   CHECK_THAT(hh.why_not.at("look-ahead"), Catch::Contains("needs 'head', and h1_description has no head"));
   CHECK_THAT(hh.conditions.at("a-hand-free"), Catch::Contains("needs 'singlehand', and h1_description has no hand"));
 }
 
-TEST_CASE("on the H1, what does not apply is refused with the reason, by the matrix and by the manager", "[robots][applicability][h1]") {
+TEST_CASE("on the H1, what does not apply is refused with the reason, by the matrix and by the manager",
+          "[robots][applicability][h1]") {
   if (!h1_present()) {
     WARN("SKIPPED: " << h1_skipped());
     return;
@@ -394,16 +403,19 @@ TEST_CASE("on the H1, what does not apply is refused with the reason, by the mat
   const auto s = matrix.snapshot();
   REQUIRE(s->task("grasp"));
   CHECK_FALSE(s->task("grasp")->applicable);
-  CHECK_THROWS_WITH(s->at("grasp"), Catch::Contains("task 'grasp' is not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
+  CHECK_THROWS_WITH(s->at("grasp"), Catch::Contains("task 'grasp' is not applicable on robot 'h1_description'") &&
+                                        Catch::Contains("has no hand"));
   CHECK(names<R>(s->inapplicable()) == std::vector<std::string>{"grasp", "release", "pick-and-place"});
   const RobotState<R> state = at_rest(robot);
   const WorldState world;
-  CHECK_THROWS_WITH(s->choose("grasp", state, world), Catch::Contains("'grasp': it is not applicable on this robot: needs 'singlehand'"));
+  CHECK_THROWS_WITH(s->choose("grasp", state, world),
+                    Catch::Contains("'grasp': it is not applicable on this robot: needs 'singlehand'"));
   CHECK_THAT(s->can_start(*s->task("pick-and-place"), state, world).reason, Catch::Contains("not applicable"));
   // Queries leave them out unless asked.
   CHECK(names<R>(s->select(TaskQuery{}.taking(ParameterType::object))) == std::vector<std::string>{"reach"});
   CHECK(names<R>(s->select(TaskQuery{}.of_kind("grasp"))).empty());
-  CHECK(names<R>(s->select(TaskQuery{}.of_kind("grasp").including_inapplicable())) == std::vector<std::string>{"grasp"});
+  CHECK(names<R>(s->select(TaskQuery{}.of_kind("grasp").including_inapplicable())) ==
+        std::vector<std::string>{"grasp"});
   // What a task shows is kept: its class, chains, parameters, and the machine's states.
   const auto& grasp = *s->task("grasp")->task;
   CHECK(grasp.task_class() == TaskClass::procedural);
@@ -421,7 +433,8 @@ TEST_CASE("on the H1, what does not apply is refused with the reason, by the mat
   p.set("object", std::string("cup"));
   const Admission refused = manager.request(s->task("grasp")->task, p);
   CHECK_FALSE(refused);
-  CHECK_THAT(refused.reason, Catch::Contains("not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
+  CHECK_THAT(refused.reason,
+             Catch::Contains("not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
 }
 
 TEST_CASE("the rule: a part the robot lacks is not an error, a typo still is", "[robots][applicability][rule]") {
@@ -443,32 +456,49 @@ TEST_CASE("the rule: a part the robot lacks is not an error, a typo still is", "
     return std::string("loaded");
   };
   // A leg task whose motion dualarm does not supply: not applicable, both reasons given.
-  const auto kick = load(keep, "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" trajectory-set=\"kick.xml\"/>\n</tasks>");
+  const auto kick = load(
+      keep, "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" trajectory-set=\"kick.xml\"/>\n</tasks>");
   REQUIRE(kick->task("kick"));
-  CHECK_THAT(kick->task("kick")->why_not, Catch::Contains("needs 'singleleg', and dualarm has no leg") &&
-                                              Catch::Contains("needs trajectory set 'kick.xml', which dualarm does not supply (motions in"));
+  CHECK_THAT(kick->task("kick")->why_not,
+             Catch::Contains("needs 'singleleg', and dualarm has no leg") &&
+                 Catch::Contains("needs trajectory set 'kick.xml', which dualarm does not supply (motions in"));
   CHECK(kick->task("kick")->task->task_class() == TaskClass::canned_aperiodic);
   // Refused by default (MissingParts::refuse), as before.
   io::MatrixContext<R> refuse = keep;
   refuse.missing_parts = io::MissingParts::refuse;
-  CHECK_THAT(refusal(refuse, "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" trajectory-set=\"bow.xml\"/>\n</tasks>"),
-             Catch::Contains("'singleleg' is absent on this robot"));
+  CHECK_THAT(
+      refusal(refuse,
+              "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" trajectory-set=\"bow.xml\"/>\n</tasks>"),
+      Catch::Contains("'singleleg' is absent on this robot"));
   // A file missing for chains the robot has is a typo: an error.
-  CHECK_THAT(refusal(keep, "<tasks>\n<acanned name=\"bow\" kinematic-chain=\"singlearm\" trajectory-set=\"bw.xml\"/>\n</tasks>"),
-             Catch::Contains("rule.matrix.xml:2") && Catch::Contains("trajectory set 'bw.xml' cannot be read"));
-  CHECK_THAT(refusal(keep, "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"wave-postur.xml\"/>\n</tasks>"),
-             Catch::Contains("posture 'wave-postur.xml' cannot be read"));
+  CHECK_THAT(
+      refusal(keep,
+              "<tasks>\n<acanned name=\"bow\" kinematic-chain=\"singlearm\" trajectory-set=\"bw.xml\"/>\n</tasks>"),
+      Catch::Contains("rule.matrix.xml:2") && Catch::Contains("trajectory set 'bw.xml' cannot be read"));
+  CHECK_THAT(
+      refusal(keep,
+              "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"wave-postur.xml\"/>\n</tasks>"),
+      Catch::Contains("posture 'wave-postur.xml' cannot be read"));
   // So is a chain that is no standard chain.
-  CHECK_THAT(refusal(keep, "<tasks>\n<acanned name=\"wag\" kinematic-chain=\"tail\" trajectory-set=\"bow.xml\"/>\n</tasks>"),
-             Catch::Contains("unknown chain 'tail'"));
+  CHECK_THAT(
+      refusal(keep, "<tasks>\n<acanned name=\"wag\" kinematic-chain=\"tail\" trajectory-set=\"bow.xml\"/>\n</tasks>"),
+      Catch::Contains("unknown chain 'tail'"));
   // A condition whose posture is not supplied: kept when nothing that applies uses it or when
   // only a leg task does; an error as soon as a task that applies here uses it.
-  const std::string condition = "<conditions>\n<postural name=\"feet-together\" posture=\"feet.xml\"/>\n</conditions>\n";
+  const std::string condition =
+      "<conditions>\n<postural name=\"feet-together\" posture=\"feet.xml\"/>\n</conditions>\n";
   CHECK_FALSE(load(keep, condition)->condition("feet-together")->applicable);
-  const auto legs = load(keep, condition + "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" trajectory-set=\"kick.xml\" preconditions=\"feet-together\"/>\n</tasks>");
+  const auto legs = load(keep, condition +
+                                   "<tasks>\n<acanned name=\"kick\" kinematic-chain=\"singleleg\" "
+                                   "trajectory-set=\"kick.xml\" preconditions=\"feet-together\"/>\n</tasks>");
   CHECK_FALSE(legs->task("kick")->applicable);
-  CHECK_THAT(refusal(keep, condition + "<tasks>\n<acanned name=\"b\" trajectory-set=\"bow.xml\" preconditions=\"feet-together\"/>\n</tasks>"),
-             Catch::Contains("rule.matrix.xml:2") && Catch::Contains("posture 'feet.xml' cannot be read") && Catch::Contains("task 'b'"));
+  CHECK_THAT(
+      refusal(
+          keep,
+          condition +
+              "<tasks>\n<acanned name=\"b\" trajectory-set=\"bow.xml\" preconditions=\"feet-together\"/>\n</tasks>"),
+      Catch::Contains("rule.matrix.xml:2") && Catch::Contains("posture 'feet.xml' cannot be read") &&
+          Catch::Contains("task 'b'"));
   // A file that is there but for chains the robot lacks (written here, in the build folder) makes
   // the task not applicable; any other fault in a file stays an error.
   io::MatrixContext<R> elsewhere = keep;
@@ -477,16 +507,20 @@ TEST_CASE("the rule: a part the robot lacks is not an error, a typo still is", "
   std::ofstream(elsewhere.posture_directory + "/kick-ready.xml")
       << "<posture name=\"kick-ready\" chains=\"rightleg\"><joint name=\"r_knee\" position=\"0.3\"/></posture>\n";
   std::ofstream(elsewhere.posture_directory + "/broken.xml") << "<posture name=\"broken\" chains=\"arm_r\">\n";
-  const auto ready = load(elsewhere, "<tasks>\n<postural name=\"get-ready-to-kick\" kinematic-chain=\"singlearm\" posture=\"kick-ready.xml\"/>\n</tasks>");
+  const auto ready = load(elsewhere,
+                          "<tasks>\n<postural name=\"get-ready-to-kick\" kinematic-chain=\"singlearm\" "
+                          "posture=\"kick-ready.xml\"/>\n</tasks>");
   CHECK_THAT(ready->task("get-ready-to-kick")->why_not,
              Catch::Equals("needs posture 'kick-ready.xml', which is for rightleg, and dualarm has no right leg"));
-  CHECK_THAT(refusal(elsewhere, "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"broken.xml\"/>\n</tasks>"),
+  CHECK_THAT(refusal(elsewhere,
+                     "<tasks>\n<postural name=\"p\" kinematic-chain=\"singlearm\" posture=\"broken.xml\"/>\n</tasks>"),
              Catch::Contains("posture 'broken.xml' cannot be read"));
   // A skill left unset is still a mistake; one the robot cannot have is a reason.
   io::MatrixContext<R> bare(*robot.model, robot.postures, robot.motions);
   bare.missing_parts = io::MissingParts::keep;
   io::add_builtin_procedures(bare);
-  CHECK_THAT(refusal(bare, "<tasks>\n<procedural name=\"reach\" library=\"reach.so\"/>\n</tasks>"), Catch::Contains("set MatrixContext::planner"));
+  CHECK_THAT(refusal(bare, "<tasks>\n<procedural name=\"reach\" library=\"reach.so\"/>\n</tasks>"),
+             Catch::Contains("set MatrixContext::planner"));
   bare.planner_unavailable = "(a test: no planner)";
   CHECK_THAT(load(bare, "<tasks>\n<procedural name=\"reach\" library=\"reach.so\"/>\n</tasks>")->task("reach")->why_not,
              Catch::Contains("needs a motion-planning skill, and dualarm can have none: (a test: no planner)"));
@@ -509,8 +543,8 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/humanoid26_meshes.urdf";
   std::ofstream(path) << urdf;
   static const RobotModel<R> model = io::load_robot_model<R>(path, robots_file("humanoid26/humanoid26.chains.xml"));
-  const Robot<R> robot{"humanoid26_meshes", &model, robots_file("humanoid26/postures"), robots_file("humanoid26/motions"),
-                       collision::adjacent_link_pairs(model.description)};
+  const Robot<R> robot{"humanoid26_meshes", &model, robots_file("humanoid26/postures"),
+                       robots_file("humanoid26/motions"), collision::adjacent_link_pairs(model.description)};
   const auto c = context_for(robot);
   REQUIRE_FALSE(c.planner);
   REQUIRE_FALSE(c.grasping);
@@ -519,14 +553,18 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
   const auto s = matrix.snapshot();
   const FileReport report = report_of(*s);
-  print_table("robots/demos.matrix.xml on a humanoid26 whose torso is a mesh (made by this test)", {{"humanoid26_meshes", report}});
+  print_table("robots/demos.matrix.xml on a humanoid26 whose torso is a mesh (made by this test)",
+              {{"humanoid26_meshes", report}});
   std::vector<std::string> not_applicable;
   for (const auto* e : s->inapplicable()) not_applicable.push_back(e->task->name());
-  CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave", "pick-and-place", "facing-and-waving"});
-  CHECK_THAT(s->task("get-ready-to-wave")->why_not, Catch::Contains("needs a motion-planning skill, and humanoid26_meshes can have none") &&
-                                                        Catch::Contains("mesh collision geometry"));
+  CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave",
+                                                   "pick-and-place", "facing-and-waving"});
+  CHECK_THAT(s->task("get-ready-to-wave")->why_not,
+             Catch::Contains("needs a motion-planning skill, and humanoid26_meshes can have none") &&
+                 Catch::Contains("mesh collision geometry"));
   CHECK_THAT(s->task("grasp")->why_not, Catch::Contains("needs a grasping skill"));
-  CHECK_THAT(s->task("facing-and-waving")->why_not, Catch::Contains("state get-ready-to-wave runs 'get-ready-to-wave'"));
+  CHECK_THAT(s->task("facing-and-waving")->why_not,
+             Catch::Contains("state get-ready-to-wave runs 'get-ready-to-wave'"));
 
   // The motion part still runs: the wave alone, from the matrix, from the wave-ready posture.
   RobotState<R> start = [&] {
@@ -554,7 +592,8 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   }
   manager.service();
   CHECK(manager.status(admission.id) == TaskStatus::completed);
-  std::printf("  the wave alone on humanoid26_meshes: %s after %.2f s\n", status_name(manager.status(admission.id)), sim.time());
+  std::printf("  the wave alone on humanoid26_meshes: %s after %.2f s\n", status_name(manager.status(admission.id)),
+              sim.time());
 }
 
 TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
@@ -580,7 +619,8 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
     parameters.set("place", demo::place_for(world));
     const Admission refused = manager.request(s->task("pick-and-place")->task, parameters);
     CHECK_FALSE(refused);
-    CHECK_THAT(refused.reason, Catch::Contains("not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
+    CHECK_THAT(refused.reason,
+               Catch::Contains("not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
     demo_results["pick-and-place"]["unitree_h1"] = "refused: " + refused.reason;
   }
   std::printf("\nthe demos from robots/demos.matrix.xml (kinematic simulator, FCL-checked every period)\n");
@@ -590,13 +630,15 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
       std::printf("    %-12s %s\n", label.c_str(), by_robot.count(label) ? by_robot.at(label).c_str() : "-");
   }
   if (!h1_present()) std::printf("  unitree_h1 SKIPPED: %s\n", h1_skipped().c_str());
-  std::printf("  (%.1f s of wall time)\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  std::printf("  (%.1f s of wall time)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }
 
 int main(int argc, char** argv) {
   const int result = Catch::Session().run(argc, argv);
   if (!h1_present())
-    std::printf("\nNOTE: %s. The two project robots ran; exiting %d on their result, not 77, so that CI still runs them.\n",
-                h1_skipped().c_str(), result);
+    std::printf(
+        "\nNOTE: %s. The two project robots ran; exiting %d on their result, not 77, so that CI still runs them.\n",
+        h1_skipped().c_str(), result);
   return result;
 }

@@ -3,17 +3,17 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
+#include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/condition/chain_free.hpp>
+#include <taskmatrix/condition/postural.hpp>
+#include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/runtime_robot.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/simbody/dynamic_model.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
-#include <taskmatrix/condition/chain_free.hpp>
-#include <taskmatrix/condition/postural.hpp>
-#include <taskmatrix/collision/grasp_skill.hpp>
-#include <taskmatrix/io/posture_file.hpp>
-#include <taskmatrix/io/trajectory_set_file.hpp>
-#include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/grasp_release.hpp>
 #include <taskmatrix/task/reach.hpp>
@@ -78,7 +78,8 @@ TEST_CASE("H1 forward kinematics agrees with its Simbody model to 1e-9", "[h1][s
     for (int l = 0; l < static_cast<int>(m.description.links.size()); ++l) {
       const Eigen::Isometry3d s = dynamics.link_pose(l);
       const auto& e = data.link_pose[static_cast<std::size_t>(l)];
-      worst = std::max({worst, (s.translation() - e.translation()).norm(), (s.linear() - e.linear()).cwiseAbs().maxCoeff()});
+      worst = std::max(
+          {worst, (s.translation() - e.translation()).norm(), (s.linear() - e.linear()).cwiseAbs().maxCoeff()});
     }
   }
   INFO("worst disagreement " << worst);
@@ -128,8 +129,10 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
 
   // Wave, from its wave-ready posture.
   const auto ready = io::read_posture(m, data + "/postures/wave-posture.xml");
-  CannedTask<RuntimeRobot> wave("wave", std::make_shared<const TrajectorySet<RuntimeRobot>>(io::read_trajectory_set(m, data + "/motions/wave.xml")),
-                                true, "rightarm");
+  CannedTask<RuntimeRobot> wave(
+      "wave",
+      std::make_shared<const TrajectorySet<RuntimeRobot>>(io::read_trajectory_set(m, data + "/motions/wave.xml")), true,
+      "rightarm");
   wave.require(postural_condition<RuntimeRobot>("ready-to-wave", ready));
   RobotState<RuntimeRobot> start(m);
   ready.apply_to(start.position);
@@ -168,9 +171,10 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
 
 int main(int argc, char** argv) {
   if (!std::ifstream(h1_urdf())) {
-    std::printf("SKIPPED: the Unitree H1 model is not at %s (it lives in the shared folder beside the project, "
-                "never in it); put ../shared/robots/unitree_h1/h1.urdf there to run these tests\n",
-                h1_urdf().c_str());
+    std::printf(
+        "SKIPPED: the Unitree H1 model is not at %s (it lives in the shared folder beside the project, "
+        "never in it); put ../shared/robots/unitree_h1/h1.urdf there to run these tests\n",
+        h1_urdf().c_str());
     return 77;
   }
   return Catch::Session().run(argc, argv);

@@ -20,7 +20,8 @@ RobotState<R> at_posture(const Posture<R>& posture, RobotState<R> state) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("the dynamic simulator holds a posture against gravity", "[sim][dynamic][simbody]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("the dynamic simulator holds a posture against gravity", "[sim][dynamic][simbody]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto start = at_posture(test::posture<TestType>("wave-posture.xml"), RobotState<TestType>(m));
   DynamicSimulator<TestType> sim(m, 0.001, start);
@@ -44,14 +45,16 @@ TEMPLATE_TEST_CASE("the dynamic simulator holds a posture against gravity", "[si
   CHECK(left_over > 0);  // it was really simulated, not copied
 }
 
-TEMPLATE_TEST_CASE("a wave is tracked in dynamic and in kinematic mode within the error bound", "[sim][tracking][simbody]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a wave is tracked in dynamic and in kinematic mode within the error bound",
+                   "[sim][tracking][simbody]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  const auto wave = io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
+  const auto wave =
+      io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
   const auto start = at_posture(test::posture<TestType>("wave-posture.xml"), RobotState<TestType>(m));
   simbody::DynamicModel<TestType> inverse(m);
   // Retimed to the robot's limits, then with 25% headroom as a canned task would leave.
-  const auto feasible = retime_to_limits(m, wave, start.position, inverse.inverse_dynamics_function()).motion.time_scaled(1.25);
+  const auto feasible =
+      retime_to_limits(m, wave, start.position, inverse.inverse_dynamics_function()).motion.time_scaled(1.25);
   const double period = feasible.duration();
   const TrajectoryTracker<TestType> tracker(feasible, 0.0);
 

@@ -57,7 +57,7 @@ TEMPLATE_TEST_CASE("the base follows commanded velocity, capped by its limits", 
   const double dt = 0.01;
   KinematicSimulator<TestType> sim(m, dt);
   auto command = sim.hold();
-  command.base_velocity = {10.0, 0.0, 0.0};  // far beyond the limit
+  command.base_velocity = {10.0, 0.0, 0.0};                  // far beyond the limit
   for (int step = 0; step < 100; ++step) sim.step(command);  // one second
   CHECK(sim.state().base.x == Approx(m.base.max_linear_velocity).epsilon(1e-9));
   CHECK(sim.state().base.y == Approx(0).margin(1e-12));

@@ -40,6 +40,7 @@ int main() {
   assert(false && "assert must be compiled out");
   std::printf("simulated %.3f s under NDEBUG (integral of 2 dt = %.3f); shoulder pitch went from -1.000 to %.3f\n", t,
               area, q);
-  const bool ok = std::abs(t - 0.2) < 1e-9 && std::abs(area - 0.4) < 1e-6 && std::isfinite(q) && std::abs(q + 1.0) > 1e-3;
+  const bool ok =
+      std::abs(t - 0.2) < 1e-9 && std::abs(area - 0.4) < 1e-6 && std::isfinite(q) && std::abs(q + 1.0) > 1e-3;
   return ok ? 0 : 1;
 }

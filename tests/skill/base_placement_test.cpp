@@ -51,7 +51,8 @@ IkGoal tip_pose_from(const BasePose& base) {
 template <class R>
 std::pair<double, double> off_goal(const IkGoal& goal, const JointVector<R>& q, const BasePose& base) {
   const Eigen::Isometry3d pose = link_pose(test::model<R>(), goal.link, q, base);
-  return {(pose.translation() - goal.position).norm(), Eigen::AngleAxisd(goal.orientation * pose.linear().transpose()).angle()};
+  return {(pose.translation() - goal.position).norm(),
+          Eigen::AngleAxisd(goal.orientation * pose.linear().transpose()).angle()};
 }
 
 template <class R>
@@ -73,7 +74,8 @@ Eigen::Vector3d shoulder() {
   const auto& m = test::model<R>();
   const ChainId arm = m.chains.at("rightarm");
   const int first = m.chains[arm].joints.front();
-  const int link = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  const int link =
+      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
   JointVector<R> straight = test::posture_vector<R>("rest.xml");
   for (int joint : m.chains[arm].joints) straight(joint) = std::clamp(0.0, m.lower(joint), m.upper(joint));
   return link_pose(m, link, straight, BasePose{}).translation();
@@ -89,7 +91,8 @@ template <class R>
 class FixedValidity final : public MotionPlanningSkill<R> {
 public:
   explicit FixedValidity(bool valid) : valid_(valid) {}
-  PlannedPath<R> plan(ChainSet, const JointVector<R>&, const JointVector<R>&, const BasePose&, const WorldState&) override {
+  PlannedPath<R> plan(ChainSet, const JointVector<R>&, const JointVector<R>&, const BasePose&,
+                      const WorldState&) override {
     PlannedPath<R> path;
     path.reason = "not planned in this test";
     return path;
@@ -106,8 +109,8 @@ private:
 };
 }  // namespace
 
-TEMPLATE_TEST_CASE("IK with the base takes a pose the arm alone cannot, the joints within limits", "[base_placement][ik]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("IK with the base takes a pose the arm alone cannot, the joints within limits",
+                   "[base_placement][ik]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   InverseKinematics<TestType> ik(m, ChainSet::of(arm));
@@ -154,8 +157,10 @@ TEMPLATE_TEST_CASE("IK with the base takes a pose the arm alone cannot, the join
   }
 }
 
-TEMPLATE_TEST_CASE("a pose out of reach gets a stand to walk to, from where the arm takes it, free of collision and clear of the table",
-                   "[base_placement][fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE(
+    "a pose out of reach gets a stand to walk to, from where the arm takes it, free of collision and clear of the "
+    "table",
+    "[base_placement][fcl]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   planning::PlanningSkill<TestType> planner(m);
@@ -205,8 +210,8 @@ TEMPLATE_TEST_CASE("a pose out of reach gets a stand to walk to, from where the 
       CHECK(stand.position(joint) == request.position(joint));
 }
 
-TEMPLATE_TEST_CASE("a pose a short step away gets a step within the step limits, and a smaller limit makes it walk", "[base_placement][fcl]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a pose a short step away gets a step within the step limits, and a smaller limit makes it walk",
+                   "[base_placement][fcl]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   planning::PlanningSkill<TestType> planner(m);
@@ -229,7 +234,8 @@ TEMPLATE_TEST_CASE("a pose a short step away gets a step within the step limits,
     std::string why;
     CHECK(planner.valid(stand.position, stand.base, world, &why));
     for (double s : {0.25, 0.5, 0.75})  // along the way, the arm as it is
-      CHECK(planner.valid(request.position, BasePose{s * stand.base.x, s * stand.base.y, s * stand.base.yaw}, world, &why));
+      CHECK(planner.valid(request.position, BasePose{s * stand.base.x, s * stand.base.y, s * stand.base.yaw}, world,
+                          &why));
     INFO(why);
   }
   SECTION("steps of at most 5 cm: a walk") {
@@ -272,13 +278,16 @@ TEMPLATE_TEST_CASE("no place to stand: it says why", "[base_placement]", TASKMAT
     BasePlacement<TestType> placement(m, arm);
     const Stand<TestType> stand = placement.find_stand(request, world, planner, {}, radius);
     CHECK_FALSE(stand.success);
-    CHECK_THAT(stand.reason, Catch::Contains("the hand reaches the grasp pose only in collision: 'rightarm' vs 'wall'"));
+    CHECK_THAT(stand.reason,
+               Catch::Contains("the hand reaches the grasp pose only in collision: 'rightarm' vs 'wall'"));
     CHECK(planner.checks > 0);
   }
   SECTION("a floor obstacle all around the goal") {
     FixedValidity<TestType> planner(true);
-    world.objects.push_back({"platform", Eigen::Isometry3d(Eigen::Translation3d(goal.position.x(), goal.position.y(), 0.05)),
-                             Shape::box(4.0, 4.0, 0.1), {}});
+    world.objects.push_back({"platform",
+                             Eigen::Isometry3d(Eigen::Translation3d(goal.position.x(), goal.position.y(), 0.05)),
+                             Shape::box(4.0, 4.0, 0.1),
+                             {}});
     BasePlacement<TestType> placement(m, arm);
     const Stand<TestType> stand = placement.find_stand(request, world, planner, floor_obstacles(world, 2.5), radius);
     CHECK_FALSE(stand.success);
@@ -304,8 +313,8 @@ TEMPLATE_TEST_CASE("no place to stand: it says why", "[base_placement]", TASKMAT
   }
 }
 
-TEMPLATE_TEST_CASE("stand_pose faces the target, with it in front of the shoulder, where the arm reaches it", "[base_placement]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("stand_pose faces the target, with it in front of the shoulder, where the arm reaches it",
+                   "[base_placement]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   const JointVector<TestType> rest = test::posture_vector<TestType>("rest.xml");
@@ -358,7 +367,8 @@ TEMPLATE_TEST_CASE("stand_pose faces the target, with it in front of the shoulde
   }
 }
 
-TEMPLATE_TEST_CASE("step_to_stand puts the base on the stand exactly, within half its speed limits", "[base_placement]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("step_to_stand puts the base on the stand exactly, within half its speed limits", "[base_placement]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   RobotState<TestType> initial(m);

@@ -35,7 +35,8 @@ TEMPLATE_TEST_CASE("Eigen and Simbody kinematics policies agree to 1e-9 (poses a
     TestType::kinematics_policy::forward(m, eigen_data, q, base);
     simbody.forward(q, base, simbody_data);
     for (std::size_t l = 0; l < eigen_data.link_pose.size(); ++l)
-      worst_pose = std::max(worst_pose, (eigen_data.link_pose[l].matrix() - simbody_data.link_pose[l].matrix()).cwiseAbs().maxCoeff());
+      worst_pose = std::max(
+          worst_pose, (eigen_data.link_pose[l].matrix() - simbody_data.link_pose[l].matrix()).cwiseAbs().maxCoeff());
     for (const auto& chain : m.chains.chains()) {
       if (chain.tip_link.empty()) continue;
       const int link = *m.description.find_link(chain.tip_link);
@@ -49,7 +50,8 @@ TEMPLATE_TEST_CASE("Eigen and Simbody kinematics policies agree to 1e-9 (poses a
   CHECK(worst_jacobian < 1e-9);
 }
 
-TEMPLATE_TEST_CASE("one link's pose alone equals its pose from the whole-body pass", "[kinematics]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("one link's pose alone equals its pose from the whole-body pass", "[kinematics]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   KinematicsData<TestType> data(m);
   std::mt19937 rng(12);
@@ -58,7 +60,9 @@ TEMPLATE_TEST_CASE("one link's pose alone equals its pose from the whole-body pa
     const BasePose base{1.0, 2.0, -0.4};
     forward_kinematics(m, data, q, base);
     for (int l = 0; l < static_cast<int>(m.description.links.size()); ++l)
-      CHECK((link_pose(m, l, q, base).matrix() - data.link_pose[static_cast<std::size_t>(l)].matrix()).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((link_pose(m, l, q, base).matrix() - data.link_pose[static_cast<std::size_t>(l)].matrix())
+                .cwiseAbs()
+                .maxCoeff() < 1e-12);
   }
 }
 
@@ -80,9 +84,11 @@ TEMPLATE_TEST_CASE("the Jacobian is the derivative of forward kinematics", "[kin
     forward_kinematics(m, plus, qp, BasePose{});
     forward_kinematics(m, minus, qm, BasePose{});
     const Eigen::Vector3d velocity = (plus.link_pose[static_cast<std::size_t>(link)] * point -
-                                      minus.link_pose[static_cast<std::size_t>(link)] * point) / (2 * h);
+                                      minus.link_pose[static_cast<std::size_t>(link)] * point) /
+                                     (2 * h);
     const Eigen::Matrix3d dR = (plus.link_pose[static_cast<std::size_t>(link)].linear() -
-                                minus.link_pose[static_cast<std::size_t>(link)].linear()) / (2 * h);
+                                minus.link_pose[static_cast<std::size_t>(link)].linear()) /
+                               (2 * h);
     const Eigen::Matrix3d omega_hat = dR * data.link_pose[static_cast<std::size_t>(link)].linear().transpose();
     const Eigen::Vector3d omega(omega_hat(2, 1), omega_hat(0, 2), omega_hat(1, 0));
     CHECK((velocity - jacobian.template block<3, 1>(0, i)).norm() < 1e-6);
@@ -122,7 +128,8 @@ TEMPLATE_TEST_CASE("IK reaches reachable goals of every kind, within limits, fro
       // Warm start: near the answer, as a servoing task would be.
       JointVector<TestType> near = target;
       for (int joint : m.chains[arm].joints)
-        near(joint) = std::clamp(target(joint) + 0.2 * (static_cast<double>(rng() % 1000) / 1000.0 - 0.5), m.lower(joint), m.upper(joint));
+        near(joint) = std::clamp(target(joint) + 0.2 * (static_cast<double>(rng() % 1000) / 1000.0 - 0.5),
+                                 m.lower(joint), m.upper(joint));
       const auto result = ik.solve(goal, near);
       for (int i = 0; i < m.dof(); ++i) {
         REQUIRE(result.position(i) >= m.lower(i));
@@ -136,7 +143,8 @@ TEMPLATE_TEST_CASE("IK reaches reachable goals of every kind, within limits, fro
       }
     }
   }
-  INFO("converged: position " << converged[0] << ", pose " << converged[1] << ", approach " << converged[2] << " of " << trials);
+  INFO("converged: position " << converged[0] << ", pose " << converged[1] << ", approach " << converged[2] << " of "
+                              << trials);
   CHECK(converged[0] >= trials * 9 / 10);
   CHECK(converged[1] >= trials * 8 / 10);
   CHECK(converged[2] >= trials * 8 / 10);
@@ -163,8 +171,8 @@ TEST_CASE("a 6-D pose a 5-joint arm cannot reach gives the closest solution and 
   INFO("position error " << result.position_error << " m, angle error " << result.angle_error << " rad");
   CHECK_FALSE(result.converged);
   CHECK(std::isfinite(result.position_error));
-  CHECK(result.angle_error < 1.2);  // closer than where it started
-  CHECK(result.angle_error > 1e-3); // and honest that it is not there
+  CHECK(result.angle_error < 1.2);   // closer than where it started
+  CHECK(result.angle_error > 1e-3);  // and honest that it is not there
   // Out of reach entirely: two metres away.
   goal.kind = IkGoalKind::position;
   goal.position = Eigen::Vector3d(2.0, -0.5, 1.0);

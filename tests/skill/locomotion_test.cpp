@@ -11,12 +11,15 @@
 
 using namespace taskmatrix;
 
-TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][fcl]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const JointVector<TestType> q = test::posture_vector<TestType>("rest.xml");
   WorldState world;
-  world.objects.push_back({"crate", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.1, 0.4)), Shape::box(0.6, 0.8, 0.8), {}});
-  world.objects.push_back({"lamp", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.0, 2.6)), Shape::sphere(0.1), {}});  // overhead
+  world.objects.push_back(
+      {"crate", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.1, 0.4)), Shape::box(0.6, 0.8, 0.8), {}});
+  world.objects.push_back(
+      {"lamp", Eigen::Isometry3d(Eigen::Translation3d(1.5, 0.0, 2.6)), Shape::sphere(0.1), {}});  // overhead
   const double radius = footprint_radius(m, q);
   const auto obstacles = floor_obstacles(world, 2.2);
   REQUIRE(obstacles.size() == 1);
@@ -62,11 +65,13 @@ TEST_CASE("approach poses stand at the given distance, facing the point", "[loco
   CHECK(facing_error(BasePose{0, 0, 0}, Eigen::Vector2d(0, 1)) == Approx(M_PI / 2));
 }
 
-TEMPLATE_TEST_CASE("goals inside or walled in by obstacles are refused with a reason", "[locomotion]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("goals inside or walled in by obstacles are refused with a reason", "[locomotion]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const double radius = footprint_radius(m, test::posture_vector<TestType>("rest.xml"));
   WorldState world;
-  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.4)), Shape::box(1.0, 1.0, 0.8), {}});
+  world.objects.push_back(
+      {"table", Eigen::Isometry3d(Eigen::Translation3d(2.0, 0.0, 0.4)), Shape::box(1.0, 1.0, 0.8), {}});
   auto inside = plan_base_path(BasePose{}, BasePose{2.0, 0.0, 0}, floor_obstacles(world, 2.0), radius);
   CHECK_FALSE(inside.success);
   CHECK_THAT(inside.reason, Catch::Contains("too close to 'table'"));

@@ -35,7 +35,8 @@ struct Watch {
   JointVector<R> start;
   std::vector<char> granted;
   double worst_velocity = 0, worst_acceleration = 0, outside_motion = 0;
-  Watch(const RobotModel<R>& m, const JointVector<R>& q, ChainSet chains) : model(m), start(q), granted(static_cast<std::size_t>(m.dof()), 0) {
+  Watch(const RobotModel<R>& m, const JointVector<R>& q, ChainSet chains)
+      : model(m), start(q), granted(static_cast<std::size_t>(m.dof()), 0) {
     chains.for_each([&](ChainId id) {
       for (int joint : m.chains[id].joints) granted[static_cast<std::size_t>(joint)] = 1;
     });
@@ -44,14 +45,15 @@ struct Watch {
     for (int i = 0; i < model.dof(); ++i) {
       worst_velocity = std::max(worst_velocity, std::abs(s.velocity(i)) / model.max_velocity(i));
       worst_acceleration = std::max(worst_acceleration, std::abs(s.acceleration(i)) / model.max_acceleration(i));
-      if (!granted[static_cast<std::size_t>(i)]) outside_motion = std::max(outside_motion, std::abs(s.position(i) - start(i)));
+      if (!granted[static_cast<std::size_t>(i)])
+        outside_motion = std::max(outside_motion, std::abs(s.position(i) - start(i)));
     }
   }
 };
 }  // namespace
 
-TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and ends at rest", "[task][canned][postural]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and ends at rest",
+                   "[task][canned][postural]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
   const auto ready = postural_condition<TestType>("ready-to-wave", ready_posture);
@@ -71,7 +73,8 @@ TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and 
   CHECK_THAT(refused.reason, Catch::Contains("precondition 'ready-to-wave'") && Catch::Contains("joint '"));
 
   Watch<TestType> watch_ready(m, sim.state().position, ChainSet::of(m.chains.at("rightarm")));
-  const auto got_ready = run_task(get_ready, sim, world, Parameters{}, 20.0, ChainSet{}, std::function<void(const RobotState<TestType>&)>(std::ref(watch_ready)));
+  const auto got_ready = run_task(get_ready, sim, world, Parameters{}, 20.0, ChainSet{},
+                                  std::function<void(const RobotState<TestType>&)>(std::ref(watch_ready)));
   INFO(got_ready.reason);
   REQUIRE(got_ready.completed());
   CHECK(got_ready.granted == ChainSet::of(m.chains.at("rightarm")));
@@ -96,11 +99,12 @@ TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and 
   CHECK(ready.holds({m, sim.state(), world}));  // a whole number of periods ends where it began
 }
 
-TEMPLATE_TEST_CASE("with the right arm busy, get-ready-to-wave takes the left arm and mirrors the posture", "[task][postural][mirror]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("with the right arm busy, get-ready-to-wave takes the left arm and mirrors the posture",
+                   "[task][postural][mirror]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
-  PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture, std::make_shared<planning::PlanningSkill<TestType>>(m));
+  PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture,
+                                   std::make_shared<planning::PlanningSkill<TestType>>(m));
   RobotState<TestType> initial(m);
   initial.position = test::posture_vector<TestType>("rest.xml");
   KinematicSimulator<TestType> sim(m, 0.002, initial);
@@ -111,12 +115,14 @@ TEMPLATE_TEST_CASE("with the right arm busy, get-ready-to-wave takes the left ar
   CHECK(result.granted == ChainSet::of(m.chains.at("leftarm")));
   CHECK(postural_condition<TestType>("left-ready", mirror_posture(m, ready_posture)).holds({m, sim.state(), world}));
   // Both arms busy: refused, naming the chains.
-  const auto refused = run_task(get_ready, sim, world, Parameters{}, 20.0, ChainSet::of(m.chains.at("rightarm")) | ChainSet::of(m.chains.at("leftarm")));
+  const auto refused = run_task(get_ready, sim, world, Parameters{}, 20.0,
+                                ChainSet::of(m.chains.at("rightarm")) | ChainSet::of(m.chains.at("leftarm")));
   CHECK_FALSE(refused.admitted);
   CHECK_THAT(refused.reason, Catch::Contains("no free chain for 'singlearm'"));
 }
 
-TEMPLATE_TEST_CASE("bow plays once over the requested duration on the chains its motion drives", "[task][canned]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("bow plays once over the requested duration on the chains its motion drives", "[task][canned]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   CannedTask<TestType> bow("bow", motion<TestType>("bow.xml"), false);
   RobotState<TestType> initial(m);
@@ -126,7 +132,8 @@ TEMPLATE_TEST_CASE("bow plays once over the requested duration on the chains its
   const auto chains = bow.motion().chains();
   Watch<TestType> watch(m, sim.state().position, chains);
   const double before = sim.time();
-  const auto result = run_task(bow, sim, world, with({{"duration", 4.0}}), 30.0, ChainSet{}, std::function<void(const RobotState<TestType>&)>(std::ref(watch)));
+  const auto result = run_task(bow, sim, world, with({{"duration", 4.0}}), 30.0, ChainSet{},
+                               std::function<void(const RobotState<TestType>&)>(std::ref(watch)));
   INFO(result.reason);
   REQUIRE(result.completed());
   CHECK(result.granted == chains);
@@ -148,7 +155,8 @@ TEST_CASE("parameters are checked by name, type and range", "[task][parameters]"
   CHECK(bound.number("duration") == 2.0);
   Parameters wrong = given;
   wrong.set("speed", 1.0);
-  CHECK_THROWS_WITH(schema.bind("wave", wrong), Catch::Contains("task 'wave' has no parameter 'speed'") && Catch::Contains("duration=float"));
+  CHECK_THROWS_WITH(schema.bind("wave", wrong),
+                    Catch::Contains("task 'wave' has no parameter 'speed'") && Catch::Contains("duration=float"));
   Parameters missing;
   CHECK_THROWS_WITH(schema.bind("wave", missing), Catch::Contains("needs parameter 'duration' (float)"));
   Parameters bad_type = given;
@@ -178,7 +186,8 @@ public:
 };
 }  // namespace
 
-TEMPLATE_TEST_CASE("a task can never command a joint outside the chains it was granted", "[task][guard]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a task can never command a joint outside the chains it was granted", "[task][guard]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   KinematicSimulator<TestType> sim(m, 0.002);
   WorldState world;
@@ -186,14 +195,15 @@ TEMPLATE_TEST_CASE("a task can never command a joint outside the chains it was g
   const auto result = run_task(Trespasser<TestType>(), sim, world, Parameters{}, 1.0);
   CHECK(result.admitted);
   CHECK(result.state == RunState::failed);
-  CHECK_THAT(result.reason, Catch::Contains("outside its granted chains") &&
-                                Catch::Contains(m.joint_names[static_cast<std::size_t>(m.chains[m.chains.at("rightarm")].joints[3])]));
+  CHECK_THAT(result.reason,
+             Catch::Contains("outside its granted chains") &&
+                 Catch::Contains(m.joint_names[static_cast<std::size_t>(m.chains[m.chains.at("rightarm")].joints[3])]));
   CHECK(result.messages.back().kind == MessageKind::task_failed);
   CHECK(sim.state().position == before);  // nothing moved: the command was refused before the step
 }
 
-TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep their own state and chains", "[task][concurrent]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep their own state and chains",
+                   "[task][concurrent]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   // One shared, immutable description; declared on `singlearm`, so it plays on either arm.
   const CannedTask<TestType> wave("wave-any-arm", motion<TestType>("wave.xml"), true, "singlearm");
@@ -226,8 +236,8 @@ TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep t
     in_use |= slot.chains.granted;
     slot.run = wave.instantiate(m, bound);
     slot.guard = std::make_unique<GuardedCommand<TestType>>(m, slot.chains.granted);
-    slot.context = std::make_unique<TaskContext<TestType>>(
-        TaskContext<TestType>{m, sim.state(), world, sim.time(), sim.step_size(), slot.chains.granted, slot.chains.chosen});
+    slot.context = std::make_unique<TaskContext<TestType>>(TaskContext<TestType>{
+        m, sim.state(), world, sim.time(), sim.step_size(), slot.chains.granted, slot.chains.chosen});
     Outbox outbox;
     REQUIRE(slot.run->start(*slot.context, outbox).state == RunState::running);
   }
@@ -235,7 +245,8 @@ TEMPLATE_TEST_CASE("two runs of one task at once, on different arms, each keep t
   CHECK(slots[1].chains.granted == ChainSet::of(m.chains.at("leftarm")));
   auto command = sim.hold();
   double worst_mirror_error = 0;
-  for (int step = 0; step < 3000 && (slots[0].state == RunState::running || slots[1].state == RunState::running); ++step) {
+  for (int step = 0; step < 3000 && (slots[0].state == RunState::running || slots[1].state == RunState::running);
+       ++step) {
     for (auto& slot : slots) {
       if (slot.state != RunState::running) continue;
       Outbox outbox;

@@ -11,7 +11,8 @@
 
 using namespace taskmatrix;
 
-TEMPLATE_TEST_CASE("a plugin's facing task and condition run on every robot", "[task][plugin]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a plugin's facing task and condition run on every robot", "[task][plugin]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto library = PluginLibrary::open(TASKMATRIX_FACING_PLUGIN);
   CHECK(library->task_names() == std::vector<std::string>{"facing"});
@@ -49,9 +50,12 @@ TEST_CASE("missing files, missing entry points and other ABI versions are refuse
     }
     return "no error";
   };
-  CHECK_THAT(error_of("/nonexistent/grasp.so"), Catch::Contains("/nonexistent/grasp.so") && Catch::Contains("cannot load the plugin"));
+  CHECK_THAT(error_of("/nonexistent/grasp.so"),
+             Catch::Contains("/nonexistent/grasp.so") && Catch::Contains("cannot load the plugin"));
   CHECK_THAT(error_of(TASKMATRIX_NO_ENTRY_PLUGIN), Catch::Contains("no 'taskmatrix_plugin' entry point"));
-  CHECK_THAT(error_of(TASKMATRIX_BAD_VERSION_PLUGIN), Catch::Contains("ABI version 999") && Catch::Contains("rebuild it"));
+  CHECK_THAT(error_of(TASKMATRIX_BAD_VERSION_PLUGIN),
+             Catch::Contains("ABI version 999") && Catch::Contains("rebuild it"));
   const auto library = PluginLibrary::open(TASKMATRIX_FACING_PLUGIN);
-  CHECK_THROWS_WITH(PluginTask<test::Humanoid26>(library, "juggle", test::model<test::Humanoid26>()), Catch::Contains("has no task 'juggle'"));
+  CHECK_THROWS_WITH(PluginTask<test::Humanoid26>(library, "juggle", test::model<test::Humanoid26>()),
+                    Catch::Contains("has no task 'juggle'"));
 }

@@ -35,7 +35,8 @@ Eigen::Vector3d reachable_point() {
   const auto& arm = m.chains[m.chains.at("rightarm")].joints;
   q(arm[0]) = -0.8;  // shoulder pitch forward
   q(arm[3]) = -0.7;  // elbow
-  return link_pose(m, *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link), q, BasePose{}).translation();
+  return link_pose(m, *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link), q, BasePose{})
+      .translation();
 }
 
 Parameters target(const Eigen::Vector3d& p) {
@@ -54,13 +55,17 @@ template <class R>
 WorldState table_with_cup(double ahead) {
   const auto& m = test::model<R>();
   const int first = m.chains[m.chains.at("rightarm")].joints.front();
-  const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  const int shoulder =
+      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
   const Eigen::Vector3d s = link_pose(m, shoulder, test::posture_vector<R>("rest.xml"), BasePose{}).translation();
   const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
   const double length = 0.12, top = cup.z() - length / 2;
   WorldState world;
   // 1 m along x, 40 cm deep, its near edge 6 cm in from the cup.
-  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
+  world.objects.push_back({"table",
+                           Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)),
+                           Shape::box(1.0, 0.4, top),
+                           {}});
   world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(0.014, length), {}});
   return world;
 }
@@ -72,14 +77,16 @@ Parameters reach_for(const char* name, ParameterValue value) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is out of reach", "[task][reach]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is out of reach", "[task][reach]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   ReachTask<TestType> reach(std::make_shared<planning::PlanningSkill<TestType>>(m));
   const int tip = *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link);
   WorldState world;
   double worst_velocity = 0;
   auto watch = [&](const RobotState<TestType>& s) {
-    for (int i = 0; i < m.dof(); ++i) worst_velocity = std::max(worst_velocity, std::abs(s.velocity(i)) / m.max_velocity(i));
+    for (int i = 0; i < m.dof(); ++i)
+      worst_velocity = std::max(worst_velocity, std::abs(s.velocity(i)) / m.max_velocity(i));
   };
 
   SECTION("within reach: the arm alone moves") {
@@ -111,8 +118,8 @@ TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is o
   }
 }
 
-TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves it where it is", "[task][grasp][release]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves it where it is",
+                   "[task][grasp][release]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   auto skill = std::make_shared<collision::GraspSkill<TestType>>(m);
   GraspTask<TestType> grasp(skill);
@@ -152,7 +159,9 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
   carry_held_objects(m, data, world);
   const Eigen::Isometry3d carried = world.objects[0].pose;
   CHECK((carried.translation() - pose.translation()).norm() > 0.05);
-  CHECK(((data.link_pose[static_cast<std::size_t>(palm)].inverse() * carried).translation() - world.objects[0].grip.translation()).norm() < 1e-9);
+  CHECK(((data.link_pose[static_cast<std::size_t>(palm)].inverse() * carried).translation() -
+         world.objects[0].grip.translation())
+            .norm() < 1e-9);
 
   // Released: the hand opens and the cup stays put while the arm moves on.
   const auto released = run_task(release, sim, world, Parameters{}, 10.0);
@@ -167,7 +176,8 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
   CHECK((world.objects[0].pose.translation() - carried.translation()).norm() < 1e-12);
 
   // A hand that is not at the object is refused before it closes.
-  world.objects.push_back({"far", Eigen::Isometry3d(Eigen::Translation3d(1.0, 1.0, 0.5)), Shape::cylinder(0.012, 0.08), {}});
+  world.objects.push_back(
+      {"far", Eigen::Isometry3d(Eigen::Translation3d(1.0, 1.0, 0.5)), Shape::cylinder(0.012, 0.08), {}});
   Parameters far;
   far.set("object", std::string("far"));
   const auto refused = run_task(grasp, sim, world, far, 10.0);
@@ -175,8 +185,8 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
   CHECK_THAT(refused.reason, Catch::Contains("reach it first"));
 }
 
-TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries a held object to a place", "[task][reach][grasp][release]",
-                   TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries a held object to a place",
+                   "[task][reach][grasp][release]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m);
   auto grasping = std::make_shared<collision::GraspSkill<TestType>>(m);
@@ -202,7 +212,8 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
     collision.update(data);
     std::vector<collision::WorldContact> touching;
     collision.world_collision(&touching);
-    touching.erase(std::remove_if(touching.begin(), touching.end(), [](const collision::WorldContact& c) { return !c.held.empty(); }),
+    touching.erase(std::remove_if(touching.begin(), touching.end(),
+                                  [](const collision::WorldContact& c) { return !c.held.empty(); }),
                    touching.end());
     std::vector<std::pair<int, int>> self;
     collision.self_collision(&self);
@@ -211,17 +222,21 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
   };
   auto pick_and_place = [&](double ahead, double time_limit) {
     world = table_with_cup<TestType>(ahead);
-    const Eigen::Vector3d place = world.objects[1].pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);  // along the table, just above it
+    const Eigen::Vector3d place =
+        world.objects[1].pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);  // along the table, just above it
 
-    const auto reached = run_task(reach, sim, world, reach_for("object", std::string("cup")), time_limit, ChainSet{}, observe);
+    const auto reached =
+        run_task(reach, sim, world, reach_for("object", std::string("cup")), time_limit, ChainSet{}, observe);
     INFO("reach the cup: " << reached.reason);
     REQUIRE(reached.completed());
     CHECK(reached.sent(MessageKind::planning_started));
     // The palm is where the grasp skill wants it for the cup (what the grasp task checks first).
     const Eigen::Isometry3d palm_now = link_pose(m, palm, sim.state().position, sim.state().base);
-    CHECK((grasping->configure(hand, world.objects[1], palm_now).palm_pose.translation() - palm_now.translation()).norm() < 1e-3);
+    CHECK((grasping->configure(hand, world.objects[1], palm_now).palm_pose.translation() - palm_now.translation())
+              .norm() < 1e-3);
 
-    const auto grasped = run_task(grasp, sim, world, reach_for("object", std::string("cup")), 10.0, ChainSet{}, observe);
+    const auto grasped =
+        run_task(grasp, sim, world, reach_for("object", std::string("cup")), 10.0, ChainSet{}, observe);
     INFO("grasp: " << grasped.reason);
     REQUIRE(grasped.completed());
     REQUIRE(world.objects[1].held_by == hand);
@@ -236,7 +251,7 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
     INFO("carry it to the place: " << carried.reason);
     REQUIRE(carried.completed());
     CHECK((world.objects[1].pose.translation() - place).norm() < 0.02);
-    CHECK(std::abs(world.objects[1].pose.linear()(2, 2)) > std::cos(0.05));  // still upright
+    CHECK(std::abs(world.objects[1].pose.linear()(2, 2)) > std::cos(0.05));      // still upright
     CHECK(planner->valid(sim.state().position, sim.state().base, world, &why));  // just above the table
 
     const auto released = run_task(release, sim, world, Parameters{}, 10.0, ChainSet{}, observe);
@@ -260,28 +275,35 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
     world = table_with_cup<TestType>(0.0);
     Parameters both = reach_for("object", std::string("cup"));
     both.set("target", ParameterValue(Eigen::Vector3d(0.3, -0.2, 1.0)));
-    CHECK_THAT(run_task(reach, sim, world, both, 1.0).reason, Catch::Contains("exactly one of `target`") && Catch::Contains("`place`"));
+    CHECK_THAT(run_task(reach, sim, world, both, 1.0).reason,
+               Catch::Contains("exactly one of `target`") && Catch::Contains("`place`"));
     CHECK_THAT(run_task(reach, sim, world, Parameters{}, 1.0).reason, Catch::Contains("exactly one of"));
     ReachTask<TestType> blind(planner);
-    CHECK_THAT(run_task(blind, sim, world, reach_for("object", std::string("cup")), 1.0).reason, Catch::Contains("needs a grasping skill"));
-    CHECK_THAT(run_task(reach, sim, world, reach_for("object", std::string("mug")), 1.0).reason, Catch::Contains("no object called 'mug'"));
+    CHECK_THAT(run_task(blind, sim, world, reach_for("object", std::string("cup")), 1.0).reason,
+               Catch::Contains("needs a grasping skill"));
+    CHECK_THAT(run_task(reach, sim, world, reach_for("object", std::string("mug")), 1.0).reason,
+               Catch::Contains("no object called 'mug'"));
     CHECK_THAT(run_task(reach, sim, world, reach_for("place", Eigen::Vector3d(0.3, -0.5, 0.9)), 1.0).reason,
                Catch::Contains("holds nothing to place"));
   }
 }
 
-TEMPLATE_TEST_CASE("facing turns to a person and keeps facing them as they walk around", "[task][facing]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("facing turns to a person and keeps facing them as they walk around", "[task][facing]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   FacingTask<TestType> facing;
   KinematicSimulator<TestType> sim(m, 0.005, at_rest<TestType>());
   WorldState world;
   world.people.push_back({"alice", Eigen::Vector3d(0, 2, 1.7)});  // to the robot's left
-  const double speed = 0.3 * m.base.max_angular_velocity;             // rad/s around the robot
+  const double speed = 0.3 * m.base.max_angular_velocity;         // rad/s around the robot
   double worst_after_settling = 0;
   auto walk = [&](const RobotState<TestType>& s) {
     const double t = sim.time();
-    world.people[0].position = Eigen::Vector3d(2 * std::cos(M_PI / 2 + speed * t), 2 * std::sin(M_PI / 2 + speed * t), 1.7);
-    if (t > 4.0) worst_after_settling = std::max(worst_after_settling, std::abs(facing_error(s.base, world.people[0].position.head<2>())));
+    world.people[0].position =
+        Eigen::Vector3d(2 * std::cos(M_PI / 2 + speed * t), 2 * std::sin(M_PI / 2 + speed * t), 1.7);
+    if (t > 4.0)
+      worst_after_settling =
+          std::max(worst_after_settling, std::abs(facing_error(s.base, world.people[0].position.head<2>())));
   };
   Parameters parameters;
   parameters.set("person", std::string("alice"));

@@ -54,7 +54,9 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error("JSON: " + what + " at " + std::to_string(i_)); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("JSON: " + what + " at " + std::to_string(i_));
+  }
   void space() {
     while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
   }
@@ -173,7 +175,8 @@ std::string decode_base64(const std::string& text) {
 // A stand-in for three.js's module file: the page only inlines it (Chromium runs the real one).
 std::string fake_three() {
   const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/fake-three.module.js";
-  std::ofstream(path, std::ios::binary) << "export class WebGLRenderer {} // \xc3\xa9 bytes \x01\xff and </script> inside\n";
+  std::ofstream(path, std::ios::binary)
+      << "export class WebGLRenderer {} // \xc3\xa9 bytes \x01\xff and </script> inside\n";
   return path;
 }
 
@@ -181,19 +184,23 @@ const std::string odd_object = "late </script> & <co>";
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forward kinematics, chains, objects, people, the timeline",
-                   "[viz][replay]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE(
+    "the replay page holds the recorded run: link poses by forward kinematics, chains, objects, people, the timeline",
+    "[viz][replay]", TASKMATRIX_TEST_ROBOTS) {
   using R = TestType;
   Rig<R> rig;
   const RobotModel<R>& model = test::model<R>();
-  rig.world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(0.5, -0.3, 0.8)), Shape::cylinder(0.03, 0.1), {}});
+  rig.world.objects.push_back(
+      {"cup", Eigen::Isometry3d(Eigen::Translation3d(0.5, -0.3, 0.8)), Shape::cylinder(0.03, 0.1), {}});
   rig.world.people.push_back({"alice", Eigen::Vector3d(2.0, 1.0, 1.7)});
   const auto wave = rig.manager.request(scripted<R>("wave", "rightarm"), params({{"ticks", 150L}}));
   REQUIRE(wave);
 
   Recording<R> recording;
   for (int period = 0; period < 200; ++period) {
-    if (period == 120) rig.world.objects.push_back({odd_object, Eigen::Isometry3d(Eigen::Translation3d(1, 0, 0.2)), Shape::box(0.1, 0.2, 0.3), {}});
+    if (period == 120)
+      rig.world.objects.push_back(
+          {odd_object, Eigen::Isometry3d(Eigen::Translation3d(1, 0, 0.2)), Shape::box(0.1, 0.2, 0.3), {}});
     rig.world.people[0].position.y() = 1.0 - 0.001 * period;
     RobotState<R> state = rig.sim.state();
     state.base.x = 0.002 * period;  // the base moves too
@@ -228,7 +235,8 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   for (std::size_t k = 0; k < t.size(); ++k) {
     const std::size_t s = k + 1 == t.size() ? 199 : 10 * k;
     for (std::size_t l = 0; l < links.size(); ++l) {
-      const Eigen::Isometry3d expected = link_pose(model, static_cast<int>(l), recording.joints.position[s], recording.base[s]);
+      const Eigen::Isometry3d expected =
+          link_pose(model, static_cast<int>(l), recording.joints.position[s], recording.base[s]);
       const std::size_t at = (k * links.size() + l) * 7;
       const Eigen::Vector3d p(L[at].number, L[at + 1].number, L[at + 2].number);
       const Eigen::Quaterniond q(L[at + 6].number, L[at + 3].number, L[at + 4].number, L[at + 5].number);
@@ -245,7 +253,8 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   CHECK(links[0]["parent"].number == -1);
   const std::string arm = model.chains[model.chains.at("rightarm")].name;  // the dual-arm robot calls it arm_r
   for (const int joint : model.chains[model.chains.at("rightarm")].joints) {
-    const auto& description = model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(joint)])];
+    const auto& description =
+        model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(joint)])];
     const auto& link = links.at(static_cast<std::size_t>(description.child_link));
     CHECK(link["chain"].text == arm);
     CHECK(link["parent"].number == description.parent_link);
@@ -265,8 +274,7 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   CHECK(objects[0]["poses"][0][2].number == Approx(0.8));
   CHECK(objects[1]["name"].text == odd_object);
   CHECK(objects[1]["shape"]["k"].text == "box");
-  for (std::size_t k = 0; k < t.size(); ++k)
-    CHECK((objects[1]["poses"][k].kind == Json::Kind::null) == (k < 12));
+  for (std::size_t k = 0; k < t.size(); ++k) CHECK((objects[1]["poses"][k].kind == Json::Kind::null) == (k < 12));
   const auto& people = data["people"].items;
   REQUIRE(people.size() == 1);
   CHECK(people[0]["name"].text == "alice");
@@ -276,8 +284,8 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   CHECK(html.find("<?xml") == std::string::npos);
   CHECK(html.find("data-time-lo=\"") != std::string::npos);
   CHECK(html.find("data-plot-width=\"") != std::string::npos);
-  CHECK(html.find("class=\"run\" data-task=\"" + std::to_string(wave.id) + "\" data-name=\"wave\" data-chain=\"" + arm + "\"") !=
-        std::string::npos);
+  CHECK(html.find("class=\"run\" data-task=\"" + std::to_string(wave.id) + "\" data-name=\"wave\" data-chain=\"" + arm +
+                  "\"") != std::string::npos);
 
   // three.js, byte for byte.
   std::ifstream three(options.three_module, std::ios::binary);
@@ -287,7 +295,9 @@ TEMPLATE_TEST_CASE("the replay page holds the recorded run: link poses by forwar
   // Without a log: no timeline, the rest the same.
   const std::string bare = replay_html(model, recording, nullptr, options);
   CHECK(bare.find("<svg") == std::string::npos);
-  CHECK(JsonReader(script_text(bare, "<script id=\"tm-data\" type=\"application/json\">")).document()["t"].items.size() == 21);
+  CHECK(
+      JsonReader(script_text(bare, "<script id=\"tm-data\" type=\"application/json\">")).document()["t"].items.size() ==
+      21);
 }
 
 TEST_CASE("base64 as RFC 4648 gives it", "[viz][replay]") {
@@ -322,7 +332,8 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   Recording<R> ragged = recording;  // filled by hand, one column short
   ragged.base.pop_back();
   CHECK_THROWS_WITH(replay_html(model, ragged, nullptr, options), Catch::Contains("columns differ in length") &&
-                                                                     Catch::Contains("2 times") && Catch::Contains("1 base poses"));
+                                                                      Catch::Contains("2 times") &&
+                                                                      Catch::Contains("1 base poses"));
 
   // A robot whose joint count is known only at run time can be handed another robot's recording.
   const auto runtime = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/dualarm/dualarm.chains.xml");
@@ -331,7 +342,8 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   three_joints.position.resize(3);
   three_joints.velocity.resize(3);
   other.add(0.0, three_joints, world);
-  CHECK_THROWS_WITH(replay_html(runtime, other, nullptr, options), Catch::Contains("has 3 values") && Catch::Contains(runtime.name));
+  CHECK_THROWS_WITH(replay_html(runtime, other, nullptr, options),
+                    Catch::Contains("has 3 values") && Catch::Contains(runtime.name));
 
   ReplayOptions missing = options;
   missing.three_module = "/nonexistent/three.module.min.js";
@@ -346,7 +358,8 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
   CHECK_NOTHROW(replay_html(model, recording, nullptr, options));
 }
 
-TEST_CASE("the replay page inlines its script from replay_page.js, and is refused, naming the path, without it", "[viz][replay]") {
+TEST_CASE("the replay page inlines its script from replay_page.js, and is refused, naming the path, without it",
+          "[viz][replay]") {
   using R = robots::Humanoid26;
   const RobotModel<R>& model = test::model<R>();
   RobotState<R> state(model);
@@ -370,15 +383,16 @@ TEST_CASE("the replay page inlines its script from replay_page.js, and is refuse
   ReplayOptions mine = options;
   mine.script = std::string(TASKMATRIX_TEST_TMP_DIR) + "/my-replay.js";
   std::ofstream(mine.script, std::ios::binary) << "console.log('mine');\n";
-  CHECK(script_text(replay_html(model, recording, nullptr, mine), "<script type=\"module\">") == "\nconsole.log('mine');\n");
+  CHECK(script_text(replay_html(model, recording, nullptr, mine), "<script type=\"module\">") ==
+        "\nconsole.log('mine');\n");
 
   // A missing script, given or found through $TASKMATRIX_VIZ_DIR, is refused, naming the path and what to do.
   ReplayOptions missing = options;
   missing.script = "/nonexistent/replay_page.js";
   CHECK_THROWS_AS(replay_html(model, recording, nullptr, missing), std::runtime_error);
-  CHECK_THROWS_WITH(replay_html(model, recording, nullptr, missing),
-                    Catch::Contains("'/nonexistent/replay_page.js'") && Catch::Contains("TASKMATRIX_VIZ_DIR") &&
-                        Catch::Contains("ReplayOptions::script"));
+  CHECK_THROWS_WITH(replay_html(model, recording, nullptr, missing), Catch::Contains("'/nonexistent/replay_page.js'") &&
+                                                                         Catch::Contains("TASKMATRIX_VIZ_DIR") &&
+                                                                         Catch::Contains("ReplayOptions::script"));
   const std::string empty_dir = std::string(TASKMATRIX_TEST_TMP_DIR) + "/no-viz-files";
   std::filesystem::create_directories(empty_dir);
   ::setenv("TASKMATRIX_VIZ_DIR", empty_dir.c_str(), 1);

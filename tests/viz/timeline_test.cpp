@@ -4,8 +4,8 @@
 #include "../exec/rig.hpp"
 #include "../exec/scripted_task.hpp"
 
-#include <taskmatrix/viz/timeline_svg.hpp>
 #include <taskmatrix/viz/graphviz.hpp>
+#include <taskmatrix/viz/timeline_svg.hpp>
 
 #include <catch2/catch.hpp>
 #include <pugixml.hpp>
@@ -29,11 +29,19 @@ namespace {
 template <class R>
 std::shared_ptr<const MacroTask<R>> look_and_roll() {
   return MacroBuilder<R>("look-and-roll")
-      .state("look", scripted<R>("look", "head")).set("ticks", 0L).set("goal-at", 30L)
-      .state("roll", scripted<R>("roll", "base")).set("ticks", 60L).final()
-      .on_start().execute("look")
-      .on("look", "goal-achieved").execute("roll").when("failures < 1")
-      .on("roll", "task-complete").terminate("look")
+      .state("look", scripted<R>("look", "head"))
+      .set("ticks", 0L)
+      .set("goal-at", 30L)
+      .state("roll", scripted<R>("roll", "base"))
+      .set("ticks", 60L)
+      .final()
+      .on_start()
+      .execute("look")
+      .on("look", "goal-achieved")
+      .execute("roll")
+      .when("failures < 1")
+      .on("roll", "task-complete")
+      .terminate("look")
       .build();
 }
 
@@ -57,8 +65,9 @@ std::string read(const std::string& path) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, reservations, end caps and message marks",
-                   "[viz][timeline]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE(
+    "the timeline has a row per chain, a bar per run and chain, reservations, end caps and message marks",
+    "[viz][timeline]", TASKMATRIX_TEST_ROBOTS) {
   Rig<TestType> rig;
   auto& manager = rig.manager;
   const ChainTable& table = test::model<TestType>().chains;
@@ -74,15 +83,19 @@ TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, r
   REQUIRE(point);
   REQUIRE(machine);
   REQUIRE(hold);
-  REQUIRE(rig.run_until([&] { return ended(manager.status(wave.id)) && ended(manager.status(point.id)) && ended(manager.status(machine.id)); }, 2000));
+  REQUIRE(rig.run_until(
+      [&] {
+        return ended(manager.status(wave.id)) && ended(manager.status(point.id)) && ended(manager.status(machine.id));
+      },
+      2000));
   REQUIRE(manager.status(point.id) == TaskStatus::failed);
   REQUIRE(manager.status(machine.id) == TaskStatus::completed);
   REQUIRE(manager.status(hold.id) == TaskStatus::running);
   const ExecutionLog& log = manager.log();
 
   const std::string svg = timeline_svg(log, table, {1000, 30, "timeline <test>"});
-  write_timeline_svg_file(std::string(TASKMATRIX_TEST_TMP_DIR) + "/timeline_" + std::string(TestType::name) + ".svg", log, table,
-                          {1000, 30, "timeline <test>"});
+  write_timeline_svg_file(std::string(TASKMATRIX_TEST_TMP_DIR) + "/timeline_" + std::string(TestType::name) + ".svg",
+                          log, table, {1000, 30, "timeline <test>"});
 
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_string(svg.c_str());
@@ -92,12 +105,14 @@ TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, r
 
   SECTION("one row label per chain of the robot") {
     std::multiset<std::string> labels, names;
-    for (const auto& found : doc.select_nodes("//text[@class='chain-label']")) labels.insert(found.node().child_value());
+    for (const auto& found : doc.select_nodes("//text[@class='chain-label']"))
+      labels.insert(found.node().child_value());
     for (const auto& chain : table.chains()) names.insert(chain.name);
     CHECK(labels == names);
   }
 
-  SECTION("a bar for every admitted run and chain, titled with the task's name; a band for a macro task's reservation") {
+  SECTION(
+      "a bar for every admitted run and chain, titled with the task's name; a band for a macro task's reservation") {
     std::set<TaskId> machines;
     log.for_each([&](const LogEntry& e) {
       if (e.parent != 0) machines.insert(e.parent);
@@ -162,7 +177,8 @@ TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, r
         CHECK(std::string(g.attribute("data-kind").value()) == message_name(e.message));
         CHECK_THAT(g.child("title").child_value(), Catch::Contains(e.name.str()));
         goal = goal || e.message == MessageKind::goal_achieved;
-        user = user || (e.message == MessageKind::user && std::string(g.child("title").child_value()).find("'hello'") != std::string::npos);
+        user = user || (e.message == MessageKind::user &&
+                        std::string(g.child("title").child_value()).find("'hello'") != std::string::npos);
         ++messages;
       });
     });
@@ -200,7 +216,8 @@ TEMPLATE_TEST_CASE("the timeline has a row per chain, a bar per run and chain, r
   }
 }
 
-TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut UTF-8 and control characters", "[viz][timeline]") {
+TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut UTF-8 and control characters",
+          "[viz][timeline]") {
   using R = test::Humanoid26;
   const ChainTable& table = test::model<R>().chains;
   const auto parses = [](const std::string& svg) {
@@ -240,7 +257,8 @@ TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut 
   CHECK(svg.find("a &lt; b &amp;&amp; c &gt; d") != std::string::npos);
 }
 
-TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines", "[viz][graphviz]") {
+TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines",
+          "[viz][graphviz]") {
   using R = test::Humanoid26;
   const auto machine = look_and_roll<R>();
   const std::string dot = graphviz(*machine);
@@ -258,24 +276,33 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
   CHECK(out.str() == dot);
   const auto outer = MacroBuilder<R>("outer")
                          .state("say-hi", scripted<R>("greet \"loudly\"", "rightarm"))
-                         .state("inner", machine).final()
-                         .on_start().execute("say-hi")
-                         .on("say-hi", "task-complete").execute("inner")
-                         .on("inner", "task-failed").terminate("say-hi").when("t > 2")
+                         .state("inner", machine)
+                         .final()
+                         .on_start()
+                         .execute("say-hi")
+                         .on("say-hi", "task-complete")
+                         .execute("inner")
+                         .on("inner", "task-failed")
+                         .terminate("say-hi")
+                         .when("t > 2")
                          .build();
   const auto quoting = MacroBuilder<R>("a \"quoted\" machine")
-                           .state("say \"hi\"\\", scripted<R>("greet", "head")).final()
-                           .on_start().execute("say \"hi\"\\")
+                           .state("say \"hi\"\\", scripted<R>("greet", "head"))
+                           .final()
+                           .on_start()
+                           .execute("say \"hi\"\\")
                            .build();
 
   SECTION("a C++ guard (when(callable)) is drawn as such, beside the message") {
     const auto guarded = MacroBuilder<R>("guarded")
                              .state("say-hi", scripted<R>("greet", "rightarm"))
-                             .state("again", scripted<R>("greet", "rightarm")).final()
-                             .on_start().execute("say-hi")
-                             .on("say-hi", "task-complete").execute("again").when([](const GuardVariables& v) {
-                               return v.t() > 1;
-                             })
+                             .state("again", scripted<R>("greet", "rightarm"))
+                             .final()
+                             .on_start()
+                             .execute("say-hi")
+                             .on("say-hi", "task-complete")
+                             .execute("again")
+                             .when([](const GuardVariables& v) { return v.t() > 1; })
                              .build();
     const std::string drawn = graphviz(*guarded);
     INFO(drawn);
@@ -290,8 +317,10 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
     CHECK_THAT(nested, Catch::Contains("subgraph \"cluster_inner/final\" {"));  // the final machine's second border
     CHECK_THAT(nested, Catch::Contains("\"inner/look\" [label=\"look\\n(look)\""));
     CHECK_THAT(nested, Catch::Contains("\"inner/roll\" -> \"inner/look\" [label=\"terminate on task-complete\""));
-    CHECK_THAT(nested, Catch::Contains("\"say-hi\" -> \"inner/start\" [label=\"task-complete\", lhead=\"cluster_inner\"]"));
-    CHECK_THAT(nested, Catch::Contains("\"inner/start\" -> \"say-hi\" [label=\"terminate on task-failed [t > 2]\", style=dashed"));
+    CHECK_THAT(nested,
+               Catch::Contains("\"say-hi\" -> \"inner/start\" [label=\"task-complete\", lhead=\"cluster_inner\"]"));
+    CHECK_THAT(nested, Catch::Contains(
+                           "\"inner/start\" -> \"say-hi\" [label=\"terminate on task-failed [t > 2]\", style=dashed"));
     CHECK_THAT(nested, Catch::Contains("ltail=\"cluster_inner\""));
     const std::string quoted = graphviz(*quoting);
     CHECK_THAT(quoted, Catch::StartsWith("digraph \"a \\\"quoted\\\" machine\" {"));

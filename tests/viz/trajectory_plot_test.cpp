@@ -4,8 +4,8 @@
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/motion/retiming.hpp>
-#include <taskmatrix/viz/trajectory_plot.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/viz/trajectory_plot.hpp>
 
 #include <catch2/catch.hpp>
 #include <pugixml.hpp>
@@ -31,9 +31,11 @@ Parsed parse(const std::string& svg) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("trajectory plots show position and velocity against the limits", "[viz][plot]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("trajectory plots show position and velocity against the limits", "[viz][plot]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  const auto wave = io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
+  const auto wave =
+      io::read_trajectory_set(m, io::robots_directory() + "/" + std::string(TestType::name) + "/motions/wave.xml");
   std::size_t joints = 0;
   for (const auto& t : wave.trajectories()) joints += t.joints().size();
   const JointVector<TestType> context = m.constant(0).cwiseMax(m.lower).cwiseMin(m.upper);

@@ -24,9 +24,13 @@ struct Arguments {
   Arguments(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--dynamic") dynamic = true;
-      else if (!has_output) { output = a; has_output = true; }
-      else word = a;
+      if (a == "--dynamic")
+        dynamic = true;
+      else if (!has_output) {
+        output = a;
+        has_output = true;
+      } else
+        word = a;
     }
   }
   std::string output = ".";  ///< where the pictures go
@@ -72,8 +76,8 @@ inline void print_trace(const ExecutionLog& log, const ChainTable& chains) {
 
 /// Writes `<stem>-timeline.svg` and `<stem>-machine.dot` (and `.svg`) into `directory`.
 template <class R>
-void write_pictures(const std::string& directory, const std::string& stem, const ExecutionLog& log, const ChainTable& chains,
-                    const MacroTask<R>& machine) {
+void write_pictures(const std::string& directory, const std::string& stem, const ExecutionLog& log,
+                    const ChainTable& chains, const MacroTask<R>& machine) {
   const std::string timeline = directory + "/" + stem + "-timeline.svg";
   TimelineOptions options;
   options.title = stem;
@@ -81,13 +85,15 @@ void write_pictures(const std::string& directory, const std::string& stem, const
   const std::string dot = directory + "/" + stem + "-machine.dot";
   std::ofstream(dot) << graphviz(machine);
   const bool drawn = render_graphviz(dot, directory + "/" + stem + "-machine.svg");
-  std::cout << "wrote " << timeline << ", " << dot << (drawn ? " and its .svg" : " (install graphviz to draw it)") << '\n';
+  std::cout << "wrote " << timeline << ", " << dot << (drawn ? " and its .svg" : " (install graphviz to draw it)")
+            << '\n';
 }
 
 /// Writes `<stem>-arm.svg`: the right arm's joints, position and velocity against their limits,
 /// as the simulator measured them.
 template <class R>
-void write_arm_plot(const std::string& directory, const std::string& stem, const RobotModel<R>& model, const JointRecording<R>& arm) {
+void write_arm_plot(const std::string& directory, const std::string& stem, const RobotModel<R>& model,
+                    const JointRecording<R>& arm) {
   if (arm.time.size() < 2) return;
   PlotOptions options;
   options.title = stem + ": the right arm, measured";
@@ -100,8 +106,8 @@ void write_arm_plot(const std::string& directory, const std::string& stem, const
 /// the build tree (TASKMATRIX_THREE_MODULE, set by CMake) or the environment variable of that
 /// name; without it the page is not written and the reason is printed (the demo goes on).
 template <class R>
-void write_replay(const std::string& directory, const std::string& stem, const RobotModel<R>& model, const Recording<R>& recording,
-                  const ExecutionLog& log) {
+void write_replay(const std::string& directory, const std::string& stem, const RobotModel<R>& model,
+                  const Recording<R>& recording, const ExecutionLog& log) {
   ReplayOptions options;
   options.title = stem;
 #ifdef TASKMATRIX_THREE_MODULE

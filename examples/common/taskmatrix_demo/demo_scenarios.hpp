@@ -16,11 +16,11 @@
 
 #include <taskmatrix_demo/demo_world.hpp>
 
-#include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/collision/grasp.hpp>
 #include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -56,7 +56,8 @@ struct Library {
         grasp(std::make_shared<GraspTask<R>>(grasping)),
         release(std::make_shared<ReleaseTask<R>>(posture("ungrasp-posture.xml"))),
         rest_arm(std::make_shared<PosturalTask<R>>("arm-to-rest", "singlearm", arm_part(posture("rest.xml")), planner)),
-        get_ready(std::make_shared<PosturalTask<R>>("get-ready-to-wave", "singlearm", posture("wave-posture.xml"), planner)),
+        get_ready(
+            std::make_shared<PosturalTask<R>>("get-ready-to-wave", "singlearm", posture("wave-posture.xml"), planner)),
         wave(std::make_shared<CannedTask<R>>("wave", motion("wave.xml"), true, "singlearm")),
         facing(std::make_shared<FacingTask<R>>()) {
     wave->require(postural_condition<R>("ready-to-wave", posture("wave-posture.xml")));
@@ -128,24 +129,40 @@ std::shared_ptr<const MacroTask<R>> pick_and_place(const Library<R>& lib) {
       .parameter("object", ParameterType::object)
       .parameter("place", ParameterType::vector3)
       .state("let-go-first", lib.release)
-      .state("reach-object", lib.reach).wire("object", from_parameter("object"))
-      .state("grasp", lib.grasp).wire("object", from_parameter("object"))
-      .state("reach-place", lib.reach).wire("place", from_parameter("place"))
-      .state("release", lib.release).final()
+      .state("reach-object", lib.reach)
+      .wire("object", from_parameter("object"))
+      .state("grasp", lib.grasp)
+      .wire("object", from_parameter("object"))
+      .state("reach-place", lib.reach)
+      .wire("place", from_parameter("place"))
+      .state("release", lib.release)
+      .final()
       .state("let-go", lib.release)
-      .state("retreat", lib.rest_arm).final()
+      .state("retreat", lib.rest_arm)
+      .final()
       // The paper's figure 4, one line per arrow:
-      .on_start().execute("let-go-first").when("holding > 0")
-      .on_start().execute("reach-object").when("holding == 0")
-      .on("let-go-first", "task-complete").execute("reach-object")
-      .on("reach-object", "task-complete").execute("grasp")
-      .on("grasp", "task-complete").execute("reach-place")
-      .on("reach-place", "task-complete").execute("release")
+      .on_start()
+      .execute("let-go-first")
+      .when("holding > 0")
+      .on_start()
+      .execute("reach-object")
+      .when("holding == 0")
+      .on("let-go-first", "task-complete")
+      .execute("reach-object")
+      .on("reach-object", "task-complete")
+      .execute("grasp")
+      .on("grasp", "task-complete")
+      .execute("reach-place")
+      .on("reach-place", "task-complete")
+      .execute("release")
       // Recovery: when the object cannot be grasped (the reach for its grasp pose finds none, or
       // the closing hand does not hold it), let go and bring the arm back to rest.
-      .on("reach-object", "task-failed").execute("let-go")
-      .on("grasp", "task-failed").execute("let-go")
-      .on("let-go", "task-complete").execute("retreat")
+      .on("reach-object", "task-failed")
+      .execute("let-go")
+      .on("grasp", "task-failed")
+      .execute("let-go")
+      .on("let-go", "task-complete")
+      .execute("retreat")
       .build();
 }
 
@@ -156,42 +173,54 @@ std::shared_ptr<const MacroTask<R>> facing_and_waving(const Library<R>& lib) {
       .chains("base singlearm")
       .parameter("person", ParameterType::person)
       .parameter("waves", ParameterType::floating, ParameterValue(3.0))
-      .state("facing", lib.facing).wire("person", from_parameter("person"))
+      .state("facing", lib.facing)
+      .wire("person", from_parameter("person"))
       .state("get-ready-to-wave", lib.get_ready)
-      .state("wave", lib.wave).wire("duration", from_parameter("waves")).set("period", 1.0).final()
-      .on_start().execute("facing")
+      .state("wave", lib.wave)
+      .wire("duration", from_parameter("waves"))
+      .set("period", 1.0)
+      .final()
+      .on_start()
+      .execute("facing")
       // Facing says goal-achieved each time it comes round to the person: get ready only once.
-      .on("facing", "goal-achieved").execute("get-ready-to-wave").when("get_ready_to_wave_done == 0 && not(get_ready_to_wave_active)")
-      .on("get-ready-to-wave", "task-complete").execute("wave")
-      .on("wave", "task-complete").terminate("facing")
+      .on("facing", "goal-achieved")
+      .execute("get-ready-to-wave")
+      .when("get_ready_to_wave_done == 0 && not(get_ready_to_wave_active)")
+      .on("get-ready-to-wave", "task-complete")
+      .execute("wave")
+      .on("wave", "task-complete")
+      .terminate("facing")
       .build();
 }
 
 /// What a demo run found.
 struct Outcome {
-  TaskId id = 0;                      ///< the macro task's run
-  TaskStatus status = TaskStatus::unknown; ///< how it ended
-  std::string reason;                 ///< why, when it failed
-  double time = 0;                    ///< simulated seconds it took
-  int collisions = 0;                 ///< control periods in which the robot touched an obstacle or itself
-  std::string first_collision;        ///< what touched what, first
-  double worst_facing_error = 0;      ///< facing-and-waving: while waving, how far off facing (rad)
+  TaskId id = 0;                            ///< the macro task's run
+  TaskStatus status = TaskStatus::unknown;  ///< how it ended
+  std::string reason;                       ///< why, when it failed
+  double time = 0;                          ///< simulated seconds it took
+  int collisions = 0;                       ///< control periods in which the robot touched an obstacle or itself
+  std::string first_collision;              ///< what touched what, first
+  double worst_facing_error = 0;            ///< facing-and-waving: while waving, how far off facing (rad)
 };
 
 /// What demo::run does besides running the task.
 template <class R>
 struct RunSetup {
-  std::string support;                               ///< a held object may rest on this object (the table)
-  std::function<void(double)> each;                  ///< called every period, before the tick (people walk there)
-  const collision::AllowedCollisions* allowed = nullptr;   ///< the robot's self-collision exclusions; nullptr: robots/<name>/
-  Recording<R>* record = nullptr;                    ///< when set, every period is appended here (for the replay page)
+  std::string support;               ///< a held object may rest on this object (the table)
+  std::function<void(double)> each;  ///< called every period, before the tick (people walk there)
+  const collision::AllowedCollisions* allowed =
+      nullptr;                     ///< the robot's self-collision exclusions; nullptr: robots/<name>/
+  Recording<R>* record = nullptr;  ///< when set, every period is appended here (for the replay page)
 };
 
 namespace detail {
 // T itself, in a context where no template argument is deduced (R comes from the manager alone, so
 // a MacroTask pointer converts to a Task pointer).
 template <class T>
-struct same { using type = T; };
+struct same {
+  using type = T;
+};
 template <class T>
 using same_t = typename same<T>::type;
 
@@ -216,11 +245,13 @@ inline bool collision_world_changed(const WorldState& before, const WorldState& 
 /// put down on). The FCL world is rebuilt only when the world changes (an object is taken or let
 /// go), not every period.
 template <class R, class Simulator>
-Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, detail::same_t<std::shared_ptr<const Task<R>>> task,
-            const Parameters& parameters, double limit, const detail::same_t<RunSetup<R>>& setup = {}) {
+Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world,
+            detail::same_t<std::shared_ptr<const Task<R>>> task, const Parameters& parameters, double limit,
+            const detail::same_t<RunSetup<R>>& setup = {}) {
   const auto& model = sim.model();
   Outcome outcome;
-  collision::CollisionModel<R> collision(model, setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
+  collision::CollisionModel<R> collision(model,
+                                         setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
   KinematicsData<R> kinematics(model);
   auto command = sim.hold();
   const Admission admission = manager.request(std::move(task), parameters);
@@ -254,9 +285,10 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world, det
     self.clear();
     collision.world_collision(&contacts);
     collision.self_collision(&self);
-    contacts.erase(std::remove_if(contacts.begin(), contacts.end(),
-                                  [&](const collision::WorldContact& c) { return !c.held.empty() && c.object == setup.support; }),
-                   contacts.end());
+    contacts.erase(
+        std::remove_if(contacts.begin(), contacts.end(),
+                       [&](const collision::WorldContact& c) { return !c.held.empty() && c.object == setup.support; }),
+        contacts.end());
     if ((!contacts.empty() || !self.empty()) && outcome.collisions++ == 0)
       outcome.first_collision = collision.describe(contacts) + (contacts.empty() || self.empty() ? "" : ", ") +
                                 collision.describe(self) + " at " + std::to_string(sim.time()) + " s";

@@ -20,14 +20,22 @@ namespace taskmatrix::demo {
 template <class R>
 WorldState table_world(const RobotModel<R>& m, const JointVector<R>& q, double ahead, double cup_radius = 0.014) {
   const int first = m.chains[m.chains.at("rightarm")].joints.front();
-  const int shoulder = m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  const int shoulder =
+      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
   const Eigen::Vector3d s = link_pose(m, shoulder, q, BasePose{}).translation();
   const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
   const double length = 0.12, top = cup.z() - length / 2;
   WorldState world;
-  world.objects.push_back({"table", Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)), Shape::box(1.0, 0.4, top), {}});
-  world.objects.push_back({"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(cup_radius, length), {}});
-  world.objects.push_back({"vase", Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)), Shape::cylinder(0.04, 0.25), {}});
+  world.objects.push_back({"table",
+                           Eigen::Isometry3d(Eigen::Translation3d(cup.x(), cup.y() + 0.06 - 0.2, top / 2)),
+                           Shape::box(1.0, 0.4, top),
+                           {}});
+  world.objects.push_back(
+      {"cup", Eigen::Isometry3d(Eigen::Translation3d(cup)), Shape::cylinder(cup_radius, length), {}});
+  world.objects.push_back({"vase",
+                           Eigen::Isometry3d(Eigen::Translation3d(cup.x() - 0.16, cup.y() - 0.08, top + 0.125)),
+                           Shape::cylinder(0.04, 0.25),
+                           {}});
   return world;
 }
 

@@ -28,11 +28,16 @@ enum class AllowedReason : std::uint8_t {
 /// The word used for `reason` in files and messages.
 inline const char* to_string(AllowedReason reason) noexcept {
   switch (reason) {
-    case AllowedReason::adjacent: return "adjacent";
-    case AllowedReason::always: return "always";
-    case AllowedReason::never: return "never";
-    case AllowedReason::user: return "user";
-    case AllowedReason::none: break;
+    case AllowedReason::adjacent:
+      return "adjacent";
+    case AllowedReason::always:
+      return "always";
+    case AllowedReason::never:
+      return "never";
+    case AllowedReason::user:
+      return "user";
+    case AllowedReason::none:
+      break;
   }
   return "none";
 }
@@ -51,9 +56,9 @@ class AllowedCollisions {
 public:
   /// One excluded pair, `a < b`, as link indices.
   struct Pair {
-    int a = 0;                                  ///< lower link index
-    int b = 0;                                  ///< higher link index
-    AllowedReason reason = AllowedReason::none; ///< why it is excluded
+    int a = 0;                                   ///< lower link index
+    int b = 0;                                   ///< higher link index
+    AllowedReason reason = AllowedReason::none;  ///< why it is excluded
     /// Equality of all three members.
     friend bool operator==(const Pair& x, const Pair& y) noexcept {
       return x.a == y.a && x.b == y.b && x.reason == y.reason;
@@ -64,8 +69,8 @@ public:
   AllowedCollisions() = default;
   /// A table for `link_count` links with nothing excluded.
   explicit AllowedCollisions(int link_count)
-      : link_count_(link_count), table_(static_cast<std::size_t>(link_count) * static_cast<std::size_t>(link_count),
-                                        AllowedReason::none) {}
+      : link_count_(link_count),
+        table_(static_cast<std::size_t>(link_count) * static_cast<std::size_t>(link_count), AllowedReason::none) {}
 
   /// Number of links the table covers.
   int link_count() const noexcept { return link_count_; }
@@ -108,7 +113,10 @@ public:
     check(a, b);
     if (a > b) std::swap(a, b);
     for (auto& entry : notes_)
-      if (entry.a == a && entry.b == b) { entry.text = std::move(note); return; }
+      if (entry.a == a && entry.b == b) {
+        entry.text = std::move(note);
+        return;
+      }
     notes_.push_back({a, b, std::move(note)});
   }
   /// The note of a `user` pair, empty when there is none.
@@ -165,7 +173,8 @@ inline AllowedCollisions adjacent_link_pairs(const RobotDescription& description
     return link;
   };
   for (const auto& joint : description.joints)
-    if (joint.type == JointType::fixed) body[static_cast<std::size_t>(find(joint.child_link))] = find(joint.parent_link);
+    if (joint.type == JointType::fixed)
+      body[static_cast<std::size_t>(find(joint.child_link))] = find(joint.parent_link);
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
       if (find(a) == find(b)) allowed.allow(a, b, AllowedReason::adjacent);

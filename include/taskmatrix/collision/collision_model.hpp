@@ -8,11 +8,11 @@
 ///
 /// This folder is the only place that includes FCL.
 
+#include <taskmatrix/collision/allowed_collisions.hpp>
+#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/collision/allowed_collisions.hpp>
-#include <taskmatrix/collision/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -70,10 +70,14 @@ inline std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Shape& shape
 /// Half extents of `shape` along its own axes (the local bounding box).
 inline Eigen::Vector3d half_extents(const Shape& shape) {
   switch (shape.kind) {
-    case Shape::Kind::box: return shape.size / 2;
-    case Shape::Kind::sphere: return Eigen::Vector3d::Constant(shape.radius);
-    case Shape::Kind::cylinder: return {shape.radius, shape.radius, shape.length / 2};
-    case Shape::Kind::mesh: break;
+    case Shape::Kind::box:
+      return shape.size / 2;
+    case Shape::Kind::sphere:
+      return Eigen::Vector3d::Constant(shape.radius);
+    case Shape::Kind::cylinder:
+      return {shape.radius, shape.radius, shape.length / 2};
+    case Shape::Kind::mesh:
+      break;
   }
   return Eigen::Vector3d::Zero();
 }
@@ -147,7 +151,8 @@ public:
     pairs_.clear();
     for (std::size_t i = 0; i < robot_.size(); ++i)
       for (std::size_t j = i + 1; j < robot_.size(); ++j)
-        if (!allowed_.allowed(robot_[i].link, robot_[j].link)) pairs_.push_back({static_cast<int>(i), static_cast<int>(j)});
+        if (!allowed_.allowed(robot_[i].link, robot_[j].link))
+          pairs_.push_back({static_cast<int>(i), static_cast<int>(j)});
   }
 
   /// Places every object from the link world poses in `data`. No heap allocation.
@@ -164,7 +169,8 @@ public:
     }
     for (auto& entry : world_) {
       if (entry.palm < 0) continue;
-      entry.object->setTransform(data.link_pose[static_cast<std::size_t>(entry.palm)].template cast<double>() * entry.grip);
+      entry.object->setTransform(data.link_pose[static_cast<std::size_t>(entry.palm)].template cast<double>() *
+                                 entry.grip);
       entry.object->computeAABB();
     }
   }
@@ -191,7 +197,8 @@ public:
       const auto& b = robot_[static_cast<std::size_t>(pair.second)];
       if ((a.lower.array() > b.upper.array()).any() || (b.lower.array() > a.upper.array()).any()) continue;
       // A link with several primitives meets another link through several object pairs.
-      if (colliding && std::find(colliding->begin(), colliding->end(), std::pair<int, int>(a.link, b.link)) != colliding->end())
+      if (colliding &&
+          std::find(colliding->begin(), colliding->end(), std::pair<int, int>(a.link, b.link)) != colliding->end())
         continue;
       result_.clear();
       if (fcl::collide(a.object.get(), b.object.get(), request_, result_) == 0) continue;
@@ -345,7 +352,8 @@ public:
     const auto& description = model_->description;
     std::vector<char> member(description.links.size(), 0);
     for (int joint : model_->chains[hand].joints) {
-      const auto& j = description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joint)])];
+      const auto& j =
+          description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joint)])];
       member[static_cast<std::size_t>(j.child_link)] = 1;
       member[static_cast<std::size_t>(j.parent_link)] = 1;
     }
@@ -363,8 +371,10 @@ public:
     std::string out;
     for (const auto& contact : contacts) {
       out += out.empty() ? "" : ", ";
-      if (!contact.held.empty()) out += "'" + contact.held + "' (held by " + link_name(contact.link) + ")";
-      else out += link_name(contact.link);
+      if (!contact.held.empty())
+        out += "'" + contact.held + "' (held by " + link_name(contact.link) + ")";
+      else
+        out += link_name(contact.link);
       out += " vs '" + contact.object + "'";
     }
     return out;
@@ -411,7 +421,7 @@ private:
     std::vector<WorldContact>* out;
     bool found;
     const fcl::CollisionObjectd* robot_object = nullptr;  // the object queried against the tree
-    const WorldEntry* held = nullptr;                       // when that object is a held one
+    const WorldEntry* held = nullptr;                     // when that object is a held one
   };
 
   static bool world_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
@@ -444,7 +454,9 @@ private:
   int palm_of(ChainId hand) const {
     const auto& joints = model_->chains[hand].joints;
     if (joints.empty()) return -1;
-    return model_->description.joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joints.front())])].parent_link;
+    return model_->description
+        .joints[static_cast<std::size_t>(model_->joint_of_index[static_cast<std::size_t>(joints.front())])]
+        .parent_link;
   }
 
   double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) const {
@@ -518,10 +530,13 @@ AllowedCollisions compute_allowed_pairs(const RobotModel<R>& model, int samples 
   allowed.samples = samples;
   allowed.seed = seed;
   std::vector<char> has_geometry(static_cast<std::size_t>(n), 0);
-  for (int l = 0; l < n; ++l) has_geometry[static_cast<std::size_t>(l)] = !model.description.links[static_cast<std::size_t>(l)].collision.empty();
+  for (int l = 0; l < n; ++l)
+    has_geometry[static_cast<std::size_t>(l)] = !model.description.links[static_cast<std::size_t>(l)].collision.empty();
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      if (allowed.allowed(a, b) || !has_geometry[static_cast<std::size_t>(a)] || !has_geometry[static_cast<std::size_t>(b)]) continue;
+      if (allowed.allowed(a, b) || !has_geometry[static_cast<std::size_t>(a)] ||
+          !has_geometry[static_cast<std::size_t>(b)])
+        continue;
       const int c = count[static_cast<std::size_t>(a * n + b)];
       if (at_zero[static_cast<std::size_t>(a * n + b)] && c >= (95 * samples + 99) / 100)
         allowed.allow(a, b, AllowedReason::always);

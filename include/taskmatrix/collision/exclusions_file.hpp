@@ -4,8 +4,8 @@
 /// self-collision check skips. The format is in docs/file-formats.md; tools/ regenerates the files.
 /// Needs TaskMatrix::io (pugixml) besides TaskMatrix::collision; includes no FCL header itself.
 
-#include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/collision/allowed_collisions.hpp>
+#include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 
@@ -73,10 +73,14 @@ namespace detail {
 inline std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -100,7 +104,8 @@ void write_collision_exclusions(const RobotModel<R>& model, const AllowedCollisi
   for (const auto& pair : allowed.pairs())
     out << "  <pair a=\"" << links[static_cast<std::size_t>(pair.a)].name << "\" b=\""
         << links[static_cast<std::size_t>(pair.b)].name << "\" reason=\"" << to_string(pair.reason) << "\""
-        << (pair.reason == AllowedReason::user ? " note=\"" + detail::escape(allowed.note(pair.a, pair.b)) + "\"" : std::string())
+        << (pair.reason == AllowedReason::user ? " note=\"" + detail::escape(allowed.note(pair.a, pair.b)) + "\""
+                                               : std::string())
         << "/>\n";
   out << "</collision-exclusions>\n";
   if (!out) throw LoadError(path, 0, "", "writing failed");

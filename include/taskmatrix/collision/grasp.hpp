@@ -9,9 +9,9 @@
 /// Works for one-joint parallel grippers whose finger slides along the joint axis towards a
 /// fixed jaw on the palm; the finger, jaw and palm are read off the robot's collision geometry.
 
+#include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/collision/collision_model.hpp>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -27,13 +27,13 @@ namespace taskmatrix::collision {
 
 /// A grasp: where the palm goes and how far the gripper opens.
 struct GraspConfiguration {
-  bool success = false;                                   ///< a configuration was found
-  std::string reason;                                     ///< why not
-  int palm_link = -1;                                     ///< the link the pose is for
-  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity(); ///< world pose of the palm link
-  double gripper_position = 0;                            ///< the hand joint's position at contact
-  double finger_distance = 0;                             ///< finger to object, m (>= 0)
-  double jaw_distance = 0;                                ///< jaw to object, m (>= 0)
+  bool success = false;                                         ///< a configuration was found
+  std::string reason;                                           ///< why not
+  int palm_link = -1;                                           ///< the link the pose is for
+  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< world pose of the palm link
+  double gripper_position = 0;                                  ///< the hand joint's position at contact
+  double finger_distance = 0;                                   ///< finger to object, m (>= 0)
+  double jaw_distance = 0;                                      ///< jaw to object, m (>= 0)
 };
 
 /// Grasp configurations for one hand of robot `R`.
@@ -69,7 +69,8 @@ public:
     }
     for (std::size_t l = 0; l < links.size(); ++l)
       if (on_palm[l])
-        for (const auto& geometry : links[l].collision) palm_.push_back({fixed_pose[l], geometry, detail::make_geometry(geometry.shape, who)});
+        for (const auto& geometry : links[l].collision)
+          palm_.push_back({fixed_pose[l], geometry, detail::make_geometry(geometry.shape, who)});
     if (finger_.empty()) throw ModelError(who + ": the finger link has no collision geometry");
     closing_axis_ = (joint.origin.linear() * joint.axis).normalized();
     const Eigen::Vector3d finger_centre = joint.origin * finger_.front().geometry.origin.translation();
@@ -77,10 +78,14 @@ public:
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < palm_.size(); ++k) {
       const double d = (palm_[k].frame * palm_[k].geometry.origin.translation() - finger_centre).norm();
-      if (d < nearest) { nearest = d; jaw_ = static_cast<int>(k); }
+      if (d < nearest) {
+        nearest = d;
+        jaw_ = static_cast<int>(k);
+      }
     }
     if (jaw_ < 0) throw ModelError(who + ": no jaw on the palm for the finger to close against");
-    jaw_centre_ = palm_[static_cast<std::size_t>(jaw_)].frame * palm_[static_cast<std::size_t>(jaw_)].geometry.origin.translation();
+    jaw_centre_ = palm_[static_cast<std::size_t>(jaw_)].frame *
+                  palm_[static_cast<std::size_t>(jaw_)].geometry.origin.translation();
     const Eigen::Vector3d along = finger_centre - closing_axis_ * closing_axis_.dot(finger_centre);
     if (!(along.norm() > 1e-9)) throw ModelError(who + ": the finger does not stick out of the palm");
     finger_direction_ = along.normalized();
@@ -94,7 +99,8 @@ public:
 
   /// The grasp of `object` (the hand comes down its z axis). `palm_now` is the palm's current pose,
   /// to turn the wrist as little as possible. Contact means a gap of `contact` metres on both sides.
-  GraspConfiguration configure(const WorldObject& object, const Eigen::Isometry3d& palm_now, double contact = 5e-4) const {
+  GraspConfiguration configure(const WorldObject& object, const Eigen::Isometry3d& palm_now,
+                               double contact = 5e-4) const {
     GraspConfiguration out;
     out.palm_link = palm_link_;
     const auto& m = *model_;
@@ -102,7 +108,10 @@ public:
     const Eigen::Matrix3d& axes = object.pose.linear();
     const Eigen::Vector3d down = -axes.col(2);  // fingers point down the object's axis
     const Eigen::Vector3d half = detail::half_extents(object.shape);
-    if (object.shape.kind == Shape::Kind::mesh) { out.reason = "mesh objects have no grasp configuration yet"; return out; }
+    if (object.shape.kind == Shape::Kind::mesh) {
+      out.reason = "mesh objects have no grasp configuration yet";
+      return out;
+    }
     // Closing across the narrow side of a box; across any diameter of a round object, the one the
     // palm's closing axis is nearest to now.
     Eigen::Vector3d close = palm_now.linear() * closing_axis_;
@@ -120,11 +129,14 @@ public:
     world_basis << close, down.cross(close), down;
     const Eigen::Matrix3d rotation = world_basis * hand_basis.transpose();
     // The grasp point: a little below the top, so the palm stays clear of the object.
-    const double top = object.shape.kind == Shape::Kind::box ? half.z() : object.shape.kind == Shape::Kind::cylinder ? half.z() : object.shape.radius;
+    const double top = object.shape.kind == Shape::Kind::box        ? half.z()
+                       : object.shape.kind == Shape::Kind::cylinder ? half.z()
+                                                                    : object.shape.radius;
     const Eigen::Vector3d target = object.pose.translation() - down * (top - 0.45 * finger_length_);
     auto palm_at = [&](double q) {
       // Midway between the finger (at q) and the jaw, placed on the target.
-      const Eigen::Vector3d finger_centre = joint.origin * (joint.axis * q) + joint.origin.linear() * finger_.front().geometry.origin.translation();
+      const Eigen::Vector3d finger_centre =
+          joint.origin * (joint.axis * q) + joint.origin.linear() * finger_.front().geometry.origin.translation();
       const Eigen::Vector3d middle = 0.5 * (finger_centre + jaw_centre_);
       Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
       palm.linear() = rotation;
@@ -133,7 +145,7 @@ public:
     };
     // The object's FCL geometry, made once for the whole search.
     const fcl::CollisionObjectd target_object(detail::make_geometry(object.shape, "object '" + object.name + "'"),
-                                                fcl_transform(object.pose));
+                                              fcl_transform(object.pose));
     auto clearance = [&](double q, double& finger, double& jaw) {
       const Eigen::Isometry3d palm = palm_at(q);
       Eigen::Isometry3d finger_frame = palm * joint.origin;
@@ -157,7 +169,8 @@ public:
       return out;
     }
     if (clearance(closed, f, j) >= contact) {
-      out.reason = "object '" + object.name + "' is too thin for hand '" + m.chains[hand_].name + "': it closes without touching it";
+      out.reason = "object '" + object.name + "' is too thin for hand '" + m.chains[hand_].name +
+                   "': it closes without touching it";
       return out;
     }
     // The closed side of the contact: bisect on the opening until both gaps are `contact`.
@@ -174,7 +187,8 @@ public:
 
 private:
   struct Piece {
-    Eigen::Isometry3d frame;  // of the link carrying it: in the palm frame (identity for the finger, placed per opening)
+    Eigen::Isometry3d
+        frame;  // of the link carrying it: in the palm frame (identity for the finger, placed per opening)
     CollisionGeometry geometry;
     std::shared_ptr<fcl::CollisionGeometryd> shape;
   };
@@ -187,7 +201,8 @@ private:
   }
 
   // Distance from `piece` to `object` when the frame it is given in sits at `link_pose`; -1 when they overlap.
-  static double distance_to(const fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose, const Piece& piece) {
+  static double distance_to(const fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose,
+                            const Piece& piece) {
     fcl::CollisionObjectd a(piece.shape, fcl_transform(link_pose * piece.frame * piece.geometry.origin));
     fcl::CollisionRequestd collision_request;
     fcl::CollisionResultd collision_result;

@@ -19,7 +19,8 @@ public:
   /// A skill for `model` (its hands are read lazily, on first use).
   explicit GraspSkill(const RobotModel<R>& model) : GraspSkill(model, read_collision_exclusions(model)) {}
   /// A skill with explicit collision exclusions (for robots without an exclusions file).
-  GraspSkill(const RobotModel<R>& model, const AllowedCollisions& allowed) : model_(&model), collision_(model, allowed) {}
+  GraspSkill(const RobotModel<R>& model, const AllowedCollisions& allowed)
+      : model_(&model), collision_(model, allowed) {}
 
   GraspPlan configure(ChainId hand, const WorldObject& object, const Eigen::Isometry3d& palm_now) override {
     const auto grasp = planner(hand).configure(object, palm_now);

@@ -82,12 +82,18 @@ Condition<R> negation(Condition<R> part) {
 
 /// `a && b`: all_of({a, b}).
 template <class R>
-Condition<R> operator&&(const Condition<R>& a, const Condition<R>& b) { return all_of<R>({a, b}); }
+Condition<R> operator&&(const Condition<R>& a, const Condition<R>& b) {
+  return all_of<R>({a, b});
+}
 /// `a || b`: any_of({a, b}).
 template <class R>
-Condition<R> operator||(const Condition<R>& a, const Condition<R>& b) { return any_of<R>({a, b}); }
+Condition<R> operator||(const Condition<R>& a, const Condition<R>& b) {
+  return any_of<R>({a, b});
+}
 /// `!a`: negation(a).
 template <class R>
-Condition<R> operator!(const Condition<R>& a) { return negation<R>(a); }
+Condition<R> operator!(const Condition<R>& a) {
+  return negation<R>(a);
+}
 
 }  // namespace taskmatrix

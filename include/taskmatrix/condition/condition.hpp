@@ -20,11 +20,11 @@ using ChainOwners = const char* const*;
 /// Everything a condition may read. Plain references: building one costs nothing.
 template <class R>
 struct ConditionContext {
-  const RobotModel<R>& model;       ///< the robot
-  const RobotState<R>& robot;       ///< its state
-  const WorldState& world;          ///< the world
-  ChainSet chains_in_use{};         ///< chains held by running tasks
-  ChainOwners owners = nullptr;     ///< optional: who holds each chain
+  const RobotModel<R>& model;    ///< the robot
+  const RobotState<R>& robot;    ///< its state
+  const WorldState& world;       ///< the world
+  ChainSet chains_in_use{};      ///< chains held by running tasks
+  ChainOwners owners = nullptr;  ///< optional: who holds each chain
 };
 
 /// The answer of Condition::explain(): the value and, when false, a sentence saying why.

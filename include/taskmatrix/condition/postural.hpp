@@ -12,9 +12,9 @@ namespace taskmatrix {
 
 /// How close "at a posture" is.
 struct PostureTolerance {
-  double position = 0.01;     ///< rad or m from the target
-  double velocity = 0.01;     ///< |velocity| that counts as still
-  double acceleration = 0.05; ///< |acceleration| that counts as still
+  double position = 0.01;      ///< rad or m from the target
+  double velocity = 0.01;      ///< |velocity| that counts as still
+  double acceleration = 0.05;  ///< |acceleration| that counts as still
 };
 
 namespace detail {
@@ -32,22 +32,32 @@ struct PosturalCondition final : ConditionBase<R> {
       const double a = static_cast<double>(state.acceleration(joint));
       const char* what = nullptr;
       double value = 0, limit = 0;
-      if (std::abs(q - target) > tolerance.position) { what = "position"; value = q - target; limit = tolerance.position; }
-      else if (std::abs(v) > tolerance.velocity) { what = "velocity"; value = v; limit = tolerance.velocity; }
-      else if (std::abs(a) > tolerance.acceleration) { what = "acceleration"; value = a; limit = tolerance.acceleration; }
+      if (std::abs(q - target) > tolerance.position) {
+        what = "position";
+        value = q - target;
+        limit = tolerance.position;
+      } else if (std::abs(v) > tolerance.velocity) {
+        what = "velocity";
+        value = v;
+        limit = tolerance.velocity;
+      } else if (std::abs(a) > tolerance.acceleration) {
+        what = "acceleration";
+        value = a;
+        limit = tolerance.acceleration;
+      }
       if (!what) continue;
       if (why) {
         char buffer[320];
         if (what[0] == 'p')
           std::snprintf(buffer, sizeof buffer,
                         "joint '%s' is at %.4f, posture '%s' wants %.4f (off by %.4f, tolerance %.4f)",
-                        context.model.joint_names[static_cast<std::size_t>(joint)].c_str(), q,
-                        posture.name.c_str(), target, std::abs(value), limit);
+                        context.model.joint_names[static_cast<std::size_t>(joint)].c_str(), q, posture.name.c_str(),
+                        target, std::abs(value), limit);
         else
           std::snprintf(buffer, sizeof buffer,
                         "joint '%s' is at posture '%s' but not at rest: %s %.4f (tolerance %.4f)",
-                        context.model.joint_names[static_cast<std::size_t>(joint)].c_str(), posture.name.c_str(),
-                        what, value, limit);
+                        context.model.joint_names[static_cast<std::size_t>(joint)].c_str(), posture.name.c_str(), what,
+                        value, limit);
         *why = "'" + this->name + "': " + buffer;
       }
       return false;

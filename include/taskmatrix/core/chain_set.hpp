@@ -37,9 +37,15 @@ public:
   constexpr std::uint64_t bits() const noexcept { return bits_; }
 
   /// Adds `chain`.
-  constexpr ChainSet& insert(ChainId chain) noexcept { bits_ |= std::uint64_t{1} << chain; return *this; }
+  constexpr ChainSet& insert(ChainId chain) noexcept {
+    bits_ |= std::uint64_t{1} << chain;
+    return *this;
+  }
   /// Removes `chain`.
-  constexpr ChainSet& erase(ChainId chain) noexcept { bits_ &= ~(std::uint64_t{1} << chain); return *this; }
+  constexpr ChainSet& erase(ChainId chain) noexcept {
+    bits_ &= ~(std::uint64_t{1} << chain);
+    return *this;
+  }
 
   /// Union.
   friend constexpr ChainSet operator|(ChainSet a, ChainSet b) noexcept { return ChainSet(a.bits_ | b.bits_); }
@@ -48,9 +54,15 @@ public:
   /// Difference: members of `a` that are not in `b`.
   friend constexpr ChainSet operator-(ChainSet a, ChainSet b) noexcept { return ChainSet(a.bits_ & ~b.bits_); }
   /// In-place union.
-  constexpr ChainSet& operator|=(ChainSet b) noexcept { bits_ |= b.bits_; return *this; }
+  constexpr ChainSet& operator|=(ChainSet b) noexcept {
+    bits_ |= b.bits_;
+    return *this;
+  }
   /// In-place difference.
-  constexpr ChainSet& operator-=(ChainSet b) noexcept { bits_ &= ~b.bits_; return *this; }
+  constexpr ChainSet& operator-=(ChainSet b) noexcept {
+    bits_ &= ~b.bits_;
+    return *this;
+  }
   /// Equality.
   friend constexpr bool operator==(ChainSet a, ChainSet b) noexcept { return a.bits_ == b.bits_; }
   /// Inequality.
@@ -59,8 +71,7 @@ public:
   /// Calls `f(ChainId)` for every member, in increasing order.
   template <class F>
   constexpr void for_each(F&& f) const {
-    for (std::uint64_t rest = bits_; rest != 0; rest &= rest - 1)
-      f(static_cast<ChainId>(__builtin_ctzll(rest)));
+    for (std::uint64_t rest = bits_; rest != 0; rest &= rest - 1) f(static_cast<ChainId>(__builtin_ctzll(rest)));
   }
 
 private:

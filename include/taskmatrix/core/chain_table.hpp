@@ -39,8 +39,8 @@ struct ChainInfo {
 
 /// An abstract chain (`singlearm`): an ordered list of specific chains it may stand for.
 struct AbstractChain {
-  std::string name;                ///< `singlearm`
-  std::vector<ChainId> candidates; ///< in order of preference
+  std::string name;                 ///< `singlearm`
+  std::vector<ChainId> candidates;  ///< in order of preference
 };
 
 /// Most terms one chain request may name (`"singlearm base"` has two).
@@ -50,11 +50,11 @@ inline constexpr int max_request_terms = 8;
 struct ChainRequest {
   /// One term of the request.
   struct Term {
-    bool abstract = false;  ///< true for an abstract chain
-    std::uint8_t index = 0; ///< ChainId, or the abstract chain's index in the table
+    bool abstract = false;   ///< true for an abstract chain
+    std::uint8_t index = 0;  ///< ChainId, or the abstract chain's index in the table
   };
-  std::array<Term, max_request_terms> terms{}; ///< the terms, first `size` valid
-  int size = 0;                                ///< number of terms
+  std::array<Term, max_request_terms> terms{};  ///< the terms, first `size` valid
+  int size = 0;                                 ///< number of terms
 };
 
 /// Why a chain request could not be granted.
@@ -67,11 +67,11 @@ enum class ChainFailure : std::uint8_t {
 
 /// The outcome of resolving a request against the chains in use: all terms granted, or none.
 struct ChainResolution {
-  ChainFailure failure = ChainFailure::none;       ///< none when granted
-  ChainSet granted;                                ///< the specific chains granted (empty on failure)
-  std::array<ChainId, max_request_terms> chosen{}; ///< the chain each term resolved to
-  int failed_term = -1;                            ///< the term that could not be granted
-  int blocking_chain = -1;                         ///< a chain in use that blocked it, or -1
+  ChainFailure failure = ChainFailure::none;        ///< none when granted
+  ChainSet granted;                                 ///< the specific chains granted (empty on failure)
+  std::array<ChainId, max_request_terms> chosen{};  ///< the chain each term resolved to
+  int failed_term = -1;                             ///< the term that could not be granted
+  int blocking_chain = -1;                          ///< a chain in use that blocked it, or -1
   /// True when every term was granted.
   explicit operator bool() const noexcept { return failure == ChainFailure::none; }
 };
@@ -81,8 +81,7 @@ class ChainTable {
 public:
   /// Adds a specific chain; throws ModelError on a duplicate name or when the table is full.
   ChainId add(ChainInfo chain) {
-    if (chains_.size() >= static_cast<std::size_t>(max_chains))
-      throw ModelError("chain table: more than 64 chains");
+    if (chains_.size() >= static_cast<std::size_t>(max_chains)) throw ModelError("chain table: more than 64 chains");
     if (find(chain.name) || (!chain.role.empty() && find(chain.role)))
       throw ModelError("chain table: duplicate chain '" + chain.name + "'");
     chains_.push_back(std::move(chain));
@@ -131,7 +130,8 @@ public:
     if (auto abstract = find_abstract(name); abstract && !abstract_[*abstract].candidates.empty()) {
       std::string candidates;
       for (ChainId candidate : abstract_[*abstract].candidates) candidates += " " + chains_.at(candidate).name;
-      throw ModelError("'" + std::string(name) + "' is an abstract chain (one of:" + candidates + "); name a specific chain here");
+      throw ModelError("'" + std::string(name) + "' is an abstract chain (one of:" + candidates +
+                       "); name a specific chain here");
     }
     throw ModelError(unknown_message(name));
   }
@@ -224,7 +224,10 @@ public:
         result.failure = abstract.candidates.empty() ? ChainFailure::absent : ChainFailure::no_free_chain;
         for (ChainId candidate : abstract.candidates) {
           const ChainSet blocked = chains_[candidate].conflicts & in_use;
-          if (!blocked.empty()) { result.blocking_chain = first_member(blocked); break; }
+          if (!blocked.empty()) {
+            result.blocking_chain = first_member(blocked);
+            break;
+          }
         }
         result.granted = ChainSet{};
         return result;
@@ -234,9 +237,7 @@ public:
   }
 
   /// Resolves a textual request (parse, then resolve); for set-up code, not the tick.
-  ChainResolution resolve(std::string_view request, ChainSet in_use) const {
-    return resolve(parse(request), in_use);
-  }
+  ChainResolution resolve(std::string_view request, ChainSet in_use) const { return resolve(parse(request), in_use); }
 
   /// A sentence saying why a resolution failed (or what it granted), naming chains.
   /// `owner` may name who holds a chain: `owner(ChainId) -> std::string` (empty when unknown).
@@ -260,7 +261,8 @@ public:
       case ChainFailure::no_free_chain:
         out = "no free chain for '" + wanted + "'";
         break;
-      case ChainFailure::none: break;
+      case ChainFailure::none:
+        break;
     }
     if (resolution.blocking_chain >= 0) {
       const auto blocking = static_cast<ChainId>(resolution.blocking_chain);
@@ -301,9 +303,7 @@ public:
   }
 
 private:
-  static int first_member(ChainSet set) noexcept {
-    return set.empty() ? -1 : __builtin_ctzll(set.bits());
-  }
+  static int first_member(ChainSet set) noexcept { return set.empty() ? -1 : __builtin_ctzll(set.bits()); }
 
   bool assign_abstract(const ChainRequest& request, int t, ChainSet in_use, ChainSet taken, Side side,
                        ChainResolution& result, int& failed) const noexcept {
@@ -333,9 +333,8 @@ private:
         if (i == j) continue;
         const auto& a = chains_[i].joints;
         const auto& b = chains_[j].joints;
-        const bool share = std::any_of(a.begin(), a.end(), [&](int joint) {
-          return std::find(b.begin(), b.end(), joint) != b.end();
-        });
+        const bool share =
+            std::any_of(a.begin(), a.end(), [&](int joint) { return std::find(b.begin(), b.end(), joint) != b.end(); });
         if (share || (chains_[i].base && chains_[j].base)) conflicts.insert(static_cast<ChainId>(j));
       }
       chains_[i].conflicts = conflicts;

@@ -24,8 +24,10 @@ struct RobotCommand {
 
   /// Zero for a fixed-size robot (no uninitialised values), empty for a run-time one.
   static JointVector<R> none() {
-    if constexpr (has_fixed_dof<R>) return JointVector<R>::Zero();
-    else return JointVector<R>();
+    if constexpr (has_fixed_dof<R>)
+      return JointVector<R>::Zero();
+    else
+      return JointVector<R>();
   }
 };
 

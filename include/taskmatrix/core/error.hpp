@@ -15,7 +15,10 @@ public:
   /// Builds the error; `line` is 0 when the problem is not tied to a line (a missing file).
   LoadError(std::string file, int line, std::string element, const std::string& message)
       : std::runtime_error(format(file, line, element, message)),
-        file_(std::move(file)), line_(line), element_(std::move(element)), message_(message) {}
+        file_(std::move(file)),
+        line_(line),
+        element_(std::move(element)),
+        message_(message) {}
 
   /// The file the problem is in.
   const std::string& file() const noexcept { return file_; }
@@ -27,8 +30,7 @@ public:
   const std::string& message() const noexcept { return message_; }
 
 private:
-  static std::string format(const std::string& file, int line, const std::string& element,
-                            const std::string& message) {
+  static std::string format(const std::string& file, int line, const std::string& element, const std::string& message) {
     std::string out = file;
     if (line > 0) out += ":" + std::to_string(line);
     if (!element.empty()) out += ": <" + element + ">";

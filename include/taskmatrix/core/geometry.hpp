@@ -13,25 +13,41 @@ namespace taskmatrix {
 struct Shape {
   /// The primitive kinds FCL and Simbody both understand, plus triangle meshes.
   enum class Kind { box, sphere, cylinder, mesh };
-  Kind kind = Kind::box;                             ///< which primitive
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();    ///< box: full extents along x, y, z
-  double radius = 0;                                 ///< sphere and cylinder
-  double length = 0;                                 ///< cylinder, along z
-  std::string mesh_file;                             ///< mesh: the file it comes from
-  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones(); ///< mesh: scale per axis
+  Kind kind = Kind::box;                                 ///< which primitive
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();        ///< box: full extents along x, y, z
+  double radius = 0;                                     ///< sphere and cylinder
+  double length = 0;                                     ///< cylinder, along z
+  std::string mesh_file;                                 ///< mesh: the file it comes from
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< mesh: scale per axis
 
   /// A box of full extents `x`, `y`, `z`.
-  static Shape box(double x, double y, double z) { Shape s; s.kind = Kind::box; s.size = {x, y, z}; return s; }
+  static Shape box(double x, double y, double z) {
+    Shape s;
+    s.kind = Kind::box;
+    s.size = {x, y, z};
+    return s;
+  }
   /// A sphere of radius `r`.
-  static Shape sphere(double r) { Shape s; s.kind = Kind::sphere; s.radius = r; return s; }
+  static Shape sphere(double r) {
+    Shape s;
+    s.kind = Kind::sphere;
+    s.radius = r;
+    return s;
+  }
   /// A cylinder of radius `r` and length `l` along z.
-  static Shape cylinder(double r, double l) { Shape s; s.kind = Kind::cylinder; s.radius = r; s.length = l; return s; }
+  static Shape cylinder(double r, double l) {
+    Shape s;
+    s.kind = Kind::cylinder;
+    s.radius = r;
+    s.length = l;
+    return s;
+  }
 };
 
 /// One piece of a link's collision geometry: a shape placed in the link frame.
 struct CollisionGeometry {
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity(); ///< shape frame in the link frame
-  Shape shape;                                              ///< the shape
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
+  Shape shape;                                               ///< the shape
 };
 
 }  // namespace taskmatrix

@@ -19,7 +19,8 @@ namespace taskmatrix {
 class MirrorMap {
 public:
   /// An empty map for `dof` joints (every joint is its own partner-less self).
-  explicit MirrorMap(int dof = 0) : partner_(static_cast<std::size_t>(dof), -1), sign_(static_cast<std::size_t>(dof), 1.0) {}
+  explicit MirrorMap(int dof = 0)
+      : partner_(static_cast<std::size_t>(dof), -1), sign_(static_cast<std::size_t>(dof), 1.0) {}
 
   /// Declares `a` and `b` mirror partners: q_b = sign * q_a and q_a = sign * q_b.
   void add_pair(int a, int b, double sign) {
@@ -35,9 +36,15 @@ public:
   }
 
   /// The partner of `joint`, or -1.
-  int partner(int joint) const { check(joint); return partner_[static_cast<std::size_t>(joint)]; }
+  int partner(int joint) const {
+    check(joint);
+    return partner_[static_cast<std::size_t>(joint)];
+  }
   /// The sign between `joint` and its partner (1 when it has none).
-  double sign(int joint) const { check(joint); return sign_[static_cast<std::size_t>(joint)]; }
+  double sign(int joint) const {
+    check(joint);
+    return sign_[static_cast<std::size_t>(joint)];
+  }
   /// Number of joints the map covers.
   int size() const noexcept { return static_cast<int>(partner_.size()); }
 
@@ -83,7 +90,8 @@ public:
 
 private:
   void check(int joint) const {
-    if (joint < 0 || joint >= size()) throw ModelError("mirror map: joint index " + std::to_string(joint) + " out of range");
+    if (joint < 0 || joint >= size())
+      throw ModelError("mirror map: joint index " + std::to_string(joint) + " out of range");
   }
   std::vector<int> partner_;
   std::vector<double> sign_;

@@ -12,10 +12,10 @@ namespace taskmatrix {
 /// Target positions for the joints of some chains (`wave-ready` for the right arm).
 template <class R>
 struct Posture {
-  std::string name;            ///< posture name
-  ChainSet chains;             ///< the chains it covers
-  std::vector<int> joints;     ///< the joints it sets, in joint-vector indices
-  JointVector<R> position;     ///< full-size vector; only the entries of `joints` are meaningful
+  std::string name;         ///< posture name
+  ChainSet chains;          ///< the chains it covers
+  std::vector<int> joints;  ///< the joints it sets, in joint-vector indices
+  JointVector<R> position;  ///< full-size vector; only the entries of `joints` are meaningful
 
   /// Sets the posture's joints in the full joint vector `q`; other entries are left as they are.
   template <class Derived>

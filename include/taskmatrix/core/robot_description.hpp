@@ -19,9 +19,9 @@ enum class JointType { revolute, prismatic, fixed };
 
 /// Mass properties of a link, about its centre of mass, axes of the link frame.
 struct Inertial {
-  double mass = 0;                                       ///< kg
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();         ///< centre of mass in the link frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();     ///< about the com, link-frame axes, kg m^2
+  double mass = 0;                                    ///< kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< centre of mass in the link frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the com, link-frame axes, kg m^2
 };
 
 /// One rigid link.
@@ -40,17 +40,17 @@ struct JointDescription {
   int child_link = -1;                                       ///< index of the child link
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< child frame in the parent frame at q = 0
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit axis in the child (joint) frame
-  int index = -1;  ///< position in the robot's joint vector; -1 for fixed joints
-  double lower = 0, upper = 0, velocity = 0, effort = 0;     ///< limits (rad or m, per s, N or Nm)
+  int index = -1;                                         ///< position in the robot's joint vector; -1 for fixed joints
+  double lower = 0, upper = 0, velocity = 0, effort = 0;  ///< limits (rad or m, per s, N or Nm)
 };
 
 /// The whole tree. Links are stored parents first, so one forward pass visits every link after
 /// its parent.
 struct RobotDescription {
-  std::string name;                     ///< robot name from the file
-  std::string source;                   ///< the file it was read from (for messages)
-  std::vector<LinkDescription> links;   ///< parents before children; links[0] is the root
-  std::vector<JointDescription> joints; ///< every joint, fixed ones included
+  std::string name;                      ///< robot name from the file
+  std::string source;                    ///< the file it was read from (for messages)
+  std::vector<LinkDescription> links;    ///< parents before children; links[0] is the root
+  std::vector<JointDescription> joints;  ///< every joint, fixed ones included
 
   /// Index of the link called `name`.
   std::optional<int> find_link(std::string_view name) const noexcept {

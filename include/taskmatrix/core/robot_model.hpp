@@ -18,10 +18,10 @@ namespace taskmatrix {
 
 /// The planar base: the robot's root pose in the plane, moved by the locomotion skill.
 struct BaseSpec {
-  std::string root_link;          ///< the link the base pose places
-  double height = 0;              ///< height of the root link frame above the floor, m
-  double max_linear_velocity = 0; ///< m/s in the plane
-  double max_angular_velocity = 0;///< rad/s about the vertical
+  std::string root_link;            ///< the link the base pose places
+  double height = 0;                ///< height of the root link frame above the floor, m
+  double max_linear_velocity = 0;   ///< m/s in the plane
+  double max_angular_velocity = 0;  ///< rad/s about the vertical
 };
 
 /// A loaded robot. Build one with io::load_robot_model<R>() or fill it by hand and call finalize().
@@ -33,18 +33,18 @@ struct RobotModel {
   /// One value per joint.
   using Vector = JointVector<R>;
 
-  std::string name;                     ///< robot name
-  RobotDescription description;         ///< the kinematic tree
-  std::vector<std::string> joint_names; ///< in joint-vector order
-  std::vector<int> joint_of_index;      ///< description joint index for each joint-vector index
-  Vector lower;                         ///< position lower limits
-  Vector upper;                         ///< position upper limits
-  Vector max_velocity;                  ///< |velocity| limits
-  Vector max_acceleration;              ///< |acceleration| limits
-  Vector max_effort;                    ///< |effort| limits
-  ChainTable chains;                    ///< specific and abstract chains
-  MirrorMap mirror;                     ///< left/right joint correspondence
-  BaseSpec base;                        ///< the planar base
+  std::string name;                      ///< robot name
+  RobotDescription description;          ///< the kinematic tree
+  std::vector<std::string> joint_names;  ///< in joint-vector order
+  std::vector<int> joint_of_index;       ///< description joint index for each joint-vector index
+  Vector lower;                          ///< position lower limits
+  Vector upper;                          ///< position upper limits
+  Vector max_velocity;                   ///< |velocity| limits
+  Vector max_acceleration;               ///< |acceleration| limits
+  Vector max_effort;                     ///< |effort| limits
+  ChainTable chains;                     ///< specific and abstract chains
+  MirrorMap mirror;                      ///< left/right joint correspondence
+  BaseSpec base;                         ///< the planar base
 
   /// Number of joints (the joint-vector size).
   int dof() const noexcept { return static_cast<int>(joint_names.size()); }
@@ -70,8 +70,8 @@ struct RobotModel {
     const int n = dof();
     if constexpr (has_fixed_dof<R>) {
       if (n != robot_dof<R>)
-        throw ModelError("robot '" + name + "': the traits fix " + std::to_string(robot_dof<R>) + " joints, the model has " +
-                         std::to_string(n));
+        throw ModelError("robot '" + name + "': the traits fix " + std::to_string(robot_dof<R>) +
+                         " joints, the model has " + std::to_string(n));
       for (int i = 0; i < n; ++i)
         if (joint_names[static_cast<std::size_t>(i)] != R::joint_names[static_cast<std::size_t>(i)])
           throw ModelError("robot '" + name + "': joint " + std::to_string(i) + " is '" +

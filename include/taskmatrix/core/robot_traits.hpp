@@ -41,13 +41,20 @@ struct is_detected<T, Op, void_t<Op<T>>> : std::true_type {};
 template <class T>
 inline constexpr bool dependent_false = false;
 
-template <class R> using scalar_member = typename R::scalar;
-template <class R> using dof_member = decltype(R::dof);
-template <class R> using name_member = decltype(std::string_view(R::name));
-template <class R> using joint_names_member = decltype(R::joint_names);
-template <class R> using kinematics_member = typename R::kinematics_policy;
-template <class R> using collision_member = typename R::collision_policy;
-template <class R> using dynamics_member = typename R::dynamics_policy;
+template <class R>
+using scalar_member = typename R::scalar;
+template <class R>
+using dof_member = decltype(R::dof);
+template <class R>
+using name_member = decltype(std::string_view(R::name));
+template <class R>
+using joint_names_member = decltype(R::joint_names);
+template <class R>
+using kinematics_member = typename R::kinematics_policy;
+template <class R>
+using collision_member = typename R::collision_policy;
+template <class R>
+using dynamics_member = typename R::dynamics_policy;
 
 template <class R>
 constexpr bool joint_names_fit() {
@@ -64,9 +71,12 @@ constexpr bool joint_names_fit() {
 /// 0 when the joint names are fine (or not needed: dynamic dof), 1 when missing, 2 when wrong.
 template <class R>
 constexpr int joint_names_state() {
-  if constexpr (R::dof == Eigen::Dynamic) return 0;
-  else if constexpr (!is_detected<R, joint_names_member>::value) return 1;
-  else return joint_names_fit<R>() ? 0 : 2;
+  if constexpr (R::dof == Eigen::Dynamic)
+    return 0;
+  else if constexpr (!is_detected<R, joint_names_member>::value)
+    return 1;
+  else
+    return joint_names_fit<R>() ? 0 : 2;
 }
 
 }  // namespace detail
@@ -93,8 +103,7 @@ constexpr bool check_robot_traits() {
     return false;
   } else if constexpr (!std::is_integral_v<std::remove_cv_t<decltype(R::dof)>> ||
                        !(R::dof > 0 || R::dof == Eigen::Dynamic)) {
-    static_assert(dependent_false<R>,
-                  "TASKMATRIX_ROBOT_DOF_INVALID: `dof` must be a positive int or Eigen::Dynamic");
+    static_assert(dependent_false<R>, "TASKMATRIX_ROBOT_DOF_INVALID: `dof` must be a positive int or Eigen::Dynamic");
     return false;
   } else if constexpr (!is_detected<R, name_member>::value) {
     static_assert(dependent_false<R>,

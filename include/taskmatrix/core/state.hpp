@@ -44,11 +44,11 @@ template <class R>
 struct RobotState {
   /// One value per joint.
   using Vector = JointVector<R>;
-  Vector position;            ///< rad or m
-  Vector velocity;            ///< per s
-  Vector acceleration;        ///< per s^2
-  BasePose base;              ///< planar base pose
-  BaseVelocity base_velocity; ///< planar base velocity
+  Vector position;             ///< rad or m
+  Vector velocity;             ///< per s
+  Vector acceleration;         ///< per s^2
+  BasePose base;               ///< planar base pose
+  BaseVelocity base_velocity;  ///< planar base velocity
 
   /// A state at rest with every joint at zero (clamped into its limits).
   explicit RobotState(const RobotModel<R>& model)
@@ -63,19 +63,20 @@ struct WorldObject {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< shape frame in the world
   Shape shape;                                             ///< geometry
   std::optional<ChainId> held_by;                          ///< the hand holding it, if any
-  Eigen::Isometry3d grip = Eigen::Isometry3d::Identity();  ///< when held: its pose in the frame of the hand's parent link
+  Eigen::Isometry3d grip =
+      Eigen::Isometry3d::Identity();  ///< when held: its pose in the frame of the hand's parent link
 };
 
 /// A person the robot may face or greet.
 struct Person {
-  std::string name;                                 ///< unique name
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();///< in the world
+  std::string name;                                    ///< unique name
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< in the world
 };
 
 /// Everything outside the robot that conditions and tasks read.
 struct WorldState {
-  std::vector<WorldObject> objects; ///< objects and obstacles
-  std::vector<Person> people;       ///< people
+  std::vector<WorldObject> objects;  ///< objects and obstacles
+  std::vector<Person> people;        ///< people
 
   /// The object called `name`, or nullptr.
   const WorldObject* find_object(std::string_view name) const noexcept {

@@ -20,29 +20,38 @@ using TaskId = std::uint32_t;
 
 /// How a run ended, or where a request stands.
 enum class TaskStatus : std::uint8_t {
-  unknown,    ///< no such request
-  queued,     ///< waiting for its chains or preconditions
-  running,    ///< admitted and running
-  completed,  ///< ended successfully
-  failed,     ///< ended by its own failure, a failed incondition or a command outside its chains
-  preempted,  ///< ended by preempt()
-  force_quit, ///< ended by force_quit(), by its macro task, or because its macro task ended
-  refused,    ///< never admitted
-  timed_out,  ///< queued, and its timeout passed before it could be admitted
+  unknown,     ///< no such request
+  queued,      ///< waiting for its chains or preconditions
+  running,     ///< admitted and running
+  completed,   ///< ended successfully
+  failed,      ///< ended by its own failure, a failed incondition or a command outside its chains
+  preempted,   ///< ended by preempt()
+  force_quit,  ///< ended by force_quit(), by its macro task, or because its macro task ended
+  refused,     ///< never admitted
+  timed_out,   ///< queued, and its timeout passed before it could be admitted
 };
 
 /// The word for `status` in traces (`force-quit`).
 inline const char* status_name(TaskStatus status) noexcept {
   switch (status) {
-    case TaskStatus::unknown: return "unknown";
-    case TaskStatus::queued: return "queued";
-    case TaskStatus::running: return "running";
-    case TaskStatus::completed: return "completed";
-    case TaskStatus::failed: return "failed";
-    case TaskStatus::preempted: return "preempted";
-    case TaskStatus::force_quit: return "force-quit";
-    case TaskStatus::refused: return "refused";
-    case TaskStatus::timed_out: return "timed-out";
+    case TaskStatus::unknown:
+      return "unknown";
+    case TaskStatus::queued:
+      return "queued";
+    case TaskStatus::running:
+      return "running";
+    case TaskStatus::completed:
+      return "completed";
+    case TaskStatus::failed:
+      return "failed";
+    case TaskStatus::preempted:
+      return "preempted";
+    case TaskStatus::force_quit:
+      return "force-quit";
+    case TaskStatus::refused:
+      return "refused";
+    case TaskStatus::timed_out:
+      return "timed-out";
   }
   return "?";
 }
@@ -54,21 +63,26 @@ inline bool ended(TaskStatus status) noexcept {
 
 /// What a log entry records.
 enum class LogEvent : std::uint8_t {
-  queued,   ///< a request waits (detail: why it cannot run yet)
-  refused,  ///< a request was refused (detail: which condition or chain, held by whom)
-  admitted, ///< a run was admitted (chains: what it was granted)
-  message,  ///< a run sent a message (message, detail)
-  ended,    ///< a run ended (status, detail: the reason)
+  queued,    ///< a request waits (detail: why it cannot run yet)
+  refused,   ///< a request was refused (detail: which condition or chain, held by whom)
+  admitted,  ///< a run was admitted (chains: what it was granted)
+  message,   ///< a run sent a message (message, detail)
+  ended,     ///< a run ended (status, detail: the reason)
 };
 
 /// The word for `event` in traces.
 inline const char* event_name(LogEvent event) noexcept {
   switch (event) {
-    case LogEvent::queued: return "queued";
-    case LogEvent::refused: return "refused";
-    case LogEvent::admitted: return "admitted";
-    case LogEvent::message: return "message";
-    case LogEvent::ended: return "ended";
+    case LogEvent::queued:
+      return "queued";
+    case LogEvent::refused:
+      return "refused";
+    case LogEvent::admitted:
+      return "admitted";
+    case LogEvent::message:
+      return "message";
+    case LogEvent::ended:
+      return "ended";
   }
   return "?";
 }
@@ -97,8 +111,12 @@ public:
   /// Appends an entry; allocation-free.
   LogEntry& append() noexcept {
     LogEntry& entry = entries_[(first_ + size_) % entries_.size()];
-    if (size_ < entries_.size()) ++size_;
-    else { first_ = (first_ + 1) % entries_.size(); ++overwritten_; }
+    if (size_ < entries_.size())
+      ++size_;
+    else {
+      first_ = (first_ + 1) % entries_.size();
+      ++overwritten_;
+    }
     entry = LogEntry{};
     return entry;
   }
@@ -130,8 +148,11 @@ inline std::ostream& write_trace_line(std::ostream& out, const LogEntry& entry) 
     case LogEvent::message:
       out << ' ' << (entry.message == MessageKind::user ? entry.message_name.c_str() : message_name(entry.message));
       break;
-    case LogEvent::ended: out << ' ' << status_name(entry.status); break;
-    default: break;
+    case LogEvent::ended:
+      out << ' ' << status_name(entry.status);
+      break;
+    default:
+      break;
   }
   if (!entry.detail.empty()) out << ": " << entry.detail.view();
   return out << '\n';

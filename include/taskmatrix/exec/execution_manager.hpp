@@ -53,16 +53,22 @@ namespace taskmatrix {
 template <class R>
 class ExecutionManager : private detail::manager::RunTable<R> {
   using Table = detail::manager::RunTable<R>;
-  using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_;
   using Table::compact_live, Table::find, Table::free_slot, Table::holder_name, Table::parent_id, Table::release,
       Table::request_stop;
+  using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_;
 
 public:
   /// A manager for `model`, reading the measured state `robot` (it must outlive the manager and
   /// hold the state of the current tick) and the shared `world`.
-  ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world, ManagerOptions options = {})
-      : Table(options.capacity == 0 ? 1 : options.capacity), model_(&model), robot_(&robot), world_(&world), options_(options),
-        safe_(model.constant(0)), log_(options.log_capacity) {}
+  ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world,
+                   ManagerOptions options = {})
+      : Table(options.capacity == 0 ? 1 : options.capacity),
+        model_(&model),
+        robot_(&robot),
+        world_(&world),
+        options_(options),
+        safe_(model.constant(0)),
+        log_(options.log_capacity) {}
   ExecutionManager(const ExecutionManager&) = delete;
   ExecutionManager& operator=(const ExecutionManager&) = delete;
 
@@ -75,7 +81,8 @@ public:
 
   /// Requests a run of `task` with `parameters` (between ticks, on the control thread). Admitted
   /// at once when it can be; otherwise refused, or queued when `options.queue`.
-  Admission request(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {}, RequestOptions options = {}) {
+  Admission request(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {},
+                    RequestOptions options = {}) {
     if (!task) throw ModelError("request: no task");
     Pending pending{next_id_++, std::move(task), parameters, options, now_};
     return admit_or_queue(std::move(pending));
@@ -193,7 +200,8 @@ public:
       if (slot->macro) {  // states that ended since the last service() have not been handed over yet
         std::vector<const Slot*> states;
         for (const auto& s : slots_)
-          if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot && s.status == TaskStatus::completed)
+          if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot &&
+              s.status == TaskStatus::completed)
             states.push_back(&s);
         std::sort(states.begin(), states.end(), [](const Slot* a, const Slot* b) { return a->ended < b->ended; });
         for (const Slot* s : states)
@@ -216,7 +224,9 @@ public:
   template <class F>
   void for_each_running(F&& f) const {
     for (const auto& slot : slots_)
-      if (slot.phase == Phase::running) f(slot.id, slot.task->name(), slot.granted, slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
+      if (slot.phase == Phase::running)
+        f(slot.id, slot.task->name(), slot.granted,
+          slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
   }
   /// Runs alive (running or awaiting service).
   std::size_t running() const noexcept {
@@ -309,8 +319,10 @@ private:
     }
     if (machine.phase != Phase::running) return;
     const MacroOutcome outcome = machine.macro->outcome();
-    if (outcome == MacroOutcome::completed) end(index, TaskStatus::completed, {});
-    else if (outcome == MacroOutcome::failed) end(index, TaskStatus::failed, machine.macro->reason().view());
+    if (outcome == MacroOutcome::completed)
+      end(index, TaskStatus::completed, {});
+    else if (outcome == MacroOutcome::failed)
+      end(index, TaskStatus::failed, machine.macro->reason().view());
   }
 
   // Ends a running slot: its states first (a machine), then its chains, then tells its machine.
@@ -328,8 +340,7 @@ private:
     if (status != TaskStatus::completed) {
       try {
         slot.run->stop();
-      } catch (...) {
-      }
+      } catch (...) {}
       if (tick_command_) detail::manager::hold_safe(*model_, slot.granted, safe_, *tick_command_);
     }
     release(index);
@@ -353,8 +364,10 @@ private:
   // Ends a still-running slot whose start, step or service returned completed or failed.
   void finish(int index, const StepResult& result) noexcept {
     if (slots_[static_cast<std::size_t>(index)].phase != Phase::running) return;
-    if (result.state == RunState::completed) end(index, TaskStatus::completed, {});
-    else if (result.state == RunState::failed) end(index, TaskStatus::failed, result.reason.view());
+    if (result.state == RunState::completed)
+      end(index, TaskStatus::completed, {});
+    else if (result.state == RunState::failed)
+      end(index, TaskStatus::failed, result.reason.view());
   }
 
   // ---- admission and service (may allocate) ----
@@ -367,7 +380,9 @@ private:
     admission.id = pending.id;
     const Task<R>& task = *pending.task;
     std::string name = task.name();
-    if (parent >= 0) name = slots_[static_cast<std::size_t>(parent)].name.str() + "/" + slots_[static_cast<std::size_t>(parent)].macro->task().states()[static_cast<std::size_t>(state)].name;
+    if (parent >= 0)
+      name = slots_[static_cast<std::size_t>(parent)].name.str() + "/" +
+             slots_[static_cast<std::size_t>(parent)].macro->task().states()[static_cast<std::size_t>(state)].name;
     queueable_ = false;
     auto refuse = [&](std::string why) {
       admission.status = TaskStatus::refused;
@@ -410,7 +425,8 @@ private:
     const int index = free_slot();
     if (index < 0) {
       queueable_ = true;
-      return refuse("the execution manager is full (" + std::to_string(slots_.size()) + " runs): raise ManagerOptions::capacity");
+      return refuse("the execution manager is full (" + std::to_string(slots_.size()) +
+                    " runs): raise ManagerOptions::capacity");
     }
     std::unique_ptr<TaskRun<R>> run;
     try {
@@ -507,10 +523,10 @@ private:
       ChainRequest chains;
       try {
         chains = p.task->chain_request(*model_);
-      } catch (const ModelError&) {
-      }
+      } catch (const ModelError&) {}
       for (int t = 0; t < chains.size; ++t)
-        if (!chains.terms[static_cast<std::size_t>(t)].abstract) specific.insert(chains.terms[static_cast<std::size_t>(t)].index);
+        if (!chains.terms[static_cast<std::size_t>(t)].abstract)
+          specific.insert(chains.terms[static_cast<std::size_t>(t)].index);
       bool blocked = false;
       specific.for_each([&](ChainId c) { blocked = blocked || model_->chains[c].conflicts.intersects(kept); });
       if (!blocked) {
@@ -538,7 +554,8 @@ private:
       Slot& slot = slots_[i];
       if (slot.phase != Phase::ended) continue;
       bool children_left = false;
-      for (const auto& other : slots_) children_left = children_left || (other.phase != Phase::free && other.parent == static_cast<int>(i));
+      for (const auto& other : slots_)
+        children_left = children_left || (other.phase != Phase::free && other.parent == static_cast<int>(i));
       if (children_left) continue;  // a machine goes after its states, so their outputs have somewhere to go
       if (slot.parent >= 0 && slot.status == TaskStatus::completed)
         slots_[static_cast<std::size_t>(slot.parent)].macro->record_outputs(slot.state, slot.run->outputs());
@@ -561,7 +578,9 @@ private:
         if (!machine.macro->pending(static_cast<int>(k))) continue;
         any = true;
         bool running = false;
-        for (const auto& s : slots_) running = running || (s.phase == Phase::running && s.parent == static_cast<int>(i) && s.state == static_cast<int>(k));
+        for (const auto& s : slots_)
+          running = running ||
+                    (s.phase == Phase::running && s.parent == static_cast<int>(i) && s.state == static_cast<int>(k));
         if (running) {  // executed again while it runs: it keeps running
           machine.macro->on_started(static_cast<int>(k));
           continue;
@@ -574,12 +593,16 @@ private:
           problem = error.what();
         }
         Admission admission;
-        if (problem.empty()) admission = try_admit(pending, static_cast<int>(i), static_cast<int>(k));
-        else admission.reason = problem;
+        if (problem.empty())
+          admission = try_admit(pending, static_cast<int>(i), static_cast<int>(k));
+        else
+          admission.reason = problem;
         // A precondition still settling: the state waits (its wait, from when it was executed).
-        if (!admission && queueable_ && now_ - machine.macro->pending_since(static_cast<int>(k)) < states[k].wait) continue;
+        if (!admission && queueable_ && now_ - machine.macro->pending_since(static_cast<int>(k)) < states[k].wait)
+          continue;
         if (!admission && machine.phase == Phase::running) {
-          log_entry(LogEvent::refused, pending.id, machine.id, machine.name.str() + "/" + states[k].name).detail.assign(admission.reason);
+          log_entry(LogEvent::refused, pending.id, machine.id, machine.name.str() + "/" + states[k].name)
+              .detail.assign(admission.reason);
           remember(pending.id, TaskStatus::refused, admission.reason);
           Message failed;
           failed.kind = MessageKind::task_failed;
@@ -617,7 +640,7 @@ private:
   const RobotState<R>* robot_;
   WorldState* world_;
   ManagerOptions options_;
-  JointVector<R> safe_;          // the set-points that passed the safety filter last tick
+  JointVector<R> safe_;  // the set-points that passed the safety filter last tick
   bool have_safe_ = false;
   RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   ExecutionLog log_;

@@ -20,21 +20,22 @@ struct RequestOptions {
 
 /// The answer to a request.
 struct Admission {
-  TaskId id = 0;                             ///< the run's id (also for queued and refused requests)
-  TaskStatus status = TaskStatus::refused;   ///< running (admitted), queued or refused
-  std::string reason;                        ///< why it was refused or is waiting
-  ChainSet granted;                          ///< the chains it holds, when admitted
+  TaskId id = 0;                            ///< the run's id (also for queued and refused requests)
+  TaskStatus status = TaskStatus::refused;  ///< running (admitted), queued or refused
+  std::string reason;                       ///< why it was refused or is waiting
+  ChainSet granted;                         ///< the chains it holds, when admitted
   /// True when admitted.
   explicit operator bool() const noexcept { return status == TaskStatus::running; }
 };
 
 /// Sizes fixed when the manager is made.
 struct ManagerOptions {
-  std::size_t capacity = 256;      ///< most runs alive at once (macro tasks and their states count)
-  std::size_t log_capacity = 16384; ///< log entries kept
-  double period = 0.001;           ///< the control period, s (given to tasks as TaskContext::step)
-  double step_budget = 0;          ///< s one task's step() may take before it is ended as failed (0: no limit)
-  double limit_tolerance = 1e-3;   ///< how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
+  std::size_t capacity = 256;        ///< most runs alive at once (macro tasks and their states count)
+  std::size_t log_capacity = 16384;  ///< log entries kept
+  double period = 0.001;             ///< the control period, s (given to tasks as TaskContext::step)
+  double step_budget = 0;            ///< s one task's step() may take before it is ended as failed (0: no limit)
+  double limit_tolerance =
+      1e-3;  ///< how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
 };
 
 }  // namespace taskmatrix

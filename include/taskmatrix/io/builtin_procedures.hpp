@@ -27,7 +27,8 @@ std::shared_ptr<Task<R>> make_reach_task(const ProceduralSpec<R>& spec) {
   if (!planner) {
     if (spec.context->planner_unavailable.empty())
       throw ModelError("library 'reach.so' needs a motion-planning skill: set MatrixContext::planner before loading");
-    const std::string why = "needs a motion-planning skill, and " + spec.model().name + " can have none: " + spec.context->planner_unavailable;
+    const std::string why = "needs a motion-planning skill, and " + spec.model().name +
+                            " can have none: " + spec.context->planner_unavailable;
     spec.not_applicable(why);
     planner = std::make_shared<UnavailablePlanner<R>>(why);
   }
@@ -39,7 +40,8 @@ std::shared_ptr<Task<R>> make_reach_task(const ProceduralSpec<R>& spec) {
 template <class R>
 std::optional<Posture<R>> closed_hand_posture(const ProceduralSpec<R>& spec) {
   std::optional<Posture<R>> closed;
-  if (const std::string* file = spec.procedural("posture"); file && !spec.posture(*file)->chains.empty()) {  // empty: not supplied here
+  if (const std::string* file = spec.procedural("posture");
+      file && !spec.posture(*file)->chains.empty()) {  // empty: not supplied here
     closed = *spec.posture(*file);
     const auto& table = spec.model().chains;
     const auto hands = table.find_abstract("singlehand");
@@ -51,9 +53,10 @@ std::optional<Posture<R>> closed_hand_posture(const ProceduralSpec<R>& spec) {
         candidates += (candidates.empty() ? "" : ", ") + table[id].name;
       }
     if (!hand)
-      throw ModelError("the closed-hand posture '" + *file + "' must cover a single hand chain (" +
-                       (candidates.empty() ? std::string("this robot has no singlehand chain") : "one of " + candidates) +
-                       "): name a posture of one hand");
+      throw ModelError(
+          "the closed-hand posture '" + *file + "' must cover a single hand chain (" +
+          (candidates.empty() ? std::string("this robot has no singlehand chain") : "one of " + candidates) +
+          "): name a posture of one hand");
   }
   return closed;
 }
@@ -66,7 +69,8 @@ std::shared_ptr<Task<R>> make_grasp_task(const ProceduralSpec<R>& spec) {
   if (!grasping) {
     if (spec.context->grasping_unavailable.empty())
       throw ModelError("library 'grasp.so' needs a grasping skill: set MatrixContext::grasping before loading");
-    const std::string why = "needs a grasping skill, and " + spec.model().name + " can have none: " + spec.context->grasping_unavailable;
+    const std::string why =
+        "needs a grasping skill, and " + spec.model().name + " can have none: " + spec.context->grasping_unavailable;
     spec.not_applicable(why);
     grasping = std::make_shared<UnavailableGrasping<R>>(why);
   }

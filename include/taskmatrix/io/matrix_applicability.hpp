@@ -26,8 +26,8 @@ namespace taskmatrix::io {
 /// What a task needing a standard part this robot lacks (`singlehand` on a robot without hands,
 /// `head` on one without a neck) does to the load.
 enum class MissingParts {
-  refuse, ///< the load fails, naming the chain (the default, as before)
-  keep,   ///< the task is kept, not applicable on this robot, with the reason (one matrix, several robots)
+  refuse,  ///< the load fails, naming the chain (the default, as before)
+  keep,    ///< the task is kept, not applicable on this robot, with the reason (one matrix, several robots)
 };
 
 namespace detail {
@@ -35,7 +35,8 @@ namespace detail {
 /// Whether `word` is a standard chain name (paper III-A) or a standard abstract one.
 inline bool is_standard_chain(std::string_view word) {
   return std::find(standard_chain_names.begin(), standard_chain_names.end(), word) != standard_chain_names.end() ||
-         std::find(standard_abstract_chain_names.begin(), standard_abstract_chain_names.end(), word) != standard_abstract_chain_names.end();
+         std::find(standard_abstract_chain_names.begin(), standard_abstract_chain_names.end(), word) !=
+             standard_abstract_chain_names.end();
 }
 
 /// The part a standard chain is, in words: `singlehand` is "hand", `lefthand` "left hand".
@@ -104,11 +105,13 @@ public:
   /// applicability (MissingParts::keep only): a file that is not there is noted as not supplied;
   /// one that is for standard chains the robot lacks (its `chains` say so) is a part it lacks.
   /// Anything else wrong with a file fails (`message`).
-  bool excusable(const pugi::xml_node& node, const std::string& path, const char* what, const std::string& file, const std::string& where,
-                 const std::string& message, Needs& needs) const {
+  bool excusable(const pugi::xml_node& node, const std::string& path, const char* what, const std::string& file,
+                 const std::string& where, const std::string& message, Needs& needs) const {
     if (!keep_) return false;
     if (!std::ifstream(path)) {
-      needs.unsupplied.push_back({node, message, std::string("needs ") + what + " '" + file + "', which " + model_.name + " does not supply (" + where + ")"});
+      needs.unsupplied.push_back({node, message,
+                                  std::string("needs ") + what + " '" + file + "', which " + model_.name +
+                                      " does not supply (" + where + ")"});
       return true;
     }
     pugi::xml_document document;
@@ -125,8 +128,8 @@ public:
     if (lacking.empty()) return false;
     std::string parts;
     for (const auto& word : lacking) parts += std::string(parts.empty() ? "no " : " and no ") + part_name(word);
-    note(needs.parts, std::string("needs ") + what + " '" + file + "', which is for " + join_words(lacking, " and ") + ", and " + model_.name +
-                          " has " + parts);
+    note(needs.parts, std::string("needs ") + what + " '" + file + "', which is for " + join_words(lacking, " and ") +
+                          ", and " + model_.name + " has " + parts);
     return true;
   }
 
@@ -135,11 +138,15 @@ public:
   void check_chains(const pugi::xml_node& node, const Task<R>& task, Needs& needs) const {
     ChainRequest request;
     try {
-      request = dynamic_cast<const NotApplicableTask<R>*>(&task) ? model_.chains.parse(task.chains()) : task.chain_request(model_);
+      request = dynamic_cast<const NotApplicableTask<R>*>(&task) ? model_.chains.parse(task.chains())
+                                                                 : task.chain_request(model_);
     } catch (const ModelError& error) {
-      if (note_lacking(task.chains(), needs) || (keep_ && !needs.parts.empty() && !names_unknown(task.chains()))) return;
-      if (task.chains().empty() && !needs.unsupplied.empty()) reader_.fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
-      reader_.fail(node, std::string("kinematic-chain: ") + error.what() + ": use chains this robot has (specific or abstract)");
+      if (note_lacking(task.chains(), needs) || (keep_ && !needs.parts.empty() && !names_unknown(task.chains())))
+        return;
+      if (task.chains().empty() && !needs.unsupplied.empty())
+        reader_.fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
+      reader_.fail(
+          node, std::string("kinematic-chain: ") + error.what() + ": use chains this robot has (specific or abstract)");
     }
     if (!keep_) return;
     for (int t = 0; t < request.size; ++t) {
@@ -151,11 +158,13 @@ public:
 
   /// A condition an entry uses, noted in `needs` when it is not applicable (`role`:
   /// "precondition", "incondition", "condition").
-  void note_condition(const std::string& role, const std::string& name, const Condition<R>& condition, Needs& needs) const {
+  void note_condition(const std::string& role, const std::string& name, const Condition<R>& condition,
+                      Needs& needs) const {
     const auto* body = taskmatrix::detail::not_applicable_body(condition);
     if (!body) return;
     ConditionNeed need{role + " '" + name + "' is not applicable: " + body->reason, body->tentative, {}};
-    if (const auto it = entries_.condition_index.find(name); it != entries_.condition_index.end()) need.roots = entries_.conditions[it->second].roots;
+    if (const auto it = entries_.condition_index.find(name); it != entries_.condition_index.end())
+      need.roots = entries_.conditions[it->second].roots;
     needs.conditions.push_back(std::move(need));
   }
 
@@ -170,8 +179,10 @@ public:
       for (std::size_t root : c.roots)
         if (std::find(item.roots.begin(), item.roots.end(), root) == item.roots.end()) item.roots.push_back(root);
     if (!needs.parts.empty() || !needs.unsupplied.empty() || !needs.conditions.empty()) {
-      const bool tentative = needs.parts.empty() && std::all_of(needs.conditions.begin(), needs.conditions.end(), [](const ConditionNeed& c) { return c.tentative; });
-      item.condition = Condition<R>(std::make_shared<const taskmatrix::detail::NotApplicableCondition<R>>(item.name, why_not(needs), tentative));
+      const bool tentative = needs.parts.empty() && std::all_of(needs.conditions.begin(), needs.conditions.end(),
+                                                                [](const ConditionNeed& c) { return c.tentative; });
+      item.condition = Condition<R>(
+          std::make_shared<const taskmatrix::detail::NotApplicableCondition<R>>(item.name, why_not(needs), tentative));
     }
   }
 
@@ -182,7 +193,9 @@ public:
     for (auto& item : entries_.conditions) {
       if (item.needs.unsupplied.empty() || !item.needs.parts.empty() || item.used) continue;
       item.condition = Condition<R>(std::make_shared<const taskmatrix::detail::NotApplicableCondition<R>>(
-          item.name, why_not(item.needs) + " (no task that applies on " + model_.name + " uses it; one that does will be refused)", true));
+          item.name,
+          why_not(item.needs) + " (no task that applies on " + model_.name + " uses it; one that does will be refused)",
+          true));
     }
   }
 
@@ -195,11 +208,14 @@ public:
       for (std::size_t root : c.roots) entries_.conditions[root].used = true;
     if (!needs.own())
       for (const auto& c : needs.conditions) refuse_tentative(item, c);
-    if (!needs.unsupplied.empty() && needs.parts.empty()) reader_.fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
+    if (!needs.unsupplied.empty() && needs.parts.empty())
+      reader_.fail(needs.unsupplied.front().node, needs.unsupplied.front().message);
     if (!needs.own() && needs.conditions.empty()) return task;
     const std::string reason = why_not(needs);
-    if (const auto* placeholder = dynamic_cast<const NotApplicableTask<R>*>(task.get()); placeholder && !placeholder->inner()) {
-      auto out = std::make_shared<NotApplicableTask<R>>(task->name(), task->task_class(), task->chains(), task->schema(), reason);
+    if (const auto* placeholder = dynamic_cast<const NotApplicableTask<R>*>(task.get());
+        placeholder && !placeholder->inner()) {
+      auto out = std::make_shared<NotApplicableTask<R>>(task->name(), task->task_class(), task->chains(),
+                                                        task->schema(), reason);
       for (const auto& tag : task->tags()) out->tag(tag);
       for (const auto& c : task->preconditions()) out->require(c);
       for (const auto& c : task->inconditions()) out->maintain(c);
@@ -210,8 +226,10 @@ public:
 
   /// A task that could not be made on this robot, known by what its element says (settle() gives
   /// it its reason).
-  static std::shared_ptr<Task<R>> placeholder(const std::string& name, TaskClass task_class, std::string chains, ParameterSchema schema) {
-    return std::make_shared<NotApplicableTask<R>>(name, task_class, std::move(chains), std::move(schema), std::string());
+  static std::shared_ptr<Task<R>> placeholder(const std::string& name, TaskClass task_class, std::string chains,
+                                              ParameterSchema schema) {
+    return std::make_shared<NotApplicableTask<R>>(name, task_class, std::move(chains), std::move(schema),
+                                                  std::string());
   }
 
 private:
@@ -222,7 +240,8 @@ private:
     if (!c.roots.empty()) {
       const ConditionItem<R>& root = entries_.conditions[c.roots.front()];
       const Unsupplied& missing = root.needs.unsupplied.front();
-      reader_.fail(missing.node, missing.message + " (task '" + item.name + "', which applies on " + model_.name + ", uses condition '" + root.name + "')");
+      reader_.fail(missing.node, missing.message + " (task '" + item.name + "', which applies on " + model_.name +
+                                     ", uses condition '" + root.name + "')");
     }
     reader_.fail(item.node, c.reason + "; task '" + item.name + "' applies on " + model_.name +
                                 " and needs it: supply the file, or remove the condition from the task");

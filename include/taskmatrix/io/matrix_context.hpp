@@ -33,13 +33,13 @@ struct MatrixContext;
 /// What a procedural factory is given to make the task of one `<procedural>` element.
 template <class R>
 struct ProceduralSpec {
-  std::string name;                 ///< the element's `name`: the task's name
-  std::string library;              ///< the element's `library` (`grasp.so`)
-  std::string chains;               ///< `kinematic-chain` as written; empty when absent
-  ParameterSchema parameters;       ///< `parameters` as declared; empty when absent
-  std::vector<std::pair<std::string, std::string>> procedural_parameters; ///< `procedural-parameters`, in order
-  const MatrixContext<R>* context = nullptr; ///< the robot, its skills and folders
-  Origin origin;                    ///< where the element is
+  std::string name;            ///< the element's `name`: the task's name
+  std::string library;         ///< the element's `library` (`grasp.so`)
+  std::string chains;          ///< `kinematic-chain` as written; empty when absent
+  ParameterSchema parameters;  ///< `parameters` as declared; empty when absent
+  std::vector<std::pair<std::string, std::string>> procedural_parameters;  ///< `procedural-parameters`, in order
+  const MatrixContext<R>* context = nullptr;                               ///< the robot, its skills and folders
+  Origin origin;                                                           ///< where the element is
   /// Reads a posture file of the robot by file name (`grasp-posture.xml`), once per load, and
   /// records it as used by the task. Throws LoadError at the element when it cannot be read.
   /// With MissingParts::keep, a file the robot does not supply gives a stand-in with no chains
@@ -68,7 +68,8 @@ struct ProceduralSpec {
         std::string list;
         for (const char* key : keys) list += std::string(list.empty() ? "" : ", ") + key;
         throw ModelError("library '" + library + "' has no procedural parameter '" + k + "' (" +
-                         (list.empty() ? std::string("it takes none") : "it takes " + list) + "): remove it or correct its name");
+                         (list.empty() ? std::string("it takes none") : "it takes " + list) +
+                         "): remove it or correct its name");
       }
     }
   }
@@ -94,13 +95,14 @@ struct MatrixContext {
   MatrixContext(const RobotModel<R>& robot, std::string postures, std::string motions)
       : model(&robot), posture_directory(std::move(postures)), motion_directory(std::move(motions)) {}
 
-  const RobotModel<R>* model;                        ///< the robot (must outlive the tasks loaded)
-  std::string posture_directory;                     ///< where `posture="x.xml"` files are
-  std::string motion_directory;                      ///< where `trajectory-set="x.xml"` files are
-  std::shared_ptr<MotionPlanningSkill<R>> planner;   ///< for postural tasks and reach.so; null: see planner_unavailable
-  std::shared_ptr<GraspingSkill<R>> grasping;        ///< for grasp.so (and reach.so's `object`); null: see grasping_unavailable
-  InverseDynamicsFunction<R> inverse_dynamics;       ///< optional: effort limits in canned tasks' retiming
-  std::map<std::string, ProceduralFactory<R>> procedures; ///< by library name; any other library is a plugin file
+  const RobotModel<R>* model;                       ///< the robot (must outlive the tasks loaded)
+  std::string posture_directory;                    ///< where `posture="x.xml"` files are
+  std::string motion_directory;                     ///< where `trajectory-set="x.xml"` files are
+  std::shared_ptr<MotionPlanningSkill<R>> planner;  ///< for postural tasks and reach.so; null: see planner_unavailable
+  std::shared_ptr<GraspingSkill<R>>
+      grasping;  ///< for grasp.so (and reach.so's `object`); null: see grasping_unavailable
+  InverseDynamicsFunction<R> inverse_dynamics;             ///< optional: effort limits in canned tasks' retiming
+  std::map<std::string, ProceduralFactory<R>> procedures;  ///< by library name; any other library is a plugin file
   /// Tasks needing a standard part this robot lacks: a load error (refuse), or kept not applicable (keep).
   MissingParts missing_parts = MissingParts::refuse;
   /// Why this robot can have no planner (its collision geometry is meshes, say). With `planner`

@@ -73,7 +73,8 @@ void load_matrix(TaskMatrix<R>& matrix, const std::string& path, const MatrixCon
 /// Loads matrix text `text` (a fragment added online) as if it were the file `name`; plugin
 /// libraries are found relative to `name`'s folder. All or nothing, like load_matrix().
 template <class R>
-void load_matrix_string(TaskMatrix<R>& matrix, const std::string& name, const std::string& text, const MatrixContext<R>& context) {
+void load_matrix_string(TaskMatrix<R>& matrix, const std::string& name, const std::string& text,
+                        const MatrixContext<R>& context) {
   const detail::XmlDocument xml(name, text);
   detail::load_matrix_document(matrix, xml, context);
 }

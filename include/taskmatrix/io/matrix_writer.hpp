@@ -41,16 +41,21 @@ void save_matrix(const MatrixSnapshot<R>& snapshot, std::ostream& out) {
   pugi::xml_node tasks = root.append_child("tasks");
   std::vector<std::string> skipped;
   for (const auto& [name, entry] : snapshot.conditions()) {
-    if (entry.info.definition) detail::write_definition(conditions, *entry.info.definition);
-    else skipped.push_back("condition '" + name + "'");
+    if (entry.info.definition)
+      detail::write_definition(conditions, *entry.info.definition);
+    else
+      skipped.push_back("condition '" + name + "'");
   }
   for (const auto& entry : snapshot.tasks()) {
-    if (entry.info.definition) detail::write_definition(tasks, *entry.info.definition);
-    else skipped.push_back("task '" + entry.task->name() + "'");
+    if (entry.info.definition)
+      detail::write_definition(tasks, *entry.info.definition);
+    else
+      skipped.push_back("task '" + entry.task->name() + "'");
   }
   if (!skipped.empty()) {
     std::string text = " Not written (made in C++, without a definition): " + detail::join_words(skipped, ", ") + " ";
-    for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at)) text.replace(at, 2, "- -");
+    for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at))
+      text.replace(at, 2, "- -");
     document.insert_child_before(pugi::node_comment, root).set_value(text.c_str());
   }
   document.save(out, "  ", pugi::format_default, pugi::encoding_utf8);

@@ -68,7 +68,8 @@ inline ParameterValue parse_value(ParameterType type, const std::string& text) {
       throw bad("true or false");
     case ParameterType::text:
     case ParameterType::object:
-    case ParameterType::person: return text;
+    case ParameterType::person:
+      return text;
     case ParameterType::vector3: {
       const auto values = parse_numbers(text);
       if (!values || values->size() != 3) throw bad("three numbers, 'x y z'");
@@ -80,7 +81,8 @@ inline ParameterValue parse_value(ParameterType type, const std::string& text) {
       Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
       pose.translation() = Eigen::Vector3d((*values)[0], (*values)[1], (*values)[2]);
       if (values->size() == 6)
-        pose.linear() = (Eigen::AngleAxisd((*values)[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd((*values)[4], Eigen::Vector3d::UnitY()) *
+        pose.linear() = (Eigen::AngleAxisd((*values)[5], Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd((*values)[4], Eigen::Vector3d::UnitY()) *
                          Eigen::AngleAxisd((*values)[3], Eigen::Vector3d::UnitX()))
                             .toRotationMatrix();
       return pose;
@@ -103,6 +105,8 @@ inline std::string schema_text(const ParameterSchema& schema) {
 /// it: float (a number), int, bool (`true`/`false`), string, object and person (the text), vector
 /// (`x y z`), pose (`x y z` or `x y z roll pitch yaw`, rad, about the fixed x, y and z axes).
 /// Throws ModelError saying what was expected.
-inline ParameterValue parse_parameter_value(ParameterType type, const std::string& text) { return detail::parse_value(type, text); }
+inline ParameterValue parse_parameter_value(ParameterType type, const std::string& text) {
+  return detail::parse_value(type, text);
+}
 
 }  // namespace taskmatrix::io

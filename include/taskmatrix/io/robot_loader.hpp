@@ -134,9 +134,12 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       chain.name = xml.required(node, "name");
       chain.role = node.attribute("role").value();
       const std::string side = node.attribute("side").value();
-      if (side == "left") chain.side = Side::left;
-      else if (side == "right") chain.side = Side::right;
-      else if (!side.empty()) xml.fail(node, "side must be 'left' or 'right', not '" + side + "'");
+      if (side == "left")
+        chain.side = Side::left;
+      else if (side == "right")
+        chain.side = Side::right;
+      else if (!side.empty())
+        xml.fail(node, "side must be 'left' or 'right', not '" + side + "'");
       chain.base = node.attribute("base").as_bool(false);
       if (!chain.base) {
         chain.joints = joint_list(model, xml, node, xml.required(node, "joints"));
@@ -170,7 +173,8 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
         xml.fail(node, error.what());
       }
     } else {
-      xml.fail(node, "unknown element (allowed: base, acceleration-limits, acceleration-limit, chain, abstract, mirror)");
+      xml.fail(node,
+               "unknown element (allowed: base, acceleration-limits, acceleration-limit, chain, abstract, mirror)");
     }
   }
   // Abstract chains name specific chains, which may come later in the file.
@@ -184,7 +188,8 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
     }
   }
   if (!have_base) xml.fail(root, "missing <base root-link=... height=...>");
-  if (!have_acceleration) xml.fail(root, "missing <acceleration-limits default=\"...\"/>: URDF has no acceleration limits");
+  if (!have_acceleration)
+    xml.fail(root, "missing <acceleration-limits default=\"...\"/>: URDF has no acceleration limits");
 }
 
 }  // namespace detail

@@ -42,7 +42,8 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
   const Boundary set_boundary = detail::parse_boundary(xml, root, Boundary::rest);
   std::vector<JointTrajectory<R>> trajectories;
   for (const pugi::xml_node& node : xml.elements(root)) {
-    if (std::string_view(node.name()) != "joint-trajectory") xml.fail(node, "unknown element (allowed: joint-trajectory)");
+    if (std::string_view(node.name()) != "joint-trajectory")
+      xml.fail(node, "unknown element (allowed: joint-trajectory)");
     xml.allow_attributes(node, {"chains", "joints", "interpolation", "boundary"});
     ChainSet chains;
     try {
@@ -91,12 +92,15 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
                                  std::to_string(values[j]) + " is outside its limits");
       columns.push_back(std::move(values));
     }
-    typename JointTrajectory<R>::Matrix positions(static_cast<Eigen::Index>(joints.size()), static_cast<Eigen::Index>(columns.size()));
+    typename JointTrajectory<R>::Matrix positions(static_cast<Eigen::Index>(joints.size()),
+                                                  static_cast<Eigen::Index>(columns.size()));
     for (std::size_t c = 0; c < columns.size(); ++c)
       for (std::size_t j = 0; j < joints.size(); ++j)
-        positions(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c)) = static_cast<robot_scalar<R>>(columns[c][j]);
+        positions(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c)) =
+            static_cast<robot_scalar<R>>(columns[c][j]);
     try {
-      trajectories.emplace_back(chains, joints, times, positions, detail::parse_interpolation(xml, node, set_interpolation),
+      trajectories.emplace_back(chains, joints, times, positions,
+                                detail::parse_interpolation(xml, node, set_interpolation),
                                 detail::parse_boundary(xml, node, set_boundary));
     } catch (const ModelError& error) {
       xml.fail(node, error.what());

@@ -57,7 +57,8 @@ inline Shape to_shape(const urdf::Geometry& geometry, const XmlDocument& xml, co
       const auto& box = static_cast<const urdf::Box&>(geometry);
       return Shape::box(box.dim.x, box.dim.y, box.dim.z);
     }
-    case urdf::Geometry::SPHERE: return Shape::sphere(static_cast<const urdf::Sphere&>(geometry).radius);
+    case urdf::Geometry::SPHERE:
+      return Shape::sphere(static_cast<const urdf::Sphere&>(geometry).radius);
     case urdf::Geometry::CYLINDER: {
       const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
       return Shape::cylinder(cylinder.radius, cylinder.length);
@@ -85,7 +86,8 @@ inline void check_tree(const XmlDocument& xml, const pugi::xml_node& robot) {
     const auto child = joint.child("child").attribute("link");
     if (!parent || !child) continue;  // urdfdom says what is missing
     if (!parent_of.emplace(child.value(), std::make_pair(std::string(parent.value()), joint)).second)
-      xml.fail(joint, "link '" + std::string(child.value()) + "' is the child of two joints: a URDF is a tree, each link has one parent");
+      xml.fail(joint, "link '" + std::string(child.value()) +
+                          "' is the child of two joints: a URDF is a tree, each link has one parent");
   }
   for (const auto& [link, parent] : parent_of) {
     std::string at = parent.first;
@@ -118,13 +120,15 @@ inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const XmlDocument& xml) 
     messages = capture.messages;
   }
   if (!model)
-    throw LoadError(xml.file(), 0, "robot", "urdfdom could not read the robot: " + (messages.empty() ? "no reason given" : messages));
+    throw LoadError(xml.file(), 0, "robot",
+                    "urdfdom could not read the robot: " + (messages.empty() ? "no reason given" : messages));
   return model;
 }
 
 // The links of `model` into `description`, parents first: breadth-first from the root, children in
 // file order (`joint_order`). Returns each link's index by name.
-inline std::map<std::string, int> add_links(RobotDescription& description, const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& root,
+inline std::map<std::string, int> add_links(RobotDescription& description, const urdf::ModelInterface& model,
+                                            const urdf::LinkConstSharedPtr& root,
                                             const std::vector<std::string>& joint_order, const XmlDocument& xml) {
   std::vector<urdf::LinkConstSharedPtr> queue{root};
   std::map<std::string, int> link_index;
@@ -164,21 +168,29 @@ inline std::map<std::string, int> add_links(RobotDescription& description, const
 
 // The description of `joint`, called `name` (at `line` of `path`), its links by `link_index`; `index` is its
 // place among the actuated joints when it is not fixed.
-inline JointDescription joint_description(const urdf::Joint& joint, const std::string& name, const std::string& path, int line,
-                                          const std::map<std::string, int>& link_index, int index) {
+inline JointDescription joint_description(const urdf::Joint& joint, const std::string& name, const std::string& path,
+                                          int line, const std::map<std::string, int>& link_index, int index) {
   JointDescription out;
   out.name = name;
   switch (joint.type) {
     case urdf::Joint::REVOLUTE:
-    case urdf::Joint::CONTINUOUS: out.type = JointType::revolute; break;
-    case urdf::Joint::PRISMATIC: out.type = JointType::prismatic; break;
-    case urdf::Joint::FIXED: out.type = JointType::fixed; break;
+    case urdf::Joint::CONTINUOUS:
+      out.type = JointType::revolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      out.type = JointType::prismatic;
+      break;
+    case urdf::Joint::FIXED:
+      out.type = JointType::fixed;
+      break;
     case urdf::Joint::FLOATING:
     case urdf::Joint::PLANAR:
       throw LoadError(path, line, "joint",
-                      "joint '" + name + "' is floating or planar: the planar base is the robot's root pose in "
-                      "its state, so remove the joint (or comment it out) and name the root link in the chain map");
-    default: throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
+                      "joint '" + name +
+                          "' is floating or planar: the planar base is the robot's root pose in "
+                          "its state, so remove the joint (or comment it out) and name the root link in the chain map");
+    default:
+      throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
   }
   out.parent_link = link_index.at(joint.parent_link_name);
   out.child_link = link_index.at(joint.child_link_name);
@@ -200,8 +212,7 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
     out.velocity = joint.limits->velocity;
     out.effort = joint.limits->effort;
   }
-  if (!(out.velocity > 0))
-    throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
+  if (!(out.velocity > 0)) throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
   if (!(out.lower <= out.upper))
     throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
   out.index = index;
@@ -238,8 +249,10 @@ inline RobotDescription read_urdf(const std::string& path) {
   for (const auto& name : joint_order) {
     const auto joint = model->getJoint(name);
     if (!joint) continue;
-    JointDescription out = detail::joint_description(*joint, name, path, joint_line[name], link_index, description.actuated_joint_count());
-    description.links[static_cast<std::size_t>(out.child_link)].parent_joint = static_cast<int>(description.joints.size());
+    JointDescription out =
+        detail::joint_description(*joint, name, path, joint_line[name], link_index, description.actuated_joint_count());
+    description.links[static_cast<std::size_t>(out.child_link)].parent_joint =
+        static_cast<int>(description.joints.size());
     description.joints.push_back(std::move(out));
   }
   for (std::size_t l = 1; l < description.links.size(); ++l)

@@ -19,15 +19,17 @@ struct Origin {
   std::string file;  ///< the matrix file, or empty for C++
   int line = 0;      ///< 1-based line, 0 when unknown
   /// `file:line`, or "C++".
-  std::string describe() const { return file.empty() ? std::string("C++") : file + (line > 0 ? ":" + std::to_string(line) : ""); }
+  std::string describe() const {
+    return file.empty() ? std::string("C++") : file + (line > 0 ? ":" + std::to_string(line) : "");
+  }
 };
 
 /// The declarative form of an entry, as it was written (an XML element, its attributes and
 /// children, in order), kept so the matrix can be written back. Empty for entries made in C++.
 struct Definition {
-  std::string element;                                       ///< `postural`, `pcanned`, `macro`, ...
-  std::vector<std::pair<std::string, std::string>> attributes; ///< in order
-  std::vector<Definition> children;                          ///< in order
+  std::string element;                                          ///< `postural`, `pcanned`, `macro`, ...
+  std::vector<std::pair<std::string, std::string>> attributes;  ///< in order
+  std::vector<Definition> children;                             ///< in order
   /// The value of `name`, or nullptr.
   const std::string* attribute(std::string_view name) const noexcept {
     for (const auto& [key, value] : attributes)
@@ -44,17 +46,21 @@ struct Definition {
 struct Reference {
   /// The kinds of entry.
   enum class Kind { condition, posture, motion, task };
-  Kind kind = Kind::task; ///< what it names
-  std::string name;       ///< its name
+  Kind kind = Kind::task;  ///< what it names
+  std::string name;        ///< its name
 };
 
 /// The word for a reference kind in messages.
 inline const char* reference_name(Reference::Kind kind) noexcept {
   switch (kind) {
-    case Reference::Kind::condition: return "condition";
-    case Reference::Kind::posture: return "posture";
-    case Reference::Kind::motion: return "trajectory set";
-    case Reference::Kind::task: return "task";
+    case Reference::Kind::condition:
+      return "condition";
+    case Reference::Kind::posture:
+      return "posture";
+    case Reference::Kind::motion:
+      return "trajectory set";
+    case Reference::Kind::task:
+      return "task";
   }
   return "?";
 }
@@ -69,34 +75,34 @@ struct EntryInfo {
 /// A condition entry.
 template <class R>
 struct ConditionEntry {
-  Condition<R> condition; ///< the condition (its name is the entry's name)
-  EntryInfo info;         ///< origin, references, definition
-  bool applicable = true; ///< false: it is about something this robot lacks (set from the condition)
-  std::string why_not;    ///< why it is not applicable; empty when it is
+  Condition<R> condition;  ///< the condition (its name is the entry's name)
+  EntryInfo info;          ///< origin, references, definition
+  bool applicable = true;  ///< false: it is about something this robot lacks (set from the condition)
+  std::string why_not;     ///< why it is not applicable; empty when it is
 };
 
 /// A posture entry (named by its file, `wave-posture.xml`, as tasks refer to it).
 template <class R>
 struct PostureEntry {
-  std::shared_ptr<const Posture<R>> posture; ///< the posture
-  EntryInfo info;                            ///< origin, references, definition
+  std::shared_ptr<const Posture<R>> posture;  ///< the posture
+  EntryInfo info;                             ///< origin, references, definition
 };
 
 /// A motion (trajectory set) entry, named by its file (`wave.xml`).
 template <class R>
 struct MotionEntry {
-  std::shared_ptr<const TrajectorySet<R>> motion; ///< the trajectory set
-  EntryInfo info;                                 ///< origin, references, definition
+  std::shared_ptr<const TrajectorySet<R>> motion;  ///< the trajectory set
+  EntryInfo info;                                  ///< origin, references, definition
 };
 
 /// A task entry: a task program or a macro task.
 template <class R>
 struct TaskEntry {
-  std::shared_ptr<const Task<R>> task; ///< the task (its name is the entry's name)
-  std::string kind;                    ///< what it does; variants share it (default: the name)
-  EntryInfo info;                      ///< origin, references, definition
-  bool applicable = true;              ///< false: it cannot run on this robot (its task is a NotApplicableTask)
-  std::string why_not;                 ///< why it is not applicable; empty when it is
+  std::shared_ptr<const Task<R>> task;  ///< the task (its name is the entry's name)
+  std::string kind;                     ///< what it does; variants share it (default: the name)
+  EntryInfo info;                       ///< origin, references, definition
+  bool applicable = true;               ///< false: it cannot run on this robot (its task is a NotApplicableTask)
+  std::string why_not;                  ///< why it is not applicable; empty when it is
 };
 
 }  // namespace taskmatrix

@@ -24,14 +24,17 @@ public:
   /// `inner` as it would be, kept for what it shows (made with stand-ins for what the robot
   /// lacks: never run it), not applicable for `reason`.
   NotApplicableTask(std::shared_ptr<const Task<R>> inner, std::string reason)
-      : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()), reason_(std::move(reason)), inner_(std::move(inner)) {
+      : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()),
+        reason_(std::move(reason)),
+        inner_(std::move(inner)) {
     for (const auto& tag : inner_->tags()) this->tag(tag);
     for (const auto& c : inner_->preconditions()) this->require(c);
     for (const auto& c : inner_->inconditions()) this->maintain(c);
   }
   /// A task that could not even be made here, known by its name, class, chains and (declared)
   /// parameters only.
-  NotApplicableTask(std::string name, TaskClass task_class, std::string chains, ParameterSchema schema, std::string reason)
+  NotApplicableTask(std::string name, TaskClass task_class, std::string chains, ParameterSchema schema,
+                    std::string reason)
       : Task<R>(std::move(name), task_class, std::move(chains), std::move(schema)), reason_(std::move(reason)) {}
 
   /// Why it cannot run on this robot.
@@ -42,7 +45,9 @@ public:
   /// Refuses: the task is not applicable on this robot.
   ChainRequest chain_request(const RobotModel<R>& model) const override { throw ModelError(refusal(model)); }
   /// Refuses: the task is not applicable on this robot.
-  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters&) const override { throw ModelError(refusal(model)); }
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters&) const override {
+    throw ModelError(refusal(model));
+  }
 
 private:
   std::string refusal(const RobotModel<R>& model) const {
@@ -56,13 +61,15 @@ namespace detail {
 // The body of a condition about something the robot lacks: it never holds.
 template <class R>
 struct NotApplicableCondition final : ConditionBase<R> {
-  NotApplicableCondition(std::string n, std::string r, bool t = false) : ConditionBase<R>(std::move(n)), reason(std::move(r)), tentative(t) {}
+  NotApplicableCondition(std::string n, std::string r, bool t = false)
+      : ConditionBase<R>(std::move(n)), reason(std::move(r)), tentative(t) {}
   bool evaluate(const ConditionContext<R>&, std::string* why) const override {
     if (why) *why = "'" + this->name + "' is not applicable on this robot: " + reason;
     return false;
   }
   std::string reason;
-  bool tentative;  // only because a file is not supplied (it may be for a part the robot lacks): a task that applies may not use it
+  bool
+      tentative;  // only because a file is not supplied (it may be for a part the robot lacks): a task that applies may not use it
 };
 
 template <class R>

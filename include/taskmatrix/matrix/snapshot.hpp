@@ -50,13 +50,15 @@ public:
   const TaskEntry<R>& at(std::string_view name) const {
     if (const auto* entry = task(name)) {
       if (!entry->applicable)
-        throw ModelError("task '" + std::string(name) + "' is not applicable on robot '" + model_->name + "': " + entry->why_not);
+        throw ModelError("task '" + std::string(name) + "' is not applicable on robot '" + model_->name +
+                         "': " + entry->why_not);
       return *entry;
     }
     std::string known;
     for (std::size_t i = 0; i < tasks_.size() && i < 20; ++i) known += (i ? ", " : "") + tasks_[i].task->name();
     throw ModelError("the task matrix has no task '" + std::string(name) + "'" +
-                     (tasks_.empty() ? std::string(" (it is empty)") : " (it has " + known + (tasks_.size() > 20 ? ", ..." : "") + ")"));
+                     (tasks_.empty() ? std::string(" (it is empty)")
+                                     : " (it has " + known + (tasks_.size() > 20 ? ", ..." : "") + ")"));
   }
   /// Every task, in the order added.
   const std::vector<TaskEntry<R>>& tasks() const noexcept { return tasks_; }
@@ -107,7 +109,8 @@ public:
     for (std::uint32_t id : *lists.front()) {
       if (!tasks_[id].applicable && !query.include_inapplicable) continue;
       bool everywhere = true;
-      for (std::size_t l = 1; l < lists.size() && everywhere; ++l) everywhere = std::binary_search(lists[l]->begin(), lists[l]->end(), id);
+      for (std::size_t l = 1; l < lists.size() && everywhere; ++l)
+        everywhere = std::binary_search(lists[l]->begin(), lists[l]->end(), id);
       if (everywhere) out.push_back(&tasks_[id]);
     }
     return out;
@@ -123,7 +126,8 @@ public:
 
   /// Whether `entry`'s task could be admitted now (chains free given `in_use`, preconditions
   /// true), and why not.
-  Startable can_start(const TaskEntry<R>& entry, const RobotState<R>& robot, const WorldState& world, ChainSet in_use = {}) const {
+  Startable can_start(const TaskEntry<R>& entry, const RobotState<R>& robot, const WorldState& world,
+                      ChainSet in_use = {}) const {
     Startable answer;
     if (!entry.applicable) {
       answer.reason = "it is not applicable on this robot: " + entry.why_not;
@@ -157,7 +161,8 @@ public:
   /// The variant of `kind` to run now: the first (in the order added) that can start; throws
   /// ModelError listing every variant and why it cannot when none can (variants not applicable on
   /// this robot are never chosen, and are listed with why).
-  const TaskEntry<R>& choose(std::string_view kind, const RobotState<R>& robot, const WorldState& world, ChainSet in_use = {}) const {
+  const TaskEntry<R>& choose(std::string_view kind, const RobotState<R>& robot, const WorldState& world,
+                             ChainSet in_use = {}) const {
     TaskQuery query;
     query.kind = std::string(kind);
     query.include_inapplicable = true;
@@ -250,7 +255,9 @@ private:
       } else {
         add(table[term.index].name);
         for (const auto& abstract : table.abstract_chains())
-          if (std::find(abstract.candidates.begin(), abstract.candidates.end(), term.index) != abstract.candidates.end()) add(abstract.name);
+          if (std::find(abstract.candidates.begin(), abstract.candidates.end(), term.index) !=
+              abstract.candidates.end())
+            add(abstract.name);
       }
     }
   }

@@ -56,7 +56,8 @@ public:
   void add_condition(Condition<R> condition, EntryInfo info = {}) {
     const std::string name = condition.name();
     if (next_->conditions_.count(name))
-      throw ModelError("condition '" + name + "' is already in the matrix (from " + next_->conditions_.at(name).info.origin.describe() +
+      throw ModelError("condition '" + name + "' is already in the matrix (from " +
+                       next_->conditions_.at(name).info.origin.describe() +
                        "): replace it, or give this one another name");
     next_->conditions_.emplace(name, condition_entry(std::move(condition), std::move(info)));
   }
@@ -80,8 +81,8 @@ public:
   void add_task(std::shared_ptr<const Task<R>> task, std::string kind = {}, EntryInfo info = {}) {
     if (!task) throw ModelError("add_task: no task");
     if (const auto* existing = next_->task(task->name()))
-      throw ModelError("task '" + task->name() + "' is already in the matrix (from " + existing->info.origin.describe() +
-                       "): replace it, or give this one another name");
+      throw ModelError("task '" + task->name() + "' is already in the matrix (from " +
+                       existing->info.origin.describe() + "): replace it, or give this one another name");
     put_task(std::move(task), std::move(kind), std::move(info));
   }
   /// Adds or replaces task `task`. Macro tasks using the task it replaces are rebound to it. A
@@ -92,7 +93,9 @@ public:
     const Task<R>* shown = not_applicable && not_applicable->inner() ? not_applicable->inner() : task.get();
     if (const auto* macro = dynamic_cast<const MacroTask<R>*>(shown))
       for (const auto& state : macro->states())
-        if (std::none_of(info.uses.begin(), info.uses.end(), [&](const Reference& r) { return r.kind == Reference::Kind::task && r.name == state.task->name(); }))
+        if (std::none_of(info.uses.begin(), info.uses.end(), [&](const Reference& r) {
+              return r.kind == Reference::Kind::task && r.name == state.task->name();
+            }))
           info.uses.push_back({Reference::Kind::task, state.task->name()});
     TaskEntry<R> entry{task, kind.empty() ? task->name() : std::move(kind), std::move(info), !not_applicable,
                        not_applicable ? not_applicable->reason() : std::string()};
@@ -109,12 +112,19 @@ public:
   void remove(Reference::Kind kind, const std::string& name) {
     bool removed = false;
     switch (kind) {
-      case Reference::Kind::condition: removed = next_->conditions_.erase(name) > 0; break;
-      case Reference::Kind::posture: removed = next_->postures_.erase(name) > 0; break;
-      case Reference::Kind::motion: removed = next_->motions_.erase(name) > 0; break;
+      case Reference::Kind::condition:
+        removed = next_->conditions_.erase(name) > 0;
+        break;
+      case Reference::Kind::posture:
+        removed = next_->postures_.erase(name) > 0;
+        break;
+      case Reference::Kind::motion:
+        removed = next_->motions_.erase(name) > 0;
+        break;
       case Reference::Kind::task: {
         auto& tasks = next_->tasks_;
-        const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const TaskEntry<R>& e) { return e.task->name() == name; });
+        const auto it =
+            std::find_if(tasks.begin(), tasks.end(), [&](const TaskEntry<R>& e) { return e.task->name() == name; });
         removed = it != tasks.end();
         if (removed) {
           tasks.erase(it);
@@ -198,18 +208,23 @@ private:
   static void check(const MatrixSnapshot<R>& next) {
     auto has = [&](const Reference& r) {
       switch (r.kind) {
-        case Reference::Kind::condition: return next.conditions_.count(r.name) > 0;
-        case Reference::Kind::posture: return next.postures_.count(r.name) > 0;
-        case Reference::Kind::motion: return next.motions_.count(r.name) > 0;
-        case Reference::Kind::task: return next.task(r.name) != nullptr;
+        case Reference::Kind::condition:
+          return next.conditions_.count(r.name) > 0;
+        case Reference::Kind::posture:
+          return next.postures_.count(r.name) > 0;
+        case Reference::Kind::motion:
+          return next.motions_.count(r.name) > 0;
+        case Reference::Kind::task:
+          return next.task(r.name) != nullptr;
       }
       return false;
     };
     auto verify = [&](const char* what, const std::string& name, const EntryInfo& info) {
       for (const auto& r : info.uses)
         if (!has(r))
-          throw ModelError(std::string(what) + " '" + name + "' (" + info.origin.describe() + ") uses " + reference_name(r.kind) + " '" +
-                           r.name + "', which is not in the matrix: add it, or change the reference");
+          throw ModelError(std::string(what) + " '" + name + "' (" + info.origin.describe() + ") uses " +
+                           reference_name(r.kind) + " '" + r.name +
+                           "', which is not in the matrix: add it, or change the reference");
     };
     for (const auto& [name, entry] : next.conditions_) verify("condition", name, entry.info);
     for (const auto& [name, entry] : next.postures_) verify("posture", name, entry.info);
@@ -228,7 +243,8 @@ private:
         if (m == 1) {
           std::string loop;
           for (auto it = std::find(path.begin(), path.end(), r.name); it != path.end(); ++it) loop += *it + " -> ";
-          throw ModelError("macro tasks contain themselves: " + loop + r.name + " (" + entry.info.origin.describe() + ")");
+          throw ModelError("macro tasks contain themselves: " + loop + r.name + " (" + entry.info.origin.describe() +
+                           ")");
         }
         if (m == 0) visit(*next.task(r.name));
       }

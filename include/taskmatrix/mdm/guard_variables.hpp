@@ -93,7 +93,8 @@ public:
   double parameter(std::string_view name) const {
     for (std::size_t i = 0; i < layout_.parameters; ++i)
       if (detail::spelled_as(name, (*names_)[layout_.parameter(i)])) return values_[layout_.parameter(i)];
-    throw ModelError("a C++ guard reads parameter '" + std::string(name) + "', which is not a numeric parameter of the machine");
+    throw ModelError("a C++ guard reads parameter '" + std::string(name) +
+                     "', which is not a numeric parameter of the machine");
   }
   /// `<state>_active`: 1 while state `state` (its declared name, or as guards spell it) runs.
   double active(std::string_view state) const { return values_[layout_.active(state_slot(state))]; }

@@ -42,17 +42,21 @@ namespace taskmatrix {
 struct Wire {
   /// The kinds of source.
   enum class Source { constant, parameter, output };
-  std::string target;          ///< the state task's parameter
-  Source source = Source::constant; ///< what feeds it
-  std::string name;            ///< the machine's parameter, or the output's name
-  std::string state;           ///< for outputs: the state that produced it
-  ParameterValue value;        ///< for constants
+  std::string target;                ///< the state task's parameter
+  Source source = Source::constant;  ///< what feeds it
+  std::string name;                  ///< the machine's parameter, or the output's name
+  std::string state;                 ///< for outputs: the state that produced it
+  ParameterValue value;              ///< for constants
 };
 
 /// A wire source: the machine's parameter `name`.
-struct FromParameter { std::string name; };
+struct FromParameter {
+  std::string name;
+};
 /// A wire source: output `name` of the last finished run of state `state`.
-struct FromOutput { std::string state, name; };
+struct FromOutput {
+  std::string state, name;
+};
 /// The machine's parameter `name`, for wire().
 inline FromParameter from_parameter(std::string name) { return {std::move(name)}; }
 /// Output `name` of state `state`, for wire().
@@ -61,11 +65,11 @@ inline FromOutput from_output(std::string state, std::string name) { return {std
 /// One state: a name, the task it runs, how its parameters are wired, whether it is final.
 template <class R>
 struct MacroState {
-  std::string name;                       ///< unique in the machine
-  std::shared_ptr<const Task<R>> task;    ///< the task program (a primitive task or a macro task)
-  std::vector<Wire> wires;                ///< its parameters
-  bool final = false;                     ///< ending it ends the machine
-  double wait = 1.0;                      ///< s it may wait to be admitted (a precondition settling)
+  std::string name;                     ///< unique in the machine
+  std::shared_ptr<const Task<R>> task;  ///< the task program (a primitive task or a macro task)
+  std::vector<Wire> wires;              ///< its parameters
+  bool final = false;                   ///< ending it ends the machine
+  double wait = 1.0;                    ///< s it may wait to be admitted (a precondition settling)
 };
 
 /// What a guard can read, besides the machine's numeric parameters: the machine's world view.
@@ -95,7 +99,9 @@ public:
   const std::vector<Transition>& transitions() const noexcept { return transitions_; }
   /// The indices of the transitions from state `state` (-1: the start), in declared order: a
   /// message looks only at these.
-  const std::vector<int>& transitions_from(int state) const noexcept { return by_source_[static_cast<std::size_t>(state + 1)]; }
+  const std::vector<int>& transitions_from(int state) const noexcept {
+    return by_source_[static_cast<std::size_t>(state + 1)];
+  }
   /// The index of state `name`, or -1.
   int state_index(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < states_.size(); ++i)
@@ -113,31 +119,37 @@ public:
   /// True when some transition of this machine (not of machines among its states) has a C++
   /// guard: such a machine cannot be written as a matrix file.
   bool has_callable_guard() const noexcept {
-    return std::any_of(transitions_.begin(), transitions_.end(), [](const Transition& t) { return t.guard_is_callable(); });
+    return std::any_of(transitions_.begin(), transitions_.end(),
+                       [](const Transition& t) { return t.guard_is_callable(); });
   }
   /// The numeric parameters guards read, by parameter name, in table order.
   const std::vector<std::string>& parameter_variables_of() const noexcept { return parameter_variables_; }
   /// The C++ variables, in table order.
-  const std::vector<std::pair<std::string, MacroVariable<R>>>& user_variables_of() const noexcept { return user_variables_; }
+  const std::vector<std::pair<std::string, MacroVariable<R>>>& user_variables_of() const noexcept {
+    return user_variables_;
+  }
 
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
   /// The same machine with each state's task looked up again by name (`lookup(name)`, null: keep
   /// the one it has): how the task matrix makes machines use a task that was replaced. The
   /// replacement must take the parameters the machine wires; throws ModelError when it does not.
-  std::shared_ptr<const MacroTask<R>> rebound(const std::function<std::shared_ptr<const Task<R>>(const std::string&)>& lookup) const {
+  std::shared_ptr<const MacroTask<R>> rebound(
+      const std::function<std::shared_ptr<const Task<R>>(const std::string&)>& lookup) const {
     auto copy = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(*this));
     for (auto& state : copy->states_) {
       auto replacement = lookup(state.task->name());
       if (!replacement || replacement == state.task) continue;
       for (const auto& wire : state.wires)
         if (!replacement->schema().find(wire.target))
-          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" + replacement->name() +
-                           "' has no parameter '" + wire.target + "', which the machine sets");
+          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" +
+                           replacement->name() + "' has no parameter '" + wire.target + "', which the machine sets");
       for (const auto& spec : replacement->schema().specs())
-        if (!spec.fallback && std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
-          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" + replacement->name() +
-                           "' needs parameter '" + spec.name + "', which the machine does not give it");
+        if (!spec.fallback &&
+            std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
+          throw ModelError("macro task '" + this->name() + "', state '" + state.name + "': the new '" +
+                           replacement->name() + "' needs parameter '" + spec.name +
+                           "', which the machine does not give it");
       state.task = std::move(replacement);
     }
     return copy;
@@ -169,7 +181,11 @@ public:
 
   /// The machine's chains (space-separated, specific or abstract). By default: every distinct
   /// chain word its states' tasks declare.
-  MacroBuilder& chains(std::string chains) { chains_ = std::move(chains); has_chains_ = true; return *this; }
+  MacroBuilder& chains(std::string chains) {
+    chains_ = std::move(chains);
+    has_chains_ = true;
+    return *this;
+  }
   /// A semantic tag of the machine, for queries of the task matrix (`tagged("greeting")`).
   MacroBuilder& tag(std::string word) {
     tags_.push_back(std::move(word));
@@ -186,9 +202,15 @@ public:
     return *this;
   }
   /// A precondition of the machine.
-  MacroBuilder& require(Condition<R> condition) { pre_.push_back(std::move(condition)); return *this; }
+  MacroBuilder& require(Condition<R> condition) {
+    pre_.push_back(std::move(condition));
+    return *this;
+  }
   /// An incondition of the machine.
-  MacroBuilder& maintain(Condition<R> condition) { in_.push_back(std::move(condition)); return *this; }
+  MacroBuilder& maintain(Condition<R> condition) {
+    in_.push_back(std::move(condition));
+    return *this;
+  }
 
   /// A state called `name` running `task`. Following wire()/set()/final() calls apply to it.
   MacroBuilder& state(std::string name, std::shared_ptr<const Task<R>> task) {
@@ -203,7 +225,8 @@ public:
   }
   /// Wires the last state's parameter `target` to an output of a finished state.
   MacroBuilder& wire(std::string target, FromOutput source) {
-    last_state("wire").wires.push_back({std::move(target), Wire::Source::output, std::move(source.name), std::move(source.state), {}});
+    last_state("wire").wires.push_back(
+        {std::move(target), Wire::Source::output, std::move(source.name), std::move(source.state), {}});
     return *this;
   }
   /// Sets the last state's parameter `target` to a constant.
@@ -212,7 +235,10 @@ public:
     return *this;
   }
   /// Marks the last state final: when it ends, the machine ends (completed if it completed).
-  MacroBuilder& final() { last_state("final").final = true; return *this; }
+  MacroBuilder& final() {
+    last_state("final").final = true;
+    return *this;
+  }
   /// How long the last state may wait to be admitted once a transition executes it (default 1 s):
   /// a precondition that holds only once the robot has settled (a posture's at-rest check). After
   /// that, not starting is a task-failed of the state.
@@ -251,7 +277,8 @@ public:
   /// `v["holding"] == 0`). Called in the tick: it must not allocate, block or do I/O; a throw
   /// counts as a guard that does not hold. Replaces a guard set before. Such a machine cannot be
   /// written as a matrix file (has_callable_guard()).
-  template <class F, class = std::enable_if_t<std::is_invocable_r_v<bool, const std::decay_t<F>&, const GuardVariables&>>>
+  template <class F,
+            class = std::enable_if_t<std::is_invocable_r_v<bool, const std::decay_t<F>&, const GuardVariables&>>>
   MacroBuilder& when(F&& guard) {
     Transition& t = last_transition();
     auto function = std::make_shared<const GuardFunction>(std::forward<F>(guard));
@@ -285,7 +312,8 @@ public:
     bool any_final = false;
     for (std::size_t i = 0; i < states_.size(); ++i) {
       const auto& state = states_[i];
-      if (state.name == macro_start_state) throw ModelError(where + ": 'start' names the machine's start; call the state otherwise");
+      if (state.name == macro_start_state)
+        throw ModelError(where + ": 'start' names the machine's start; call the state otherwise");
       for (std::size_t j = 0; j < i; ++j)
         if (states_[j].name == state.name) throw ModelError(where + ": state '" + state.name + "' is declared twice");
       any_final = any_final || state.final;
@@ -297,13 +325,17 @@ public:
         if (wire.source == Wire::Source::parameter && !schema_.find(wire.name))
           throw ModelError(at + ": parameter '" + wire.target + "' is wired to '" + wire.name +
                            "', which is not a parameter of the machine (declare it with parameter())");
-        if (wire.source == Wire::Source::output && !std::any_of(states_.begin(), states_.end(), [&](const auto& s) { return s.name == wire.state; }))
-          throw ModelError(at + ": parameter '" + wire.target + "' is wired to an output of '" + wire.state + "', which is not a state");
+        if (wire.source == Wire::Source::output &&
+            !std::any_of(states_.begin(), states_.end(), [&](const auto& s) { return s.name == wire.state; }))
+          throw ModelError(at + ": parameter '" + wire.target + "' is wired to an output of '" + wire.state +
+                           "', which is not a state");
       }
       for (const auto& spec : schema.specs())
-        if (!spec.fallback && std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
-          throw ModelError(where + ", state '" + state.name + "': task '" + state.task->name() + "' needs parameter '" + spec.name +
-                           "'; wire it (wire(\"" + spec.name + "\", from_parameter(...)) or from_output(...)) or set() it");
+        if (!spec.fallback &&
+            std::none_of(state.wires.begin(), state.wires.end(), [&](const Wire& w) { return w.target == spec.name; }))
+          throw ModelError(where + ", state '" + state.name + "': task '" + state.task->name() + "' needs parameter '" +
+                           spec.name + "'; wire it (wire(\"" + spec.name +
+                           "\", from_parameter(...)) or from_output(...)) or set() it");
     }
     if (!any_final) throw ModelError(where + " has no final state: mark the state that ends it with final()");
     task->transitions_ = transitions_;
@@ -311,9 +343,11 @@ public:
     for (auto& t : task->transitions_) {
       const std::string at = where + ", transition on " + t.message.text() + " from '" + t.from + "'";
       t.from_index = t.from == macro_start_state ? -1 : task->state_index(t.from);
-      if (t.from != macro_start_state && t.from_index < 0) throw ModelError(at + ": there is no state '" + t.from + "'");
+      if (t.from != macro_start_state && t.from_index < 0)
+        throw ModelError(at + ": there is no state '" + t.from + "'");
       t.target_index = task->state_index(t.target);
-      if (t.target_index < 0) throw ModelError(at + ": there is no state '" + t.target + "' to " + (t.execute ? "execute" : "terminate"));
+      if (t.target_index < 0)
+        throw ModelError(at + ": there is no state '" + t.target + "' to " + (t.execute ? "execute" : "terminate"));
       any_start = any_start || (t.from_index < 0 && t.execute);
     }
     if (!any_start) throw ModelError(where + " never starts a state: add on_start().execute(...)");
@@ -323,7 +357,8 @@ public:
     define_variables(*task, where);
     for (const auto& t : task->transitions_)
       if (!t.guard.empty())
-        detail::Guard::check(t.guard, task->variable_names_, where + ", transition on " + t.message.text() + " from '" + t.from + "'");
+        detail::Guard::check(t.guard, task->variable_names_,
+                             where + ", transition on " + t.message.text() + " from '" + t.from + "'");
     return task;
   }
 
@@ -332,7 +367,8 @@ private:
   void define_variables(MacroTask<R>& task, const std::string& where) const {
     task.variable_names_ = {"t", "holding", "failures"};  // GuardLayout::time, ::holding, ::failures
     for (const auto& spec : schema_.specs())
-      if (spec.type == ParameterType::floating || spec.type == ParameterType::integer || spec.type == ParameterType::boolean) {
+      if (spec.type == ParameterType::floating || spec.type == ParameterType::integer ||
+          spec.type == ParameterType::boolean) {
         task.variable_names_.push_back(detail::guard_name(spec.name));
         task.parameter_variables_.push_back(spec.name);
       }
@@ -363,7 +399,8 @@ private:
     return states_.back();
   }
   MacroBuilder& act(bool execute, std::string state) {
-    if (!open_) throw ModelError("macro task '" + name_ + "': execute()/terminate() needs on() or on_start() before it");
+    if (!open_)
+      throw ModelError("macro task '" + name_ + "': execute()/terminate() needs on() or on_start() before it");
     transitions_.back().execute = execute;
     transitions_.back().target = std::move(state);
     open_ = false;
@@ -384,8 +421,8 @@ private:
 
 /// What a machine asks the manager to do, in order.
 struct MacroAction {
-  bool execute = true; ///< start (true) or terminate (false)
-  int state = -1;      ///< the state
+  bool execute = true;  ///< start (true) or terminate (false)
+  int state = -1;       ///< the state
 };
 
 /// How a machine stands.
@@ -399,15 +436,20 @@ class MacroRun final : public TaskRun<R> {
 public:
   /// A run of `task` with bound `parameters`.
   MacroRun(const MacroTask<R>& task, Parameters parameters)
-      : task_(&task), parameters_(std::move(parameters)), values_(task.variable_names().size(), 0.0),
-        active_(task.states().size(), 0), pending_(task.states().size(), 0), completed_(task.states().size(), 0),
+      : task_(&task),
+        parameters_(std::move(parameters)),
+        values_(task.variable_names().size(), 0.0),
+        active_(task.states().size(), 0),
+        pending_(task.states().size(), 0),
+        completed_(task.states().size(), 0),
         pending_since_(task.states().size(), 0.0),
         outputs_of_(task.states().size()) {
     actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
       const auto& t = task.transitions()[i];
-      if (!t.guard.empty()) guards_[i] = detail::Guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
+      if (!t.guard.empty())
+        guards_[i] = detail::Guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
     }
     // Numeric parameters are constant for the run: fill them once.
     const GuardLayout& layout = task.guard_layout();
@@ -416,9 +458,12 @@ public:
       const ParameterValue* value = parameters_.find(names[i]);
       if (!value) continue;
       double& slot = values_[layout.parameter(i)];
-      if (const double* d = std::get_if<double>(value)) slot = *d;
-      else if (const long* l = std::get_if<long>(value)) slot = static_cast<double>(*l);
-      else if (const bool* b = std::get_if<bool>(value)) slot = *b ? 1.0 : 0.0;
+      if (const double* d = std::get_if<double>(value))
+        slot = *d;
+      else if (const long* l = std::get_if<long>(value))
+        slot = static_cast<double>(*l);
+      else if (const bool* b = std::get_if<bool>(value))
+        slot = *b ? 1.0 : 0.0;
     }
   }
 
@@ -513,7 +558,9 @@ public:
     Parameters p;
     for (const auto& wire : s.wires) {
       switch (wire.source) {
-        case Wire::Source::constant: p.set(wire.target, wire.value); break;
+        case Wire::Source::constant:
+          p.set(wire.target, wire.value);
+          break;
         case Wire::Source::parameter: {
           const ParameterValue* value = parameters_.find(wire.name);
           if (value) p.set(wire.target, *value);  // absent optional parameters leave the state's default
@@ -543,7 +590,10 @@ private:
       const auto& t = transitions[i];
       if (!t.message.matches(message)) continue;
       if (guards_[i] || t.function) {
-        if (!refreshed) { refresh(view); refreshed = true; }
+        if (!refreshed) {
+          refresh(view);
+          refreshed = true;
+        }
         if (!holds(i, t)) continue;
       }
       caught = true;
@@ -559,7 +609,8 @@ private:
   // that throws does not hold, and is counted.
   bool holds(std::size_t i, const Transition& t) noexcept {
     try {
-      if (t.function) return (*t.function)(GuardVariables(task_->variable_names(), values_.data(), task_->guard_layout()));
+      if (t.function)
+        return (*t.function)(GuardVariables(task_->variable_names(), values_.data(), task_->guard_layout()));
       return guards_[i].evaluate() != 0;  // byte code does not throw on numbers
     } catch (...) {
       ++guard_errors_;
@@ -583,7 +634,10 @@ private:
       values_[layout.variable(i)] = task_->user_variables_of()[i].second(with_failures);
   }
   void push(MacroAction action) noexcept {
-    if (action_size_ - action_first_ == actions_.size()) { ++dropped_; return; }
+    if (action_size_ - action_first_ == actions_.size()) {
+      ++dropped_;
+      return;
+    }
     actions_[action_size_++ % actions_.size()] = action;
   }
   void set_active(int state, bool on) noexcept {
@@ -607,7 +661,7 @@ private:
 
   const MacroTask<R>* task_;
   Parameters parameters_;
-  std::vector<double> values_;  // guard variables; the parsers hold pointers into it: never resized
+  std::vector<double> values_;         // guard variables; the parsers hold pointers into it: never resized
   std::vector<detail::Guard> guards_;  // the string guards, by transition (empty: none)
   std::vector<char> active_, pending_;
   int active_count_ = 0, pending_count_ = 0;

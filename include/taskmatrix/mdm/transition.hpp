@@ -19,8 +19,8 @@ inline constexpr const char* macro_start_state = "start";
 
 /// A message a transition listens for: a standard kind, or a user message by name.
 struct MessagePattern {
-  MessageKind kind = MessageKind::task_complete; ///< the kind
-  std::string name;                              ///< for user messages: the name
+  MessageKind kind = MessageKind::task_complete;  ///< the kind
+  std::string name;                               ///< for user messages: the name
   /// Parses `task-complete`, `goal-achieved`, ... (the names in `messages::`); any other word is a
   /// user message of that name.
   static MessagePattern parse(std::string_view word) {
@@ -39,13 +39,13 @@ struct MessagePattern {
 /// One transition: on `message` from `from` (a state, or the start), if its guard holds (the
 /// expression `guard`, or the C++ `function`; neither: always), execute or terminate `target`.
 struct Transition {
-  std::string from;         ///< state name, or `start`
-  MessagePattern message;   ///< what it listens for
-  bool execute = true;      ///< true: start `target`; false: terminate it
-  std::string target;       ///< the state acted on
-  std::string guard;        ///< muParser expression; empty means always (or the C++ guard)
-  int from_index = -1;      ///< resolved: -1 for the start
-  int target_index = -1;    ///< resolved
+  std::string from;                               ///< state name, or `start`
+  MessagePattern message;                         ///< what it listens for
+  bool execute = true;                            ///< true: start `target`; false: terminate it
+  std::string target;                             ///< the state acted on
+  std::string guard;                              ///< muParser expression; empty means always (or the C++ guard)
+  int from_index = -1;                            ///< resolved: -1 for the start
+  int target_index = -1;                          ///< resolved
   std::shared_ptr<const GuardFunction> function;  ///< the C++ guard (when(callable)), or null
 
   /// True when the guard is C++ (when(callable)): it has no text and cannot be written to a file.

@@ -20,16 +20,16 @@ namespace taskmatrix {
 
 /// How way-points are joined.
 enum class Interpolation {
-  cubic,   ///< C2 cubic spline; zero velocity at the ends (clamped) or periodic
-  quintic, ///< C2 quintic segments; zero velocity and acceleration at the ends (rest to rest)
-  stop_at_waypoints, ///< quintic rest-to-rest per segment: follows the straight joint-space
-                     ///< lines between way-points exactly (for planned, collision-checked paths)
+  cubic,              ///< C2 cubic spline; zero velocity at the ends (clamped) or periodic
+  quintic,            ///< C2 quintic segments; zero velocity and acceleration at the ends (rest to rest)
+  stop_at_waypoints,  ///< quintic rest-to-rest per segment: follows the straight joint-space
+                      ///< lines between way-points exactly (for planned, collision-checked paths)
 };
 
 /// What happens at the ends of the trajectory.
 enum class Boundary {
-  rest,     ///< starts and ends at rest
-  periodic, ///< the last way-point equals the first and the motion repeats smoothly
+  rest,      ///< starts and ends at rest
+  periodic,  ///< the last way-point equals the first and the motion repeats smoothly
 };
 
 /// The quintic rest-to-rest profile on [0, 1]: 0 to 1 with zero rate and acceleration at both ends.
@@ -53,8 +53,12 @@ public:
   /// `positions` has joints.size() rows and times.size() columns. Throws ModelError on bad input.
   JointTrajectory(ChainSet chains, std::vector<int> joints, std::vector<double> times, Matrix positions,
                   Interpolation interpolation = Interpolation::cubic, Boundary boundary = Boundary::rest)
-      : chains_(chains), joints_(std::move(joints)), times_(std::move(times)), positions_(std::move(positions)),
-        interpolation_(interpolation), boundary_(boundary) {
+      : chains_(chains),
+        joints_(std::move(joints)),
+        times_(std::move(times)),
+        positions_(std::move(positions)),
+        interpolation_(interpolation),
+        boundary_(boundary) {
     const auto n = static_cast<Eigen::Index>(joints_.size());
     const auto k = static_cast<Eigen::Index>(times_.size());
     if (k < 2) throw ModelError("a trajectory needs at least two way-points");
@@ -74,9 +78,11 @@ public:
         for (double u : {0.0, 0.25, 0.5, 0.75, 1.0}) {
           scalar p, v, a;
           evaluate_segment(j, s, times_[s + 1] - times_[s], u, p, v, a);
-          if (!std::isfinite(static_cast<double>(p)) || !std::isfinite(static_cast<double>(v)) || !std::isfinite(static_cast<double>(a)))
-            throw ModelError("trajectory way-points " + std::to_string(s + 1) + " and " + std::to_string(s + 2) +
-                             " are too close in time for their positions: the motion's velocity or acceleration is not finite");
+          if (!std::isfinite(static_cast<double>(p)) || !std::isfinite(static_cast<double>(v)) ||
+              !std::isfinite(static_cast<double>(a)))
+            throw ModelError(
+                "trajectory way-points " + std::to_string(s + 1) + " and " + std::to_string(s + 2) +
+                " are too close in time for their positions: the motion's velocity or acceleration is not finite");
         }
   }
 
@@ -131,7 +137,8 @@ public:
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       const int partner = model.mirror.partner(joints_[j]);
       if (partner < 0)
-        throw ModelError("joint '" + model.joint_names[static_cast<std::size_t>(joints_[j])] + "' has no mirror partner");
+        throw ModelError("joint '" + model.joint_names[static_cast<std::size_t>(joints_[j])] +
+                         "' has no mirror partner");
       joints.push_back(partner);
       positions.row(static_cast<Eigen::Index>(j)) *= static_cast<scalar>(model.mirror.sign(joints_[j]));
     }
@@ -163,8 +170,10 @@ private:
     const scalar v0 = velocity_(j, c) * h, v1 = velocity_(j, c + 1) * h;  // in units per normalised time
     if (interpolation_ == Interpolation::cubic) {
       const double u2 = u * u, u3 = u2 * u;
-      p = static_cast<scalar>((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * v0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * v1);
-      v = static_cast<scalar>(((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * v0 + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * v1) / h);
+      p = static_cast<scalar>((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * v0 + (-2 * u3 + 3 * u2) * p1 +
+                              (u3 - u2) * v1);
+      v = static_cast<scalar>(
+          ((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * v0 + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * v1) / h);
       a = static_cast<scalar>(((12 * u - 6) * p0 + (6 * u - 4) * v0 + (-12 * u + 6) * p1 + (6 * u - 2) * v1) / (h * h));
       return;
     }
@@ -223,7 +232,8 @@ private:
     }
     const Eigen::MatrixXd v = system.fullPivLu().solve(rhs);
     for (Eigen::Index i = 0; i < k; ++i)
-      for (Eigen::Index j = 0; j < n; ++j) velocity_(j, i) = static_cast<scalar>(v(wrap(i == k - 1 && periodic ? 0 : i), j));
+      for (Eigen::Index j = 0; j < n; ++j)
+        velocity_(j, i) = static_cast<scalar>(v(wrap(i == k - 1 && periodic ? 0 : i), j));
     // Knot accelerations of that spline (continuous by construction); zero at rest ends for quintics.
     for (Eigen::Index i = 0; i < k; ++i) {
       for (Eigen::Index j = 0; j < n; ++j) {
@@ -231,8 +241,8 @@ private:
         const double hs = h[static_cast<std::size_t>(s)];
         const double dp = static_cast<double>(positions_(j, s + 1) - positions_(j, s));
         const double v0 = static_cast<double>(velocity_(j, s)), v1 = static_cast<double>(velocity_(j, s + 1));
-        const double a = i + 1 < k ? (6 * dp - hs * (4 * v0 + 2 * v1)) / (hs * hs)
-                                   : (-6 * dp + hs * (2 * v0 + 4 * v1)) / (hs * hs);
+        const double a =
+            i + 1 < k ? (6 * dp - hs * (4 * v0 + 2 * v1)) / (hs * hs) : (-6 * dp + hs * (2 * v0 + 4 * v1)) / (hs * hs);
         acceleration_(j, i) = static_cast<scalar>(a);
       }
     }

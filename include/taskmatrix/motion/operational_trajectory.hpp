@@ -40,8 +40,10 @@ public:
       : link_(std::move(link)), times_(std::move(times)), poses_(std::move(poses)) {
     if (poses_.size() != times_.size()) throw ModelError("operational trajectory: one pose per time");
     Eigen::MatrixXd positions(3, static_cast<Eigen::Index>(poses_.size()));
-    for (std::size_t k = 0; k < poses_.size(); ++k) positions.col(static_cast<Eigen::Index>(k)) = poses_[k].translation();
-    position_ = JointTrajectory<detail::CartesianPoint>(ChainSet{}, {0, 1, 2}, times_, positions, Interpolation::cubic, Boundary::rest);
+    for (std::size_t k = 0; k < poses_.size(); ++k)
+      positions.col(static_cast<Eigen::Index>(k)) = poses_[k].translation();
+    position_ = JointTrajectory<detail::CartesianPoint>(ChainSet{}, {0, 1, 2}, times_, positions, Interpolation::cubic,
+                                                        Boundary::rest);
     for (auto& pose : poses_) pose.linear() = Eigen::Quaterniond(pose.linear()).normalized().toRotationMatrix();
   }
 
@@ -55,7 +57,8 @@ public:
   double duration() const noexcept { return times_.empty() ? 0 : times_.back(); }
 
   /// The link pose at `t` (held at the ends), with its linear and angular velocity in the world.
-  Eigen::Isometry3d pose(double t, Eigen::Vector3d* linear_velocity = nullptr, Eigen::Vector3d* angular_velocity = nullptr) const {
+  Eigen::Isometry3d pose(double t, Eigen::Vector3d* linear_velocity = nullptr,
+                         Eigen::Vector3d* angular_velocity = nullptr) const {
     Eigen::Vector3d p, v, a;
     position_.evaluate(t, p, v, a);
     const double tc = std::clamp(t, 0.0, duration());
@@ -70,12 +73,16 @@ public:
     const Eigen::AngleAxisd step(q1 * q0.conjugate());
     double angle = step.angle();
     Eigen::Vector3d axis = step.axis();
-    if (angle > M_PI) { angle = 2 * M_PI - angle; axis = -axis; }  // the short way round
+    if (angle > M_PI) {
+      angle = 2 * M_PI - angle;
+      axis = -axis;
+    }  // the short way round
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
     out.translation() = p;
     out.linear() = (Eigen::AngleAxisd(s * angle, axis) * q0).toRotationMatrix();
     if (linear_velocity) *linear_velocity = (t < 0 || t > duration()) ? Eigen::Vector3d::Zero() : v;
-    if (angular_velocity) *angular_velocity = (t < 0 || t > duration()) ? Eigen::Vector3d::Zero() : Eigen::Vector3d(ds * angle * axis);
+    if (angular_velocity)
+      *angular_velocity = (t < 0 || t > duration()) ? Eigen::Vector3d::Zero() : Eigen::Vector3d(ds * angle * axis);
     return out;
   }
 

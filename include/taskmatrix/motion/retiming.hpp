@@ -16,15 +16,15 @@ namespace taskmatrix {
 /// Inverse dynamics: joint efforts `tau` that produce accelerations `qdd` at `q`, `qd` (gravity
 /// included). The planar base is held still.
 template <class R>
-using InverseDynamicsFunction =
-    std::function<void(const JointVector<R>& q, const JointVector<R>& qd, const JointVector<R>& qdd, JointVector<R>& tau)>;
+using InverseDynamicsFunction = std::function<void(const JointVector<R>& q, const JointVector<R>& qd,
+                                                   const JointVector<R>& qdd, JointVector<R>& tau)>;
 
 /// What retiming did.
 template <class R>
 struct RetimingResult {
-  TrajectorySet<R> motion;   ///< the retimed motion
-  double factor = 1;         ///< how many times slower than the original (>= 1)
-  std::string limiting;      ///< which limit set the factor ("velocity of r_elbow"), empty when none did
+  TrajectorySet<R> motion;  ///< the retimed motion
+  double factor = 1;        ///< how many times slower than the original (>= 1)
+  std::string limiting;     ///< which limit set the factor ("velocity of r_elbow"), empty when none did
 };
 
 /// Options for retime_to_limits.
@@ -75,8 +75,9 @@ RetimingResult<R> retime_to_limits(const RobotModel<R>& model, const TrajectoryS
         need(v * v, "velocity", j);
         need(a, "acceleration", j);
         if (q(j) < model.lower(j) - 1e-9 || q(j) > model.upper(j) + 1e-9)
-          throw ModelError("motion '" + motion.name() + "' takes joint '" + model.joint_names[static_cast<std::size_t>(j)] +
-                           "' outside its position limits at t = " + std::to_string(t) + " s; retiming cannot fix a path");
+          throw ModelError(
+              "motion '" + motion.name() + "' takes joint '" + model.joint_names[static_cast<std::size_t>(j)] +
+              "' outside its position limits at t = " + std::to_string(t) + " s; retiming cannot fix a path");
       }
     }
     if (!inverse_dynamics) continue;
@@ -88,12 +89,14 @@ RetimingResult<R> retime_to_limits(const RobotModel<R>& model, const TrajectoryS
         const double g = static_cast<double>(gravity(j));
         const double d = static_cast<double>(tau(j)) - g;  // the part that scales with 1/s^2
         if (std::abs(g) > limit)
-          throw ModelError("motion '" + motion.name() + "': holding joint '" + model.joint_names[static_cast<std::size_t>(j)] +
-                           "' against gravity at t = " +
-                           std::to_string(t) + " s needs " + std::to_string(g) + " (limit " + std::to_string(limit) +
-                           "); no retiming can make it feasible");
-        if (d > 0) need(d / (limit - g), "effort", j);
-        else if (d < 0) need(-d / (limit + g), "effort", j);
+          throw ModelError("motion '" + motion.name() + "': holding joint '" +
+                           model.joint_names[static_cast<std::size_t>(j)] +
+                           "' against gravity at t = " + std::to_string(t) + " s needs " + std::to_string(g) +
+                           " (limit " + std::to_string(limit) + "); no retiming can make it feasible");
+        if (d > 0)
+          need(d / (limit - g), "effort", j);
+        else if (d < 0)
+          need(-d / (limit + g), "effort", j);
       }
     }
   }

@@ -45,9 +45,8 @@ public:
   }
   /// True when every trajectory is periodic.
   bool periodic() const noexcept {
-    return !trajectories_.empty() && std::all_of(trajectories_.begin(), trajectories_.end(), [](const auto& t) {
-      return t.boundary() == Boundary::periodic;
-    });
+    return !trajectories_.empty() && std::all_of(trajectories_.begin(), trajectories_.end(),
+                                                 [](const auto& t) { return t.boundary() == Boundary::periodic; });
   }
 
   /// Evaluates every trajectory at `t` into full-size vectors (see JointTrajectory::evaluate).

@@ -4,13 +4,13 @@
 /// model as the state validity checker. Returns way-points only; timing them is the motion layer's
 /// job. This folder is the only place that includes OMPL.
 
-#include <taskmatrix/motion/path_timing.hpp>
+#include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/core/chain_set.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/posture.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
-#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/motion/path_timing.hpp>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -44,11 +44,11 @@ namespace taskmatrix::planning {
 /// The outcome of one planning request.
 template <class R>
 struct PlanResult {
-  bool success = false;                      ///< true when `waypoints` is a collision-free path to the goal
-  std::string reason;                        ///< why planning failed (empty on success)
-  std::vector<JointVector<R>> waypoints;     ///< full joint vectors, start first, goal last (empty on failure)
-  double planning_time = 0;                  ///< wall-clock seconds spent in plan(), checks and simplification included
-  std::string planner;                       ///< the OMPL planner used
+  bool success = false;                   ///< true when `waypoints` is a collision-free path to the goal
+  std::string reason;                     ///< why planning failed (empty on success)
+  std::vector<JointVector<R>> waypoints;  ///< full joint vectors, start first, goal last (empty on failure)
+  double planning_time = 0;               ///< wall-clock seconds spent in plan(), checks and simplification included
+  std::string planner;                    ///< the OMPL planner used
 };
 
 /// How to plan.
@@ -58,9 +58,9 @@ struct PlannerOptions {
   /// Largest joint-space step (Euclidean, in rad, or m for prismatic joints) between two states
   /// checked along a motion; converted to OMPL's fraction of the space's extent.
   double resolution = 0.01;
-  std::uint32_t seed = 1;              ///< OMPL's random seed (0 is not allowed by OMPL)
-  bool simplify = true;                ///< shortcut and smooth the path (PathSimplifier)
-  BasePose base;                       ///< where the robot stands in the world
+  std::uint32_t seed = 1;  ///< OMPL's random seed (0 is not allowed by OMPL)
+  bool simplify = true;    ///< shortcut and smooth the path (PathSimplifier)
+  BasePose base;           ///< where the robot stands in the world
 };
 
 namespace detail {
@@ -75,11 +75,17 @@ PlannerFactory factory() {
 inline const std::vector<std::pair<std::string, PlannerFactory>>& planner_table() {
   namespace og = ompl::geometric;
   static const std::vector<std::pair<std::string, PlannerFactory>> table = {
-      {"RRTConnect", factory<og::RRTConnect>()}, {"RRT", factory<og::RRT>()},         {"RRTstar", factory<og::RRTstar>()},
-      {"PRM", factory<og::PRM>()},               {"KPIECE1", factory<og::KPIECE1>()}, {"BKPIECE1", factory<og::BKPIECE1>()},
-      {"EST", factory<og::EST>()},               {"SBL", factory<og::SBL>()},
+      {"RRTConnect", factory<og::RRTConnect>()},
+      {"RRT", factory<og::RRT>()},
+      {"RRTstar", factory<og::RRTstar>()},
+      {"PRM", factory<og::PRM>()},
+      {"KPIECE1", factory<og::KPIECE1>()},
+      {"BKPIECE1", factory<og::BKPIECE1>()},
+      {"EST", factory<og::EST>()},
+      {"SBL", factory<og::SBL>()},
       // OMPL's BIT* defaults to k-nearest and warns unless it is given that variant's name.
-      {"BITstar", [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
+      {"BITstar",
+       [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
   };
   return table;
 }
@@ -236,14 +242,16 @@ public:
   }
 
   /// plan() to a posture: its joints must belong to `chains`.
-  PlanResult<R> plan(ChainSet chains, const JointVector<R>& start, const Posture<R>& goal, const PlannerOptions& options = {}) {
+  PlanResult<R> plan(ChainSet chains, const JointVector<R>& start, const Posture<R>& goal,
+                     const PlannerOptions& options = {}) {
     std::vector<int> planned;
     chains.for_each([&](ChainId id) {
       for (int joint : model_->chains[id].joints) planned.push_back(joint);
     });
     for (int joint : goal.joints)
       if (std::find(planned.begin(), planned.end(), joint) == planned.end())
-        throw ModelError("posture '" + goal.name + "' sets joint '" + model_->joint_names[static_cast<std::size_t>(joint)] +
+        throw ModelError("posture '" + goal.name + "' sets joint '" +
+                         model_->joint_names[static_cast<std::size_t>(joint)] +
                          "', which is not in the chains to plan");
     JointVector<R> target = start;
     goal.apply_to(target);
@@ -286,7 +294,9 @@ public:
         const JointVector<R> q = a + (b - a) * (static_cast<robot_scalar<R>>(s) / static_cast<robot_scalar<R>>(steps));
         std::string reason;
         if (!valid(q, base, &reason)) {
-          if (why) *why = "segment " + std::to_string(i) + " at " + std::to_string(s) + "/" + std::to_string(steps) + ": " + reason;
+          if (why)
+            *why = "segment " + std::to_string(i) + " at " + std::to_string(s) + "/" + std::to_string(steps) + ": " +
+                   reason;
           return false;
         }
       }

@@ -14,8 +14,8 @@ namespace taskmatrix {
 
 /// Controller gains of the dynamic simulator (per joint, critically damped by default).
 struct ComputedTorqueGains {
-  double natural_frequency = 40.0; ///< rad/s of the error dynamics
-  double damping_ratio = 1.0;      ///< 1 = critically damped
+  double natural_frequency = 40.0;  ///< rad/s of the error dynamics
+  double damping_ratio = 1.0;       ///< 1 = critically damped
 };
 
 namespace detail {
@@ -48,9 +48,16 @@ template <class R>
 class DynamicSimulator {
 public:
   /// A simulator of `model` with control period `step`, starting at `initial` (at rest).
-  DynamicSimulator(const RobotModel<R>& model, double step, const RobotState<R>& initial, ComputedTorqueGains gains = {})
-      : model_(&model), step_(step), state_(initial), gains_(gains), plant_(std::make_unique<simbody::DynamicModel<R>>(model)),
-        controller_(std::make_unique<simbody::DynamicModel<R>>(model)), torque_(model.constant(0)), reference_(model.constant(0)) {
+  DynamicSimulator(const RobotModel<R>& model, double step, const RobotState<R>& initial,
+                   ComputedTorqueGains gains = {})
+      : model_(&model),
+        step_(step),
+        state_(initial),
+        gains_(gains),
+        plant_(std::make_unique<simbody::DynamicModel<R>>(model)),
+        controller_(std::make_unique<simbody::DynamicModel<R>>(model)),
+        torque_(model.constant(0)),
+        reference_(model.constant(0)) {
     if (!(step > 0)) throw ModelError("dynamic simulator: the step must be positive");
     SimTK::Force::Custom(plant_->forces(), new detail::HeldTorques<R>(*plant_, torque_));
     // Joint limits are hard stops on the real robot: stiff springs with dissipation here.

@@ -15,7 +15,8 @@ namespace taskmatrix {
 
 /// Moves a planar base by `command` (body frame) for `dt` seconds: the speed is capped at the
 /// base's limits and the constant twist integrated exactly (a circular arc). Both simulators use it.
-inline void integrate_base(const BaseSpec& base, const BaseVelocity& command, double dt, BasePose& pose, BaseVelocity& velocity) {
+inline void integrate_base(const BaseSpec& base, const BaseVelocity& command, double dt, BasePose& pose,
+                           BaseVelocity& velocity) {
   const double speed = std::hypot(command.forward, command.left);
   const double scale = speed > base.max_linear_velocity && speed > 0 ? base.max_linear_velocity / speed : 1.0;
   BaseVelocity v{command.forward * scale, command.left * scale,
@@ -107,7 +108,9 @@ public:
   const RobotModel<R>& model() const noexcept { return *model_; }
 
 private:
-  void step_base(const BaseVelocity& command) { integrate_base(model_->base, command, step_, state_.base, state_.base_velocity); }
+  void step_base(const BaseVelocity& command) {
+    integrate_base(model_->base, command, step_, state_.base, state_.base_velocity);
+  }
 
   const RobotModel<R>* model_;
   double step_;

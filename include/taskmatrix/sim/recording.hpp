@@ -23,9 +23,9 @@ namespace taskmatrix {
 /// A recorded run: times and, at each, every joint's position and velocity.
 template <class R>
 struct JointRecording {
-  std::vector<double> time;           ///< s
-  std::vector<JointVector<R>> position; ///< per sample
-  std::vector<JointVector<R>> velocity; ///< per sample
+  std::vector<double> time;              ///< s
+  std::vector<JointVector<R>> position;  ///< per sample
+  std::vector<JointVector<R>> velocity;  ///< per sample
   /// Appends one sample.
   void add(double t, const JointVector<R>& q, const JointVector<R>& qd) {
     time.push_back(t);
@@ -39,16 +39,18 @@ template <class R>
 struct Recording {
   /// An object seen in the world during the run: its name and its shape (as first seen).
   struct Object {
-    std::string name; ///< the world object's name
-    Shape shape;      ///< its geometry
+    std::string name;  ///< the world object's name
+    Shape shape;       ///< its geometry
   };
 
-  JointRecording<R> joints;                                            ///< time, joint positions and velocities
-  std::vector<BasePose> base;                                          ///< the planar base, per sample
-  std::vector<Object> objects;                                         ///< every object seen, in order of appearance
-  std::vector<std::vector<std::optional<Eigen::Isometry3d>>> object_pose; ///< per sample, per object: its pose, or absent
-  std::vector<std::string> people;                                     ///< every person seen, in order of appearance
-  std::vector<std::vector<std::optional<Eigen::Vector3d>>> person_position; ///< per sample, per person: where, or absent
+  JointRecording<R> joints;     ///< time, joint positions and velocities
+  std::vector<BasePose> base;   ///< the planar base, per sample
+  std::vector<Object> objects;  ///< every object seen, in order of appearance
+  std::vector<std::vector<std::optional<Eigen::Isometry3d>>>
+      object_pose;                  ///< per sample, per object: its pose, or absent
+  std::vector<std::string> people;  ///< every person seen, in order of appearance
+  std::vector<std::vector<std::optional<Eigen::Vector3d>>>
+      person_position;  ///< per sample, per person: where, or absent
 
   /// Number of samples.
   std::size_t size() const noexcept { return joints.time.size(); }
@@ -73,7 +75,8 @@ struct Recording {
     for (const auto& object : world.objects) poses[static_cast<std::size_t>(find(objects, object.name))] = object.pose;
     object_pose.push_back(std::move(poses));
     std::vector<std::optional<Eigen::Vector3d>> positions(people.size());
-    for (const auto& person : world.people) positions[static_cast<std::size_t>(find(people, person.name))] = person.position;
+    for (const auto& person : world.people)
+      positions[static_cast<std::size_t>(find(people, person.name))] = person.position;
     person_position.push_back(std::move(positions));
   }
 

@@ -22,7 +22,8 @@ inline SimTK::Transform to_simbody(const Eigen::Isometry3d& t) {
   SimTK::Mat33 m;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m(i, j) = r(i, j);
-  return SimTK::Transform(SimTK::Rotation(m, true), SimTK::Vec3(t.translation().x(), t.translation().y(), t.translation().z()));
+  return SimTK::Transform(SimTK::Rotation(m, true),
+                          SimTK::Vec3(t.translation().x(), t.translation().y(), t.translation().z()));
 }
 
 inline Eigen::Isometry3d to_eigen(const SimTK::Transform& t) {
@@ -79,9 +80,9 @@ public:
     auto mass_properties = [&](std::size_t b) {
       const Eigen::Vector3d com = mass[b] > 0 ? Eigen::Vector3d(first_moment[b] / mass[b]) : Eigen::Vector3d::Zero();
       const Eigen::Matrix3d& i = inertia[b];
-      return SimTK::MassProperties(mass[b], SimTK::Vec3(com.x(), com.y(), com.z()),
-                                   SimTK::Inertia(SimTK::Vec3(i(0, 0), i(1, 1), i(2, 2)),
-                                                  SimTK::Vec3(i(0, 1), i(0, 2), i(1, 2))));
+      return SimTK::MassProperties(
+          mass[b], SimTK::Vec3(com.x(), com.y(), com.z()),
+          SimTK::Inertia(SimTK::Vec3(i(0, 0), i(1, 1), i(2, 2)), SimTK::Vec3(i(0, 1), i(0, 2), i(1, 2))));
     };
 
     bodies_.reserve(body_root.size());
@@ -91,8 +92,8 @@ public:
       const SimTK::Body::Rigid body(mass_properties(b));
       if (links[l].parent_joint < 0) {
         // The planar base: rotation about z, then x and y, on a frame `height` above the floor.
-        SimTK::MobilizedBody::Planar base(matter_.updGround(), SimTK::Transform(SimTK::Vec3(0, 0, model.base.height)), body,
-                                          SimTK::Transform());
+        SimTK::MobilizedBody::Planar base(matter_.updGround(), SimTK::Transform(SimTK::Vec3(0, 0, model.base.height)),
+                                          body, SimTK::Transform());
         bodies_.push_back(base);
         continue;
       }
@@ -136,15 +137,16 @@ public:
   /// Number of Simbody bodies (links merged across fixed joints; ground excluded).
   int body_count() const noexcept { return static_cast<int>(bodies_.size()); }
   /// The mobilized body of joint-vector index `joint`.
-  const SimTK::MobilizedBody& joint_body(int joint) const { return bodies_.at(static_cast<std::size_t>(joint_body_.at(static_cast<std::size_t>(joint)))); }
+  const SimTK::MobilizedBody& joint_body(int joint) const {
+    return bodies_.at(static_cast<std::size_t>(joint_body_.at(static_cast<std::size_t>(joint))));
+  }
   /// The mobilized body of the base (root link).
   const SimTK::MobilizedBody& base_body() const { return bodies_.front(); }
 
   /// Sets joint positions, velocities and the base from `state` and realizes to velocity stage.
   void set_state(const RobotState<R>& state) {
     set_positions(state.position, state.base);
-    for (int i = 0; i < model_->dof(); ++i)
-      joint_body(i).setOneU(state_, 0, static_cast<double>(state.velocity(i)));
+    for (int i = 0; i < model_->dof(); ++i) joint_body(i).setOneU(state_, 0, static_cast<double>(state.velocity(i)));
     system_.realize(state_, SimTK::Stage::Velocity);
   }
 
@@ -191,7 +193,8 @@ public:
     matter_.calcResidualForceIgnoringConstraints(state_, system_.getMobilityForces(state_, SimTK::Stage::Dynamics),
                                                  system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics), udot_,
                                                  residual_);
-    for (int i = 0; i < n; ++i) tau(i) = static_cast<typename Vector::Scalar>(residual_[joint_body(i).getFirstUIndex(state_)]);
+    for (int i = 0; i < n; ++i)
+      tau(i) = static_cast<typename Vector::Scalar>(residual_[joint_body(i).getFirstUIndex(state_)]);
   }
 
   /// inverse_dynamics() as a function for retime_to_limits (it refers to this model).

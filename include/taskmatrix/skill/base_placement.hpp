@@ -29,31 +29,41 @@ namespace taskmatrix {
 /// "The arm's length" is the straight arm's, shoulder (where its first joint sits) to tip.
 struct BasePlacementOptions {
   // stand_pose()
-  double reach_fraction = 0.7;         ///< stand_pose: the target this fraction of the arm's length ahead of the shoulder...
-  double height_reach_fraction = 0.95; ///< ...or nearer, so it is within this fraction of the arm's length of the shoulder at its height...
-  double min_forward = 0.1;            ///< ...but at least this far ahead (m; a target far above or below the shoulder)
-  double outboard_fraction = 0.1;      ///< stand_pose: the target this fraction of the arm's length outboard of the shoulder
+  double reach_fraction = 0.7;  ///< stand_pose: the target this fraction of the arm's length ahead of the shoulder...
+  double height_reach_fraction =
+      0.95;  ///< ...or nearer, so it is within this fraction of the arm's length of the shoulder at its height...
+  double min_forward = 0.1;  ///< ...but at least this far ahead (m; a target far above or below the shoulder)
+  double outboard_fraction =
+      0.1;  ///< stand_pose: the target this fraction of the arm's length outboard of the shoulder
   // find_stand()
-  int ik_iterations = 500;             ///< find_stand: iteration limit of each arm-and-base solve (replaces the request's)
-  unsigned seed = 11;                  ///< find_stand: seed of the random arm configurations solves start from
-  double max_step_distance = 0.3;      ///< find_stand: the farthest a step moves the base, m (farther: it walks)
-  double max_step_turn = 0.6;          ///< find_stand: the most a step turns the base, rad (more: it walks)
-  double turn_cost = 0.3;              ///< find_stand: m per rad; the step taken is the least distance plus this times the turn
-  int step_random_arms = 11;           ///< find_stand: step solves from random arms, after the arm as it is and the guess
-  int step_checks = 4;                 ///< find_stand: base poses checked along a step (evenly, the last on the stand), arm as it is
-  double stand_margin = 0.01;          ///< find_stand: m kept beyond path.clearance between the footprint and floor obstacles at a walked-to stand
-  double ring_arm_fraction = 0.5;      ///< find_stand: walked-to stands are the shoulder's distance from the base axis plus this fraction of the arm's length from the point
-  std::vector<double> approach_degrees{0, 45, -45, 90, -90, 135, -135, 180};  ///< find_stand: sides to come from, degrees from the way from here to the point, in order
-  std::vector<double> bearing_degrees{0, -45, -90, 45, 90};  ///< find_stand: where the point is seen from a stand, degrees from ahead, negative towards the arm's side
-  int stand_random_arms = 2;           ///< find_stand: solves per walked-to stand from random arms, after the arm as it is
-  BasePathOptions path;                ///< find_stand: how walks to a stand are planned (a walked-to stand needs a path)
+  int ik_iterations = 500;         ///< find_stand: iteration limit of each arm-and-base solve (replaces the request's)
+  unsigned seed = 11;              ///< find_stand: seed of the random arm configurations solves start from
+  double max_step_distance = 0.3;  ///< find_stand: the farthest a step moves the base, m (farther: it walks)
+  double max_step_turn = 0.6;      ///< find_stand: the most a step turns the base, rad (more: it walks)
+  double turn_cost = 0.3;     ///< find_stand: m per rad; the step taken is the least distance plus this times the turn
+  int step_random_arms = 11;  ///< find_stand: step solves from random arms, after the arm as it is and the guess
+  int step_checks = 4;  ///< find_stand: base poses checked along a step (evenly, the last on the stand), arm as it is
+  double stand_margin =
+      0.01;  ///< find_stand: m kept beyond path.clearance between the footprint and floor obstacles at a walked-to stand
+  double ring_arm_fraction =
+      0.5;  ///< find_stand: walked-to stands are the shoulder's distance from the base axis plus this fraction of the arm's length from the point
+  std::vector<double> approach_degrees{
+      0,   45,  -45,  90,
+      -90, 135, -135, 180};  ///< find_stand: sides to come from, degrees from the way from here to the point, in order
+  std::vector<double> bearing_degrees{
+      0, -45, -90, 45,
+      90};  ///< find_stand: where the point is seen from a stand, degrees from ahead, negative towards the arm's side
+  int stand_random_arms = 2;  ///< find_stand: solves per walked-to stand from random arms, after the arm as it is
+  BasePathOptions path;       ///< find_stand: how walks to a stand are planned (a walked-to stand needs a path)
   // step_to_stand()
-  double arrival_tolerance = 1e-7;     ///< step_to_stand: m and rad; nearer than this in both, the base is there
-  double final_approach = 1e-3;        ///< step_to_stand: m and rad; nearer than this in both, the rest is commanded in one control period
-  double step_gain = 3.0;              ///< step_to_stand: 1/s, twist per metre (or rad) still to go
-  double step_speed_fraction = 0.5;    ///< step_to_stand: of the base's linear and angular speed limits, the most it commands
-  double step_timeout = 10.0;          ///< step_to_stand: s after which it stops trying
-  double control_period = 0.005;       ///< step_to_stand: s, the control period assumed when it is given none
+  double arrival_tolerance = 1e-7;  ///< step_to_stand: m and rad; nearer than this in both, the base is there
+  double final_approach =
+      1e-3;  ///< step_to_stand: m and rad; nearer than this in both, the rest is commanded in one control period
+  double step_gain = 3.0;  ///< step_to_stand: 1/s, twist per metre (or rad) still to go
+  double step_speed_fraction =
+      0.5;                     ///< step_to_stand: of the base's linear and angular speed limits, the most it commands
+  double step_timeout = 10.0;  ///< step_to_stand: s after which it stops trying
+  double control_period = 0.005;  ///< step_to_stand: s, the control period assumed when it is given none
 };
 
 /// Where find_stand() says to stand, or why there is no such place.
@@ -69,13 +79,15 @@ struct Stand {
 /// What find_stand() looks for a stand for, and from where.
 template <class R>
 struct StandRequest {
-  IkGoal goal;                                       ///< the pose the arm must take (kind pose)
-  IkOptions ik;                                      ///< how exactly (its iteration limit is BasePlacementOptions::ik_iterations)
-  JointVector<R> position;                           ///< the joints now: the arm as it is seeds the first solves and is held along a step
-  BasePose base;                                     ///< where the base is now
-  Eigen::Vector3d around = Eigen::Vector3d::Zero();  ///< the point walked-to stands are sought around (an object, a place)
-  std::optional<BasePose> guess;                     ///< a base pose tried first with the arm as it is (e.g. carrying: where the base must go)
-  std::string goal_name = "goal";                    ///< how reasons name the goal
+  IkGoal goal;              ///< the pose the arm must take (kind pose)
+  IkOptions ik;             ///< how exactly (its iteration limit is BasePlacementOptions::ik_iterations)
+  JointVector<R> position;  ///< the joints now: the arm as it is seeds the first solves and is held along a step
+  BasePose base;            ///< where the base is now
+  Eigen::Vector3d around =
+      Eigen::Vector3d::Zero();  ///< the point walked-to stands are sought around (an object, a place)
+  std::optional<BasePose>
+      guess;  ///< a base pose tried first with the arm as it is (e.g. carrying: where the base must go)
+  std::string goal_name = "goal";  ///< how reasons name the goal
 };
 
 /// Base placement for one arm of robot `R`; holds an arm-and-base IK solver, so repeated searches
@@ -87,12 +99,16 @@ public:
   BasePlacement(const RobotModel<R>& model, ChainId arm, BasePlacementOptions options = {})
       : model_(&model), arm_(arm), options_(std::move(options)), ik_(model, ChainSet::of(arm)) {
     const auto tip = model.description.find_link(model.chains[arm].tip_link);
-    if (!tip) throw ModelError("base placement: arm '" + model.chains[arm].name + "' has no tip link '" + model.chains[arm].tip_link + "'");
+    if (!tip)
+      throw ModelError("base placement: arm '" + model.chains[arm].name + "' has no tip link '" +
+                       model.chains[arm].tip_link + "'");
     tip_ = *tip;
     // The shoulder point: where the first joint sits (its child link's frame origin), not the link
     // it hangs from, which may be the whole torso.
     const int first = model.chains[arm].joints.front();
-    shoulder_ = model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+    shoulder_ =
+        model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(first)])]
+            .child_link;
   }
 
   /// The settings.
@@ -102,7 +118,8 @@ public:
   double arm_length(const JointVector<R>& q) const {
     const auto& m = *model_;
     const JointVector<R> straight = straight_arm(q);
-    return (link_pose(m, tip_, straight, BasePose{}).translation() - link_pose(m, shoulder_, straight, BasePose{}).translation())
+    return (link_pose(m, tip_, straight, BasePose{}).translation() -
+            link_pose(m, shoulder_, straight, BasePose{}).translation())
         .template cast<double>()
         .norm();
   }
@@ -118,8 +135,9 @@ public:
     const double height = target.z() - s.z();
     // Well out in front of the body, but no farther than the arm reaches at that height.
     const double least = options_.min_forward * options_.min_forward;
-    const double forward = std::min(options_.reach_fraction * length,
-                                    std::sqrt(std::max(least, std::pow(options_.height_reach_fraction * length, 2) - height * height)));
+    const double forward =
+        std::min(options_.reach_fraction * length,
+                 std::sqrt(std::max(least, std::pow(options_.height_reach_fraction * length, 2) - height * height)));
     const double yaw = std::atan2(target.y() - base.y, target.x() - base.x);
     // A little outboard of the shoulder, so the arm swings clear of the body rather than across it.
     const double outboard = s.y() + std::copysign(options_.outboard_fraction * length, s.y());
@@ -151,17 +169,20 @@ public:
   /// (step_gain, within step_speed_fraction of the limits), the last bit (final_approach) in one
   /// control `period` (control_period when 0). None once there (arrival_tolerance) or after
   /// step_timeout of trying (`elapsed`, s).
-  std::optional<BaseVelocity> step_to_stand(const BasePose& base, const BasePose& stand, double elapsed, double period = 0) const {
+  std::optional<BaseVelocity> step_to_stand(const BasePose& base, const BasePose& stand, double elapsed,
+                                            double period = 0) const {
     const BasePose& b = base;
     const double dx = stand.x - b.x, dy = stand.y - b.y, dyaw = std::remainder(stand.yaw - b.yaw, 2 * M_PI);
     const double there = options_.arrival_tolerance;
     if ((std::hypot(dx, dy) < there && std::abs(dyaw) < there) || elapsed > options_.step_timeout) return std::nullopt;
-    const double forward = std::cos(b.yaw) * dx + std::sin(b.yaw) * dy, left = -std::sin(b.yaw) * dx + std::cos(b.yaw) * dy;
+    const double forward = std::cos(b.yaw) * dx + std::sin(b.yaw) * dy,
+                 left = -std::sin(b.yaw) * dx + std::cos(b.yaw) * dy;
     const double dt = period > 0 ? period : options_.control_period;
     const bool last = std::hypot(dx, dy) < options_.final_approach && std::abs(dyaw) < options_.final_approach;
     const double gain = last ? 1.0 / dt : options_.step_gain;  // 1/s
     BaseVelocity v{gain * forward, gain * left, gain * dyaw};
-    const double speed = std::hypot(v.forward, v.left), top = options_.step_speed_fraction * model_->base.max_linear_velocity;
+    const double speed = std::hypot(v.forward, v.left),
+                 top = options_.step_speed_fraction * model_->base.max_linear_velocity;
     if (speed > top) {
       v.forward *= top / speed;
       v.left *= top / speed;
@@ -176,16 +197,18 @@ private:
   JointVector<R> straight_arm(const JointVector<R>& q) const {
     const auto& m = *model_;
     JointVector<R> straight = q;
-    for (int joint : m.chains[arm_].joints) straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
+    for (int joint : m.chains[arm_].joints)
+      straight(joint) = std::clamp(robot_scalar<R>(0), m.lower(joint), m.upper(joint));
     return straight;
   }
 
   // The least step within the limits; true (and `stand` set) when there is one.
-  bool find_step(const StandRequest<R>& request, const IkOptions& ik, const WorldState& world, MotionPlanningSkill<R>& planner,
-                 std::mt19937& rng, Stand<R>& stand) {
+  bool find_step(const StandRequest<R>& request, const IkOptions& ik, const WorldState& world,
+                 MotionPlanningSkill<R>& planner, std::mt19937& rng, Stand<R>& stand) {
     const BasePose& here = request.base;
     auto moved = [&](const BasePose& b) {
-      return std::hypot(b.x - here.x, b.y - here.y) + options_.turn_cost * std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI));
+      return std::hypot(b.x - here.x, b.y - here.y) +
+             options_.turn_cost * std::abs(std::remainder(b.yaw - here.yaw, 2 * M_PI));
     };
     std::string collision;
     double best = std::numeric_limits<double>::infinity();
@@ -226,8 +249,9 @@ private:
 
   // A stand to walk to: the guess, then around the point; true (and `stand` set) when there is
   // one, else `stand.reason` says why the last place tried was not taken.
-  bool find_walk(const StandRequest<R>& request, const IkOptions& ik, const WorldState& world, MotionPlanningSkill<R>& planner,
-                 const std::vector<FloorObstacle>& obstacles, double radius, std::mt19937& rng, Stand<R>& stand) {
+  bool find_walk(const StandRequest<R>& request, const IkOptions& ik, const WorldState& world,
+                 MotionPlanningSkill<R>& planner, const std::vector<FloorObstacle>& obstacles, double radius,
+                 std::mt19937& rng, Stand<R>& stand) {
     const auto& m = *model_;
     const BasePose& here = request.base;
     const double keep = radius + options_.path.clearance + options_.stand_margin;
@@ -257,19 +281,22 @@ private:
     };
     if (request.guess && walk_to(*request.guess, request.position)) return true;
     // Around the object or place, nearest side first, with it in front or to either side.
-    const Eigen::Vector3d s = link_pose(m, shoulder_, request.position, BasePose{}).template cast<double>().translation();
+    const Eigen::Vector3d s =
+        link_pose(m, shoulder_, request.position, BasePose{}).template cast<double>().translation();
     const double side = s.y() < 0 ? 1.0 : -1.0;  // the arm's side is to the right for a right arm
     const double distance = s.head<2>().norm() + options_.ring_arm_fraction * arm_length(request.position);
     const Eigen::Vector2d object = request.around.template head<2>();
     const double toward = std::atan2(object.y() - here.y, object.x() - here.x);
     const double deg = M_PI / 180;
     for (double approach : options_.approach_degrees) {
-      const double from = toward + approach * deg;  // the direction the robot comes from, towards the object
+      const double from = toward + approach * deg;       // the direction the robot comes from, towards the object
       for (double bearing : options_.bearing_degrees) {  // where the object is, seen from the robot
         for (int attempt = 0; attempt <= options_.stand_random_arms; ++attempt) {
           JointVector<R> q = request.position;
           if (attempt > 0) randomise_joints(m, m.chains[arm_].joints, q, rng);
-          if (walk_to(BasePose{object.x() - distance * std::cos(from), object.y() - distance * std::sin(from), from - side * bearing * deg}, q))
+          if (walk_to(BasePose{object.x() - distance * std::cos(from), object.y() - distance * std::sin(from),
+                               from - side * bearing * deg},
+                      q))
             return true;
         }
       }

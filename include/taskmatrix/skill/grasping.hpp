@@ -14,11 +14,11 @@ namespace taskmatrix {
 
 /// Where the palm goes and how far the gripper opens to touch an object.
 struct GraspPlan {
-  bool success = false;                                        ///< a configuration exists
-  std::string reason;                                          ///< why not
-  int palm_link = -1;                                          ///< the link `palm_pose` is for
-  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity(); ///< world pose of the palm
-  double gripper_position = 0;                                 ///< the hand joint at contact
+  bool success = false;                                         ///< a configuration exists
+  std::string reason;                                           ///< why not
+  int palm_link = -1;                                           ///< the link `palm_pose` is for
+  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< world pose of the palm
+  double gripper_position = 0;                                  ///< the hand joint at contact
 };
 
 /// Grasp configurations and contact checks for robot `R`.
@@ -38,7 +38,9 @@ template <class R>
 int palm_link(const RobotModel<R>& model, ChainId hand) {
   const auto& joints = model.chains[hand].joints;
   if (joints.empty()) throw ModelError("chain '" + model.chains[hand].name + "' has no joints: it is not a hand");
-  return model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(joints.front())])].parent_link;
+  return model.description
+      .joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(joints.front())])]
+      .parent_link;
 }
 
 /// Moves every held object with its hand: pose = palm pose * grip. Call after each step.

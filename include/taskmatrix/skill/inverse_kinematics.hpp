@@ -30,37 +30,38 @@ enum class IkGoalKind {
 
 /// An IK goal for a point on a link.
 struct IkGoal {
-  IkGoalKind kind = IkGoalKind::position;                         ///< what is constrained
-  int link = -1;                                                  ///< description link index
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();                ///< the point, in the link frame
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();             ///< target position, world
-  Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();      ///< pose: target link orientation, world
-  Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();       ///< approach: the link axis, link frame
-  Eigen::Vector3d approach_direction = -Eigen::Vector3d::UnitZ(); ///< approach: where it must point, world
+  IkGoalKind kind = IkGoalKind::position;                          ///< what is constrained
+  int link = -1;                                                   ///< description link index
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();                 ///< the point, in the link frame
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();              ///< target position, world
+  Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();       ///< pose: target link orientation, world
+  Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();        ///< approach: the link axis, link frame
+  Eigen::Vector3d approach_direction = -Eigen::Vector3d::UnitZ();  ///< approach: where it must point, world
 };
 
 /// Solver settings.
 struct IkOptions {
-  int max_iterations = 300;        ///< iterations before giving up
-  double position_tolerance = 1e-5;///< m
-  double angle_tolerance = 1e-4;   ///< rad
-  double orientation_weight = 0.3; ///< metres per radian: trades orientation against position error
-  double damping = 1e-3;           ///< base damping of the least-squares step
-  double max_step = 0.2;           ///< rad (or m) per joint per iteration
-  double time_budget = 0;          ///< s; stop with the best found so far after this long (0: no limit)
-  bool random_restarts = true;     ///< with a time budget: restart from random configurations while time remains
-  unsigned seed = 1;               ///< seed of the restarts' random configurations
-  double base_scale = 0.3;         ///< solve_with_base: m (or rad of turn) of base per unit of step; below 1 a base move costs more than a joint move
+  int max_iterations = 300;          ///< iterations before giving up
+  double position_tolerance = 1e-5;  ///< m
+  double angle_tolerance = 1e-4;     ///< rad
+  double orientation_weight = 0.3;   ///< metres per radian: trades orientation against position error
+  double damping = 1e-3;             ///< base damping of the least-squares step
+  double max_step = 0.2;             ///< rad (or m) per joint per iteration
+  double time_budget = 0;            ///< s; stop with the best found so far after this long (0: no limit)
+  bool random_restarts = true;       ///< with a time budget: restart from random configurations while time remains
+  unsigned seed = 1;                 ///< seed of the restarts' random configurations
+  double base_scale =
+      0.3;  ///< solve_with_base: m (or rad of turn) of base per unit of step; below 1 a base move costs more than a joint move
 };
 
 /// The answer: the best configuration found and how far it is from the goal.
 template <class R>
 struct IkResult {
-  JointVector<R> position;       ///< full joint vector (joints outside the chains unchanged)
-  bool converged = false;        ///< within both tolerances
-  double position_error = 0;     ///< m, at `position`
-  double angle_error = 0;        ///< rad (pose: rotation angle; approach: angle between axes)
-  int iterations = 0;            ///< iterations used
+  JointVector<R> position;    ///< full joint vector (joints outside the chains unchanged)
+  bool converged = false;     ///< within both tolerances
+  double position_error = 0;  ///< m, at `position`
+  double angle_error = 0;     ///< rad (pose: rotation angle; approach: angle between axes)
+  int iterations = 0;         ///< iterations used
 };
 
 /// The answer of an IK solve that moves the planar base too: the joints, and where the base stands.
@@ -74,8 +75,10 @@ struct BaseIkResult : IkResult<R> {
 template <class R, class Rng>
 void randomise_joints(const RobotModel<R>& model, const std::vector<int>& joints, JointVector<R>& q, Rng& rng) {
   for (int joint : joints) {
-    const double lo = std::isfinite(static_cast<double>(model.lower(joint))) ? static_cast<double>(model.lower(joint)) : -M_PI;
-    const double hi = std::isfinite(static_cast<double>(model.upper(joint))) ? static_cast<double>(model.upper(joint)) : M_PI;
+    const double lo =
+        std::isfinite(static_cast<double>(model.lower(joint))) ? static_cast<double>(model.lower(joint)) : -M_PI;
+    const double hi =
+        std::isfinite(static_cast<double>(model.upper(joint))) ? static_cast<double>(model.upper(joint)) : M_PI;
     q(joint) = static_cast<robot_scalar<R>>(std::uniform_real_distribution<double>(lo, hi)(rng));
   }
 }
@@ -127,9 +130,11 @@ public:
   /// (IkOptions::base_scale), so the base stays near where it starts. Every step keeps the joints
   /// within their limits (a seed outside them is not clamped first); the time budget and restarts
   /// of `options` are not used.
-  BaseIkResult<R> solve_with_base(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base, const IkOptions& options = {}) {
+  BaseIkResult<R> solve_with_base(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base,
+                                  const IkOptions& options = {}) {
     const auto& m = *model_;
-    if (goal.kind != IkGoalKind::pose) throw ModelError("inverse kinematics with the base: only pose goals are supported");
+    if (goal.kind != IkGoalKind::pose)
+      throw ModelError("inverse kinematics with the base: only pose goals are supported");
     if (goal.link < 0 || goal.link >= static_cast<int>(m.description.links.size()))
       throw ModelError("inverse kinematics: goal link index out of range");
     const auto n = static_cast<Eigen::Index>(joints_.size());
@@ -152,7 +157,9 @@ public:
       out.tail<3>() = w * delta.angle() * delta.axis();
       return delta.angle();
     };
-    auto converged = [&](double angle) { return error.head<3>().norm() <= options.position_tolerance && angle <= options.angle_tolerance; };
+    auto converged = [&](double angle) {
+      return error.head<3>().norm() <= options.position_tolerance && angle <= options.angle_tolerance;
+    };
     double angle = error_at(q, b, error), damping = options.damping;
     int iteration = 0;
     for (; iteration < options.max_iterations && !converged(angle); ++iteration) {
@@ -162,7 +169,8 @@ public:
         jacobian.template block<3, 1>(3, c) *= w;
       }
       // The base: along x, along y, and turning about its vertical axis.
-      const Eigen::Vector3d p = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
+      const Eigen::Vector3d p =
+          data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
       jacobian.rightCols(3).setZero();
       jacobian(0, n) = base_scale;
       jacobian(1, n + 1) = base_scale;
@@ -177,10 +185,12 @@ public:
       next = q;
       for (Eigen::Index c = 0; c < n; ++c) {
         const int joint = joints_[static_cast<std::size_t>(c)];
-        next(joint) = static_cast<robot_scalar<R>>(
-            std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)), static_cast<double>(m.upper(joint))));
+        next(joint) = static_cast<robot_scalar<R>>(std::clamp(static_cast<double>(q(joint)) + step(c),
+                                                              static_cast<double>(m.lower(joint)),
+                                                              static_cast<double>(m.upper(joint))));
       }
-      const BasePose moved{b.x + base_scale * step(n), b.y + base_scale * step(n + 1), b.yaw + base_scale * step(n + 2)};
+      const BasePose moved{b.x + base_scale * step(n), b.y + base_scale * step(n + 1),
+                           b.yaw + base_scale * step(n + 2)};
       const double next_angle = error_at(next, moved, next_error);
       if (next_error.squaredNorm() < error.squaredNorm()) {
         q = next;
@@ -283,7 +293,8 @@ private:
   }
 
   Eigen::Vector3d current_axis(const IkGoal& goal) const {
-    return data_.link_pose[static_cast<std::size_t>(goal.link)].linear().template cast<double>() * goal.approach_axis.normalized();
+    return data_.link_pose[static_cast<std::size_t>(goal.link)].linear().template cast<double>() *
+           goal.approach_axis.normalized();
   }
 
   // Weighted task error: position, then the orientation part (zero for position goals).
@@ -292,7 +303,8 @@ private:
     error.head<3>() = goal.position - (pose * goal.point.template cast<robot_scalar<R>>()).template cast<double>();
     error.tail<3>().setZero();
     switch (goal.kind) {
-      case IkGoalKind::position: return;
+      case IkGoalKind::position:
+        return;
       case IkGoalKind::pose: {
         const Eigen::AngleAxisd delta(goal.orientation * pose.linear().template cast<double>().transpose());
         error.tail<3>() = options.orientation_weight * delta.angle() * delta.axis();
@@ -313,7 +325,8 @@ private:
   double angle_of(const IkGoal& goal) const {
     const auto& pose = data_.link_pose[static_cast<std::size_t>(goal.link)];
     switch (goal.kind) {
-      case IkGoalKind::position: return 0;
+      case IkGoalKind::position:
+        return 0;
       case IkGoalKind::pose:
         return Eigen::AngleAxisd(goal.orientation * pose.linear().template cast<double>().transpose()).angle();
       case IkGoalKind::position_approach:

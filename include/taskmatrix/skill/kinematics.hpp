@@ -26,7 +26,8 @@ struct KinematicsData {
 
 /// The child link's frame in the parent link's frame for joint `joint` at joint positions `q`.
 template <class R, class Derived>
-typename KinematicsData<R>::Transform joint_transform(const JointDescription& joint, const Eigen::MatrixBase<Derived>& q) {
+typename KinematicsData<R>::Transform joint_transform(const JointDescription& joint,
+                                                      const Eigen::MatrixBase<Derived>& q) {
   using scalar = robot_scalar<R>;
   typename KinematicsData<R>::Transform local = joint.origin.template cast<scalar>();
   if (joint.type == JointType::revolute)
@@ -54,8 +55,8 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
 /// World pose of one link for joint positions `q` and base pose `base`, composing only the joints
 /// between it and the root (cheaper than forward_kinematics when one frame is wanted). No allocation.
 template <class R, class Derived>
-typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, int link, const Eigen::MatrixBase<Derived>& q,
-                                               const BasePose& base) {
+typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, int link,
+                                                const Eigen::MatrixBase<Derived>& q, const BasePose& base) {
   using scalar = robot_scalar<R>;
   using Transform = typename KinematicsData<R>::Transform;
   const auto& links = model.description.links;

@@ -24,10 +24,10 @@ namespace taskmatrix {
 
 /// An obstacle's footprint on the floor: an oriented rectangle.
 struct FloorObstacle {
-  std::string name;                                     ///< the world object it comes from
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();     ///< m
-  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();///< m, along its own axes
-  double yaw = 0;                                       ///< rad
+  std::string name;                                        ///< the world object it comes from
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();        ///< m
+  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();  ///< m, along its own axes
+  double yaw = 0;                                          ///< rad
 
   /// Distance from `p` to the rectangle (0 inside).
   double distance(const Eigen::Vector2d& p) const {
@@ -49,10 +49,18 @@ double footprint_radius(const RobotModel<R>& model, const JointVector<R>& q) {
       const Eigen::Vector3d centre = data.link_pose[l].template cast<double>() * geometry.origin.translation();
       double bound = 0;
       switch (geometry.shape.kind) {
-        case Shape::Kind::box: bound = 0.5 * geometry.shape.size.norm(); break;
-        case Shape::Kind::sphere: bound = geometry.shape.radius; break;
-        case Shape::Kind::cylinder: bound = std::hypot(geometry.shape.radius, 0.5 * geometry.shape.length); break;
-        case Shape::Kind::mesh: bound = 0; break;
+        case Shape::Kind::box:
+          bound = 0.5 * geometry.shape.size.norm();
+          break;
+        case Shape::Kind::sphere:
+          bound = geometry.shape.radius;
+          break;
+        case Shape::Kind::cylinder:
+          bound = std::hypot(geometry.shape.radius, 0.5 * geometry.shape.length);
+          break;
+        case Shape::Kind::mesh:
+          bound = 0;
+          break;
       }
       radius = std::max(radius, centre.head<2>().norm() + bound);
     }
@@ -70,10 +78,17 @@ inline std::vector<FloorObstacle> floor_obstacles(const WorldState& world, doubl
     const Eigen::Matrix3d& r = object.pose.linear();
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
     switch (object.shape.kind) {
-      case Shape::Kind::box: half = 0.5 * object.shape.size; break;
-      case Shape::Kind::sphere: half.setConstant(object.shape.radius); break;
-      case Shape::Kind::cylinder: half = Eigen::Vector3d(object.shape.radius, object.shape.radius, 0.5 * object.shape.length); break;
-      case Shape::Kind::mesh: continue;
+      case Shape::Kind::box:
+        half = 0.5 * object.shape.size;
+        break;
+      case Shape::Kind::sphere:
+        half.setConstant(object.shape.radius);
+        break;
+      case Shape::Kind::cylinder:
+        half = Eigen::Vector3d(object.shape.radius, object.shape.radius, 0.5 * object.shape.length);
+        break;
+      case Shape::Kind::mesh:
+        continue;
     }
     // World-frame half extents of the bounding box, and its bottom.
     const Eigen::Vector3d world_half = r.cwiseAbs() * half;
@@ -94,10 +109,10 @@ inline std::vector<FloorObstacle> floor_obstacles(const WorldState& world, doubl
 
 /// A base path: the positions to pass through and the heading to end with.
 struct BasePath {
-  bool success = false;                  ///< a path was found
-  std::string reason;                    ///< why not, when it was not
-  std::vector<Eigen::Vector2d> waypoints;///< from the start position to the goal position
-  double goal_yaw = 0;                   ///< heading at the end
+  bool success = false;                    ///< a path was found
+  std::string reason;                      ///< why not, when it was not
+  std::vector<Eigen::Vector2d> waypoints;  ///< from the start position to the goal position
+  double goal_yaw = 0;                     ///< heading at the end
   /// Length of the path, m.
   double length() const {
     double total = 0;
@@ -108,9 +123,9 @@ struct BasePath {
 
 /// Settings of the base path planner.
 struct BasePathOptions {
-  double resolution = 0.05; ///< grid cell, m
-  double clearance = 0.05;  ///< kept between the footprint disc and any obstacle, m
-  double border = 2.0;      ///< how far around start, goal and obstacles the grid reaches, m
+  double resolution = 0.05;  ///< grid cell, m
+  double clearance = 0.05;   ///< kept between the footprint disc and any obstacle, m
+  double border = 2.0;       ///< how far around start, goal and obstacles the grid reaches, m
 };
 
 /// Plans a path for a disc of `radius` from `start` to `goal` around `obstacles`.
@@ -164,9 +179,12 @@ inline BasePath plan_base_path(const BasePose& start, const BasePose& goal, cons
     const int j = std::clamp(static_cast<int>(std::lround((p.y() - low.y()) / options.resolution)), 0, ny - 1);
     return j * nx + i;
   };
-  auto centre_of = [&](int c) { return Eigen::Vector2d(low.x() + (c % nx) * options.resolution, low.y() + (c / nx) * options.resolution); };
+  auto centre_of = [&](int c) {
+    return Eigen::Vector2d(low.x() + (c % nx) * options.resolution, low.y() + (c / nx) * options.resolution);
+  };
   const int source = cell_of(from), target = cell_of(to);
-  std::vector<double> cost(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), std::numeric_limits<double>::infinity());
+  std::vector<double> cost(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny),
+                           std::numeric_limits<double>::infinity());
   std::vector<int> parent(cost.size(), -1);
   std::vector<signed char> blocked(cost.size(), -1);  // -1 unknown, 0 free, 1 blocked
   using Entry = std::pair<double, int>;
@@ -177,7 +195,10 @@ inline BasePath plan_base_path(const BasePose& start, const BasePose& goal, cons
   while (!open.empty()) {
     const auto [estimate, c] = open.top();
     open.pop();
-    if (c == target) { found = true; break; }
+    if (c == target) {
+      found = true;
+      break;
+    }
     if (estimate - (to - centre_of(c)).norm() > cost[static_cast<std::size_t>(c)] + 1e-12) continue;  // stale
     const int ci = c % nx, cj = c / nx;
     for (int di = -1; di <= 1; ++di)
@@ -212,7 +233,10 @@ inline BasePath plan_base_path(const BasePose& start, const BasePose& goal, cons
   while (at + 1 < cells.size()) {
     std::size_t next = at + 1;
     for (std::size_t k = cells.size() - 1; k > at + 1; --k)
-      if (line_free(cells[at], cells[k])) { next = k; break; }
+      if (line_free(cells[at], cells[k])) {
+        next = k;
+        break;
+      }
     path.waypoints.push_back(cells[next]);
     at = next;
   }
@@ -241,10 +265,10 @@ class BaseController {
 public:
   /// Settings.
   struct Options {
-    double position_tolerance = 0.01; ///< m
-    double yaw_tolerance = 0.01;      ///< rad
-    double turn_before_walking = 0.3; ///< rad of heading error above which it turns in place
-    double gain = 2.0;                ///< 1/s: speed per metre (or rad) of remaining error
+    double position_tolerance = 0.01;  ///< m
+    double yaw_tolerance = 0.01;       ///< rad
+    double turn_before_walking = 0.3;  ///< rad of heading error above which it turns in place
+    double gain = 2.0;                 ///< 1/s: speed per metre (or rad) of remaining error
   };
 
   /// A controller for `path`, within `max_linear` m/s and `max_angular` rad/s.
@@ -259,7 +283,8 @@ public:
     BaseVelocity out;
     if (done_ || !path_.success) return out;
     const Eigen::Vector2d here(base.x, base.y);
-    while (next_ + 1 < path_.waypoints.size() && (path_.waypoints[next_] - here).norm() < options_.position_tolerance) ++next_;
+    while (next_ + 1 < path_.waypoints.size() && (path_.waypoints[next_] - here).norm() < options_.position_tolerance)
+      ++next_;
     const Eigen::Vector2d target = path_.waypoints[next_];
     const double distance = (target - here).norm();
     const bool last = next_ + 1 == path_.waypoints.size();

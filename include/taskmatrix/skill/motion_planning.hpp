@@ -14,10 +14,11 @@ namespace taskmatrix {
 /// A collision-free joint-space path, or why there is none.
 template <class R>
 struct PlannedPath {
-  bool success = false;                   ///< a path was found
-  std::string reason;                     ///< why not
-  std::vector<JointVector<R>> waypoints;  ///< full joint vectors, start to goal; straight segments between them are collision-free
-  double planning_time = 0;               ///< s
+  bool success = false;  ///< a path was found
+  std::string reason;    ///< why not
+  std::vector<JointVector<R>>
+      waypoints;             ///< full joint vectors, start to goal; straight segments between them are collision-free
+  double planning_time = 0;  ///< s
 };
 
 /// Plans collision-free joint-space paths for some chains of robot `R`.
@@ -27,10 +28,11 @@ public:
   virtual ~MotionPlanningSkill() = default;
   /// A path moving only the joints of `chains` from `start` to `goal` (other entries of `goal`
   /// ignored), with the base at `base`, among `world`'s objects.
-  virtual PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal, const BasePose& base,
-                              const WorldState& world) = 0;
+  virtual PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal,
+                              const BasePose& base, const WorldState& world) = 0;
   /// True when the robot at `q`, `base` touches neither itself nor `world`; `why` names the contacts.
-  virtual bool valid(const JointVector<R>& q, const BasePose& base, const WorldState& world, std::string* why = nullptr) = 0;
+  virtual bool valid(const JointVector<R>& q, const BasePose& base, const WorldState& world,
+                     std::string* why = nullptr) = 0;
 };
 
 }  // namespace taskmatrix

@@ -5,8 +5,8 @@
 /// references); the kinematic simulator moves to the set-points, the dynamic simulator's
 /// computed-torque controller uses all three. A task never knows which one it drives.
 
-#include <taskmatrix/motion/trajectory_set.hpp>
 #include <taskmatrix/core/command.hpp>
+#include <taskmatrix/motion/trajectory_set.hpp>
 
 namespace taskmatrix {
 
@@ -50,7 +50,8 @@ double track(Simulator& simulator, const TrajectoryTracker<R>& tracker, double d
     if (simulator.time() < from) continue;
     for (const auto& trajectory : tracker.motion().trajectories())
       for (int joint : trajectory.joints())
-        worst = std::max(worst, std::abs(static_cast<double>(reference.position(joint) - simulator.state().position(joint))));
+        worst = std::max(worst,
+                         std::abs(static_cast<double>(reference.position(joint) - simulator.state().position(joint))));
   }
   return worst;
 }

@@ -26,7 +26,9 @@ public:
              InverseDynamicsFunction<R> inverse_dynamics = nullptr)
       : Task<R>(std::move(name), periodic ? TaskClass::canned_periodic : TaskClass::canned_aperiodic, std::move(chains),
                 make_schema(periodic)),
-        motion_(std::move(motion)), periodic_(periodic), inverse_dynamics_(std::move(inverse_dynamics)) {
+        motion_(std::move(motion)),
+        periodic_(periodic),
+        inverse_dynamics_(std::move(inverse_dynamics)) {
     if (!motion_) throw ModelError("canned task '" + this->name() + "' needs a motion");
   }
 
@@ -60,14 +62,23 @@ namespace detail {
 template <class R>
 class CannedRun final : public TaskRun<R> {
 public:
-  CannedRun(const RobotModel<R>& model, TrajectorySet<R> authored, TrajectorySet<R> mirrored, bool periodic, double duration)
-      : authored_(std::move(authored)), mirrored_(std::move(mirrored)), periodic_(periodic), duration_(duration),
-        q_(model.constant(0)), qd_(model.constant(0)), qdd_(model.constant(0)) {}
+  CannedRun(const RobotModel<R>& model, TrajectorySet<R> authored, TrajectorySet<R> mirrored, bool periodic,
+            double duration)
+      : authored_(std::move(authored)),
+        mirrored_(std::move(mirrored)),
+        periodic_(periodic),
+        duration_(duration),
+        q_(model.constant(0)),
+        qd_(model.constant(0)),
+        qdd_(model.constant(0)) {}
 
   StepResult start(TaskContext<R>& context, Outbox&) override {
-    if (context.granted.contains(authored_.chains())) playing_ = &authored_;
-    else if (!mirrored_.trajectories().empty() && context.granted.contains(mirrored_.chains())) playing_ = &mirrored_;
-    else return StepResult::failed("the motion drives chains this run was not granted, and has no mirror among them");
+    if (context.granted.contains(authored_.chains()))
+      playing_ = &authored_;
+    else if (!mirrored_.trajectories().empty() && context.granted.contains(mirrored_.chains()))
+      playing_ = &mirrored_;
+    else
+      return StepResult::failed("the motion drives chains this run was not granted, and has no mirror among them");
     start_time_ = context.time;
     // A periodic motion plays whole periods: the first that reaches the requested duration ends it.
     const double period = playing_->duration();
@@ -121,7 +132,8 @@ std::unique_ptr<TaskRun<R>> CannedTask<R>::instantiate(const RobotModel<R>& mode
   } catch (const ModelError&) {
     // Not every motion has a mirror image on every robot (a head nod): it then plays as authored only.
   }
-  return std::make_unique<detail::CannedRun<R>>(model, std::move(authored.motion), std::move(mirrored), periodic_, duration);
+  return std::make_unique<detail::CannedRun<R>>(model, std::move(authored.motion), std::move(mirrored), periodic_,
+                                                duration);
 }
 
 }  // namespace taskmatrix

@@ -17,7 +17,8 @@ template <class R>
 class FacingTask : public Task<R> {
 public:
   /// A facing task.
-  explicit FacingTask(std::string name = "facing") : Task<R>(std::move(name), TaskClass::procedural, "base", make_schema()) {}
+  explicit FacingTask(std::string name = "facing")
+      : Task<R>(std::move(name), TaskClass::procedural, "base", make_schema()) {}
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;
 
 private:
@@ -50,7 +51,8 @@ public:
     const double limit = model_->base.max_angular_velocity;
     // Turn with the person's bearing rate (feed-forward) plus a proportional correction, so a
     // walking person is followed without a standing lag.
-    const double bearing = std::atan2(person->position.y() - context.robot.base.y, person->position.x() - context.robot.base.x);
+    const double bearing =
+        std::atan2(person->position.y() - context.robot.base.y, person->position.x() - context.robot.base.x);
     const double rate = has_bearing_ ? std::remainder(bearing - last_bearing_, 2 * M_PI) / context.step : 0.0;
     last_bearing_ = bearing;
     has_bearing_ = true;
@@ -75,8 +77,8 @@ private:
 
 template <class R>
 std::unique_ptr<TaskRun<R>> FacingTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
-  return std::make_unique<detail::FacingRun<R>>(model, parameters.get<std::string>("person"), parameters.number("tolerance"),
-                                              parameters.number("duration"));
+  return std::make_unique<detail::FacingRun<R>>(model, parameters.get<std::string>("person"),
+                                                parameters.number("tolerance"), parameters.number("duration"));
 }
 
 }  // namespace taskmatrix

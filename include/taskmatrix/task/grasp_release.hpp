@@ -27,11 +27,15 @@ public:
   /// A grasp task using `skill`. `closed` (optional) is how far the hand can close, a posture of
   /// one hand chain (authored for one hand, mirrored for the other): a grasp whose contact opening
   /// lies beyond it fails before the hand moves.
-  explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp", std::optional<Posture<R>> closed = std::nullopt)
-      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()), skill_(std::move(skill)), closed_(std::move(closed)) {
+  explicit GraspTask(std::shared_ptr<GraspingSkill<R>> skill, std::string name = "grasp",
+                     std::optional<Posture<R>> closed = std::nullopt)
+      : Task<R>(std::move(name), TaskClass::procedural, "singlehand", make_schema()),
+        skill_(std::move(skill)),
+        closed_(std::move(closed)) {
     if (!skill_) throw ModelError("task '" + this->name() + "' needs a grasp skill");
     if (closed_ && (closed_->chains.size() != 1 || closed_->joints.empty()))
-      throw ModelError("task '" + this->name() + "': the closed posture '" + closed_->name + "' must cover exactly one hand chain");
+      throw ModelError("task '" + this->name() + "': the closed posture '" + closed_->name +
+                       "' must cover exactly one hand chain");
   }
   /// The closed-hand limit, if any.
   const std::optional<Posture<R>>& closed() const noexcept { return closed_; }
@@ -53,9 +57,13 @@ namespace detail {
 template <class R>
 class GraspRun final : public TaskRun<R> {
 public:
-  GraspRun(const RobotModel<R>& model, std::shared_ptr<GraspingSkill<R>> skill, std::string object, double duration, double tolerance,
-           std::optional<Posture<R>> closed)
-      : model_(&model), skill_(std::move(skill)), object_(std::move(object)), duration_(duration), tolerance_(tolerance),
+  GraspRun(const RobotModel<R>& model, std::shared_ptr<GraspingSkill<R>> skill, std::string object, double duration,
+           double tolerance, std::optional<Posture<R>> closed)
+      : model_(&model),
+        skill_(std::move(skill)),
+        object_(std::move(object)),
+        duration_(duration),
+        tolerance_(tolerance),
         closed_(std::move(closed)) {
     if (closed_) {
       try {
@@ -81,7 +89,9 @@ public:
                                 "': reach it first");
     joint_ = model_->chains[hand_].joints.front();
     if (closed_) {
-      const Posture<R>* closed = closed_->chains.contains(hand_) ? &*closed_ : mirrored_ && mirrored_->chains.contains(hand_) ? &*mirrored_ : nullptr;
+      const Posture<R>* closed = closed_->chains.contains(hand_)                  ? &*closed_
+                                 : mirrored_ && mirrored_->chains.contains(hand_) ? &*mirrored_
+                                                                                  : nullptr;
       if (!closed) return StepResult::failed("the closed posture '" + closed_->name + "' is for another hand");
       // The open side of the closed posture: the joint limit farther from it.
       const double c = static_cast<double>(closed->position(joint_));
@@ -89,8 +99,8 @@ public:
       const double open = std::abs(hi - c) >= std::abs(c - lo) ? hi : lo;
       if ((plan.gripper_position - c) * (open - c) < 0)
         return StepResult::failed("object '" + object_ + "' is too thin for the hand: it touches at opening " +
-                                  std::to_string(plan.gripper_position) + ", beyond the closed posture '" + closed_->name + "' (" +
-                                  std::to_string(c) + ")");
+                                  std::to_string(plan.gripper_position) + ", beyond the closed posture '" +
+                                  closed_->name + "' (" + std::to_string(c) + ")");
     }
     from_ = static_cast<double>(context.robot.position(joint_));
     // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
@@ -109,9 +119,12 @@ public:
     if (!object) return StepResult::failed("object '" + object_ + "' disappeared");
     const double gap = skill_->clearance(hand_, context.robot.position, context.robot.base, *object);
     if (gap < 0) return StepResult::failed("the hand penetrates '" + object_ + "'");
-    if (gap > 1e-3) return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) + " m from it");
+    if (gap > 1e-3)
+      return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) +
+                                " m from it");
     object->held_by = hand_;
-    object->grip = link_pose(*model_, palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
+    object->grip = link_pose(*model_, palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() *
+                   object->pose;
     return StepResult::completed();  // output `object` was declared in start(): nothing allocates here
   }
 
@@ -129,8 +142,9 @@ private:
 
 template <class R>
 std::unique_ptr<TaskRun<R>> GraspTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
-  return std::make_unique<detail::GraspRun<R>>(model, skill_, parameters.get<std::string>("object"), parameters.number("duration"),
-                                             parameters.number("palm-tolerance"), closed_);
+  return std::make_unique<detail::GraspRun<R>>(model, skill_, parameters.get<std::string>("object"),
+                                               parameters.number("duration"), parameters.number("palm-tolerance"),
+                                               closed_);
 }
 
 /// The release task: opens the hand to `open` (authored for one hand, mirrored for the other).
@@ -155,7 +169,8 @@ namespace detail {
 template <class R>
 class ReleaseRun final : public TaskRun<R> {
 public:
-  ReleaseRun(const RobotModel<R>& model, Posture<R> open, double duration) : model_(&model), open_(std::move(open)), duration_(duration) {}
+  ReleaseRun(const RobotModel<R>& model, Posture<R> open, double duration)
+      : model_(&model), open_(std::move(open)), duration_(duration) {}
 
   StepResult start(TaskContext<R>& context, Outbox&) override {
     hand_ = context.resolved[0];
@@ -197,7 +212,8 @@ private:
 }  // namespace detail
 
 template <class R>
-std::unique_ptr<TaskRun<R>> ReleaseTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
+std::unique_ptr<TaskRun<R>> ReleaseTask<R>::instantiate(const RobotModel<R>& model,
+                                                        const Parameters& parameters) const {
   return std::make_unique<detail::ReleaseRun<R>>(model, open_, parameters.number("duration"));
 }
 

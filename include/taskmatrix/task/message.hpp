@@ -34,12 +34,18 @@ inline constexpr std::string_view force_quit = "force-quit";
 /// The name of a message kind as written in the matrix file (`task-complete`; `user` for users').
 inline const char* message_name(MessageKind kind) noexcept {
   switch (kind) {
-    case MessageKind::task_complete: return messages::task_complete.data();
-    case MessageKind::planning_started: return messages::planning_started.data();
-    case MessageKind::goal_achieved: return messages::goal_achieved.data();
-    case MessageKind::task_failed: return messages::task_failed.data();
-    case MessageKind::force_quit: return messages::force_quit.data();
-    case MessageKind::user: return "user";
+    case MessageKind::task_complete:
+      return messages::task_complete.data();
+    case MessageKind::planning_started:
+      return messages::planning_started.data();
+    case MessageKind::goal_achieved:
+      return messages::goal_achieved.data();
+    case MessageKind::task_failed:
+      return messages::task_failed.data();
+    case MessageKind::force_quit:
+      return messages::force_quit.data();
+    case MessageKind::user:
+      return "user";
   }
   return "?";
 }
@@ -55,10 +61,10 @@ inline std::optional<MessageKind> standard_message_kind(std::string_view name) n
 
 /// One message.
 struct Message {
-  MessageKind kind = MessageKind::user; ///< what it says
-  FixedString<32> name;                 ///< the user message's name (empty for the standard kinds)
-  FixedString<160> detail;              ///< a reason or note (task-failed carries the reason)
-  double time = 0;                      ///< when it was sent, s
+  MessageKind kind = MessageKind::user;  ///< what it says
+  FixedString<32> name;                  ///< the user message's name (empty for the standard kinds)
+  FixedString<160> detail;               ///< a reason or note (task-failed carries the reason)
+  double time = 0;                       ///< when it was sent, s
 };
 
 /// Where a run posts its messages during one step; the caller drains it.
@@ -68,7 +74,10 @@ public:
   static constexpr std::size_t capacity = 16;
   /// Posts `message`; false (and counted as dropped) when the outbox is full.
   bool post(const Message& message) noexcept {
-    if (size_ == capacity) { ++dropped_; return false; }
+    if (size_ == capacity) {
+      ++dropped_;
+      return false;
+    }
     messages_[size_++] = message;
     return true;
   }

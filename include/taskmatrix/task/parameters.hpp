@@ -3,8 +3,8 @@
 /// Typed task parameters: a schema (the paper's `parameters="duration=float period=float"`, plus
 /// defaults and ranges) and bound values checked against it.
 
-#include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/chain_table.hpp>
+#include <taskmatrix/core/error.hpp>
 
 #include <Eigen/Geometry>
 
@@ -32,14 +32,22 @@ enum class ParameterType {
 /// The name used in the matrix file for `type`.
 inline const char* type_name(ParameterType type) noexcept {
   switch (type) {
-    case ParameterType::floating: return "float";
-    case ParameterType::integer: return "int";
-    case ParameterType::boolean: return "bool";
-    case ParameterType::text: return "string";
-    case ParameterType::vector3: return "vector";
-    case ParameterType::pose: return "pose";
-    case ParameterType::object: return "object";
-    case ParameterType::person: return "person";
+    case ParameterType::floating:
+      return "float";
+    case ParameterType::integer:
+      return "int";
+    case ParameterType::boolean:
+      return "bool";
+    case ParameterType::text:
+      return "string";
+    case ParameterType::vector3:
+      return "vector";
+    case ParameterType::pose:
+      return "pose";
+    case ParameterType::object:
+      return "object";
+    case ParameterType::person:
+      return "person";
   }
   return "?";
 }
@@ -49,11 +57,11 @@ using ParameterValue = std::variant<double, long, bool, std::string, Eigen::Vect
 
 /// One parameter of a task.
 struct ParameterSpec {
-  std::string name;                       ///< `duration`
-  ParameterType type = ParameterType::floating; ///< its type
-  std::optional<ParameterValue> fallback; ///< default; none means required
-  double minimum = -INFINITY;             ///< for numbers: the smallest accepted value
-  double maximum = INFINITY;              ///< for numbers: the largest accepted value
+  std::string name;                              ///< `duration`
+  ParameterType type = ParameterType::floating;  ///< its type
+  std::optional<ParameterValue> fallback;        ///< default; none means required
+  double minimum = -INFINITY;                    ///< for numbers: the smallest accepted value
+  double maximum = INFINITY;                     ///< for numbers: the largest accepted value
 };
 
 /// Values bound to a schema, by name.
@@ -62,7 +70,10 @@ public:
   /// Sets `name` (no checking; use ParameterSchema::bind for that).
   void set(std::string name, ParameterValue value) {
     for (auto& entry : entries_)
-      if (entry.first == name) { entry.second = std::move(value); return; }
+      if (entry.first == name) {
+        entry.second = std::move(value);
+        return;
+      }
     entries_.emplace_back(std::move(name), std::move(value));
   }
   /// The value of `name`, or nullptr.
@@ -111,7 +122,8 @@ public:
     ChainTable::for_each_word(text, [&](std::string_view word) {
       const auto equals = word.find('=');
       if (equals == std::string_view::npos || equals == 0)
-        throw ModelError("parameter '" + std::string(word) + "' must be written name=type (for example duration=float)");
+        throw ModelError("parameter '" + std::string(word) +
+                         "' must be written name=type (for example duration=float)");
       ParameterSpec spec;
       spec.name = std::string(word.substr(0, equals));
       spec.type = parse_type(word.substr(equals + 1));
@@ -175,15 +187,23 @@ private:
   static bool fits(ParameterType type, ParameterValue& value) {
     switch (type) {
       case ParameterType::floating:
-        if (const long* i = std::get_if<long>(&value)) { value = static_cast<double>(*i); return true; }
+        if (const long* i = std::get_if<long>(&value)) {
+          value = static_cast<double>(*i);
+          return true;
+        }
         return std::holds_alternative<double>(value);
-      case ParameterType::integer: return std::holds_alternative<long>(value);
-      case ParameterType::boolean: return std::holds_alternative<bool>(value);
+      case ParameterType::integer:
+        return std::holds_alternative<long>(value);
+      case ParameterType::boolean:
+        return std::holds_alternative<bool>(value);
       case ParameterType::text:
       case ParameterType::object:
-      case ParameterType::person: return std::holds_alternative<std::string>(value);
-      case ParameterType::vector3: return std::holds_alternative<Eigen::Vector3d>(value);
-      case ParameterType::pose: return std::holds_alternative<Eigen::Isometry3d>(value);
+      case ParameterType::person:
+        return std::holds_alternative<std::string>(value);
+      case ParameterType::vector3:
+        return std::holds_alternative<Eigen::Vector3d>(value);
+      case ParameterType::pose:
+        return std::holds_alternative<Eigen::Isometry3d>(value);
     }
     return false;
   }

@@ -19,8 +19,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,14 +32,14 @@ namespace taskmatrix {
 
 /// What a plugin library offers. Returned by its `taskmatrix_plugin` function.
 struct PluginDescriptor {
-  std::uint32_t abi_version;                  ///< TASKMATRIX_PLUGIN_ABI_VERSION when it was built
-  const char* compiler;                       ///< the compiler's __VERSION__ when it was built
-  const char* name;                           ///< the library's name, for messages
-  const char* const* task_names;              ///< the tasks it provides
-  std::size_t task_count;                     ///< how many
+  std::uint32_t abi_version;                                       ///< TASKMATRIX_PLUGIN_ABI_VERSION when it was built
+  const char* compiler;                                            ///< the compiler's __VERSION__ when it was built
+  const char* name;                                                ///< the library's name, for messages
+  const char* const* task_names;                                   ///< the tasks it provides
+  std::size_t task_count;                                          ///< how many
   Task<RuntimeRobot>* (*create_task)(const char* name);            ///< a new task (owned by the caller), or null
-  const char* const* condition_names;         ///< the conditions it provides
-  std::size_t condition_count;                ///< how many
+  const char* const* condition_names;                              ///< the conditions it provides
+  std::size_t condition_count;                                     ///< how many
   Condition<RuntimeRobot>* (*create_condition)(const char* name);  ///< a new condition (owned by the caller), or null
 };
 
@@ -74,7 +74,9 @@ public:
     ::dlerror();
     void* symbol = ::dlsym(handle, "taskmatrix_plugin");
     if (!symbol)
-      throw LoadError(path, 0, "", "not a TaskMatrix plugin: it has no 'taskmatrix_plugin' entry point (define one with TASKMATRIX_PLUGIN)");
+      throw LoadError(
+          path, 0, "",
+          "not a TaskMatrix plugin: it has no 'taskmatrix_plugin' entry point (define one with TASKMATRIX_PLUGIN)");
     using Entry = const PluginDescriptor* (*)();
     Entry entry = nullptr;
     static_assert(sizeof(entry) == sizeof(symbol), "function and object pointers differ in size");
@@ -82,18 +84,24 @@ public:
     const PluginDescriptor* descriptor = entry();
     if (!descriptor) throw LoadError(path, 0, "", "the plugin's entry point returned nothing");
     if (descriptor->abi_version != TASKMATRIX_PLUGIN_ABI_VERSION)
-      throw LoadError(path, 0, "", "the plugin was built for TaskMatrix plugin ABI version " + std::to_string(descriptor->abi_version) +
-                                       "; this program expects version " + std::to_string(TASKMATRIX_PLUGIN_ABI_VERSION) + ": rebuild it");
+      throw LoadError(path, 0, "",
+                      "the plugin was built for TaskMatrix plugin ABI version " +
+                          std::to_string(descriptor->abi_version) + "; this program expects version " +
+                          std::to_string(TASKMATRIX_PLUGIN_ABI_VERSION) + ": rebuild it");
     if (!descriptor->compiler || std::strcmp(descriptor->compiler, __VERSION__) != 0)
-      throw LoadError(path, 0, "", std::string("the plugin was built by compiler '") + (descriptor->compiler ? descriptor->compiler : "?") +
-                                       "', this program by '" + __VERSION__ + "': C++ objects cross the boundary, rebuild it with the same one");
+      throw LoadError(path, 0, "",
+                      std::string("the plugin was built by compiler '") +
+                          (descriptor->compiler ? descriptor->compiler : "?") + "', this program by '" + __VERSION__ +
+                          "': C++ objects cross the boundary, rebuild it with the same one");
     const_cast<PluginLibrary*>(library.get())->descriptor_ = descriptor;
     return library;
   }
 
   PluginLibrary(const PluginLibrary&) = delete;
   PluginLibrary& operator=(const PluginLibrary&) = delete;
-  ~PluginLibrary() { if (handle_) ::dlclose(handle_); }
+  ~PluginLibrary() {
+    if (handle_) ::dlclose(handle_);
+  }
 
   /// The file it came from.
   const std::string& path() const noexcept { return path_; }
@@ -105,7 +113,8 @@ public:
   }
   /// The names of its conditions.
   std::vector<std::string> condition_names() const {
-    return std::vector<std::string>(descriptor_->condition_names, descriptor_->condition_names + descriptor_->condition_count);
+    return std::vector<std::string>(descriptor_->condition_names,
+                                    descriptor_->condition_names + descriptor_->condition_count);
   }
 
 private:
@@ -130,8 +139,8 @@ public:
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
     copy_state(context.robot);
     guard_ = std::make_unique<GuardedCommand<RuntimeRobot>>(*view_, context.granted);
-    context_ = std::make_unique<TaskContext<RuntimeRobot>>(TaskContext<RuntimeRobot>{*view_, state_, context.world, context.time, context.step,
-                                                                                     context.granted, context.resolved});
+    context_ = std::make_unique<TaskContext<RuntimeRobot>>(TaskContext<RuntimeRobot>{
+        *view_, state_, context.world, context.time, context.step, context.granted, context.resolved});
     const StepResult result = inner_->start(*context_, outbox);
     this->outputs_ = inner_->outputs();
     return result;
@@ -148,9 +157,11 @@ public:
     guard_->bind(command_);
     const int violations_before = guard_->violations();
     const StepResult result = inner_->step(*context_, *guard_, outbox);
-    if (guard_->violations() > violations_before) command.set(guard_->first_violation(), 0.0);  // the host's guard records it
+    if (guard_->violations() > violations_before)
+      command.set(guard_->first_violation(), 0.0);  // the host's guard records it
     for (int joint = 0; joint < view_->dof(); ++joint)
-      if (!std::isnan(command_.position(joint))) command.set(joint, command_.position(joint), command_.velocity(joint), command_.acceleration(joint));
+      if (!std::isnan(command_.position(joint)))
+        command.set(joint, command_.position(joint), command_.velocity(joint), command_.acceleration(joint));
     if (!std::isnan(command_.base_velocity.turn)) command.set_base(command_.base_velocity);
     return result;
   }
@@ -193,7 +204,9 @@ public:
 
 private:
   PluginTask(std::shared_ptr<const PluginLibrary> library, Task<RuntimeRobot>* inner, const RobotModel<R>& model)
-      : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()), library_(std::move(library)), inner_(inner),
+      : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()),
+        library_(std::move(library)),
+        inner_(inner),
         view_(std::make_shared<const RobotModel<RuntimeRobot>>(to_runtime_model(model))) {
     for (const auto& tag : inner_->tags()) this->tag(tag);
   }
@@ -202,7 +215,8 @@ private:
     if (!task) throw ModelError("plugin '" + library.path() + "' has no task '" + name + "'");
     return task;
   }
-  std::shared_ptr<const PluginLibrary> library_;  // declared first: destroyed last, after the task's code has run its destructor
+  std::shared_ptr<const PluginLibrary>
+      library_;  // declared first: destroyed last, after the task's code has run its destructor
   std::unique_ptr<Task<RuntimeRobot>> inner_;
   std::shared_ptr<const RobotModel<RuntimeRobot>> view_;
 };
@@ -210,7 +224,8 @@ private:
 /// A plugin's condition as a Condition<R>. Evaluating it converts the robot state into the
 /// run-time view (which allocates): use it as a precondition, not in the tick.
 template <class R>
-Condition<R> plugin_condition(std::shared_ptr<const PluginLibrary> library, const std::string& name, const RobotModel<R>& model) {
+Condition<R> plugin_condition(std::shared_ptr<const PluginLibrary> library, const std::string& name,
+                              const RobotModel<R>& model) {
   std::shared_ptr<Condition<RuntimeRobot>> inner(library->descriptor().create_condition(name.c_str()));
   if (!inner) throw ModelError("plugin '" + library->path() + "' has no condition '" + name + "'");
   auto view = std::make_shared<const RobotModel<RuntimeRobot>>(to_runtime_model(model));
@@ -232,11 +247,16 @@ Condition<R> plugin_condition(std::shared_ptr<const PluginLibrary> library, cons
 
 /// Defines a plugin's entry point. `tasks` and `conditions` are arrays of names; `create_task` and
 /// `create_condition` make one by name (return nullptr for an unknown one).
-#define TASKMATRIX_PLUGIN(plugin_name, tasks, create_task_function, conditions, create_condition_function)          \
-  extern "C" __attribute__((visibility("default"))) const ::taskmatrix::PluginDescriptor* taskmatrix_plugin() {        \
-    static const ::taskmatrix::PluginDescriptor descriptor{TASKMATRIX_PLUGIN_ABI_VERSION, __VERSION__, plugin_name,    \
-                                                           tasks, sizeof(tasks) / sizeof(tasks[0]), create_task_function, \
-                                                           conditions, sizeof(conditions) / sizeof(conditions[0]),    \
-                                                           create_condition_function};                                \
-    return &descriptor;                                                                                                \
+#define TASKMATRIX_PLUGIN(plugin_name, tasks, create_task_function, conditions, create_condition_function)      \
+  extern "C" __attribute__((visibility("default"))) const ::taskmatrix::PluginDescriptor* taskmatrix_plugin() { \
+    static const ::taskmatrix::PluginDescriptor descriptor{TASKMATRIX_PLUGIN_ABI_VERSION,                       \
+                                                           __VERSION__,                                         \
+                                                           plugin_name,                                         \
+                                                           tasks,                                               \
+                                                           sizeof(tasks) / sizeof(tasks[0]),                    \
+                                                           create_task_function,                                \
+                                                           conditions,                                          \
+                                                           sizeof(conditions) / sizeof(conditions[0]),          \
+                                                           create_condition_function};                          \
+    return &descriptor;                                                                                         \
   }

@@ -19,10 +19,12 @@ template <class R>
 class PosturalTask : public Task<R> {
 public:
   /// Drives `chains` to `posture` with paths from `planner` (shared; one plan at a time).
-  PosturalTask(std::string name, std::string chains, Posture<R> posture, std::shared_ptr<MotionPlanningSkill<R>> planner,
-               PostureTolerance tolerance = {})
-      : Task<R>(std::move(name), TaskClass::postural, std::move(chains), ParameterSchema{}), posture_(std::move(posture)),
-        planner_(std::move(planner)), tolerance_(tolerance) {
+  PosturalTask(std::string name, std::string chains, Posture<R> posture,
+               std::shared_ptr<MotionPlanningSkill<R>> planner, PostureTolerance tolerance = {})
+      : Task<R>(std::move(name), TaskClass::postural, std::move(chains), ParameterSchema{}),
+        posture_(std::move(posture)),
+        planner_(std::move(planner)),
+        tolerance_(tolerance) {
     if (!planner_) throw ModelError("postural task '" + this->name() + "' needs a motion-planning skill");
   }
 
@@ -41,22 +43,29 @@ namespace detail {
 template <class R>
 class PosturalRun final : public TaskRun<R> {
 public:
-  PosturalRun(const RobotModel<R>& model, Posture<R> posture, std::shared_ptr<MotionPlanningSkill<R>> planner, PostureTolerance tolerance)
-      : posture_(std::move(posture)), planner_(std::move(planner)), tolerance_(tolerance), q_(model.constant(0)),
-        qd_(model.constant(0)), qdd_(model.constant(0)) {
+  PosturalRun(const RobotModel<R>& model, Posture<R> posture, std::shared_ptr<MotionPlanningSkill<R>> planner,
+              PostureTolerance tolerance)
+      : posture_(std::move(posture)),
+        planner_(std::move(planner)),
+        tolerance_(tolerance),
+        q_(model.constant(0)),
+        qd_(model.constant(0)),
+        qdd_(model.constant(0)) {
     try {
       mirrored_ = mirror_posture(model, posture_);
       has_mirror_ = true;
-    } catch (const ModelError&) {
-    }
+    } catch (const ModelError&) {}
   }
 
   // Plans here, synchronously: the execution manager will move planning off the control thread.
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
     const Posture<R>* target = nullptr;
-    if (context.granted.contains(posture_.chains)) target = &posture_;
-    else if (has_mirror_ && context.granted.contains(mirrored_.chains)) target = &mirrored_;
-    else return StepResult::failed("the posture is for chains this run was not granted");
+    if (context.granted.contains(posture_.chains))
+      target = &posture_;
+    else if (has_mirror_ && context.granted.contains(mirrored_.chains))
+      target = &mirrored_;
+    else
+      return StepResult::failed("the posture is for chains this run was not granted");
     outbox.post(MessageKind::planning_started, context.time);
     JointVector<R> goal = context.robot.position;
     target->apply_to(goal);
@@ -72,7 +81,8 @@ public:
     const double t = context.time - start_time_;
     command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
-    if (at_posture_->holds({context.model, context.robot, context.world, context.granted})) return StepResult::completed();
+    if (at_posture_->holds({context.model, context.robot, context.world, context.granted}))
+      return StepResult::completed();
     if (t > trajectory_.duration() + 5.0) return StepResult::failed("the chains did not settle at the posture");
     return StepResult::running();
   }

@@ -63,7 +63,8 @@ public:
   /// A reach task planning with `planner`; `grasping` (optional) configures grasps for `object`.
   explicit ReachTask(std::shared_ptr<MotionPlanningSkill<R>> planner, std::string name = "reach",
                      std::shared_ptr<GraspingSkill<R>> grasping = nullptr)
-      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()), planner_(std::move(planner)),
+      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()),
+        planner_(std::move(planner)),
         grasping_(std::move(grasping)) {
     if (!planner_) throw ModelError("task '" + this->name() + "' needs a motion-planning skill");
   }
@@ -89,10 +90,19 @@ namespace detail {
 template <class R>
 class ReachRun final : public TaskRun<R> {
 public:
-  ReachRun(const RobotModel<R>& model, std::shared_ptr<MotionPlanningSkill<R>> planner, std::shared_ptr<GraspingSkill<R>> grasping,
-           ReachMode mode, Eigen::Vector3d point, std::string object, double tolerance)
-      : model_(&model), planner_(std::move(planner)), grasping_(std::move(grasping)), mode_(mode), point_(point),
-        object_(std::move(object)), tolerance_(tolerance), q_(model.constant(0)), qd_(model.constant(0)), qdd_(model.constant(0)) {}
+  ReachRun(const RobotModel<R>& model, std::shared_ptr<MotionPlanningSkill<R>> planner,
+           std::shared_ptr<GraspingSkill<R>> grasping, ReachMode mode, Eigen::Vector3d point, std::string object,
+           double tolerance)
+      : model_(&model),
+        planner_(std::move(planner)),
+        grasping_(std::move(grasping)),
+        mode_(mode),
+        point_(point),
+        object_(std::move(object)),
+        tolerance_(tolerance),
+        q_(model.constant(0)),
+        qd_(model.constant(0)),
+        qdd_(model.constant(0)) {}
 
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
     const auto& m = *model_;
@@ -100,11 +110,13 @@ public:
     tip_ = *m.description.find_link(m.chains[arm_].tip_link);
     ik_ = std::make_unique<InverseKinematics<R>>(m, ChainSet::of(arm_));
     placement_ = std::make_unique<BasePlacement<R>>(m, arm_);
-    this->outputs_.set("reached", ParameterValue(Eigen::Vector3d(Eigen::Vector3d::Zero())));  // declared now: step() only updates it
+    this->outputs_.set(
+        "reached", ParameterValue(Eigen::Vector3d(Eigen::Vector3d::Zero())));  // declared now: step() only updates it
     if (mode_ != ReachMode::target) {
       const auto hand = hand_of_arm();
       if (!hand)
-        return StepResult::failed("arm '" + m.chains[arm_].name + "' has no hand (no 'singlehand' chain hangs from its tip link '" +
+        return StepResult::failed("arm '" + m.chains[arm_].name +
+                                  "' has no hand (no 'singlehand' chain hangs from its tip link '" +
                                   m.chains[arm_].tip_link + "'): give the reach a `target` instead");
       hand_ = *hand;
       palm_ = palm_link(m, hand_);
@@ -114,10 +126,12 @@ public:
       // A held object standing on something touches it (or all but): lift it clear first, then plan
       // from there. Standing means: 5 mm lower, it would touch something.
       std::string why;
-      const Eigen::Matrix3d palm = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>().linear();
+      const Eigen::Matrix3d palm =
+          link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>().linear();
       WorldState lower = context.world;
       for (auto& object : lower.objects)
-        if (object.held_by && *object.held_by == hand_) object.grip.translation() -= palm.transpose() * Eigen::Vector3d(0, 0, 0.005);
+        if (object.held_by && *object.held_by == hand_)
+          object.grip.translation() -= palm.transpose() * Eigen::Vector3d(0, 0, 0.005);
       if (!planner_->valid(context.robot.position, context.robot.base, lower, &why)) {
         why.clear();
         const auto lifted = lift(context, why);
@@ -147,7 +161,8 @@ public:
     }
     if (phase_ == Phase::stepping) {
       // Onto the stand exactly; when that takes too long (step_timeout), the arm tries from where the base is.
-      const auto twist = placement_->step_to_stand(context.robot.base, stand_, context.time - stepping_since_, context.step);
+      const auto twist =
+          placement_->step_to_stand(context.robot.base, stand_, context.time - stepping_since_, context.step);
       command.set_base(twist ? *twist : BaseVelocity{});
       if (twist) return StepResult::running();
       serviced_ = false;  // there: plan (service())
@@ -157,10 +172,13 @@ public:
     command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
     bool still = true;
-    for (int joint : trajectory_.joints()) still = still && std::abs(static_cast<double>(context.robot.velocity(joint))) < 1e-3;
+    for (int joint : trajectory_.joints())
+      still = still && std::abs(static_cast<double>(context.robot.velocity(joint))) < 1e-3;
     if (phase_ == Phase::lifting) {
-      if (still) serviced_ = false;  // lifted: plan the rest (service())
-      else if (t > trajectory_.duration() + 5.0) return StepResult::failed("the arm did not come to rest after lifting the object");
+      if (still)
+        serviced_ = false;  // lifted: plan the rest (service())
+      else if (t > trajectory_.duration() + 5.0)
+        return StepResult::failed("the arm did not come to rest after lifting the object");
       return StepResult::running();
     }
     const Eigen::Vector3d at = reached(context);
@@ -170,8 +188,12 @@ public:
       return StepResult::completed();
     }
     if (t > trajectory_.duration() + 5.0) {
-      const char* what = mode_ == ReachMode::target ? "the hand stopped " : mode_ == ReachMode::object ? "the palm stopped " : "the object stopped ";
-      const char* where = mode_ == ReachMode::target ? " m from the target" : mode_ == ReachMode::object ? " m from the grasp pose" : " m from the place";
+      const char* what = mode_ == ReachMode::target   ? "the hand stopped "
+                         : mode_ == ReachMode::object ? "the palm stopped "
+                                                      : "the object stopped ";
+      const char* where = mode_ == ReachMode::target   ? " m from the target"
+                          : mode_ == ReachMode::object ? " m from the grasp pose"
+                                                       : " m from the place";
       return StepResult::failed(what + std::to_string(off) + where);
     }
     return StepResult::running();
@@ -215,7 +237,8 @@ private:
       stand_ = placement_->stand_pose(context.robot.position, context.robot.base, point_);
     } else {
       // An exact pose: find where the arm can take it, then step there or walk there.
-      const Stand<R> stand = placement_->find_stand(stand_request(context), context.world, *planner_, obstacles, radius);
+      const Stand<R> stand =
+          placement_->find_stand(stand_request(context), context.world, *planner_, obstacles, radius);
       if (stand.success) {
         stand_ = stand.base;
         seed_ = stand.position;
@@ -227,7 +250,8 @@ private:
         }
       } else if (mode_ == ReachMode::object) {
         if (!blocked.empty()) return StepResult::failed(blocked);
-        return StepResult::failed("out of reach, and no place to stand from where the hand reaches the " + goal_name() + ": " + stand.reason);
+        return StepResult::failed("out of reach, and no place to stand from where the hand reaches the " + goal_name() +
+                                  ": " + stand.reason);
       } else {
         // A place: anyhow from here, or walk closer.
         if (auto failure = try_from_here(context, outbox, true)) return *failure;
@@ -248,7 +272,8 @@ private:
   // The arm with the palm `lift_height` higher (its orientation kept when the arm can), free of
   // collision there and halfway up.
   std::optional<JointVector<R>> lift(const TaskContext<R>& context, std::string& why) {
-    const Eigen::Isometry3d palm = link_pose(*model_, palm_, context.robot.position, context.robot.base).template cast<double>();
+    const Eigen::Isometry3d palm =
+        link_pose(*model_, palm_, context.robot.position, context.robot.base).template cast<double>();
     IkGoal goal;
     goal.kind = IkGoalKind::pose;
     goal.link = palm_;
@@ -285,7 +310,9 @@ private:
       }
     }
     for (ChainId hand : candidates)
-      if (!m.chains[hand].joints.empty() && m.chains[hand].side != Side::none && m.chains[hand].side == m.chains[arm_].side) return hand;
+      if (!m.chains[hand].joints.empty() && m.chains[hand].side != Side::none &&
+          m.chains[hand].side == m.chains[arm_].side)
+        return hand;
     return std::nullopt;
   }
 
@@ -306,7 +333,8 @@ private:
         const WorldObject* object = context.world.find_object(object_);
         if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
         if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
-        const Eigen::Isometry3d palm_now = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        const Eigen::Isometry3d palm_now =
+            link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
         const GraspPlan plan = grasping_->configure(hand_, *object, palm_now);
         if (!plan.success) return StepResult::failed("no grasp of '" + object_ + "': " + plan.reason);
         goal.kind = IkGoalKind::pose;
@@ -322,9 +350,11 @@ private:
       case ReachMode::place: {
         const WorldObject* held = context.world.held_by(hand_);
         if (!held)
-          return StepResult::failed("hand '" + m.chains[hand_].name + "' holds nothing to place: grasp something first");
+          return StepResult::failed("hand '" + m.chains[hand_].name +
+                                    "' holds nothing to place: grasp something first");
         grip_ = held->grip;
-        const Eigen::Isometry3d palm_now = link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        const Eigen::Isometry3d palm_now =
+            link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
         // Upright stays upright: the palm keeps its orientation, the object's origin on the place.
         goal.kind = IkGoalKind::pose;
         goal.link = palm_;
@@ -368,9 +398,12 @@ private:
   Eigen::Vector3d reached(const TaskContext<R>& context) const {
     const auto& q = context.robot.position;
     switch (mode_) {
-      case ReachMode::target: return link_pose(*model_, tip_, q, context.robot.base).template cast<double>().translation();
-      case ReachMode::object: return link_pose(*model_, palm_, q, context.robot.base).template cast<double>().translation();
-      case ReachMode::place: return link_pose(*model_, palm_, q, context.robot.base).template cast<double>() * grip_.translation();
+      case ReachMode::target:
+        return link_pose(*model_, tip_, q, context.robot.base).template cast<double>().translation();
+      case ReachMode::object:
+        return link_pose(*model_, palm_, q, context.robot.base).template cast<double>().translation();
+      case ReachMode::place:
+        return link_pose(*model_, palm_, q, context.robot.base).template cast<double>() * grip_.translation();
     }
     return Eigen::Vector3d::Zero();
   }
@@ -404,7 +437,8 @@ private:
       return std::nullopt;
     }
     outbox.post(MessageKind::planning_started, context.time);
-    const auto path = planner_->plan(ChainSet::of(arm_), context.robot.position, *solution, context.robot.base, context.world);
+    const auto path =
+        planner_->plan(ChainSet::of(arm_), context.robot.position, *solution, context.robot.base, context.world);
     if (!path.success) return StepResult::failed("no collision-free way to the " + goal_name() + ": " + path.reason);
     trajectory_ = time_path(*model_, ChainSet::of(arm_), path.waypoints);
     start_ = context.time;
@@ -414,9 +448,12 @@ private:
 
   std::string goal_name() const {
     switch (mode_) {
-      case ReachMode::target: return "target";
-      case ReachMode::object: return "grasp pose of '" + object_ + "'";
-      case ReachMode::place: return "place";
+      case ReachMode::target:
+        return "target";
+      case ReachMode::object:
+        return "grasp pose of '" + object_ + "'";
+      case ReachMode::place:
+        return "place";
     }
     return "goal";
   }
@@ -434,7 +471,8 @@ private:
     request.goal_name = goal_name();
     if (mode_ == ReachMode::place) {
       const BasePose& here = context.robot.base;
-      const Eigen::Vector3d now = link_pose(*model_, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
+      const Eigen::Vector3d now =
+          link_pose(*model_, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
       request.guess = BasePose{here.x + point_.x() - now.x(), here.y + point_.y() - now.y(), here.yaw};
     }
     return request;
@@ -450,9 +488,9 @@ private:
   ChainId arm_ = 0, hand_ = 0;
   int tip_ = -1, palm_ = -1;
   Eigen::Isometry3d grip_ = Eigen::Isometry3d::Identity();  // place: the held object in the palm frame
-  std::string blocked_;            // from try_from_here(): reached, but only in collision (why)
-  std::vector<IkGoal> goals_;      // tried from here, in order; the first is the exact one stood for
-  std::optional<IkGoal> fallback_;  // place: the object's origin there, however it turns
+  std::string blocked_;                            // from try_from_here(): reached, but only in collision (why)
+  std::vector<IkGoal> goals_;                      // tried from here, in order; the first is the exact one stood for
+  std::optional<IkGoal> fallback_;                 // place: the object's origin there, however it turns
   Eigen::Vector3d aim_ = Eigen::Vector3d::Zero();  // where reached() must end
   std::unique_ptr<InverseKinematics<R>> ik_;
   std::unique_ptr<BasePlacement<R>> placement_;
@@ -476,7 +514,8 @@ std::unique_ptr<TaskRun<R>> ReachTask<R>::instantiate(const RobotModel<R>& model
   const Eigen::Vector3d& place = parameters.get<Eigen::Vector3d>("place");
   const bool has_target = !target.hasNaN(), has_object = !object.empty(), has_place = !place.hasNaN();
   if (int(has_target) + int(has_object) + int(has_place) != 1)
-    throw ModelError("task '" + this->name() + "' needs exactly one of `target` (a point for the hand), `object` (an object to " +
+    throw ModelError("task '" + this->name() +
+                     "' needs exactly one of `target` (a point for the hand), `object` (an object to " +
                      "reach for) and `place` (where to carry the held object); it was given " +
                      (has_target || has_object || has_place ? "several" : "none"));
   if (has_object && !grasping_)

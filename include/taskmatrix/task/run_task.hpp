@@ -8,20 +8,20 @@
 #include <taskmatrix/task/task.hpp>
 
 #include <functional>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace taskmatrix {
 
 /// What happened to a run.
 struct RunReport {
-  bool admitted = false;          ///< it passed admission and started
-  RunState state = RunState::failed; ///< how it ended
-  std::string reason;             ///< why it was refused or failed
-  ChainSet granted;               ///< the chains it held
-  double started = 0, ended = 0;  ///< simulated times, s
-  std::vector<Message> messages;  ///< everything it sent, in order
+  bool admitted = false;              ///< it passed admission and started
+  RunState state = RunState::failed;  ///< how it ended
+  std::string reason;                 ///< why it was refused or failed
+  ChainSet granted;                   ///< the chains it held
+  double started = 0, ended = 0;      ///< simulated times, s
+  std::vector<Message> messages;      ///< everything it sent, in order
   /// True when it ran to completion.
   bool completed() const noexcept { return admitted && state == RunState::completed; }
   /// True when it sent a message of `kind`.
@@ -36,8 +36,8 @@ struct RunReport {
 /// seconds pass, with `in_use` chains held by others. `observe` (optional) sees the state after
 /// every step.
 template <class R, class Simulator>
-RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world, const Parameters& given, double time_limit,
-                   ChainSet in_use = {},
+RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world, const Parameters& given,
+                   double time_limit, ChainSet in_use = {},
                    const std::common_type_t<std::function<void(const RobotState<R>&)>>& observe = nullptr) {
   RunReport report;
   const auto& model = simulator.model();
@@ -75,7 +75,8 @@ RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world,
   }
   report.admitted = true;
   report.started = simulator.time();
-  TaskContext<R> context{model, simulator.state(), world, simulator.time(), simulator.step_size(), resolution.granted, resolution.chosen};
+  TaskContext<R> context{
+      model, simulator.state(), world, simulator.time(), simulator.step_size(), resolution.granted, resolution.chosen};
   GuardedCommand<R> guard(model, resolution.granted);
   auto command = simulator.hold();
   Outbox outbox;
@@ -109,7 +110,8 @@ RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world,
     drain();
     if (guard.violations() > 0) {
       const int joint = guard.first_violation();
-      const std::string what = joint == -2 ? std::string("the base") : "joint '" + model.joint_names[static_cast<std::size_t>(joint)] + "'";
+      const std::string what =
+          joint == -2 ? std::string("the base") : "joint '" + model.joint_names[static_cast<std::size_t>(joint)] + "'";
       return finish(RunState::failed, "task '" + task.name() + "' commanded " + what + " outside its granted chains");
     }
     if (result.state != RunState::running) return finish(result.state, result.reason.str());
@@ -118,10 +120,12 @@ RunReport run_task(const Task<R>& task, Simulator& simulator, WorldState& world,
     const ConditionContext<R> now{model, simulator.state(), world, resolution.granted};
     for (const auto& condition : task.inconditions()) {
       const auto answer = condition.explain(now);
-      if (!answer.holds) return finish(RunState::failed, "task '" + task.name() + "' stopped: incondition " + answer.reason);
+      if (!answer.holds)
+        return finish(RunState::failed, "task '" + task.name() + "' stopped: incondition " + answer.reason);
     }
   }
-  return finish(RunState::failed, "task '" + task.name() + "' did not finish within " + std::to_string(time_limit) + " s");
+  return finish(RunState::failed,
+                "task '" + task.name() + "' did not finish within " + std::to_string(time_limit) + " s");
 }
 
 }  // namespace taskmatrix

@@ -25,26 +25,35 @@ enum class RunState { running, completed, failed };
 
 /// The result of start() or step(): running, completed, or failed with a reason (in place).
 struct StepResult {
-  RunState state = RunState::running; ///< where the run stands
-  FixedString<192> reason;            ///< why it failed
+  RunState state = RunState::running;  ///< where the run stands
+  FixedString<192> reason;             ///< why it failed
   /// Still running.
   static StepResult running() noexcept { return {}; }
   /// Done, successfully.
-  static StepResult completed() noexcept { StepResult r; r.state = RunState::completed; return r; }
+  static StepResult completed() noexcept {
+    StepResult r;
+    r.state = RunState::completed;
+    return r;
+  }
   /// Failed, because `why`.
-  static StepResult failed(std::string_view why) noexcept { StepResult r; r.state = RunState::failed; r.reason.assign(why); return r; }
+  static StepResult failed(std::string_view why) noexcept {
+    StepResult r;
+    r.state = RunState::failed;
+    r.reason.assign(why);
+    return r;
+  }
 };
 
 /// What a run reads (and the world it may change) at each step.
 template <class R>
 struct TaskContext {
-  const RobotModel<R>& model;                        ///< the robot
-  const RobotState<R>& robot;                        ///< its measured state
-  WorldState& world;                                 ///< the world (grasp records who holds what)
-  double time = 0;                                   ///< now, s
-  double step = 0.001;                               ///< the control period, s
-  ChainSet granted;                                  ///< the chains this run holds
-  std::array<ChainId, max_request_terms> resolved{}; ///< the chain each declared term resolved to
+  const RobotModel<R>& model;                         ///< the robot
+  const RobotState<R>& robot;                         ///< its measured state
+  WorldState& world;                                  ///< the world (grasp records who holds what)
+  double time = 0;                                    ///< now, s
+  double step = 0.001;                                ///< the control period, s
+  ChainSet granted;                                   ///< the chains this run holds
+  std::array<ChainId, max_request_terms> resolved{};  ///< the chain each declared term resolved to
 };
 
 /// The command a run writes: only joints of its granted chains (and the base, if granted) can be
@@ -53,7 +62,8 @@ template <class R>
 class GuardedCommand {
 public:
   /// A guard for `granted` chains of `model` (sizes its joint mask once).
-  GuardedCommand(const RobotModel<R>& model, ChainSet granted) : model_(&model), granted_(granted), allowed_(static_cast<std::size_t>(model.dof()), 0) {
+  GuardedCommand(const RobotModel<R>& model, ChainSet granted)
+      : model_(&model), granted_(granted), allowed_(static_cast<std::size_t>(model.dof()), 0) {
     granted.for_each([&](ChainId id) {
       for (int joint : model.chains[id].joints) allowed_[static_cast<std::size_t>(joint)] = 1;
       base_ = base_ || model.chains[id].base;
@@ -69,7 +79,8 @@ public:
     }
     command_->position(joint) = static_cast<robot_scalar<R>>(position);
     if (command_->velocity.size() == model_->dof()) command_->velocity(joint) = static_cast<robot_scalar<R>>(velocity);
-    if (command_->acceleration.size() == model_->dof()) command_->acceleration(joint) = static_cast<robot_scalar<R>>(acceleration);
+    if (command_->acceleration.size() == model_->dof())
+      command_->acceleration(joint) = static_cast<robot_scalar<R>>(acceleration);
     return true;
   }
   /// Sets the base velocity; false (and a violation) when the base is not granted.
@@ -82,7 +93,9 @@ public:
     return true;
   }
   /// True when `joint` may be set.
-  bool allowed(int joint) const noexcept { return joint >= 0 && joint < model_->dof() && allowed_[static_cast<std::size_t>(joint)]; }
+  bool allowed(int joint) const noexcept {
+    return joint >= 0 && joint < model_->dof() && allowed_[static_cast<std::size_t>(joint)];
+  }
   /// Refused writes so far.
   int violations() const noexcept { return violations_; }
   /// The first refused joint (-2: the base), or -1.
@@ -174,11 +187,20 @@ public:
   const std::vector<std::string>& tags() const noexcept { return tags_; }
 
   /// Adds a precondition.
-  Task& require(Condition<R> condition) { preconditions_.push_back(std::move(condition)); return *this; }
+  Task& require(Condition<R> condition) {
+    preconditions_.push_back(std::move(condition));
+    return *this;
+  }
   /// Adds an incondition.
-  Task& maintain(Condition<R> condition) { inconditions_.push_back(std::move(condition)); return *this; }
+  Task& maintain(Condition<R> condition) {
+    inconditions_.push_back(std::move(condition));
+    return *this;
+  }
   /// Adds a tag.
-  Task& tag(std::string tag) { tags_.push_back(std::move(tag)); return *this; }
+  Task& tag(std::string tag) {
+    tags_.push_back(std::move(tag));
+    return *this;
+  }
 
   /// A new run with parameters already bound to the schema (see ParameterSchema::bind). Runs are
   /// made when a request is made, not in the tick: this may allocate and compute.

@@ -32,11 +32,20 @@ inline std::string dot_string(std::string_view text) {
   std::string out = "\"";
   for (const char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': break;
-      default: out += c; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        break;
+      default:
+        out += c;
+        break;
     }
   }
   return out + '"';
@@ -47,7 +56,8 @@ inline constexpr int max_depth = 16;
 
 // Writes the states and transitions of `task` with node names prefixed by `prefix`.
 template <class R>
-void write_machine(std::ostream& out, const MacroTask<R>& task, const std::string& prefix, int depth, const std::string& indent) {
+void write_machine(std::ostream& out, const MacroTask<R>& task, const std::string& prefix, int depth,
+                   const std::string& indent) {
   const auto& states = task.states();
   std::vector<const MacroTask<R>*> nested(states.size(), nullptr);
   const auto id_of = [&](std::size_t i) { return prefix + states[i].name; };
@@ -59,12 +69,13 @@ void write_machine(std::ostream& out, const MacroTask<R>& task, const std::strin
     return nested[k] ? id_of(k) + "/" + macro_start_state : id_of(k);
   };
 
-  out << indent << dot_string(prefix + macro_start_state) << " [shape=point, width=0.15, label=\"\", tooltip="
-      << dot_string("start of " + task.name()) << "];\n";
+  out << indent << dot_string(prefix + macro_start_state)
+      << " [shape=point, width=0.15, label=\"\", tooltip=" << dot_string("start of " + task.name()) << "];\n";
   for (std::size_t i = 0; i < states.size(); ++i) {
     const auto& state = states[i];
     const std::string label = state.name + "\n(" + state.task->name() + ")";
-    const std::string tooltip = "chains: " + (state.task->chains().empty() ? std::string("none") : state.task->chains());
+    const std::string tooltip =
+        "chains: " + (state.task->chains().empty() ? std::string("none") : state.task->chains());
     if (depth < max_depth) nested[i] = dynamic_cast<const MacroTask<R>*>(state.task.get());
     if (nested[i]) {
       std::string inner = indent;
@@ -74,8 +85,8 @@ void write_machine(std::ostream& out, const MacroTask<R>& task, const std::strin
         inner += "  ";
       }
       out << inner << "subgraph " << dot_string(cluster_of(i)) << " {\n"
-          << inner << "  label=" << dot_string(label) << "; style=\"rounded,dashed\"; color=\"#333333\"; tooltip=" << dot_string(tooltip)
-          << ";\n";
+          << inner << "  label=" << dot_string(label)
+          << "; style=\"rounded,dashed\"; color=\"#333333\"; tooltip=" << dot_string(tooltip) << ";\n";
       write_machine(out, *nested[i], id_of(i) + "/", depth + 1, inner + "  ");
       out << inner << "}\n";
       if (state.final) out << indent << "}\n";
@@ -86,10 +97,12 @@ void write_machine(std::ostream& out, const MacroTask<R>& task, const std::strin
   }
   for (const auto& t : task.transitions()) {
     if (t.target_index < 0) continue;  // build() resolves every transition; a guard for hand-made ones
-    std::string label = t.execute ? (t.from_index < 0 ? std::string() : t.message.text()) : "terminate on " + t.message.text();
+    std::string label =
+        t.execute ? (t.from_index < 0 ? std::string() : t.message.text()) : "terminate on " + t.message.text();
     if (!t.guard.empty()) label += (label.empty() ? "[" : " [") + t.guard + "]";
     if (t.guard_is_callable()) label += label.empty() ? "[C++ guard]" : " [C++ guard]";
-    out << indent << dot_string(anchor_of(t.from_index)) << " -> " << dot_string(anchor_of(t.target_index)) << " [label=" << dot_string(label);
+    out << indent << dot_string(anchor_of(t.from_index)) << " -> " << dot_string(anchor_of(t.target_index))
+        << " [label=" << dot_string(label);
     if (!t.execute) out << ", style=dashed, color=\"#d62728\", fontcolor=\"#d62728\"";
     const bool from_cluster = t.from_index >= 0 && nested[static_cast<std::size_t>(t.from_index)];
     const bool to_cluster = nested[static_cast<std::size_t>(t.target_index)] != nullptr;
@@ -117,12 +130,14 @@ inline std::string find_program(const std::string& program) {
     std::size_t end = paths.find(separator, begin);
     if (end == std::string_view::npos) end = paths.size();
     const std::string_view dir = paths.substr(begin, end - begin);
-    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? std::string(".") : std::string(dir)) / file;
+    const std::filesystem::path candidate =
+        std::filesystem::path(dir.empty() ? std::string(".") : std::string(dir)) / file;
     std::error_code error;
     if (std::filesystem::is_regular_file(candidate, error)) {
       const auto permissions = std::filesystem::status(candidate, error).permissions();
       using std::filesystem::perms;
-      if (!error && (permissions & (perms::owner_exec | perms::group_exec | perms::others_exec)) != perms::none) return candidate.string();
+      if (!error && (permissions & (perms::owner_exec | perms::group_exec | perms::others_exec)) != perms::none)
+        return candidate.string();
     }
     begin = end + 1;
   }
@@ -151,7 +166,8 @@ template <class R>
 void write_graphviz(std::ostream& out, const MacroTask<R>& task) {
   namespace gv = detail::graphviz;
   out << "digraph " << gv::dot_string(task.name()) << " {\n"
-      << "  compound=true;\n  rankdir=LR;\n  labelloc=t;\n  label=" << gv::dot_string("macro task " + task.name()) << ";\n"
+      << "  compound=true;\n  rankdir=LR;\n  labelloc=t;\n  label=" << gv::dot_string("macro task " + task.name())
+      << ";\n"
       << "  fontname=\"Helvetica\";\n"
       << "  node [shape=box, style=rounded, fontname=\"Helvetica\", fontsize=11];\n"
       << "  edge [fontname=\"Helvetica\", fontsize=10];\n";
@@ -175,7 +191,8 @@ inline bool render_graphviz(const std::string& dot_path, const std::string& svg_
   namespace gv = detail::graphviz;
   const std::string dot = gv::find_program("dot");
   if (dot.empty() || std::system(nullptr) == 0) return false;
-  const std::string command = gv::shell_quoted(dot) + " -Tsvg " + gv::shell_quoted(dot_path) + " -o " + gv::shell_quoted(svg_path);
+  const std::string command =
+      gv::shell_quoted(dot) + " -Tsvg " + gv::shell_quoted(dot_path) + " -o " + gv::shell_quoted(svg_path);
   if (std::system(command.c_str()) != 0) return false;
   std::error_code error;
   const auto size = std::filesystem::file_size(svg_path, error);

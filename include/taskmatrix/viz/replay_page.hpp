@@ -45,11 +45,11 @@ namespace taskmatrix {
 
 /// How a replay page is made.
 struct ReplayOptions {
-  std::string title = "TaskMatrix replay"; ///< the page's heading and title
-  std::string three_module;   ///< path of three.js's `build/three.module.min.js`; empty: $TASKMATRIX_THREE_MODULE
-  std::string script;         ///< path of the page's script, `replay_page.js`; empty: the one in viz_directory()
-  double frame_rate = 30;     ///< samples per second kept in the page (at most one per recorded sample)
-  TimelineOptions timeline;   ///< how the timeline beside the view is drawn (its title is the page's)
+  std::string title = "TaskMatrix replay";  ///< the page's heading and title
+  std::string three_module;  ///< path of three.js's `build/three.module.min.js`; empty: $TASKMATRIX_THREE_MODULE
+  std::string script;        ///< path of the page's script, `replay_page.js`; empty: the one in viz_directory()
+  double frame_rate = 30;    ///< samples per second kept in the page (at most one per recorded sample)
+  TimelineOptions timeline;  ///< how the timeline beside the view is drawn (its title is the page's)
 };
 
 /// The folder holding viz/'s resource files (the replay page's `replay_page.js`):
@@ -82,7 +82,8 @@ inline std::string base64(std::string_view bytes) {
   }
   if (i < bytes.size()) {
     const bool two = i + 1 < bytes.size();
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | (two ? static_cast<unsigned char>(bytes[i + 1]) << 8 : 0u);
+    const unsigned v =
+        static_cast<unsigned char>(bytes[i]) << 16 | (two ? static_cast<unsigned char>(bytes[i + 1]) << 8 : 0u);
     out += alphabet[v >> 18 & 63];
     out += alphabet[v >> 12 & 63];
     out += two ? alphabet[v >> 6 & 63] : '=';
@@ -118,7 +119,8 @@ inline void append_number(std::string& out, double value) { out += detail::svg::
 // "[x,y,z,qx,qy,qz,qw]" of a rigid transform.
 inline void append_pose(std::string& out, const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
-  const double v[7] = {pose.translation().x(), pose.translation().y(), pose.translation().z(), q.x(), q.y(), q.z(), q.w()};
+  const double v[7] = {
+      pose.translation().x(), pose.translation().y(), pose.translation().z(), q.x(), q.y(), q.z(), q.w()};
   out += '[';
   for (int i = 0; i < 7; ++i) {
     if (i) out += ',';
@@ -165,15 +167,17 @@ inline std::string read_three_module(const std::string& given) {
   std::string path = given;
   if (path.empty())
     if (const char* env = std::getenv("TASKMATRIX_THREE_MODULE")) path = env;
-  const std::string how = "; the build installs it from the npm registry (`cmake --build <build> --target threejs`, which runs "
-                          "`npm install three@0.170.0`), then pass <build>/web/node_modules/three/build/three.module.min.js "
-                          "as ReplayOptions::three_module or in $TASKMATRIX_THREE_MODULE";
+  const std::string how =
+      "; the build installs it from the npm registry (`cmake --build <build> --target threejs`, which runs "
+      "`npm install three@0.170.0`), then pass <build>/web/node_modules/three/build/three.module.min.js "
+      "as ReplayOptions::three_module or in $TASKMATRIX_THREE_MODULE";
   if (path.empty()) throw std::runtime_error("replay page: no three.js module given" + how);
   std::ifstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error("replay page: cannot read three.js from '" + path + "'" + how);
   std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   if (text.find("WebGLRenderer") == std::string::npos)
-    throw std::runtime_error("replay page: '" + path + "' is not three.js's module build (no WebGLRenderer in it)" + how);
+    throw std::runtime_error("replay page: '" + path + "' is not three.js's module build (no WebGLRenderer in it)" +
+                             how);
   return text;
 }
 
@@ -196,14 +200,17 @@ main { flex: 1; display: flex; min-height: 0; }
 // plays it) from `given`, or from viz_directory() when `given` is empty; an exception naming the
 // path and saying where the file is when it cannot be read.
 inline std::string read_script(const std::string& given) {
-  const std::string how = "; it is installed with the headers, as include/taskmatrix/viz/replay_page.js: set the environment "
-                          "variable TASKMATRIX_VIZ_DIR to the folder holding it, or pass its path as ReplayOptions::script";
+  const std::string how =
+      "; it is installed with the headers, as include/taskmatrix/viz/replay_page.js: set the environment "
+      "variable TASKMATRIX_VIZ_DIR to the folder holding it, or pass its path as ReplayOptions::script";
   std::string path = given;
   if (path.empty()) {
     const std::string folder = viz_directory();
     if (folder.empty())
-      throw std::runtime_error("replay page: no folder for its script (TASKMATRIX_VIZ_DIR is neither set nor defined by linking "
-                               "TaskMatrix::viz)" + how);
+      throw std::runtime_error(
+          "replay page: no folder for its script (TASKMATRIX_VIZ_DIR is neither set nor defined by linking "
+          "TaskMatrix::viz)" +
+          how);
     path = folder + "/replay_page.js";
   }
   std::ifstream file(path, std::ios::binary);
@@ -224,17 +231,17 @@ template <class R>
 void check_recording(const RobotModel<R>& model, const Recording<R>& recording) {
   if (recording.empty()) throw std::invalid_argument("replay page: the recording has no samples");
   const std::size_t samples = recording.size();
-  if (recording.joints.position.size() != samples || recording.base.size() != samples || recording.object_pose.size() != samples ||
-      recording.person_position.size() != samples)
-    throw std::invalid_argument("replay page: the recording's columns differ in length (" + std::to_string(samples) + " times, " +
-                                std::to_string(recording.joints.position.size()) + " joint vectors, " +
-                                std::to_string(recording.base.size()) + " base poses, " + std::to_string(recording.object_pose.size()) +
-                                " object samples, " + std::to_string(recording.person_position.size()) +
-                                " people samples): fill it with Recording::add");
+  if (recording.joints.position.size() != samples || recording.base.size() != samples ||
+      recording.object_pose.size() != samples || recording.person_position.size() != samples)
+    throw std::invalid_argument(
+        "replay page: the recording's columns differ in length (" + std::to_string(samples) + " times, " +
+        std::to_string(recording.joints.position.size()) + " joint vectors, " + std::to_string(recording.base.size()) +
+        " base poses, " + std::to_string(recording.object_pose.size()) + " object samples, " +
+        std::to_string(recording.person_position.size()) + " people samples): fill it with Recording::add");
   for (const auto& q : recording.joints.position)
     if (q.size() != model.dof())
-      throw std::invalid_argument("replay page: a recorded joint vector has " + std::to_string(q.size()) + " values; robot '" +
-                                  model.name + "' has " + std::to_string(model.dof()) + " joints");
+      throw std::invalid_argument("replay page: a recorded joint vector has " + std::to_string(q.size()) +
+                                  " values; robot '" + model.name + "' has " + std::to_string(model.dof()) + " joints");
 }
 
 // The samples kept: the first, then one per 1/frame_rate seconds, and the last.
@@ -284,7 +291,9 @@ void append_links(std::string& json, const RobotModel<R>& model) {
     json += "{\"name\":";
     append_json_string(json, link.name);
     json += ",\"parent\":" +
-            std::to_string(link.parent_joint < 0 ? -1 : description.joints[static_cast<std::size_t>(link.parent_joint)].parent_link) +
+            std::to_string(link.parent_joint < 0
+                               ? -1
+                               : description.joints[static_cast<std::size_t>(link.parent_joint)].parent_link) +
             ",\"chain\":";
     append_json_string(json, chain_of[l]);
     json += ",\"shapes\":[";
@@ -331,8 +340,10 @@ void append_objects(std::string& json, const Recording<R>& recording, const std:
     json += ",\"poses\":[";
     for (std::size_t k = 0; k < kept.size(); ++k) {
       if (k) json += ',';
-      if (const auto pose = recording.pose_of(kept[k], o)) append_pose(json, *pose);
-      else json += "null";
+      if (const auto pose = recording.pose_of(kept[k], o))
+        append_pose(json, *pose);
+      else
+        json += "null";
     }
     json += "]}";
   }
@@ -390,7 +401,8 @@ std::string page_data(const RobotModel<R>& model, const Recording<R>& recording,
 }
 
 // The timeline of `log` titled `title`, as SVG markup to put inside the page (no XML prolog).
-inline std::string inline_timeline(const ExecutionLog& log, const ChainTable& chains, TimelineOptions options, const std::string& title) {
+inline std::string inline_timeline(const ExecutionLog& log, const ChainTable& chains, TimelineOptions options,
+                                   const std::string& title) {
   options.title = title;
   std::string timeline = timeline_svg(log, chains, options);
   if (timeline.compare(0, 5, "<?xml") == 0) timeline.erase(0, timeline.find('\n') + 1);  // inline SVG has no prolog
@@ -399,8 +411,8 @@ inline std::string inline_timeline(const ExecutionLog& log, const ChainTable& ch
 
 // The page: its head, the controls, the view and the timeline, then the data, three.js (base64)
 // and the script.
-inline std::string page(const std::string& title, const std::string& timeline, const std::string& json, const std::string& three,
-                        const std::string& script) {
+inline std::string page(const std::string& title, const std::string& timeline, const std::string& json,
+                        const std::string& three, const std::string& script) {
   std::string html;
   html.reserve(three.size() * 4 / 3 + json.size() + timeline.size() + script.size() + 4096);
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
@@ -409,10 +421,14 @@ inline std::string page(const std::string& title, const std::string& timeline, c
   html += style;
   html += "</style>\n</head>\n<body data-state=\"loading\">\n<header><h1>";
   detail::svg::append_escaped(html, title);
-  html += "</h1><button id=\"play\" type=\"button\">play</button><input id=\"scrub\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">"
-          "<span id=\"clock\"></span><label>speed <select id=\"speed\"><option value=\"0.25\">0.25&#215;</option>"
-          "<option value=\"0.5\">0.5&#215;</option><option value=\"1\" selected>1&#215;</option><option value=\"2\">2&#215;</option>"
-          "<option value=\"4\">4&#215;</option></select></label></header>\n<main><div id=\"view\"></div><div id=\"timeline\">";
+  html +=
+      "</h1><button id=\"play\" type=\"button\">play</button><input id=\"scrub\" type=\"range\" min=\"0\" max=\"0\" "
+      "value=\"0\">"
+      "<span id=\"clock\"></span><label>speed <select id=\"speed\"><option value=\"0.25\">0.25&#215;</option>"
+      "<option value=\"0.5\">0.5&#215;</option><option value=\"1\" selected>1&#215;</option><option "
+      "value=\"2\">2&#215;</option>"
+      "<option value=\"4\">4&#215;</option></select></label></header>\n<main><div id=\"view\"></div><div "
+      "id=\"timeline\">";
   html += timeline;
   html += "</div></main>\n<script id=\"tm-data\" type=\"application/json\">";
   html += json;
@@ -440,15 +456,16 @@ std::string replay_html(const RobotModel<R>& model, const Recording<R>& recordin
   const std::string script = rp::read_script(options.script);
   const std::vector<std::size_t> kept = rp::kept_samples(recording.joints.time, options.frame_rate);
   const std::string json = rp::page_data(model, recording, kept);
-  const std::string timeline = log ? rp::inline_timeline(*log, model.chains, options.timeline, options.title) : std::string();
+  const std::string timeline =
+      log ? rp::inline_timeline(*log, model.chains, options.timeline, options.title) : std::string();
   return rp::page(options.title, timeline, json, three, script);
 }
 
 /// Writes the replay page (see replay_html()) to the file `path`; throws std::runtime_error naming
 /// the path when it cannot be written.
 template <class R>
-void write_replay_html_file(const std::string& path, const RobotModel<R>& model, const Recording<R>& recording, const ExecutionLog* log,
-                            const ReplayOptions& options = {}) {
+void write_replay_html_file(const std::string& path, const RobotModel<R>& model, const Recording<R>& recording,
+                            const ExecutionLog* log, const ReplayOptions& options = {}) {
   const std::string html = replay_html(model, recording, log, options);
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) throw std::runtime_error("replay page: cannot open '" + path + "' for writing");

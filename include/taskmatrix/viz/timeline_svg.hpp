@@ -93,7 +93,9 @@ inline std::unordered_map<std::string, const char*> colours_of(std::vector<std::
 
 // Dark or light text, whichever reads on `colour` (#rrggbb).
 inline const char* text_colour_on(const char* colour) {
-  const auto channel = [&](int at) { return static_cast<double>(std::stoi(std::string(colour + at, 2), nullptr, 16)) / 255.0; };
+  const auto channel = [&](int at) {
+    return static_cast<double>(std::stoi(std::string(colour + at, 2), nullptr, 16)) / 255.0;
+  };
   const double luminance = 0.299 * channel(1) + 0.587 * channel(3) + 0.114 * channel(5);
   return luminance < 0.5 ? "#ffffff" : "#1a1a1a";
 }
@@ -117,8 +119,8 @@ struct Run {
   bool start_lost = false;  // its admitted entry was overwritten in the ring
   TaskStatus status = TaskStatus::running;
   std::string detail;
-  bool macro = false;       // a macro task: some entry names it as parent
-  int depth = 0;            // macro tasks it runs in
+  bool macro = false;  // a macro task: some entry names it as parent
+  int depth = 0;       // macro tasks it runs in
 };
 
 // One message.
@@ -142,7 +144,8 @@ inline std::string message_text(MessageKind kind, std::string_view name) {
 // class `group`, with its tooltip `title` (escaped already) and attributes `extra` (escaped already).
 inline void append_marker(std::string& svg, const char* group, MessageKind kind, double x, double y, double size,
                           const std::string& title, const std::string& extra) {
-  const std::string open = "<g class=\"" + std::string(group) + "\" data-kind=\"" + std::string(message_name(kind)) + "\"" + extra + ">";
+  const std::string open =
+      "<g class=\"" + std::string(group) + "\" data-kind=\"" + std::string(message_name(kind)) + "\"" + extra + ">";
   svg += open;
   if (!title.empty()) svg += "<title>" + title + "</title>";
   const std::string outline = " stroke=\"#ffffff\" stroke-width=\"0.8\"";
@@ -152,12 +155,13 @@ inline void append_marker(std::string& svg, const char* group, MessageKind kind,
              px(y + size) + " " + px(x - size) + "," + px(y) + "\" fill=\"" + goal_colour + "\"" + outline + "/>";
       break;
     case MessageKind::planning_started:
-      svg += "<polygon points=\"" + px(x - size) + "," + px(y - size * 0.8) + " " + px(x + size) + "," + px(y - size * 0.8) +
-             " " + px(x) + "," + px(y + size) + "\" fill=\"" + planning_colour + "\"" + outline + "/>";
+      svg += "<polygon points=\"" + px(x - size) + "," + px(y - size * 0.8) + " " + px(x + size) + "," +
+             px(y - size * 0.8) + " " + px(x) + "," + px(y + size) + "\" fill=\"" + planning_colour + "\"" + outline +
+             "/>";
       break;
     case MessageKind::user:
-      svg += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"" + px(size * 0.85) + "\" fill=\"" + user_colour + "\"" +
-             outline + "/>";
+      svg += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"" + px(size * 0.85) + "\" fill=\"" + user_colour +
+             "\"" + outline + "/>";
       break;
     default:
       svg += "<rect x=\"" + px(x - size * 0.75) + "\" y=\"" + px(y - size * 0.75) + "\" width=\"" + px(size * 1.5) +
@@ -227,7 +231,8 @@ inline void read_entry(Story& story, std::unordered_map<TaskId, std::size_t>& ru
       story.marks.push_back(std::move(mark));
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -276,7 +281,8 @@ struct Layout {
 };
 
 // The layout of a timeline of `chains` over [first, last] s, drawn as `options` say.
-inline Layout layout_of(const ExecutionLog& log, const ChainTable& chains, const TimelineOptions& options, double first, double last) {
+inline Layout layout_of(const ExecutionLog& log, const ChainTable& chains, const TimelineOptions& options, double first,
+                        double last) {
   Layout at;
   at.width = std::max(300, options.width);
   at.row = std::max(16, options.row_height);
@@ -338,8 +344,9 @@ inline Legend legend_of(const Story& story, const Colours& colours, const Layout
   std::unordered_set<std::string> seen;
   for (const auto& run : story.runs)
     if (seen.insert(run.name).second)
-      items.push_back({run.macro ? Item::macro : Item::task, run.macro ? run.name + " (macro task's reservation)" : run.name,
-                       colours.at(run.name), MessageKind::user});
+      items.push_back({run.macro ? Item::macro : Item::task,
+                       run.macro ? run.name + " (macro task's reservation)" : run.name, colours.at(run.name),
+                       MessageKind::user});
   items.push_back({Item::failed, "failed", failed_colour, MessageKind::user});
   items.push_back({Item::stopped, "force-quit / preempted", stopped_colour, MessageKind::user});
   items.push_back({Item::open, "not ended in the log", "#ffffff", MessageKind::user});
@@ -348,7 +355,8 @@ inline Legend legend_of(const Story& story, const Colours& colours, const Layout
   items.push_back({Item::mark, "user message", user_colour, MessageKind::user});
   bool other = false;
   for (const auto& mark : story.marks)
-    other = other || (mark.kind != MessageKind::goal_achieved && mark.kind != MessageKind::planning_started && mark.kind != MessageKind::user);
+    other = other || (mark.kind != MessageKind::goal_achieved && mark.kind != MessageKind::planning_started &&
+                      mark.kind != MessageKind::user);
   if (other) items.push_back({Item::mark, "other message", other_message_colour, MessageKind::task_complete});
 
   legend.top = layout.plot_bottom + 50;
@@ -368,26 +376,32 @@ inline Legend legend_of(const Story& story, const Colours& colours, const Layout
 // The document's start: the prolog, the <svg> element (with the time axis for pages that draw a
 // cursor on it), the title, the hatch pattern, the background, the heading and the note on
 // overwritten entries.
-inline void append_head(std::string& svg, const ExecutionLog& log, const TimelineOptions& options, const Layout& at, double height) {
+inline void append_head(std::string& svg, const ExecutionLog& log, const TimelineOptions& options, const Layout& at,
+                        double height) {
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\"?>\n";
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(at.width) + "\" height=\"" + px(height) +
-         "\" viewBox=\"0 0 " + px(at.width) + " " + px(height) + "\" font-family=\"Helvetica, Arial, sans-serif\"" +
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + px(at.width) + "\" height=\"" +
+         px(height) + "\" viewBox=\"0 0 " + px(at.width) + " " + px(height) +
+         "\" font-family=\"Helvetica, Arial, sans-serif\"" +
          // The time axis, for pages that draw a cursor on the picture (the replay page does).
-         " data-time-lo=\"" + fixed(at.lo, 6) + "\" data-time-hi=\"" + fixed(at.hi, 6) + "\" data-plot-left=\"" + px(at.left) +
-         "\" data-plot-width=\"" + px(at.plot_width) + "\" data-plot-top=\"" + px(at.top) + "\" data-plot-bottom=\"" +
-         px(at.plot_bottom) + "\">\n";
+         " data-time-lo=\"" + fixed(at.lo, 6) + "\" data-time-hi=\"" + fixed(at.hi, 6) + "\" data-plot-left=\"" +
+         px(at.left) + "\" data-plot-width=\"" + px(at.plot_width) + "\" data-plot-top=\"" + px(at.top) +
+         "\" data-plot-bottom=\"" + px(at.plot_bottom) + "\">\n";
   if (!options.title.empty()) svg += "<title>" + escaped(options.title) + "</title>\n";
-  svg += "<defs><pattern id=\"tm-hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\">"
-         "<rect width=\"6\" height=\"6\" fill=\"none\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "
-         "stroke-opacity=\"0.18\" stroke-width=\"2\"/></pattern></defs>\n";
-  svg += "<rect class=\"background\" x=\"0\" y=\"0\" width=\"" + px(at.width) + "\" height=\"" + px(height) + "\" fill=\"#ffffff\"/>\n";
+  svg +=
+      "<defs><pattern id=\"tm-hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+      "patternTransform=\"rotate(45)\">"
+      "<rect width=\"6\" height=\"6\" fill=\"none\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "
+      "stroke-opacity=\"0.18\" stroke-width=\"2\"/></pattern></defs>\n";
+  svg += "<rect class=\"background\" x=\"0\" y=\"0\" width=\"" + px(at.width) + "\" height=\"" + px(height) +
+         "\" fill=\"#ffffff\"/>\n";
   if (!options.title.empty())
-    svg += "<text class=\"title\" x=\"" + px(at.left) + "\" y=\"26\" font-size=\"16\" font-weight=\"bold\" fill=\"#1a1a1a\">" +
-           escaped(options.title) + "</text>\n";
+    svg += "<text class=\"title\" x=\"" + px(at.left) +
+           "\" y=\"26\" font-size=\"16\" font-weight=\"bold\" fill=\"#1a1a1a\">" + escaped(options.title) + "</text>\n";
   if (log.overwritten() > 0)
-    svg += "<text class=\"note\" x=\"" + px(at.left) + "\" y=\"" + px(at.top - 6) + "\" font-size=\"11\" fill=\"#a0522d\">" +
-           std::to_string(log.overwritten()) +
-           " earlier log entries were overwritten (the log's capacity): runs begun before are drawn from the first entry kept</text>\n";
+    svg += "<text class=\"note\" x=\"" + px(at.left) + "\" y=\"" + px(at.top - 6) +
+           "\" font-size=\"11\" fill=\"#a0522d\">" + std::to_string(log.overwritten()) +
+           " earlier log entries were overwritten (the log's capacity): runs begun before are drawn from the first "
+           "entry kept</text>\n";
 }
 
 // The rows, striped, and their chains' labels (a chain with its own role names it in a tooltip).
@@ -397,11 +411,12 @@ inline void append_rows(std::string& svg, const ChainTable& chains, const Layout
     const ChainId id = static_cast<ChainId>(c);
     const ChainInfo& chain = chains[id];
     const double y = at.row_top(id);
-    svg += "<rect class=\"row\" x=\"" + px(at.left) + "\" y=\"" + px(y) + "\" width=\"" + px(at.plot_width) + "\" height=\"" +
-           px(at.row) + "\" fill=\"" + (c % 2 == 0 ? "#f6f6f6" : "#ffffff") + "\"/>\n";
+    svg += "<rect class=\"row\" x=\"" + px(at.left) + "\" y=\"" + px(y) + "\" width=\"" + px(at.plot_width) +
+           "\" height=\"" + px(at.row) + "\" fill=\"" + (c % 2 == 0 ? "#f6f6f6" : "#ffffff") + "\"/>\n";
     svg += "<text class=\"chain-label\" data-chain=\"" + escaped(chain.name) + "\" x=\"" + px(at.left - 8) + "\" y=\"" +
            px(y + at.row / 2 + 4) + "\" font-size=\"12\" text-anchor=\"end\" fill=\"#1a1a1a\">";
-    if (!chain.role.empty() && chain.role != chain.name) svg += "<title>" + escaped(chain.name + " (" + chain.role + ")") + "</title>";
+    if (!chain.role.empty() && chain.role != chain.name)
+      svg += "<title>" + escaped(chain.name + " (" + chain.role + ")") + "</title>";
     svg += escaped(chain.name) + "</text>\n";
   }
   svg += "</g>\n";
@@ -416,13 +431,13 @@ inline void append_axis(std::string& svg, const Layout& at) {
     const double x = at.x_of(t);
     svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(at.top) + "\" x2=\"" + px(x) + "\" y2=\"" + px(at.plot_bottom) +
            "\" stroke=\"#dddddd\" stroke-width=\"1\"/>\n";
-    svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(at.plot_bottom) + "\" x2=\"" + px(x) + "\" y2=\"" + px(at.plot_bottom + 5) +
-           "\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
+    svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(at.plot_bottom) + "\" x2=\"" + px(x) + "\" y2=\"" +
+           px(at.plot_bottom + 5) + "\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
     svg += "<text class=\"tick\" x=\"" + px(x) + "\" y=\"" + px(at.plot_bottom + 18) +
            "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#333333\">" + fixed(t, at.decimals) + "</text>\n";
   }
-  svg += "<line x1=\"" + px(at.left) + "\" y1=\"" + px(at.plot_bottom) + "\" x2=\"" + px(at.left + at.plot_width) + "\" y2=\"" +
-         px(at.plot_bottom) + "\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
+  svg += "<line x1=\"" + px(at.left) + "\" y1=\"" + px(at.plot_bottom) + "\" x2=\"" + px(at.left + at.plot_width) +
+         "\" y2=\"" + px(at.plot_bottom) + "\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
   svg += "<text class=\"axis-label\" x=\"" + px(at.left + at.plot_width / 2) + "\" y=\"" + px(at.plot_bottom + 36) +
          "\" font-size=\"12\" text-anchor=\"middle\" fill=\"#333333\">time (s)</text>\n";
   svg += "</g>\n";
@@ -443,25 +458,25 @@ inline std::string span_text(const Run& run) {
 // The cap at the end (x_end) of a bar at y, h high, that shows how a run ended: red for failed,
 // grey for force-quit and preempted; none otherwise.
 inline std::string end_cap(const Run& run, double x_end, double y, double h) {
-  const char* colour = run.status == TaskStatus::failed                                         ? failed_colour
+  const char* colour = run.status == TaskStatus::failed                                              ? failed_colour
                        : run.status == TaskStatus::force_quit || run.status == TaskStatus::preempted ? stopped_colour
-                                                                                                    : nullptr;
+                                                                                                     : nullptr;
   if (!run.ended || colour == nullptr) return std::string();
-  return "<rect class=\"end end-" + std::string(status_name(run.status)) + "\" x=\"" + px(x_end - 4) + "\" y=\"" + px(y) +
-         "\" width=\"4\" height=\"" + px(h) + "\" fill=\"" + colour + "\"/>";
+  return "<rect class=\"end end-" + std::string(status_name(run.status)) + "\" x=\"" + px(x_end - 4) + "\" y=\"" +
+         px(y) + "\" width=\"4\" height=\"" + px(h) + "\" fill=\"" + colour + "\"/>";
 }
 
 // The data attributes of a run's group on the row of `chain`.
 inline std::string run_data(const Run& run, const std::string& chain) {
-  return " data-task=\"" + std::to_string(run.id) + "\" data-name=\"" + escaped(run.name) + "\" data-chain=\"" + escaped(chain) +
-         "\" data-start=\"" + fixed(run.start, 6) + "\" data-end=\"" + fixed(run.end, 6) + "\" data-status=\"" +
-         (run.ended ? status_name(run.status) : "running") + "\"";
+  return " data-task=\"" + std::to_string(run.id) + "\" data-name=\"" + escaped(run.name) + "\" data-chain=\"" +
+         escaped(chain) + "\" data-start=\"" + fixed(run.start, 6) + "\" data-end=\"" + fixed(run.end, 6) +
+         "\" data-status=\"" + (run.ended ? status_name(run.status) : "running") + "\"";
 }
 
 // Macro tasks' reservations, outer ones first, behind everything else: a light hatched band in
 // each of their chains' rows, inset by their depth, named where there is room.
-inline void append_reservations(std::string& svg, const std::vector<Run>& runs, const Colours& colours, const ChainTable& chains,
-                                const Layout& at) {
+inline void append_reservations(std::string& svg, const std::vector<Run>& runs, const Colours& colours,
+                                const ChainTable& chains, const Layout& at) {
   std::vector<const Run*> machines;
   for (const auto& run : runs)
     if (run.macro) machines.push_back(&run);
@@ -476,13 +491,15 @@ inline void append_reservations(std::string& svg, const std::vector<Run>& runs, 
       const std::string chain = chains[c].name;
       const double y = at.row_top(c) + inset, h = at.row - 2 * inset;
       svg += "<g class=\"reservation\"" + run_data(*machine, chain) + "><title>" +
-             escaped("macro task " + machine->name + " (#" + std::to_string(machine->id) + ") reserves " + chain + ": " +
-                     span_text(*machine)) +
+             escaped("macro task " + machine->name + " (#" + std::to_string(machine->id) + ") reserves " + chain +
+                     ": " + span_text(*machine)) +
              "</title>";
-      svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y) + "\" width=\"" + px(x1 - x0) + "\" height=\"" + px(h) + "\" fill=\"" + colour +
-             "\" fill-opacity=\"0.22\" stroke=\"" + colour + "\" stroke-opacity=\"0.8\" stroke-width=\"1\"" +
-             (machine->ended ? "" : " stroke-dasharray=\"4 2\"") + "/>";
-      svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y) + "\" width=\"" + px(x1 - x0) + "\" height=\"" + px(h) + "\" fill=\"url(#tm-hatch)\"/>";
+      svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y) + "\" width=\"" + px(x1 - x0) + "\" height=\"" + px(h) +
+             "\" fill=\"" + colour + "\" fill-opacity=\"0.22\" stroke=\"" + colour +
+             "\" stroke-opacity=\"0.8\" stroke-width=\"1\"" + (machine->ended ? "" : " stroke-dasharray=\"4 2\"") +
+             "/>";
+      svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y) + "\" width=\"" + px(x1 - x0) + "\" height=\"" + px(h) +
+             "\" fill=\"url(#tm-hatch)\"/>";
       const double size = std::min(10.0, at.bar_offset - inset - 1);
       if (size >= 6 && text_width(machine->name, size) + 6 <= x1 - x0)
         svg += "<text x=\"" + px(x0 + 3) + "\" y=\"" + px(y + size) + "\" font-size=\"" + px(size) +
@@ -496,8 +513,8 @@ inline void append_reservations(std::string& svg, const std::vector<Run>& runs, 
 
 // The runs that are not macro tasks: a bar per (run, chain), coloured by task name, labelled with
 // the name (or a state's own name, `machine/state`) where it fits, capped by how it ended.
-inline void append_runs(std::string& svg, const std::vector<Run>& runs, const Colours& colours, const ChainTable& chains,
-                        const Layout& at) {
+inline void append_runs(std::string& svg, const std::vector<Run>& runs, const Colours& colours,
+                        const ChainTable& chains, const Layout& at) {
   svg += "<g class=\"runs\">\n";
   for (const auto& run : runs) {
     if (run.macro) continue;
@@ -517,10 +534,12 @@ inline void append_runs(std::string& svg, const std::vector<Run>& runs, const Co
              escaped(run.name + " (#" + std::to_string(run.id) + ") on " + chain + ": " + span_text(run)) + "</title>";
       svg += "<rect class=\"bar\" x=\"" + px(x0) + "\" y=\"" + px(y) + "\" width=\"" + px(x1 - x0) + "\" height=\"" +
              px(at.bar_height) + "\" rx=\"2\" fill=\"" + colour + "\" stroke=\"" + (run.ended ? "#ffffff" : "#333333") +
-             "\" stroke-width=\"" + (run.ended ? "0.8" : "1") + "\"" + (run.ended ? "" : " stroke-dasharray=\"3 2\"") + "/>";
+             "\" stroke-width=\"" + (run.ended ? "0.8" : "1") + "\"" + (run.ended ? "" : " stroke-dasharray=\"3 2\"") +
+             "/>";
       if (!label.empty())
-        svg += "<text class=\"label\" x=\"" + px(x0 + 4) + "\" y=\"" + px(y + at.bar_height / 2 + at.label_size * 0.36) +
-               "\" font-size=\"" + px(at.label_size) + "\" fill=\"" + text_colour_on(colour) + "\">" + escaped(label) + "</text>";
+        svg += "<text class=\"label\" x=\"" + px(x0 + 4) + "\" y=\"" +
+               px(y + at.bar_height / 2 + at.label_size * 0.36) + "\" font-size=\"" + px(at.label_size) + "\" fill=\"" +
+               text_colour_on(colour) + "\">" + escaped(label) + "</text>";
       svg += end_cap(run, x1, y, at.bar_height);
       svg += "</g>\n";
     });
@@ -530,12 +549,13 @@ inline void append_runs(std::string& svg, const std::vector<Run>& runs, const Co
 
 // The messages, on top: on each of the sender's rows, a line down the row and the mark of the
 // message's kind at its top, with a tooltip naming the task, the message and its detail.
-inline void append_messages(std::string& svg, const std::vector<Mark>& marks, const ChainTable& chains, const Layout& at) {
+inline void append_messages(std::string& svg, const std::vector<Mark>& marks, const ChainTable& chains,
+                            const Layout& at) {
   svg += "<g class=\"messages\">\n";
   for (const auto& mark : marks) {
     const double x = at.x_of(mark.time);
-    std::string title = mark.name + " (#" + std::to_string(mark.task) + "): " + message_text(mark.kind, mark.message) + " at " +
-                        fixed(mark.time, 3) + " s";
+    std::string title = mark.name + " (#" + std::to_string(mark.task) + "): " + message_text(mark.kind, mark.message) +
+                        " at " + fixed(mark.time, 3) + " s";
     if (!mark.detail.empty()) title += ": " + mark.detail;
     mark.chains.for_each([&](ChainId c) {
       if (!at.on_table(c)) return;
@@ -544,11 +564,11 @@ inline void append_messages(std::string& svg, const std::vector<Mark>& marks, co
                            : mark.kind == MessageKind::planning_started ? planning_colour
                            : mark.kind == MessageKind::user             ? user_colour
                                                                         : other_message_colour;
-      svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(y + at.row * 0.17) + "\" x2=\"" + px(x) + "\" y2=\"" + px(y + at.row * 0.95) +
-             "\" stroke=\"" + colour + "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/>\n";
+      svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(y + at.row * 0.17) + "\" x2=\"" + px(x) + "\" y2=\"" +
+             px(y + at.row * 0.95) + "\" stroke=\"" + colour + "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/>\n";
       append_marker(svg, "message", mark.kind, x, y + at.row * 0.17, at.mark_size, escaped(title),
-                    " data-task=\"" + std::to_string(mark.task) + "\" data-chain=\"" + escaped(chains[c].name) + "\" data-time=\"" +
-                        fixed(mark.time, 6) + "\"");
+                    " data-task=\"" + std::to_string(mark.task) + "\" data-chain=\"" + escaped(chains[c].name) +
+                        "\" data-time=\"" + fixed(mark.time, 6) + "\"");
       svg += '\n';
     });
   }
@@ -567,7 +587,8 @@ inline void append_legend(std::string& svg, const Legend& legend) {
     svg += "<g class=\"legend-item\">";
     switch (item.item) {
       case Item::task:
-        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) + "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"" + item.colour + "\"/>";
+        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) + "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"" +
+               item.colour + "\"/>";
         break;
       case Item::macro:
         svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) + "\" width=\"16\" height=\"12\" fill=\"" + item.colour +
@@ -576,17 +597,21 @@ inline void append_legend(std::string& svg, const Legend& legend) {
         break;
       case Item::failed:
       case Item::stopped:
-        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) + "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"#cccccc\"/><rect x=\"" +
-               px(x + 12) + "\" y=\"" + px(sy) + "\" width=\"4\" height=\"12\" fill=\"" + item.colour + "\"/>";
+        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) +
+               "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"#cccccc\"/><rect x=\"" + px(x + 12) + "\" y=\"" + px(sy) +
+               "\" width=\"4\" height=\"12\" fill=\"" + item.colour + "\"/>";
         break;
       case Item::open:
-        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) + "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"#cccccc\" stroke=\"#333333\" "
+        svg += "<rect x=\"" + px(x) + "\" y=\"" + px(sy) +
+               "\" width=\"16\" height=\"12\" rx=\"2\" fill=\"#cccccc\" stroke=\"#333333\" "
                "stroke-dasharray=\"3 2\"/>";
         break;
-      case Item::mark: append_marker(svg, "legend-mark", item.kind, x + 8, sy + 6, 5, {}, {}); break;
+      case Item::mark:
+        append_marker(svg, "legend-mark", item.kind, x + 8, sy + 6, 5, {}, {});
+        break;
     }
-    svg += "<text x=\"" + px(x + 22) + "\" y=\"" + px(y) + "\" font-size=\"" + px(legend.size) + "\" fill=\"#1a1a1a\">" +
-           escaped(item.label) + "</text></g>\n";
+    svg += "<text x=\"" + px(x + 22) + "\" y=\"" + px(y) + "\" font-size=\"" + px(legend.size) +
+           "\" fill=\"#1a1a1a\">" + escaped(item.label) + "</text></g>\n";
   }
   svg += "</g>\n";
 }
@@ -596,7 +621,8 @@ inline void append_legend(std::string& svg, const Legend& legend) {
 /// The timeline of `log` as an SVG document: one row per chain of `chains` (the robot's chain
 /// table, `model.chains`), the runs as bars, macro tasks' reservations as hatched bands, messages
 /// as marks, a time axis in seconds and a legend. All text from the log is escaped.
-inline std::string timeline_svg(const ExecutionLog& log, const ChainTable& chains, const TimelineOptions& options = {}) {
+inline std::string timeline_svg(const ExecutionLog& log, const ChainTable& chains,
+                                const TimelineOptions& options = {}) {
   namespace tl = detail::timeline;
   const tl::Story story = tl::read_log(log);
   std::vector<std::string> names;
@@ -619,7 +645,8 @@ inline std::string timeline_svg(const ExecutionLog& log, const ChainTable& chain
 }
 
 /// Writes the timeline of `log` (see timeline_svg()) to `out`.
-inline void write_timeline_svg(std::ostream& out, const ExecutionLog& log, const ChainTable& chains, const TimelineOptions& options = {}) {
+inline void write_timeline_svg(std::ostream& out, const ExecutionLog& log, const ChainTable& chains,
+                               const TimelineOptions& options = {}) {
   const std::string svg = timeline_svg(log, chains, options);
   out.write(svg.data(), static_cast<std::streamsize>(svg.size()));
 }

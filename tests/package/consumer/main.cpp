@@ -16,7 +16,8 @@ int main() {
   taskmatrix::forward_kinematics(model, data, q, {});
   dynamics.set_positions(q, {});
   const int hand = *model.description.find_link("r_hand");
-  const double error = (dynamics.link_pose(hand).translation() - data.link_pose[static_cast<std::size_t>(hand)].translation()).norm();
+  const double error =
+      (dynamics.link_pose(hand).translation() - data.link_pose[static_cast<std::size_t>(hand)].translation()).norm();
   std::printf("consumer: %s has %d joints, %.1f kg; right hand FK vs Simbody differ by %.2e m\n", model.name.c_str(),
               model.dof(), dynamics.total_mass(), error);
   return model.dof() == 26 && error < 1e-9 ? 0 : 1;

@@ -33,18 +33,18 @@ struct Slot {
   TaskStatus status = TaskStatus::unknown;
   std::shared_ptr<const Task<R>> task;
   std::unique_ptr<TaskRun<R>> run;
-  MacroRun<R>* macro = nullptr;              // the run, when it is a machine
+  MacroRun<R>* macro = nullptr;  // the run, when it is a machine
   std::optional<GuardedCommand<R>> guard;
-  ChainSet granted;                          // what it holds (a machine: its reservation)
-  ChainSet children_held;                    // a machine: what its running states hold
+  ChainSet granted;        // what it holds (a machine: its reservation)
+  ChainSet children_held;  // a machine: what its running states hold
   std::array<ChainId, max_request_terms> resolved{};
-  int parent = -1;                           // the machine it is a state of
-  int state = -1;                            // which state
+  int parent = -1;  // the machine it is a state of
+  int state = -1;   // which state
   double started = 0, ended = 0;
-  FixedString<64> name;                      // for the log: `machine/state` or the task's name
+  FixedString<64> name;  // for the log: `machine/state` or the task's name
   FixedString<192> reason;
   Outbox outbox;
-  int stop_request = 0;                      // 1 preempt, 2 force-quit (set between ticks)
+  int stop_request = 0;  // 1 preempt, 2 force-quit (set between ticks)
 };
 
 // A request not admitted yet: posted, queued, or a state its machine asked for.
@@ -112,8 +112,10 @@ protected:
   void grant_chains(int index, ChainSet granted) noexcept {
     Slot<R>& slot = at(index);
     live_[live_count_++] = index;  // a free slot existed, so the live list has room
-    if (slot.parent < 0) in_use_ |= granted;
-    else slots_[static_cast<std::size_t>(slot.parent)].children_held |= granted;
+    if (slot.parent < 0)
+      in_use_ |= granted;
+    else
+      slots_[static_cast<std::size_t>(slot.parent)].children_held |= granted;
     granted.for_each([&](ChainId c) { owner_[c] = index; });
   }
 
@@ -121,8 +123,10 @@ protected:
   // reserved it, else it is free.
   void release(int index) noexcept {
     Slot<R>& slot = at(index);
-    if (slot.parent < 0) in_use_ -= slot.granted;
-    else slots_[static_cast<std::size_t>(slot.parent)].children_held -= slot.granted;
+    if (slot.parent < 0)
+      in_use_ -= slot.granted;
+    else
+      slots_[static_cast<std::size_t>(slot.parent)].children_held -= slot.granted;
     slot.granted.for_each([&](ChainId chain) {
       if (owner_[chain] == index) {
         const int parent = slot.parent;
@@ -175,10 +179,10 @@ protected:
   }
 
   std::vector<Slot<R>> slots_;
-  std::vector<int> live_;        // indices of the running slots, admission order, first live_count_
+  std::vector<int> live_;  // indices of the running slots, admission order, first live_count_
   std::size_t live_count_ = 0;
   std::array<int, max_chains> owner_{};  // the innermost slot holding each chain, or -1
-  ChainSet in_use_;              // what top-level runs hold
+  ChainSet in_use_;                      // what top-level runs hold
 };
 
 }  // namespace taskmatrix::detail::manager

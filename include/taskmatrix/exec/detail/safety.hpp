@@ -40,7 +40,8 @@ bool outside_grant(const RobotModel<R>& m, const GuardedCommand<R>& guard, Fixed
 template <class R>
 bool unsafe_command(const RobotModel<R>& m, ChainSet granted, const RobotCommand<R>& command, double tolerance,
                     FixedString<192>& why) noexcept {
-  const bool has_velocity = command.velocity.size() == m.dof(), has_acceleration = command.acceleration.size() == m.dof();
+  const bool has_velocity = command.velocity.size() == m.dof(),
+             has_acceleration = command.acceleration.size() == m.dof();
   bool bad = false;
   granted.for_each([&](ChainId c) {
     if (bad) return;
@@ -53,12 +54,14 @@ bool unsafe_command(const RobotModel<R>& m, ChainSet granted, const RobotCommand
       if (!std::isfinite(q) || !std::isfinite(v) || !std::isfinite(a)) {
         why.format("commanded joint '%s' a value that is not a number", joint);
       } else if (q < static_cast<double>(m.lower(j)) - tolerance || q > static_cast<double>(m.upper(j)) + tolerance) {
-        why.format("commanded joint '%s' to %.4f, outside its limits [%.4f, %.4f]", joint, q, static_cast<double>(m.lower(j)),
-                   static_cast<double>(m.upper(j)));
+        why.format("commanded joint '%s' to %.4f, outside its limits [%.4f, %.4f]", joint, q,
+                   static_cast<double>(m.lower(j)), static_cast<double>(m.upper(j)));
       } else if (std::abs(v) > 1.01 * static_cast<double>(m.max_velocity(j)) + 1e-9) {
-        why.format("commanded joint '%s' a velocity of %.4f, over its limit %.4f", joint, v, static_cast<double>(m.max_velocity(j)));
+        why.format("commanded joint '%s' a velocity of %.4f, over its limit %.4f", joint, v,
+                   static_cast<double>(m.max_velocity(j)));
       } else if (std::abs(a) > 1.01 * static_cast<double>(m.max_acceleration(j)) + 1e-9) {
-        why.format("commanded joint '%s' an acceleration of %.4f, over its limit %.4f", joint, a, static_cast<double>(m.max_acceleration(j)));
+        why.format("commanded joint '%s' an acceleration of %.4f, over its limit %.4f", joint, a,
+                   static_cast<double>(m.max_acceleration(j)));
       } else {
         continue;
       }
@@ -70,9 +73,10 @@ bool unsafe_command(const RobotModel<R>& m, ChainSet granted, const RobotCommand
       if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) {
         why.assign("commanded the base a velocity that is not a number");
         bad = true;
-      } else if (std::hypot(b.forward, b.left) > 1.01 * m.base.max_linear_velocity + 1e-9 || std::abs(b.turn) > 1.01 * m.base.max_angular_velocity + 1e-9) {
-        why.format("commanded the base (%.3f, %.3f) m/s and %.3f rad/s, over its limits %.3f m/s and %.3f rad/s", b.forward, b.left, b.turn,
-                   m.base.max_linear_velocity, m.base.max_angular_velocity);
+      } else if (std::hypot(b.forward, b.left) > 1.01 * m.base.max_linear_velocity + 1e-9 ||
+                 std::abs(b.turn) > 1.01 * m.base.max_angular_velocity + 1e-9) {
+        why.format("commanded the base (%.3f, %.3f) m/s and %.3f rad/s, over its limits %.3f m/s and %.3f rad/s",
+                   b.forward, b.left, b.turn, m.base.max_linear_velocity, m.base.max_angular_velocity);
         bad = true;
       }
     }
@@ -91,11 +95,13 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, RobotCom
     q = std::clamp(q, m.lower(j), m.upper(j));
     if (command.velocity.size() == m.dof()) {
       auto& v = command.velocity(j);
-      v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j)) : robot_scalar<R>(0);
+      v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j))
+                                                : robot_scalar<R>(0);
     }
     if (command.acceleration.size() == m.dof()) {
       auto& a = command.acceleration(j);
-      a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j)) : robot_scalar<R>(0);
+      a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j))
+                                                : robot_scalar<R>(0);
     }
   }
   BaseVelocity& b = command.base_velocity;
@@ -111,7 +117,8 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, RobotCom
 // Leaves the joints of the `granted` chains at their `safe` set-points (what the robot was told in
 // the last tick that passed the safety filter), standing still, and the base still.
 template <class R>
-void hold_safe(const RobotModel<R>& m, ChainSet granted, const JointVector<R>& safe, RobotCommand<R>& command) noexcept {
+void hold_safe(const RobotModel<R>& m, ChainSet granted, const JointVector<R>& safe,
+               RobotCommand<R>& command) noexcept {
   granted.for_each([&](ChainId c) {
     const auto& chain = m.chains[c];
     for (int joint : chain.joints) {

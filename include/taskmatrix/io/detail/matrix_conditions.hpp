@@ -29,9 +29,11 @@ Condition<R> build_postural_condition(MatrixLoader<R>& loader, ConditionItem<R>&
 /// `<chains-free>`: true when the chain request `chains` could be granted now.
 template <class R>
 Condition<R> build_chains_free_condition(MatrixLoader<R>& loader, ConditionItem<R>& item) {
-  const std::string chains = loader.reader().required(item.node, "chains", "the chains that must be free (chains=\"singlearm base\")");
+  const std::string chains =
+      loader.reader().required(item.node, "chains", "the chains that must be free (chains=\"singlearm base\")");
   try {
-    return Condition<R>(std::make_shared<const taskmatrix::detail::ChainsFreeCondition<R>>(item.name, loader.model().chains.parse(chains)));
+    return Condition<R>(std::make_shared<const taskmatrix::detail::ChainsFreeCondition<R>>(
+        item.name, loader.model().chains.parse(chains)));
   } catch (const ModelError& error) {
     if (loader.rules().note_lacking(chains, item.needs)) return not_applicable_condition<R>(item.name, "");
     loader.reader().fail(item.node, std::string("chains: ") + error.what() + ": use chains this robot has");
@@ -42,7 +44,8 @@ Condition<R> build_chains_free_condition(MatrixLoader<R>& loader, ConditionItem<
 template <class R>
 std::vector<Condition<R>> combined_conditions(MatrixLoader<R>& loader, ConditionItem<R>& item, bool one) {
   const auto names = words_of(loader.reader().required(item.node, "of", "the conditions it combines (of=\"a b\")"));
-  if (one && names.size() != 1) loader.reader().fail(item.node, "<not> negates one condition: give of=\"name\" with one name");
+  if (one && names.size() != 1)
+    loader.reader().fail(item.node, "<not> negates one condition: give of=\"name\" with one name");
   std::vector<Condition<R>> parts;
   for (const auto& part : names) {
     parts.push_back(loader.resolve_condition(part, item.node));
@@ -55,19 +58,22 @@ std::vector<Condition<R>> combined_conditions(MatrixLoader<R>& loader, Condition
 /// `<all>`: true when every condition `of` names holds.
 template <class R>
 Condition<R> build_all_condition(MatrixLoader<R>& loader, ConditionItem<R>& item) {
-  return Condition<R>(std::make_shared<const taskmatrix::detail::AllOf<R>>(item.name, combined_conditions(loader, item, false)));
+  return Condition<R>(
+      std::make_shared<const taskmatrix::detail::AllOf<R>>(item.name, combined_conditions(loader, item, false)));
 }
 
 /// `<any>`: true when one of the conditions `of` names holds.
 template <class R>
 Condition<R> build_any_condition(MatrixLoader<R>& loader, ConditionItem<R>& item) {
-  return Condition<R>(std::make_shared<const taskmatrix::detail::AnyOf<R>>(item.name, combined_conditions(loader, item, false)));
+  return Condition<R>(
+      std::make_shared<const taskmatrix::detail::AnyOf<R>>(item.name, combined_conditions(loader, item, false)));
 }
 
 /// `<not>`: true when the one condition `of` names does not hold.
 template <class R>
 Condition<R> build_not_condition(MatrixLoader<R>& loader, ConditionItem<R>& item) {
-  return Condition<R>(std::make_shared<const taskmatrix::detail::Not<R>>(item.name, combined_conditions(loader, item, true).front()));
+  return Condition<R>(
+      std::make_shared<const taskmatrix::detail::Not<R>>(item.name, combined_conditions(loader, item, true).front()));
 }
 
 }  // namespace taskmatrix::io::detail

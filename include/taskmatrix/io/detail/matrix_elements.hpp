@@ -49,7 +49,8 @@ struct MatrixElements {
   /// The elements of `<conditions>`.
   static const std::array<ElementSpec<ConditionBuilder>, 5>& conditions() {
     static const std::array<ElementSpec<ConditionBuilder>, 5> table{{
-        {"postural", "name posture posture-chains position-tolerance velocity-tolerance acceleration-tolerance", &build_postural_condition<R>},
+        {"postural", "name posture posture-chains position-tolerance velocity-tolerance acceleration-tolerance",
+         &build_postural_condition<R>},
         {"chains-free", "name chains", &build_chains_free_condition<R>},
         {"all", "name of", &build_all_condition<R>},
         {"any", "name of", &build_any_condition<R>},
@@ -64,7 +65,9 @@ struct MatrixElements {
   /// The elements of `<tasks>`.
   static const std::array<ElementSpec<TaskBuilder>, 5>& tasks() {
     static const std::array<ElementSpec<TaskBuilder>, 5> table{{
-        {"postural", "kinematic-chain posture posture-chains position-tolerance velocity-tolerance acceleration-tolerance parameters",
+        {"postural",
+         "kinematic-chain posture posture-chains position-tolerance velocity-tolerance acceleration-tolerance "
+         "parameters",
          &build_postural_task<R>},
         {"pcanned", "kinematic-chain trajectory-set parameters", &build_canned_task<R, true>},
         {"acanned", "kinematic-chain trajectory-set parameters", &build_canned_task<R, false>},

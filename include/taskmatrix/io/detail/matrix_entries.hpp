@@ -29,9 +29,9 @@ struct Unsupplied {
 
 /// A condition an entry uses that is not applicable on this robot.
 struct ConditionNeed {
-  std::string reason;               ///< why, as the entry's reason says it
-  bool tentative = false;           ///< only because a file is not supplied: refused when a task that applies uses it
-  std::vector<std::size_t> roots;   ///< the conditions of this load whose files are not supplied, that it comes from
+  std::string reason;              ///< why, as the entry's reason says it
+  bool tentative = false;          ///< only because a file is not supplied: refused when a task that applies uses it
+  std::vector<std::size_t> roots;  ///< the conditions of this load whose files are not supplied, that it comes from
 };
 
 /// Why an entry cannot apply on this robot, gathered while it is built (all empty: it applies).
@@ -61,13 +61,13 @@ struct ConditionItem {
 /// A task element of this load.
 template <class R>
 struct TaskItem {
-  pugi::xml_node node;                ///< its element
-  std::string name;                   ///< its name
-  int mark = 0;                       ///< 1: being built, 2: done
+  pugi::xml_node node;                  ///< its element
+  std::string name;                     ///< its name
+  int mark = 0;                         ///< 1: being built, 2: done
   std::shared_ptr<const Task<R>> task;  ///< what it became
-  std::string kind;                   ///< its kind (default: its name)
-  EntryInfo info;                     ///< its origin, definition and uses
-  Needs needs;                        ///< why it may not apply here
+  std::string kind;                     ///< its kind (default: its name)
+  EntryInfo info;                       ///< its origin, definition and uses
+  Needs needs;                          ///< why it may not apply here
 };
 
 /// The conditions and tasks of one load, in file order, and where each is by name.

@@ -35,7 +35,8 @@ namespace taskmatrix::io::detail {
 inline Definition make_definition(const pugi::xml_node& node) {
   Definition definition;
   definition.element = node.name();
-  for (const auto& attribute : node.attributes()) definition.attributes.emplace_back(attribute.name(), attribute.value());
+  for (const auto& attribute : node.attributes())
+    definition.attributes.emplace_back(attribute.name(), attribute.value());
   for (const auto& child : node.children())
     if (child.type() == pugi::node_element) definition.children.push_back(make_definition(child));
   return definition;
@@ -47,7 +48,11 @@ class MatrixLoader {
 public:
   /// The loader of `xml` against `context` into `edit`.
   MatrixLoader(const XmlDocument& xml, const MatrixContext<R>& context, MatrixEdit<R>& edit)
-      : reader_(xml), context_(context), model_(*context.model), edit_(edit), rules_(reader_, model_, context.missing_parts == MissingParts::keep, entries_) {}
+      : reader_(xml),
+        context_(context),
+        model_(*context.model),
+        edit_(edit),
+        rules_(reader_, model_, context.missing_parts == MissingParts::keep, entries_) {}
   MatrixLoader(const MatrixLoader&) = delete;
   MatrixLoader& operator=(const MatrixLoader&) = delete;
 
@@ -74,11 +79,13 @@ public:
     const auto it = entries_.condition_index.find(name);
     if (it == entries_.condition_index.end()) {
       if (const auto* existing = edit_.current().condition(name)) return existing->condition;
-      reader_.fail(from, "there is no condition '" + name + "' in this file or in the matrix: define it in <conditions>, or correct the name");
+      reader_.fail(from, "there is no condition '" + name +
+                             "' in this file or in the matrix: define it in <conditions>, or correct the name");
     }
     ConditionItem<R>& item = entries_.conditions[it->second];
     if (item.mark == 2) return *item.condition;
-    if (item.mark == 1) reader_.fail(from, "conditions refer to themselves: " + loop(condition_path_, name) + ": break the cycle");
+    if (item.mark == 1)
+      reader_.fail(from, "conditions refer to themselves: " + loop(condition_path_, name) + ": break the cycle");
     item.mark = 1;
     condition_path_.push_back(name);
     try {
@@ -99,7 +106,8 @@ public:
     const auto it = entries_.task_index.find(name);
     if (it == entries_.task_index.end()) {
       if (const auto* existing = edit_.current().task(name)) return existing->task;
-      reader_.fail(from, "there is no task '" + name + "' in this file or in the matrix: define it in <tasks>, or correct the name");
+      reader_.fail(from, "there is no task '" + name +
+                             "' in this file or in the matrix: define it in <tasks>, or correct the name");
     }
     TaskItem<R>& item = entries_.tasks[it->second];
     if (item.mark == 2) return item.task;
@@ -123,7 +131,8 @@ public:
   /// A posture the robot's folder has (read once per load), or, with MissingParts::keep, a
   /// stand-in for one it does not supply (noted in `needs`, decided when the entry is built) or
   /// that is for chains it lacks (a part it lacks, noted in `needs`).
-  std::shared_ptr<const Posture<R>> posture(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+  std::shared_ptr<const Posture<R>> posture(const pugi::xml_node& node, const std::string& file,
+                                            std::vector<Reference>& uses, Needs& needs) {
     if (const auto it = postures_.find(file); it != postures_.end()) {
       use(uses, Reference::Kind::posture, file);
       return it->second.first;
@@ -139,15 +148,17 @@ public:
       use(uses, Reference::Kind::posture, file);
       return loaded;
     } catch (const LoadError& error) {
-      const std::string message = "posture '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
-                                  context_.posture_directory;
-      if (!rules_.excusable(node, path, "posture", file, "postures in " + context_.posture_directory, message, needs)) reader_.fail(node, message);
+      const std::string message = "posture '" + file + "' cannot be read (" + error.what() +
+                                  "): correct the name, or add the file to " + context_.posture_directory;
+      if (!rules_.excusable(node, path, "posture", file, "postures in " + context_.posture_directory, message, needs))
+        reader_.fail(node, message);
       return stand_in_posture(file);
     }
   }
 
   /// A trajectory set the robot's folder has, like posture() (a stand-in is empty).
-  std::shared_ptr<const TrajectorySet<R>> motion(const pugi::xml_node& node, const std::string& file, std::vector<Reference>& uses, Needs& needs) {
+  std::shared_ptr<const TrajectorySet<R>> motion(const pugi::xml_node& node, const std::string& file,
+                                                 std::vector<Reference>& uses, Needs& needs) {
     if (const auto it = motions_.find(file); it != motions_.end()) {
       use(uses, Reference::Kind::motion, file);
       return it->second.first;
@@ -163,9 +174,11 @@ public:
       use(uses, Reference::Kind::motion, file);
       return loaded;
     } catch (const LoadError& error) {
-      const std::string message = "trajectory set '" + file + "' cannot be read (" + error.what() + "): correct the name, or add the file to " +
-                                  context_.motion_directory;
-      if (!rules_.excusable(node, path, "trajectory set", file, "motions in " + context_.motion_directory, message, needs)) reader_.fail(node, message);
+      const std::string message = "trajectory set '" + file + "' cannot be read (" + error.what() +
+                                  "): correct the name, or add the file to " + context_.motion_directory;
+      if (!rules_.excusable(node, path, "trajectory set", file, "motions in " + context_.motion_directory, message,
+                            needs))
+        reader_.fail(node, message);
       return std::make_shared<const TrajectorySet<R>>();
     }
   }
@@ -188,8 +201,8 @@ public:
     if (chains.size() == 0 || !whole.chains.contains(chains)) {
       std::string covered;
       whole.chains.for_each([&](ChainId id) { covered += (covered.empty() ? "" : " ") + model_.chains[id].name; });
-      reader_.fail(node, "posture-chains '" + *part + "' are not all chains of posture '" + file + "' (it covers " + covered +
-                             "): name chains the posture sets");
+      reader_.fail(node, "posture-chains '" + *part + "' are not all chains of posture '" + file + "' (it covers " +
+                             covered + "): name chains the posture sets");
     }
     Posture<R> restricted = whole;
     restricted.chains = chains;
@@ -227,7 +240,8 @@ public:
         (void)factory;
         known += (known.empty() ? "" : ", ") + name;
       }
-      reader_.fail(node, "library '" + library + "' is not built in (" + (known.empty() ? std::string("none are registered") : "built in: " + known) +
+      reader_.fail(node, "library '" + library + "' is not built in (" +
+                             (known.empty() ? std::string("none are registered") : "built in: " + known) +
                              ") and cannot be loaded as a plugin: " + error.message() + " (" + path + ")");
     }
     plugins_.emplace(path, opened);
@@ -245,11 +259,16 @@ private:
         collect_section(node);
         continue;
       }
-      if (top.size() > 1) reader_.fail(node, "a file with a <task-matrix> root has nothing else at the top level: put every section inside it");
+      if (top.size() > 1)
+        reader_.fail(node,
+                     "a file with a <task-matrix> root has nothing else at the top level: put every section inside it");
       reader_.check_attributes(node, {});
       for (const auto& section : reader_.elements(node)) collect_section(section);
     }
-    if (top.empty()) throw LoadError(reader_.file(), 1, "", "the file has no elements: write <conditions> and <tasks> sections, or a <task-matrix> holding them");
+    if (top.empty())
+      throw LoadError(
+          reader_.file(), 1, "",
+          "the file has no elements: write <conditions> and <tasks> sections, or a <task-matrix> holding them");
   }
 
   void collect_section(const pugi::xml_node& section) {
@@ -258,14 +277,16 @@ private:
     if (!row)
       reader_.fail(section, section.name() == MatrixElements<R>::root
                                 ? "<task-matrix> must be the root element, once"
-                                : "unknown element (allowed here: " + element_names(table) + ", or a task-matrix root holding them)");
+                                : "unknown element (allowed here: " + element_names(table) +
+                                      ", or a task-matrix root holding them)");
     reader_.check_attributes(section, {row->attributes});
     for (const auto& node : reader_.elements(section)) (this->*row->build)(node);
   }
 
   void collect_condition(const pugi::xml_node& node) {
-    const std::string name = new_entry(node, MatrixElements<R>::conditions(), "condition", entries_.conditions, entries_.condition_index,
-                                       [&](const std::string& n) { return edit_.current().condition(n); });
+    const std::string name =
+        new_entry(node, MatrixElements<R>::conditions(), "condition", entries_.conditions, entries_.condition_index,
+                  [&](const std::string& n) { return edit_.current().condition(n); });
     entries_.condition_index.emplace(name, entries_.conditions.size());
     entries_.conditions.emplace_back();
     entries_.conditions.back().node = node;
@@ -290,8 +311,8 @@ private:
       reader_.fail(node, "unknown " + what + " element (allowed in <" + what + "s>: " + element_names(table) + ")");
     const std::string name = reader_.required(node, "name", ("the " + what + " a name").c_str());
     if (const auto it = index.find(name); it != index.end())
-      reader_.fail(node, what + " '" + name + "' is defined twice (first at line " + std::to_string(reader_.line_of(items[it->second].node)) +
-                             "): give this one another name");
+      reader_.fail(node, what + " '" + name + "' is defined twice (first at line " +
+                             std::to_string(reader_.line_of(items[it->second].node)) + "): give this one another name");
     if (const auto* entry = existing(name))
       reader_.fail(node, what + " '" + name + "' is already in the matrix (from " + entry->info.origin.describe() +
                              "): give this one another name, or remove the old one first");
@@ -300,7 +321,8 @@ private:
 
   // A condition element, by its row of MatrixElements<R>::conditions().
   Condition<R> build_condition(ConditionItem<R>& item) {
-    const auto& row = *find_element(MatrixElements<R>::conditions(), item.node.name());  // collect_condition checked the name
+    const auto& row =
+        *find_element(MatrixElements<R>::conditions(), item.node.name());  // collect_condition checked the name
     reader_.no_children(item.node);
     reader_.check_attributes(item.node, {row.attributes});
     return row.build(*this, item);
@@ -312,7 +334,8 @@ private:
     const auto& row = *find_element(MatrixElements<R>::tasks(), node.name());  // collect_task checked the name
     reader_.check_attributes(node, {MatrixElements<R>::task_attributes, row.attributes});
     item.kind = reader_.optional(node, "kind").value_or(item.name);
-    if (item.kind.empty()) reader_.fail(node, "kind is empty: leave it out (the kind is then the name) or name the kind");
+    if (item.kind.empty())
+      reader_.fail(node, "kind is empty: leave it out (the kind is then the name) or name the kind");
     TaskCommon<R> common;
     common.pre = conditions_of(node, "preconditions", item.info.uses, item.needs);
     common.in = conditions_of(node, "inconditions", item.info.uses, item.needs);
@@ -322,7 +345,8 @@ private:
   }
 
   // The conditions named by `attribute` (preconditions, inconditions), recorded as used.
-  std::vector<Condition<R>> conditions_of(const pugi::xml_node& node, const char* attribute, std::vector<Reference>& uses, Needs& needs) {
+  std::vector<Condition<R>> conditions_of(const pugi::xml_node& node, const char* attribute,
+                                          std::vector<Reference>& uses, Needs& needs) {
     std::vector<Condition<R>> out;
     const std::string role = std::string_view(attribute) == "preconditions" ? "precondition" : "incondition";
     if (const auto text = reader_.optional(node, attribute))
@@ -347,8 +371,10 @@ private:
 
   // Puts the postures and trajectory sets read, then the conditions and tasks, in the edit.
   void commit() {
-    for (const auto& [file, loaded] : postures_) edit_.put_posture(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
-    for (const auto& [file, loaded] : motions_) edit_.put_motion(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
+    for (const auto& [file, loaded] : postures_)
+      edit_.put_posture(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
+    for (const auto& [file, loaded] : motions_)
+      edit_.put_motion(file, loaded.first, EntryInfo{Origin{loaded.second, 0}, {}, nullptr});
     for (auto& item : entries_.conditions) {
       try {
         edit_.add_condition(*item.condition, item.info);
@@ -372,8 +398,9 @@ private:
   LoadEntries<R> entries_;
   Applicability<R> rules_;
   std::vector<std::string> condition_path_, task_path_;  // the entries being resolved, outermost first
-  std::map<std::string, std::pair<std::shared_ptr<const Posture<R>>, std::string>> postures_;        // new ones: entry, path
-  std::map<std::string, std::pair<std::shared_ptr<const TrajectorySet<R>>, std::string>> motions_;  // new ones: entry, path
+  std::map<std::string, std::pair<std::shared_ptr<const Posture<R>>, std::string>> postures_;  // new ones: entry, path
+  std::map<std::string, std::pair<std::shared_ptr<const TrajectorySet<R>>, std::string>>
+      motions_;  // new ones: entry, path
   std::map<std::string, std::shared_ptr<const PluginLibrary>> plugins_;
 };
 
@@ -382,7 +409,9 @@ private:
 template <class R>
 void load_matrix_document(TaskMatrix<R>& matrix, const XmlDocument& xml, const MatrixContext<R>& context) {
   if (!context.model || &matrix.snapshot()->model() != context.model)
-    throw LoadError(xml.file(), 0, "", "the context is for another robot model than the matrix's: make the MatrixContext with the matrix's model");
+    throw LoadError(
+        xml.file(), 0, "",
+        "the context is for another robot model than the matrix's: make the MatrixContext with the matrix's model");
   try {
     matrix.edit([&](MatrixEdit<R>& edit) { MatrixLoader<R>(xml, context, edit).load(); });
   } catch (const LoadError&) {

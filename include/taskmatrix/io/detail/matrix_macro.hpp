@@ -35,7 +35,12 @@ class MacroReader {
 public:
   /// The reader of `item`'s element, whose common attributes are `common`.
   MacroReader(MatrixLoader<R>& loader, TaskItem<R>& item, const TaskCommon<R>& common)
-      : loader_(loader), reader_(loader.reader()), item_(item), common_(common), node_(item.node), builder_(item.name) {}
+      : loader_(loader),
+        reader_(loader.reader()),
+        item_(item),
+        common_(common),
+        node_(item.node),
+        builder_(item.name) {}
 
   /// The machine, checked; or, with MissingParts::keep and states not applicable here, a task
   /// kept not applicable.
@@ -52,9 +57,10 @@ public:
     declare_states();
     read_all("state");
     for (const auto& [task_name, names] : inapplicable_states_)
-      Applicability<R>::note(item_.needs.states, std::string(names.size() == 1 ? "state " : "states ") + join_words(names, ", ") +
-                                                     (names.size() == 1 ? " runs '" : " run '") + task_name + "', which is not applicable on " +
-                                                     loader_.model().name);
+      Applicability<R>::note(item_.needs.states, std::string(names.size() == 1 ? "state " : "states ") +
+                                                     join_words(names, ", ") +
+                                                     (names.size() == 1 ? " runs '" : " run '") + task_name +
+                                                     "', which is not applicable on " + loader_.model().name);
     read_all("transition");
     for (const auto& c : common_.pre) builder_.require(c);
     for (const auto& c : common_.in) builder_.maintain(c);
@@ -68,7 +74,8 @@ public:
     ParameterSpec spec;
     spec.name = reader_.required(child, "name", "the parameter a name");
     try {
-      spec.type = ParameterSchema::parse_type(reader_.required(child, "type", "its type (float, int, bool, string, vector, pose, object, person)"));
+      spec.type = ParameterSchema::parse_type(
+          reader_.required(child, "type", "its type (float, int, bool, string, vector, pose, object, person)"));
       if (const auto fallback = reader_.optional(child, "default")) spec.fallback = parse_value(spec.type, *fallback);
       schema_.add(std::move(spec));
     } catch (const ModelError& error) {
@@ -85,14 +92,18 @@ public:
     builder_.state(name, task);
     const auto* not_applicable = dynamic_cast<const NotApplicableTask<R>*>(task.get());
     if (not_applicable) {
-      auto group = std::find_if(inapplicable_states_.begin(), inapplicable_states_.end(), [&](const auto& g) { return g.first == task_name; });
-      if (group == inapplicable_states_.end()) group = inapplicable_states_.insert(inapplicable_states_.end(), {task_name, {}});
+      auto group = std::find_if(inapplicable_states_.begin(), inapplicable_states_.end(),
+                                [&](const auto& g) { return g.first == task_name; });
+      if (group == inapplicable_states_.end())
+        group = inapplicable_states_.insert(inapplicable_states_.end(), {task_name, {}});
       group->second.push_back(name);
     }
     for (const auto& wire : reader_.elements(child)) read_state_child(wire, task_name, *task, not_applicable);
     if (const auto is_final = reader_.optional(child, "final")) {
-      if (*is_final == "true") builder_.final();
-      else if (*is_final != "false") reader_.fail(child, "final must be true or false, not '" + *is_final + "'");
+      if (*is_final == "true")
+        builder_.final();
+      else if (*is_final != "false")
+        reader_.fail(child, "final must be true or false, not '" + *is_final + "'");
     }
     if (child.attribute("wait")) {
       const double wait = reader_.number(child, "wait", 1.0);
@@ -123,13 +134,15 @@ public:
       reader_.fail(wire, "give exactly one of from-parameter=\"machine-parameter\" and from-output=\"state.output\"");
     if (parameter) {
       if (!schema_.find(*parameter))
-        reader_.fail(wire, "'" + *parameter + "' is not a parameter of macro task '" + item_.name + "': declare it with <parameter> or parameters=\"...\"");
+        reader_.fail(wire, "'" + *parameter + "' is not a parameter of macro task '" + item_.name +
+                               "': declare it with <parameter> or parameters=\"...\"");
       builder_.wire(target, from_parameter(*parameter));
       return;
     }
     const auto dot = output->rfind('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == output->size())
-      reader_.fail(wire, "from-output must be written state.output (from-output=\"grasp.object\"), not '" + *output + "'");
+      reader_.fail(wire,
+                   "from-output must be written state.output (from-output=\"grasp.object\"), not '" + *output + "'");
     const std::string state = output->substr(0, dot);
     if (std::find(states_.begin(), states_.end(), state) == states_.end())
       reader_.fail(wire, "from-output names state '" + state + "', which is not a state of this machine");
@@ -143,23 +156,30 @@ public:
     reader_.no_children(child);
     const std::string from = reader_.required(child, "from", "the state whose message it listens for, or start");
     if (from != macro_start_state && std::find(states_.begin(), states_.end(), from) == states_.end())
-      reader_.fail(child, "from: there is no state '" + from + "' (states: " + join_words(states_, ", ") + "; or start)");
+      reader_.fail(child,
+                   "from: there is no state '" + from + "' (states: " + join_words(states_, ", ") + "; or start)");
     const auto on = reader_.optional(child, "on");
     if (from != macro_start_state && (!on || on->empty()))
-      reader_.fail(child, "missing attribute 'on': give the message it listens for (task-complete, task-failed, goal-achieved, planning-started, force-quit or a user message)");
+      reader_.fail(child,
+                   "missing attribute 'on': give the message it listens for (task-complete, task-failed, "
+                   "goal-achieved, planning-started, force-quit or a user message)");
     const auto execute = reader_.optional(child, "execute");
     const auto terminate = reader_.optional(child, "terminate");
-    if (execute.has_value() == terminate.has_value()) reader_.fail(child, "give exactly one of execute=\"state\" and terminate=\"state\"");
+    if (execute.has_value() == terminate.has_value())
+      reader_.fail(child, "give exactly one of execute=\"state\" and terminate=\"state\"");
     const std::string& target = execute ? *execute : *terminate;
     if (std::find(states_.begin(), states_.end(), target) == states_.end())
-      reader_.fail(child, std::string(execute ? "execute" : "terminate") + ": there is no state '" + target + "' (states: " + join_words(states_, ", ") + ")");
+      reader_.fail(child, std::string(execute ? "execute" : "terminate") + ": there is no state '" + target +
+                              "' (states: " + join_words(states_, ", ") + ")");
     try {
       builder_.on(from, on.value_or("task-complete"));
     } catch (const ModelError& error) {
       reader_.fail(child, error.what());
     }
-    if (execute) builder_.execute(*execute);
-    else builder_.terminate(*terminate);
+    if (execute)
+      builder_.execute(*execute);
+    else
+      builder_.terminate(*terminate);
     if (const auto when = reader_.optional(child, "when")) builder_.when(*when);
   }
 
@@ -187,23 +207,27 @@ private:
       check_attributes(child, table);
       const std::string name = reader_.required(child, "name", "the state a name");
       if (name == macro_start_state) reader_.fail(child, "'start' names the machine's start: call the state otherwise");
-      if (std::find(states_.begin(), states_.end(), name) != states_.end()) reader_.fail(child, "state '" + name + "' is declared twice: rename one");
+      if (std::find(states_.begin(), states_.end(), name) != states_.end())
+        reader_.fail(child, "state '" + name + "' is declared twice: rename one");
       states_.push_back(name);
     }
   }
 
   // A child of a state (`set`, `wire`) feeding a parameter of the state's task.
-  void read_state_child(const pugi::xml_node& wire, const std::string& task_name, const Task<R>& task, const NotApplicableTask<R>* not_applicable) {
+  void read_state_child(const pugi::xml_node& wire, const std::string& task_name, const Task<R>& task,
+                        const NotApplicableTask<R>* not_applicable) {
     const auto& table = MatrixElements<R>::state();
     const auto* row = find_element(table, wire.name());
     if (!row) reader_.fail(wire, "unknown element in <state> (allowed: " + element_names(table) + ")");
     reader_.no_children(wire);
     const std::string target = reader_.required(wire, "parameter", "the state task's parameter it feeds");
     const ParameterSpec* spec = task.schema().find(target);
-    if (!spec && not_applicable && !not_applicable->inner()) return;  // a task not made here: its parameters are not all known
+    if (!spec && not_applicable && !not_applicable->inner())
+      return;  // a task not made here: its parameters are not all known
     if (!spec) {
       const std::string takes = schema_text(task.schema());
-      reader_.fail(wire, "task '" + task_name + "' has no parameter '" + target + "' (it takes " + (takes.empty() ? "none" : takes) + "): correct the name");
+      reader_.fail(wire, "task '" + task_name + "' has no parameter '" + target + "' (it takes " +
+                             (takes.empty() ? "none" : takes) + "): correct the name");
     }
     (this->*row->build)(wire, target, *spec);
   }
@@ -247,7 +271,8 @@ private:
           message.find("guard '" + std::string(child.attribute("when").value()) + "'") != std::string::npos)
         return child;
     for (const auto& child : children_)
-      if (std::string_view(child.name()) == "state" && message.find("state '" + std::string(child.attribute("name").value()) + "'") != std::string::npos)
+      if (std::string_view(child.name()) == "state" &&
+          message.find("state '" + std::string(child.attribute("name").value()) + "'") != std::string::npos)
         return child;
     return node_;
   }
@@ -258,15 +283,16 @@ private:
   const TaskCommon<R>& common_;
   const pugi::xml_node node_;
   MacroBuilder<R> builder_;
-  ParameterSchema schema_;               // `parameters` and the <parameter> children
+  ParameterSchema schema_;  // `parameters` and the <parameter> children
   std::vector<pugi::xml_node> children_;
-  std::vector<std::string> states_;      // the states' names, in order
+  std::vector<std::string> states_;                                                    // the states' names, in order
   std::vector<std::pair<std::string, std::vector<std::string>>> inapplicable_states_;  // task, its states
 };
 
 /// `<macro>`: a macro task (MacroReader).
 template <class R>
-std::shared_ptr<const Task<R>> build_macro_task(MatrixLoader<R>& loader, TaskItem<R>& item, const TaskCommon<R>& common) {
+std::shared_ptr<const Task<R>> build_macro_task(MatrixLoader<R>& loader, TaskItem<R>& item,
+                                                const TaskCommon<R>& common) {
   return MacroReader<R>(loader, item, common).read();
 }
 

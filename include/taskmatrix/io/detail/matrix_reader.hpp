@@ -72,8 +72,10 @@ public:
       if (ok) continue;
       std::string names;
       for (const auto list : lists)
-        ChainTable::for_each_word(list, [&](std::string_view name) { names += std::string(names.empty() ? "" : ", ") + std::string(name); });
-      fail(node, "unknown attribute '" + std::string(attribute.name()) + "' (" + (names.empty() ? std::string("it takes none") : "allowed: " + names) +
+        ChainTable::for_each_word(
+            list, [&](std::string_view name) { names += std::string(names.empty() ? "" : ", ") + std::string(name); });
+      fail(node, "unknown attribute '" + std::string(attribute.name()) + "' (" +
+                     (names.empty() ? std::string("it takes none") : "allowed: " + names) +
                      "): remove it or correct its spelling");
     }
   }
@@ -94,7 +96,9 @@ public:
   }
 
   /// The attribute `name` of `node` as a finite number, or `fallback` when absent.
-  double number(const pugi::xml_node& node, const char* name, double fallback) const { return xml_.number(node, name, fallback); }
+  double number(const pugi::xml_node& node, const char* name, double fallback) const {
+    return xml_.number(node, name, fallback);
+  }
 
   /// The element children of `node`; text is an error (XmlDocument::elements).
   std::vector<pugi::xml_node> elements(const pugi::xml_node& node) const { return xml_.elements(node); }

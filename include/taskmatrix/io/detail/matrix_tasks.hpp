@@ -62,17 +62,20 @@ void check_declared(const ElementReader& reader, const pugi::xml_node& node, con
   for (const auto& spec : declared.specs()) {
     const ParameterSpec* real = task.schema().find(spec.name);
     if (!real)
-      reader.fail(node, "parameters: the task has no parameter '" + spec.name + "' (it takes " + takes + "): remove it or correct its name");
+      reader.fail(node, "parameters: the task has no parameter '" + spec.name + "' (it takes " + takes +
+                            "): remove it or correct its name");
     if (real->type != spec.type)
-      reader.fail(node, "parameters: '" + spec.name + "' is declared " + type_name(spec.type) + " but the task takes it as " +
-                            type_name(real->type) + ": write " + spec.name + "=" + type_name(real->type));
+      reader.fail(node, "parameters: '" + spec.name + "' is declared " + type_name(spec.type) +
+                            " but the task takes it as " + type_name(real->type) + ": write " + spec.name + "=" +
+                            type_name(real->type));
   }
 }
 
 /// `task`, made by an element's builder, checked (declared parameters, chains) and given the
 /// conditions and tags every task element may have.
 template <class R>
-std::shared_ptr<const Task<R>> finish_task(MatrixLoader<R>& loader, TaskItem<R>& item, std::shared_ptr<Task<R>> task, const TaskCommon<R>& common) {
+std::shared_ptr<const Task<R>> finish_task(MatrixLoader<R>& loader, TaskItem<R>& item, std::shared_ptr<Task<R>> task,
+                                           const TaskCommon<R>& common) {
   check_declared(loader.reader(), item.node, *task);
   loader.rules().check_chains(item.node, *task, item.needs);
   for (const auto& c : common.pre) task->require(c);
@@ -83,19 +86,23 @@ std::shared_ptr<const Task<R>> finish_task(MatrixLoader<R>& loader, TaskItem<R>&
 
 /// `<postural>`: a PosturalTask driving `kinematic-chain` to `posture` with the planner.
 template <class R>
-std::shared_ptr<const Task<R>> build_postural_task(MatrixLoader<R>& loader, TaskItem<R>& item, const TaskCommon<R>& common) {
+std::shared_ptr<const Task<R>> build_postural_task(MatrixLoader<R>& loader, TaskItem<R>& item,
+                                                   const TaskCommon<R>& common) {
   const pugi::xml_node& node = item.node;
   const ElementReader& reader = loader.reader();
   reader.no_children(node);
-  const std::string chains = reader.required(node, "kinematic-chain", "the chains it moves (kinematic-chain=\"singlearm\")");
+  const std::string chains =
+      reader.required(node, "kinematic-chain", "the chains it moves (kinematic-chain=\"singlearm\")");
   const PostureTolerance t = loader.tolerance(node);
   Posture<R> target = loader.target_posture(node, item.info.uses, item.needs);
   const MatrixContext<R>& context = loader.context();
   std::shared_ptr<MotionPlanningSkill<R>> planner = context.planner;
   if (!planner) {
     if (context.planner_unavailable.empty())
-      reader.fail(node, "postural task '" + item.name + "' needs a motion-planning skill: set MatrixContext::planner before loading");
-    const std::string why = "needs a motion-planning skill, and " + loader.model().name + " can have none: " + context.planner_unavailable;
+      reader.fail(node, "postural task '" + item.name +
+                            "' needs a motion-planning skill: set MatrixContext::planner before loading");
+    const std::string why =
+        "needs a motion-planning skill, and " + loader.model().name + " can have none: " + context.planner_unavailable;
     Applicability<R>::note(item.needs.skills, why);
     planner = std::make_shared<UnavailablePlanner<R>>(why);
   }
@@ -105,14 +112,16 @@ std::shared_ptr<const Task<R>> build_postural_task(MatrixLoader<R>& loader, Task
 
 /// `<pcanned>` (`periodic`) and `<acanned>`: a CannedTask playing `trajectory-set`.
 template <class R, bool periodic>
-std::shared_ptr<const Task<R>> build_canned_task(MatrixLoader<R>& loader, TaskItem<R>& item, const TaskCommon<R>& common) {
+std::shared_ptr<const Task<R>> build_canned_task(MatrixLoader<R>& loader, TaskItem<R>& item,
+                                                 const TaskCommon<R>& common) {
   const pugi::xml_node& node = item.node;
   const ElementReader& reader = loader.reader();
   reader.no_children(node);
   const std::string file = reader.required(node, "trajectory-set", "the motion it plays (trajectory-set=\"wave.xml\")");
   const auto played = loader.motion(node, file, item.info.uses, item.needs);
-  std::shared_ptr<Task<R>> task = std::make_shared<CannedTask<R>>(item.name, played, periodic, reader.optional(node, "kinematic-chain").value_or(""),
-                                                                   loader.context().inverse_dynamics);
+  std::shared_ptr<Task<R>> task = std::make_shared<CannedTask<R>>(item.name, played, periodic,
+                                                                  reader.optional(node, "kinematic-chain").value_or(""),
+                                                                  loader.context().inverse_dynamics);
   return finish_task(loader, item, std::move(task), common);
 }
 
@@ -135,7 +144,8 @@ ProceduralSpec<R> procedural_spec(MatrixLoader<R>& loader, TaskItem<R>& item) {
     for (const auto& word : words_of(*text)) {
       const auto equals = word.find('=');
       if (equals == std::string::npos || equals == 0)
-        reader.fail(node, "procedural-parameters: '" + word + "' must be written key=value (posture=grasp-posture.xml)");
+        reader.fail(node,
+                    "procedural-parameters: '" + word + "' must be written key=value (posture=grasp-posture.xml)");
       const std::string key = word.substr(0, equals);
       if (spec.procedural(key)) reader.fail(node, "procedural-parameters: '" + key + "' is given twice");
       spec.procedural_parameters.emplace_back(key, word.substr(equals + 1));
@@ -145,18 +155,24 @@ ProceduralSpec<R> procedural_spec(MatrixLoader<R>& loader, TaskItem<R>& item) {
   auto& uses = item.info.uses;
   auto& needs = item.needs;
   MatrixLoader<R>* files = &loader;
-  spec.posture = [files, node, &uses, &needs](const std::string& file) { return files->posture(node, file, uses, needs); };
-  spec.motion = [files, node, &uses, &needs](const std::string& file) { return files->motion(node, file, uses, needs); };
+  spec.posture = [files, node, &uses, &needs](const std::string& file) {
+    return files->posture(node, file, uses, needs);
+  };
+  spec.motion = [files, node, &uses, &needs](const std::string& file) {
+    return files->motion(node, file, uses, needs);
+  };
   spec.not_applicable = [&needs](const std::string& reason) { Applicability<R>::note(needs.skills, reason); };
   return spec;
 }
 
 /// The task of a built-in library's `factory`, which must be called as the element says.
 template <class R>
-std::shared_ptr<Task<R>> built_in_task(MatrixLoader<R>& loader, TaskItem<R>& item, const ProceduralSpec<R>& spec, const ProceduralFactory<R>& factory) {
+std::shared_ptr<Task<R>> built_in_task(MatrixLoader<R>& loader, TaskItem<R>& item, const ProceduralSpec<R>& spec,
+                                       const ProceduralFactory<R>& factory) {
   const pugi::xml_node& node = item.node;
   const ElementReader& reader = loader.reader();
-  if (reader.optional(node, "task")) reader.fail(node, "attribute 'task' names a task of a plugin file; '" + spec.library + "' is built in: remove it");
+  if (reader.optional(node, "task"))
+    reader.fail(node, "attribute 'task' names a task of a plugin file; '" + spec.library + "' is built in: remove it");
   std::shared_ptr<Task<R>> task;
   try {
     task = factory(spec);
@@ -166,12 +182,16 @@ std::shared_ptr<Task<R>> built_in_task(MatrixLoader<R>& loader, TaskItem<R>& ite
   } catch (const ModelError&) {
     // A factory may refuse the stand-ins of what this robot lacks: a task already known not to
     // apply (for a part the robot lacks) is then kept by what its element says.
-    if (!item.needs.parts.empty()) return Applicability<R>::placeholder(item.name, TaskClass::procedural, spec.chains, spec.parameters);
-    if (!item.needs.unsupplied.empty()) reader.fail(item.needs.unsupplied.front().node, item.needs.unsupplied.front().message);
+    if (!item.needs.parts.empty())
+      return Applicability<R>::placeholder(item.name, TaskClass::procedural, spec.chains, spec.parameters);
+    if (!item.needs.unsupplied.empty())
+      reader.fail(item.needs.unsupplied.front().node, item.needs.unsupplied.front().message);
     throw;
   }
   if (!task) reader.fail(node, "library '" + spec.library + "' made no task");
-  if (task->name() != item.name) reader.fail(node, "library '" + spec.library + "' made a task called '" + task->name() + "', not '" + item.name + "'");
+  if (task->name() != item.name)
+    reader.fail(node,
+                "library '" + spec.library + "' made a task called '" + task->name() + "', not '" + item.name + "'");
   return task;
 }
 
@@ -182,14 +202,16 @@ std::shared_ptr<Task<R>> plugin_task(MatrixLoader<R>& loader, TaskItem<R>& item,
   const pugi::xml_node& node = item.node;
   const ElementReader& reader = loader.reader();
   if (!spec.procedural_parameters.empty())
-    reader.fail(node, "procedural-parameters are for built-in libraries; a plugin makes its tasks by name only: remove them");
+    reader.fail(node,
+                "procedural-parameters are for built-in libraries; a plugin makes its tasks by name only: remove them");
   const std::shared_ptr<const PluginLibrary> library = loader.plugin(node, spec.library);
   const std::string inner = reader.optional(node, "task").value_or(item.name);
   std::shared_ptr<Task<R>> task;
   try {
     task = std::make_shared<PluginTask<R>>(library, inner, loader.model());
   } catch (const ModelError& error) {
-    reader.fail(node, std::string(error.what()) + " (it has " + join_words(library->task_names(), ", ") + "): name one with task=\"...\"");
+    reader.fail(node, std::string(error.what()) + " (it has " + join_words(library->task_names(), ", ") +
+                          "): name one with task=\"...\"");
   }
   if (task->name() != item.name) task = std::make_shared<RenamedTask<R>>(item.name, std::move(task));
   return task;
@@ -197,18 +219,20 @@ std::shared_ptr<Task<R>> plugin_task(MatrixLoader<R>& loader, TaskItem<R>& item,
 
 /// `<procedural>`: the task of `library`, built in (MatrixContext::procedures) or a plugin file.
 template <class R>
-std::shared_ptr<const Task<R>> build_procedural_task(MatrixLoader<R>& loader, TaskItem<R>& item, const TaskCommon<R>& common) {
+std::shared_ptr<const Task<R>> build_procedural_task(MatrixLoader<R>& loader, TaskItem<R>& item,
+                                                     const TaskCommon<R>& common) {
   const pugi::xml_node& node = item.node;
   const ElementReader& reader = loader.reader();
   reader.no_children(node);
   const ProceduralSpec<R> spec = procedural_spec(loader, item);
   const auto& procedures = loader.context().procedures;
   const auto factory = procedures.find(spec.library);
-  std::shared_ptr<Task<R>> task = factory != procedures.end() ? built_in_task(loader, item, spec, factory->second) : plugin_task(loader, item, spec);
+  std::shared_ptr<Task<R>> task = factory != procedures.end() ? built_in_task(loader, item, spec, factory->second)
+                                                              : plugin_task(loader, item, spec);
   if (const auto chains = reader.optional(node, "kinematic-chain");
       chains && !dynamic_cast<const NotApplicableTask<R>*>(task.get()) && words_of(*chains) != words_of(task->chains()))
-    reader.fail(node, "kinematic-chain: library '" + spec.library + "' makes a task on '" + task->chains() + "', not '" + *chains +
-                          "': write kinematic-chain=\"" + task->chains() + "\" or leave it out");
+    reader.fail(node, "kinematic-chain: library '" + spec.library + "' makes a task on '" + task->chains() +
+                          "', not '" + *chains + "': write kinematic-chain=\"" + task->chains() + "\" or leave it out");
   return finish_task(loader, item, std::move(task), common);
 }
 

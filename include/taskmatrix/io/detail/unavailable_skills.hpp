@@ -19,7 +19,8 @@ public:
   /// The stand-in, saying `reason` when asked.
   explicit UnavailablePlanner(std::string reason) : reason_(std::move(reason)) {}
   /// No path, with the reason.
-  PlannedPath<R> plan(ChainSet, const JointVector<R>&, const JointVector<R>&, const BasePose&, const WorldState&) override {
+  PlannedPath<R> plan(ChainSet, const JointVector<R>&, const JointVector<R>&, const BasePose&,
+                      const WorldState&) override {
     PlannedPath<R> path;
     path.reason = reason_;
     return path;

@@ -15,8 +15,8 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
-#include <vector>
 #include <string_view>
+#include <vector>
 
 namespace taskmatrix::io::detail {
 
@@ -93,7 +93,8 @@ public:
         if (first == std::string::npos) continue;
         const auto last = text.find_last_not_of(" \t\r\n");
         // Located at the text itself, inside the element that holds it.
-        const std::ptrdiff_t at = child.offset_debug() < 0 ? node.offset_debug() : child.offset_debug() + static_cast<std::ptrdiff_t>(first);
+        const std::ptrdiff_t at =
+            child.offset_debug() < 0 ? node.offset_debug() : child.offset_debug() + static_cast<std::ptrdiff_t>(first);
         throw LoadError(file_, line_of_offset(at), node.name(),
                         "unexpected text '" + text.substr(first, std::min<std::size_t>(last - first + 1, 40)) +
                             "': the format has no text content, only elements and attributes");
@@ -106,7 +107,8 @@ public:
   void no_children(const pugi::xml_node& node) const {
     const auto children = elements(node);
     if (!children.empty())
-      fail(children.front(), "unexpected element inside <" + std::string(node.name()) + ">, which takes no children: remove it");
+      fail(children.front(),
+           "unexpected element inside <" + std::string(node.name()) + ">, which takes no children: remove it");
   }
 
   /// The attribute `name` of `node`, which must be present and non-empty.
@@ -145,8 +147,7 @@ private:
     const pugi::xml_parse_result result =
         document_.load_buffer(text_.data(), text_.size(), pugi::parse_default | pugi::parse_ws_pcdata_single);
     if (!result)
-      throw LoadError(file_, line_of_offset(result.offset), "",
-                      std::string("malformed XML: ") + result.description());
+      throw LoadError(file_, line_of_offset(result.offset), "", std::string("malformed XML: ") + result.description());
   }
 
   std::string file_;

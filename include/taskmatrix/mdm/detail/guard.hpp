@@ -58,7 +58,8 @@ class Guard {
 public:
   Guard() = default;
   // Compiles `expression` over `names` bound to `values`; throws ModelError saying where it is wrong.
-  Guard(const std::string& expression, const std::vector<std::string>& names, std::vector<double>& values, const std::string& where)
+  Guard(const std::string& expression, const std::vector<std::string>& names, std::vector<double>& values,
+        const std::string& where)
       : parser_(compile_guard(expression, names, values, where)) {}
 
   // Compiles `expression` over `names` once, against zeros, to check it; throws ModelError.

@@ -20,29 +20,48 @@ inline void append_escaped(std::string& out, std::string_view text) {
     const unsigned char c = byte(i);
     if (c < 0x80u) {
       switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
-        case '\t': case '\n': case '\r': out += static_cast<char>(c); break;
-        default: out += c < 0x20u ? ' ' : static_cast<char>(c); break;
+        case '&':
+          out += "&amp;";
+          break;
+        case '<':
+          out += "&lt;";
+          break;
+        case '>':
+          out += "&gt;";
+          break;
+        case '"':
+          out += "&quot;";
+          break;
+        case '\'':
+          out += "&apos;";
+          break;
+        case '\t':
+        case '\n':
+        case '\r':
+          out += static_cast<char>(c);
+          break;
+        default:
+          out += c < 0x20u ? ' ' : static_cast<char>(c);
+          break;
       }
       ++i;
       continue;
     }
     std::size_t length = 0;
-    if (c >= 0xC2u && c <= 0xDFu) length = 2;
-    else if (c >= 0xE0u && c <= 0xEFu) length = 3;
-    else if (c >= 0xF0u && c <= 0xF4u) length = 4;
+    if (c >= 0xC2u && c <= 0xDFu)
+      length = 2;
+    else if (c >= 0xE0u && c <= 0xEFu)
+      length = 3;
+    else if (c >= 0xF0u && c <= 0xF4u)
+      length = 4;
     bool valid = length > 0;
     for (std::size_t k = 1; valid && k < length; ++k) valid = continuation(i + k);
     if (valid && length >= 3) {
       const unsigned char second = byte(i + 1);
-      if (c == 0xE0u && second < 0xA0u) valid = false;                        // overlong
-      if (c == 0xEDu && second >= 0xA0u) valid = false;                       // surrogates
-      if (c == 0xF0u && second < 0x90u) valid = false;                        // overlong
-      if (c == 0xF4u && second >= 0x90u) valid = false;                       // beyond U+10FFFF
+      if (c == 0xE0u && second < 0xA0u) valid = false;                                     // overlong
+      if (c == 0xEDu && second >= 0xA0u) valid = false;                                    // surrogates
+      if (c == 0xF0u && second < 0x90u) valid = false;                                     // overlong
+      if (c == 0xF4u && second >= 0x90u) valid = false;                                    // beyond U+10FFFF
       if (c == 0xEFu && second == 0xBFu && (byte(i + 2) & 0xFEu) == 0xBEu) valid = false;  // U+FFFE, U+FFFF
     }
     if (valid) {
@@ -87,6 +106,8 @@ inline std::size_t characters(std::string_view text) {
 }
 
 // The width `text` takes at `size` px, estimated (no font metrics in a header-only writer).
-inline double text_width(std::string_view text, double size) { return 0.6 * size * static_cast<double>(characters(text)); }
+inline double text_width(std::string_view text, double size) {
+  return 0.6 * size * static_cast<double>(characters(text));
+}
 
 }  // namespace taskmatrix::detail::svg
