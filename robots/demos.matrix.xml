@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- The paper's two demonstrations (Figs. 4-7) as macro tasks, with the task programs they combine:
-     the same machines as examples/demo_scenarios.hpp builds in C++. Robot-independent: every robot
+     the same machines as examples/common/taskmatrix_demo/demo_scenarios.hpp builds in C++. Robot-independent: every robot
      supplies its own postures/ and motions/ (docs/matrix-format.md). -->
 <task-matrix>
   <conditions>

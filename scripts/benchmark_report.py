@@ -210,7 +210,7 @@ AREAS = {
             "small: the paper's pick-and-place cycling (7 messages a cycle; guarded: two muParser guards per cycle); large: 64 states, "
             "192 transitions."),
     "load": ("Loading matrix files: ours vs a raw pugixml parse", "bench_matrix_load: io::load_matrix_string into a fresh TaskMatrix "
-             "each iteration, with real skills (ompl::PlanningSkill, fcl::GraspSkill, made once), against pugi::xml_document::load_string "
+             "each iteration, with real skills (planning::PlanningSkill, collision::GraspSkill, made once), against pugi::xml_document::load_string "
              "of the same text in memory: the floor, parsing only. generated: 1,000 facing.so tasks over 100 conditions. " + NOTE_LOAD),
     "query": ("Matrix queries: indexed vs scan", "bench_matrix_query: the same queries on matrices of 1,000 to 100,000 tasks, answered "
               "by the indexed select() (posting lists intersected) and by select_by_scan() (every task tested): the same answers. "

@@ -8,14 +8,16 @@ cd "$(dirname "$0")/.."
 if ! command -v clang-format >/dev/null || ! command -v python3 >/dev/null; then
   bash scripts/install-deps.sh
 fi
+# Debian 12's clang-format is version 14; the format depends on the version, so prefer it by name.
+cf=$(command -v clang-format-14 || command -v clang-format)
 mapfile -t sources < <(git ls-files '*.hpp' '*.cpp' '*.h' '*.cc')
 if [[ "${1:-}" == "--fix" ]]; then
-  clang-format -i "${sources[@]}"
+  "$cf" -i "${sources[@]}"
   echo "check.sh: formatted ${#sources[@]} files"
   exit 0
 fi
-if ! clang-format --dry-run -Werror "${sources[@]}"; then
-  echo "check.sh: the files above are not formatted; run \`bash scripts/check.sh --fix\` (clang-format $(clang-format --version | grep -o '[0-9][0-9.]*' | head -1))" >&2
+if ! "$cf" --dry-run -Werror "${sources[@]}"; then
+  echo "check.sh: the files above are not formatted; run \`bash scripts/check.sh --fix\` (clang-format $("$cf" --version | grep -o '[0-9][0-9.]*' | head -1))" >&2
   exit 1
 fi
 echo "check.sh: ${#sources[@]} files formatted as .clang-format says"

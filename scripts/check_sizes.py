@@ -83,7 +83,7 @@ def functions(text):
 def formatted(path):
     """The file's text as clang-format would write it (as it is, without clang-format)."""
     raw = path.read_text(encoding="utf-8")
-    tool = shutil.which("clang-format")
+    tool = shutil.which("clang-format-14") or shutil.which("clang-format")
     if not tool:
         return raw
     done = subprocess.run([tool, "--style=file", f"--assume-filename={path}"], input=raw, capture_output=True,

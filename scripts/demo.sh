@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-build=${BUILD_DIR:-build}
+build=${BUILD_DIR:-build-demo}  # Release, apart from the test build (scripts/test.sh: build/, -O1)
 out=${DEMO_OUTPUT:-demo-output}
 mkdir -p "$out"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTASKMATRIX_BUILD_TESTS=OFF

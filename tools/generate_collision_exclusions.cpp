@@ -16,7 +16,6 @@
 #include <string>
 
 using namespace taskmatrix;
-// FCL owns the global namespace `fcl`, so with `using namespace taskmatrix` spell ours out.
 
 namespace {
 

@@ -479,7 +479,7 @@ private:
     return true;
   }
 
-  // The demos' table (examples/world/taskmatrix_demo/demo_world.hpp): level with the right shoulder as it is now, 25 cm
+  // The demos' table (examples/common/taskmatrix_demo/demo_world.hpp): level with the right shoulder as it is now, 25 cm
   // outboard, a cup on it and a vase behind.
   void table() {
     for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects)

@@ -115,7 +115,8 @@ JointVector<R> folded_right_arm(const RobotModel<R>& model) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("every posture is free of self-collision and of the empty world", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("every posture is free of self-collision and of the empty world", "[collision]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto collision = collision_model<TestType>();
   collision.set_world(WorldState{});
@@ -136,7 +137,8 @@ TEMPLATE_TEST_CASE("every posture is free of self-collision and of the empty wor
   CHECK(postures >= 6);
 }
 
-TEMPLATE_TEST_CASE("a forearm folded into the torso is reported with the link pair", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("a forearm folded into the torso is reported with the link pair", "[collision]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto collision = collision_model<TestType>();
   collision.update(folded_right_arm(model));
@@ -160,7 +162,7 @@ TEMPLATE_TEST_CASE("a forearm folded into the torso is reported with the link pa
   for (const auto& [a, b] : pairs) CHECK_FALSE(collision.allowed().allowed(a, b));
 }
 
-TEMPLATE_TEST_CASE("world objects around and away from the hand", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("world objects around and away from the hand", "[collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto collision = collision_model<TestType>();
   const JointVector<TestType> q = posture_configuration<TestType>("rest.xml");
@@ -211,7 +213,8 @@ TEMPLATE_TEST_CASE("world objects around and away from the hand", "[fcl]", TASKM
   CHECK_THROWS_AS(collision.distance(hand, "nothing"), ModelError);
 }
 
-TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand", "[collision]",
+                   TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto collision = collision_model<TestType>();
   // Hand in the air, where only the hand can touch what it holds.
@@ -240,7 +243,7 @@ TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand
   CHECK(collision.world_collision());
 }
 
-TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   const auto from_file = collision::read_collision_exclusions(model);
   REQUIRE(from_file.samples > 0);
@@ -263,7 +266,7 @@ TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[fcl]", T
   CHECK(from_file.count(collision::AllowedReason::adjacent) == adjacent.count(collision::AllowedReason::adjacent));
 }
 
-TEMPLATE_TEST_CASE("update and self_collision allocate nothing", "[fcl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("update and self_collision allocate nothing", "[collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto collision = collision_model<TestType>();
   KinematicsData<TestType> data(model);
@@ -278,7 +281,7 @@ TEMPLATE_TEST_CASE("update and self_collision allocate nothing", "[fcl]", TASKMA
   CHECK(allocations == 0);
 }
 
-TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
+TEST_CASE("exclusion files and meshes are checked", "[collision]") {
   using R = test::Humanoid26;
   const auto& model = test::model<R>();
   const std::string dir = TASKMATRIX_TEST_TMP_DIR;
@@ -317,7 +320,7 @@ TEST_CASE("exclusion files and meshes are checked", "[fcl]") {
                     Catch::Contains("not supported yet") && Catch::Contains("primitives"));
 }
 
-TEST_CASE("a run-time robot gets the same collision model", "[fcl]") {
+TEST_CASE("a run-time robot gets the same collision model", "[collision]") {
   using H = test::Humanoid26;
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
   collision::CollisionModel<RuntimeRobot> collision(model, collision::read_collision_exclusions(model));

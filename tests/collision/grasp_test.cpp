@@ -14,7 +14,7 @@
 using namespace taskmatrix;
 
 TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penetrating, and are reachable",
-                   "[grasp][fcl][ik]", TASKMATRIX_TEST_ROBOTS) {
+                   "[grasp][collision][ik]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId hand = m.chains.at("righthand");
   const ChainId arm = m.chains.at("rightarm");
@@ -110,7 +110,7 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
   CHECK(reached >= tried * 3 / 4);
 }
 
-TEST_CASE("objects too wide or too thin for the hand are refused with a reason", "[grasp][fcl]") {
+TEST_CASE("objects too wide or too thin for the hand are refused with a reason", "[grasp][collision]") {
   using test::Humanoid26;
   const auto& m = test::model<Humanoid26>();
   collision::GraspPlanner<Humanoid26> grasps(m, m.chains.at("righthand"));

@@ -23,6 +23,16 @@ using test::Rig;
 using test::scripted;
 
 namespace {
+// What building (or making) a machine with `make` refuses with, or "(no error)".
+template <class Make>
+std::string error_of(Make&& make) {
+  try {
+    make();
+  } catch (const ModelError& e) {
+    return std::string(e.what());
+  }
+  return std::string("(no error)");
+}
 // The status of the last run of state `state` (`machine/state` in the log).
 TaskStatus ended_as(const ExecutionLog& log, const std::string& name) {
   TaskStatus status = TaskStatus::unknown;
@@ -315,14 +325,6 @@ TEST_CASE("user messages trigger transitions, and machines nest", "[mdm][nested]
 
 TEST_CASE("the builder refuses machines that cannot work, saying what to do", "[mdm][builder]") {
   auto nod = scripted<R>("nod", "head");
-  auto error_of = [](auto&& make) {
-    try {
-      make();
-    } catch (const ModelError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).on_start().execute("b").build(); }),
              Catch::Contains("no final state"));
   CHECK_THAT(error_of([&] { MacroBuilder<R>("m").state("a", nod).final().on_start().execute("b").build(); }),
@@ -724,14 +726,6 @@ TEST_CASE("the standard messages' constants parse to their kinds, other words to
 
 TEST_CASE("when(callable) in the builder: replaces a guard, refuses an empty one", "[mdm][builder][callable]") {
   auto nod = scripted<R>("nod", "head");
-  auto error_of = [](auto&& make) {
-    try {
-      make();
-    } catch (const ModelError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
   CHECK_THAT(error_of([&] {
                MacroBuilder<R>("m").state("a", nod).final().on_start().execute("a").when(GuardFunction()).build();
              }),

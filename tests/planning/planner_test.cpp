@@ -61,7 +61,7 @@ bool wave_scene(planning::MotionPlanner<R>& planner, const JointVector<R>& start
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the straight line", "[ompl]",
+TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the straight line", "[planning]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto planner = make_planner<TestType>();
@@ -116,7 +116,7 @@ TEMPLATE_TEST_CASE("the planner reaches wave-ready around a box that blocks the 
   for (std::size_t i = 0; i < result.waypoints.size(); ++i) CHECK(again.waypoints[i] == result.waypoints[i]);
 }
 
-TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", TASKMATRIX_TEST_ROBOTS) {
+TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[planning]", TASKMATRIX_TEST_ROBOTS) {
   auto planner = make_planner<TestType>();
   const auto wave = test::posture<TestType>("wave-posture.xml");
   const JointVector<TestType> start = test::posture_vector<TestType>("rest.xml");
@@ -141,7 +141,7 @@ TEMPLATE_TEST_CASE("other OMPL planners by name reach the same goal", "[ompl]", 
   }
 }
 
-TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the budget", "[ompl]",
+TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the budget", "[planning]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
   auto planner = make_planner<TestType>();
@@ -222,7 +222,7 @@ TEMPLATE_TEST_CASE("blocked and unreachable goals fail with a reason within the 
   }
 }
 
-TEST_CASE("planner names, chains and options are checked", "[ompl]") {
+TEST_CASE("planner names, chains and options are checked", "[planning]") {
   using R = test::Humanoid26;
   const auto& model = test::model<R>();
   auto planner = make_planner<R>();
@@ -241,7 +241,7 @@ TEST_CASE("planner names, chains and options are checked", "[ompl]") {
   CHECK_THROWS_AS(planner.plan(start, wave, options), ModelError);
 }
 
-TEST_CASE("a run-time robot plans like the compiled one", "[ompl]") {
+TEST_CASE("a run-time robot plans like the compiled one", "[planning]") {
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
   planning::MotionPlanner<RuntimeRobot> planner(model, collision::read_collision_exclusions(model));
   const auto wave = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/wave-posture.xml");

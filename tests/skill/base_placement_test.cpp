@@ -160,7 +160,7 @@ TEMPLATE_TEST_CASE("IK with the base takes a pose the arm alone cannot, the join
 TEMPLATE_TEST_CASE(
     "a pose out of reach gets a stand to walk to, from where the arm takes it, free of collision and clear of the "
     "table",
-    "[base_placement][fcl]", TASKMATRIX_TEST_ROBOTS) {
+    "[base_placement][collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   planning::PlanningSkill<TestType> planner(m);
@@ -211,7 +211,7 @@ TEMPLATE_TEST_CASE(
 }
 
 TEMPLATE_TEST_CASE("a pose a short step away gets a step within the step limits, and a smaller limit makes it walk",
-                   "[base_placement][fcl]", TASKMATRIX_TEST_ROBOTS) {
+                   "[base_placement][collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
   planning::PlanningSkill<TestType> planner(m);

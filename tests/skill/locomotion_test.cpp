@@ -11,7 +11,7 @@
 
 using namespace taskmatrix;
 
-TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][fcl]",
+TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching it", "[locomotion][collision]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const JointVector<TestType> q = test::posture_vector<TestType>("rest.xml");

@@ -13,7 +13,6 @@
 #include <catch2/catch.hpp>
 
 using namespace taskmatrix;
-// OMPL owns the global namespace `ompl`: spell the adapter out.
 
 namespace {
 template <class R>

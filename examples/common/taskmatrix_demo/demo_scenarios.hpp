@@ -209,8 +209,8 @@ template <class R>
 struct RunSetup {
   std::string support;               ///< a held object may rest on this object (the table)
   std::function<void(double)> each;  ///< called every period, before the tick (people walk there)
-  const collision::AllowedCollisions* allowed =
-      nullptr;                     ///< the robot's self-collision exclusions; nullptr: robots/<name>/
+  /// the robot's self-collision exclusions; nullptr: robots/<name>/
+  const collision::AllowedCollisions* allowed = nullptr;
   Recording<R>* record = nullptr;  ///< when set, every period is appended here (for the replay page)
 };
 

@@ -85,54 +85,54 @@ constexpr int joint_names_state() {
 /// one static_assert whose text names it and says what to write. Returns true when all is there.
 template <class R>
 constexpr bool check_robot_traits() {
-  using namespace detail;
-  if constexpr (!is_detected<R, scalar_member>::value) {
-    static_assert(dependent_false<R>,
+  if constexpr (!detail::is_detected<R, detail::scalar_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_SCALAR: the robot traits type must declare its scalar "
                   "type; write `using scalar = double;` inside it");
     return false;
   } else if constexpr (!std::is_floating_point_v<typename R::scalar>) {
-    static_assert(dependent_false<R>,
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_SCALAR_NOT_FLOATING_POINT: `scalar` must be float, double or long double");
     return false;
-  } else if constexpr (!is_detected<R, dof_member>::value) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (!detail::is_detected<R, detail::dof_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_DOF: the robot traits type must declare its degree-of-freedom "
                   "count; write `static constexpr int dof = 26;` (or `= Eigen::Dynamic;` for a robot loaded "
                   "at run time)");
     return false;
   } else if constexpr (!std::is_integral_v<std::remove_cv_t<decltype(R::dof)>> ||
                        !(R::dof > 0 || R::dof == Eigen::Dynamic)) {
-    static_assert(dependent_false<R>, "TASKMATRIX_ROBOT_DOF_INVALID: `dof` must be a positive int or Eigen::Dynamic");
+    static_assert(detail::dependent_false<R>,
+                  "TASKMATRIX_ROBOT_DOF_INVALID: `dof` must be a positive int or Eigen::Dynamic");
     return false;
-  } else if constexpr (!is_detected<R, name_member>::value) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (!detail::is_detected<R, detail::name_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_NAME: the robot traits type must name the robot; write "
                   "`static constexpr std::string_view name = \"myrobot\";`");
     return false;
-  } else if constexpr (joint_names_state<R>() == 1) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (detail::joint_names_state<R>() == 1) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_JOINT_NAMES: a robot with a fixed dof must fix the order of "
                   "its joint vector; write `static constexpr std::array<std::string_view, dof> joint_names = "
                   "{\"joint0\", ...};`");
     return false;
-  } else if constexpr (joint_names_state<R>() == 2) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (detail::joint_names_state<R>() == 2) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_JOINT_NAMES_WRONG_SIZE: `joint_names` must be a std::array<std::string_view, "
                   "dof> of non-empty names, one per joint");
     return false;
-  } else if constexpr (!is_detected<R, kinematics_member>::value) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (!detail::is_detected<R, detail::kinematics_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_KINEMATICS_POLICY: the robot traits type must choose a "
                   "kinematics policy; write `using kinematics_policy = taskmatrix::EigenKinematics<MyRobot>;`");
     return false;
-  } else if constexpr (!is_detected<R, collision_member>::value) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (!detail::is_detected<R, detail::collision_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_COLLISION_POLICY: the robot traits type must choose a "
                   "collision policy; write `using collision_policy = taskmatrix::collision::CollisionModel<MyRobot>;`");
     return false;
-  } else if constexpr (!is_detected<R, dynamics_member>::value) {
-    static_assert(dependent_false<R>,
+  } else if constexpr (!detail::is_detected<R, detail::dynamics_member>::value) {
+    static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_TRAITS_MISSING_DYNAMICS_POLICY: the robot traits type must choose a dynamic "
                   "model policy; write `using dynamics_policy = taskmatrix::simbody::DynamicModel<MyRobot>;`");
     return false;

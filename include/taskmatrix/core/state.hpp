@@ -63,8 +63,8 @@ struct WorldObject {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< shape frame in the world
   Shape shape;                                             ///< geometry
   std::optional<ChainId> held_by;                          ///< the hand holding it, if any
-  Eigen::Isometry3d grip =
-      Eigen::Isometry3d::Identity();  ///< when held: its pose in the frame of the hand's parent link
+  /// when held: its pose in the frame of the hand's parent link
+  Eigen::Isometry3d grip = Eigen::Isometry3d::Identity();
 };
 
 /// A person the robot may face or greet.

@@ -34,8 +34,8 @@ struct ManagerOptions {
   std::size_t log_capacity = 16384;  ///< log entries kept
   double period = 0.001;             ///< the control period, s (given to tasks as TaskContext::step)
   double step_budget = 0;            ///< s one task's step() may take before it is ended as failed (0: no limit)
-  double limit_tolerance =
-      1e-3;  ///< how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
+  /// how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
+  double limit_tolerance = 1e-3;
 };
 
 }  // namespace taskmatrix

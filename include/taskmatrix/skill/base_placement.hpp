@@ -30,11 +30,11 @@ namespace taskmatrix {
 struct BasePlacementOptions {
   // stand_pose()
   double reach_fraction = 0.7;  ///< stand_pose: the target this fraction of the arm's length ahead of the shoulder...
-  double height_reach_fraction =
-      0.95;  ///< ...or nearer, so it is within this fraction of the arm's length of the shoulder at its height...
+  /// ...or nearer, so it is within this fraction of the arm's length of the shoulder at its height...
+  double height_reach_fraction = 0.95;
   double min_forward = 0.1;  ///< ...but at least this far ahead (m; a target far above or below the shoulder)
-  double outboard_fraction =
-      0.1;  ///< stand_pose: the target this fraction of the arm's length outboard of the shoulder
+  /// stand_pose: the target this fraction of the arm's length outboard of the shoulder
+  double outboard_fraction = 0.1;
   // find_stand()
   int ik_iterations = 500;         ///< find_stand: iteration limit of each arm-and-base solve (replaces the request's)
   unsigned seed = 11;              ///< find_stand: seed of the random arm configurations solves start from
@@ -43,10 +43,10 @@ struct BasePlacementOptions {
   double turn_cost = 0.3;     ///< find_stand: m per rad; the step taken is the least distance plus this times the turn
   int step_random_arms = 11;  ///< find_stand: step solves from random arms, after the arm as it is and the guess
   int step_checks = 4;  ///< find_stand: base poses checked along a step (evenly, the last on the stand), arm as it is
-  double stand_margin =
-      0.01;  ///< find_stand: m kept beyond path.clearance between the footprint and floor obstacles at a walked-to stand
-  double ring_arm_fraction =
-      0.5;  ///< find_stand: walked-to stands are the shoulder's distance from the base axis plus this fraction of the arm's length from the point
+  /// find_stand: m kept beyond path.clearance between the footprint and floor obstacles at a walked-to stand
+  double stand_margin = 0.01;
+  /// find_stand: walked-to stands are the shoulder's distance from the base axis plus this fraction of the arm's length from the point
+  double ring_arm_fraction = 0.5;
   std::vector<double> approach_degrees{
       0,   45,  -45,  90,
       -90, 135, -135, 180};  ///< find_stand: sides to come from, degrees from the way from here to the point, in order
@@ -57,12 +57,12 @@ struct BasePlacementOptions {
   BasePathOptions path;       ///< find_stand: how walks to a stand are planned (a walked-to stand needs a path)
   // step_to_stand()
   double arrival_tolerance = 1e-7;  ///< step_to_stand: m and rad; nearer than this in both, the base is there
-  double final_approach =
-      1e-3;  ///< step_to_stand: m and rad; nearer than this in both, the rest is commanded in one control period
+  /// step_to_stand: m and rad; nearer than this in both, the rest is commanded in one control period
+  double final_approach = 1e-3;
   double step_gain = 3.0;  ///< step_to_stand: 1/s, twist per metre (or rad) still to go
-  double step_speed_fraction =
-      0.5;                     ///< step_to_stand: of the base's linear and angular speed limits, the most it commands
-  double step_timeout = 10.0;  ///< step_to_stand: s after which it stops trying
+  /// step_to_stand: of the base's linear and angular speed limits, the most it commands
+  double step_speed_fraction = 0.5;
+  double step_timeout = 10.0;     ///< step_to_stand: s after which it stops trying
   double control_period = 0.005;  ///< step_to_stand: s, the control period assumed when it is given none
 };
 
@@ -83,8 +83,8 @@ struct StandRequest {
   IkOptions ik;             ///< how exactly (its iteration limit is BasePlacementOptions::ik_iterations)
   JointVector<R> position;  ///< the joints now: the arm as it is seeds the first solves and is held along a step
   BasePose base;            ///< where the base is now
-  Eigen::Vector3d around =
-      Eigen::Vector3d::Zero();  ///< the point walked-to stands are sought around (an object, a place)
+  /// the point walked-to stands are sought around (an object, a place)
+  Eigen::Vector3d around = Eigen::Vector3d::Zero();
   std::optional<BasePose>
       guess;  ///< a base pose tried first with the arm as it is (e.g. carrying: where the base must go)
   std::string goal_name = "goal";  ///< how reasons name the goal

@@ -50,8 +50,8 @@ struct IkOptions {
   double time_budget = 0;            ///< s; stop with the best found so far after this long (0: no limit)
   bool random_restarts = true;       ///< with a time budget: restart from random configurations while time remains
   unsigned seed = 1;                 ///< seed of the restarts' random configurations
-  double base_scale =
-      0.3;  ///< solve_with_base: m (or rad of turn) of base per unit of step; below 1 a base move costs more than a joint move
+  /// solve_with_base: m (or rad of turn) of base per unit of step; below 1 a base move costs more than a joint move
+  double base_scale = 0.3;
 };
 
 /// The answer: the best configuration found and how far it is from the goal.

@@ -6,7 +6,7 @@ project(taskmatrix_consumer LANGUAGES CXX)
 if(TASKMATRIX_SOURCE_DIR)
   add_subdirectory(${TASKMATRIX_SOURCE_DIR} taskmatrix)
 else()
-  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody viz)
+  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody collision planning viz)
 endif()
 
 # Core only: the scheduler-side user pays for Eigen and nothing else.
@@ -16,6 +16,10 @@ target_link_libraries(core_only PRIVATE TaskMatrix::taskmatrix)
 # A robot from files, checked against Simbody.
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE TaskMatrix::io TaskMatrix::simbody TaskMatrix::robots)
+
+# The FCL and OMPL adapters, by their names.
+add_executable(collision_planning collision_planning.cpp)
+target_link_libraries(collision_planning PRIVATE TaskMatrix::collision TaskMatrix::planning TaskMatrix::io TaskMatrix::robots)
 
 # The pictures: the timeline, and the replay page's script found where the package put it.
 add_executable(viz viz.cpp)
