@@ -15,6 +15,11 @@ wall time, and its peak memory.
     python3 scripts/compile_time.py --sets full --keep   # keep the generated baseline files
     python3 scripts/compile_time.py --breakdown          # also each piece of the full set alone
 
+Each set is also timed with the opt-in compiled instances declared (include/taskmatrix/instances/:
+the same translation unit with -DTASKMATRIX_COMPILE_WITH_INSTANCES=1), with its ratio against the
+dependencies alone; the one translation unit that defines those instances
+(benchmarks/compile/instances.cpp), a one-off cost of a program that opts in, has its own row.
+
 Prints a Markdown table; exits 1 if a translation unit fails to compile.
 """
 import argparse
@@ -38,6 +43,8 @@ PIECES = {1: "conditions (postural, chains free, composite)", 2: "forward kinema
           5: "the matrix XML loader and the built-in procedures", 6: "the execution manager and a macro task",
           7: "FCL self-collision", 8: "the OMPL planning and FCL grasping skills",
           9: "the Simbody dynamic simulator"}
+INSTANCES = ("benchmarks/compile/instances.cpp", "the opt-in instances' one definition TU (one-off)")
+WITH_INSTANCES = ["-DTASKMATRIX_COMPILE_WITH_INSTANCES=1"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 
 
@@ -133,14 +140,22 @@ def main():
                             + "\n".join(includes) + "\nint main() { return 0; }\n")
         ours_cpu, ours_rss = measure(args, source, options.runs)
         deps_cpu, deps_rss = measure(args, str(baseline), options.runs)
-        rows.append((name, label, len(includes), ours_cpu, ours_rss, deps_cpu, deps_rss))
-        print(f"{name}: ours {ours_cpu:.2f} s, dependencies alone {deps_cpu:.2f} s, ratio {ours_cpu / deps_cpu:.2f}",
-              file=sys.stderr)
+        with_cpu, with_rss = measure(args + WITH_INSTANCES, source, options.runs)
+        rows.append((name, label, len(includes), ours_cpu, ours_rss, deps_cpu, deps_rss, with_cpu, with_rss))
+        print(f"{name}: ours {ours_cpu:.2f} s, dependencies alone {deps_cpu:.2f} s, ratio {ours_cpu / deps_cpu:.2f}; "
+              f"with the instances declared {with_cpu:.2f} s, ratio {with_cpu / deps_cpu:.2f}", file=sys.stderr)
+    instances_source = str(ROOT / INSTANCES[0])
+    instances_cpu, instances_rss = measure(compile_args(commands[pathlib.Path(instances_source).resolve()]),
+                                           instances_source, options.runs)
+    print(f"instances: {instances_cpu:.2f} s", file=sys.stderr)
     print("| set | what it includes | dependency headers | ours: CPU s | ours: peak MiB | dependencies alone: CPU s "
-          "| dependencies alone: peak MiB | ratio |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
-    for name, label, count, oc, orss, dc, drss in rows:
-        print(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} |")
+          "| dependencies alone: peak MiB | ratio | ours, instances declared: CPU s "
+          "| ours, instances declared: peak MiB | ratio, instances declared |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for name, label, count, oc, orss, dc, drss, wc, wrss in rows:
+        print(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} "
+              f"| {wc:.2f} | {wrss:.0f} | {wc / dc:.2f} |")
+    print(f"| instances | {INSTANCES[1]} | | | | | | | {instances_cpu:.2f} | {instances_rss:.0f} | |")
     if options.breakdown:
         source = str(ROOT / SETS["full"][0])
         args = compile_args(commands[pathlib.Path(source).resolve()])

@@ -20,6 +20,7 @@ function(taskmatrix_test name)
 endfunction()
 
 taskmatrix_test(test_core core/chain_table_test.cpp)
+taskmatrix_test(test_instances core/instances_test.cpp core/instances_definitions.cpp)
 taskmatrix_test(test_model core/robot_model_test.cpp)
 taskmatrix_test(test_condition condition/condition_test.cpp)
 taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)

@@ -16,6 +16,14 @@
 
 #include <memory>
 
+// TASKMATRIX_COMPILE_WITH_INSTANCES=1: the same translation unit with the opt-in compiled
+// instances declared (include/taskmatrix/instances/); instances.cpp defines them.
+#if TASKMATRIX_COMPILE_WITH_INSTANCES
+#include <taskmatrix/instances/core.hpp>
+TASKMATRIX_DECLARE_CORE_INSTANCES(taskmatrix::robots::Humanoid26)
+TASKMATRIX_DECLARE_CORE_INSTANCES(taskmatrix::RuntimeRobot)
+#endif
+
 // Each piece is instantiated for Humanoid26 and RuntimeRobot unless TASKMATRIX_COMPILE_PIECE
 // names another one (0, the default: every piece).
 #ifndef TASKMATRIX_COMPILE_PIECE

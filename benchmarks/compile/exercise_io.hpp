@@ -8,6 +8,12 @@
 
 #include <string>
 
+#if TASKMATRIX_COMPILE_WITH_INSTANCES
+#include <taskmatrix/instances/io.hpp>
+TASKMATRIX_DECLARE_IO_INSTANCES(taskmatrix::robots::Humanoid26)
+TASKMATRIX_DECLARE_IO_INSTANCES(taskmatrix::RuntimeRobot)
+#endif
+
 namespace taskmatrix::compile_benchmark {
 
 /// Piece 4: a robot model from its URDF and chain map, a posture and a trajectory set.

@@ -15,6 +15,22 @@
 
 #include "exercise_io.hpp"
 
+#if TASKMATRIX_COMPILE_WITH_INSTANCES
+#include <taskmatrix/instances/collision.hpp>
+#include <taskmatrix/instances/exec.hpp>
+#include <taskmatrix/instances/matrix_file.hpp>
+#include <taskmatrix/instances/planning.hpp>
+#include <taskmatrix/instances/simbody.hpp>
+/// Every layer but the core and io (declared by the exercise headers) for robot `R`.
+#define TASKMATRIX_COMPILE_DECLARE_FULL(R)    \
+  TASKMATRIX_DECLARE_EXEC_INSTANCES(R)        \
+  TASKMATRIX_DECLARE_MATRIX_FILE_INSTANCES(R) \
+  TASKMATRIX_DECLARE_COLLISION_INSTANCES(R)   \
+  TASKMATRIX_DECLARE_PLANNING_INSTANCES(R) TASKMATRIX_DECLARE_SIMBODY_INSTANCES(R)
+TASKMATRIX_COMPILE_DECLARE_FULL(taskmatrix::robots::Humanoid26)
+TASKMATRIX_COMPILE_DECLARE_FULL(taskmatrix::RuntimeRobot)
+#endif
+
 namespace taskmatrix::compile_benchmark {
 
 /// Piece 5: a task matrix loaded from a file, with the built-in procedures.
