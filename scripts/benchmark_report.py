@@ -439,6 +439,18 @@ def log(message: str) -> None:
     print(f"[benchmark_report] {message}", flush=True)
 
 
+def with_compile_section(path: Path, report: str) -> str:
+    """`report` with the '## Compile time' section of the report it replaces kept at its end: that
+    section is scripts/compile_time.py's, not this script's."""
+    old = path.read_text() if path.exists() else ""
+    start = old.find("\n## Compile time")
+    if start < 0:
+        return report
+    end = old.find("\n## ", start + 1)
+    section = old[start + 1:end if end >= 0 else len(old)].rstrip("\n")
+    return report.rstrip("\n") + "\n\n" + section + "\n"
+
+
 def configure_and_build(build: Path, targets: list[str], jobs: int) -> dict[str, str]:
     """Configures `build` and builds `targets`; returns the targets that failed to build, with the error."""
     # Always Release: scripts/test.sh builds build/ at -O1 for speed, and figures need -O3.
@@ -680,7 +692,7 @@ def main() -> int:
         runs = [tuple(r) for r in meta["runs"]]
         report = write_report(args, build, results, set(meta["binaries"]), runs, tuple(meta["load_before"]), tuple(meta["load_after"]),
                               meta["timing"], meta["command"], meta["date"])
-        Path(args.output).write_text(report)
+        Path(args.output).write_text(with_compile_section(Path(args.output), report))
         log(f"wrote {args.output} from the run of {meta['date']}")
         return 0
 
@@ -728,7 +740,7 @@ def main() -> int:
                                      "load_after": load_after, "timing": timing, "quick": args.quick, "repetitions": args.repetitions,
                                      "max_load": args.max_load, "wait": args.wait}, indent=1))
     report = write_report(args, build, results, set(binaries), runs, load_before, load_after, timing, command, date)
-    Path(args.output).write_text(report)
+    Path(args.output).write_text(with_compile_section(Path(args.output), report))
     log(f"wrote {args.output} ({total / 60:.1f} min of runs)")
     return 0 if all(ok for _, ok, _, _ in runs) else 1
 

@@ -118,6 +118,31 @@ def measure(args, source, runs):
     return best, rss
 
 
+def write_section(path, table, options):
+    """Replaces (or appends) the '## Compile time' section of `path` with `table` and how it was made."""
+    import platform
+    command = "python3 scripts/compile_time.py " + " ".join(
+        (["--breakdown"] if options.breakdown else []) + [f"--runs {options.runs}"])
+    compiler = subprocess.run(["c++", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    section = ["## Compile time", "",
+               "What one translation unit costs a user who includes TaskMatrix and instantiates it for "
+               "Humanoid26 and RuntimeRobot (benchmarks/compile/), against one that includes only the dependencies' "
+               "own headers that ours include and instantiates nothing of ours. CPU seconds (user + system, the "
+               f"least of {options.runs} runs) and peak memory of `{compiler}` at `-O2`, on {platform.node()} "
+               f"({os.cpu_count()} cores). \"Instances declared\" is the opt-in of include/taskmatrix/instances/ "
+               "(docs/adding-a-robot.md, \"Compile time\"): the same translation unit with the heavy templates "
+               "declared `extern template`, their definitions compiled once in the last row's translation unit.",
+               "", f"Command: `{command}`.", ""] + table + [""]
+    text = path.read_text() if path.exists() else ""
+    start = text.find("\n## Compile time")
+    if start < 0:
+        text = text.rstrip("\n") + "\n\n" + "\n".join(section)
+    else:
+        end = text.find("\n## ", start + 1)
+        text = text[:start + 1] + "\n".join(section) + (text[end:] if end >= 0 else "")
+    path.write_text(text.rstrip("\n") + "\n")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--build-dir", default=str(ROOT / "build-compile"))
@@ -126,7 +151,10 @@ def main():
     parser.add_argument("--keep", action="store_true", help="keep the generated baseline translation units")
     parser.add_argument("--breakdown", action="store_true",
                         help="also time the full set with one piece instantiated at a time (what each costs)")
+    parser.add_argument("--write", metavar="FILE",
+                        help="also put the tables in FILE's '## Compile time' section (docs/benchmarks.md)")
     options = parser.parse_args()
+    out = []
     commands = {pathlib.Path(e["file"]).resolve(): e for e in configure(pathlib.Path(options.build_dir))}
     rows = []
     scratch = pathlib.Path(tempfile.mkdtemp(prefix="taskmatrix-compile-"))
@@ -148,14 +176,14 @@ def main():
     instances_cpu, instances_rss = measure(compile_args(commands[pathlib.Path(instances_source).resolve()]),
                                            instances_source, options.runs)
     print(f"instances: {instances_cpu:.2f} s", file=sys.stderr)
-    print("| set | what it includes | dependency headers | ours: CPU s | ours: peak MiB | dependencies alone: CPU s "
+    out.append("| set | what it includes | dependency headers | ours: CPU s | ours: peak MiB | dependencies alone: CPU s "
           "| dependencies alone: peak MiB | ratio | ours, instances declared: CPU s "
           "| ours, instances declared: peak MiB | ratio, instances declared |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, label, count, oc, orss, dc, drss, wc, wrss in rows:
-        print(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} "
+        out.append(f"| {name} | {label} | {count} | {oc:.2f} | {orss:.0f} | {dc:.2f} | {drss:.0f} | {oc / dc:.2f} "
               f"| {wc:.2f} | {wrss:.0f} | {wc / dc:.2f} |")
-    print(f"| instances | {INSTANCES[1]} | | | | | | | {instances_cpu:.2f} | {instances_rss:.0f} | |")
+    out.append(f"| instances | {INSTANCES[1]} | | | | | | | {instances_cpu:.2f} | {instances_rss:.0f} | |")
     if options.breakdown:
         source = str(ROOT / SETS["full"][0])
         args = compile_args(commands[pathlib.Path(source).resolve()])
@@ -164,16 +192,19 @@ def main():
             baseline.write_text("\n".join(dependency_includes(args, source)) + "\nint main() { return 0; }\n")
         deps_cpu, _ = measure(args, str(baseline), options.runs)
         none_cpu, _ = measure(args + ["-DTASKMATRIX_COMPILE_PIECE=-1"], source, options.runs)
-        print()
-        print(f"Each piece of the full set alone, for both robots (CPU s over the dependencies' headers alone, "
+        out.append("")
+        out.append(f"Each piece of the full set alone, for both robots (CPU s over the dependencies' headers alone, "
               f"{deps_cpu:.2f} s; our headers included but nothing instantiated: +{none_cpu - deps_cpu:.2f} s):")
-        print()
-        print("| piece | what it instantiates | CPU s | over the dependencies alone |")
-        print("|---|---|---:|---:|")
+        out.append("")
+        out.append("| piece | what it instantiates | CPU s | over the dependencies alone |")
+        out.append("|---|---|---:|---:|")
         for number, what in PIECES.items():
             cpu, _ = measure(args + [f"-DTASKMATRIX_COMPILE_PIECE={number}"], source, options.runs)
-            print(f"| {number} | {what} | {cpu:.2f} | +{cpu - deps_cpu:.2f} |")
+            out.append(f"| {number} | {what} | {cpu:.2f} | +{cpu - deps_cpu:.2f} |")
             print(f"piece {number}: {cpu:.2f} s", file=sys.stderr)
+    print("\n".join(out))
+    if options.write:
+        write_section(pathlib.Path(options.write), out, options)
     if options.keep:
         print(f"baseline translation units kept in {scratch}", file=sys.stderr)
     else:
