@@ -127,8 +127,8 @@ def write_section(path, table, options):
     section = ["## Compile time", "",
                "What one translation unit costs a user who includes TaskMatrix and instantiates it for "
                "Humanoid26 and RuntimeRobot (benchmarks/compile/), against one that includes only the dependencies' "
-               "own headers that ours include and instantiates nothing of ours. CPU seconds (user + system, the "
-               f"least of {options.runs} runs) and peak memory of `{compiler}` at `-O2`, on {platform.node()} "
+               "own headers that ours include and instantiates nothing of ours. CPU seconds (user + system; "
+               f"{'least of ' + str(options.runs) + ' runs' if options.runs > 1 else 'one run'}) and peak memory of `{compiler}` at `-O2`, on {platform.node()} "
                f"({os.cpu_count()} cores). \"Instances declared\" is the opt-in of include/taskmatrix/instances/ "
                "(docs/adding-a-robot.md, \"Compile time\"): the same translation unit with the heavy templates "
                "declared `extern template`, their definitions compiled once in the last row's translation unit.",
