@@ -36,3 +36,14 @@ taskmatrix_benchmark(bench_matrix_query matrix/query_benchmark.cpp LINK TaskMatr
 find_package(Threads REQUIRED)
 taskmatrix_benchmark(bench_matrix_load io/matrix_load_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision ${CMAKE_DL_LIBS})
 taskmatrix_benchmark(bench_online_addition matrix/online_addition_benchmark.cpp LINK TaskMatrix::exec Threads::Threads ${CMAKE_DL_LIBS})
+
+# A failed correctness check fails the run (taskmatrix_bench/common.hpp): this one must exit 1.
+add_executable(bench_check_fails_the_run common/check_fails_the_run.cpp)
+target_include_directories(bench_check_fails_the_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(bench_check_fails_the_run PRIVATE benchmark::benchmark taskmatrix_warnings TaskMatrix::io)
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME benchmark_failed_check_fails_the_run
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:bench_check_fails_the_run>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/common/expect_exit_1.cmake)
+  set_tests_properties(benchmark_failed_check_fails_the_run PROPERTIES LABELS benchmark)
+endif()
