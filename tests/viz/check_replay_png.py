@@ -8,6 +8,7 @@ Exits 1, saying what it found, when a picture is blank or nothing moved."""
 import struct
 import sys
 import zlib
+from collections import Counter
 
 
 def read_png(path):
@@ -36,14 +37,14 @@ def read_png(path):
     for y in range(height):
         start = y * (stride + 1)
         kind, line = raw[start], bytearray(raw[start + 1:start + 1 + stride])
-        for i in range(stride):
+        if kind == 2:  # "up", the filter Chromium uses for most rows: one pass, no per-byte branches
+            line = bytearray((x + b) & 255 for x, b in zip(line, previous))
+        for i in range(stride if kind in (1, 3, 4) else 0):
             a = line[i - channels] if i >= channels else 0
             b = previous[i]
             c = previous[i - channels] if i >= channels else 0
             if kind == 1:
                 line[i] = (line[i] + a) & 255
-            elif kind == 2:
-                line[i] = (line[i] + b) & 255
             elif kind == 3:
                 line[i] = (line[i] + (a + b) // 2) & 255
             elif kind == 4:
@@ -70,9 +71,10 @@ def main(paths):
     failed = False
     for path, pixels in zip(paths, views):
         flat = [p for row in pixels for p in row]
-        background = max(set(flat), key=flat.count)
+        counts = Counter(flat)  # one pass: flat.count per colour is quadratic (80 s at 1400x900)
+        background = counts.most_common(1)[0][0]
         differing = sum(1 for p in flat if max(abs(p[i] - background[i]) for i in range(3)) > 24)
-        colours = len(set(flat))
+        colours = len(counts)
         share = differing / len(flat)
         print(f"{path}: {colours} colours, {100 * share:.1f}% of the view differs from its background {background}")
         if colours < 64 or share < 0.01:
