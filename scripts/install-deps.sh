@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                        # the taskmatrix command-line program
   graphviz                            # drawing macro tasks (dot -Tsvg)
   libpugixml-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev  # XML and URDF input
+  libelf-dev                          # plugin libraries: their ELF symbols read before dlopen
   catch2                              # tests
   libbenchmark-dev liborocos-kdl-dev libboost-dev  # benchmarks (peers: KDL, Boost.MSM, Boost.Statechart)
   clang-14 libclang-rt-14-dev llvm-14  # fuzzing: libFuzzer, the sanitizer runtimes, llvm-symbolizer (scripts/fuzz.sh, docs/fuzzing.md)

@@ -52,7 +52,8 @@ foreach(_tm_mode installed subdirectory)
            COMMAND ${CMAKE_COMMAND} -DMODE=${_tm_mode} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${_tm_mode}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
-  set_tests_properties(package_consumer_${_tm_mode} PROPERTIES LABELS package TIMEOUT 600)
+  # COST: a fresh build has no timings, so ctest would start the longest tests last; these first.
+  set_tests_properties(package_consumer_${_tm_mode} PROPERTIES LABELS package TIMEOUT 600 COST 60)
 endforeach()
 taskmatrix_test(test_motion motion/joint_trajectory_test.cpp)
 taskmatrix_test(test_retiming motion/retiming_test.cpp LINK TaskMatrix::simbody)
@@ -74,6 +75,13 @@ target_link_libraries(taskmatrix_no_entry_plugin PRIVATE TaskMatrix::taskmatrix)
 add_library(taskmatrix_bad_version_plugin MODULE plugins/bad_plugins.cpp)
 target_link_libraries(taskmatrix_bad_version_plugin PRIVATE TaskMatrix::taskmatrix)
 target_compile_definitions(taskmatrix_bad_version_plugin PRIVATE BAD_VERSION)
+# Libraries whose static constructor writes a marker file: one with no entry point (refused before
+# it is loaded: no marker), one that is a plugin (loaded: the marker appears).
+add_library(taskmatrix_marker_plugin MODULE plugins/marker_plugin.cpp)
+target_link_libraries(taskmatrix_marker_plugin PRIVATE TaskMatrix::taskmatrix)
+add_library(taskmatrix_marker_entry_plugin MODULE plugins/marker_plugin.cpp)
+target_link_libraries(taskmatrix_marker_entry_plugin PRIVATE TaskMatrix::taskmatrix)
+target_compile_definitions(taskmatrix_marker_entry_plugin PRIVATE WITH_ENTRY)
 taskmatrix_test(test_plugin task/plugin_test.cpp LINK ${CMAKE_DL_LIBS})
 add_dependencies(test_plugin taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin)
 target_compile_definitions(test_plugin PRIVATE
@@ -95,7 +103,7 @@ if(TASKMATRIX_BUILD_EXAMPLES)
              COMMAND ${CMAKE_COMMAND} -DCHROMIUM=${TASKMATRIX_CHROMIUM} -DPYTHON=${Python3_EXECUTABLE}
                      -DPAGE=${PROJECT_BINARY_DIR}/examples/${_tm_page}-replay.html -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay-${_tm_page}
                      -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/viz/check_replay_png.py -P ${CMAKE_CURRENT_SOURCE_DIR}/viz/replay_render.cmake)
-    set_tests_properties(replay_page_renders_${_tm_page} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED replay_${_tm_page})
+    set_tests_properties(replay_page_renders_${_tm_page} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED replay_${_tm_page} COST 30)
   endforeach()
 endif()
 taskmatrix_test(test_task_matrix matrix/task_matrix_test.cpp LINK TaskMatrix::exec)
@@ -123,3 +131,15 @@ target_compile_definitions(test_robot_independence PRIVATE
 add_test(NAME robot_independence COMMAND test_robot_independence)
 set_tests_properties(robot_independence PROPERTIES SKIP_RETURN_CODE 77)
 taskmatrix_test(test_trajectory_plot viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
+# Hostile input (issue 19): files (opening, confinement, plugins), structure (depth, size, time,
+# URDF values), the XML layer (NUL, duplicates, DOCTYPE, names, encodings, ranges).
+taskmatrix_test(test_hostile_input io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp
+                LINK TaskMatrix::exec ${CMAKE_DL_LIBS})
+add_dependencies(test_hostile_input taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin
+                 taskmatrix_marker_plugin taskmatrix_marker_entry_plugin)
+target_compile_definitions(test_hostile_input PRIVATE
+  TASKMATRIX_MARKER_PLUGIN="$<TARGET_FILE:taskmatrix_marker_plugin>"
+  TASKMATRIX_MARKER_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_marker_entry_plugin>"
+  TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
+  TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
+  TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")

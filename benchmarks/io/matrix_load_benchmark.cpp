@@ -9,6 +9,10 @@
 // - generated: 1,000 procedural tasks (facing.so) with kinds, tags, a precondition and an
 //   incondition each, over 100 conditions (40 chains-free, 30 not, 30 all), made here.
 //
+// And the large inputs of issue 19, which must load in linear time (under 1 s each): a macro task
+// of 50,000 states in a row (BM_TaskMatrix_LoadLargeMacro), and io::read_urdf of a 10,000-link
+// chain and a 10,000-link star (BM_ReadUrdf_Large), each checked after loading.
+//
 // What ours does that the floor does not: the same pugixml parse (with parse_ws_pcdata_single),
 // then every element's attributes checked, tasks made by their libraries (reach.so, grasp.so
 // with the closed-hand posture, postural tasks with their postures, canned tasks with their
@@ -24,7 +28,9 @@
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/io/urdf.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
+#include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
 
 #include <humanoid26/humanoid26.hpp>
@@ -32,6 +38,7 @@
 #include <benchmark/benchmark.h>
 #include <pugixml.hpp>
 
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -82,8 +89,25 @@ std::string generated_matrix() {
   return x.str();
 }
 
+// One macro task of `states` states in a row (start -> s0 -> s1 -> ... final), each running facing.so
+// at the machine's parameter `who`.
+std::string macro_matrix(int states) {
+  std::ostringstream x;
+  x << "<tasks>\n  <procedural name=\"face\" library=\"facing.so\" kinematic-chain=\"base\"/>\n"
+    << "  <macro name=\"row\">\n    <parameter name=\"who\" type=\"person\"/>\n";
+  for (int i = 0; i < states; ++i)
+    x << "    <state name=\"s" << i << "\" task=\"face\"" << (i + 1 == states ? " final=\"true\"" : "")
+      << "><wire parameter=\"person\" from-parameter=\"who\"/></state>\n";
+  x << "    <transition from=\"start\" execute=\"s0\"/>\n";
+  for (int i = 1; i < states; ++i)
+    x << "    <transition from=\"s" << i - 1 << "\" on=\"task-complete\" execute=\"s" << i << "\"/>\n";
+  x << "  </macro>\n</tasks>\n";
+  return x.str();
+}
+
 std::string matrix_text(const std::string& which) {
   if (which == "generated") return generated_matrix();
+  if (which == "macro-50000") return macro_matrix(50000);
   return read_text(io::robots_directory() + "/" + which);
 }
 
@@ -107,6 +131,72 @@ void BM_TaskMatrix_LoadMatrix(benchmark::State& state, const std::string& which)
   state.counters["tasks"] = static_cast<double>(tasks);
   state.counters["conditions"] = static_cast<double>(conditions);
   state.counters["bytes"] = static_cast<double>(text.size());
+}
+
+// The 50,000-state macro task (issue 19: linear time): loaded, one task of 50,000 states and
+// 50,000 transitions, its last state final.
+void BM_TaskMatrix_LoadLargeMacro(benchmark::State& state) {
+  const std::string text = matrix_text("macro-50000");
+  const auto& c = context();
+  for (auto _ : state) {
+    TaskMatrix<R> matrix(model());
+    try {
+      io::load_matrix_string(matrix, "macro-50000.matrix.xml", text, c);
+    } catch (const std::exception& error) {
+      bench::fail(state, error.what());
+      return;
+    }
+    const auto* entry = matrix.snapshot()->task("row");
+    const auto* macro = entry ? dynamic_cast<const MacroTask<R>*>(entry->task.get()) : nullptr;
+    if (!macro || macro->states().size() != 50000 || macro->transitions().size() != 50000 ||
+        !macro->states().back().final || macro->state_index("s49999") != 49999) {
+      bench::fail(state, "the 50,000-state macro task was not loaded whole");
+      return;
+    }
+  }
+  state.counters["states"] = 50000;
+  state.counters["bytes"] = static_cast<double>(text.size());
+}
+
+// A URDF of `links` links: a chain (each link the child of the one before) or a star (every link
+// a child of the root), revolute joints.
+std::string urdf_text(int links, bool star) {
+  std::ostringstream x;
+  x << "<robot name=\"" << (star ? "star" : "chain") << "\">\n";
+  for (int i = 0; i < links; ++i) x << "  <link name=\"l" << i << "\"/>\n";
+  for (int i = 1; i < links; ++i)
+    x << "  <joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"l" << (star ? 0 : i - 1)
+      << "\"/><child link=\"l" << i << "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+      << "velocity=\"1\"/></joint>\n";
+  x << "</robot>\n";
+  return x.str();
+}
+
+// io::read_urdf of a 10,000-link chain or star (issue 19: linear time), written to a scratch
+// file once; checked: every link, every joint in file order, each link's parent.
+void BM_ReadUrdf_Large(benchmark::State& state, bool star) {
+  const int links = 10000;
+  const std::string path = std::string("/tmp/taskmatrix_bench_") + (star ? "star" : "chain") + ".urdf";
+  const std::string text = urdf_text(links, star);
+  std::ofstream(path, std::ios::binary) << text;
+  for (auto _ : state) {
+    RobotDescription description;
+    try {
+      description = io::read_urdf(path);
+    } catch (const std::exception& error) {
+      bench::fail(state, error.what());
+      return;
+    }
+    const auto& last = description.joints.back();
+    if (description.links.size() != static_cast<std::size_t>(links) ||
+        description.joints.size() != static_cast<std::size_t>(links - 1) || last.name != "j9999" ||
+        description.links[static_cast<std::size_t>(last.parent_link)].name != (star ? "l0" : "l9998")) {
+      bench::fail(state, "the generated URDF was not read whole, in file order");
+      return;
+    }
+  }
+  std::remove(path.c_str());
+  state.counters["links"] = links;
 }
 
 void BM_RawPugixml_Parse(benchmark::State& state, const std::string& which) {
@@ -137,5 +227,9 @@ BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, figure2, std::string("paper-figure2.
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, figure2, std::string("paper-figure2.matrix.xml"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TaskMatrix_LoadMatrix, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RawPugixml_Parse, generated, std::string("generated"))->Unit(benchmark::kMicrosecond);
+
+BENCHMARK(BM_TaskMatrix_LoadLargeMacro)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadUrdf_Large, chain_10000, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadUrdf_Large, star_10000, true)->Unit(benchmark::kMillisecond);
 
 TASKMATRIX_BENCHMARK_MAIN()

@@ -32,5 +32,6 @@ foreach(_tm_case IN LISTS _tm_failtests)
                    -DIDENTIFIER=${_tm_identifier} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_one_error.cmake)
   set_tests_properties("failtest_${_tm_identifier}" PROPERTIES
     RESOURCE_LOCK build_tree
-    LABELS failtest)
+    LABELS failtest
+    COST 10)
 endforeach()

@@ -6,9 +6,8 @@
 ///
 /// No skills are given; planner_unavailable and grasping_unavailable are set, so the tasks that
 /// need them are kept (not applicable) and the loader goes on to the rest of the file. Inputs
-/// naming files outside the robot's folders (an absolute path or `..`) are skipped: the loader
-/// would read or dlopen whatever they name (/dev/zero, a system library), which is the file
-/// author's choice, not a bug.
+/// naming files outside the robot's folders (an absolute path or `..`) are fuzzed too: the loader
+/// refuses them before touching the file (docs/matrix-format.md, "Files the loaders read").
 
 #include "fuzz_common.hpp"
 
@@ -59,26 +58,6 @@ std::unique_ptr<TaskMatrix<Robot>> fresh_matrix(bool with_known) {
   return matrix;
 }
 
-// True when some attribute names a path outside the folders the context gives.
-bool names_outside_files(const std::string& text) {
-  pugi::xml_document document;
-  if (!document.load_buffer(text.data(), text.size(), pugi::parse_default | pugi::parse_ws_pcdata_single)) return false;
-  bool outside = false;
-  struct Walker : pugi::xml_tree_walker {
-    bool* outside;
-    bool for_each(pugi::xml_node& node) override {
-      for (const auto& attribute : node.attributes()) {
-        const std::string_view value = attribute.value();
-        if (value.find('/') != std::string_view::npos || value.find("..") != std::string_view::npos) *outside = true;
-      }
-      return !*outside;
-    }
-  } walker;
-  walker.outside = &outside;
-  document.traverse(walker);
-  return outside;
-}
-
 bool known_entries_present(const MatrixSnapshot<Robot>& snapshot) {
   return snapshot.task("fuzz-known-facing") != nullptr && snapshot.condition("fuzz-known-free") != nullptr &&
          snapshot.condition("fuzz-known-rest") != nullptr;
@@ -89,10 +68,6 @@ bool known_entries_present(const MatrixSnapshot<Robot>& snapshot) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static std::unique_ptr<TaskMatrix<Robot>> matrix = fresh_matrix(true);
   const std::string text = fuzz::text_of(data, size);
-  if (names_outside_files(text)) {
-    if (fuzz::verbose()) std::fprintf(stderr, "fuzz %s: skipped: names a path outside the robot's folders\n", target);
-    return -1;  // not added to the corpus
-  }
 
   const auto before = matrix->snapshot();
   const auto version = matrix->version();

@@ -69,12 +69,12 @@ TEST_CASE("a well-formed but invalid URDF passes on urdfdom's reason", "[io][urd
   const TempFile bad("bad_joint.urdf", R"(<robot name="r">
   <link name="a"/>
   <link name="b"/>
-  <joint name="j" type="revolute"><parent link="a"/><child link="nowhere"/><axis xyz="0 0 1"/>
+  <joint name="j" type="sideways"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 </robot>)");
   const auto error = load_error([&] { io::read_urdf(bad.path); });
   CHECK(error.file() == bad.path);
-  CHECK_THAT(error.what(), Catch::Contains("urdfdom could not read the robot") && Catch::Contains("nowhere"));
+  CHECK_THAT(error.what(), Catch::Contains("urdfdom could not read the robot") && Catch::Contains("sideways"));
 }
 
 TEST_CASE("a floating joint is refused with the line and what to do", "[io][urdf]") {

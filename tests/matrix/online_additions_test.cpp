@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <set>
 #include <thread>
 
@@ -98,6 +99,8 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
   std::atomic<long> edits{0};
   io::MatrixContext<R> context(test::model<R>());
   io::add_builtin_procedures(context);
+  // The fragments name the plugin by its path in the build tree: a folder plugins may come from.
+  context.plugin_folders.push_back(std::filesystem::path(TASKMATRIX_FACING_PLUGIN).parent_path().string());
   std::atomic<long> fragments{0}, plugins{0}, refused{0};
   std::thread editor([&] {
     long i = 0;

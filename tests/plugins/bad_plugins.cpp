@@ -3,6 +3,7 @@
 #include <taskmatrix/task/plugin.hpp>
 
 #ifdef BAD_VERSION
+extern "C" __attribute__((visibility("default"))) void taskmatrix_plugin_abi_v999() {}  // what TASKMATRIX_PLUGIN writes
 namespace {
 const char* const none[] = {"nothing"};
 }

@@ -2,11 +2,40 @@
 /// \file error.hpp
 /// The exception types every TaskMatrix loader and check throws.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
+#include <vector>
 
 namespace taskmatrix {
+
+/// The most characters of offending text a message quotes (excerpt()).
+inline constexpr std::size_t message_quote_limit = 200;
+/// The most items a message lists before "and N more" (listed()).
+inline constexpr std::size_t message_list_limit = 8;
+
+/// `text` as a message quotes it: whole when it has at most `limit` characters, else its first
+/// `limit` characters, "...", and how long it is (a refused 2 MB guard is not repeated whole).
+inline std::string excerpt(std::string_view text, std::size_t limit = message_quote_limit) {
+  if (text.size() <= limit) return std::string(text);
+  std::size_t cut = limit;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+/// `items` joined by `separator` as a message lists them: at most `limit`, then "and N more".
+inline std::string listed(const std::vector<std::string>& items, std::string_view separator = ", ",
+                          std::size_t limit = message_list_limit) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size() && i < limit; ++i) {
+    if (i > 0) out += separator;
+    out += excerpt(items[i]);
+  }
+  if (items.size() > limit) out += std::string(separator) + "and " + std::to_string(items.size() - limit) + " more";
+  return out;
+}
 
 /// Raised when a description (URDF, chain map, posture, matrix file) cannot be loaded.
 /// Carries where the problem is (file, line, element) as well as what to do about it.

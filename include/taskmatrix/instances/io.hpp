@@ -14,12 +14,15 @@
 /// templates, so a declaration spares their whole call tree (XML, URDF parsing, the tables).
 /// load_robot_model<R>() (from R::chain_map_file) is left out: it does not compile for a robot
 /// without a chain map file (RuntimeRobot); it is a one-line call of the one-argument form.
-#define TASKMATRIX_IO_INSTANCES_WITH(KW, R)                                                                            \
-  KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&, const std::string&);          \
-  KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&);                              \
-  KW ::taskmatrix::Posture<R> taskmatrix::io::read_posture<R>(const ::taskmatrix::RobotModel<R>&, const std::string&); \
-  KW ::taskmatrix::TrajectorySet<R> taskmatrix::io::read_trajectory_set<R>(const ::taskmatrix::RobotModel<R>&,         \
-                                                                           const std::string&);
+#define TASKMATRIX_IO_INSTANCES_WITH(KW, R)                                                                           \
+  KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&, const std::string&);         \
+  KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&);                             \
+  KW ::taskmatrix::Posture<R> taskmatrix::io::read_posture<R>(const ::taskmatrix::RobotModel<R>&, const std::string&, \
+                                                              const ::taskmatrix::FileLimits&,                        \
+                                                              const ::taskmatrix::Confinement&);                      \
+  KW ::taskmatrix::TrajectorySet<R> taskmatrix::io::read_trajectory_set<R>(                                           \
+      const ::taskmatrix::RobotModel<R>&, const std::string&, const ::taskmatrix::FileLimits&,                        \
+      const ::taskmatrix::Confinement&);
 
 /// In every translation unit that uses robot `R`: io's instances are compiled elsewhere.
 #define TASKMATRIX_DECLARE_IO_INSTANCES(R) TASKMATRIX_IO_INSTANCES_WITH(TASKMATRIX_INSTANCE_DECLARE, R)

@@ -5,6 +5,7 @@
 /// entry is kept not applicable and why, and which files the robot does not supply it excuses.
 /// docs/matrix-format.md, "One matrix, several robots", states them.
 
+#include <taskmatrix/core/file_access.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/io/detail/matrix_entries.hpp>
 #include <taskmatrix/io/detail/matrix_reader.hpp>
@@ -13,7 +14,10 @@
 
 #include <pugixml.hpp>
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -108,23 +112,33 @@ public:
   bool excusable(const pugi::xml_node& node, const std::string& path, const char* what, const std::string& file,
                  const std::string& where, const std::string& message, Needs& needs) const {
     if (!keep_) return false;
-    if (!std::ifstream(path)) {
+    struct stat status {};
+    if (::stat(path.c_str(), &status) != 0 && (errno == ENOENT || errno == ENOTDIR)) {  // not there
       needs.unsupplied.push_back({node, message,
                                   std::string("needs ") + what + " '" + file + "', which " + model_.name +
                                       " does not supply (" + where + ")"});
       return true;
     }
     pugi::xml_document document;
-    if (!document.load_file(path.c_str())) return false;
+    std::string text;
+    try {
+      text = read_regular_file(path);  // the load read it already: a regular file, confined
+    } catch (const LoadError&) {
+      return false;
+    }
+    if (!document.load_buffer(text.data(), text.size())) return false;
     std::vector<std::string> lacking;
-    std::function<void(const pugi::xml_node&)> visit = [&](const pugi::xml_node& element) {
+    // Every element, parents first, without recursion: a file nested 100,000 deep is only long.
+    std::vector<pugi::xml_node> pending{document.document_element()};
+    while (!pending.empty()) {
+      const pugi::xml_node element = pending.back();
+      pending.pop_back();
       for (const char* attribute : {"chains", "chain"})
         for (const auto& word : words_of(element.attribute(attribute).value()))
           if (lacks(word) && std::find(lacking.begin(), lacking.end(), word) == lacking.end()) lacking.push_back(word);
-      for (const auto& child : element.children())
-        if (child.type() == pugi::node_element) visit(child);
-    };
-    visit(document.document_element());
+      for (auto child = element.last_child(); child; child = child.previous_sibling())
+        if (child.type() == pugi::node_element) pending.push_back(child);
+    }
     if (lacking.empty()) return false;
     std::string parts;
     for (const auto& word : lacking) parts += std::string(parts.empty() ? "no " : " and no ") + part_name(word);

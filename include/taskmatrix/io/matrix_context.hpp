@@ -5,6 +5,7 @@
 /// the procedural libraries by name (ProceduralFactory, given a ProceduralSpec per element).
 
 #include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/file_access.hpp>
 #include <taskmatrix/io/matrix_applicability.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -111,6 +112,16 @@ struct MatrixContext {
   std::string planner_unavailable;
   /// Why this robot can have no grasping skill; as planner_unavailable, for `grasping`.
   std::string grasping_unavailable;
+  /// Other folders postures and trajectory sets may be read from. A file name is taken relative
+  /// to posture_directory (motion_directory) and must stay inside one of those two, the matrix
+  /// file's folder, or these; anything else (an absolute path, `../` that leaves them, a
+  /// symbolic link pointing out) is refused before it is read (docs/matrix-format.md, "Files the
+  /// loaders read").
+  std::vector<std::string> allowed_folders;
+  /// Other folders plugin libraries may be loaded from, besides the matrix file's folder.
+  std::vector<std::string> plugin_folders;
+  /// The size cap on every file the load reads (the matrix file, postures, trajectory sets).
+  FileLimits file_limits;
 
   /// Sets `planner` to `make()`; when that throws ModelError (a collision model the planner cannot
   /// use), leaves it null and keeps the message in planner_unavailable.

@@ -66,7 +66,7 @@ namespace taskmatrix::io {
 /// references may name entries already in it.
 template <class R>
 void load_matrix(TaskMatrix<R>& matrix, const std::string& path, const MatrixContext<R>& context) {
-  const detail::XmlDocument xml(path);
+  const detail::XmlDocument xml(path, context.file_limits);
   detail::load_matrix_document(matrix, xml, context);
 }
 

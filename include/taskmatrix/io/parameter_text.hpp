@@ -6,6 +6,7 @@
 
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/io/detail/word_lists.hpp>
+#include <taskmatrix/io/detail/xml_text.hpp>
 #include <taskmatrix/task/parameters.hpp>
 
 #include <Eigen/Geometry>
@@ -89,6 +90,25 @@ inline ParameterValue parse_value(ParameterType type, const std::string& text) {
     }
   }
   throw bad("a value");
+}
+
+/// The number `value` holds (a float or an int), or nothing.
+inline std::optional<double> number_of(const ParameterValue& value) noexcept {
+  if (const double* d = std::get_if<double>(&value)) return *d;
+  if (const long* i = std::get_if<long>(&value)) return static_cast<double>(*i);
+  return std::nullopt;
+}
+
+/// The range `spec` declares, as messages write it (`[0.001, 3600]`).
+inline std::string range_text(const ParameterSpec& spec) {
+  return "[" + number_text(spec.minimum) + ", " + number_text(spec.maximum) + "]";
+}
+
+/// Whether `value` is within the range `spec` declares: a number (float or int) must be; any
+/// other value is.
+inline bool in_range(const ParameterSpec& spec, const ParameterValue& value) noexcept {
+  const auto number = number_of(value);
+  return !number || (*number >= spec.minimum && *number <= spec.maximum);
 }
 
 /// The parameters of `schema` as the paper's `name=type` words (`duration=float period=float`);

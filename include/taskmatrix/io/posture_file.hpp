@@ -12,14 +12,16 @@
 namespace taskmatrix::io {
 
 /// Reads a posture of `model`. The posture must set exactly the joints of its chains, each within
-/// its limits. Throws LoadError with file, line and element.
+/// its limits. Throws LoadError with file, line and element. The file is read by
+/// read_regular_file() (`limits`; `confinement`: the folders it must be in, ConfinementError).
 template <class R>
-Posture<R> read_posture(const RobotModel<R>& model, const std::string& path) {
-  const detail::XmlDocument xml(path);
+Posture<R> read_posture(const RobotModel<R>& model, const std::string& path, const FileLimits& limits = {},
+                        const Confinement& confinement = {}) {
+  const detail::XmlDocument xml(path, limits, confinement);
   const pugi::xml_node root = xml.root("posture");
   xml.allow_attributes(root, {"name", "chains"});
   Posture<R> posture;
-  posture.name = xml.required(root, "name");
+  posture.name = xml.name(root, "name");
   try {
     posture.chains = model.chains.set_of(xml.required(root, "chains"));
   } catch (const ModelError& error) {
@@ -34,7 +36,7 @@ Posture<R> read_posture(const RobotModel<R>& model, const std::string& path) {
     if (std::string_view(node.name()) != "joint") xml.fail(node, "unknown element (allowed: joint)");
     xml.allow_attributes(node, {"name", "position"});
     xml.no_children(node);
-    const std::string name = xml.required(node, "name");
+    const std::string name = xml.name(node, "name");
     const auto index = model.find_joint(name);
     if (!index) xml.fail(node, "robot '" + model.name + "' has no joint '" + name + "'");
     if (std::find(expected.begin(), expected.end(), *index) == expected.end())

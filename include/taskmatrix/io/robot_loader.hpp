@@ -131,7 +131,7 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
     } else if (element == "chain") {
       xml.allow_attributes(node, {"name", "role", "side", "joints", "base", "tip-link"});
       ChainInfo chain;
-      chain.name = xml.required(node, "name");
+      chain.name = xml.name(node, "name");
       chain.role = node.attribute("role").value();
       const std::string side = node.attribute("side").value();
       if (side == "left")
@@ -160,7 +160,7 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       std::vector<std::string> candidates;
       const std::string of = xml.required(node, "of");
       ChainTable::for_each_word(of, [&](std::string_view word) { candidates.emplace_back(word); });
-      abstract.emplace_back(xml.required(node, "name"), std::move(candidates));
+      abstract.emplace_back(xml.name(node, "name"), std::move(candidates));
       abstract_nodes.push_back(node);
     } else if (element == "mirror") {
       xml.allow_attributes(node, {"left", "right", "sign"});

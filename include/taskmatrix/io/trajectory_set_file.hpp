@@ -29,15 +29,21 @@ inline Boundary parse_boundary(const XmlDocument& xml, const pugi::xml_node& nod
 }
 }  // namespace detail
 
+/// The latest time, in seconds, a way-point of a trajectory-set file may have: the longest
+/// `duration` a canned task plays (CannedTask). A later time (1e308) is refused at load.
+inline constexpr double max_waypoint_time = 3600.0;
+
 /// Reads a trajectory set of `model`. Each `<joint-trajectory chains="...">` drives the joints of
 /// its chains (in chain order) or the joints it lists; each `<waypoint time positions>` gives one
-/// value per joint, within limits. Throws LoadError with file, line and element.
+/// value per joint, within limits. Throws LoadError with file, line and element. The file is read
+/// by read_regular_file() (`limits`; `confinement`: the folders it must be in, ConfinementError).
 template <class R>
-TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::string& path) {
-  const detail::XmlDocument xml(path);
+TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::string& path, const FileLimits& limits = {},
+                                     const Confinement& confinement = {}) {
+  const detail::XmlDocument xml(path, limits, confinement);
   const pugi::xml_node root = xml.root("trajectory-set");
   xml.allow_attributes(root, {"name", "interpolation", "boundary"});
-  const std::string name = xml.required(root, "name");
+  const std::string name = xml.name(root, "name");
   const Interpolation set_interpolation = detail::parse_interpolation(xml, root, Interpolation::cubic);
   const Boundary set_boundary = detail::parse_boundary(xml, root, Boundary::rest);
   std::vector<JointTrajectory<R>> trajectories;
@@ -72,7 +78,13 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
       if (std::string_view(waypoint.name()) != "waypoint") xml.fail(waypoint, "unknown element (allowed: waypoint)");
       xml.allow_attributes(waypoint, {"time", "positions"});
       xml.no_children(waypoint);
-      times.push_back(xml.required_number(waypoint, "time"));
+      const double time = xml.required_number(waypoint, "time");
+      if (time < 0 || time > max_waypoint_time)
+        xml.fail(waypoint, "time " + detail::number_text(time) + " s is outside [0, " +
+                               detail::number_text(max_waypoint_time) +
+                               "] s, the way-point times a trajectory set may have (the longest a canned task plays): "
+                               "give a time in the range");
+      times.push_back(time);
       std::vector<double> values;
       std::istringstream in(xml.required(waypoint, "positions"));
       std::string word;

@@ -6,6 +6,7 @@
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_description.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/io/limits.hpp>
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
@@ -14,10 +15,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <string>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace taskmatrix::io {
@@ -75,28 +80,81 @@ inline Shape to_shape(const urdf::Geometry& geometry, const XmlDocument& xml, co
   throw LoadError(xml.file(), 0, "link", "link '" + link + "' has a collision geometry of unknown type");
 }
 
-// Refuses, before urdfdom sees them, joints that do not make a tree: a link that is the child of
-// two joints, or joints that close a loop. urdfdom links parents to children with shared pointers,
-// so a loop leaks what it made (and a loop beside a tree even loads); a second parent makes a link
-// reachable twice.
+// Refuses, before urdfdom sees them, joints that do not make a tree: a joint naming a link the
+// robot does not have, a link that is the child of two joints, or joints that close a loop.
+// urdfdom links parents to children with shared pointers, so a loop leaks what it made (and a loop
+// beside a tree even loads); a second parent makes a link reachable twice; and urdfdom names no
+// line. Linear in the joints: each link's way up is walked once.
 inline void check_tree(const XmlDocument& xml, const pugi::xml_node& robot) {
-  std::map<std::string, std::pair<std::string, pugi::xml_node>> parent_of;  // child link -> parent link, joint
+  std::unordered_set<std::string_view> links;
+  for (const auto& link : robot.children("link")) links.insert(link.attribute("name").value());
+  std::map<std::string_view, std::pair<std::string_view, pugi::xml_node>> parent_of;  // child -> parent, joint
   for (const auto& joint : robot.children("joint")) {
     const auto parent = joint.child("parent").attribute("link");
     const auto child = joint.child("child").attribute("link");
     if (!parent || !child) continue;  // urdfdom says what is missing
-    if (!parent_of.emplace(child.value(), std::make_pair(std::string(parent.value()), joint)).second)
-      xml.fail(joint, "link '" + std::string(child.value()) +
+    for (const auto& [role, link] : {std::make_pair("parent", parent), std::make_pair("child", child)})
+      if (!links.count(link.value()))
+        xml.fail(joint, "joint '" + excerpt(joint.attribute("name").value()) + "' names " + role + " link '" +
+                            excerpt(link.value()) +
+                            "', which is not a <link> of the robot: add it or correct the name");
+    if (!parent_of.emplace(child.value(), std::make_pair(std::string_view(parent.value()), joint)).second)
+      xml.fail(joint, "link '" + excerpt(child.value()) +
                           "' is the child of two joints: a URDF is a tree, each link has one parent");
   }
-  for (const auto& [link, parent] : parent_of) {
-    std::string at = parent.first;
-    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
-      if (at == link) xml.fail(parent.second, "the joints make a loop through link '" + link + "': a URDF is a tree");
+  // Each link has one parent at most, so each loop is a ring: walk up from every link, stopping at
+  // a link an earlier walk reached; a walk that reaches itself has found a ring.
+  std::unordered_map<std::string_view, std::size_t> reached;  // link -> the walk that reached it first
+  std::string_view first;                                     // the first link (by name) on a loop
+  std::size_t walk = 0;
+  for (const auto& entry : parent_of) {
+    ++walk;
+    for (std::string_view at = entry.first;;) {
+      const auto [it, fresh] = reached.emplace(at, walk);
+      if (!fresh) {
+        if (it->second == walk) {
+          std::string_view on = at;
+          do {
+            if (first.empty() || on < first) first = on;
+            on = parent_of.at(on).first;
+          } while (on != at);
+        }
+        break;
+      }
       const auto up = parent_of.find(at);
       if (up == parent_of.end()) break;
       at = up->second.first;
     }
+  }
+  if (!first.empty())
+    xml.fail(parent_of.at(first).second,
+             "the joints make a loop through link '" + excerpt(first) + "': a URDF is a tree");
+}
+
+// Refuses, before urdfdom reads them, inertial and limit values no robot has: a mass, a diagonal
+// inertia, an effort or a velocity limit that is negative or not finite (NaN, inf, 1e400), an
+// off-diagonal inertia or a position limit that is not finite. At the element, naming its link or
+// joint. Text that is no number at all is left to urdfdom, which refuses it.
+inline void check_values(const XmlDocument& xml, const pugi::xml_node& robot) {
+  const auto check = [&](const pugi::xml_node& node, const char* attribute, const std::string& owner, bool signless) {
+    const char* text = node.attribute(attribute).value();
+    char* end = nullptr;
+    const double value = std::strtod(text, &end);
+    if (end == text || (std::isfinite(value) && (!signless || value >= 0))) return;
+    xml.fail(node, owner + ": " + node.name() + " " + attribute + " is '" + excerpt(text) + "': give a finite number" +
+                       (signless ? " of 0 or more" : ""));
+  };
+  for (const auto& link : robot.children("link")) {
+    const std::string owner = "link '" + excerpt(link.attribute("name").value()) + "'";
+    const auto inertial = link.child("inertial");
+    check(inertial.child("mass"), "value", owner, true);
+    for (const char* moment : {"ixx", "iyy", "izz"}) check(inertial.child("inertia"), moment, owner, true);
+    for (const char* product : {"ixy", "ixz", "iyz"}) check(inertial.child("inertia"), product, owner, false);
+  }
+  for (const auto& joint : robot.children("joint")) {
+    const std::string owner = "joint '" + excerpt(joint.attribute("name").value()) + "'";
+    for (const char* bound : {"lower", "upper"}) check(joint.child("limit"), bound, owner, false);
+    for (const char* rate : {"effort", "velocity"}) check(joint.child("limit"), rate, owner, true);
   }
 }
 
@@ -129,7 +187,12 @@ inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const XmlDocument& xml) 
 // file order (`joint_order`). Returns each link's index by name.
 inline std::map<std::string, int> add_links(RobotDescription& description, const urdf::ModelInterface& model,
                                             const urdf::LinkConstSharedPtr& root,
-                                            const std::vector<std::string>& joint_order, const XmlDocument& xml) {
+                                            const std::unordered_map<std::string, std::size_t>& joint_order,
+                                            const XmlDocument& xml) {
+  const auto place = [&](const urdf::JointSharedPtr& joint) {
+    const auto it = joint_order.find(joint->name);
+    return it == joint_order.end() ? joint_order.size() : it->second;
+  };
   std::vector<urdf::LinkConstSharedPtr> queue{root};
   std::map<std::string, int> link_index;
   for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -154,10 +217,7 @@ inline std::map<std::string, int> add_links(RobotDescription& description, const
     description.links.push_back(std::move(out));
 
     std::vector<urdf::JointSharedPtr> children = link->child_joints;
-    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) {
-      return std::find(joint_order.begin(), joint_order.end(), a->name) <
-             std::find(joint_order.begin(), joint_order.end(), b->name);
-    });
+    std::sort(children.begin(), children.end(), [&](const auto& a, const auto& b) { return place(a) < place(b); });
     for (const auto& joint : children) {
       const auto child = model.getLink(joint->child_link_name);
       if (child) queue.push_back(child);
@@ -223,18 +283,23 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
 
 /// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
 /// base is the robot's root pose in its state, not a joint); continuous joints become revolute
-/// joints without position limits. Every non-fixed joint gets `index` in file order.
-inline RobotDescription read_urdf(const std::string& path) {
-  const detail::XmlDocument xml(path);  // well-formedness, with a line number when it is not
+/// joints without position limits. Every non-fixed joint gets `index` in file order. The file is
+/// read by read_regular_file() (a regular file, at most `limits.max_bytes`).
+inline RobotDescription read_urdf(const std::string& path, const FileLimits& limits = {}) {
+  const detail::XmlDocument xml(path, limits);  // well-formedness, with a line number when it is not
   const pugi::xml_node robot = xml.root("robot");
+  detail::check_depth(xml);  // urdfdom's XML parser recurses once a level
   detail::check_tree(xml, robot);
+  detail::check_values(xml, robot);
   const urdf::ModelInterfaceSharedPtr model = detail::parse_with_urdfdom(xml);
 
   // urdfdom keeps joints in a name-ordered map; the file order comes from the XML itself.
   std::vector<std::string> joint_order;
+  std::unordered_map<std::string, std::size_t> joint_place;  // name -> its place in joint_order
   std::map<std::string, int> joint_line;
   for (const auto& joint : robot.children("joint")) {
     joint_order.emplace_back(joint.attribute("name").value());
+    joint_place.emplace(joint_order.back(), joint_order.size() - 1);
     joint_line[joint_order.back()] = xml.line_of(joint);
   }
 
@@ -243,7 +308,7 @@ inline RobotDescription read_urdf(const std::string& path) {
   description.source = path;
   const urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw LoadError(path, xml.line_of(robot), "robot", "the robot has no root link");
-  const std::map<std::string, int> link_index = detail::add_links(description, *model, root, joint_order, xml);
+  const std::map<std::string, int> link_index = detail::add_links(description, *model, root, joint_place, xml);
 
   // Joints, in file order.
   for (const auto& name : joint_order) {

@@ -33,7 +33,10 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <type_traits>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace taskmatrix {
@@ -309,13 +312,20 @@ public:
     for (const auto& c : in_) task->maintain(c);
     for (const auto& word : tags_) task->tag(word);
     task->states_ = states_;
+    // Each name's first state, looked up in constant time: a large machine builds in linear time.
+    std::unordered_map<std::string_view, int> index(2 * states_.size());
+    for (std::size_t i = states_.size(); i-- > 0;) index[states_[i].name] = static_cast<int>(i);
+    const auto index_of = [&](const std::string& name) {
+      const auto it = index.find(name);
+      return it == index.end() ? -1 : it->second;
+    };
     bool any_final = false;
     for (std::size_t i = 0; i < states_.size(); ++i) {
       const auto& state = states_[i];
       if (state.name == macro_start_state)
         throw ModelError(where + ": 'start' names the machine's start; call the state otherwise");
-      for (std::size_t j = 0; j < i; ++j)
-        if (states_[j].name == state.name) throw ModelError(where + ": state '" + state.name + "' is declared twice");
+      if (index_of(state.name) != static_cast<int>(i))
+        throw ModelError(where + ": state '" + state.name + "' is declared twice");
       any_final = any_final || state.final;
       const auto& schema = state.task->schema();
       for (const auto& wire : state.wires) {
@@ -325,8 +335,7 @@ public:
         if (wire.source == Wire::Source::parameter && !schema_.find(wire.name))
           throw ModelError(at + ": parameter '" + wire.target + "' is wired to '" + wire.name +
                            "', which is not a parameter of the machine (declare it with parameter())");
-        if (wire.source == Wire::Source::output &&
-            !std::any_of(states_.begin(), states_.end(), [&](const auto& s) { return s.name == wire.state; }))
+        if (wire.source == Wire::Source::output && index_of(wire.state) < 0)
           throw ModelError(at + ": parameter '" + wire.target + "' is wired to an output of '" + wire.state +
                            "', which is not a state");
       }
@@ -342,10 +351,10 @@ public:
     bool any_start = false;
     for (auto& t : task->transitions_) {
       const std::string at = where + ", transition on " + t.message.text() + " from '" + t.from + "'";
-      t.from_index = t.from == macro_start_state ? -1 : task->state_index(t.from);
+      t.from_index = t.from == macro_start_state ? -1 : index_of(t.from);
       if (t.from != macro_start_state && t.from_index < 0)
         throw ModelError(at + ": there is no state '" + t.from + "'");
-      t.target_index = task->state_index(t.target);
+      t.target_index = index_of(t.target);
       if (t.target_index < 0)
         throw ModelError(at + ": there is no state '" + t.target + "' to " + (t.execute ? "execute" : "terminate"));
       any_start = any_start || (t.from_index < 0 && t.execute);
@@ -382,11 +391,11 @@ private:
         throw ModelError(where + ": variable '" + name + "' must be a name of letters, digits and underscores");
       task.variable_names_.push_back(name);
     }
-    for (std::size_t i = 0; i < task.variable_names_.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (task.variable_names_[i] == task.variable_names_[j])
-          throw ModelError(where + ": guard variable '" + task.variable_names_[i] +
-                           "' stands for two things (a parameter, a state or a variable): rename one");
+    std::unordered_set<std::string_view> seen(2 * task.variable_names_.size());
+    for (const auto& name : task.variable_names_)
+      if (!seen.insert(name).second)
+        throw ModelError(where + ": guard variable '" + std::string(name) +
+                         "' stands for two things (a parameter, a state or a variable): rename one");
     task.user_variables_ = user_variables_;
     task.layout_ = GuardLayout{task.parameter_variables_.size(), states_.size(), user_variables_.size()};
   }

@@ -10,13 +10,24 @@
 /// descriptor carries an ABI version and the compiler that built it: the interface passes C++
 /// objects, so host and plugin must agree on both, and the loader refuses the plugin when they
 /// do not. Write a plugin with TASKMATRIX_PLUGIN (see examples/ and docs/writing-a-task.md).
+///
+/// A library is inspected before it is loaded: it must be a regular file (core/file_access.hpp),
+/// inside the allowed folders when the caller confines it, an ELF shared object for this machine
+/// (read with libelf), and its dynamic symbol table must define `taskmatrix_plugin` and the
+/// versioned marker `taskmatrix_plugin_abi_v<N>` that TASKMATRIX_PLUGIN defines. Anything else is
+/// refused without dlopen, so none of its code (its constructors) runs. Link TaskMatrix::plugin
+/// (libelf, libdl) to call PluginLibrary::open; TaskMatrix::io brings it.
 
 #include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/file_access.hpp>
 #include <taskmatrix/runtime_robot.hpp>
 #include <taskmatrix/task/task.hpp>
 
 #include <dlfcn.h>
+#include <gelf.h>
+#include <libelf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -27,6 +38,10 @@
 
 /// The plugin interface version; a plugin built against another is refused.
 #define TASKMATRIX_PLUGIN_ABI_VERSION 1u
+/// The symbol TASKMATRIX_PLUGIN defines beside the entry point, naming the ABI version (keep it
+/// in step with TASKMATRIX_PLUGIN_ABI_VERSION): found in the library's ELF dynamic symbol table
+/// before it is loaded.
+#define TASKMATRIX_PLUGIN_ABI_MARKER taskmatrix_plugin_abi_v1
 
 namespace taskmatrix {
 
@@ -62,13 +77,132 @@ RobotModel<RuntimeRobot> to_runtime_model(const RobotModel<R>& model) {
   return view;
 }
 
+namespace detail {
+
+/// The ELF machine of this program (0: unknown here, not checked before loading).
+constexpr int host_elf_machine() noexcept {
+#if defined(__x86_64__)
+  return EM_X86_64;
+#elif defined(__aarch64__)
+  return EM_AARCH64;
+#elif defined(__i386__)
+  return EM_386;
+#elif defined(__arm__)
+  return EM_ARM;
+#elif defined(__riscv)
+  return EM_RISCV;
+#elif defined(__powerpc64__)
+  return EM_PPC64;
+#elif defined(__s390x__)
+  return EM_S390;
+#else
+  return 0;
+#endif
+}
+
+/// An Elf handle, ended when it goes.
+struct ElfHandle {
+  Elf* elf;  ///< the handle (may be null)
+  ~ElfHandle() {
+    if (elf) elf_end(elf);
+  }
+};
+
+/// The defined dynamic symbols of the open ELF file `fd` whose names start with `prefix`.
+/// Throws LoadError (at `path`) when it is not an ELF shared object for this machine.
+inline std::vector<std::string> plugin_symbols(const std::string& path, int fd, const std::string& prefix) {
+  auto refuse = [&](const std::string& why) -> LoadError {
+    return LoadError(path, 0, "",
+                     "not a TaskMatrix plugin: " + why +
+                         "; it was not loaded. Name a shared library built with TASKMATRIX_PLUGIN for this machine");
+  };
+  if (elf_version(EV_CURRENT) == EV_NONE) throw refuse("libelf cannot be initialised");
+  const ElfHandle handle{elf_begin(fd, ELF_C_READ, nullptr)};
+  if (!handle.elf || elf_kind(handle.elf) != ELF_K_ELF) throw refuse("it is not an ELF file");
+  GElf_Ehdr header;
+  if (!gelf_getehdr(handle.elf, &header)) throw refuse("its ELF header cannot be read");
+  if (gelf_getclass(handle.elf) != (sizeof(void*) == 8 ? ELFCLASS64 : ELFCLASS32))
+    throw refuse(std::string("it is a ") + (sizeof(void*) == 8 ? "32" : "64") + "-bit ELF file, this program is " +
+                 (sizeof(void*) == 8 ? "64" : "32") + "-bit");
+  const unsigned char data = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ ? ELFDATA2LSB : ELFDATA2MSB;
+  if (header.e_ident[EI_DATA] != data) throw refuse("its byte order is not this machine's");
+  if (host_elf_machine() != 0 && header.e_machine != host_elf_machine())
+    throw refuse("it is built for another machine (ELF machine " + std::to_string(header.e_machine) + ", this is " +
+                 std::to_string(host_elf_machine()) + ")");
+  if (header.e_type != ET_DYN) throw refuse("it is an ELF file but not a shared library");
+  std::vector<std::string> names;
+  bool table = false;
+  for (Elf_Scn* section = elf_nextscn(handle.elf, nullptr); section; section = elf_nextscn(handle.elf, section)) {
+    GElf_Shdr section_header;
+    if (!gelf_getshdr(section, &section_header) || section_header.sh_type != SHT_DYNSYM) continue;
+    table = true;
+    Elf_Data* symbols = elf_getdata(section, nullptr);
+    if (!symbols || section_header.sh_entsize == 0) throw refuse("its dynamic symbol table cannot be read");
+    const std::size_t count = section_header.sh_size / section_header.sh_entsize;
+    for (std::size_t i = 0; i < count; ++i) {
+      GElf_Sym symbol;
+      if (!gelf_getsym(symbols, static_cast<int>(i), &symbol)) throw refuse("its dynamic symbol table cannot be read");
+      if (symbol.st_shndx == SHN_UNDEF) continue;  // used, not defined, by the library
+      const int binding = GELF_ST_BIND(symbol.st_info);
+      if (binding != STB_GLOBAL && binding != STB_WEAK) continue;
+      const char* name = elf_strptr(handle.elf, section_header.sh_link, symbol.st_name);
+      if (name && std::strncmp(name, prefix.c_str(), prefix.size()) == 0) names.emplace_back(name);
+    }
+  }
+  if (!table) throw refuse("it has no dynamic symbol table");
+  return names;
+}
+
+}  // namespace detail
+
 /// A loaded plugin library; it stays loaded while anything made from it lives.
 class PluginLibrary {
 public:
-  /// Loads `path`; throws LoadError for a missing or unloadable file, a missing entry point, or
-  /// a plugin built for another ABI version or compiler.
-  static std::shared_ptr<const PluginLibrary> open(const std::string& path) {
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  /// Loads `path`; throws LoadError for a missing file or one that is not a regular file, one
+  /// that is not an ELF shared object for this machine, a missing entry point or ABI marker (all
+  /// refused before the library is loaded: none of its code runs), an unloadable library, or a
+  /// plugin built for another ABI version or compiler. With a confining `folders`, a library
+  /// outside them is refused too (ConfinementError), also before it is touched.
+  static std::shared_ptr<const PluginLibrary> open(const std::string& path, const Confinement& folders = {}) {
+    std::string real;
+    {
+      FileLimits limits;
+      limits.max_bytes = std::size_t{1} << 30;  // a library with its debug information: large, but a file
+      const OpenFile file = [&] {
+        try {
+          return open_regular_file(path, limits, folders);
+        } catch (const ConfinementError&) {
+          throw;
+        } catch (const LoadError& error) {
+          throw LoadError(path, 0, "", "cannot load the plugin: " + error.message());
+        }
+      }();
+      const std::string entry = "taskmatrix_plugin";
+      const auto names = detail::plugin_symbols(path, file.fd.get(), entry);
+      const auto has = [&](const std::string& name) {
+        return std::find(names.begin(), names.end(), name) != names.end();
+      };
+      if (!has(entry))
+        throw LoadError(path, 0, "",
+                        "not a TaskMatrix plugin: it has no 'taskmatrix_plugin' entry point (define one with "
+                        "TASKMATRIX_PLUGIN); it was not loaded");
+      const std::string marker = entry + "_abi_v";
+      const std::string ours = marker + std::to_string(TASKMATRIX_PLUGIN_ABI_VERSION);
+      if (!has(ours)) {
+        std::string theirs;
+        for (const auto& name : names)
+          if (name.compare(0, marker.size(), marker) == 0) theirs = name.substr(marker.size());
+        throw LoadError(
+            path, 0, "",
+            (theirs.empty() ? std::string("the plugin has no ABI version marker ('") + ours +
+                                  "'): it was built without TASKMATRIX_PLUGIN, or against an older TaskMatrix"
+                            : "the plugin was built for TaskMatrix plugin ABI version " + theirs) +
+                "; this program expects version " + std::to_string(TASKMATRIX_PLUGIN_ABI_VERSION) +
+                ": rebuild it (it was not loaded)");
+      }
+      real = file.real_path.empty() ? path : file.real_path;  // what was inspected, not a name that may change
+    }
+    void* handle = ::dlopen(real.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) throw LoadError(path, 0, "", std::string("cannot load the plugin: ") + ::dlerror());
     std::shared_ptr<const PluginLibrary> library(new PluginLibrary(path, handle));
     ::dlerror();
@@ -248,6 +382,7 @@ Condition<R> plugin_condition(std::shared_ptr<const PluginLibrary> library, cons
 /// Defines a plugin's entry point. `tasks` and `conditions` are arrays of names; `create_task` and
 /// `create_condition` make one by name (return nullptr for an unknown one).
 #define TASKMATRIX_PLUGIN(plugin_name, tasks, create_task_function, conditions, create_condition_function)      \
+  extern "C" __attribute__((visibility("default"))) void TASKMATRIX_PLUGIN_ABI_MARKER() {}                      \
   extern "C" __attribute__((visibility("default"))) const ::taskmatrix::PluginDescriptor* taskmatrix_plugin() { \
     static const ::taskmatrix::PluginDescriptor descriptor{TASKMATRIX_PLUGIN_ABI_VERSION,                       \
                                                            __VERSION__,                                         \

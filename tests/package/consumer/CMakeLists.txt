@@ -6,7 +6,7 @@ project(taskmatrix_consumer LANGUAGES CXX)
 if(TASKMATRIX_SOURCE_DIR)
   add_subdirectory(${TASKMATRIX_SOURCE_DIR} taskmatrix)
 else()
-  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody collision planning viz)
+  find_package(TaskMatrix 0.1 REQUIRED COMPONENTS io simbody collision planning viz plugin)
 endif()
 
 # Core only: the scheduler-side user pays for Eigen and nothing else.
@@ -20,6 +20,10 @@ target_link_libraries(consumer PRIVATE TaskMatrix::io TaskMatrix::simbody TaskMa
 # The FCL and OMPL adapters, by their names.
 add_executable(collision_planning collision_planning.cpp)
 target_link_libraries(collision_planning PRIVATE TaskMatrix::collision TaskMatrix::planning TaskMatrix::io TaskMatrix::robots)
+
+# Plugin libraries, inspected with libelf before they are loaded: TaskMatrix::plugin alone.
+add_executable(plugin plugin.cpp)
+target_link_libraries(plugin PRIVATE TaskMatrix::plugin)
 
 # The pictures: the timeline, and the replay page's script found where the package put it.
 add_executable(viz viz.cpp)

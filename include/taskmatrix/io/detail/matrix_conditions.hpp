@@ -43,7 +43,8 @@ Condition<R> build_chains_free_condition(MatrixLoader<R>& loader, ConditionItem<
 /// The conditions `of` names (`one`: it must name exactly one), resolved and recorded as used.
 template <class R>
 std::vector<Condition<R>> combined_conditions(MatrixLoader<R>& loader, ConditionItem<R>& item, bool one) {
-  const auto names = words_of(loader.reader().required(item.node, "of", "the conditions it combines (of=\"a b\")"));
+  loader.reader().required(item.node, "of", "the conditions it combines (of=\"a b\")");
+  const auto names = loader.reader().names(item.node, "of");
   if (one && names.size() != 1)
     loader.reader().fail(item.node, "<not> negates one condition: give of=\"name\" with one name");
   std::vector<Condition<R>> parts;

@@ -51,6 +51,7 @@ struct ConditionItem {
   pugi::xml_node node;                    ///< its element
   std::string name;                       ///< its name
   int mark = 0;                           ///< 1: being resolved, 2: done
+  int depth = 0;                          ///< levels: 1, or one more than the deepest condition it combines
   std::optional<Condition<R>> condition;  ///< what it became
   EntryInfo info;                         ///< its origin, definition and uses
   Needs needs;                            ///< why it may not apply here
@@ -64,6 +65,7 @@ struct TaskItem {
   pugi::xml_node node;                  ///< its element
   std::string name;                     ///< its name
   int mark = 0;                         ///< 1: being built, 2: done
+  int depth = 0;                        ///< levels: 1, or one more than its states' deepest task
   std::shared_ptr<const Task<R>> task;  ///< what it became
   std::string kind;                     ///< its kind (default: its name)
   EntryInfo info;                       ///< its origin, definition and uses

@@ -11,6 +11,7 @@
 #include <taskmatrix/io/detail/matrix_reader.hpp>
 #include <taskmatrix/io/detail/word_lists.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
+#include <taskmatrix/io/limits.hpp>
 #include <taskmatrix/io/matrix_applicability.hpp>
 #include <taskmatrix/io/matrix_context.hpp>
 #include <taskmatrix/io/posture_file.hpp>
@@ -78,16 +79,24 @@ public:
   Condition<R> resolve_condition(const std::string& name, const pugi::xml_node& from) {
     const auto it = entries_.condition_index.find(name);
     if (it == entries_.condition_index.end()) {
-      if (const auto* existing = edit_.current().condition(name)) return existing->condition;
-      reader_.fail(from, "there is no condition '" + name +
+      if (const auto* existing = edit_.current().condition(name)) {
+        below_conditions_ = std::max(below_conditions_, 1);
+        return existing->condition;
+      }
+      reader_.fail(from, "there is no condition '" + excerpt(name) +
                              "' in this file or in the matrix: define it in <conditions>, or correct the name");
     }
     ConditionItem<R>& item = entries_.conditions[it->second];
-    if (item.mark == 2) return *item.condition;
+    if (item.mark == 2) {
+      below_conditions_ = std::max(below_conditions_, item.depth);
+      return *item.condition;
+    }
     if (item.mark == 1)
       reader_.fail(from, "conditions refer to themselves: " + loop(condition_path_, name) + ": break the cycle");
+    check_nesting(static_cast<int>(condition_path_.size()) + 1, condition_path_, name, "conditions combine", from);
     item.mark = 1;
     condition_path_.push_back(name);
+    const int outer = std::exchange(below_conditions_, 0);
     try {
       item.condition = build_condition(item);
     } catch (const ModelError& error) {
@@ -95,6 +104,9 @@ public:
     }
     rules_.settle_condition(it->second);
     condition_path_.pop_back();
+    item.depth = below_conditions_ + 1;
+    check_nesting(item.depth, condition_path_, name, "conditions combine", item.node);
+    below_conditions_ = std::max(outer, item.depth);
     item.mark = 2;
     item.info.origin = reader_.origin(item.node);
     item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
@@ -105,23 +117,34 @@ public:
   std::shared_ptr<const Task<R>> resolve_task(const std::string& name, const pugi::xml_node& from) {
     const auto it = entries_.task_index.find(name);
     if (it == entries_.task_index.end()) {
-      if (const auto* existing = edit_.current().task(name)) return existing->task;
-      reader_.fail(from, "there is no task '" + name +
+      if (const auto* existing = edit_.current().task(name)) {
+        below_tasks_ = std::max(below_tasks_, 1);
+        return existing->task;
+      }
+      reader_.fail(from, "there is no task '" + excerpt(name) +
                              "' in this file or in the matrix: define it in <tasks>, or correct the name");
     }
     TaskItem<R>& item = entries_.tasks[it->second];
-    if (item.mark == 2) return item.task;
+    if (item.mark == 2) {
+      below_tasks_ = std::max(below_tasks_, item.depth);
+      return item.task;
+    }
     if (item.mark == 1)
       reader_.fail(from, "macro tasks contain themselves: " + loop(task_path_, name) +
                              ": a macro task cannot be a state of itself, directly or through others");
+    check_nesting(static_cast<int>(task_path_.size()) + 1, task_path_, name, "macro tasks nest", from);
     item.mark = 1;
     task_path_.push_back(name);
+    const int outer = std::exchange(below_tasks_, 0);
     try {
       item.task = rules_.settle(item, build_task(item));
     } catch (const ModelError& error) {
       reader_.fail(item.node, error.what());
     }
     task_path_.pop_back();
+    item.depth = below_tasks_ + 1;
+    check_nesting(item.depth, task_path_, name, "macro tasks nest", item.node);
+    below_tasks_ = std::max(outer, item.depth);
     item.mark = 2;
     item.info.origin = reader_.origin(item.node);
     item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
@@ -141,12 +164,15 @@ public:
       use(uses, Reference::Kind::posture, file);
       return existing->posture;
     }
-    const std::string path = join_path(context_.posture_directory, file);
+    const std::string path = confined_path(node, "posture", file, context_.posture_directory);
     try {
-      auto loaded = std::make_shared<const Posture<R>>(read_posture(model_, path));
+      auto loaded =
+          std::make_shared<const Posture<R>>(read_posture(model_, path, context_.file_limits, file_confinement()));
       postures_.emplace(file, std::make_pair(loaded, path));
       use(uses, Reference::Kind::posture, file);
       return loaded;
+    } catch (const ConfinementError&) {
+      reader_.fail(node, outside_files("posture", file));
     } catch (const LoadError& error) {
       const std::string message = "posture '" + file + "' cannot be read (" + error.what() +
                                   "): correct the name, or add the file to " + context_.posture_directory;
@@ -167,12 +193,15 @@ public:
       use(uses, Reference::Kind::motion, file);
       return existing->motion;
     }
-    const std::string path = join_path(context_.motion_directory, file);
+    const std::string path = confined_path(node, "trajectory set", file, context_.motion_directory);
     try {
-      auto loaded = std::make_shared<const TrajectorySet<R>>(read_trajectory_set(model_, path));
+      auto loaded = std::make_shared<const TrajectorySet<R>>(
+          read_trajectory_set(model_, path, context_.file_limits, file_confinement()));
       motions_.emplace(file, std::make_pair(loaded, path));
       use(uses, Reference::Kind::motion, file);
       return loaded;
+    } catch (const ConfinementError&) {
+      reader_.fail(node, outside_files("trajectory set", file));
     } catch (const LoadError& error) {
       const std::string message = "trajectory set '" + file + "' cannot be read (" + error.what() +
                                   "): correct the name, or add the file to " + context_.motion_directory;
@@ -229,19 +258,30 @@ public:
 
   /// The plugin file `library`, relative to the matrix file, opened once per load.
   std::shared_ptr<const PluginLibrary> plugin(const pugi::xml_node& node, const std::string& library) {
-    const std::string path = join_path(directory_of(reader_.file()), library);
+    std::vector<std::string> folders = context_.plugin_folders;
+    folders.push_back(directory_of(reader_.file()));
+    const Confinement confinement(std::move(folders));
+    const auto resolved = confinement.resolve(directory_of(reader_.file()), library);
+    const std::string outside = "plugin library '" + library +
+                                "' is outside the folders plugins are loaded from (the matrix file's folder and "
+                                "MatrixContext::plugin_folders): name a library inside them, or add its folder to "
+                                "plugin_folders";
+    if (!resolved) reader_.fail(node, outside);  // before the file is touched
+    const std::string path = *resolved;
     if (const auto it = plugins_.find(path); it != plugins_.end()) return it->second;
     std::shared_ptr<const PluginLibrary> opened;
     try {
-      opened = PluginLibrary::open(path);
+      opened = PluginLibrary::open(path, confinement);
+    } catch (const ConfinementError&) {
+      reader_.fail(node, outside);
     } catch (const LoadError& error) {
-      std::string known;
+      std::vector<std::string> known;
       for (const auto& [name, factory] : context_.procedures) {
         (void)factory;
-        known += (known.empty() ? "" : ", ") + name;
+        known.push_back(name);
       }
       reader_.fail(node, "library '" + library + "' is not built in (" +
-                             (known.empty() ? std::string("none are registered") : "built in: " + known) +
+                             (known.empty() ? std::string("none are registered") : "built in: " + listed(known)) +
                              ") and cannot be loaded as a plugin: " + error.message() + " (" + path + ")");
     }
     plugins_.emplace(path, opened);
@@ -249,6 +289,32 @@ public:
   }
 
 private:
+  // The folders postures and trajectory sets may be read from: the robot's posture and motion
+  // folders, the matrix file's, and MatrixContext::allowed_folders.
+  Confinement file_confinement() const {
+    std::vector<std::string> folders = context_.allowed_folders;
+    folders.push_back(context_.posture_directory);
+    folders.push_back(context_.motion_directory);
+    folders.push_back(directory_of(reader_.file()));
+    return Confinement(std::move(folders));
+  }
+  // The refusal of a `what` file named `file` outside those folders: the same words whether or
+  // not such a file exists, and nothing read from it.
+  std::string outside_files(const std::string& what, const std::string& file) const {
+    return what + " '" + file +
+           "' is outside the folders postures and trajectory sets are read from (the robot's posture and motion "
+           "folders, the matrix file's folder and MatrixContext::allowed_folders): name a file inside them, or add "
+           "its folder to allowed_folders";
+  }
+  // The path of `file` in `directory`, refused at `node` before anything is touched when it leaves
+  // the allowed folders.
+  std::string confined_path(const pugi::xml_node& node, const std::string& what, const std::string& file,
+                            const std::string& directory) const {
+    const auto path = file_confinement().resolve(directory, file);
+    if (!path) reader_.fail(node, outside_files(what, file));
+    return *path;
+  }
+
   friend struct MatrixElements<R>;  // the section rows name collect_condition and collect_task
 
   // The top level: a <task-matrix> root holding the sections, or the sections themselves.
@@ -309,7 +375,7 @@ private:
                         const std::map<std::string, std::size_t>& index, Existing existing) const {
     if (!find_element(table, node.name()))
       reader_.fail(node, "unknown " + what + " element (allowed in <" + what + "s>: " + element_names(table) + ")");
-    const std::string name = reader_.required(node, "name", ("the " + what + " a name").c_str());
+    const std::string name = reader_.name(node, "name", ("the " + what + " a name").c_str());
     if (const auto it = index.find(name); it != index.end())
       reader_.fail(node, what + " '" + name + "' is defined twice (first at line " +
                              std::to_string(reader_.line_of(items[it->second].node)) + "): give this one another name");
@@ -336,10 +402,11 @@ private:
     item.kind = reader_.optional(node, "kind").value_or(item.name);
     if (item.kind.empty())
       reader_.fail(node, "kind is empty: leave it out (the kind is then the name) or name the kind");
+    reader_.check_name(node, "kind", item.kind);
     TaskCommon<R> common;
     common.pre = conditions_of(node, "preconditions", item.info.uses, item.needs);
     common.in = conditions_of(node, "inconditions", item.info.uses, item.needs);
-    common.tags = words_of(reader_.optional(node, "tags").value_or(""));
+    common.tags = reader_.names(node, "tags");
     if (const auto chains = reader_.optional(node, "kinematic-chain")) rules_.note_lacking(*chains, item.needs);
     return row.build(*this, item, common);
   }
@@ -349,20 +416,30 @@ private:
                                           std::vector<Reference>& uses, Needs& needs) {
     std::vector<Condition<R>> out;
     const std::string role = std::string_view(attribute) == "preconditions" ? "precondition" : "incondition";
-    if (const auto text = reader_.optional(node, attribute))
-      for (const auto& name : words_of(*text)) {
-        out.push_back(resolve_condition(name, node));
-        use(uses, Reference::Kind::condition, name);
-        rules_.note_condition(role, name, out.back(), needs);
-      }
+    for (const auto& name : reader_.names(node, attribute)) {
+      out.push_back(resolve_condition(name, node));
+      use(uses, Reference::Kind::condition, name);
+      rules_.note_condition(role, name, out.back(), needs);
+    }
     return out;
   }
 
-  // The cycle through `name` in `path`, written a -> b -> a.
+  // Refuses entry `name` (at `at`, inside the entries of `path`) when it would be `depth` levels
+  // deep, more than max_nesting_depth: the resolution recurses once a level.
+  void check_nesting(int depth, const std::vector<std::string>& path, const std::string& name, const char* what,
+                     const pugi::xml_node& at) const {
+    if (depth <= max_nesting_depth) return;
+    reader_.fail(at, std::string(what) + " more than " + std::to_string(max_nesting_depth) +
+                         " levels deep (the limit) at '" + excerpt(name) + "'" +
+                         (path.empty() ? std::string() : ", inside " + listed(path, " -> ")) +
+                         ": use fewer levels (see docs/matrix-format.md, Limits)");
+  }
+
+  // The cycle through `name` in `path`, written a -> b -> a (at most a handful of names).
   static std::string loop(const std::vector<std::string>& path, const std::string& name) {
-    std::string out;
-    for (auto p = std::find(path.begin(), path.end(), name); p != path.end(); ++p) out += *p + " -> ";
-    return out + name;
+    std::vector<std::string> cycle(std::find(path.begin(), path.end(), name), path.end());
+    cycle.push_back(name);
+    return listed(cycle, " -> ");
   }
 
   std::shared_ptr<const Posture<R>> stand_in_posture(const std::string& file) const {
@@ -398,6 +475,7 @@ private:
   LoadEntries<R> entries_;
   Applicability<R> rules_;
   std::vector<std::string> condition_path_, task_path_;  // the entries being resolved, outermost first
+  int below_conditions_ = 0, below_tasks_ = 0;           // the deepest entry the one being resolved uses so far
   std::map<std::string, std::pair<std::shared_ptr<const Posture<R>>, std::string>> postures_;  // new ones: entry, path
   std::map<std::string, std::pair<std::shared_ptr<const TrajectorySet<R>>, std::string>>
       motions_;  // new ones: entry, path
@@ -412,6 +490,7 @@ void load_matrix_document(TaskMatrix<R>& matrix, const XmlDocument& xml, const M
     throw LoadError(
         xml.file(), 0, "",
         "the context is for another robot model than the matrix's: make the MatrixContext with the matrix's model");
+  check_depth(xml);  // the loader recurses into elements (make_definition): refuse a deep document first
   try {
     matrix.edit([&](MatrixEdit<R>& edit) { MatrixLoader<R>(xml, context, edit).load(); });
   } catch (const LoadError&) {

@@ -20,6 +20,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -46,19 +48,14 @@ public:
   /// kept not applicable.
   std::shared_ptr<const Task<R>> read() {
     if (const auto chains = reader_.optional(node_, "kinematic-chain")) builder_.chains(*chains);
-    try {
-      if (const auto text = reader_.optional(node_, "parameters")) schema_ = ParameterSchema::parse(*text);
-    } catch (const ModelError& error) {
-      reader_.fail(node_, std::string("parameters: ") + error.what());
-    }
+    if (auto declared = reader_.parameters(node_)) schema_ = std::move(*declared);
     children_ = reader_.elements(node_);
     read_all("parameter");
     for (const auto& spec : schema_.specs()) builder_.parameter(spec.name, spec.type, spec.fallback);
     declare_states();
     read_all("state");
     for (const auto& [task_name, names] : inapplicable_states_)
-      Applicability<R>::note(item_.needs.states, std::string(names.size() == 1 ? "state " : "states ") +
-                                                     join_words(names, ", ") +
+      Applicability<R>::note(item_.needs.states, std::string(names.size() == 1 ? "state " : "states ") + listed(names) +
                                                      (names.size() == 1 ? " runs '" : " run '") + task_name +
                                                      "', which is not applicable on " + loader_.model().name);
     read_all("transition");
@@ -72,7 +69,7 @@ public:
     check_attributes(child, MatrixElements<R>::macro());
     reader_.no_children(child);
     ParameterSpec spec;
-    spec.name = reader_.required(child, "name", "the parameter a name");
+    spec.name = reader_.name(child, "name", "the parameter a name");
     try {
       spec.type = ParameterSchema::parse_type(
           reader_.required(child, "type", "its type (float, int, bool, string, vector, pose, object, person)"));
@@ -86,24 +83,22 @@ public:
   /// `<state>`: a state running a task, its parameters set or wired by its children.
   void read_state(const pugi::xml_node& child) {
     const std::string name = reader_.required(child, "name", "the state a name");
-    const std::string task_name = reader_.required(child, "task", "the task it runs (task=\"reach\")");
+    const std::string task_name = reader_.name(child, "task", "the task it runs (task=\"reach\")");
     const auto task = loader_.resolve_task(task_name, child);
     use(item_.info.uses, Reference::Kind::task, task_name);
     builder_.state(name, task);
     const auto* not_applicable = dynamic_cast<const NotApplicableTask<R>*>(task.get());
     if (not_applicable) {
-      auto group = std::find_if(inapplicable_states_.begin(), inapplicable_states_.end(),
-                                [&](const auto& g) { return g.first == task_name; });
-      if (group == inapplicable_states_.end())
-        group = inapplicable_states_.insert(inapplicable_states_.end(), {task_name, {}});
-      group->second.push_back(name);
+      const auto group = inapplicable_index_.emplace(task_name, inapplicable_states_.size()).first->second;
+      if (group == inapplicable_states_.size()) inapplicable_states_.push_back({task_name, {}});
+      inapplicable_states_[group].second.push_back(name);
     }
     for (const auto& wire : reader_.elements(child)) read_state_child(wire, task_name, *task, not_applicable);
     if (const auto is_final = reader_.optional(child, "final")) {
       if (*is_final == "true")
         builder_.final();
       else if (*is_final != "false")
-        reader_.fail(child, "final must be true or false, not '" + *is_final + "'");
+        reader_.fail(child, "final must be true or false, not '" + excerpt(*is_final) + "'");
     }
     if (child.attribute("wait")) {
       const double wait = reader_.number(child, "wait", 1.0);
@@ -118,7 +113,12 @@ public:
     const auto value = reader_.optional(wire, "value");
     if (!value) reader_.fail(wire, "missing attribute 'value': give the value to set");
     try {
-      builder_.set(target, parse_value(spec.type, *value));
+      const ParameterValue parsed = parse_value(spec.type, *value);
+      if (!in_range(spec, parsed))
+        reader_.fail(wire, "parameter '" + target + "' is " + number_text(*number_of(parsed)) +
+                               ", outside the range the state's task declares for it, " + range_text(spec) +
+                               ": give a value in the range");
+      builder_.set(target, parsed);
     } catch (const ModelError& error) {
       reader_.fail(wire, "parameter '" + target + "': " + error.what());
     }
@@ -126,7 +126,7 @@ public:
 
   /// `<wire>` in a state: the state task's parameter `target` fed by a machine parameter or by an
   /// output of a state.
-  void read_wire(const pugi::xml_node& wire, const std::string& target, const ParameterSpec&) {
+  void read_wire(const pugi::xml_node& wire, const std::string& target, const ParameterSpec& spec) {
     check_attributes(wire, MatrixElements<R>::state());
     const auto parameter = reader_.optional(wire, "from-parameter");
     const auto output = reader_.optional(wire, "from-output");
@@ -134,18 +134,19 @@ public:
       reader_.fail(wire, "give exactly one of from-parameter=\"machine-parameter\" and from-output=\"state.output\"");
     if (parameter) {
       if (!schema_.find(*parameter))
-        reader_.fail(wire, "'" + *parameter + "' is not a parameter of macro task '" + item_.name +
+        reader_.fail(wire, "'" + excerpt(*parameter) + "' is not a parameter of macro task '" + item_.name +
                                "': declare it with <parameter> or parameters=\"...\"");
+      check_default(*schema_.find(*parameter), wire, target, spec);
       builder_.wire(target, from_parameter(*parameter));
       return;
     }
     const auto dot = output->rfind('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == output->size())
-      reader_.fail(wire,
-                   "from-output must be written state.output (from-output=\"grasp.object\"), not '" + *output + "'");
+      reader_.fail(wire, "from-output must be written state.output (from-output=\"grasp.object\"), not '" +
+                             excerpt(*output) + "'");
     const std::string state = output->substr(0, dot);
-    if (std::find(states_.begin(), states_.end(), state) == states_.end())
-      reader_.fail(wire, "from-output names state '" + state + "', which is not a state of this machine");
+    if (!is_state(state))
+      reader_.fail(wire, "from-output names state '" + excerpt(state) + "', which is not a state of this machine");
     builder_.wire(target, from_output(state, output->substr(dot + 1)));
   }
 
@@ -154,10 +155,10 @@ public:
   void read_transition(const pugi::xml_node& child) {
     check_attributes(child, MatrixElements<R>::macro());
     reader_.no_children(child);
-    const std::string from = reader_.required(child, "from", "the state whose message it listens for, or start");
-    if (from != macro_start_state && std::find(states_.begin(), states_.end(), from) == states_.end())
+    const std::string from = reader_.name(child, "from", "the state whose message it listens for, or start");
+    if (from != macro_start_state && !is_state(from))
       reader_.fail(child,
-                   "from: there is no state '" + from + "' (states: " + join_words(states_, ", ") + "; or start)");
+                   "from: there is no state '" + excerpt(from) + "' (states: " + listed(states_) + "; or start)");
     const auto on = reader_.optional(child, "on");
     if (from != macro_start_state && (!on || on->empty()))
       reader_.fail(child,
@@ -168,9 +169,11 @@ public:
     if (execute.has_value() == terminate.has_value())
       reader_.fail(child, "give exactly one of execute=\"state\" and terminate=\"state\"");
     const std::string& target = execute ? *execute : *terminate;
-    if (std::find(states_.begin(), states_.end(), target) == states_.end())
-      reader_.fail(child, std::string(execute ? "execute" : "terminate") + ": there is no state '" + target +
-                              "' (states: " + join_words(states_, ", ") + ")");
+    reader_.check_name(child, execute ? "execute" : "terminate", target);
+    if (on && !on->empty()) reader_.check_name(child, "on", *on);
+    if (!is_state(target))
+      reader_.fail(child, std::string(execute ? "execute" : "terminate") + ": there is no state '" + excerpt(target) +
+                              "' (states: " + listed(states_) + ")");
     try {
       builder_.on(from, on.value_or("task-complete"));
     } catch (const ModelError& error) {
@@ -200,18 +203,37 @@ private:
   // The names of the states, known before any is read; an element the table does not have is an error.
   void declare_states() {
     const auto& table = MatrixElements<R>::macro();
+    state_names_.reserve(children_.size());
     for (const auto& child : children_) {
       const auto* row = find_element(table, child.name());
       if (!row) reader_.fail(child, "unknown element in <macro> (allowed: " + element_names(table) + ")");
       if (row->name != "state") continue;
       check_attributes(child, table);
-      const std::string name = reader_.required(child, "name", "the state a name");
+      const std::string name = reader_.name(child, "name", "the state a name");
       if (name == macro_start_state) reader_.fail(child, "'start' names the machine's start: call the state otherwise");
-      if (std::find(states_.begin(), states_.end(), name) != states_.end())
-        reader_.fail(child, "state '" + name + "' is declared twice: rename one");
+      if (!state_names_.insert(name).second) reader_.fail(child, "state '" + name + "' is declared twice: rename one");
       states_.push_back(name);
     }
   }
+
+  // The default of machine parameter `parameter`, wired at `wire` to the state task's parameter
+  // `target` (`spec`), must be within the range `spec` declares: refused at the <parameter>
+  // element that gives it (else at the wire).
+  void check_default(const ParameterSpec& parameter, const pugi::xml_node& wire, const std::string& target,
+                     const ParameterSpec& spec) const {
+    if (!parameter.fallback || in_range(spec, *parameter.fallback)) return;
+    pugi::xml_node at = wire;
+    for (const auto& child : children_)
+      if (std::string_view(child.name()) == "parameter" && child.attribute("name").value() == parameter.name)
+        at = child;
+    reader_.fail(at, "the default of parameter '" + parameter.name + "', " +
+                         number_text(*number_of(*parameter.fallback)) + ", is outside the range " + range_text(spec) +
+                         " of parameter '" + target + "' of the state's task, which it is wired to (line " +
+                         std::to_string(reader_.line_of(wire)) + "): give a default in the range");
+  }
+
+  // Whether `name` is a state of the machine (declare_states() has read them all).
+  bool is_state(const std::string& name) const { return state_names_.count(name) > 0; }
 
   // A child of a state (`set`, `wire`) feeding a parameter of the state's task.
   void read_state_child(const pugi::xml_node& wire, const std::string& task_name, const Task<R>& task,
@@ -226,7 +248,7 @@ private:
       return;  // a task not made here: its parameters are not all known
     if (!spec) {
       const std::string takes = schema_text(task.schema());
-      reader_.fail(wire, "task '" + task_name + "' has no parameter '" + target + "' (it takes " +
+      reader_.fail(wire, "task '" + task_name + "' has no parameter '" + excerpt(target) + "' (it takes " +
                              (takes.empty() ? "none" : takes) + "): correct the name");
     }
     (this->*row->build)(wire, target, *spec);
@@ -268,7 +290,7 @@ private:
   pugi::xml_node locate(const std::string& message) const {
     for (const auto& child : children_)
       if (std::string_view(child.name()) == "transition" && child.attribute("when") &&
-          message.find("guard '" + std::string(child.attribute("when").value()) + "'") != std::string::npos)
+          message.find("guard '" + excerpt(child.attribute("when").value()) + "'") != std::string::npos)
         return child;
     for (const auto& child : children_)
       if (std::string_view(child.name()) == "state" &&
@@ -286,7 +308,9 @@ private:
   ParameterSchema schema_;  // `parameters` and the <parameter> children
   std::vector<pugi::xml_node> children_;
   std::vector<std::string> states_;                                                    // the states' names, in order
+  std::unordered_set<std::string> state_names_;                                        // the same, to look up
   std::vector<std::pair<std::string, std::vector<std::string>>> inapplicable_states_;  // task, its states
+  std::unordered_map<std::string, std::size_t> inapplicable_index_;                    // task -> its group
 };
 
 /// `<macro>`: a macro task (MacroReader).

@@ -9,6 +9,7 @@
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/matrix/entries.hpp>
+#include <taskmatrix/task/parameters.hpp>
 
 #include <pugixml.hpp>
 
@@ -93,6 +94,44 @@ public:
     if (!attribute || std::string_view(attribute.value()).empty())
       fail(node, "missing attribute '" + std::string(name) + "': give " + what);
     return attribute.value();
+  }
+
+  /// The attribute `attribute` of `node`, which must be there and a valid name (name_rule): else
+  /// "give `what`", or what is wrong with the name.
+  std::string name(const pugi::xml_node& node, const char* attribute, const char* what) const {
+    std::string value = required(node, attribute, what);
+    xml_.check_name(node, attribute, value);
+    return value;
+  }
+
+  /// The words of the attribute `attribute` of `node` (none when it is absent), each a valid name.
+  std::vector<std::string> names(const pugi::xml_node& node, const char* attribute) const {
+    std::vector<std::string> words;
+    ChainTable::for_each_word(node.attribute(attribute).value(), [&](std::string_view word) {
+      xml_.check_name(node, attribute, word);
+      words.emplace_back(word);
+    });
+    return words;
+  }
+
+  /// Refuses `value`, given by the attribute `attribute` of `node`, when it is not a valid name.
+  void check_name(const pugi::xml_node& node, const char* attribute, std::string_view value) const {
+    xml_.check_name(node, attribute, value);
+  }
+
+  /// The schema the attribute `parameters` of `node` declares (`duration=float period=float`), its
+  /// parameter names valid names; nothing when the attribute is absent.
+  std::optional<ParameterSchema> parameters(const pugi::xml_node& node) const {
+    const auto text = optional(node, "parameters");
+    if (!text) return std::nullopt;
+    ParameterSchema schema;
+    try {
+      schema = ParameterSchema::parse(*text);
+    } catch (const ModelError& error) {
+      fail(node, std::string("parameters: ") + error.what());
+    }
+    for (const auto& spec : schema.specs()) check_name(node, "parameters", spec.name);
+    return schema;
   }
 
   /// The attribute `name` of `node` as a finite number, or `fallback` when absent.

@@ -49,14 +49,9 @@ private:
 /// Declared `parameters` must agree with the implementation's schema.
 template <class R>
 void check_declared(const ElementReader& reader, const pugi::xml_node& node, const Task<R>& task) {
-  const auto text = reader.optional(node, "parameters");
-  if (!text) return;
-  ParameterSchema declared;
-  try {
-    declared = ParameterSchema::parse(*text);
-  } catch (const ModelError& error) {
-    reader.fail(node, std::string("parameters: ") + error.what());
-  }
+  const auto parsed = reader.parameters(node);
+  if (!parsed) return;
+  const ParameterSchema& declared = *parsed;
   std::string takes = schema_text(task.schema());
   if (takes.empty()) takes = "none";
   for (const auto& spec : declared.specs()) {
@@ -135,11 +130,7 @@ ProceduralSpec<R> procedural_spec(MatrixLoader<R>& loader, TaskItem<R>& item) {
   spec.name = item.name;
   spec.library = reader.required(node, "library", "the library that implements it (library=\"grasp.so\")");
   spec.chains = reader.optional(node, "kinematic-chain").value_or("");
-  try {
-    if (const auto text = reader.optional(node, "parameters")) spec.parameters = ParameterSchema::parse(*text);
-  } catch (const ModelError& error) {
-    reader.fail(node, std::string("parameters: ") + error.what());
-  }
+  if (auto declared = reader.parameters(node)) spec.parameters = std::move(*declared);
   if (const auto text = reader.optional(node, "procedural-parameters"))
     for (const auto& word : words_of(*text)) {
       const auto equals = word.find('=');
@@ -206,11 +197,12 @@ std::shared_ptr<Task<R>> plugin_task(MatrixLoader<R>& loader, TaskItem<R>& item,
                 "procedural-parameters are for built-in libraries; a plugin makes its tasks by name only: remove them");
   const std::shared_ptr<const PluginLibrary> library = loader.plugin(node, spec.library);
   const std::string inner = reader.optional(node, "task").value_or(item.name);
+  reader.check_name(node, "task", inner);
   std::shared_ptr<Task<R>> task;
   try {
     task = std::make_shared<PluginTask<R>>(library, inner, loader.model());
   } catch (const ModelError& error) {
-    reader.fail(node, std::string(error.what()) + " (it has " + join_words(library->task_names(), ", ") +
+    reader.fail(node, std::string(error.what()) + " (it has " + listed(library->task_names()) +
                           "): name one with task=\"...\"");
   }
   if (task->name() != item.name) task = std::make_shared<RenamedTask<R>>(item.name, std::move(task));

@@ -3,10 +3,13 @@
 /// A pugixml document that remembers its file and text, so every error can say file and line.
 
 #include <taskmatrix/core/error.hpp>
+#include <taskmatrix/core/file_access.hpp>
+#include <taskmatrix/io/detail/xml_text.hpp>
 
 #include <pugixml.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -23,13 +26,11 @@ namespace taskmatrix::io::detail {
 /// A parsed XML file with line lookup.
 class XmlDocument {
 public:
-  /// Reads and parses `path`; throws LoadError with the line of a syntax error.
-  explicit XmlDocument(std::string path) : file_(std::move(path)) {
-    std::ifstream in(file_, std::ios::binary);
-    if (!in) throw LoadError(file_, 0, "", "cannot open file: " + std::string(std::strerror(errno)));
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text_ = buffer.str();
+  /// Reads and parses `path` (read_regular_file(): a regular file, within `limits`, inside
+  /// `confinement`); throws LoadError with the line of a syntax error.
+  explicit XmlDocument(std::string path, const FileLimits& limits = {}, const Confinement& confinement = {})
+      : file_(std::move(path)) {
+    text_ = read_regular_file(file_, limits, confinement);
     parse();
   }
 
@@ -119,6 +120,22 @@ public:
     return attribute.value();
   }
 
+  /// The attribute `attribute` of `node`, which must be present and a valid name (name_rule).
+  std::string name(const pugi::xml_node& node, const char* attribute) const {
+    std::string value = required(node, attribute);
+    check_name(node, attribute, value);
+    return value;
+  }
+
+  /// Refuses `value`, given by the attribute `attribute` of `node`, when it is not a valid name
+  /// (name_rule): the message quotes it safely, says what is wrong and states the rule.
+  void check_name(const pugi::xml_node& node, const char* attribute, std::string_view value) const {
+    const std::string problem = name_problem(value);
+    if (!problem.empty())
+      fail(node, "attribute '" + std::string(attribute) + "': " + quoted_safely(value) + " is not a valid name: it " +
+                     problem + " (" + std::string(name_rule) + "): rename it");
+  }
+
   /// The attribute `name` of `node` as a finite number, or `fallback` when absent.
   double number(const pugi::xml_node& node, const char* name, double fallback) const {
     const auto attribute = node.attribute(name);
@@ -141,13 +158,64 @@ private:
     return value;
   }
 
+  // The text made UTF-8 first (xml_text.hpp), so lines are counted, and offsets taken, in the
+  // text that is parsed; then characters XML does not allow, the syntax, and check_nodes().
   void parse() {
+    text_ = utf8_text(file_, std::move(text_));
+    check_characters(file_, text_);
     for (std::size_t i = 0; i < text_.size(); ++i)
       if (text_[i] == '\n') newlines_.push_back(static_cast<std::ptrdiff_t>(i));
-    const pugi::xml_parse_result result =
-        document_.load_buffer(text_.data(), text_.size(), pugi::parse_default | pugi::parse_ws_pcdata_single);
+    const pugi::xml_parse_result result = document_.load_buffer(
+        text_.data(), text_.size(),
+        pugi::parse_default | pugi::parse_ws_pcdata_single | pugi::parse_doctype | pugi::parse_declaration,
+        pugi::encoding_utf8);
     if (!result)
       throw LoadError(file_, line_of_offset(result.offset), "", std::string("malformed XML: ") + result.description());
+    check_nodes();
+  }
+
+  // Every node, without recursion: a <!DOCTYPE> is refused, an encoding the declaration names
+  // must be one read here, and no element may give an attribute twice.
+  void check_nodes() const {
+    pugi::xml_node node = document_.first_child();
+    while (node) {
+      if (node.type() == pugi::node_doctype)
+        throw LoadError(file_, line_of(node), "!DOCTYPE",
+                        "a <!DOCTYPE> is refused (the formats use no DTD, and no entities): remove it");
+      if (node.type() == pugi::node_declaration) check_encoding(node);
+      if (node.type() == pugi::node_element || node.type() == pugi::node_declaration) check_duplicates(node);
+      if (node.first_child()) {
+        node = node.first_child();
+        continue;
+      }
+      while (node && !node.next_sibling()) node = node.parent();
+      if (node) node = node.next_sibling();
+    }
+  }
+
+  // The declaration's encoding, when it names one, is UTF-8 (or ASCII), or UTF-16 (converted).
+  void check_encoding(const pugi::xml_node& declaration) const {
+    const auto attribute = declaration.attribute("encoding");
+    if (!attribute) return;
+    std::string name = attribute.value();
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* known : {"utf-8", "utf8", "utf-16", "utf16", "us-ascii", "ascii"})
+      if (name == known) return;
+    throw LoadError(file_, line_of(declaration), "?xml",
+                    "encoding " + quoted_safely(attribute.value()) +
+                        " is not read (UTF-8 and UTF-16 are): save the file as UTF-8 and write encoding=\"UTF-8\"");
+  }
+
+  // No attribute of `node` is given twice (XML forbids it; pugixml would keep the first).
+  void check_duplicates(const pugi::xml_node& node) const {
+    std::vector<std::string_view> sorted;
+    for (const auto& attribute : node.attributes()) sorted.emplace_back(attribute.name());
+    if (sorted.size() < 2) return;
+    std::sort(sorted.begin(), sorted.end());
+    const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+    if (twice == sorted.end()) return;
+    throw LoadError(file_, line_of(node), node.type() == pugi::node_declaration ? "?xml" : node.name(),
+                    "attribute " + quoted_safely(*twice) + " is given twice, which XML does not allow: keep one");
   }
 
   std::string file_;

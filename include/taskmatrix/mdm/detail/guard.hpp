@@ -30,8 +30,8 @@ inline std::unique_ptr<mu::Parser> compile_guard(const std::string& expression, 
       continue;
     }
     if (i > 0 && (expression[i - 1] == '<' || expression[i - 1] == '>' || expression[i - 1] == '!')) continue;
-    throw ModelError(where + ": guard '" + expression + "' assigns (the '=' at character " + std::to_string(i + 1) +
-                     "): a guard only reads its variables; compare with ==");
+    throw ModelError(where + ": guard '" + excerpt(expression) + "' assigns (the '=' at character " +
+                     std::to_string(i + 1) + "): a guard only reads its variables; compare with ==");
   }
   auto parser = std::make_unique<mu::Parser>();
   try {
@@ -40,13 +40,12 @@ inline std::unique_ptr<mu::Parser> compile_guard(const std::string& expression, 
     parser->SetExpr(expression);
     parser->Eval();  // parses now, so that the tick only runs byte code
     if (parser->GetNumResults() != 1)
-      throw ModelError(where + ": guard '" + expression + "' gives " + std::to_string(parser->GetNumResults()) +
+      throw ModelError(where + ": guard '" + excerpt(expression) + "' gives " +
+                       std::to_string(parser->GetNumResults()) +
                        " values (a comma outside a function's arguments?); a guard is one expression");
   } catch (const mu::Parser::exception_type& error) {
-    std::string known;
-    for (const auto& name : names) known += (known.empty() ? "" : ", ") + name;
-    throw ModelError(where + ": guard '" + expression + "' is not valid: " + error.GetMsg() + " (at character " +
-                     std::to_string(error.GetPos() + 1) + "; guards may use " + known +
+    throw ModelError(where + ": guard '" + excerpt(expression) + "' is not valid: " + excerpt(error.GetMsg()) +
+                     " (at character " + std::to_string(error.GetPos() + 1) + "; guards may use " + listed(names) +
                      ", numbers, comparisons, &&, ||, not(x) and muParser's functions)");
   }
   return parser;

@@ -1,0 +1,3 @@
+<tasks>
+<pcanned name="a" trajectory-set="wave.xml" name="b"/>
+</tasks>

@@ -1,0 +1,3 @@
+<tasks>
+<pcanned name="wÿÀ¯" trajectory-set="wave.xml"/>
+</tasks>

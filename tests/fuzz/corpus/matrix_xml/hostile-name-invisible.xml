@@ -1,0 +1,3 @@
+<tasks>
+<pcanned name="w​‮" tags="a b" trajectory-set="wave.xml"/>
+</tasks>

@@ -1,0 +1,3 @@
+<conditions>
+<chains-free name=" free " chains="base"/>
+</conditions>

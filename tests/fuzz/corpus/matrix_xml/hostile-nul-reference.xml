@@ -1,0 +1,3 @@
+<tasks>
+<pcanned name="w&#0;x" trajectory-set="wave.xml"/>
+</tasks>

@@ -1,0 +1,3 @@
+﻿<tasks>
+<pcanned name="w" trajectory-set="wave.xml"/>
+</tasks>
