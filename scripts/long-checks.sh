@@ -16,10 +16,10 @@ phase=$(date +%s)
 cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=OFF \
   -DTASKMATRIX_BUILD_TOOLS=OFF -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=ON \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread"
-cmake --build "$tsan" --target test_online_additions test_exec -j "$(nproc)"
-for t in test_online_additions test_exec; do
-  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/$t
-done
+cmake --build "$tsan" --target test_matrix test_exec -j "$(nproc)"
+# Their files' cases only (Catch2's -# tags each case with its file's name).
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_matrix -# "[#online_additions_test]"
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_exec -# "[#execution_manager_test]"
 echo "long-checks.sh: ThreadSanitizer job passed in $(( $(date +%s) - phase )) s"
 
 # The whole suite again, examples and demos included, under AddressSanitizer (with LeakSanitizer)

@@ -8,9 +8,14 @@ target_link_libraries(taskmatrix_catch_main PUBLIC Catch2::Catch2)
 set(TASKMATRIX_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" CACHE PATH "Shared robots folder")
 
 # taskmatrix_test(name sources... LINK targets...)
+# The sources of one executable compile as one translation unit (CMake's unity build): the
+# robots' templates are instantiated, and the dependencies' headers parsed, once per executable
+# rather than once per file, which was most of the suite's build time. Helpers in one file must not
+# share a name with another's. One file's cases: `test_matrix -# '[#online_additions_test]'`.
 function(taskmatrix_test name)
   cmake_parse_arguments(ARG "" "" "LINK" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${name} PRIVATE taskmatrix_catch_main taskmatrix_warnings taskmatrix_demo TaskMatrix::io TaskMatrix::robots ${ARG_LINK})
   target_compile_definitions(${name} PRIVATE
     TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -19,15 +24,24 @@ function(taskmatrix_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-taskmatrix_test(test_core core/chain_table_test.cpp)
+# The robot-generic layers, grouped by what they link.
+taskmatrix_test(test_core core/chain_table_test.cpp core/robot_model_test.cpp condition/condition_test.cpp
+                sim/kinematic_simulator_test.cpp motion/joint_trajectory_test.cpp motion/operational_trajectory_test.cpp
+                io/robot_loader_test.cpp)
+taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
+                sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
+taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp planning/planner_test.cpp
+                skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
+                LINK TaskMatrix::planning TaskMatrix::collision)
+# The scheduler, macro tasks and the allocation-free tick. The counting allocator stays a
+# translation unit of its own, as it says: in one with the tests, the compiler sees through it.
+set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+taskmatrix_test(test_exec exec/execution_manager_test.cpp mdm/macro_task_test.cpp exec/tick_allocation_test.cpp
+                exec/counting_allocator.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_viz viz/timeline_test.cpp viz/replay_page_test.cpp viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
+# Two translation units on purpose (the extern template declarations and their definitions).
 taskmatrix_test(test_instances core/instances_test.cpp core/instances_definitions.cpp)
-taskmatrix_test(test_model core/robot_model_test.cpp)
-taskmatrix_test(test_condition condition/condition_test.cpp)
-taskmatrix_test(test_sim sim/kinematic_simulator_test.cpp)
-taskmatrix_test(test_io io/robot_loader_test.cpp)
-taskmatrix_test(test_simbody simbody/dynamic_model_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_collision collision/collision_model_test.cpp LINK TaskMatrix::collision)
-taskmatrix_test(test_planning planning/planner_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
+set_target_properties(test_instances PROPERTIES UNITY_BUILD OFF)
 
 # The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
 add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)
@@ -55,16 +69,6 @@ foreach(_tm_mode installed subdirectory)
   # COST: a fresh build has no timings, so ctest would start the longest tests last; these first.
   set_tests_properties(package_consumer_${_tm_mode} PROPERTIES LABELS package TIMEOUT 600 COST 60)
 endforeach()
-taskmatrix_test(test_motion motion/joint_trajectory_test.cpp)
-taskmatrix_test(test_retiming motion/retiming_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_kinematics skill/kinematics_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_dynamic_sim sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_locomotion skill/locomotion_test.cpp LINK TaskMatrix::collision)
-taskmatrix_test(test_base_placement skill/base_placement_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
-taskmatrix_test(test_operational motion/operational_trajectory_test.cpp)
-taskmatrix_test(test_grasp collision/grasp_test.cpp LINK TaskMatrix::collision)
-taskmatrix_test(test_task task/canned_postural_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
-taskmatrix_test(test_procedural task/procedural_test.cpp LINK TaskMatrix::planning TaskMatrix::collision)
 
 # Plugins: a real one (the facing seed task) and two that must be refused.
 add_library(taskmatrix_facing_plugin MODULE plugins/facing_plugin.cpp)
@@ -82,17 +86,6 @@ target_link_libraries(taskmatrix_marker_plugin PRIVATE TaskMatrix::taskmatrix)
 add_library(taskmatrix_marker_entry_plugin MODULE plugins/marker_plugin.cpp)
 target_link_libraries(taskmatrix_marker_entry_plugin PRIVATE TaskMatrix::taskmatrix)
 target_compile_definitions(taskmatrix_marker_entry_plugin PRIVATE WITH_ENTRY)
-taskmatrix_test(test_plugin task/plugin_test.cpp LINK ${CMAKE_DL_LIBS})
-add_dependencies(test_plugin taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin)
-target_compile_definitions(test_plugin PRIVATE
-  TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
-  TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
-  TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
-taskmatrix_test(test_exec exec/execution_manager_test.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_mdm mdm/macro_task_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_tick_allocation exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_timeline viz/timeline_test.cpp LINK TaskMatrix::viz)
-taskmatrix_test(test_replay_page viz/replay_page_test.cpp LINK TaskMatrix::viz)
 # The demos' replay pages in headless Chromium: ready, not blank, and the robot moves
 # (viz/replay_render.cmake, viz/check_replay_png.py). Skipped, saying why, without Chromium.
 if(TASKMATRIX_BUILD_EXAMPLES)
@@ -106,16 +99,26 @@ if(TASKMATRIX_BUILD_EXAMPLES)
     set_tests_properties(replay_page_renders_${_tm_page} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED replay_${_tm_page} COST 30)
   endforeach()
 endif()
-taskmatrix_test(test_task_matrix matrix/task_matrix_test.cpp LINK TaskMatrix::exec)
-taskmatrix_test(test_online_additions matrix/online_additions_test.cpp LINK TaskMatrix::exec)
-add_dependencies(test_online_additions taskmatrix_facing_plugin)
-target_link_libraries(test_online_additions PRIVATE ${CMAKE_DL_LIBS})
-target_compile_definitions(test_online_additions PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
-# Task matrix files (the demos' machines are compared with examples/common/taskmatrix_demo/demo_scenarios.hpp, which needs Simbody).
-taskmatrix_test(test_matrix_file io/matrix_file_test.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
+# The task matrix: its store, online additions (a thread edits it while the manager runs),
+# plugins, and hostile input (issue 19): files (opening, confinement, plugins inspected before they
+# load), structure (depth, size, time, URDF values), the XML layer (NUL, duplicates, DOCTYPE,
+# names, encodings, ranges).
+taskmatrix_test(test_matrix matrix/task_matrix_test.cpp matrix/online_additions_test.cpp task/plugin_test.cpp
+                io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp LINK TaskMatrix::exec ${CMAKE_DL_LIBS})
+add_dependencies(test_matrix taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin
+                 taskmatrix_marker_plugin taskmatrix_marker_entry_plugin)
+target_compile_definitions(test_matrix PRIVATE
+  TASKMATRIX_MARKER_PLUGIN="$<TARGET_FILE:taskmatrix_marker_plugin>"
+  TASKMATRIX_MARKER_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_marker_entry_plugin>"
+  TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
+  TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
+  TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
+# Task matrix files (the demos' machines are compared with examples/common/taskmatrix_demo/demo_scenarios.hpp,
+# which needs Simbody), and fault containment with the real skills.
+taskmatrix_test(test_matrix_file io/matrix_file_test.cpp exec/fault_containment_test.cpp
+                LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
-taskmatrix_test(test_fault_containment exec/fault_containment_test.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody)
 
 # One matrix, three robots (paper VI-D): the demos' and Figure 2's matrix files on humanoid26,
 # dualarm and the shared Unitree H1. Its own main: without the shared folder it still runs the two
@@ -130,16 +133,3 @@ target_compile_definitions(test_robot_independence PRIVATE
   TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME robot_independence COMMAND test_robot_independence)
 set_tests_properties(robot_independence PROPERTIES SKIP_RETURN_CODE 77)
-taskmatrix_test(test_trajectory_plot viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
-# Hostile input (issue 19): files (opening, confinement, plugins), structure (depth, size, time,
-# URDF values), the XML layer (NUL, duplicates, DOCTYPE, names, encodings, ranges).
-taskmatrix_test(test_hostile_input io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp
-                LINK TaskMatrix::exec ${CMAKE_DL_LIBS})
-add_dependencies(test_hostile_input taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin
-                 taskmatrix_marker_plugin taskmatrix_marker_entry_plugin)
-target_compile_definitions(test_hostile_input PRIVATE
-  TASKMATRIX_MARKER_PLUGIN="$<TARGET_FILE:taskmatrix_marker_plugin>"
-  TASKMATRIX_MARKER_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_marker_entry_plugin>"
-  TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
-  TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
-  TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")

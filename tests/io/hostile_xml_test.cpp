@@ -128,9 +128,9 @@ std::string file_refused(const std::string& path, Read read, int line, const std
   return {};
 }
 
-std::string robot_file(const std::string& file) { return io::robots_directory() + "/humanoid26/" + file; }
+std::string humanoid_file(const std::string& file) { return io::robots_directory() + "/humanoid26/" + file; }
 
-std::string read_text(const std::string& path) {
+std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream out;
   out << in.rdbuf();
@@ -156,7 +156,7 @@ TEST_CASE("xml: a NUL byte is refused with its line, not cut off", "[io][hostile
   CHECK_THAT(xml_refused("<tasks>\n<pcanned name=\"w&#x1B;[31m\" trajectory-set=\"wave.xml\"/>\n</tasks>", 2, ""),
              Catch::Contains("U+001B") && Catch::Contains("XML does not allow"));
   // A posture file too.
-  const std::string posture = read_text(robot_file("postures/wave-posture.xml"));
+  const std::string posture = file_bytes(humanoid_file("postures/wave-posture.xml"));
   const auto read = [](const std::string& path) { io::read_posture(test::model<R>(), path); };
   file_refused(scratch("nul-posture.xml", posture + nul + "<joint/>"), read, 13, "");
 }
@@ -180,11 +180,11 @@ TEST_CASE("xml: an attribute given twice is refused, not the first taken", "[io]
   many += " a117=\"2\"/>\n</tasks>";
   CHECK_THAT(xml_refused(many, 2, "pcanned"), Catch::Contains("'a117' is given twice"));
   // Posture and trajectory-set files.
-  std::string posture = read_text(robot_file("postures/wave-posture.xml"));
+  std::string posture = file_bytes(humanoid_file("postures/wave-posture.xml"));
   posture.replace(posture.find("position=\"-1.4\""), 15, "position=\"-1.4\" position=\"0\"");
   const auto read_posture = [](const std::string& path) { io::read_posture(test::model<R>(), path); };
   file_refused(scratch("duplicate-posture.xml", posture), read_posture, 8, "joint");
-  std::string motion = read_text(robot_file("motions/wave.xml"));
+  std::string motion = file_bytes(humanoid_file("motions/wave.xml"));
   motion.replace(motion.find("<trajectory-set "), 16, "<trajectory-set name=\"again\" ");
   const auto read_motion = [](const std::string& path) { io::read_trajectory_set(test::model<R>(), path); };
   CHECK_THAT(file_refused(scratch("duplicate-motion.xml", motion), read_motion, 4, "trajectory-set"),
@@ -199,7 +199,7 @@ TEST_CASE("xml: a <!DOCTYPE> is refused, with or without entities", "[io][hostil
                          "<tasks>\n<pcanned name=\"&lol2;\" trajectory-set=\"wave.xml\"/>\n</tasks>",
                          1, "!DOCTYPE"),
              Catch::Contains("no entities"));
-  std::string posture = read_text(robot_file("postures/wave-posture.xml"));
+  std::string posture = file_bytes(humanoid_file("postures/wave-posture.xml"));
   posture.insert(posture.find("<posture "), "<!DOCTYPE posture SYSTEM \"file:///etc/passwd\">\n");
   const auto read = [](const std::string& path) { io::read_posture(test::model<R>(), path); };
   file_refused(scratch("doctype-posture.xml", posture), read, 6, "!DOCTYPE");
@@ -273,22 +273,22 @@ TEST_CASE("xml: names follow one rule, said in the message", "[io][hostile][xml]
 }
 
 TEST_CASE("xml: names in posture, trajectory-set and chain-map files follow the rule", "[io][hostile][xml]") {
-  std::string posture = read_text(robot_file("postures/wave-posture.xml"));
+  std::string posture = file_bytes(humanoid_file("postures/wave-posture.xml"));
   posture.replace(posture.find("name=\"wave-ready\""), 17, "name=\"wave&#10;ready\"");
   const auto read_posture = [](const std::string& path) { io::read_posture(test::model<R>(), path); };
   CHECK_THAT(file_refused(scratch("name-posture.xml", posture), read_posture, 6, "posture"),
              Catch::Contains("is not a valid name"));
-  std::string motion = read_text(robot_file("motions/wave.xml"));
+  std::string motion = file_bytes(humanoid_file("motions/wave.xml"));
   motion.replace(motion.find("name=\"wave\""), 11, "name=\"\"");
   const auto read_motion = [](const std::string& path) { io::read_trajectory_set(test::model<R>(), path); };
   file_refused(scratch("name-motion.xml", motion), read_motion, 4, "trajectory-set");
-  motion = read_text(robot_file("motions/wave.xml"));
+  motion = file_bytes(humanoid_file("motions/wave.xml"));
   motion.replace(motion.find("name=\"wave\""), 11, "name=\"wa ve\"");
   CHECK_THAT(file_refused(scratch("space-motion.xml", motion), read_motion, 4, "trajectory-set"),
              Catch::Contains("holds a space"));
-  std::string chains = read_text(robot_file("humanoid26.chains.xml"));
+  std::string chains = file_bytes(humanoid_file("humanoid26.chains.xml"));
   chains.replace(chains.find("name=\"head\""), 11, "name=\"he&#x2028;ad\"");
-  const std::string urdf = robot_file("humanoid26.urdf");
+  const std::string urdf = humanoid_file("humanoid26.urdf");
   const auto read_chains = [&](const std::string& path) { io::load_robot_model<R>(urdf, path); };
   CHECK_THAT(file_refused(scratch("name.chains.xml", chains), read_chains, 8, "chain"),
              Catch::Contains("white space (U+2028)"));
@@ -306,7 +306,7 @@ TEST_CASE("xml: UTF-16 and UTF-8 with a byte-order mark load, and errors give th
     }
   CHECK_THAT(xml_refused("\xEF\xBB\xBF" + text, 4, "juggle"), Catch::Contains("unknown task element"));
   // A valid UTF-16 posture loads as its UTF-8 twin.
-  const std::string posture = read_text(robot_file("postures/wave-posture.xml"));
+  const std::string posture = file_bytes(humanoid_file("postures/wave-posture.xml"));
   const auto& model = test::model<R>();
   for (const bool big : {false, true}) {
     const auto read =
@@ -373,7 +373,7 @@ TEST_CASE("xml: values are checked against their parameter's declared range at l
 }
 
 TEST_CASE("xml: a trajectory time outside [0, 3600] s is refused at its way-point", "[io][hostile][xml]") {
-  const std::string wave = read_text(robot_file("motions/wave.xml"));
+  const std::string wave = file_bytes(humanoid_file("motions/wave.xml"));
   const auto read = [](const std::string& path) { io::read_trajectory_set(test::model<R>(), path); };
   std::string far = wave;
   far.replace(far.find("time=\"1.00\""), 11, "time=\"1e308\"");
