@@ -51,7 +51,7 @@ cxxflags=(-std=c++17 -g -O1 -fno-omit-frame-pointer
   -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
   -Iinclude -Irobots -I/usr/include/eigen3 $(pkg-config --cflags urdfdom 2>/dev/null || true)
   "-DTASKMATRIX_ROBOTS_DIR=\"$root/robots\"")
-libs=(-lmuparser -lpugixml -lurdfdom_model -lconsole_bridge -ldl -lpthread)
+libs=(-lmuparser -lpugixml -lurdfdom_model -lconsole_bridge -lelf -ldl -lpthread)
 
 # True when build-fuzz/<target> is missing or older than one of the files its depfile lists.
 stale() {
