@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The longer checks, after the README's test command (scripts/test.sh): the concurrency tests
 # under ThreadSanitizer, the whole suite under AddressSanitizer + UBSan, and the fuzz targets
-# (regression over the corpus, then short runs). About 30 minutes on a 2-core machine; .ci/run
+# (regression over the corpus, then short runs). About 35 minutes on a 2-core machine; .ci/run
 # runs it after test.sh (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
