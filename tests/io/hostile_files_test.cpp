@@ -2,6 +2,7 @@
 // sockets, files over the size cap, names that leave the allowed folders (absolute, `..`, symbolic
 // links pointing out), and plugin libraries that are not TaskMatrix plugins (whose constructors
 // must never run).
+#include "../load_error.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/core/file_access.hpp>
@@ -46,15 +47,7 @@ void write(const fs::path& path, const std::string& text) {
 
 void make_fifo(const fs::path& path) { REQUIRE(::mkfifo(path.c_str(), 0600) == 0); }
 
-LoadError load_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const LoadError& error) {
-    return error;
-  }
-  FAIL("expected a LoadError");
-  return LoadError("", 0, "", "");
-}
+using test::load_error;
 
 std::string robot_file(const std::string& name) {
   return io::robots_directory() + "/" + std::string(R::name) + "/" + name;

@@ -1,4 +1,5 @@
 // URDF and chain-map import: good files load; bad ones say which file, which line, what is wrong.
+#include "../load_error.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -36,17 +37,7 @@ std::string robots_dir() { return io::robots_directory(); }
 std::string humanoid_urdf() { return robots_dir() + "/humanoid26/humanoid26.urdf"; }
 std::string humanoid_chains() { return robots_dir() + "/humanoid26/humanoid26.chains.xml"; }
 
-/// The LoadError that `f` throws (fails the test if it throws nothing).
-template <class F>
-LoadError load_error(F&& f) {
-  try {
-    f();
-  } catch (const LoadError& error) {
-    return error;
-  }
-  FAIL("expected a LoadError");
-  return LoadError("", 0, "", "");
-}
+using test::load_error;
 
 }  // namespace
 
