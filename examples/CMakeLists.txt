@@ -46,3 +46,13 @@ if(TASKMATRIX_BUILD_TESTS)
     add_test(NAME example_pick_and_place_${_tm_scenario}_dynamic COMMAND pick_and_place ${CMAKE_CURRENT_BINARY_DIR} ${_tm_scenario} --dynamic)
   endforeach()
 endif()
+
+# A user's own robot with its own kinematics policy (issue 13; docs/adding-a-robot.md, "Policies").
+add_executable(custom_kinematics custom_kinematics/custom_kinematics.cpp)
+target_link_libraries(custom_kinematics PRIVATE taskmatrix_warnings TaskMatrix::exec TaskMatrix::io
+                      TaskMatrix::planning TaskMatrix::collision)
+target_compile_definitions(custom_kinematics PRIVATE
+  TASKMATRIX_CUSTOM_KINEMATICS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/custom_kinematics")
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME example_custom_kinematics COMMAND custom_kinematics)
+endif()

@@ -56,7 +56,7 @@ int run() {
   rest.apply_to(initial.position);
   KinematicSimulator<R> sim(model, 0.001, initial);
   const WorldState world;
-  KinematicsData<R> kinematics(model);
+  robot_kinematics_data<R> kinematics(model);
   const int right_tip = *model.description.find_link(model.chains[model.chains.at("rightarm")].tip_link);
 
   // The right arm is "held" by this demo while it moves: the chain condition sees it.
@@ -68,8 +68,8 @@ int run() {
 
   auto report = [&](const char* phase, ChainSet in_use) {
     const ConditionContext<R> context{model, sim.state(), world, in_use, owners.data()};
-    R::kinematics_policy::forward(model, kinematics, sim.state().position, sim.state().base);
-    const auto hand = kinematics.link_pose[static_cast<std::size_t>(right_tip)].translation();
+    robot_kinematics<R>::forward(model, kinematics, sim.state().position, sim.state().base);
+    const auto hand = robot_kinematics<R>::frame(kinematics, right_tip).translation();
     std::printf("t=%5.2f s  %s  (right hand at %.3f %.3f %.3f)\n", sim.time(), phase, hand.x(), hand.y(), hand.z());
     print("at-rest", at_rest, context);
     print("ready-to-wave", ready_right, context);

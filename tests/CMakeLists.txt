@@ -32,7 +32,12 @@ taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_tes
                 sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
 taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
-                LINK TaskMatrix::planning TaskMatrix::collision)
+                policies/policies_test.cpp
+                LINK TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)
+# test_policies: the robot policies plugged in (counting, Simbody and no-collision robots; issue
+# 13). Its cases live in test_skills (they link the same adapters, and one translation unit fewer
+# saves a minute of the suite's build); this entry runs them by their file's tag.
+add_test(NAME test_policies COMMAND test_skills "-#" "[#policies_test]")
 # The scheduler, macro tasks and the allocation-free tick. The counting allocator stays a
 # translation unit of its own, as it says: in one with the tests, the compiler sees through it.
 set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

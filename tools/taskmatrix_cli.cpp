@@ -15,6 +15,7 @@
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
+#include <taskmatrix/planning/standard_skills.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
@@ -130,8 +131,7 @@ public:
         context_(model),
         manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}),
         command_(sim.hold()) {
-    context_.planner = std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model);
-    context_.grasping = std::make_shared<taskmatrix::collision::GraspSkill<R>>(model);
+    taskmatrix::planning::use_standard_skills(context_);
     context_.missing_parts = io::MissingParts::keep;  // a task for a part this robot lacks is kept; `show` says why
     io::add_builtin_procedures(context_);
     for (const auto& file : options.matrices) {
@@ -428,7 +428,7 @@ private:
 
   // Simulates `seconds` (or until run `until` ends), printing log entries as they come.
   void simulate(double seconds, TaskId until) {
-    KinematicsData<R> kinematics(model_);
+    robot_kinematics_data<R> kinematics(model_);
     const double end = sim_.time() + seconds;
     while (sim_.time() < end - 1e-9 && !(until != 0 && ended(manager_.status(until)))) {
       for (auto& person : world_.people)
@@ -437,7 +437,7 @@ private:
       manager_.service();
       manager_.tick(sim_.time(), command_);
       sim_.step(command_);
-      forward_kinematics(model_, kinematics, sim_.state().position, sim_.state().base);
+      robot_kinematics<R>::forward(model_, kinematics, sim_.state().position, sim_.state().base);
       carry_held_objects(model_, kinematics, world_);
       for (; printed_ < manager_.log().size(); ++printed_) write_trace_line(std::cout, manager_.log()[printed_]);
     }

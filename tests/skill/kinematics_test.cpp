@@ -23,25 +23,36 @@ bool ik_moves(const RobotModel<R>& m, ChainId chain, int joint) {
 TEMPLATE_TEST_CASE("Eigen and Simbody kinematics policies agree to 1e-9 (poses and Jacobians)", "[kinematics][simbody]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  simbody::SimbodyKinematics<TestType> simbody(m);
-  KinematicsData<TestType> eigen_data(m), simbody_data(m);
+  using Eigen = EigenKinematics<TestType>;
+  using Simbody = simbody::SimbodyKinematics<TestType>;
+  typename Eigen::Data eigen_data(m);
+  typename Simbody::Data simbody_data(m);
   LinkJacobian<TestType> eigen_jacobian, simbody_jacobian;
   std::mt19937 rng(42);
   double worst_pose = 0, worst_jacobian = 0;
-  const Eigen::Vector3d point(0.01, -0.02, 0.05);
+  const ::Eigen::Vector3d point(0.01, -0.02, 0.05);
   for (int trial = 0; trial < 50; ++trial) {
     const auto q = test::random_configuration(m, rng);
     const BasePose base{0.5, -0.3, 0.7};
-    TestType::kinematics_policy::forward(m, eigen_data, q, base);
-    simbody.forward(q, base, simbody_data);
-    for (std::size_t l = 0; l < eigen_data.link_pose.size(); ++l)
+    Eigen::forward(m, eigen_data, q, base);
+    Simbody::forward(m, simbody_data, q, base);
+    for (int l = 0; l < static_cast<int>(m.description.links.size()); ++l)
       worst_pose = std::max(
-          worst_pose, (eigen_data.link_pose[l].matrix() - simbody_data.link_pose[l].matrix()).cwiseAbs().maxCoeff());
+          worst_pose,
+          (Eigen::frame(eigen_data, l).matrix() - Simbody::frame(simbody_data, l).matrix()).cwiseAbs().maxCoeff());
     for (const auto& chain : m.chains.chains()) {
       if (chain.tip_link.empty()) continue;
       const int link = *m.description.find_link(chain.tip_link);
-      TestType::kinematics_policy::jacobian(m, eigen_data, link, point, eigen_jacobian);
-      simbody.jacobian(link, point, simbody_jacobian);
+      Eigen::jacobian(m, eigen_data, link, point, eigen_jacobian);
+      Simbody::jacobian(m, simbody_data, link, point, simbody_jacobian);
+      worst_jacobian = std::max(worst_jacobian, (eigen_jacobian - simbody_jacobian).cwiseAbs().maxCoeff());
+      // One link alone, forward kinematics included: the same numbers.
+      const auto eigen_pose = Eigen::pose_and_jacobian(m, eigen_data, link, point, q, base, eigen_jacobian);
+      const auto simbody_pose = Simbody::pose_and_jacobian(m, simbody_data, link, point, q, base, simbody_jacobian);
+      worst_pose = std::max(worst_pose, (eigen_pose.matrix() - simbody_pose.matrix()).cwiseAbs().maxCoeff());
+      worst_pose =
+          std::max(worst_pose,
+                   (Eigen::pose(m, eigen_data, link, q, base).matrix() - simbody_pose.matrix()).cwiseAbs().maxCoeff());
       worst_jacobian = std::max(worst_jacobian, (eigen_jacobian - simbody_jacobian).cwiseAbs().maxCoeff());
     }
   }

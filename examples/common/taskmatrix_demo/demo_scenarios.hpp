@@ -250,9 +250,8 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world,
             const detail::same_t<RunSetup<R>>& setup = {}) {
   const auto& model = sim.model();
   Outcome outcome;
-  collision::CollisionModel<R> collision(model,
-                                         setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
-  KinematicsData<R> kinematics(model);
+  robot_collision<R> collision(model, setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
+  robot_kinematics_data<R> kinematics(model);
   auto command = sim.hold();
   const Admission admission = manager.request(std::move(task), parameters);
   outcome.id = admission.id;
@@ -272,7 +271,7 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world,
     manager.service();
     manager.tick(sim.time(), command);
     sim.step(command);
-    forward_kinematics(model, kinematics, sim.state().position, sim.state().base);
+    robot_kinematics<R>::forward(model, kinematics, sim.state().position, sim.state().base);
     carry_held_objects(model, kinematics, world);
     if (setup.record) setup.record->add(sim.time(), sim.state(), world);
     // FCL: the robot against itself and the world, held objects against the world.
@@ -306,7 +305,7 @@ template <class R>
 void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world) {
   const ChainId hand = m.chains.at("righthand");
   const int palm = palm_link(m, hand);
-  const Eigen::Isometry3d palm_now = link_pose(m, palm, q, BasePose{});
+  const Eigen::Isometry3d palm_now = pose_of_link(m, palm, q, BasePose{});
   collision::GraspPlanner<R> planner(m, hand);
   const Eigen::Vector3d fingers = palm_now.linear() * planner.finger_direction();
   WorldObject pen{"pen", Eigen::Isometry3d::Identity(), Shape::cylinder(0.01, 0.08), {}};

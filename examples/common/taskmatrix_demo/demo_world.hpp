@@ -22,7 +22,7 @@ WorldState table_world(const RobotModel<R>& m, const JointVector<R>& q, double a
   const int first = m.chains[m.chains.at("rightarm")].joints.front();
   const int shoulder =
       m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-  const Eigen::Vector3d s = link_pose(m, shoulder, q, BasePose{}).translation();
+  const Eigen::Vector3d s = pose_of_link(m, shoulder, q, BasePose{}).translation();
   const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z());
   const double length = 0.12, top = cup.z() - length / 2;
   WorldState world;

@@ -10,6 +10,7 @@
 
 #include <taskmatrix/collision/allowed_collisions.hpp>
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/collision/policy.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
@@ -37,13 +38,6 @@
 #include <vector>
 
 namespace taskmatrix::collision {
-
-/// A robot link touching a world object, or an object a hand holds touching another world object.
-struct WorldContact {
-  int link = -1;       ///< link index in the description (for a held object's contact: the palm carrying it)
-  std::string object;  ///< world object name
-  std::string held;    ///< empty, or the held object that touches `object` (not `link` itself)
-};
 
 namespace detail {
 
@@ -94,7 +88,7 @@ template <class R>
 class CollisionModel {
 public:
   /// A rigid transform in the robot's scalar.
-  using Transform = typename KinematicsData<R>::Transform;
+  using Transform = Eigen::Transform<robot_scalar<R>, 3, Eigen::Isometry>;
 
   /// Builds the objects of `model`, excluding only adjacent link pairs (see adjacent_link_pairs()).
   /// Load the robot's exclusion file or call compute_allowed_pairs() for the full set.
@@ -156,10 +150,10 @@ public:
   }
 
   /// Places every object from the link world poses in `data`. No heap allocation.
-  void update(const KinematicsData<R>& data) {
+  void update(const robot_kinematics_data<R>& data) {
+    using Kinematics = robot_kinematics<R>;
     for (auto& entry : robot_) {
-      const fcl::Transform3d pose =
-          data.link_pose[static_cast<std::size_t>(entry.link)].template cast<double>() * entry.origin;
+      const fcl::Transform3d pose = Kinematics::frame(data, entry.link).template cast<double>() * entry.origin;
       entry.object->setTransform(pose);
       entry.object->computeAABB();
       // Our own tight box (|R| h) for the self-collision pre-test; FCL's is a bounding sphere's.
@@ -169,21 +163,19 @@ public:
     }
     for (auto& entry : world_) {
       if (entry.palm < 0) continue;
-      entry.object->setTransform(data.link_pose[static_cast<std::size_t>(entry.palm)].template cast<double>() *
-                                 entry.grip);
+      entry.object->setTransform(Kinematics::frame(data, entry.palm).template cast<double>() * entry.grip);
       entry.object->computeAABB();
     }
   }
 
   /// Forward kinematics of `q` at `base` into the model's own data, then update(). No heap allocation.
-  template <class Derived>
-  void update(const Eigen::MatrixBase<Derived>& q, const BasePose& base = {}) {
-    forward_kinematics(*model_, data_, q, base);
+  void update(const JointVector<R>& q, const BasePose& base = {}) {
+    robot_kinematics<R>::forward(*model_, data_, q, base);
     update(data_);
   }
 
   /// The kinematics data the second update() overload fills.
-  const KinematicsData<R>& kinematics() const noexcept { return data_; }
+  const robot_kinematics_data<R>& kinematics() const noexcept { return data_; }
 
   /// True when two links not excluded from each other touch. With `colliding` null it stops at the
   /// first contact and allocates nothing in this code (FCL's libccd narrow phase allocates a small
@@ -485,7 +477,7 @@ private:
   }
 
   const RobotModel<R>* model_;
-  KinematicsData<R> data_;
+  robot_kinematics_data<R> data_;
   AllowedCollisions allowed_;
   std::vector<RobotEntry> robot_;
   std::vector<std::pair<int, int>> pairs_;  // object pairs a self check visits

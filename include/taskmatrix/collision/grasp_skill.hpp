@@ -71,7 +71,7 @@ private:
     return *it->second;
   }
   const RobotModel<R>* model_;
-  CollisionModel<R> collision_;
+  robot_collision<R> collision_;
   std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;
 };
 

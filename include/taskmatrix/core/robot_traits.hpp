@@ -14,6 +14,10 @@
 ///   using dynamics_policy   = taskmatrix::simbody::DynamicModel<MyRobot>;
 /// };
 /// \endcode
+/// A robot without a collision or dynamic model says so with taskmatrix::no_collision or
+/// taskmatrix::no_dynamics. What each policy must provide is checked where the library first
+/// uses it (robot_kinematics<R>, robot_collision<R>, robot_dynamics<R>), with one static_assert
+/// naming what is missing; docs/adding-a-robot.md ("Policies") lists it.
 /// The joint limits, chain table and mirror map are run-time tables of RobotModel<R>, read from the
 /// robot's URDF and chain map and checked against the traits at load (see docs/adding-a-robot.md).
 
@@ -24,6 +28,15 @@
 #include <type_traits>
 
 namespace taskmatrix {
+
+/// The collision policy of a robot with no collision model: `using collision_policy =
+/// taskmatrix::no_collision;`. Planning and grasping are then unavailable (the tasks that need
+/// them are not applicable, with the reason); everything else works.
+struct no_collision {};
+/// The dynamics policy of a robot with no dynamic model: `using dynamics_policy =
+/// taskmatrix::no_dynamics;`. The dynamic simulator and effort-limited retiming are then
+/// unavailable; everything else works.
+struct no_dynamics {};
 
 /// The degree-of-freedom count of a robot whose joints are known only at run time.
 inline constexpr int dynamic_dof = Eigen::Dynamic;
@@ -167,6 +180,14 @@ inline constexpr int robot_dof = detail::robot_facts<R>::dof;
 /// The Eigen vector of one value per joint: fixed-size for a fixed-dof robot.
 template <class R>
 using JointVector = Eigen::Matrix<robot_scalar<R>, robot_dof<R>, 1>;
+
+/// True when robot `R` has a collision model (its collision_policy is not no_collision).
+template <class R>
+inline constexpr bool has_collision_model = !std::is_same_v<typename R::collision_policy, no_collision>;
+
+/// True when robot `R` has a dynamic model (its dynamics_policy is not no_dynamics).
+template <class R>
+inline constexpr bool has_dynamic_model = !std::is_same_v<typename R::dynamics_policy, no_dynamics>;
 
 /// True when the robot's joint count is fixed at compile time.
 template <class R>

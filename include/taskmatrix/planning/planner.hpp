@@ -129,7 +129,7 @@ public:
   /// must clear everything but that hand (see collision::CollisionModel::set_world).
   void set_world(const WorldState& world) { collision_.set_world(world); }
   /// The collision model the planner checks with (placed at the last checked state).
-  collision::CollisionModel<R>& collision() noexcept { return collision_; }
+  robot_collision<R>& collision() noexcept { return collision_; }
 
   /// Plans from `start` to `goal` moving only the joints of `chains`; `goal`'s other entries are
   /// ignored. Fails with a reason (never a straight line) when the start or goal is invalid or no
@@ -321,7 +321,7 @@ private:
   }
 
   const RobotModel<R>* model_;
-  collision::CollisionModel<R> collision_;
+  robot_collision<R> collision_;
   JointVector<R> scratch_;  // the state being checked: frozen joints at the start, planned ones from OMPL
   BasePose base_;
 };

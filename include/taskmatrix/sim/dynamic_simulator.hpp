@@ -7,6 +7,7 @@
 
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/simbody/dynamic_model.hpp>
+#include <taskmatrix/simbody/policy.hpp>
 
 #include <memory>
 
@@ -23,7 +24,7 @@ namespace detail {
 template <class R>
 class HeldTorques : public SimTK::Force::Custom::Implementation {
 public:
-  HeldTorques(const simbody::DynamicModel<R>& plant, const JointVector<R>& torque) : plant_(&plant), torque_(&torque) {}
+  HeldTorques(const robot_dynamics<R>& plant, const JointVector<R>& torque) : plant_(&plant), torque_(&torque) {}
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility_forces) const override {
     for (int i = 0; i < torque_->size(); ++i)
@@ -32,7 +33,7 @@ public:
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
 private:
-  const simbody::DynamicModel<R>* plant_;
+  const robot_dynamics<R>* plant_;
   const JointVector<R>* torque_;
 };
 }  // namespace detail
@@ -54,8 +55,8 @@ public:
         step_(step),
         state_(initial),
         gains_(gains),
-        plant_(std::make_unique<simbody::DynamicModel<R>>(model)),
-        controller_(std::make_unique<simbody::DynamicModel<R>>(model)),
+        plant_(std::make_unique<robot_dynamics<R>>(model)),
+        controller_(std::make_unique<robot_dynamics<R>>(model)),
         torque_(model.constant(0)),
         reference_(model.constant(0)) {
     if (!(step > 0)) throw ModelError("dynamic simulator: the step must be positive");
@@ -133,8 +134,8 @@ private:
   double step_;
   RobotState<R> state_;
   ComputedTorqueGains gains_;
-  std::unique_ptr<simbody::DynamicModel<R>> plant_;       // the simulated robot
-  std::unique_ptr<simbody::DynamicModel<R>> controller_;  // the controller's model of it
+  std::unique_ptr<robot_dynamics<R>> plant_;       // the simulated robot
+  std::unique_ptr<robot_dynamics<R>> controller_;  // the controller's model of it
   JointVector<R> torque_;
   JointVector<R> reference_;
   std::unique_ptr<SimTK::RungeKuttaMersonIntegrator> integrator_;

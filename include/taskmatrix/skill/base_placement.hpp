@@ -97,7 +97,7 @@ class BasePlacement {
 public:
   /// Placement for the arm chain `arm` of `model` (its tip link is the one that reaches).
   BasePlacement(const RobotModel<R>& model, ChainId arm, BasePlacementOptions options = {})
-      : model_(&model), arm_(arm), options_(std::move(options)), ik_(model, ChainSet::of(arm)) {
+      : model_(&model), arm_(arm), options_(std::move(options)), ik_(model, ChainSet::of(arm)), kinematics_(model) {
     const auto tip = model.description.find_link(model.chains[arm].tip_link);
     if (!tip)
       throw ModelError("base placement: arm '" + model.chains[arm].name + "' has no tip link '" +
@@ -116,22 +116,17 @@ public:
 
   /// The straight arm's length, shoulder (where its first joint sits) to tip, the other joints at `q`.
   double arm_length(const JointVector<R>& q) const {
-    const auto& m = *model_;
     const JointVector<R> straight = straight_arm(q);
-    return (link_pose(m, tip_, straight, BasePose{}).translation() -
-            link_pose(m, shoulder_, straight, BasePose{}).translation())
-        .template cast<double>()
-        .norm();
+    return (pose(tip_, straight).translation() - pose(shoulder_, straight).translation()).norm();
   }
 
   /// Where the base should stand to reach `target` with the joints at `q`: facing it (as seen from
   /// `base`), with it straight in front of the arm's shoulder at reach_fraction of the arm's length
   /// ahead (nearer when the target's height leaves less), outboard_fraction of it outboard.
   BasePose stand_pose(const JointVector<R>& q, const BasePose& base, const Eigen::Vector3d& target) const {
-    const auto& m = *model_;
     const JointVector<R> straight = straight_arm(q);
-    const Eigen::Vector3d s = link_pose(m, shoulder_, straight, BasePose{}).translation();  // in the base frame
-    const double length = (link_pose(m, tip_, straight, BasePose{}).translation() - s).norm();
+    const Eigen::Vector3d s = pose(shoulder_, straight).translation();  // in the base frame
+    const double length = (pose(tip_, straight).translation() - s).norm();
     const double height = target.z() - s.z();
     // Well out in front of the body, but no farther than the arm reaches at that height.
     const double least = options_.min_forward * options_.min_forward;
@@ -193,6 +188,11 @@ public:
   }
 
 private:
+  // The pose of `link` in the base frame at `q`, through the robot's kinematics policy.
+  Eigen::Isometry3d pose(int link, const JointVector<R>& q) const {
+    return robot_kinematics<R>::pose(*model_, kinematics_, link, q, BasePose{}).template cast<double>();
+  }
+
   // `q` with the arm's joints at zero (or the limit nearest it).
   JointVector<R> straight_arm(const JointVector<R>& q) const {
     const auto& m = *model_;
@@ -281,8 +281,7 @@ private:
     };
     if (request.guess && walk_to(*request.guess, request.position)) return true;
     // Around the object or place, nearest side first, with it in front or to either side.
-    const Eigen::Vector3d s =
-        link_pose(m, shoulder_, request.position, BasePose{}).template cast<double>().translation();
+    const Eigen::Vector3d s = pose(shoulder_, request.position).translation();
     const double side = s.y() < 0 ? 1.0 : -1.0;  // the arm's side is to the right for a right arm
     const double distance = s.head<2>().norm() + options_.ring_arm_fraction * arm_length(request.position);
     const Eigen::Vector2d object = request.around.template head<2>();
@@ -309,6 +308,7 @@ private:
   ChainId arm_;
   BasePlacementOptions options_;
   InverseKinematics<R> ik_;
+  mutable robot_kinematics_data<R> kinematics_;  // pose()'s workspace, sized once
   int tip_ = -1, shoulder_ = -1;
 };
 

@@ -43,13 +43,14 @@ int palm_link(const RobotModel<R>& model, ChainId hand) {
       .parent_link;
 }
 
-/// Moves every held object with its hand: pose = palm pose * grip. Call after each step.
+/// Moves every held object with its hand: pose = palm pose * grip, the palm pose from `data` (after
+/// robot_kinematics<R>::forward). Call after each step.
 template <class R>
-void carry_held_objects(const RobotModel<R>& model, const KinematicsData<R>& data, WorldState& world) {
+void carry_held_objects(const RobotModel<R>& model, const robot_kinematics_data<R>& data, WorldState& world) {
   for (auto& object : world.objects) {
     if (!object.held_by) continue;
     const int palm = palm_link(model, *object.held_by);
-    object.pose = data.link_pose[static_cast<std::size_t>(palm)].template cast<double>() * object.grip;
+    object.pose = robot_kinematics<R>::frame(data, palm).template cast<double>() * object.grip;
   }
 }
 

@@ -95,6 +95,14 @@ public:
     });
     if (joints_.empty()) throw ModelError("inverse kinematics needs chains with joints");
     jacobian_.setZero(6, model.dof());
+    const auto n = static_cast<Eigen::Index>(joints_.size());
+    reduced_.setZero(6, n);
+    best_reduced_.setZero(6, n);
+    step_.setZero(n);
+    gradient_.setZero(std::min<Eigen::Index>(n, 6));
+    q_ = model.constant(0);
+    start_ = q_;
+    attempt_.position = q_;
   }
 
   /// The joints it moves.
@@ -107,17 +115,18 @@ public:
                     const IkOptions& options = {}) {
     const auto started = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
-    IkResult<R> best = descend(goal, seed, base, options, started);
+    IkResult<R> best;
+    descend(goal, seed, base, options, started, best);
     if (!(options.time_budget > 0) || !options.random_restarts) return best;
     std::mt19937 rng(options.seed);
     const auto& m = *model_;
     int iterations = best.iterations;
     while (!best.converged && elapsed() < options.time_budget) {
-      JointVector<R> restart = seed;
-      randomise_joints(m, joints_, restart, rng);
-      IkResult<R> next = descend(goal, restart, base, options, started);
-      iterations += next.iterations;
-      if (cost_of(next, options) < cost_of(best, options)) best = next;
+      start_ = seed;
+      randomise_joints(m, joints_, start_, rng);
+      descend(goal, start_, base, options, started, attempt_);
+      iterations += attempt_.iterations;
+      if (attempt_.converged || cost_of(attempt_, options) < cost_of(best, options)) best = attempt_;
     }
     best.iterations = iterations;
     return best;
@@ -150,8 +159,8 @@ public:
     Eigen::Matrix<double, 6, 1> error, next_error;
     JointVector<R> next = q;
     auto error_at = [&](const JointVector<R>& x, const BasePose& at, Eigen::Matrix<double, 6, 1>& out) {
-      forward_kinematics(m, data_, x, at);
-      const Eigen::Isometry3d pose = data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>();
+      Kinematics::forward(m, data_, x, at);
+      const Eigen::Isometry3d pose = Kinematics::frame(data_, goal.link).template cast<double>();
       out.head<3>() = goal.position - pose * goal.point;
       const Eigen::AngleAxisd delta(goal.orientation * pose.linear().transpose());
       out.tail<3>() = w * delta.angle() * delta.axis();
@@ -163,14 +172,14 @@ public:
     double angle = error_at(q, b, error), damping = options.damping;
     int iteration = 0;
     for (; iteration < options.max_iterations && !converged(angle); ++iteration) {
-      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
+      Kinematics::jacobian(m, data_, goal.link, goal.point.template cast<robot_scalar<R>>(), jacobian_);
       for (Eigen::Index c = 0; c < n; ++c) {
         jacobian.col(c) = jacobian_.col(joints_[static_cast<std::size_t>(c)]).template cast<double>();
         jacobian.template block<3, 1>(3, c) *= w;
       }
       // The base: along x, along y, and turning about its vertical axis.
       const Eigen::Vector3d p =
-          data_.link_pose[static_cast<std::size_t>(goal.link)].template cast<double>() * goal.point;
+          Kinematics::frame(data_, goal.link).template cast<double>() * goal.point;
       jacobian.rightCols(3).setZero();
       jacobian(0, n) = base_scale;
       jacobian(1, n + 1) = base_scale;
@@ -217,102 +226,171 @@ private:
     return r.position_error * r.position_error + std::pow(options.orientation_weight * r.angle_error, 2);
   }
 
-  // One damped least-squares descent from `seed`; stops on convergence, on stalling, at the
-  // iteration limit or when the budget (counted from `started`) is spent.
-  IkResult<R> descend(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base, const IkOptions& options,
-                      std::chrono::steady_clock::time_point started) {
+  // One damped least-squares descent from `seed` over the chains' joints alone, into `best`: each
+  // iteration is one call of the policy's pose_and_jacobian (forward kinematics and the Jacobian
+  // along the goal link's path only), the chains' columns gathered into a 6 x n Jacobian, and a
+  // damped step solved in the smaller of the n x n and 6 x 6 normal equations. A step that does
+  // not lower the error is taken back (from the kept Jacobian of the best point) with harder
+  // damping. Stops on convergence, on stalling, at the iteration limit or when the budget
+  // (counted from `started`) is spent. No allocation.
+  void descend(const IkGoal& goal, const JointVector<R>& seed, const BasePose& base, const IkOptions& options,
+               std::chrono::steady_clock::time_point started, IkResult<R>& best) {
     const auto& m = *model_;
     if (goal.link < 0 || goal.link >= static_cast<int>(m.description.links.size()))
       throw ModelError("inverse kinematics: goal link index out of range");
     const Eigen::Index n = static_cast<Eigen::Index>(joints_.size());
-    IkResult<R> best;
-    JointVector<R> q = seed.cwiseMax(m.lower).cwiseMin(m.upper);
-    best.position = q;
-    double best_cost = std::numeric_limits<double>::infinity();
+    q_ = seed.cwiseMax(m.lower).cwiseMin(m.upper);
+    best.position = q_;
+    best.converged = false;
+    best.iterations = 0;
     double damping = options.damping;
-    Eigen::Matrix<double, 6, 1> error;
-    Eigen::Matrix<double, 6, Eigen::Dynamic> reduced(6, n);
-    Eigen::Matrix<double, 6, 6> normal;
-    Eigen::VectorXd step(n);
+    Eigen::Matrix<double, 6, 1> error, best_error;
     int stalled = 0;
-    for (int iteration = 0; iteration <= options.max_iterations; ++iteration) {
-      forward_kinematics(m, data_, q, base);
-      task_error(goal, options, error);
-      const double position_error = error.head<3>().norm();
-      const double angle_error = angle_of(goal);
-      const double cost = error.squaredNorm();
-      if (cost < best_cost) {
-        // Progress: keep it, and trust the linearisation more.
-        stalled = cost > best_cost * (1 - 1e-6) ? stalled + 1 : 0;  // creeping counts as stalling
-        best_cost = cost;
-        best.position = q;
-        best.position_error = position_error;
-        best.angle_error = angle_error;
-        best.iterations = iteration;
-        damping = std::max(options.damping, damping * 0.5);
-      } else {
-        // No progress: go back to the best point and damp harder.
-        q = best.position;
-        damping *= 4;
-        if (damping > 1e3) break;
-        forward_kinematics(m, data_, q, base);
-        task_error(goal, options, error);
-      }
-      best.converged = best.position_error <= options.position_tolerance &&
-                       (goal.kind == IkGoalKind::position || best.angle_error <= options.angle_tolerance);
-      if (best.converged || iteration == options.max_iterations || stalled > 20) break;
+    double best_cost = evaluate(goal, options, base, error, best.position_error, best.angle_error);
+    best_error = error;
+    best_reduced_ = reduced_;
+    double window_cost = best_cost;
+    constexpr int stall_window = 16;
+    auto converged = [&] {
+      return best.position_error <= options.position_tolerance &&
+             (goal.kind == IkGoalKind::position || best.angle_error <= options.angle_tolerance);
+    };
+    for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+      best.converged = converged();
+      if (best.converged || stalled > 20) break;
       if (options.time_budget > 0 &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > options.time_budget)
         break;
-      link_jacobian(m, data_, goal.link, goal.point, jacobian_);
-      for (Eigen::Index c = 0; c < n; ++c) {
-        reduced.col(c) = jacobian_.col(joints_[static_cast<std::size_t>(c)]).template cast<double>();
-        reduced.template block<3, 1>(3, c) *= options.orientation_weight;
+      // The damped least-squares step from the best point. A joint the step would take past a
+      // limit stops at it, and the others are solved again for what is left of the error (a
+      // projected step: clamping alone would lose the progress along the free joints).
+      q_ = best.position;
+      error = best_error;
+      reduced_ = best_reduced_;
+      for (int pass = 0; pass < 3; ++pass) {
+        damped_step(reduced_, error, damping);
+        const double largest = step_.cwiseAbs().maxCoeff();
+        if (largest > options.max_step) step_ *= options.max_step / largest;
+        bool clamped = false;
+        for (Eigen::Index c = 0; c < n; ++c) {
+          const int joint = joints_[static_cast<std::size_t>(c)];
+          const double now = static_cast<double>(q_(joint));
+          const double next = std::clamp(now + step_(c), static_cast<double>(m.lower(joint)),
+                                         static_cast<double>(m.upper(joint)));
+          if (next != now + step_(c) && pass < 2) {  // it stops at the limit: fix it there
+            q_(joint) = static_cast<robot_scalar<R>>(next);
+            error.noalias() -= reduced_.col(c) * (next - now);
+            reduced_.col(c).setZero();
+            clamped = true;
+          }
+          step_(c) = next - now;
+        }
+        if (!clamped) break;
       }
-      if (goal.kind == IkGoalKind::position) {
-        reduced.bottomRows(3).setZero();  // orientation is free
-      } else if (goal.kind == IkGoalKind::position_approach) {
-        // Turning about the approach axis itself does not change it: only ask for the other two
-        // components of the angular velocity.
-        const Eigen::Vector3d axis = current_axis(goal);
-        const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - axis * axis.transpose();
-        reduced.bottomRows(3) = project * reduced.bottomRows(3);
-      }
-      normal.noalias() = reduced * reduced.transpose();
-      normal.diagonal().array() += damping * damping;
-      step.noalias() = reduced.transpose() * normal.ldlt().solve(error);
-      const double largest = step.cwiseAbs().maxCoeff();
-      if (largest > options.max_step) step *= options.max_step / largest;
       for (Eigen::Index c = 0; c < n; ++c) {
         const int joint = joints_[static_cast<std::size_t>(c)];
-        q(joint) = std::clamp(static_cast<double>(q(joint)) + step(c), static_cast<double>(m.lower(joint)),
-                              static_cast<double>(m.upper(joint)));
+        q_(joint) = static_cast<robot_scalar<R>>(std::clamp(static_cast<double>(best.position(joint)) + step_(c),
+                                                            static_cast<double>(m.lower(joint)),
+                                                            static_cast<double>(m.upper(joint))));
+      }
+      double position_error = 0, angle_error = 0;
+      const double cost = evaluate(goal, options, base, error, position_error, angle_error);
+      // Stalling: the error not halved in a window of iterations (creeping along a limit, or in
+      // a local minimum); a descent that stalls ends, and the solve restarts elsewhere.
+      if (iteration % stall_window == 0) {
+        stalled = best_cost > 0.25 * window_cost ? 21 : 0;
+        window_cost = std::min(best_cost, cost);
+      }
+      if (cost < best_cost) {
+        // Progress: keep it, and trust the linearisation more.
+        best_cost = cost;
+        best.position = q_;
+        best.position_error = position_error;
+        best.angle_error = angle_error;
+        best.iterations = iteration;
+        best_error = error;
+        best_reduced_.swap(reduced_);
+        damping = std::max(options.damping, damping * 0.5);
+      } else {
+        // No progress: stay at the best point and damp harder.
+        damping *= 4;
+        if (damping > 1e3) break;
       }
     }
-    return best;
+    best.converged = converged();
   }
 
-  Eigen::Vector3d current_axis(const IkGoal& goal) const {
-    return data_.link_pose[static_cast<std::size_t>(goal.link)].linear().template cast<double>() *
-           goal.approach_axis.normalized();
+  // step_ = the damped least-squares step for `jacobian` and `error`, from the smaller of the
+  // n x n and the 6 x 6 normal equations.
+  void damped_step(const Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian, const Eigen::Matrix<double, 6, 1>& error,
+                   double damping) {
+    const Eigen::Index n = jacobian.cols();
+    if (n <= 6) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> normal(n, n);
+      normal.noalias() = jacobian.transpose() * jacobian;
+      normal.diagonal().array() += damping * damping;
+      gradient_.head(n).noalias() = jacobian.transpose() * error;
+      step_ = normal.llt().solve(gradient_.head(n));
+    } else {
+      Eigen::Matrix<double, 6, 6> normal;
+      normal.noalias() = jacobian * jacobian.transpose();
+      normal.diagonal().array() += damping * damping;
+      const Eigen::Matrix<double, 6, 1> y = normal.llt().solve(error);
+      step_.noalias() = jacobian.transpose() * y;
+    }
   }
 
-  // Weighted task error: position, then the orientation part (zero for position goals).
-  void task_error(const IkGoal& goal, const IkOptions& options, Eigen::Matrix<double, 6, 1>& error) const {
-    const auto& pose = data_.link_pose[static_cast<std::size_t>(goal.link)];
-    error.head<3>() = goal.position - (pose * goal.point.template cast<robot_scalar<R>>()).template cast<double>();
+  // The goal link's pose and Jacobian at q_ (through the policy), the weighted task error and
+  // its parts, and the chains' columns of the Jacobian, weighted like the error, in reduced_.
+  // Returns the squared norm of the error.
+  double evaluate(const IkGoal& goal, const IkOptions& options, const BasePose& base,
+                  Eigen::Matrix<double, 6, 1>& error, double& position_error, double& angle_error) {
+    const auto pose = Kinematics::pose_and_jacobian(*model_, data_, goal.link, goal.point.template cast<robot_scalar<R>>(),
+                                                    q_, base, jacobian_);
+    const Eigen::Isometry3d frame = pose.template cast<double>();
+    task_error(goal, options, frame, error);
+    position_error = error.head<3>().norm();
+    angle_error = angle_of(goal, frame);
+    const Eigen::Index n = static_cast<Eigen::Index>(joints_.size());
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const int joint = joints_[static_cast<std::size_t>(c)];
+      reduced_.col(c) = jacobian_.col(joint).template cast<double>();
+      reduced_.template block<3, 1>(3, c) *= options.orientation_weight;
+    }
+    if (goal.kind == IkGoalKind::position) {
+      reduced_.bottomRows(3).setZero();  // orientation is free
+    } else if (goal.kind == IkGoalKind::position_approach) {
+      // Turning about the approach axis itself does not change it: only ask for the other two
+      // components of the angular velocity.
+      const Eigen::Vector3d axis = current_axis(goal, frame);
+      const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+      for (Eigen::Index c = 0; c < n; ++c)
+        reduced_.template block<3, 1>(3, c) = (project * reduced_.template block<3, 1>(3, c)).eval();
+    }
+    return error.squaredNorm();
+  }
+
+  static Eigen::Vector3d current_axis(const IkGoal& goal, const Eigen::Isometry3d& pose) {
+    return pose.linear() * goal.approach_axis.normalized();
+  }
+
+  // Weighted task error at the goal link's pose `pose`: position, then the orientation part (zero
+  // for position goals).
+  static void task_error(const IkGoal& goal, const IkOptions& options, const Eigen::Isometry3d& pose,
+                         Eigen::Matrix<double, 6, 1>& error) {
+    error.head<3>() = goal.position - pose * goal.point;
     error.tail<3>().setZero();
     switch (goal.kind) {
       case IkGoalKind::position:
         return;
       case IkGoalKind::pose: {
-        const Eigen::AngleAxisd delta(goal.orientation * pose.linear().template cast<double>().transpose());
+        const Eigen::AngleAxisd delta(goal.orientation * pose.linear().transpose());
         error.tail<3>() = options.orientation_weight * delta.angle() * delta.axis();
         return;
       }
       case IkGoalKind::position_approach: {
         // The rotation vector taking the current axis onto the wanted one.
-        const Eigen::Vector3d a = current_axis(goal), d = goal.approach_direction.normalized();
+        const Eigen::Vector3d a = current_axis(goal, pose), d = goal.approach_direction.normalized();
         Eigen::Vector3d axis = a.cross(d);
         const double angle = std::atan2(axis.norm(), a.dot(d));
         if (axis.norm() < 1e-12) axis = a.unitOrthogonal();  // aligned (angle 0) or opposite (angle pi)
@@ -322,23 +400,29 @@ private:
     }
   }
 
-  double angle_of(const IkGoal& goal) const {
-    const auto& pose = data_.link_pose[static_cast<std::size_t>(goal.link)];
+  static double angle_of(const IkGoal& goal, const Eigen::Isometry3d& pose) {
     switch (goal.kind) {
       case IkGoalKind::position:
         return 0;
       case IkGoalKind::pose:
-        return Eigen::AngleAxisd(goal.orientation * pose.linear().template cast<double>().transpose()).angle();
+        return Eigen::AngleAxisd(goal.orientation * pose.linear().transpose()).angle();
       case IkGoalKind::position_approach:
-        return std::acos(std::clamp(current_axis(goal).dot(goal.approach_direction.normalized()), -1.0, 1.0));
+        return std::acos(std::clamp(current_axis(goal, pose).dot(goal.approach_direction.normalized()), -1.0, 1.0));
     }
     return 0;
   }
 
+  using Kinematics = robot_kinematics<R>;
   const RobotModel<R>* model_;
-  KinematicsData<R> data_;
+  robot_kinematics_data<R> data_;
   std::vector<int> joints_;
   LinkJacobian<R> jacobian_;
+  // The descent's workspace, sized once: the chains' Jacobian (6 x n) at the point tried and at
+  // the best point, the step, the normal equations' right-hand side, the joints tried, a restart's start.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> reduced_, best_reduced_;
+  Eigen::VectorXd step_, gradient_;
+  JointVector<R> q_, start_;
+  IkResult<R> attempt_;
 };
 
 }  // namespace taskmatrix

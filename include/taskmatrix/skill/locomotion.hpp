@@ -41,12 +41,14 @@ struct FloorObstacle {
 /// joint positions `q` (a bounding-sphere bound per primitive).
 template <class R>
 double footprint_radius(const RobotModel<R>& model, const JointVector<R>& q) {
-  KinematicsData<R> data(model);
-  forward_kinematics(model, data, q, BasePose{});
+  using Kinematics = robot_kinematics<R>;
+  robot_kinematics_data<R> data(model);
+  Kinematics::forward(model, data, q, BasePose{});
   double radius = 0;
   for (std::size_t l = 0; l < model.description.links.size(); ++l) {
     for (const auto& geometry : model.description.links[l].collision) {
-      const Eigen::Vector3d centre = data.link_pose[l].template cast<double>() * geometry.origin.translation();
+      const Eigen::Vector3d centre =
+          Kinematics::frame(data, static_cast<int>(l)).template cast<double>() * geometry.origin.translation();
       double bound = 0;
       switch (geometry.shape.kind) {
         case Shape::Kind::box:

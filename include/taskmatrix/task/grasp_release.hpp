@@ -64,7 +64,8 @@ public:
         object_(std::move(object)),
         duration_(duration),
         tolerance_(tolerance),
-        closed_(std::move(closed)) {
+        closed_(std::move(closed)),
+        kinematics_(model) {
     if (closed_) {
       try {
         mirrored_ = mirror_posture(model, *closed_);
@@ -80,7 +81,7 @@ public:
     if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
     if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
     const int palm = palm_link(*model_, hand_);
-    const Eigen::Isometry3d palm_now = link_pose(*model_, palm, context.robot.position, context.robot.base);
+    const Eigen::Isometry3d palm_now = pose(palm, context.robot.position, context.robot.base);
     const auto plan = skill_->configure(hand_, *object, palm_now);
     if (!plan.success) return StepResult::failed(plan.reason);
     const double off = (plan.palm_pose.translation() - palm_now.translation()).norm();
@@ -123,17 +124,22 @@ public:
       return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) +
                                 " m from it");
     object->held_by = hand_;
-    object->grip = link_pose(*model_, palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() *
-                   object->pose;
+    object->grip = pose(palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
     return StepResult::completed();  // output `object` was declared in start(): nothing allocates here
   }
 
 private:
+  // The world pose of `link` at `q`, `base`, through the robot's kinematics policy.
+  Eigen::Isometry3d pose(int link, const JointVector<R>& q, const BasePose& base) {
+    return robot_kinematics<R>::pose(*model_, kinematics_, link, q, base).template cast<double>();
+  }
+
   const RobotModel<R>* model_;
   std::shared_ptr<GraspingSkill<R>> skill_;
   std::string object_;
   double duration_, tolerance_;
   std::optional<Posture<R>> closed_, mirrored_;
+  robot_kinematics_data<R> kinematics_;  // pose()'s workspace, sized once
   ChainId hand_ = 0;
   int joint_ = -1;
   double from_ = 0, to_ = 0, start_ = 0;

@@ -100,6 +100,7 @@ public:
         point_(point),
         object_(std::move(object)),
         tolerance_(tolerance),
+        kinematics_(model),
         q_(model.constant(0)),
         qd_(model.constant(0)),
         qdd_(model.constant(0)) {}
@@ -126,8 +127,7 @@ public:
       // A held object standing on something touches it (or all but): lift it clear first, then plan
       // from there. Standing means: 5 mm lower, it would touch something.
       std::string why;
-      const Eigen::Matrix3d palm =
-          link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>().linear();
+      const Eigen::Matrix3d palm = pose(palm_, context.robot.position, context.robot.base).linear();
       WorldState lower = context.world;
       for (auto& object : lower.objects)
         if (object.held_by && *object.held_by == hand_)
@@ -272,8 +272,7 @@ private:
   // The arm with the palm `lift_height` higher (its orientation kept when the arm can), free of
   // collision there and halfway up.
   std::optional<JointVector<R>> lift(const TaskContext<R>& context, std::string& why) {
-    const Eigen::Isometry3d palm =
-        link_pose(*model_, palm_, context.robot.position, context.robot.base).template cast<double>();
+    const Eigen::Isometry3d palm = pose(palm_, context.robot.position, context.robot.base);
     IkGoal goal;
     goal.kind = IkGoalKind::pose;
     goal.link = palm_;
@@ -333,8 +332,7 @@ private:
         const WorldObject* object = context.world.find_object(object_);
         if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
         if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
-        const Eigen::Isometry3d palm_now =
-            link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        const Eigen::Isometry3d palm_now = pose(palm_, context.robot.position, context.robot.base);
         const GraspPlan plan = grasping_->configure(hand_, *object, palm_now);
         if (!plan.success) return StepResult::failed("no grasp of '" + object_ + "': " + plan.reason);
         goal.kind = IkGoalKind::pose;
@@ -353,8 +351,7 @@ private:
           return StepResult::failed("hand '" + m.chains[hand_].name +
                                     "' holds nothing to place: grasp something first");
         grip_ = held->grip;
-        const Eigen::Isometry3d palm_now =
-            link_pose(m, palm_, context.robot.position, context.robot.base).template cast<double>();
+        const Eigen::Isometry3d palm_now = pose(palm_, context.robot.position, context.robot.base);
         // Upright stays upright: the palm keeps its orientation, the object's origin on the place.
         goal.kind = IkGoalKind::pose;
         goal.link = palm_;
@@ -399,11 +396,11 @@ private:
     const auto& q = context.robot.position;
     switch (mode_) {
       case ReachMode::target:
-        return link_pose(*model_, tip_, q, context.robot.base).template cast<double>().translation();
+        return pose(tip_, q, context.robot.base).translation();
       case ReachMode::object:
-        return link_pose(*model_, palm_, q, context.robot.base).template cast<double>().translation();
+        return pose(palm_, q, context.robot.base).translation();
       case ReachMode::place:
-        return link_pose(*model_, palm_, q, context.robot.base).template cast<double>() * grip_.translation();
+        return pose(palm_, q, context.robot.base) * grip_.translation();
     }
     return Eigen::Vector3d::Zero();
   }
@@ -471,11 +468,15 @@ private:
     request.goal_name = goal_name();
     if (mode_ == ReachMode::place) {
       const BasePose& here = context.robot.base;
-      const Eigen::Vector3d now =
-          link_pose(*model_, palm_, context.robot.position, here).template cast<double>() * grip_.translation();
+      const Eigen::Vector3d now = pose(palm_, context.robot.position, here) * grip_.translation();
       request.guess = BasePose{here.x + point_.x() - now.x(), here.y + point_.y() - now.y(), here.yaw};
     }
     return request;
+  }
+
+  // The world pose of `link` at `q`, `base`, through the robot's kinematics policy.
+  Eigen::Isometry3d pose(int link, const JointVector<R>& q, const BasePose& base) const {
+    return robot_kinematics<R>::pose(*model_, kinematics_, link, q, base).template cast<double>();
   }
 
   const RobotModel<R>* model_;
@@ -485,6 +486,7 @@ private:
   Eigen::Vector3d point_;  // target or place; for an object, where it stands
   std::string object_;
   double tolerance_;
+  mutable robot_kinematics_data<R> kinematics_;  // pose()'s workspace, sized once
   ChainId arm_ = 0, hand_ = 0;
   int tip_ = -1, palm_ = -1;
   Eigen::Isometry3d grip_ = Eigen::Isometry3d::Identity();  // place: the held object in the palm frame

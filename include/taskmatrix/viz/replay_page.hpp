@@ -310,12 +310,14 @@ void append_links(std::string& json, const RobotModel<R>& model) {
 template <class R>
 void append_link_poses(std::string& json, const RobotModel<R>& model, const Recording<R>& recording,
                        const std::vector<std::size_t>& kept) {
-  KinematicsData<R> kinematics(model);
+  using Kinematics = robot_kinematics<R>;
+  robot_kinematics_data<R> kinematics(model);
+  const int links = static_cast<int>(model.description.links.size());
   bool first = true;
   for (const std::size_t s : kept) {
-    forward_kinematics(model, kinematics, recording.joints.position[s], recording.base[s]);
-    for (const auto& pose : kinematics.link_pose) {
-      const Eigen::Isometry3d p = pose.template cast<double>();
+    Kinematics::forward(model, kinematics, recording.joints.position[s], recording.base[s]);
+    for (int l = 0; l < links; ++l) {
+      const Eigen::Isometry3d p = Kinematics::frame(kinematics, l).template cast<double>();
       const Eigen::Quaterniond q(p.linear());
       const double v[7] = {p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
       for (const double x : v) {

@@ -1,0 +1,37 @@
+#pragma once
+/// \file standard_skills.hpp
+/// use_standard_skills(): gives a matrix context the library's planning and grasping skills
+/// (OMPL and FCL) when the robot has a collision model that allows them, and otherwise says why
+/// not, so that the tasks needing them load as not applicable with that reason.
+
+#include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/io/matrix_context.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
+
+#include <memory>
+#include <string>
+
+namespace taskmatrix::planning {
+
+/// Sets `context.planner` (PlanningSkill) and `context.grasping` (GraspSkill) for its robot. A
+/// robot that declares `collision_policy = taskmatrix::no_collision` gets neither, and
+/// planner_unavailable / grasping_unavailable say so; a collision model the skills cannot use
+/// (a ModelError while making them) is kept as the reason the same way.
+template <class R>
+void use_standard_skills(io::MatrixContext<R>& context) {
+  const RobotModel<R>& model = *context.model;
+  if constexpr (has_collision_model<R>) {
+    context.try_planner([&] { return std::make_shared<PlanningSkill<R>>(model); });
+    context.try_grasping([&] { return std::make_shared<collision::GraspSkill<R>>(model); });
+  } else {
+    const std::string why =
+        "the robot declares no collision model (collision_policy = taskmatrix::no_collision), and planning and "
+        "grasping are checked against one";
+    context.planner = nullptr;
+    context.grasping = nullptr;
+    context.planner_unavailable = why;
+    context.grasping_unavailable = why;
+  }
+}
+
+}  // namespace taskmatrix::planning
