@@ -17,7 +17,7 @@ endfunction()
 taskmatrix_benchmark(bench_chain_claim core/chain_claim_benchmark.cpp)
 
 find_package(orocos_kdl REQUIRED)
-taskmatrix_benchmark(bench_kinematics skill/kinematics_benchmark.cpp LINK ${orocos_kdl_LIBRARIES})
+taskmatrix_benchmark(bench_kinematics skill/kinematics_benchmark.cpp LINK ${orocos_kdl_LIBRARIES} TaskMatrix::simbody)
 target_include_directories(bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 taskmatrix_benchmark(bench_self_collision collision/self_collision_benchmark.cpp LINK TaskMatrix::collision)
 taskmatrix_benchmark(bench_planning planning/planning_benchmark.cpp LINK TaskMatrix::planning TaskMatrix::collision)

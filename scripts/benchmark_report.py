@@ -148,6 +148,10 @@ SLOWER_LOAD_GENERATED = (SLOWER_LOAD + " At 1,000 tasks most of ours' time is on
                          "time, so the load is quadratic in the file's size (in a profile, about 90 % of the time is build_procedural "
                          "and resolve_task computing origins). Counting line starts once per document would make it linear.")
 
+# bench_kinematics solves the TRAC-IK protocol's 10,000 poses per robot; a short run (--benchmark_min_time under
+# 0.5 s: ctest's entry, --quick here) solves the first 200, and its IK rows are then absent.
+IK_POSES = 10000
+
 NOTE_IK = ("Counters: success rate (solved within 5 ms and within the joint limits). Compare success before time: a solver that "
            "gives up early is fast and fails.")
 SLOWER_IK_LMA = ("KDL's LMA stops at its iteration cap, has no restarts and ignores joint limits (its solutions outside them are counted "
@@ -156,17 +160,21 @@ SLOWER_IK_LMA = ("KDL's LMA stops at its iteration cap, has no restarts and igno
 SLOWER_IK_NR = ("KDL's NR_JL clamps to the limits and runs its 2,000 iterations on a goal it cannot reach; ours, with a time budget, "
                 "restarts from random configurations while time remains: the hard goals cost more time and are solved more often.")
 
-SLOWER_FK = ("The same algorithm on both sides: a product of joint transforms from the hand to the root. Ours builds each joint's "
-             "rotation from an Eigen AngleAxis, multiplies Isometry3d (4 x 4) transforms including fixed joints, and applies the "
-             "base pose; KDL multiplies its segments' frames (a 3 x 3 rotation and a vector each). The difference is a few ns per "
-             "joint, often within noise.")
-SLOWER_JACOBIAN = ("Ours is timed with the forward kinematics it needs: link_jacobian reads world link poses from KinematicsData, so a "
-                   "full forward_kinematics of every link is counted in, and it fills a 6 x dof Jacobian of the whole robot (zeroed "
-                   "each call); KDL's ChainJntToJacSolver computes only the arm chain's frames and a 6 x n Jacobian of the chain.")
-SLOWER_FK_ALL = "Ours is one parents-first pass over every link; KDL's tree solver is asked once per frame."
+SLOWER_FK = ("The same product of joint transforms from the hand to the root on both sides. Ours is compiled once into "
+             "KinematicsData: fixed joints folded into the next moving one, each joint's turn specialised by axis (a coordinate "
+             "axis mixes two columns), identity origin rotations and zero offsets skipped, the path's sines and cosines "
+             "computed together; KDL multiplies two frames per segment (joint pose, then the segment's tip) after building "
+             "the joint's rotation from its axis. Both sides pay a sine and a cosine per joint, which bounds the ratio.")
+SLOWER_JACOBIAN = ("Both sides compute only the arm chain's frames. Ours fills the 6 x dof Jacobian of the whole robot (zeroed each "
+                   "call) from one root-to-hand pass of the compiled joints; KDL's ChainJntToJacSolver fills a 6 x n Jacobian "
+                   "of the chain.")
+SLOWER_FK_ALL = ("Ours is one parents-first pass over every link of the compiled joints; Simbody realizes the Position stage "
+                 "(every mobilizer's transform) and is asked for each link's pose; KDL's tree solver is asked once per frame, "
+                 "at the same joint values.")
 
 SLOWER_COLLISION = ("Ours checks a precomputed list of allowed primitive pairs, each first against both primitives' bounding boxes, "
-                    "before fcl::collide; if it is slower, it is on configurations where most boxes overlap and the box test buys nothing.")
+                    "before fcl::collide; the peer's AABB tree culls by box too, refitting the tree to the new poses each check. If ours "
+                    "is slower, it is on configurations where most boxes overlap and neither cull buys much.")
 
 SLOWER_QUERY = ("The indexed query intersects sorted posting lists; a scan can win only on a tiny matrix, where building the "
                 "intersection costs more than testing every task.")
@@ -196,13 +204,16 @@ MISSED = [("missed deadlines / ticks", "missed_deadlines", count, "ticks")]
 # Area titles, in report order, with what the area compares.
 AREAS = {
     "kinematics": ("Kinematics: ours vs Orocos KDL", "bench_kinematics: the same URDF-loaded description, KDL chains and trees built from it "
-                   "as kdl_parser builds them. IK follows the TRAC-IK protocol: 200 random reachable poses of the right arm, tolerance "
+                   "as kdl_parser builds them. IK follows the TRAC-IK protocol: 10,000 random reachable poses of the right arm, tolerance "
                    "1e-5, 5 ms budget, mid-range seed; the time is the mean per solve, failures included, and a solve counts only within "
                    "the budget and the joint limits."),
     "collision": ("Self-collision: ours vs raw FCL", "bench_self_collision: TaskMatrix's CollisionModel against raw FCL on the same primitives, "
-                  "link poses and exclusions, written two ways (every allowed pair through fcl::collide; a dynamic AABB tree broadphase). "
-                  "All three agree on every one of the 256 configurations before timing. free_only:1 keeps collision-free configurations "
-                  "(every pair is checked); free_only:0 stops at the first contact."),
+                  "link poses and exclusions. The peer is FCL as its users run self-collision: a DynamicAABBTreeCollisionManager "
+                  "broadphase (refitted to the new poses each check, the exclusions in its callback), which culls by bounding box as ours "
+                  "does. The binary also times every allowed pair through fcl::collide with no box test (BM_RawFcl_EveryPairNoBoxCull), "
+                  "for information only: without the cull ours has it is no fair peer, so no ratio is reported against it. All agree on "
+                  "every one of the 256 configurations before timing. free_only:1 keeps collision-free configurations (every pair is "
+                  "checked); free_only:0 stops at the first contact."),
     "planning": ("Motion planning: ours vs bare OMPL", "bench_planning: rest to wave-ready for the right arm among four boxes; 100 seeded "
                  "plans, 1 s budget, RRTConnect, the same state checker, resolution and simplification. The time is per plan."),
     "mdm": ("Message dispatch in a Message-Driven Machine: ours vs Boost.MSM, Boost.Statechart, a switch",
@@ -213,7 +224,8 @@ AREAS = {
              "each iteration, with real skills (planning::PlanningSkill, collision::GraspSkill, made once), against pugi::xml_document::load_string "
              "of the same text in memory: the floor, parsing only. generated: 1,000 facing.so tasks over 100 conditions. " + NOTE_LOAD),
     "query": ("Matrix queries: indexed vs scan", "bench_matrix_query: the same queries on matrices of 1,000 to 100,000 tasks, answered "
-              "by the indexed select() (posting lists intersected) and by select_by_scan() (every task tested): the same answers. "
+              "by the indexed select() (posting lists intersected) and by a scan testing every task, written as a user would, with each "
+              "task's chain keys computed once before timing (not per query): the same answers, checked against select_by_scan() too. "
               "query 0: a kind; 1: a tag and a chain request; 2: an object parameter, a chain request and a tag."),
     "online": ("Online additions during a 1 kHz control loop: worst tick and period, with and without additions",
                "bench_online_addition: a control thread runs the execution manager at 1 kHz (sleep_until on a 1 ms grid) with four "
@@ -224,34 +236,42 @@ AREAS = {
                "that exceeds 1 ms. Both threads run at normal priority, unpinned."),
     "claim": ("Chain claims: ours vs string-keyed claiming", "bench_chain_claim: resolving `singlearm base` against the chains in use, "
               "by ChainTable's bitsets against a std::set of joint-interface names claimed one by one (as resource managers such as "
-              "ros2_control's do)."),
+              "ros2_control's do). The peer builds its names once, as a resource manager does (the candidate lists and the names in "
+              "use, from the same chains as ours), and grants its pre-built lists: no string is made or copied per claim. Both grant "
+              "the same joints before timing."),
 }
 
 
 def rows() -> list[Row]:
     r: list[Row] = []
-    # Kinematics.
-    for robot in ("Humanoid26", "DualArm"):
+    # Kinematics (UnitreeH1: read from the shared robots folder; its rows are absent when it is).
+    robots = ("Humanoid26", "DualArm", "UnitreeH1")
+    for robot in robots:
         r.append(Row("kinematics", f"FK, right-arm end pose, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_ArmEnd<{robot}>",
                      f"BM_KDL_FK_ArmEnd<{robot}>", "KDL ChainFkSolverPos_recursive", slower=SLOWER_FK))
-    r.append(Row("kinematics", "FK, every link frame (30), Humanoid26 (per call)", "bench_kinematics", "BM_Ours_FK_AllFrames<Humanoid26>",
-                 "BM_KDL_FK_AllFrames<Humanoid26>", "KDL TreeFkSolverPos_recursive, per frame", slower=SLOWER_FK_ALL))
-    for robot in ("Humanoid26", "DualArm"):
-        r.append(Row("kinematics", f"Jacobian, right-arm end, {robot} (per call; ours includes FK)", "bench_kinematics",
+    for robot in robots:
+        r.append(Row("kinematics", f"FK, every link frame, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_AllFrames<{robot}>",
+                     f"BM_Simbody_FK_AllFrames<{robot}>", "Simbody realizePosition + every link's transform",
+                     slower=SLOWER_FK_ALL))
+        r.append(Row("kinematics", f"FK, every link frame, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_AllFrames<{robot}>",
+                     f"BM_KDL_FK_AllFrames<{robot}>", "KDL TreeFkSolverPos_recursive, once per frame", slower=SLOWER_FK_ALL))
+    for robot in robots:
+        r.append(Row("kinematics", f"Jacobian, right-arm end, {robot} (per call; FK included on both sides)", "bench_kinematics",
                      f"BM_Ours_Jacobian_ArmEnd<{robot}>", f"BM_KDL_Jacobian_ArmEnd<{robot}>", "KDL ChainJntToJacSolver",
                      slower=SLOWER_JACOBIAN))
-    for robot in ("DualArm", "Humanoid26"):
-        r.append(Row("kinematics", f"IK, full pose, {robot} (mean per solve)", "bench_kinematics", f"BM_Ours_IK_Pose<{robot}>/iterations:200",
-                     f"BM_KDL_NR_JL_IK_Pose<{robot}>/iterations:200", "KDL ChainIkSolverPos_NR_JL", note=NOTE_IK, slower=SLOWER_IK_NR,
+    for robot in ("DualArm", "Humanoid26", "UnitreeH1"):
+        r.append(Row("kinematics", f"IK, full pose, {robot} (mean per solve)", "bench_kinematics", f"BM_Ours_IK_Pose<{robot}>/iterations:{IK_POSES}",
+                     f"BM_KDL_NR_JL_IK_Pose<{robot}>/iterations:{IK_POSES}", "KDL ChainIkSolverPos_NR_JL", note=NOTE_IK, slower=SLOWER_IK_NR,
                      extra=SUCCESS))
-        r.append(Row("kinematics", f"IK, full pose, {robot} (mean per solve)", "bench_kinematics", f"BM_Ours_IK_Pose<{robot}>/iterations:200",
-                     f"BM_KDL_LMA_IK_Pose<{robot}>/iterations:200", "KDL ChainIkSolverPos_LMA", note=NOTE_IK, slower=SLOWER_IK_LMA,
+        r.append(Row("kinematics", f"IK, full pose, {robot} (mean per solve)", "bench_kinematics", f"BM_Ours_IK_Pose<{robot}>/iterations:{IK_POSES}",
+                     f"BM_KDL_LMA_IK_Pose<{robot}>/iterations:{IK_POSES}", "KDL ChainIkSolverPos_LMA", note=NOTE_IK, slower=SLOWER_IK_LMA,
                      extra=SUCCESS + [("outside limits", "outside_limits", pct)]))
     # Self-collision.
     for free, what in ((1, "collision-free configurations"), (0, "random configurations")):
-        for peer, label in (("BM_RawFcl_PairwiseCollide", "raw FCL, every allowed pair"), ("BM_RawFcl_DynamicAABBTree", "raw FCL, dynamic AABB tree")):
-            r.append(Row("collision", f"Humanoid self-collision check, {what} (per check)", "bench_self_collision",
-                         f"BM_TaskMatrix_SelfCollision/free_only:{free}", f"{peer}/free_only:{free}", label, slower=SLOWER_COLLISION))
+        # The tree only: BM_RawFcl_EveryPairNoBoxCull lacks the box cull ours has (informational, no ratio).
+        r.append(Row("collision", f"Humanoid self-collision check, {what} (per check)", "bench_self_collision",
+                     f"BM_TaskMatrix_SelfCollision/free_only:{free}", f"BM_RawFcl_DynamicAABBTree/free_only:{free}",
+                     "raw FCL, dynamic AABB tree broadphase", slower=SLOWER_COLLISION))
     # Planning.
     r.append(Row("planning", "Posture plan, right arm among boxes (per plan)", "bench_planning", "BM_TaskMatrix_MotionPlanner/iterations:100",
                  "BM_BareOmpl_SimpleSetup/iterations:100", "bare OMPL SimpleSetup + RRTConnect", note=NOTE_PLANNING,
@@ -274,7 +294,7 @@ def rows() -> list[Row]:
     for n in (1000, 10000, 100000):
         for q, what in ((0, "a kind"), (1, "tag + chain"), (2, "object parameter + chain + tag")):
             r.append(Row("query", f"Query {what}, {n:,} tasks", "bench_matrix_query", f"BM_MatrixSelect_Indexed/tasks:{n}/query:{q}",
-                         f"BM_MatrixSelect_Scan/tasks:{n}/query:{q}", "scan of every task", slower=SLOWER_QUERY,
+                         f"BM_MatrixSelect_Scan/tasks:{n}/query:{q}", "scan of every task, keys precomputed", slower=SLOWER_QUERY,
                          extra=[("found", "found", count)]))
     # Online additions: ours = the loop with additions, peer = the loop alone.
     for kind, what in (("Xml", "XML fragment"), ("Cpp", "C++ put_task")):
@@ -288,7 +308,7 @@ def rows() -> list[Row]:
     for busy in (0, 1):
         r.append(Row("claim", f"Claim `singlearm base`{', right arm busy' if busy else ''}", "bench_chain_claim",
                      f"BM_TaskMatrix_ResolveSingleArmBase/right_arm_busy:{busy}", f"BM_StringSet_ClaimSingleArmBase/right_arm_busy:{busy}",
-                     "std::set of interface names", slower=SLOWER_CLAIM))
+                     "std::set of interface names, built once", slower=SLOWER_CLAIM))
     return r
 
 

@@ -63,6 +63,19 @@ target_compile_definitions(test_unitree_h1 PRIVATE
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")
 add_test(NAME unitree_h1 COMMAND test_unitree_h1)
 set_tests_properties(unitree_h1 PROPERTIES SKIP_RETURN_CODE 77)
+
+# The shared Unitree G1 as published (floating root commented out, mesh collision geometry): its own
+# main, which exits 77 (skipped) when the shared folder is absent.
+add_executable(test_unitree_g1 robots/unitree_g1_test.cpp)
+target_link_libraries(test_unitree_g1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody
+                      TaskMatrix::planning TaskMatrix::collision TaskMatrix::exec)
+target_compile_definitions(test_unitree_g1 PRIVATE
+  TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TASKMATRIX_PROJECT_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots"
+  TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
+  TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME unitree_g1 COMMAND test_unitree_g1)
+set_tests_properties(unitree_g1 PROPERTIES SKIP_RETURN_CODE 77)
 add_subdirectory(failtest)
 
 # Outside consumers: against an installed copy, and through add_subdirectory.

@@ -1,8 +1,12 @@
 // Humanoid self-collision checks per second: TaskMatrix's CollisionModel (update + self_collision)
-// against raw FCL on the same primitives, the same link poses and the same exclusions, written the
-// two ways an FCL user would: every allowed object pair through fcl::collide, and a dynamic AABB
-// tree broadphase with the exclusions in its callback. Same binary, same flags. Before timing, all
-// three must agree on every configuration, or the benchmark reports an error.
+// against raw FCL on the same primitives, the same link poses and the same exclusions. The peer is
+// FCL as its users run self-collision (MoveIt's FCL environment among them): a
+// DynamicAABBTreeCollisionManager broadphase, its tree refitted to the new poses, the exclusions in
+// its callback, which culls pairs by bounding box in the tree as ours culls its pair list by box.
+// Same binary, same flags. BM_RawFcl_EveryPairNoBoxCull (every allowed pair through fcl::collide,
+// no box test) is informational only: it lacks the box cull ours has, so it is no fair peer and
+// scripts/benchmark_report.py reports no ratio against it. Before timing, all three must agree on
+// every configuration, or the binary exits 1.
 #include <taskmatrix_bench/common.hpp>
 
 #include <taskmatrix/collision/collision_model.hpp>
@@ -81,7 +85,8 @@ struct RawFcl {
       objects[i]->computeAABB();
     }
   }
-  bool pairwise() const {
+  // Every allowed pair through the narrow phase, no box test first (informational, see above).
+  bool every_pair() const {
     fcl::CollisionRequestd request;
     for (const auto& [i, j] : pairs) {
       fcl::CollisionResultd result;
@@ -117,7 +122,7 @@ bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
   for (const auto& data : set) {
     ours.update(data);
     raw.place(data);
-    const bool a = ours.self_collision(), b = raw.pairwise(), c = raw.broadphase();
+    const bool a = ours.self_collision(), b = raw.every_pair(), c = raw.broadphase();
     if (a != b || a != c) return false;
   }
   return true;
@@ -138,22 +143,26 @@ void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
 }
 BENCHMARK(BM_TaskMatrix_SelfCollision)->Arg(0)->Arg(1)->ArgName("free_only");
 
-void BM_RawFcl_PairwiseCollide(benchmark::State& state) {
+// Informational: no box cull, unlike ours, so no fair peer (the report pairs ours with the tree).
+void BM_RawFcl_EveryPairNoBoxCull(benchmark::State& state) {
   const auto set = poses(state.range(0) != 0);
+  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
   RawFcl raw;
   std::size_t i = 0;
   for (auto _ : state) {
     raw.place(set[i++ & 255]);
-    bool hit = raw.pairwise();
+    bool hit = raw.every_pair();
     benchmark::DoNotOptimize(hit);
   }
   state.counters["checks_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RawFcl_PairwiseCollide)->Arg(0)->Arg(1)->ArgName("free_only");
+BENCHMARK(BM_RawFcl_EveryPairNoBoxCull)->Arg(0)->Arg(1)->ArgName("free_only");
 
+// The peer.
 void BM_RawFcl_DynamicAABBTree(benchmark::State& state) {
   const auto set = poses(state.range(0) != 0);
+  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
   RawFcl raw;
   std::size_t i = 0;
   for (auto _ : state) {

@@ -1,5 +1,9 @@
 // Task matrix queries on a matrix of 1,000 to 100,000 tasks: the indexed select() against a scan
-// of every task (select_by_scan()), same queries, same answers, one binary.
+// of every task, same queries, same answers, one binary. The scan is written as a user who kept
+// the tasks in a list would write it, given its best use: each task's chain keys (the chains it
+// can run on, specific and abstract, by name) are computed once, before timing, so the timed scan
+// only compares strings already made. Before timing, select(), this scan and the library's
+// select_by_scan() must give the same answer, or the binary exits 1.
 //
 //   build/benchmarks/bench_matrix_query
 #include <taskmatrix_bench/common.hpp>
@@ -11,10 +15,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
+#include <string_view>
+#include <vector>
 
 using namespace taskmatrix;
 using R = robots::Humanoid26;
@@ -75,13 +82,121 @@ TaskQuery query(int which) {
   }
 }
 
+// The peer: a scan of every task, each task's chain keys computed once (here, outside the timed
+// loop), as MatrixSnapshot::reindex() computes them for its index: the chain words the task
+// declares, the candidates of an abstract one, the abstract chains a specific one is a candidate of.
+class PrecomputedScan {
+public:
+  explicit PrecomputedScan(const MatrixSnapshot<R>& matrix) : matrix_(&matrix) {
+    keys_.reserve(matrix.tasks().size());
+    for (const auto& entry : matrix.tasks()) keys_.push_back(chain_keys(*entry.task));
+  }
+
+  // The tasks matching `query`, in the order added (what select() answers).
+  std::vector<const TaskEntry<R>*> select(const TaskQuery& query) const {
+    const auto& tasks = matrix_->tasks();
+    const std::string_view chain = query.runs_on ? chain_key(*query.runs_on) : std::string_view();
+    std::vector<const TaskEntry<R>*> out;
+    const std::vector<std::string>* keys = keys_.data();
+    for (const auto& entry : tasks) {
+      if (matches(entry, *keys, query, chain)) out.push_back(&entry);
+      ++keys;
+    }
+    return out;
+  }
+
+private:
+  // A chain word's key: the robot's own name for a specific chain (or role), else the word itself.
+  std::string_view chain_key(const std::string& word) const {
+    const auto& table = matrix_->model().chains;
+    if (const auto id = table.find(word)) return table[*id].name;
+    return word;
+  }
+
+  std::vector<std::string> chain_keys(const Task<R>& task) const {
+    const auto& table = matrix_->model().chains;
+    std::vector<std::string> keys;
+    auto add = [&](const std::string& key) {
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+    };
+    auto add_request = [&](const ChainRequest& request) {
+      for (int t = 0; t < request.size; ++t) {
+        const auto& term = request.terms[static_cast<std::size_t>(t)];
+        if (term.abstract) {
+          const auto& abstract = table.abstract_chains()[term.index];
+          add(abstract.name);
+          for (ChainId candidate : abstract.candidates) add(table[candidate].name);
+        } else {
+          add(table[term.index].name);
+          for (const auto& abstract : table.abstract_chains())
+            if (std::find(abstract.candidates.begin(), abstract.candidates.end(), term.index) !=
+                abstract.candidates.end())
+              add(abstract.name);
+        }
+      }
+    };
+    try {
+      add_request(task.chain_request(matrix_->model()));
+    } catch (const ModelError&) {
+      ChainTable::for_each_word(task.chains(), [&](std::string_view word) {
+        try {
+          add_request(table.parse(word));
+        } catch (const ModelError&) {
+          add(std::string(word));
+        }
+      });
+    }
+    return keys;
+  }
+
+  // MatrixSnapshot's own test, with the task's keys given.
+  static bool matches(const TaskEntry<R>& entry, const std::vector<std::string>& keys, const TaskQuery& query,
+                      std::string_view chain) {
+    const Task<R>& task = *entry.task;
+    if (!entry.applicable && !query.include_inapplicable) return false;
+    if (query.kind && entry.kind != *query.kind) return false;
+    for (const auto& tag : query.tags)
+      if (std::find(task.tags().begin(), task.tags().end(), tag) == task.tags().end()) return false;
+    if (query.task_class && task.task_class() != *query.task_class) return false;
+    for (const auto& p : query.parameters)
+      if (!task.schema().find(p)) return false;
+    if (query.takes && std::none_of(task.schema().specs().begin(), task.schema().specs().end(),
+                                    [&](const ParameterSpec& s) { return s.type == *query.takes; }))
+      return false;
+    if (query.runs_on && std::find(keys.begin(), keys.end(), chain) == keys.end()) return false;
+    return true;
+  }
+
+  const MatrixSnapshot<R>* matrix_;
+  std::vector<std::vector<std::string>> keys_;  // per task, in the order added
+};
+
+// The scan of the matrix of `n` tasks, its keys computed once.
+const PrecomputedScan& scan_of(int n) {
+  static std::map<int, std::unique_ptr<PrecomputedScan>> made;
+  auto& slot = made[n];
+  if (!slot) slot = std::make_unique<PrecomputedScan>(matrix_of(n));
+  return *slot;
+}
+
 template <bool indexed>
 void BM_Query(benchmark::State& state) {
-  const auto& matrix = matrix_of(static_cast<int>(state.range(0)));
+  const int n = static_cast<int>(state.range(0));
+  const auto& matrix = matrix_of(n);
+  const auto& scan = scan_of(n);
   const TaskQuery q = query(static_cast<int>(state.range(1)));
+  const auto expected = matrix.select(q);
+  if (scan.select(q) != expected || matrix.select_by_scan(q) != expected)
+    return bench::fail(state, "select(), the scan and select_by_scan() disagree on query " +
+                                  std::to_string(state.range(1)) + " of " + std::to_string(n) + " tasks");
   std::size_t found = 0;
   for (auto _ : state) {
-    const auto answer = indexed ? matrix.select(q) : matrix.select_by_scan(q);
+    const auto answer = [&] {
+      if constexpr (indexed)
+        return matrix.select(q);
+      else
+        return scan.select(q);
+    }();
     found = answer.size();
     benchmark::DoNotOptimize(answer.data());
   }

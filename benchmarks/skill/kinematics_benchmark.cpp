@@ -1,12 +1,20 @@
-// Forward kinematics, Jacobians and IK: ours against Orocos KDL, same binary, same flags, KDL
-// chains built from the same URDF-loaded description (the way kdl_parser builds them).
+// Forward kinematics, Jacobians and IK: ours (the Eigen kinematics policy) against Orocos KDL and
+// Simbody, same binary, same flags, KDL chains and trees built from the same URDF-loaded
+// description (the way kdl_parser builds them), on Humanoid26, DualArm and the Unitree H1 (read at
+// run time from the shared robots folder; skipped, saying so, when it is absent).
 //
-// IK follows the TRAC-IK protocol: random reachable poses of one arm (forward kinematics of random
-// configurations), tolerance 1e-5, 5 ms budget, seed at mid-range. Counters: success rate; the
-// benchmark time is the mean time per solve.
+// IK follows the TRAC-IK protocol: 10,000 random reachable poses of the right arm (forward
+// kinematics of random configurations within the limits), tolerance 1e-5, 5 ms budget, seed at
+// mid-range, a solve counting only within the budget and the limits. Counters: success rate; the
+// benchmark time is the mean time per solve. A short run (--benchmark_min_time under 0.5 s: ctest's
+// entry, benchmark_report.py --quick) solves the first 200 poses only.
+//
+// Every figure is checked first (ours against KDL and Simbody to 1e-9, every converged IK answer
+// against forward kinematics): a wrong answer fails the run (bench::fail).
 #include <taskmatrix_bench/common.hpp>
 
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/runtime_robot.hpp>
 #include <taskmatrix/skill/inverse_kinematics.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
@@ -23,17 +31,52 @@
 #include <kdl/tree.hpp>
 #include <kdl/treefksolverpos_recursive.hpp>
 
+// The Simbody peer of the every-frame figure (the target links TaskMatrix::simbody).
+#include <taskmatrix/simbody/dynamic_model.hpp>
+
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <random>
+#include <string>
 
 using namespace taskmatrix;
 
 namespace {
 
-template <class R>
-const RobotModel<R>& model() {
-  return bench::model<R>();
+// --- The robots ---
+std::string repository_root() {
+  std::string file = __FILE__;  // <root>/benchmarks/skill/kinematics_benchmark.cpp
+  for (int up = 0; up < 3; ++up) file = file.substr(0, file.find_last_of('/'));
+  return file;
 }
+std::string h1_urdf() {
+  const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
+  return (shared ? std::string(shared) : repository_root() + "/../shared/robots") + "/unitree_h1/h1.urdf";
+}
+bool h1_present() { return std::ifstream(h1_urdf()).good(); }
+
+struct UseHumanoid26 {
+  using R = robots::Humanoid26;
+  static const RobotModel<R>& model() { return bench::model<R>(); }
+  static constexpr const char* name = "Humanoid26";
+};
+struct UseDualArm {
+  using R = robots::DualArm;
+  static const RobotModel<R>& model() { return bench::model<R>(); }
+  static constexpr const char* name = "DualArm";
+};
+struct UseUnitreeH1 {
+  using R = RuntimeRobot;
+  static const RobotModel<R>& model() {
+    static const auto loaded =
+        io::load_robot_model<RuntimeRobot>(h1_urdf(), repository_root() + "/tests/data/unitree_h1.chains.xml");
+    return loaded;
+  }
+  static constexpr const char* name = "UnitreeH1";
+};
 
 KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
   KDL::Frame f;
@@ -42,6 +85,15 @@ KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
     for (int j = 0; j < 3; ++j) f.M(i, j) = t.linear()(i, j);
   }
   return f;
+}
+
+double distance(const Eigen::Isometry3d& a, const KDL::Frame& b) {
+  double worst = 0;
+  for (int i = 0; i < 3; ++i) {
+    worst = std::max(worst, std::abs(a.translation()(i) - b.p(i)));
+    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(a.linear()(i, j) - b.M(i, j)));
+  }
+  return worst;
 }
 
 // A KDL segment for description joint `j`, as kdl_parser makes it from the URDF joint.
@@ -72,7 +124,7 @@ KDL::Chain kdl_chain(const RobotModel<R>& m, int tip, std::vector<int>& indices,
   indices.clear();
   for (auto it = path.rbegin(); it != path.rend(); ++it) {
     chain.addSegment(segment_of(m, **it));
-    if ((*it)->index >= 0) indices.push_back((*it)->index);
+    if ((*it)->type != JointType::fixed) indices.push_back((*it)->index);
   }
   return chain;
 }
@@ -100,26 +152,54 @@ int arm_root(const RobotModel<R>& m) {
   return m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].parent_link;
 }
 
-// --- FK of one arm's end pose ---
+// The configuration every FK and Jacobian benchmark starts from (both sides): 0.3 rad, within limits.
 template <class R>
+JointVector<R> start_configuration(const RobotModel<R>& m) {
+  return m.constant(0.3).cwiseMax(m.lower).cwiseMin(m.upper);
+}
+
+// The root link's world pose at the zero base (ours includes it; KDL's chains start at the root).
+template <class R>
+Eigen::Isometry3d root_pose(const RobotModel<R>& m) {
+  return BasePose{}.transform(m.base.height);
+}
+
+// --- FK of one arm's end pose ---
+template <class Robot>
 void BM_Ours_FK_ArmEnd(benchmark::State& state) {
-  const auto& m = model<R>();
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
+  using Kinematics = EigenKinematics<R>;
+  typename Kinematics::Data data(m);
   const int tip = arm_tip(m);
-  JointVector<R> q = m.constant(0.3).cwiseMax(m.lower).cwiseMin(m.upper);
+  std::vector<int> indices;
+  const KDL::Chain chain = kdl_chain(m, tip, indices);
+  JointVector<R> q = start_configuration(m);
+  {  // the same pose as KDL's
+    KDL::ChainFkSolverPos_recursive solver(chain);
+    KDL::JntArray kq(chain.getNrOfJoints());
+    for (unsigned i = 0; i < kq.rows(); ++i) kq(i) = q(indices[i]);
+    KDL::Frame pose;
+    solver.JntToCart(kq, pose);
+    if (distance(root_pose(m).inverse() * Kinematics::pose(m, data, tip, q, BasePose{}), pose) > 1e-9)
+      return bench::fail(state, std::string("FK of the arm's end differs from KDL's on ") + Robot::name);
+  }
+  const int moved = indices.at(1);
   for (auto _ : state) {
-    auto pose = link_pose(m, tip, q, BasePose{});
+    auto pose = Kinematics::pose(m, data, tip, q, BasePose{});
     benchmark::DoNotOptimize(pose);
-    q(3) += 1e-9;
+    q(moved) += 1e-9;
   }
 }
-template <class R>
+template <class Robot>
 void BM_KDL_FK_ArmEnd(benchmark::State& state) {
-  const auto& m = model<R>();
+  const auto& m = Robot::model();
   std::vector<int> indices;
   const KDL::Chain chain = kdl_chain(m, arm_tip(m), indices);
   KDL::ChainFkSolverPos_recursive solver(chain);
   KDL::JntArray q(chain.getNrOfJoints());
-  for (unsigned i = 0; i < q.rows(); ++i) q(i) = std::clamp(0.3, m.lower(indices[i]), m.upper(indices[i]));
+  const auto start = start_configuration(m);
+  for (unsigned i = 0; i < q.rows(); ++i) q(i) = start(indices[i]);
   KDL::Frame pose;
   for (auto _ : state) {
     solver.JntToCart(q, pose);
@@ -129,70 +209,169 @@ void BM_KDL_FK_ArmEnd(benchmark::State& state) {
 }
 
 // --- FK of every link frame ---
-template <class R>
+template <class Robot>
 void BM_Ours_FK_AllFrames(benchmark::State& state) {
-  const auto& m = model<R>();
-  KinematicsData<R> data(m);
-  JointVector<R> q = m.constant(0.3).cwiseMax(m.lower).cwiseMin(m.upper);
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
+  using Kinematics = EigenKinematics<R>;
+  typename Kinematics::Data data(m);
+  JointVector<R> q = start_configuration(m);
+  const int moved = arm_tip(m) >= 0 ? m.chains[m.chains.at("rightarm")].joints.front() : 0;
   for (auto _ : state) {
-    forward_kinematics(m, data, q, BasePose{});
+    Kinematics::forward(m, data, q, BasePose{});
     benchmark::DoNotOptimize(data.link_pose.data());
-    q(3) += 1e-9;
+    benchmark::ClobberMemory();
+    q(moved) += 1e-9;
   }
   state.counters["frames"] = static_cast<double>(data.link_pose.size());
 }
-template <class R>
+
+// KDL's tree solver gives one frame per call: it is asked for every link, at the same joint values as ours.
+template <class Robot>
 void BM_KDL_FK_AllFrames(benchmark::State& state) {
-  const auto& m = model<R>();
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
   const KDL::Tree tree = kdl_tree(m);
   KDL::TreeFkSolverPos_recursive solver(tree);
   KDL::JntArray q(tree.getNrOfJoints());
-  for (unsigned i = 0; i < q.rows(); ++i) q(i) = 0.1;
+  const auto start = start_configuration(m);
+  // Which entry of KDL's joint array each joint reads: found by moving one entry at a time (the
+  // q_nr the tree reports need not be the one its solver reads).
+  const int moved_joint = m.chains[m.chains.at("rightarm")].joints.front();
+  int moved = 0;
+  {
+    auto relative = [&](const KDL::JntArray& at, const JointDescription& joint) {
+      KDL::Frame parent, child;
+      if (joint.parent_link > 0)
+        solver.JntToCart(at, parent, m.description.links[static_cast<std::size_t>(joint.parent_link)].name);
+      solver.JntToCart(at, child, m.description.links[static_cast<std::size_t>(joint.child_link)].name);
+      return parent.Inverse() * child;
+    };
+    KDL::JntArray zero(tree.getNrOfJoints());
+    for (const auto& joint : m.description.joints) {
+      if (joint.type == JointType::fixed) continue;
+      const KDL::Frame rest = relative(zero, joint);
+      for (unsigned k = 0; k < q.rows(); ++k) {
+        KDL::JntArray one(tree.getNrOfJoints());
+        one(k) = 0.5;
+        if (KDL::Equal(relative(one, joint), rest, 1e-12)) continue;
+        q(k) = start(joint.index);
+        if (joint.index == moved_joint) moved = static_cast<int>(k);
+        break;
+      }
+    }
+  }
   std::vector<std::string> names;
   for (std::size_t l = 1; l < m.description.links.size(); ++l) names.push_back(m.description.links[l].name);
+  {  // the same frames as ours
+    KinematicsData<R> data(m);
+    forward_kinematics(m, data, start, BasePose{});
+    KDL::Frame pose;
+    for (std::size_t l = 1; l < m.description.links.size(); ++l) {
+      solver.JntToCart(q, pose, names[l - 1]);
+      if (distance(root_pose(m).inverse() * data.link_pose[l], pose) > 1e-9)
+        return bench::fail(state, "every-frame FK differs from KDL's at " + names[l - 1] + " by " +
+                                      std::to_string(distance(root_pose(m).inverse() * data.link_pose[l], pose)));
+    }
+  }
   KDL::Frame pose;
   for (auto _ : state) {
     for (const auto& name : names) {
       solver.JntToCart(q, pose, name);
       benchmark::DoNotOptimize(pose);
     }
-    q(1) += 1e-9;
+    q(static_cast<unsigned>(moved)) += 1e-9;
   }
   state.counters["frames"] = static_cast<double>(names.size() + 1);
 }
 
-// --- Jacobian of the arm's end ---
-template <class R>
-void BM_Ours_Jacobian_ArmEnd(benchmark::State& state) {
-  const auto& m = model<R>();
-  KinematicsData<R> data(m);
-  LinkJacobian<R> jacobian;
-  const int tip = arm_tip(m);
-  JointVector<R> q = m.constant(0.3).cwiseMax(m.lower).cwiseMin(m.upper);
+// Simbody: set the joint positions, realize the Position stage, read every link's transform.
+template <class Robot>
+void BM_Simbody_FK_AllFrames(benchmark::State& state) {
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
+  simbody::DynamicModel<R> dynamic(m);
+  JointVector<R> q = start_configuration(m);
+  const int moved = m.chains[m.chains.at("rightarm")].joints.front();
+  const int links = static_cast<int>(m.description.links.size());
+  {  // the same frames as ours
+    KinematicsData<R> data(m);
+    forward_kinematics(m, data, q, BasePose{});
+    dynamic.set_positions(q, BasePose{});
+    for (int l = 0; l < links; ++l)
+      if ((dynamic.link_pose(l).matrix() - data.link_pose[static_cast<std::size_t>(l)].matrix()).cwiseAbs().maxCoeff() >
+          1e-9)
+        return bench::fail(
+            state, "every-frame FK differs from Simbody's at " + m.description.links[static_cast<std::size_t>(l)].name);
+  }
   for (auto _ : state) {
-    forward_kinematics(m, data, q, BasePose{});  // ours needs the poses: counted in
-    link_jacobian(m, data, tip, Eigen::Vector3d::Zero(), jacobian);
+    dynamic.set_positions(q, BasePose{});
+    for (int l = 0; l < links; ++l) {
+      auto pose = dynamic.link_pose(l);
+      benchmark::DoNotOptimize(pose);
+    }
+    q(moved) += 1e-9;
+  }
+  state.counters["frames"] = static_cast<double>(links);
+}
+
+// --- Jacobian of the arm's end, forward kinematics included ---
+template <class Robot>
+void BM_Ours_Jacobian_ArmEnd(benchmark::State& state) {
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
+  using Kinematics = EigenKinematics<R>;
+  typename Kinematics::Data data(m);
+  LinkJacobian<R> jacobian(6, m.dof());
+  const int tip = arm_tip(m);
+  std::vector<int> indices;
+  const KDL::Chain chain = kdl_chain(m, tip, indices);
+  JointVector<R> q = start_configuration(m);
+  const typename Kinematics::Point point = Kinematics::Point::Zero();
+  {  // the same Jacobian as KDL's (the arm's columns; the others zero)
+    KDL::ChainJntToJacSolver solver(chain);
+    KDL::JntArray kq(chain.getNrOfJoints());
+    for (unsigned i = 0; i < kq.rows(); ++i) kq(i) = q(indices[i]);
+    KDL::Jacobian kj(chain.getNrOfJoints());
+    solver.JntToJac(kq, kj);
+    Kinematics::pose_and_jacobian(m, data, tip, point, q, BasePose{}, jacobian);
+    LinkJacobian<R> expected = LinkJacobian<R>::Zero(6, m.dof());
+    for (unsigned i = 0; i < kq.rows(); ++i) expected.col(indices[i]) = kj.data.col(i);
+    if ((expected - jacobian).cwiseAbs().maxCoeff() > 1e-9)
+      return bench::fail(state, std::string("the arm's Jacobian differs from KDL's on ") + Robot::name);
+  }
+  const int moved = indices.at(1);
+  for (auto _ : state) {
+    auto pose = Kinematics::pose_and_jacobian(m, data, tip, point, q, BasePose{}, jacobian);
+    benchmark::DoNotOptimize(pose);
     benchmark::DoNotOptimize(jacobian.data());
-    q(3) += 1e-9;
+    q(moved) += 1e-9;
   }
 }
-template <class R>
+template <class Robot>
 void BM_KDL_Jacobian_ArmEnd(benchmark::State& state) {
-  const auto& m = model<R>();
+  const auto& m = Robot::model();
   std::vector<int> indices;
   const KDL::Chain chain = kdl_chain(m, arm_tip(m), indices);
   KDL::ChainJntToJacSolver solver(chain);
   KDL::JntArray q(chain.getNrOfJoints());
-  for (unsigned i = 0; i < q.rows(); ++i) q(i) = std::clamp(0.3, m.lower(indices[i]), m.upper(indices[i]));
+  const auto start = start_configuration(m);
+  for (unsigned i = 0; i < q.rows(); ++i) q(i) = start(indices[i]);
   KDL::Jacobian jacobian(chain.getNrOfJoints());
   for (auto _ : state) {
-    solver.JntToJac(q, jacobian);
+    solver.JntToJac(q, jacobian);  // computes the chain's frames itself: FK included
     benchmark::DoNotOptimize(jacobian.data.data());
     q(1) += 1e-9;
   }
 }
 
 // --- IK, TRAC-IK protocol ---
+constexpr double ik_tolerance = 1e-5;
+constexpr double ik_budget = 0.005;
+constexpr int ik_full_poses = 10000;
+constexpr int ik_short_poses = 200;
+int ik_poses = ik_full_poses;  // set by main from the flags
+
 template <class R>
 struct IkProblems {
   std::vector<Eigen::Isometry3d> goals;        // world frame, for ours
@@ -207,7 +386,7 @@ struct IkProblems {
       seed(i) = std::isfinite(m.lower(i) + m.upper(i)) ? 0.5 * (m.lower(i) + m.upper(i)) : 0.0;
     const Eigen::Isometry3d root = link_pose(m, arm_root(m), seed, BasePose{});
     std::mt19937 rng(2006);
-    for (int k = 0; k < 200; ++k) {
+    for (int k = 0; k < ik_full_poses; ++k) {
       JointVector<R> q = seed;
       for (int joint : indices) q(joint) = std::uniform_real_distribution<double>(m.lower(joint), m.upper(joint))(rng);
       goals.push_back(link_pose(m, arm_tip(m), q, BasePose{}));
@@ -216,13 +395,17 @@ struct IkProblems {
   }
 };
 
-constexpr double ik_tolerance = 1e-5;
-constexpr double ik_budget = 0.005;
+template <class Robot>
+const IkProblems<typename Robot::R>& ik_problems() {
+  static const IkProblems<typename Robot::R> problems(Robot::model());
+  return problems;
+}
 
-template <class R>
+template <class Robot>
 void BM_Ours_IK_Pose(benchmark::State& state) {
-  const auto& m = model<R>();
-  static const IkProblems<R> problems(m);
+  using R = typename Robot::R;
+  const auto& m = Robot::model();
+  const auto& problems = ik_problems<Robot>();
   InverseKinematics<R> ik(m, ChainSet::of(m.chains.at("rightarm")));
   IkOptions options;
   options.max_iterations = 100000;
@@ -233,6 +416,7 @@ void BM_Ours_IK_Pose(benchmark::State& state) {
   goal.kind = IkGoalKind::pose;
   goal.link = arm_tip(m);
   std::size_t k = 0, solved = 0, tried = 0;
+  double worst_claimed = 0;
   for (auto _ : state) {
     const auto& target = problems.goals[k++ % problems.goals.size()];
     goal.position = target.translation();
@@ -240,16 +424,31 @@ void BM_Ours_IK_Pose(benchmark::State& state) {
     const auto started = std::chrono::steady_clock::now();
     const auto result = ik.solve(goal, problems.seed, BasePose{}, options);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    state.PauseTiming();
+    // A converged answer must be one: the pose at it, by forward kinematics, and within the limits.
+    if (result.converged) {
+      const Eigen::Isometry3d reached = link_pose(m, goal.link, result.position, BasePose{});
+      const double position_error = (reached.translation() - target.translation()).norm();
+      const double angle_error = Eigen::AngleAxisd(target.linear() * reached.linear().transpose()).angle();
+      worst_claimed = std::max({worst_claimed, position_error, angle_error});
+      for (int joint : problems.indices)
+        if (result.position(joint) < m.lower(joint) - 1e-12 || result.position(joint) > m.upper(joint) + 1e-12)
+          worst_claimed = 1;
+    }
+    state.ResumeTiming();
     solved += result.converged && took <= ik_budget;
     ++tried;
   }
+  if (worst_claimed > ik_tolerance * 1.0001)
+    return bench::fail(state, std::string("an IK answer claimed converged is off the goal or the limits on ") +
+                                  Robot::name + " by " + std::to_string(worst_claimed));
   state.counters["success"] = static_cast<double>(solved) / static_cast<double>(tried);
 }
 
-template <class R, bool Lma>
+template <class Robot, bool Lma>
 void BM_KDL_IK_Pose(benchmark::State& state) {
-  const auto& m = model<R>();
-  static const IkProblems<R> problems(m);
+  const auto& m = Robot::model();
+  const auto& problems = ik_problems<Robot>();
   const KDL::Chain& chain = problems.chain;
   const unsigned n = chain.getNrOfJoints();
   KDL::JntArray lower(n), upper(n), seed(n), out(n);
@@ -260,7 +459,7 @@ void BM_KDL_IK_Pose(benchmark::State& state) {
   }
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::ChainIkSolverVel_pinv velocity(chain);
-  // Iterations capped near the 5 ms budget (KDL has no clock): failures then cost about the budget.
+  // KDL has no clock: 2,000 iterations, and a solve counts only within the 5 ms budget.
   KDL::ChainIkSolverPos_NR_JL nr(chain, lower, upper, fk, velocity, 2000, ik_tolerance);
   // LMA weighs orientation 100x less by default; weigh it like position so 1e-5 means 1e-5 rad too.
   KDL::ChainIkSolverPos_LMA lma(chain, Eigen::Matrix<double, 6, 1>::Ones(), ik_tolerance, 2000);
@@ -269,9 +468,9 @@ void BM_KDL_IK_Pose(benchmark::State& state) {
   for (auto _ : state) {
     const KDL::Frame target = to_kdl(problems.local_goals[k++ % problems.local_goals.size()]);
     const auto started = std::chrono::steady_clock::now();
-    // KDL has no time budget: give it its iterations and count it solved only within 5 ms.
     const int status = Lma ? lma.CartToJnt(seed, target, out) : nr.CartToJnt(seed, target, out);
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    state.PauseTiming();
     fk.JntToCart(out, reached);
     const KDL::Twist error = KDL::diff(reached, target);
     bool within_limits = true;
@@ -279,6 +478,7 @@ void BM_KDL_IK_Pose(benchmark::State& state) {
       within_limits = within_limits && out(i) >= lower(i) - 1e-9 && out(i) <= upper(i) + 1e-9;
     const bool reached_goal =
         status >= 0 && took <= ik_budget && error.vel.Norm() <= ik_tolerance && error.rot.Norm() <= ik_tolerance;
+    state.ResumeTiming();
     solved += reached_goal && within_limits;
     outside_limits += reached_goal && !within_limits;  // LMA ignores joint limits
     ++tried;
@@ -287,37 +487,61 @@ void BM_KDL_IK_Pose(benchmark::State& state) {
   state.counters["outside_limits"] = static_cast<double>(outside_limits) / static_cast<double>(tried);
 }
 
+template <class Robot>
+void register_robot(bool arm_fk, bool all_frames) {
+  const std::string r = std::string("<") + Robot::name + ">";
+  if (arm_fk) {
+    benchmark::RegisterBenchmark(("BM_Ours_FK_ArmEnd" + r).c_str(), BM_Ours_FK_ArmEnd<Robot>);
+    benchmark::RegisterBenchmark(("BM_KDL_FK_ArmEnd" + r).c_str(), BM_KDL_FK_ArmEnd<Robot>);
+  }
+  if (all_frames) {
+    benchmark::RegisterBenchmark(("BM_Ours_FK_AllFrames" + r).c_str(), BM_Ours_FK_AllFrames<Robot>);
+    benchmark::RegisterBenchmark(("BM_Simbody_FK_AllFrames" + r).c_str(), BM_Simbody_FK_AllFrames<Robot>);
+    benchmark::RegisterBenchmark(("BM_KDL_FK_AllFrames" + r).c_str(), BM_KDL_FK_AllFrames<Robot>);
+  }
+  if (!arm_fk) {
+    benchmark::RegisterBenchmark(("BM_Ours_Jacobian_ArmEnd" + r).c_str(), BM_Ours_Jacobian_ArmEnd<Robot>);
+    benchmark::RegisterBenchmark(("BM_KDL_Jacobian_ArmEnd" + r).c_str(), BM_KDL_Jacobian_ArmEnd<Robot>);
+  }
+}
+
+template <class Robot>
+void register_ik() {
+  const std::string r = std::string("<") + Robot::name + ">";
+  benchmark::RegisterBenchmark(("BM_Ours_IK_Pose" + r).c_str(), BM_Ours_IK_Pose<Robot>)
+      ->Iterations(ik_poses)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_KDL_NR_JL_IK_Pose" + r).c_str(), BM_KDL_IK_Pose<Robot, false>)
+      ->Iterations(ik_poses)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_KDL_LMA_IK_Pose" + r).c_str(), BM_KDL_IK_Pose<Robot, true>)
+      ->Iterations(ik_poses)
+      ->Unit(benchmark::kMicrosecond);
+}
+
 }  // namespace
 
-using robots::DualArm;
-using robots::Humanoid26;
-BENCHMARK_TEMPLATE(BM_Ours_FK_ArmEnd, Humanoid26);
-BENCHMARK_TEMPLATE(BM_KDL_FK_ArmEnd, Humanoid26);
-BENCHMARK_TEMPLATE(BM_Ours_FK_ArmEnd, DualArm);
-BENCHMARK_TEMPLATE(BM_KDL_FK_ArmEnd, DualArm);
-BENCHMARK_TEMPLATE(BM_Ours_FK_AllFrames, Humanoid26);
-BENCHMARK_TEMPLATE(BM_KDL_FK_AllFrames, Humanoid26);
-BENCHMARK_TEMPLATE(BM_Ours_Jacobian_ArmEnd, Humanoid26);
-BENCHMARK_TEMPLATE(BM_KDL_Jacobian_ArmEnd, Humanoid26);
-BENCHMARK_TEMPLATE(BM_Ours_Jacobian_ArmEnd, DualArm);
-BENCHMARK_TEMPLATE(BM_KDL_Jacobian_ArmEnd, DualArm);
-BENCHMARK_TEMPLATE(BM_Ours_IK_Pose, DualArm)->Iterations(200)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, false)
-    ->Iterations(200)
-    ->Unit(benchmark::kMicrosecond)
-    ->Name("BM_KDL_NR_JL_IK_Pose<DualArm>");
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, DualArm, true)
-    ->Iterations(200)
-    ->Unit(benchmark::kMicrosecond)
-    ->Name("BM_KDL_LMA_IK_Pose<DualArm>");
-BENCHMARK_TEMPLATE(BM_Ours_IK_Pose, Humanoid26)->Iterations(200)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, false)
-    ->Iterations(200)
-    ->Unit(benchmark::kMicrosecond)
-    ->Name("BM_KDL_NR_JL_IK_Pose<Humanoid26>");
-BENCHMARK_TEMPLATE(BM_KDL_IK_Pose, Humanoid26, true)
-    ->Iterations(200)
-    ->Unit(benchmark::kMicrosecond)
-    ->Name("BM_KDL_LMA_IK_Pose<Humanoid26>");
-
-TASKMATRIX_BENCHMARK_MAIN()
+int main(int argc, char** argv) {
+  // A short run (ctest's --benchmark_min_time=0.01, the report's --quick) solves 200 IK poses, not 10,000.
+  for (int i = 1; i < argc; ++i) {
+    const char* flag = "--benchmark_min_time=";
+    if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0 && std::atof(argv[i] + std::strlen(flag)) < 0.5)
+      ik_poses = ik_short_poses;
+  }
+  const bool h1 = h1_present();
+  if (!h1)
+    std::fprintf(stderr,
+                 "bench_kinematics: the Unitree H1 is skipped: %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n",
+                 h1_urdf().c_str());
+  // FK of the arm's end, every frame, then Jacobians, then IK, robot by robot.
+  register_robot<UseHumanoid26>(true, false);
+  register_robot<UseDualArm>(true, false);
+  if (h1) register_robot<UseUnitreeH1>(true, false);
+  register_robot<UseHumanoid26>(false, true);
+  register_robot<UseDualArm>(false, true);
+  if (h1) register_robot<UseUnitreeH1>(false, true);
+  register_ik<UseDualArm>();
+  register_ik<UseHumanoid26>();
+  if (h1) register_ik<UseUnitreeH1>();
+  return bench::run_main(argc, argv);
+}

@@ -76,19 +76,17 @@ add_executable(failtest_policies_control policy_failtest.cpp)
 target_link_libraries(failtest_policies_control PRIVATE TaskMatrix::taskmatrix taskmatrix_warnings)
 target_compile_definitions(failtest_policies_control PRIVATE TASKMATRIX_FAILTEST=0)
 
+# One compilation holds every case (policy_failtests_all.cpp): 32 cases cost one compile, not 32.
+set(_tm_policy_identifiers "")
 foreach(_tm_case IN LISTS _tm_policy_failtests)
   separate_arguments(_tm_case)
-  list(GET _tm_case 0 _tm_number)
   list(GET _tm_case 1 _tm_identifier)
-  set(_tm_target failtest_policy_${_tm_number})
-  add_executable(${_tm_target} EXCLUDE_FROM_ALL policy_failtest.cpp)
-  target_link_libraries(${_tm_target} PRIVATE TaskMatrix::taskmatrix)
-  target_compile_definitions(${_tm_target} PRIVATE TASKMATRIX_FAILTEST=${_tm_number})
-  add_test(NAME "failtest_${_tm_identifier}"
-           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=${_tm_target}
-                   -DIDENTIFIER=${_tm_identifier} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_one_error.cmake)
-  set_tests_properties("failtest_${_tm_identifier}" PROPERTIES
-    RESOURCE_LOCK build_tree
-    LABELS failtest
-    COST 10)
+  list(APPEND _tm_policy_identifiers ${_tm_identifier})
 endforeach()
+string(REPLACE ";" "," _tm_policy_identifiers_arg "${_tm_policy_identifiers}")
+add_executable(failtest_policies EXCLUDE_FROM_ALL policy_failtests_all.cpp)
+target_link_libraries(failtest_policies PRIVATE TaskMatrix::taskmatrix)
+add_test(NAME failtest_policies
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=failtest_policies
+                 "-DIDENTIFIERS=${_tm_policy_identifiers_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_errors.cmake)
+set_tests_properties(failtest_policies PROPERTIES RESOURCE_LOCK build_tree LABELS failtest COST 10)

@@ -3,6 +3,8 @@
 // checked policy (robot_kinematics<R>, robot_collision<R>, robot_dynamics<R>) must then fail with
 // the one static_assert that names it. TASKMATRIX_FAILTEST=0 is the control: the complete
 // policies, which must compile (a policy need not use Eigen's, FCL's or Simbody's code).
+// Each case is a namespace of its own, so policy_failtests_all.cpp includes this file once per
+// case and one compilation proves them all: one error per case, each identifier exactly once.
 #include <taskmatrix/collision/policy.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/simbody/policy.hpp>
@@ -17,8 +19,12 @@
 #ifndef TASKMATRIX_FAILTEST
 #define TASKMATRIX_FAILTEST 0
 #endif
-#define CASE(n) (TASKMATRIX_FAILTEST == (n))
+#define CASE(n)                        (TASKMATRIX_FAILTEST == (n))
+#define TASKMATRIX_FAILTEST_CAT2(a, b) a##b
+#define TASKMATRIX_FAILTEST_CAT(a, b)  TASKMATRIX_FAILTEST_CAT2(a, b)
 
+#define TASKMATRIX_FAILTEST_NAMESPACE TASKMATRIX_FAILTEST_CAT(policy_case_, TASKMATRIX_FAILTEST)
+namespace TASKMATRIX_FAILTEST_NAMESPACE {
 using namespace taskmatrix;
 
 template <class R>
@@ -156,11 +162,16 @@ struct Robot {
 #endif
 };
 
-int main() {
-  // Naming each checked policy runs its check.
+// Naming each checked policy runs its check.
+inline int check() {
   using K = robot_kinematics<Robot>;
   using C = robot_collision<Robot>;
   using D = robot_dynamics<Robot>;
   static_assert(std::is_same_v<K, Kinematics<Robot>> || TASKMATRIX_FAILTEST != 0, "the control's own policy");
   return (sizeof(K*) + sizeof(C*) + sizeof(D*)) > 0 ? 0 : 1;
 }
+}  // namespace TASKMATRIX_FAILTEST_NAMESPACE
+
+#ifndef TASKMATRIX_POLICY_FAILTESTS_ALL
+int main() { return TASKMATRIX_FAILTEST_NAMESPACE::check(); }
+#endif

@@ -8,7 +8,10 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 using namespace taskmatrix;
@@ -68,15 +71,128 @@ TEST_CASE("a well-formed but invalid URDF passes on urdfdom's reason", "[io][urd
   CHECK_THAT(error.what(), Catch::Contains("urdfdom could not read the robot") && Catch::Contains("sideways"));
 }
 
-TEST_CASE("a floating joint is refused with the line and what to do", "[io][urdf]") {
+TEST_CASE("a floating root joint is the robot's base, said in the warnings", "[io][urdf]") {
   const TempFile floating("floating.urdf", R"(<robot name="r">
   <link name="world"/>
+  <link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="float" type="floating"><parent link="world"/><child link="a"/></joint>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)");
+  const RobotDescription d = io::read_urdf(floating.path);
+  CHECK(d.base_joint == "float");
+  REQUIRE(d.links.size() == 2);
+  CHECK(d.links.front().name == "a");  // the world link is left out: the root is placed by the base pose
+  CHECK(d.joints.size() == 1);
+  CHECK(d.actuated_joint_count() == 1);
+  REQUIRE(d.warnings.size() == 1);
+  CHECK_THAT(d.warnings.front(), Catch::Contains("floating root joint 'float' is the robot's base") &&
+                                     Catch::Contains(":4:") && Catch::Contains("link 'a' is the root"));
+
+  // A planar root likewise.
+  std::string planar_text = read_file(floating.path);
+  planar_text.replace(planar_text.find("floating"), 8, "planar");
+  const TempFile planar("planar.urdf", planar_text);
+  const RobotDescription p = io::read_urdf(planar.path);
+  CHECK(p.base_joint == "float");
+  CHECK(p.links.front().name == "a");
+  CHECK_THAT(p.warnings.front(), Catch::Contains("planar root joint"));
+}
+
+TEST_CASE("a floating joint that is not the root joint is refused with the line and what to do", "[io][urdf]") {
+  const TempFile floating("floating_inner.urdf", R"(<robot name="r">
+  <link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="fix" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="float" type="floating"><parent link="b"/><child link="c"/></joint>
+</robot>)");
+  const auto error = load_error([&] { io::read_urdf(floating.path); });
+  CHECK(error.line() == 6);
+  CHECK_THAT(error.what(), Catch::Contains("joint 'float' is floating or planar but is not the root joint") &&
+                               Catch::Contains("make this joint fixed"));
+
+  // A floating root joint whose parent link is more than a frame is refused at the joint too.
+  const TempFile heavy("floating_heavy.urdf", R"(<robot name="r">
+  <link name="world"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <link name="a"/>
   <joint name="float" type="floating"><parent link="world"/><child link="a"/></joint>
 </robot>)");
-  const auto error = load_error([&] { io::read_urdf(floating.path); });
+  const auto heavy_error = load_error([&] { io::read_urdf(heavy.path); });
+  CHECK(heavy_error.line() == 4);
+  CHECK_THAT(heavy_error.what(), Catch::Contains("root joint 'float' is floating or planar, but its parent link "
+                                                 "'world' has mass or geometry"));
+}
+
+TEST_CASE("a continuous joint without <limit> loads, its velocity and effort limits defaulted", "[io][urdf]") {
+  const TempFile wheel("continuous.urdf", R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="wheel" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/></joint>
+</robot>)");
+  io::UrdfOptions options;
+  options.default_velocity = 4;
+  const RobotDescription d = io::read_urdf(wheel.path, FileLimits{}, options);
+  REQUIRE(d.joints.size() == 1);
+  const auto& j = d.joints.front();
+  CHECK(j.type == JointType::revolute);
+  CHECK(j.lower == -std::numeric_limits<double>::infinity());
+  CHECK(j.upper == std::numeric_limits<double>::infinity());
+  CHECK(j.velocity == 4);
+  CHECK(j.effort == io::UrdfOptions{}.default_effort);
+  REQUIRE(d.warnings.size() == 1);
+  CHECK_THAT(d.warnings.front(), Catch::Contains("joint 'wheel' has no <limit>") &&
+                                     Catch::Contains("velocity limit defaulted to 4") && Catch::Contains(":4:"));
+}
+
+TEST_CASE("mesh file names resolve through the search path, or are refused naming where they were looked for",
+          "[io][urdf][meshes]") {
+  namespace fs = std::filesystem;
+  const fs::path top = fs::path(TASKMATRIX_TEST_TMP_DIR) / "mesh_search";
+  fs::remove_all(top);
+  fs::create_directories(top / "my_robot" / "urdf");
+  fs::create_directories(top / "my_robot" / "meshes");
+  fs::create_directories(top / "elsewhere" / "other_pkg" / "meshes");
+  std::ofstream(top / "my_robot" / "meshes" / "a.stl") << "solid a\nendsolid a\n";
+  std::ofstream(top / "my_robot" / "urdf" / "b.stl") << "solid b\nendsolid b\n";
+  std::ofstream(top / "elsewhere" / "other_pkg" / "meshes" / "c.stl") << "solid c\nendsolid c\n";
+  const auto robot_with = [](const std::string& a, const std::string& b, const std::string& c) {
+    const auto link = [](const std::string& name, const std::string& file) {
+      return "<link name=\"" + name + "\"><collision><geometry><mesh filename=\"" + file +
+             "\"/></geometry></collision></link>\n";
+    };
+    return "<robot name=\"r\">\n" + link("a", a) + link("b", b) + link("c", c) +
+           "<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+           "<joint name=\"ac\" type=\"fixed\"><parent link=\"a\"/><child link=\"c\"/></joint>\n</robot>\n";
+  };
+  const std::string urdf = (top / "my_robot" / "urdf" / "r.urdf").string();
+  std::ofstream(urdf) << robot_with("package://my_robot/meshes/a.stl", "b.stl", "package://other_pkg/meshes/c.stl");
+  // other_pkg is found only through a folder the caller gives.
+  io::UrdfOptions options;
+  options.use_ros_package_path = false;
+  options.mesh_folders = {(top / "elsewhere").string()};
+  const RobotDescription d = io::read_urdf(urdf, FileLimits{}, options);
+  CHECK(d.links[0].collision[0].shape.mesh_path == (top / "my_robot" / "meshes" / "a.stl").string());
+  CHECK(d.links[0].collision[0].shape.mesh_file == "package://my_robot/meshes/a.stl");
+  CHECK(d.links[1].collision[0].shape.mesh_path == (top / "my_robot" / "urdf" / "b.stl").string());
+  CHECK(d.links[2].collision[0].shape.mesh_path == (top / "elsewhere" / "other_pkg" / "meshes" / "c.stl").string());
+
+  // ... or through ROS_PACKAGE_PATH.
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (top / "elsewhere").string()).c_str(), 1);
+  const RobotDescription ros = io::read_urdf(urdf);
+  CHECK(ros.links[2].collision[0].shape.mesh_path == d.links[2].collision[0].shape.mesh_path);
+  ::unsetenv("ROS_PACKAGE_PATH");
+
+  // Without either, the mesh is refused at its <mesh>, naming the link, the file and where it was looked for.
+  const auto error = load_error([&] { io::read_urdf(urdf); });
   CHECK(error.line() == 4);
-  CHECK_THAT(error.what(), Catch::Contains("planar base is the robot's root pose"));
+  CHECK(error.element() == "mesh");
+  CHECK_THAT(error.what(),
+             Catch::Contains("link 'c': collision mesh 'package://other_pkg/meshes/c.stl' was not found") &&
+                 Catch::Contains((top / "my_robot" / "urdf" / "other_pkg" / "meshes" / "c.stl").string()) &&
+                 Catch::Contains("mesh_folders or ROS_PACKAGE_PATH"));
+  fs::remove_all(top);
 }
 
 TEST_CASE("the traits' joint count is checked against the file at load", "[io][urdf]") {

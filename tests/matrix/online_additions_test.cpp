@@ -141,6 +141,10 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
   std::vector<std::pair<std::uint64_t, const Task<R>*>> seen;  // version, the "look" in it
   const Result busy = run(matrix, [&](test::Rig<R>&, long cycle) {
     if (cycle % 97 == 0) {
+      // On a loaded machine the editor may not have published anything yet: wait for its first
+      // edit once (simulated time stands still meanwhile), so that a new version can be seen.
+      for (int waited = 0; seen.size() == 1 && edits.load() == 0 && waited < 20000; ++waited)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       const auto snapshot = matrix.snapshot();
       seen.emplace_back(snapshot->version(), snapshot->at("look").task.get());
     }

@@ -542,6 +542,9 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   urdf.replace(urdf.find("<robot name=\"humanoid26\">"), 25, "<robot name=\"humanoid26_meshes\">");
   const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/humanoid26_meshes.urdf";
   std::ofstream(path) << urdf;
+  // The loader resolves every mesh the URDF names (a missing one is refused): give it the file.
+  std::filesystem::create_directories(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes");
+  std::ofstream(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes/torso.stl") << "solid torso\nendsolid torso\n";
   static const RobotModel<R> model = io::load_robot_model<R>(path, robots_file("humanoid26/humanoid26.chains.xml"));
   const Robot<R> robot{"humanoid26_meshes", &model, robots_file("humanoid26/postures"),
                        robots_file("humanoid26/motions"), collision::adjacent_link_pairs(model.description)};

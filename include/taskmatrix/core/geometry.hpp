@@ -13,11 +13,12 @@ namespace taskmatrix {
 struct Shape {
   /// The primitive kinds FCL and Simbody both understand, plus triangle meshes.
   enum class Kind { box, sphere, cylinder, mesh };
-  Kind kind = Kind::box;                                 ///< which primitive
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();        ///< box: full extents along x, y, z
-  double radius = 0;                                     ///< sphere and cylinder
-  double length = 0;                                     ///< cylinder, along z
-  std::string mesh_file;                                 ///< mesh: the file it comes from
+  Kind kind = Kind::box;                           ///< which primitive
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full extents along x, y, z
+  double radius = 0;                               ///< sphere and cylinder
+  double length = 0;                               ///< cylinder, along z
+  std::string mesh_file;                           ///< mesh: the file it comes from, as the URDF names it
+  std::string mesh_path;  ///< mesh: the absolute path `mesh_file` resolved to when loaded (io/urdf.hpp)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< mesh: scale per axis
 
   /// A box of full extents `x`, `y`, `z`.

@@ -51,6 +51,12 @@ struct RobotDescription {
   std::string source;                    ///< the file it was read from (for messages)
   std::vector<LinkDescription> links;    ///< parents before children; links[0] is the root
   std::vector<JointDescription> joints;  ///< every joint, fixed ones included
+  /// The URDF's `floating` or `planar` root joint taken as the base (its pose is the base pose, so
+  /// it is not among `joints` and its world link not among `links`); empty when the file has none.
+  std::string base_joint;
+  /// What the loader assumed rather than read, one sentence each (a floating root taken as the
+  /// base, a missing velocity or effort limit defaulted and to what). Empty for a complete file.
+  std::vector<std::string> warnings;
 
   /// Index of the link called `name`.
   std::optional<int> find_link(std::string_view name) const noexcept {

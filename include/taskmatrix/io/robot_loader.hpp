@@ -194,12 +194,15 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
 
 }  // namespace detail
 
-/// Loads robot `R` from `urdf_path` and `chain_map_path`. Throws LoadError naming the file, line
-/// and element of the first problem; on success the model has passed validate().
+/// Loads robot `R` from `urdf_path` and `chain_map_path`, the URDF read with `options` (where its
+/// meshes are searched, defaults for missing limits; what was assumed is in
+/// `model.description.warnings`). Throws LoadError naming the file, line and element of the first
+/// problem; on success the model has passed validate().
 template <class R>
-RobotModel<R> load_robot_model(const std::string& urdf_path, const std::string& chain_map_path) {
+RobotModel<R> load_robot_model(const std::string& urdf_path, const std::string& chain_map_path,
+                               const UrdfOptions& options) {
   RobotModel<R> model;
-  model.description = read_urdf(urdf_path);
+  model.description = read_urdf(urdf_path, FileLimits{}, options);
   model.name = model.description.name;
   detail::order_joints(model, urdf_path);
   const detail::XmlDocument xml(chain_map_path);
@@ -210,6 +213,13 @@ RobotModel<R> load_robot_model(const std::string& urdf_path, const std::string& 
     throw LoadError(chain_map_path, 0, "chain-map", error.what());
   }
   return model;
+}
+
+/// Loads robot `R` from `urdf_path` and `chain_map_path` with the default UrdfOptions (meshes
+/// searched beside the URDF and in ROS_PACKAGE_PATH).
+template <class R>
+RobotModel<R> load_robot_model(const std::string& urdf_path, const std::string& chain_map_path) {
+  return load_robot_model<R>(urdf_path, chain_map_path, UrdfOptions{});
 }
 
 /// Loads robot `R` from a chain map whose `urdf` attribute names the URDF (relative to the map).

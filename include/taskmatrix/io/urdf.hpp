@@ -1,7 +1,9 @@
 #pragma once
 /// \file urdf.hpp
 /// URDF import through urdfdom: a file becomes a RobotDescription (links parents-first, joints in
-/// file order). Malformed files give a LoadError naming the file, the line and the problem.
+/// file order). Malformed files give a LoadError naming the file, the line and the problem. Files as
+/// published load: a floating or planar root joint is the base, a continuous joint may have no
+/// <limit>, and mesh file names (package://, relative) are resolved through a search path.
 
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_description.hpp>
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -26,6 +29,86 @@
 #include <vector>
 
 namespace taskmatrix::io {
+
+/// How read_urdf() treats what a URDF as published leaves open: where its meshes are, and the
+/// limits a continuous joint without <limit> gets.
+struct UrdfOptions {
+  /// Folders searched for meshes after the URDF's own folder, in order. Each holds packages
+  /// (`package://NAME/rest` is FOLDER/NAME/rest, or FOLDER/rest when FOLDER is itself named NAME),
+  /// and relative file names are tried in it.
+  std::vector<std::string> mesh_folders;
+  /// Search the folders of the ROS_PACKAGE_PATH environment variable (':'-separated) last, the same way.
+  bool use_ros_package_path = true;
+  /// Velocity limit (rad/s) given to a joint whose URDF has no <limit> (a continuous joint).
+  double default_velocity = 2.0;
+  /// Effort limit (Nm) given to a joint whose URDF has no <limit> (a continuous joint).
+  double default_effort = 100.0;
+};
+
+/// Where a mesh named by a URDF was found: `path` (absolute; empty when it was not found) and every
+/// place looked at, in order.
+struct MeshResolution {
+  std::string path;                   ///< the absolute, normalised path found; empty when none exists
+  std::vector<std::string> searched;  ///< the candidate paths tried, in order
+};
+
+/// Resolves mesh `filename` as the URDF at `urdf_path` names it: `file://` is dropped; an absolute
+/// path is itself; `package://NAME/rest` is looked for in a folder NAME found walking up from the
+/// URDF's folder (or that folder or an ancestor named NAME), then in `options.mesh_folders`, then in
+/// ROS_PACKAGE_PATH; a relative name is tried in the URDF's folder, then in those folders.
+inline MeshResolution resolve_mesh(const std::string& filename, const std::string& urdf_path,
+                                   const UrdfOptions& options = {}) {
+  namespace fs = std::filesystem;
+  MeshResolution out;
+  std::error_code ec;
+  fs::path urdf_folder = fs::absolute(fs::path(urdf_path), ec).parent_path();
+  std::vector<fs::path> folders;
+  for (const auto& folder : options.mesh_folders) folders.emplace_back(folder);
+  if (options.use_ros_package_path)
+    if (const char* ros = std::getenv("ROS_PACKAGE_PATH"); ros && *ros) {
+      std::string_view rest(ros);
+      while (!rest.empty()) {
+        const auto colon = rest.find(':');
+        const std::string_view entry = rest.substr(0, colon);
+        if (!entry.empty()) folders.emplace_back(std::string(entry));
+        rest = colon == std::string_view::npos ? std::string_view() : rest.substr(colon + 1);
+      }
+    }
+  std::vector<fs::path> candidates;
+  std::string_view name(filename);
+  if (name.substr(0, 7) == "file://") name.remove_prefix(7);
+  if (name.substr(0, 10) == "package://") {
+    name.remove_prefix(10);
+    const auto slash = name.find('/');
+    const std::string package(name.substr(0, slash));
+    const std::string rest(slash == std::string_view::npos ? std::string_view() : name.substr(slash + 1));
+    if (!package.empty() && !rest.empty()) {
+      const auto in_folder = [&](const fs::path& folder) {
+        if (folder.filename() == package) candidates.push_back(folder / rest);
+        candidates.push_back(folder / package / rest);
+      };
+      for (fs::path at = urdf_folder;; at = at.parent_path()) {
+        in_folder(at);
+        if (at.parent_path() == at || at.empty()) break;
+      }
+      for (const auto& folder : folders) in_folder(folder);
+    }
+  } else if (!name.empty() && name.front() == '/') {
+    candidates.emplace_back(std::string(name));
+  } else if (!name.empty()) {
+    candidates.push_back(urdf_folder / std::string(name));
+    for (const auto& folder : folders) candidates.push_back(folder / std::string(name));
+  }
+  for (const auto& candidate : candidates) {
+    const fs::path normal = candidate.lexically_normal();
+    out.searched.push_back(normal.string());
+    if (fs::is_regular_file(normal, ec)) {
+      out.path = fs::absolute(normal, ec).lexically_normal().string();
+      return out;
+    }
+  }
+  return out;
+}
 
 namespace detail {
 
@@ -228,8 +311,10 @@ inline std::map<std::string, int> add_links(RobotDescription& description, const
 
 // The description of `joint`, called `name` (at `line` of `path`), its links by `link_index`; `index` is its
 // place among the actuated joints when it is not fixed.
+// A joint without <limit> (continuous) gets `options`' velocity and effort limits, said in `warnings`.
 inline JointDescription joint_description(const urdf::Joint& joint, const std::string& name, const std::string& path,
-                                          int line, const std::map<std::string, int>& link_index, int index) {
+                                          int line, const std::map<std::string, int>& link_index, int index,
+                                          const UrdfOptions& options, std::vector<std::string>& warnings) {
   JointDescription out;
   out.name = name;
   switch (joint.type) {
@@ -245,10 +330,12 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
       break;
     case urdf::Joint::FLOATING:
     case urdf::Joint::PLANAR:
-      throw LoadError(path, line, "joint",
-                      "joint '" + name +
-                          "' is floating or planar: the planar base is the robot's root pose in "
-                          "its state, so remove the joint (or comment it out) and name the root link in the chain map");
+      throw LoadError(
+          path, line, "joint",
+          "joint '" + name +
+              "' is floating or planar but is not the root joint: only a joint from the root link, a "
+              "link with nothing else (no mass, geometry or other joint), can be the robot's base (its "
+              "pose is the base pose); make this joint fixed, revolute or prismatic, or move it to the root");
     default:
       throw LoadError(path, line, "joint", "joint '" + name + "' has an unknown type");
   }
@@ -271,6 +358,13 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
   if (joint.limits) {
     out.velocity = joint.limits->velocity;
     out.effort = joint.limits->effort;
+  } else {
+    out.velocity = options.default_velocity;
+    out.effort = options.default_effort;
+    warnings.push_back(path + ":" + std::to_string(line) + ": joint '" + excerpt(name) +
+                       "' has no <limit>: no position limits (continuous); velocity limit defaulted to " +
+                       std::to_string(options.default_velocity) + " rad/s, effort limit to " +
+                       std::to_string(options.default_effort) + " Nm");
   }
   if (!(out.velocity > 0)) throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
   if (!(out.lower <= out.upper))
@@ -279,13 +373,48 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
   return out;
 }
 
+// Resolves every collision mesh of `description` (resolve_mesh()) into Shape::mesh_path; the first
+// that cannot be found is refused at its <mesh>, naming the link, the file and the places searched.
+inline void resolve_meshes(RobotDescription& description, const XmlDocument& xml, const pugi::xml_node& robot,
+                           const UrdfOptions& options) {
+  for (auto& link : description.links)
+    for (auto& geometry : link.collision) {
+      if (geometry.shape.kind != Shape::Kind::mesh) continue;
+      MeshResolution found = resolve_mesh(geometry.shape.mesh_file, description.source, options);
+      if (!found.path.empty()) {
+        geometry.shape.mesh_path = std::move(found.path);
+        continue;
+      }
+      pugi::xml_node at = robot;  // the <mesh> element, for its line
+      for (const auto& node : robot.children("link"))
+        if (link.name == node.attribute("name").value())
+          for (const auto& collision : node.children("collision"))
+            if (const auto mesh = collision.child("geometry").child("mesh");
+                mesh && geometry.shape.mesh_file == mesh.attribute("filename").value()) {
+              at = mesh;
+              break;
+            }
+      xml.fail(at,
+               "link '" + excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
+                   "' was not found; searched " +
+                   (found.searched.empty() ? std::string("nowhere (the name gives no file)") : listed(found.searched)) +
+                   ": put the file there, or give its folder in UrdfOptions::mesh_folders or ROS_PACKAGE_PATH");
+    }
+}
+
 }  // namespace detail
 
-/// Reads a URDF file into a RobotDescription. Floating and planar joints are refused (the planar
-/// base is the robot's root pose in its state, not a joint); continuous joints become revolute
-/// joints without position limits. Every non-fixed joint gets `index` in file order. The file is
-/// read by read_regular_file() (a regular file, at most `limits.max_bytes`).
-inline RobotDescription read_urdf(const std::string& path, const FileLimits& limits = {}) {
+/// Reads a URDF file into a RobotDescription. A `floating` or `planar` joint from the root link (a
+/// link with nothing else, such as `world`) is the robot's base: that link and joint are left out,
+/// the joint's child is the root link, placed by the base pose, and `base_joint` names the joint; a
+/// floating or planar joint anywhere else is refused. Continuous joints become revolute joints
+/// without position limits; one without <limit> gets `options`' velocity and effort limits. Every
+/// collision mesh is resolved (resolve_mesh(), its absolute path in Shape::mesh_path); one that
+/// cannot be found is refused, naming the link, the file and the places searched. What was assumed
+/// is in `warnings`. Every non-fixed joint gets `index` in file order. The file is read by
+/// read_regular_file() (a regular file, at most `limits.max_bytes`).
+inline RobotDescription read_urdf(const std::string& path, const FileLimits& limits = {},
+                                  const UrdfOptions& options = {}) {
   const detail::XmlDocument xml(path, limits);  // well-formedness, with a line number when it is not
   const pugi::xml_node robot = xml.root("robot");
   detail::check_depth(xml);  // urdfdom's XML parser recurses once a level
@@ -306,16 +435,41 @@ inline RobotDescription read_urdf(const std::string& path, const FileLimits& lim
   RobotDescription description;
   description.name = model->getName();
   description.source = path;
-  const urdf::LinkConstSharedPtr root = model->getRoot();
+  urdf::LinkConstSharedPtr root = model->getRoot();
   if (!root) throw LoadError(path, xml.line_of(robot), "robot", "the robot has no root link");
+  // A floating or planar joint from a root link with nothing else is the base: its child is the root.
+  if (root->child_joints.size() == 1 && (root->child_joints.front()->type == urdf::Joint::FLOATING ||
+                                         root->child_joints.front()->type == urdf::Joint::PLANAR)) {
+    const urdf::Joint& joint = *root->child_joints.front();
+    if (!root->inertial && root->collision_array.empty() && root->visual_array.empty()) {
+      description.base_joint = joint.name;
+      const bool moved =
+          (detail::to_isometry(joint.parent_to_joint_origin_transform).matrix() - Eigen::Matrix4d::Identity())
+              .cwiseAbs()
+              .maxCoeff() > 0;
+      description.warnings.push_back(path + ":" + std::to_string(joint_line[joint.name]) + ": " +
+                                     (joint.type == urdf::Joint::FLOATING ? "floating" : "planar") + " root joint '" +
+                                     excerpt(joint.name) + "' is the robot's base: link '" + excerpt(root->name) +
+                                     "' is left out and link '" + excerpt(joint.child_link_name) +
+                                     "' is the root, placed by the base pose (x, y, yaw in the state, height " +
+                                     "from the chain map)" + (moved ? "; the joint's <origin> is not used" : ""));
+      root = model->getLink(joint.child_link_name);
+    } else {
+      throw LoadError(path, joint_line[joint.name], "joint",
+                      "root joint '" + excerpt(joint.name) + "' is floating or planar, but its parent link '" +
+                          excerpt(root->name) +
+                          "' has mass or geometry: the base's parent must be a link with nothing else; empty it "
+                          "(<link name=\"world\"/>) or make the joint fixed");
+    }
+  }
   const std::map<std::string, int> link_index = detail::add_links(description, *model, root, joint_place, xml);
 
   // Joints, in file order.
   for (const auto& name : joint_order) {
     const auto joint = model->getJoint(name);
-    if (!joint) continue;
-    JointDescription out =
-        detail::joint_description(*joint, name, path, joint_line[name], link_index, description.actuated_joint_count());
+    if (!joint || name == description.base_joint) continue;
+    JointDescription out = detail::joint_description(*joint, name, path, joint_line[name], link_index,
+                                                     description.actuated_joint_count(), options, description.warnings);
     description.links[static_cast<std::size_t>(out.child_link)].parent_joint =
         static_cast<int>(description.joints.size());
     description.joints.push_back(std::move(out));
@@ -323,6 +477,7 @@ inline RobotDescription read_urdf(const std::string& path, const FileLimits& lim
   for (std::size_t l = 1; l < description.links.size(); ++l)
     if (description.links[l].parent_joint < 0)
       throw LoadError(path, 0, "link", "link '" + description.links[l].name + "' is not attached to the tree");
+  detail::resolve_meshes(description, xml, robot, options);
   return description;
 }
 

@@ -99,6 +99,8 @@ public:
     reduced_.setZero(6, n);
     best_reduced_.setZero(6, n);
     step_.setZero(n);
+    held_step_.setZero(n);
+    held_.assign(joints_.size(), 0);
     gradient_.setZero(std::min<Eigen::Index>(n, 6));
     q_ = model.constant(0);
     start_ = q_;
@@ -178,8 +180,7 @@ public:
         jacobian.template block<3, 1>(3, c) *= w;
       }
       // The base: along x, along y, and turning about its vertical axis.
-      const Eigen::Vector3d p =
-          Kinematics::frame(data_, goal.link).template cast<double>() * goal.point;
+      const Eigen::Vector3d p = Kinematics::frame(data_, goal.link).template cast<double>() * goal.point;
       jacobian.rightCols(3).setZero();
       jacobian(0, n) = base_scale;
       jacobian(1, n + 1) = base_scale;
@@ -245,7 +246,6 @@ private:
     best.iterations = 0;
     double damping = options.damping;
     Eigen::Matrix<double, 6, 1> error, best_error;
-    int stalled = 0;
     double best_cost = evaluate(goal, options, base, error, best.position_error, best.angle_error);
     best_error = error;
     best_reduced_ = reduced_;
@@ -257,48 +257,54 @@ private:
     };
     for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
       best.converged = converged();
-      if (best.converged || stalled > 20) break;
+      if (best.converged) break;
       if (options.time_budget > 0 &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > options.time_budget)
         break;
       // The damped least-squares step from the best point. A joint the step would take past a
       // limit stops at it, and the others are solved again for what is left of the error (a
       // projected step: clamping alone would lose the progress along the free joints).
-      q_ = best.position;
       error = best_error;
       reduced_ = best_reduced_;
+      std::fill(held_.begin(), held_.end(), char{0});
       for (int pass = 0; pass < 3; ++pass) {
         damped_step(reduced_, error, damping);
         const double largest = step_.cwiseAbs().maxCoeff();
         if (largest > options.max_step) step_ *= options.max_step / largest;
         bool clamped = false;
         for (Eigen::Index c = 0; c < n; ++c) {
-          const int joint = joints_[static_cast<std::size_t>(c)];
-          const double now = static_cast<double>(q_(joint));
-          const double next = std::clamp(now + step_(c), static_cast<double>(m.lower(joint)),
-                                         static_cast<double>(m.upper(joint)));
-          if (next != now + step_(c) && pass < 2) {  // it stops at the limit: fix it there
-            q_(joint) = static_cast<robot_scalar<R>>(next);
-            error.noalias() -= reduced_.col(c) * (next - now);
+          const auto k = static_cast<std::size_t>(c);
+          if (held_[k]) continue;
+          const int joint = joints_[k];
+          const double now = static_cast<double>(best.position(joint));
+          const double next =
+              std::clamp(now + step_(c), static_cast<double>(m.lower(joint)), static_cast<double>(m.upper(joint)));
+          if (next != now + step_(c) && pass < 2) {  // it would cross its limit: hold it there
+            held_[k] = 1;
+            held_step_(c) = next - now;
+            error.noalias() -= reduced_.col(c) * held_step_(c);
             reduced_.col(c).setZero();
             clamped = true;
           }
-          step_(c) = next - now;
         }
         if (!clamped) break;
       }
+      q_ = best.position;
       for (Eigen::Index c = 0; c < n; ++c) {
-        const int joint = joints_[static_cast<std::size_t>(c)];
-        q_(joint) = static_cast<robot_scalar<R>>(std::clamp(static_cast<double>(best.position(joint)) + step_(c),
-                                                            static_cast<double>(m.lower(joint)),
-                                                            static_cast<double>(m.upper(joint))));
+        const auto k = static_cast<std::size_t>(c);
+        const int joint = joints_[k];
+        const double now = static_cast<double>(best.position(joint));
+        q_(joint) =
+            static_cast<robot_scalar<R>>(held_[k] ? now + held_step_(c)
+                                                  : std::clamp(now + step_(c), static_cast<double>(m.lower(joint)),
+                                                               static_cast<double>(m.upper(joint))));
       }
       double position_error = 0, angle_error = 0;
       const double cost = evaluate(goal, options, base, error, position_error, angle_error);
-      // Stalling: the error not halved in a window of iterations (creeping along a limit, or in
-      // a local minimum); a descent that stalls ends, and the solve restarts elsewhere.
+      // Stalling: the error's square not quartered over a window of iterations (creeping along a
+      // limit, or in a local minimum); a descent that stalls ends, and the solve restarts elsewhere.
       if (iteration % stall_window == 0) {
-        stalled = best_cost > 0.25 * window_cost ? 21 : 0;
+        if (std::min(best_cost, cost) > 0.25 * window_cost) break;
         window_cost = std::min(best_cost, cost);
       }
       if (cost < best_cost) {
@@ -345,8 +351,8 @@ private:
   // Returns the squared norm of the error.
   double evaluate(const IkGoal& goal, const IkOptions& options, const BasePose& base,
                   Eigen::Matrix<double, 6, 1>& error, double& position_error, double& angle_error) {
-    const auto pose = Kinematics::pose_and_jacobian(*model_, data_, goal.link, goal.point.template cast<robot_scalar<R>>(),
-                                                    q_, base, jacobian_);
+    const auto pose = Kinematics::pose_and_jacobian(*model_, data_, goal.link,
+                                                    goal.point.template cast<robot_scalar<R>>(), q_, base, jacobian_);
     const Eigen::Isometry3d frame = pose.template cast<double>();
     task_error(goal, options, frame, error);
     position_error = error.head<3>().norm();
@@ -420,7 +426,8 @@ private:
   // The descent's workspace, sized once: the chains' Jacobian (6 x n) at the point tried and at
   // the best point, the step, the normal equations' right-hand side, the joints tried, a restart's start.
   Eigen::Matrix<double, 6, Eigen::Dynamic> reduced_, best_reduced_;
-  Eigen::VectorXd step_, gradient_;
+  Eigen::VectorXd step_, held_step_, gradient_;
+  std::vector<char> held_;  // the step's joints held at a limit
   JointVector<R> q_, start_;
   IkResult<R> attempt_;
 };

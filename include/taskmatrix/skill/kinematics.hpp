@@ -5,6 +5,7 @@
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
+#include <taskmatrix/skill/detail/kinematics_math.hpp>
 
 #include <Eigen/Geometry>
 
@@ -14,125 +15,6 @@
 #include <vector>
 
 namespace taskmatrix {
-
-namespace detail {
-/// sin and cos of `x` together, inlined, to within an ulp or two: Cephes' polynomials on
-/// [-pi/4, pi/4] after a three-part reduction by pi/4 (exact enough for joint angles; beyond
-/// |x| = 1e5, and for other scalars, std::sin and std::cos).
-EIGEN_ALWAYS_INLINE void sin_cos(double x, double& s, double& c) noexcept {
-  const double ax = x < 0 ? -x : x;
-  if (!(ax < 1e5)) {
-    s = std::sin(x);
-    c = std::cos(x);
-    return;
-  }
-  long j = static_cast<long>(ax * 1.27323954473516268615);  // 4 / pi
-  double y = static_cast<double>(j);
-  if (j & 1) {
-    ++j;
-    y += 1;
-  }
-  j &= 7;
-  const double z = ((ax - y * 7.85398125648498535156e-1) - y * 3.77489470793079817668e-8) - y * 2.69515142907905952645e-15;
-  const double zz = z * z;
-  const double z2 = zz * zz, z4 = z2 * z2;  // Estrin's scheme: a shorter dependency chain than Horner's
-  const double ps = z + z * zz *
-                            ((8.33333333332211858878e-3 * zz - 1.66666666666666307295e-1) +
-                             z2 * (2.75573136213857245213e-6 * zz - 1.98412698295895385996e-4) +
-                             z4 * (1.58962301576546568060e-10 * zz - 2.50507477628578072866e-8));
-  const double pc = 1.0 - 0.5 * zz +
-                    z2 * ((-1.38888888888730564116e-3 * zz + 4.16666666666665929218e-2) +
-                          z2 * (-2.75573141792967388112e-7 * zz + 2.48015872888517045348e-5) +
-                          z4 * (-1.13585365213876817300e-11 * zz + 2.08757008419747316778e-9));
-  double sv, cv;
-  if (j & 2) {  // octants 2 and 6: sin is the cosine polynomial
-    sv = pc;
-    cv = -ps;
-  } else {
-    sv = ps;
-    cv = pc;
-  }
-  if (j > 3) {
-    sv = -sv;
-    cv = -cv;
-  }
-  s = x < 0 ? -sv : sv;
-  c = cv;
-}
-template <class S>
-void sin_cos(S x, S& s, S& c) noexcept {
-  s = std::sin(x);
-  c = std::cos(x);
-}
-
-/// How a joint moves its child: fixed, turning about +-x, +-y, +-z, about another axis, sliding.
-enum class JointMotion : int { fixed, turn_x, turn_y, turn_z, turn_axis, slide };
-
-/// The motion of `joint`, and the sign of its axis when it is a coordinate axis.
-inline JointMotion joint_motion(const JointDescription& joint, double& sign) noexcept {
-  sign = 1;
-  if (joint.type == JointType::fixed || joint.index < 0) return JointMotion::fixed;
-  if (joint.type == JointType::prismatic) return JointMotion::slide;
-  const Eigen::Vector3d& a = joint.axis;
-  for (int k = 0; k < 3; ++k) {
-    if (a((k + 1) % 3) == 0 && a((k + 2) % 3) == 0 && (a(k) == 1 || a(k) == -1)) {
-      sign = a(k);
-      return static_cast<JointMotion>(static_cast<int>(JointMotion::turn_x) + k);
-    }
-  }
-  return JointMotion::turn_axis;
-}
-
-/// rotation = rotation * (the joint's rotation by `angle`), in place: a coordinate axis mixes two
-/// columns; another axis multiplies by Rodrigues' matrix.
-template <class S>
-EIGEN_ALWAYS_INLINE void apply_turn(JointMotion motion, S sign, const Eigen::Matrix<S, 3, 1>& axis, S angle,
-                       Eigen::Matrix<S, 3, 3>& rotation) noexcept {
-  S s, c;
-  sin_cos(angle, s, c);
-  s *= sign;
-  int a = 0, b = 1;  // the columns mixed: turning about z mixes x and y
-  switch (motion) {
-    case JointMotion::turn_x:
-      a = 1;
-      b = 2;
-      break;
-    case JointMotion::turn_y:
-      a = 2;
-      b = 0;
-      break;
-    case JointMotion::turn_z:
-      break;
-    default: {
-      const Eigen::Matrix<S, 3, 1> u = axis * (S(1) - c);
-      Eigen::Matrix<S, 3, 3> turn;
-      turn << c + u.x() * axis.x(), u.x() * axis.y() - s * axis.z(), u.x() * axis.z() + s * axis.y(),
-          u.y() * axis.x() + s * axis.z(), c + u.y() * axis.y(), u.y() * axis.z() - s * axis.x(),
-          u.z() * axis.x() - s * axis.y(), u.z() * axis.y() + s * axis.x(), c + u.z() * axis.z();
-      rotation = (rotation * turn).eval();
-      return;
-    }
-  }
-  const Eigen::Matrix<S, 3, 1> ca = rotation.col(a), cb = rotation.col(b);
-  rotation.col(a) = c * ca + s * cb;
-  rotation.col(b) = c * cb - s * ca;
-}
-
-/// The root link's world rotation and position for `base` (no trigonometry when yaw is 0).
-template <class S>
-inline void base_frame(const BasePose& base, double height, Eigen::Matrix<S, 3, 3>& rotation,
-                       Eigen::Matrix<S, 3, 1>& position) noexcept {
-  rotation.setIdentity();
-  if (base.yaw != 0) {
-    const double c = std::cos(base.yaw), s = std::sin(base.yaw);
-    rotation(0, 0) = static_cast<S>(c);
-    rotation(0, 1) = static_cast<S>(-s);
-    rotation(1, 0) = static_cast<S>(s);
-    rotation(1, 1) = static_cast<S>(c);
-  }
-  position << static_cast<S>(base.x), static_cast<S>(base.y), static_cast<S>(height);
-}
-}  // namespace detail
 
 /// Mutable results of the kinematics algorithms for one robot (the Pinocchio `Data`), sized once,
 /// with the model's joints compiled for them: each joint's motion specialised by axis, and for the
@@ -147,28 +29,33 @@ struct KinematicsData {
   struct Step {
     using Matrix3 = Eigen::Matrix<robot_scalar<R>, 3, 3>;
     using Vector3 = Eigen::Matrix<robot_scalar<R>, 3, 1>;
-    Matrix3 rotation = Matrix3::Identity();         ///< joint origin in the parent link's frame
-    Vector3 translation = Vector3::Zero();          ///< joint origin in the parent link's frame
-    Matrix3 folded_rotation = Matrix3::Identity();  ///< joint origin in the anchor's frame
-    Vector3 folded_translation = Vector3::Zero();   ///< joint origin in the anchor's frame
-    Vector3 axis = Vector3::UnitZ();                ///< unit joint axis, child frame
-    robot_scalar<R> sign = 1;                       ///< +-1 when the axis is a coordinate axis
+    Matrix3 rotation = Matrix3::Identity();                   ///< joint origin in the parent link's frame
+    Vector3 translation = Vector3::Zero();                    ///< joint origin in the parent link's frame
+    Matrix3 folded_rotation = Matrix3::Identity();            ///< joint origin in the anchor's frame
+    Vector3 folded_translation = Vector3::Zero();             ///< joint origin in the anchor's frame
+    Vector3 axis = Vector3::UnitZ();                          ///< unit joint axis, child frame
+    robot_scalar<R> sign = 1;                                 ///< +-1 when the axis is a coordinate axis
     detail::JointMotion motion = detail::JointMotion::fixed;  ///< how the joint moves
-    int column_a = 0, column_b = 1;                    ///< the rotation columns a coordinate-axis turn mixes
+    int column_a = 0, column_b = 1;                           ///< the rotation columns a coordinate-axis turn mixes
+    int origin_a = -1, origin_b = -1;                  ///< the same for an origin rotation about one axis (-1: other)
+    int folded_a = -1, folded_b = -1;                  ///< the same for the folded origin
     bool turns = false, shifts = false;                ///< the origin's rotation is not identity; it translates
     bool folded_turns = false, folded_shifts = false;  ///< the same for the folded origin
-    int index = -1;   ///< joint-vector index (-1: fixed)
-    int parent = -1;  ///< parent link
+    int index = -1;                                    ///< joint-vector index (-1: fixed)
+    int parent = -1;                                   ///< parent link
     int anchor = -1;  ///< nearest ancestor link that a moving joint (or nothing: the root) carries
   };
-  std::vector<Step> steps;  ///< one per link, indexed like the description (steps[0]: the root)
-  std::vector<robot_scalar<R>> sines, cosines;  ///< forward_kinematics' scratch: each link's joint angle's
-
+  std::vector<Step> steps;      ///< one per link, indexed like the description (steps[0]: the root)
+  std::vector<int> turning;     ///< the links whose joints turn, in order
+  std::vector<int> paths;       ///< each link's path of anchors up to the root (root excluded), the link first
+  std::vector<int> path_start;  ///< where each link's path starts in `paths` (one more: the end)
+  std::vector<robot_scalar<R>> angles, sines, cosines;  ///< forward_kinematics' scratch (per link)
 
   /// Sizes the data for `model`.
   explicit KinematicsData(const RobotModel<R>& model)
       : link_pose(model.description.links.size(), Transform::Identity()),
         steps(model.description.links.size()),
+        angles(model.description.links.size(), 0),
         sines(model.description.links.size(), 0),
         cosines(model.description.links.size(), 1) {
     using scalar = robot_scalar<R>;
@@ -202,25 +89,33 @@ struct KinematicsData {
         step.column_a = 2;
         step.column_b = 0;
       }
+      detail::coordinate_turn(step.rotation, step.origin_a, step.origin_b);
+      detail::coordinate_turn(step.folded_rotation, step.folded_a, step.folded_b);
+      if (step.motion != detail::JointMotion::fixed && step.motion != detail::JointMotion::slide)
+        turning.push_back(static_cast<int>(l));
       step.turns = step.rotation != Step::Matrix3::Identity();
       step.shifts = step.translation != Step::Vector3::Zero();
       step.folded_turns = step.folded_rotation != Step::Matrix3::Identity();
       step.folded_shifts = step.folded_translation != Step::Vector3::Zero();
     }
+    path_start.reserve(links.size() + 1);
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      path_start.push_back(static_cast<int>(paths.size()));
+      for (int a = static_cast<int>(l); a > 0; a = steps[static_cast<std::size_t>(a)].anchor) paths.push_back(a);
+    }
+    path_start.push_back(static_cast<int>(paths.size()));
   }
 };
 
 namespace detail {
-/// The path of anchors from `link` up to the root (root excluded), `link` first, into `path`;
-/// its length, or -1 when longer than `capacity`.
+/// The path of anchors from `link` up to the root (root excluded), `link` first, as compiled in
+/// `data`, into `path`; its length, or -1 when longer than 64 (the passes' stack arrays).
 template <class R>
-int anchor_path(const KinematicsData<R>& data, int link, int* path, int capacity) noexcept {
-  int length = 0;
-  for (int l = link; l > 0; l = data.steps[static_cast<std::size_t>(l)].anchor) {
-    if (length == capacity) return -1;
-    path[length++] = l;
-  }
-  return length;
+int anchor_path(const KinematicsData<R>& data, int link, const int*& path) noexcept {
+  const auto l = static_cast<std::size_t>(link);
+  path = data.paths.data() + data.path_start[l];
+  const int length = data.path_start[l + 1] - data.path_start[l];
+  return length <= 64 ? length : -1;
 }
 
 /// A frame as plain numbers (what the compiled passes compose): rotation column-major, position.
@@ -255,17 +150,35 @@ EIGEN_ALWAYS_INLINE void base_frame(const BasePose& base, double height, Frame<S
   for (int i = 0; i < 3; ++i) f.p[i] = position(i);
 }
 
-/// The sine (times the axis sign) and cosine of the step's joint angle at `q`, for turning joints.
+/// sines[i] (times the axis sign) and cosines[i] of the joint angles at `q` of the turning steps
+/// of `path` (others: 0 and 1), computed together.
 template <class R, class Derived>
-EIGEN_ALWAYS_INLINE void step_angle(const typename KinematicsData<R>::Step& step, const Eigen::MatrixBase<Derived>& q,
-                                    robot_scalar<R>& s, robot_scalar<R>& c) {
-  if (step.motion == JointMotion::fixed || step.motion == JointMotion::slide) return;
-  sin_cos(static_cast<robot_scalar<R>>(q(step.index)), s, c);
-  s *= step.sign;
+EIGEN_ALWAYS_INLINE void path_angles(const KinematicsData<R>& data, const int* path, int length,
+                                     const Eigen::MatrixBase<Derived>& q, robot_scalar<R>* sines,
+                                     robot_scalar<R>* cosines) {
+  using S = robot_scalar<R>;
+  S angles[64], s[64], c[64];
+  int where[64], count = 0;
+  angles[0] = 0;
+  for (int i = 0; i < length; ++i) {
+    const auto& step = data.steps[static_cast<std::size_t>(path[i])];
+    if (step.motion == JointMotion::fixed || step.motion == JointMotion::slide) {
+      sines[i] = 0;
+      cosines[i] = 1;
+      continue;
+    }
+    angles[count] = static_cast<S>(q(step.index));
+    where[count++] = i;
+  }
+  sin_cos_n(angles, s, c, count);
+  for (int k = 0; k < count; ++k) {
+    sines[where[k]] = s[k] * data.steps[static_cast<std::size_t>(path[where[k]])].sign;
+    cosines[where[k]] = c[k];
+  }
 }
 
-/// f = f * (the step's origin) * (its joint's motion: sine `s` and cosine `c` of a turn, as from
-/// step_angle, or the slide at `q`). An identity origin rotation and a zero origin translation are
+/// f = f * (the step's origin) * (its joint's motion: sine `s` (times the axis sign) and cosine `c`
+/// of a turn, or the slide at `q`). An identity origin rotation and a zero origin translation are
 /// skipped (multiplying by them changes no bit).
 template <class R, class Derived>
 EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, bool folded,
@@ -276,11 +189,19 @@ EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, b
     const S* t = folded ? step.folded_translation.data() : step.translation.data();
     for (int i = 0; i < 3; ++i) f.p[i] += f.r[i] * t[0] + f.r[3 + i] * t[1] + f.r[6 + i] * t[2];
   }
-  if (folded ? step.folded_turns : step.turns) {
+  const int oa = folded ? step.folded_a : step.origin_a;
+  if (!(folded ? step.folded_turns : step.turns)) {
+    // an identity: nothing to do
+  } else if (oa >= 0) {
+    const int ob = folded ? step.folded_b : step.origin_b;
+    const auto& o = folded ? step.folded_rotation : step.rotation;
+    mix_columns(f.r, oa, ob, o(oa, oa), o(ob, oa));
+  } else {
     const S* o = folded ? step.folded_rotation.data() : step.rotation.data();
     S n[9];
     for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 3; ++i) n[j * 3 + i] = f.r[i] * o[j * 3] + f.r[3 + i] * o[j * 3 + 1] + f.r[6 + i] * o[j * 3 + 2];
+      for (int i = 0; i < 3; ++i)
+        n[j * 3 + i] = f.r[i] * o[j * 3] + f.r[3 + i] * o[j * 3 + 1] + f.r[6 + i] * o[j * 3 + 2];
     for (int i = 0; i < 9; ++i) f.r[i] = n[i];
   }
   switch (step.motion) {
@@ -295,23 +216,11 @@ EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, b
     case JointMotion::turn_axis: {
       Eigen::Map<Eigen::Matrix<S, 3, 3>> rotation(f.r);
       const Eigen::Matrix<S, 3, 1>& axis = step.axis;
-      const Eigen::Matrix<S, 3, 1> u = axis * (S(1) - c);
-      Eigen::Matrix<S, 3, 3> turn;
-      turn << c + u.x() * axis.x(), u.x() * axis.y() - s * axis.z(), u.x() * axis.z() + s * axis.y(),
-          u.y() * axis.x() + s * axis.z(), c + u.y() * axis.y(), u.y() * axis.z() - s * axis.x(),
-          u.z() * axis.x() - s * axis.y(), u.z() * axis.y() + s * axis.x(), c + u.z() * axis.z();
-      rotation = (rotation * turn).eval();
+      rotation = (rotation * rodrigues(axis, c, s)).eval();
       return;
     }
-    default: {
-      S* a = f.r + 3 * step.column_a;
-      S* b = f.r + 3 * step.column_b;
-      for (int i = 0; i < 3; ++i) {
-        const S x = a[i], y = b[i];
-        a[i] = c * x + s * y;
-        b[i] = c * y - s * x;
-      }
-    }
+    default:
+      mix_columns(f.r, step.column_a, step.column_b, c, s);
   }
 }
 
@@ -319,7 +228,8 @@ EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, b
 template <class R>
 bool compiled_for(const RobotModel<R>& model, const KinematicsData<R>& data) noexcept {
   return data.steps.size() == model.description.links.size() && data.link_pose.size() == data.steps.size() &&
-         data.sines.size() == data.steps.size() && data.cosines.size() == data.steps.size();
+         data.sines.size() == data.steps.size() && data.cosines.size() == data.steps.size() &&
+         data.angles.size() == data.steps.size() && data.path_start.size() == data.steps.size() + 1;
 }
 }  // namespace detail
 
@@ -335,7 +245,8 @@ typename KinematicsData<R>::Transform joint_transform(const JointDescription& jo
     local.translate(joint.axis.template cast<scalar>() * q(joint.index));
   } else if (motion != detail::JointMotion::fixed) {
     Eigen::Matrix<scalar, 3, 3> rotation = local.linear();
-    detail::apply_turn(motion, static_cast<scalar>(sign), Eigen::Matrix<scalar, 3, 1>(joint.axis.template cast<scalar>()),
+    detail::apply_turn(motion, static_cast<scalar>(sign),
+                       Eigen::Matrix<scalar, 3, 1>(joint.axis.template cast<scalar>()),
                        static_cast<scalar>(q(joint.index)), rotation);
     local.linear() = rotation;
   }
@@ -360,7 +271,17 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
   }
   // The angles first, all at once (independent: they overlap), then the frames parents-first.
   const std::size_t n = links.size();
-  for (std::size_t l = 1; l < n; ++l) detail::step_angle<R>(data.steps[l], q, data.sines[l], data.cosines[l]);
+  const int turning = static_cast<int>(data.turning.size());
+  for (int k = 0; k < turning; ++k)
+    data.angles[static_cast<std::size_t>(k)] =
+        static_cast<scalar>(q(data.steps[static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)])].index));
+  detail::sin_cos_n(data.angles.data(), data.sines.data(), data.cosines.data(), turning);
+  for (int k = turning - 1; k >= 0; --k) {  // to the links' places (k <= link: no overwrite)
+    const auto l = static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)]);
+    const scalar sine = data.sines[static_cast<std::size_t>(k)], cosine = data.cosines[static_cast<std::size_t>(k)];
+    data.sines[l] = sine * data.steps[l].sign;
+    data.cosines[l] = cosine;
+  }
   detail::Frame<scalar> frame;
   detail::base_frame(base, model.base.height, frame);
   detail::store(frame, data.link_pose[0]);
@@ -404,12 +325,11 @@ typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, cons
                                                 const Eigen::MatrixBase<Derived>& q, const BasePose& base) {
   using scalar = robot_scalar<R>;
   using Transform = typename KinematicsData<R>::Transform;
-  int path[64];
-  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path, 64) : -1;
+  const int* path = nullptr;
+  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path) : -1;
   if (length < 0) return link_pose(model, link, q, base);
   scalar sines[64], cosines[64];
-  for (int i = 0; i < length; ++i)
-    detail::step_angle<R>(data.steps[static_cast<std::size_t>(path[i])], q, sines[i], cosines[i]);
+  detail::path_angles<R>(data, path, length, q, sines, cosines);
   detail::Frame<scalar> frame;
   detail::base_frame(base, model.base.height, frame);
   for (int i = length - 1; i >= 0; --i)
@@ -478,16 +398,15 @@ typename KinematicsData<R>::Transform chain_pose_and_jacobian(const RobotModel<R
                                                               LinkJacobian<R>& jacobian) {
   using scalar = robot_scalar<R>;
   using Vector3 = Eigen::Matrix<scalar, 3, 1>;
-  int path[64];
-  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path, 64) : -1;
+  const int* path = nullptr;
+  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path) : -1;
   if (length < 0) {  // a chain deeper than the stack path, or data of another model: the whole-body pass
     forward_kinematics(model, data, q, base);
     link_jacobian(model, data, link, point, jacobian);
     return data.link_pose[static_cast<std::size_t>(link)];
   }
   scalar sines[64], cosines[64];
-  for (int i = 0; i < length; ++i)
-    detail::step_angle<R>(data.steps[static_cast<std::size_t>(path[i])], q, sines[i], cosines[i]);
+  detail::path_angles<R>(data, path, length, q, sines, cosines);
   detail::Frame<scalar> frame;
   detail::base_frame(base, model.base.height, frame);
   detail::store(frame, data.link_pose[0]);
@@ -550,9 +469,7 @@ struct EigenKinematics {
     forward_kinematics(model, data, q, base);
   }
   /// The world pose of `link` as of the last forward() (or pose_and_jacobian(), for its path).
-  static const Transform& frame(const Data& data, int link) {
-    return data.link_pose[static_cast<std::size_t>(link)];
-  }
+  static const Transform& frame(const Data& data, int link) { return data.link_pose[static_cast<std::size_t>(link)]; }
   /// The world pose of one link at `q` and `base`, composing only the joints on its path.
   static Transform pose(const RobotModel<R>& model, Data& data, int link, const JointVector<R>& q,
                         const BasePose& base) {
@@ -571,147 +488,7 @@ struct EigenKinematics {
   }
 };
 
-namespace detail {
-template <class P>
-using policy_data_member = typename P::Data;
-template <class P>
-using policy_transform_member = typename P::Transform;
-
-template <class R, class P>
-struct kinematics_calls {
-  using Data = typename P::Data;
-  using Q = const JointVector<R>&;
-  using Point = Eigen::Matrix<robot_scalar<R>, 3, 1>;
-  template <class T>
-  using forward = decltype(T::forward(std::declval<const RobotModel<R>&>(), std::declval<Data&>(), std::declval<Q>(),
-                                      std::declval<const BasePose&>()));
-  template <class T>
-  using frame = decltype(T::frame(std::declval<const Data&>(), 0));
-  template <class T>
-  using pose = decltype(T::pose(std::declval<const RobotModel<R>&>(), std::declval<Data&>(), 0, std::declval<Q>(),
-                                std::declval<const BasePose&>()));
-  template <class T>
-  using jacobian = decltype(T::jacobian(std::declval<const RobotModel<R>&>(), std::declval<const Data&>(), 0,
-                                        std::declval<const Point&>(), std::declval<LinkJacobian<R>&>()));
-  template <class T>
-  using pose_and_jacobian =
-      decltype(T::pose_and_jacobian(std::declval<const RobotModel<R>&>(), std::declval<Data&>(), 0,
-                                    std::declval<const Point&>(), std::declval<Q>(), std::declval<const BasePose&>(),
-                                    std::declval<LinkJacobian<R>&>()));
-};
-
-template <class T, class Expected>
-constexpr bool returns_transform() {
-  using Got = std::remove_cv_t<std::remove_reference_t<T>>;
-  return std::is_same_v<Got, Expected>;
-}
-}  // namespace detail
-
-/// Checks robot `R`'s kinematics policy `R::kinematics_policy` function by function: the first
-/// thing missing stops compilation with one static_assert naming it (what to write is in
-/// docs/adding-a-robot.md, "Policies"). True when it is complete.
-template <class R>
-constexpr bool check_kinematics_policy() {
-  using P = typename R::kinematics_policy;
-  using Transform = Eigen::Transform<robot_scalar<R>, 3, Eigen::Isometry>;
-  if constexpr (!detail::is_detected<P, detail::policy_data_member>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_DATA: a kinematics policy must name its mutable data; write "
-                  "`using Data = ...;` (constructible from `const RobotModel<R>&`) inside it");
-    return false;
-  } else if constexpr (!std::is_constructible_v<typename P::Data, const RobotModel<R>&>) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_DATA_NOT_CONSTRUCTIBLE: the kinematics policy's Data must be "
-                  "constructible from `const RobotModel<R>&` (it is sized once, before any call)");
-    return false;
-  } else if constexpr (!detail::is_detected<P, detail::kinematics_calls<R, P>::template forward>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_FORWARD: the kinematics policy must provide `static void "
-                  "forward(const RobotModel<R>&, Data&, const JointVector<R>& q, const BasePose&)` (every link's "
-                  "world pose)");
-    return false;
-  } else if constexpr (!detail::is_detected<P, detail::kinematics_calls<R, P>::template frame>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_FRAME: the kinematics policy must provide `static const "
-                  "Transform& frame(const Data&, int link)` (a link's pose as of the last forward)");
-    return false;
-  } else if constexpr (!detail::returns_transform<
-                           typename detail::kinematics_calls<R, P>::template frame<P>, Transform>()) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_FRAME_TYPE: the kinematics policy's frame() must return an "
-                  "Eigen::Transform<scalar, 3, Eigen::Isometry>");
-    return false;
-  } else if constexpr (!detail::is_detected<P, detail::kinematics_calls<R, P>::template pose>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_POSE: the kinematics policy must provide `static Transform "
-                  "pose(const RobotModel<R>&, Data&, int link, const JointVector<R>& q, const BasePose&)` (one "
-                  "link's pose, its path only)");
-    return false;
-  } else if constexpr (!detail::returns_transform<typename detail::kinematics_calls<R, P>::template pose<P>,
-                                                  Transform>()) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_POSE_TYPE: the kinematics policy's pose() must return an "
-                  "Eigen::Transform<scalar, 3, Eigen::Isometry>");
-    return false;
-  } else if constexpr (!detail::is_detected<P, detail::kinematics_calls<R, P>::template jacobian>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_JACOBIAN: the kinematics policy must provide `static void "
-                  "jacobian(const RobotModel<R>&, const Data&, int link, const Eigen::Matrix<scalar, 3, 1>& point, "
-                  "LinkJacobian<R>& out)` (from the poses of the last forward)");
-    return false;
-  } else if constexpr (!detail::is_detected<P, detail::kinematics_calls<R, P>::template pose_and_jacobian>::value) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_MISSING_POSE_AND_JACOBIAN: the kinematics policy must provide "
-                  "`static Transform pose_and_jacobian(const RobotModel<R>&, Data&, int link, const "
-                  "Eigen::Matrix<scalar, 3, 1>& point, const JointVector<R>& q, const BasePose&, LinkJacobian<R>& "
-                  "out)` (forward kinematics included, the link's path only)");
-    return false;
-  } else if constexpr (!detail::returns_transform<
-                           typename detail::kinematics_calls<R, P>::template pose_and_jacobian<P>, Transform>()) {
-    static_assert(detail::dependent_false<R>,
-                  "TASKMATRIX_KINEMATICS_POLICY_POSE_AND_JACOBIAN_TYPE: the kinematics policy's pose_and_jacobian() "
-                  "must return the link's pose, an Eigen::Transform<scalar, 3, Eigen::Isometry>");
-    return false;
-  } else {
-    return true;
-  }
-}
-
-namespace detail {
-/// The checked kinematics policy; the Eigen one stands in after a failed check (one error only).
-template <class R>
-constexpr bool kinematics_ok() {
-  if constexpr (!check_robot_traits<R>())
-    return false;
-  else
-    return check_kinematics_policy<R>();
-}
-template <class R, bool = kinematics_ok<R>()>
-struct kinematics_facts {
-  using type = typename R::kinematics_policy;
-};
-template <class R>
-struct kinematics_facts<R, false> {
-  using type = EigenKinematics<R>;
-};
-}  // namespace detail
-
-/// Robot `R`'s kinematics policy (checked): every algorithm calls kinematics through it, e.g.
-/// `robot_kinematics<R>::forward(model, data, q, base)`.
-template <class R>
-using robot_kinematics = typename detail::kinematics_facts<R>::type;
-
-/// The mutable data of robot `R`'s kinematics policy: one per user (solver, task, thread).
-template <class R>
-using robot_kinematics_data = typename robot_kinematics<R>::Data;
-
-/// The world pose of one link of robot `R` at `q` and `base`, through its kinematics policy, as
-/// a double-precision transform. Builds the policy's data each call (it allocates): for set-up
-/// code; loops keep a robot_kinematics_data<R> and call robot_kinematics<R>::pose.
-template <class R>
-Eigen::Isometry3d pose_of_link(const RobotModel<R>& model, int link, const JointVector<R>& q, const BasePose& base) {
-  robot_kinematics_data<R> data(model);
-  return robot_kinematics<R>::pose(model, data, link, q, base).template cast<double>();
-}
-
 }  // namespace taskmatrix
+
+// The policy check and the accessors every algorithm uses (robot_kinematics<R>).
+#include <taskmatrix/skill/kinematics_policy.hpp>

@@ -1,0 +1,275 @@
+// The Unitree G1 with Dex3 hands, a real robot nobody here wrote, loaded at run time from ../shared
+// as published (never copied into the project, never edited) with the project's chain map. Skips,
+// saying why, when the shared folder is absent.
+#define CATCH_CONFIG_RUNNER
+#include <catch2/catch.hpp>
+
+#include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/grasp_skill.hpp>
+#include <taskmatrix/exec/execution_manager.hpp>
+#include <taskmatrix/io/builtin_procedures.hpp>
+#include <taskmatrix/io/matrix_file.hpp>
+#include <taskmatrix/io/posture_file.hpp>
+#include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/planning/planning_skill.hpp>
+#include <taskmatrix/planning/standard_skills.hpp>
+#include <taskmatrix/runtime_robot.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/simbody/dynamic_model.hpp>
+#include <taskmatrix/simbody/kinematics.hpp>
+#include <taskmatrix/skill/kinematics.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+
+using namespace taskmatrix;
+
+namespace {
+std::string g1_folder() { return std::string(TASKMATRIX_SHARED_ROBOTS_DIR) + "/unitree_g1"; }
+std::string g1_urdf() { return g1_folder() + "/g1_29dof_with_hand_rev_1_0.urdf"; }
+std::string g1_chains() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.chains.xml"; }
+std::string g1_data() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1"; }
+
+const RobotModel<RuntimeRobot>& g1() {
+  static const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(g1_urdf(), g1_chains());
+  return model;
+}
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+JointVector<RuntimeRobot> random_configuration(const RobotModel<RuntimeRobot>& m, std::mt19937& rng) {
+  JointVector<RuntimeRobot> q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) q(i) = std::uniform_real_distribution<double>(m.lower(i), m.upper(i))(rng);
+  return q;
+}
+}  // namespace
+
+TEST_CASE("G1 loads from its file as published: 43 joints, the root link the base", "[g1]") {
+  const auto& m = g1();
+  CHECK(m.name == "g1_29dof_with_hand_rev_1_0");
+  CHECK(m.dof() == 43);
+  CHECK(m.description.joints.size() == 43 + 9);  // and 9 fixed joints
+  CHECK(m.joint_names.front() == "left_hip_pitch_joint");
+  CHECK(m.joint_names.back() == "right_hand_index_1_joint");
+  CHECK(m.description.links.front().name == "pelvis");
+  CHECK(m.base.root_link == "pelvis");
+  // As published, the file's floating_base_joint is inside a comment ("uncomment when convert to
+  // mujoco"): the root link is the base and nothing was assumed.
+  CHECK(m.description.base_joint.empty());
+  CHECK(m.description.warnings.empty());
+  int meshes = 0;
+  for (const auto& link : m.description.links)
+    for (const auto& geometry : link.collision) meshes += geometry.shape.kind == Shape::Kind::mesh;
+  CHECK(meshes == 38);
+}
+
+TEST_CASE("G1 with its floating root joint uncommented: the joint is the base, the pelvis its root", "[g1][floating]") {
+  // What the file's comment asks for when converting to MuJoCo, written to the build folder (the
+  // shared file is never edited); its meshes are found through the caller's folder list.
+  std::string text = text_of(g1_urdf());
+  const std::string open = "<!-- <link name=\"world\"></link>", close = "</joint> -->";
+  const auto from = text.find(open);
+  REQUIRE(from != std::string::npos);
+  text.replace(text.find(close, from), close.size(), "</joint>");
+  text.replace(from, open.size(), "<link name=\"world\"></link>");
+  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/g1_floating.urdf";
+  std::ofstream(path) << text;
+  io::UrdfOptions options;
+  options.mesh_folders = {g1_folder()};
+  const auto m = io::load_robot_model<RuntimeRobot>(path, g1_chains(), options);
+  CHECK(m.dof() == 43);
+  CHECK(m.description.base_joint == "floating_base_joint");
+  CHECK(m.description.links.front().name == "pelvis");
+  CHECK(m.description.links.size() == g1().description.links.size());
+  REQUIRE(m.description.warnings.size() == 1);
+  CHECK_THAT(m.description.warnings.front(), Catch::Contains("floating root joint 'floating_base_joint' is the robot's "
+                                                             "base: link 'world' is left out"));
+  // Without the folder, its meshes are not found: refused, naming the link, the file and where.
+  io::UrdfOptions nowhere;
+  nowhere.use_ros_package_path = false;
+  try {
+    io::read_urdf(path, FileLimits{}, nowhere);
+    FAIL("a G1 without its meshes loaded");
+  } catch (const LoadError& error) {
+    CHECK(error.element() == "mesh");
+    CHECK_THAT(error.what(),
+               Catch::Contains("link 'pelvis_contour_link': collision mesh "
+                               "'meshes/pelvis_contour_link.STL' was not found; searched ") &&
+                   Catch::Contains(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes/pelvis_contour_link.STL"));
+  }
+  std::remove(path.c_str());
+}
+
+TEST_CASE("every mesh the G1's URDF names resolves to an existing file", "[g1][meshes]") {
+  const std::string text = text_of(g1_urdf());
+  const std::regex mesh("<mesh\\s+filename=\"([^\"]+)\"");
+  std::set<std::string> files;
+  int named = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), mesh); it != std::sregex_iterator(); ++it) {
+    ++named;
+    const io::MeshResolution found = io::resolve_mesh((*it)[1].str(), g1_urdf());
+    INFO((*it)[1].str());
+    REQUIRE_FALSE(found.path.empty());
+    CHECK(std::filesystem::is_regular_file(found.path));
+    files.insert(found.path);
+  }
+  CHECK(named == 87);         // visual and collision, commented-out ones included
+  CHECK(files.size() == 49);  // the 49 STL files SOURCE.md lists
+  // The loaded description keeps each collision mesh's absolute path beside the name as written.
+  for (const auto& link : g1().description.links)
+    for (const auto& geometry : link.collision)
+      if (geometry.shape.kind == Shape::Kind::mesh) {
+        CHECK(geometry.shape.mesh_path ==
+              std::filesystem::path(g1_folder() + "/" + geometry.shape.mesh_file).lexically_normal().string());
+        CHECK(files.count(geometry.shape.mesh_path) == 1);
+      }
+}
+
+TEST_CASE("G1 forward kinematics agrees with Simbody's to 1e-9", "[g1][simbody]") {
+  const auto& m = g1();
+  simbody::DynamicModel<RuntimeRobot> dynamics(m);
+  CHECK(dynamics.total_mass() == Approx(m.description.total_mass()).epsilon(1e-12));
+  using EigenFk = EigenKinematics<RuntimeRobot>;
+  using SimbodyFk = simbody::SimbodyKinematics<RuntimeRobot>;
+  EigenFk::Data eigen(m);
+  SimbodyFk::Data simbody(m);
+  std::mt19937 rng(43);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto q = random_configuration(m, rng);
+    const BasePose base{0.3 * trial / 200.0, -0.2, 0.01 * trial};
+    EigenFk::forward(m, eigen, q, base);
+    SimbodyFk::forward(m, simbody, q, base);
+    for (int l = 0; l < static_cast<int>(m.description.links.size()); ++l) {
+      const auto& s = SimbodyFk::frame(simbody, l);
+      const auto& e = EigenFk::frame(eigen, l);
+      worst = std::max(
+          {worst, (s.translation() - e.translation()).norm(), (s.linear() - e.linear()).cwiseAbs().maxCoeff()});
+    }
+  }
+  std::printf("G1 FK, Eigen against Simbody over 200 random configurations and %zu links: worst %.3g\n",
+              m.description.links.size(), worst);
+  CHECK(worst < 1e-9);
+}
+
+TEST_CASE("G1's mirror map, written by the project, reflects its arms, legs and hands", "[g1][mirror]") {
+  const auto& m = g1();
+  KinematicsData<RuntimeRobot> data(m);
+  std::mt19937 rng(5);
+  int mirrored = 0;
+  for (const char* side : {"rightarm", "rightleg", "righthand"}) {
+    const ChainId right = m.chains.at(side);
+    const ChainId left = *m.mirror.mirror_chain(m.chains, right);
+    const int right_tip = *m.description.find_link(m.chains[right].tip_link);
+    const int left_tip = *m.description.find_link(m.chains[left].tip_link);
+    for (int trial = 0; trial < 50; ++trial) {
+      auto q = random_configuration(m, rng);
+      for (const char* waist : {"waist_yaw_joint", "waist_roll_joint", "waist_pitch_joint"})
+        q(m.joint_index(waist)) = 0;  // the mirror plane turns with the waist
+      // The hand's tip is its palm: mirror the arm it hangs on too.
+      std::vector<int> joints = m.chains[right].joints;
+      if (std::string(side) == "righthand")
+        for (int joint : m.chains[m.chains.at("rightarm")].joints) joints.push_back(joint);
+      bool inside = true;  // only mirror what stays within the left joints' limits
+      for (int joint : joints) {
+        const double image = m.mirror.sign(joint) * q(joint);
+        const int partner = m.mirror.partner(joint);
+        inside = inside && image >= m.lower(partner) && image <= m.upper(partner);
+      }
+      if (!inside) continue;
+      m.mirror.apply(joints, q, q);
+      ++mirrored;
+      forward_kinematics(m, data, q, BasePose{});
+      const Eigen::Vector3d r = data.link_pose[static_cast<std::size_t>(right_tip)].translation();
+      const Eigen::Vector3d l = data.link_pose[static_cast<std::size_t>(left_tip)].translation();
+      // The published file is symmetric to 1e-5 m: the left shoulder sits 0.10022 m out, the right 0.10021.
+      CHECK(l.x() == Approx(r.x()).margin(1e-9));
+      CHECK(l.y() == Approx(-r.y()).margin(1.1e-5));
+      CHECK(l.z() == Approx(r.z()).margin(1e-9));
+    }
+  }
+  CHECK(mirrored >= 30);
+}
+
+TEST_CASE(
+    "robots/demos.matrix.xml on the G1: its mesh collision geometry leaves the tasks needing a planner "
+    "not applicable, and the wave runs",
+    "[g1][matrix]") {
+  using R = RuntimeRobot;
+  const auto& m = g1();
+  io::MatrixContext<R> c(m, g1_data() + "/postures", g1_data() + "/motions");
+  c.missing_parts = io::MissingParts::keep;
+  const auto allowed = collision::adjacent_link_pairs(m.description);
+  planning::use_standard_skills(c, allowed);
+  io::add_builtin_procedures(c);
+  REQUIRE_FALSE(c.planner);
+  REQUIRE_FALSE(c.grasping);
+  INFO(c.planner_unavailable);
+  CHECK_THAT(c.planner_unavailable,
+             Catch::Contains("mesh collision geometry ('meshes/pelvis_contour_link.STL') is not supported"));
+
+  TaskMatrix<R> matrix(m);
+  io::load_matrix(matrix, std::string(TASKMATRIX_PROJECT_ROBOTS_DIR) + "/demos.matrix.xml", c);
+  const auto s = matrix.snapshot();
+  std::vector<std::string> not_applicable;
+  for (const auto* e : s->inapplicable()) {
+    not_applicable.push_back(e->task->name());
+    std::printf("  not applicable on the G1: %s: %s\n", e->task->name().c_str(), e->why_not.c_str());
+  }
+  CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave",
+                                                   "pick-and-place", "facing-and-waving"});
+  CHECK_THAT(s->task("reach")->why_not,
+             Catch::Contains("needs a motion-planning skill, and " + m.name + " can have none") &&
+                 Catch::Contains("mesh collision geometry ('meshes/"));
+  CHECK_THAT(s->task("grasp")->why_not, Catch::Contains("needs a grasping skill") && Catch::Contains("mesh"));
+  CHECK(s->task("wave")->why_not.empty());
+  CHECK(s->task("release")->why_not.empty());
+  CHECK(s->task("facing")->why_not.empty());
+
+  // The wave, canned, from the matrix, from the wave-ready posture, through the ExecutionManager
+  // in the kinematic simulator.
+  RobotState<R> start(m);
+  start.position = m.constant(0);
+  io::read_posture(m, g1_data() + "/postures/rest.xml").apply_to(start.position);
+  io::read_posture(m, g1_data() + "/postures/wave-posture.xml").apply_to(start.position);
+  KinematicSimulator<R> sim(m, 0.005, start);
+  WorldState world;
+  ExecutionManager<R> manager(m, sim.state(), world, ManagerOptions{64, 4096, sim.step_size()});
+  const auto& wave = s->choose("wave", sim.state(), world);
+  Parameters p;
+  p.set("duration", 2.0);
+  p.set("period", 1.0);
+  const Admission admission = manager.request(wave.task, p);
+  INFO(admission.reason);
+  REQUIRE(admission);
+  auto command = sim.hold();
+  while (sim.time() < 10 && !ended(manager.status(admission.id))) {
+    manager.service();
+    manager.tick(sim.time(), command);
+    sim.step(command);
+  }
+  manager.service();
+  CHECK(manager.status(admission.id) == TaskStatus::completed);
+  std::printf("  the wave on the G1: %s after %.2f s\n", status_name(manager.status(admission.id)), sim.time());
+}
+
+int main(int argc, char** argv) {
+  if (!std::ifstream(g1_urdf())) {
+    std::printf(
+        "SKIPPED: the Unitree G1 model is not at %s (it lives in the shared folder beside the project, "
+        "never in it); put ../shared/robots/unitree_g1/ there to run these tests\n",
+        g1_urdf().c_str());
+    return 77;
+  }
+  return Catch::Session().run(argc, argv);
+}
