@@ -170,6 +170,16 @@ if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_TOOLS
   add_library(taskmatrix_demo INTERFACE)
   target_include_directories(taskmatrix_demo INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/examples/common)
   target_link_libraries(taskmatrix_demo INTERFACE taskmatrix)
+  # Every layer's instances for Humanoid26, DualArm and RuntimeRobot, compiled once
+  # (examples/common/taskmatrix_demo/instances.hpp): linked by the programs and tests that include
+  # that header. Built with the consumers' flags (same build), as the opt-in requires.
+  add_library(taskmatrix_demo_instances STATIC
+    examples/common/taskmatrix_demo/instances_humanoid26.cpp
+    examples/common/taskmatrix_demo/instances_dualarm.cpp
+    examples/common/taskmatrix_demo/instances_runtime_robot.cpp)
+  target_link_libraries(taskmatrix_demo_instances PUBLIC taskmatrix_demo TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
+                        TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody PRIVATE taskmatrix_warnings)
+  target_compile_definitions(taskmatrix_demo_instances INTERFACE TASKMATRIX_DEMO_INSTANCES)  # tests/test_robots.hpp
 endif()
 if(TASKMATRIX_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -24,7 +24,7 @@ endif()
 # check their own outcome, so ctest runs each scenario as a test.
 foreach(_tm_demo facing_and_waving pick_and_place)
   add_executable(${_tm_demo} ${_tm_demo}.cpp)
-  target_link_libraries(${_tm_demo} PRIVATE taskmatrix_warnings taskmatrix_demo TaskMatrix::exec TaskMatrix::viz TaskMatrix::io
+  target_link_libraries(${_tm_demo} PRIVATE taskmatrix_warnings taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::viz TaskMatrix::io
                         TaskMatrix::robots TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody)
   # The replay page inlines three.js from the build tree.
   target_compile_definitions(${_tm_demo} PRIVATE TASKMATRIX_THREE_MODULE="${TASKMATRIX_THREE_MODULE}")

@@ -6,6 +6,8 @@
 //     output-directory  where the pictures go (default: the current directory)
 //     --dynamic         the Simbody dynamic simulator (computed-torque tracking) instead of the
 //                       kinematic one
+#include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
+
 #include <taskmatrix_demo/demo_output.hpp>
 #include <taskmatrix_demo/demo_scenarios.hpp>
 

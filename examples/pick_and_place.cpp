@@ -8,6 +8,8 @@
 //     too-large  the cup is too large for the hand: the grasp fails and the recovery path
 //                lets go and brings the arm back to rest
 //     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
+#include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
+
 #include <taskmatrix_demo/demo_output.hpp>
 #include <taskmatrix_demo/demo_scenarios.hpp>
 

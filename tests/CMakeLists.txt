@@ -33,7 +33,7 @@ taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_tes
 taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
                 policies/policies_test.cpp
-                LINK TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)
+                LINK taskmatrix_demo_instances TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)
 # test_policies: the robot policies plugged in (counting, Simbody and no-collision robots; issue
 # 13). Its cases live in test_skills (they link the same adapters, and one translation unit fewer
 # saves a minute of the suite's build); this entry runs them by their file's tag.
@@ -44,9 +44,9 @@ set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BU
 taskmatrix_test(test_exec exec/execution_manager_test.cpp mdm/macro_task_test.cpp exec/tick_allocation_test.cpp
                 exec/counting_allocator.cpp LINK TaskMatrix::exec)
 taskmatrix_test(test_viz viz/timeline_test.cpp viz/replay_page_test.cpp viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
-# Two translation units on purpose (the extern template declarations and their definitions).
-taskmatrix_test(test_instances core/instances_test.cpp core/instances_definitions.cpp)
-set_target_properties(test_instances PROPERTIES UNITY_BUILD OFF)
+# The declarations here, the definitions in another translation unit: those of
+# taskmatrix_demo_instances, which the demos and the heavier tests use too.
+taskmatrix_test(test_instances core/instances_test.cpp LINK taskmatrix_demo_instances)
 
 # The Simbody NDEBUG trap, in a -DNDEBUG -O2 build whatever the build type.
 add_executable(test_simbody_ndebug simbody/ndebug_test.cpp)
@@ -55,27 +55,24 @@ target_compile_options(test_simbody_ndebug PRIVATE -O2)
 target_compile_definitions(test_simbody_ndebug PRIVATE NDEBUG)
 add_test(NAME simbody_ndebug_O2_runs_a_model COMMAND test_simbody_ndebug)
 
-# The shared Unitree H1: its own main, which exits 77 (skipped) when the shared folder is absent.
-add_executable(test_unitree_h1 robots/unitree_h1_test.cpp)
-target_link_libraries(test_unitree_h1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody TaskMatrix::planning TaskMatrix::collision)
-target_compile_definitions(test_unitree_h1 PRIVATE
-  TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}")
-add_test(NAME unitree_h1 COMMAND test_unitree_h1)
-set_tests_properties(unitree_h1 PROPERTIES SKIP_RETURN_CODE 77)
-
-# The shared Unitree G1 as published (floating root commented out, mesh collision geometry): its own
-# main, which exits 77 (skipped) when the shared folder is absent.
-add_executable(test_unitree_g1 robots/unitree_g1_test.cpp)
-target_link_libraries(test_unitree_g1 PRIVATE Catch2::Catch2 taskmatrix_warnings TaskMatrix::io TaskMatrix::simbody
-                      TaskMatrix::planning TaskMatrix::collision TaskMatrix::exec)
-target_compile_definitions(test_unitree_g1 PRIVATE
+# The shared robots as published (../shared/robots, never copied into the project): the Unitree H1,
+# and the G1 (floating root commented out, mesh collision geometry). One executable for both files
+# (they share RuntimeRobot's templates), its own main (robots/shared_robots_main.cpp): the first
+# argument picks one robot, whose absence from the shared folder exits 77 (skipped, saying why).
+# The main first: in the one unity translation unit its CATCH_CONFIG_RUNNER precedes every catch.hpp.
+add_executable(test_shared_robots robots/shared_robots_main.cpp robots/unitree_h1_test.cpp robots/unitree_g1_test.cpp)
+set_target_properties(test_shared_robots PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+target_link_libraries(test_shared_robots PRIVATE Catch2::Catch2 taskmatrix_warnings taskmatrix_demo_instances TaskMatrix::io
+                      TaskMatrix::simbody TaskMatrix::planning TaskMatrix::collision TaskMatrix::exec)
+target_compile_definitions(test_shared_robots PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_PROJECT_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
   TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-add_test(NAME unitree_g1 COMMAND test_unitree_g1)
-set_tests_properties(unitree_g1 PROPERTIES SKIP_RETURN_CODE 77)
+foreach(_tm_robot h1 g1)
+  add_test(NAME unitree_${_tm_robot} COMMAND test_shared_robots ${_tm_robot})
+  set_tests_properties(unitree_${_tm_robot} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 add_subdirectory(failtest)
 
 # Outside consumers: against an installed copy, and through add_subdirectory.
@@ -122,7 +119,7 @@ endif()
 # load), structure (depth, size, time, URDF values), the XML layer (NUL, duplicates, DOCTYPE,
 # names, encodings, ranges).
 taskmatrix_test(test_matrix matrix/task_matrix_test.cpp matrix/online_additions_test.cpp task/plugin_test.cpp
-                io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp LINK TaskMatrix::exec ${CMAKE_DL_LIBS})
+                io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp LINK taskmatrix_demo_instances TaskMatrix::exec ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin
                  taskmatrix_marker_plugin taskmatrix_marker_entry_plugin)
 target_compile_definitions(test_matrix PRIVATE
@@ -134,7 +131,7 @@ target_compile_definitions(test_matrix PRIVATE
 # Task matrix files (the demos' machines are compared with examples/common/taskmatrix_demo/demo_scenarios.hpp,
 # which needs Simbody), and fault containment with the real skills.
 taskmatrix_test(test_matrix_file io/matrix_file_test.cpp exec/fault_containment_test.cpp
-                LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
+                LINK taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
 
@@ -143,7 +140,7 @@ target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<
 # project robots and exits 0 on their result, saying why the H1 was left out (77 is kept as the
 # skip code, as for unitree_h1).
 add_executable(test_robot_independence robots/robot_independence_test.cpp)
-target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_warnings taskmatrix_demo TaskMatrix::exec TaskMatrix::io TaskMatrix::planning
+target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_warnings taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::io TaskMatrix::planning
                       TaskMatrix::collision TaskMatrix::simbody TaskMatrix::robots)
 target_compile_definitions(test_robot_independence PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

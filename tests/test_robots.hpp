@@ -1,6 +1,12 @@
 #pragma once
 // The robots every robot-generic test runs on, loaded once per test executable.
 
+// In the executables that link taskmatrix_demo_instances (its usage requirement defines this), the
+// templates for these robots are compiled once there and declared extern here, before any use.
+#ifdef TASKMATRIX_DEMO_INSTANCES
+#include <taskmatrix_demo/instances.hpp>
+#endif
+
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 

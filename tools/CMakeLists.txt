@@ -10,7 +10,7 @@ find_package(CLI11 QUIET CONFIG)
 if(CLI11_FOUND AND TARGET TaskMatrix::exec AND TARGET TaskMatrix::planning AND TARGET TaskMatrix::collision AND TARGET TaskMatrix::simbody)
   add_executable(taskmatrix_cli taskmatrix_cli.cpp)
   set_target_properties(taskmatrix_cli PROPERTIES OUTPUT_NAME taskmatrix)  # the program is `taskmatrix`
-  target_link_libraries(taskmatrix_cli PRIVATE taskmatrix_warnings taskmatrix_demo CLI11::CLI11 TaskMatrix::exec TaskMatrix::viz TaskMatrix::io
+  target_link_libraries(taskmatrix_cli PRIVATE taskmatrix_warnings taskmatrix_demo_instances CLI11::CLI11 TaskMatrix::exec TaskMatrix::viz TaskMatrix::io
                         TaskMatrix::robots TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
   install(TARGETS taskmatrix_cli)
 endif()

@@ -7,6 +7,8 @@
 // With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
 // standard input, one per line (an interactive shell on a terminal, a script otherwise). Type
 // `help` for the commands.
+#include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
+
 #include <taskmatrix_demo/demo_world.hpp>
 
 #include <taskmatrix/collision/grasp_skill.hpp>

@@ -1,6 +1,7 @@
 // The opt-in compiled instances (include/taskmatrix/instances/): this translation unit declares
-// the core and io instances for Humanoid26 and RuntimeRobot (extern template), which
-// instances_definitions.cpp defines; it links, and forward kinematics, IK, the kinematic
+// the core and io instances for Humanoid26 and RuntimeRobot (extern template), which the library
+// taskmatrix_demo_instances defines (examples/common/taskmatrix_demo/instances_*.cpp, another
+// translation unit, built with every layer's macros); it links, and forward kinematics, IK, the kinematic
 // simulator and a canned task give the same results as the header-only path, taken here with
 // traits types of the same robots that nobody declares (so they are instantiated in this TU).
 #include <taskmatrix/io/posture_file.hpp>

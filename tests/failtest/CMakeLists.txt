@@ -1,5 +1,6 @@
-# "Must not compile" tests: each case is a target outside ALL; its ctest builds it and passes only
-# when the compiler stops with exactly one error, the expected static_assert identifier.
+# "Must not compile" tests: the cases of one kind are one target outside ALL; its ctest builds it and
+# passes only when the compiler stops with exactly one error per case, each case's static_assert
+# identifier exactly once (expect_errors.cmake).
 set(_tm_failtests
   "1 TASKMATRIX_ROBOT_TRAITS_MISSING_SCALAR"
   "2 TASKMATRIX_ROBOT_SCALAR_NOT_FLOATING_POINT"
@@ -19,22 +20,20 @@ add_executable(failtest_control robot_traits_failtest.cpp)
 target_link_libraries(failtest_control PRIVATE TaskMatrix::io taskmatrix_warnings)
 target_compile_definitions(failtest_control PRIVATE TASKMATRIX_FAILTEST=0)
 
+# One compilation holds every case (robot_traits_failtests_all.cpp): 12 cases cost one compile.
+set(_tm_traits_identifiers "")
 foreach(_tm_case IN LISTS _tm_failtests)
   separate_arguments(_tm_case)
-  list(GET _tm_case 0 _tm_number)
   list(GET _tm_case 1 _tm_identifier)
-  set(_tm_target failtest_${_tm_number})
-  add_executable(${_tm_target} EXCLUDE_FROM_ALL robot_traits_failtest.cpp)
-  target_link_libraries(${_tm_target} PRIVATE TaskMatrix::io)
-  target_compile_definitions(${_tm_target} PRIVATE TASKMATRIX_FAILTEST=${_tm_number})
-  add_test(NAME "failtest_${_tm_identifier}"
-           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=${_tm_target}
-                   -DIDENTIFIER=${_tm_identifier} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_one_error.cmake)
-  set_tests_properties("failtest_${_tm_identifier}" PROPERTIES
-    RESOURCE_LOCK build_tree
-    LABELS failtest
-    COST 10)
+  list(APPEND _tm_traits_identifiers ${_tm_identifier})
 endforeach()
+string(REPLACE ";" "," _tm_traits_identifiers_arg "${_tm_traits_identifiers}")
+add_executable(failtest_traits EXCLUDE_FROM_ALL robot_traits_failtests_all.cpp)
+target_link_libraries(failtest_traits PRIVATE TaskMatrix::io)
+add_test(NAME failtest_traits
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=failtest_traits
+                 "-DIDENTIFIERS=${_tm_traits_identifiers_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_errors.cmake)
+set_tests_properties(failtest_traits PROPERTIES RESOURCE_LOCK build_tree LABELS failtest COST 10)
 
 # The robot policies: one case per thing a kinematics (1xx), collision (2xx) or dynamics (3xx)
 # policy must provide (policy_failtest.cpp); the same harness.

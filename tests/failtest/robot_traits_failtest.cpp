@@ -1,6 +1,7 @@
-// "Must not compile" cases for the robot traits front door. Built once per TASKMATRIX_FAILTEST
-// value by tests/failtest/CMakeLists.txt; each build must fail with the named static_assert.
-// TASKMATRIX_FAILTEST=0 is the control: the complete traits type, which must compile.
+// "Must not compile" cases for the robot traits front door. Every TASKMATRIX_FAILTEST value from 1
+// is compiled once, all in one compilation (robot_traits_failtests_all.cpp, tests/failtest/CMakeLists.txt),
+// which must fail with each case's static_assert exactly once. TASKMATRIX_FAILTEST=0 is the control:
+// the complete traits type, which must compile.
 #include <taskmatrix/condition/condition.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/robot_traits.hpp>
@@ -12,7 +13,13 @@
 #ifndef TASKMATRIX_FAILTEST
 #define TASKMATRIX_FAILTEST 0
 #endif
-#define CASE(n) (TASKMATRIX_FAILTEST == (n))
+#define CASE(n)                        (TASKMATRIX_FAILTEST == (n))
+#define TASKMATRIX_FAILTEST_CAT2(a, b) a##b
+#define TASKMATRIX_FAILTEST_CAT(a, b)  TASKMATRIX_FAILTEST_CAT2(a, b)
+
+// Each case in a namespace of its own, so that all of them fit in one translation unit.
+#define TASKMATRIX_TRAITS_FAILTEST_NAMESPACE TASKMATRIX_FAILTEST_CAT(traits_case_, TASKMATRIX_FAILTEST)
+namespace TASKMATRIX_TRAITS_FAILTEST_NAMESPACE {
 
 struct Kinematics {};
 struct Collision {};
@@ -54,7 +61,7 @@ struct Robot {
 #endif
 };
 
-int main() {
+int check() {
   // Instantiating a library template with the robot runs the front-door check.
   taskmatrix::RobotModel<Robot> model;
 #if CASE(11)
@@ -67,3 +74,8 @@ int main() {
 #endif
   return model.dof();
 }
+}  // namespace TASKMATRIX_TRAITS_FAILTEST_NAMESPACE
+
+#ifndef TASKMATRIX_TRAITS_FAILTESTS_ALL
+int main() { return TASKMATRIX_TRAITS_FAILTEST_NAMESPACE::check(); }
+#endif

@@ -10,6 +10,8 @@
 // Without the shared folder the H1 parts are skipped, saying why, and the program still exits 0
 // when the two project robots pass: a test covering two robots of three should run in CI.
 #define CATCH_CONFIG_RUNNER
+#include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
+
 #include <catch2/catch.hpp>
 
 #include <taskmatrix_demo/demo_scenarios.hpp>

@@ -1,7 +1,9 @@
 // The Unitree G1 with Dex3 hands, a real robot nobody here wrote, loaded at run time from ../shared
-// as published (never copied into the project, never edited) with the project's chain map. Skips,
-// saying why, when the shared folder is absent.
-#define CATCH_CONFIG_RUNNER
+// as published (never copied into the project, never edited) with the project's chain map. Run by
+// test_shared_robots (shared_robots_main.cpp), which skips them, saying why, when the shared folder
+// is absent.
+#include "shared_robots.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <taskmatrix/collision/collision_model.hpp>
@@ -28,10 +30,11 @@
 #include <sstream>
 
 using namespace taskmatrix;
+using shared_robots::random_configuration;
 
 namespace {
-std::string g1_folder() { return std::string(TASKMATRIX_SHARED_ROBOTS_DIR) + "/unitree_g1"; }
-std::string g1_urdf() { return g1_folder() + "/g1_29dof_with_hand_rev_1_0.urdf"; }
+using shared_robots::g1_folder;
+using shared_robots::g1_urdf;
 std::string g1_chains() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.chains.xml"; }
 std::string g1_data() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1"; }
 
@@ -47,11 +50,6 @@ std::string text_of(const std::string& path) {
   return text.str();
 }
 
-JointVector<RuntimeRobot> random_configuration(const RobotModel<RuntimeRobot>& m, std::mt19937& rng) {
-  JointVector<RuntimeRobot> q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) q(i) = std::uniform_real_distribution<double>(m.lower(i), m.upper(i))(rng);
-  return q;
-}
 }  // namespace
 
 TEST_CASE("G1 loads from its file as published: 43 joints, the root link the base", "[g1]") {
@@ -261,15 +259,4 @@ TEST_CASE(
   manager.service();
   CHECK(manager.status(admission.id) == TaskStatus::completed);
   std::printf("  the wave on the G1: %s after %.2f s\n", status_name(manager.status(admission.id)), sim.time());
-}
-
-int main(int argc, char** argv) {
-  if (!std::ifstream(g1_urdf())) {
-    std::printf(
-        "SKIPPED: the Unitree G1 model is not at %s (it lives in the shared folder beside the project, "
-        "never in it); put ../shared/robots/unitree_g1/ there to run these tests\n",
-        g1_urdf().c_str());
-    return 77;
-  }
-  return Catch::Session().run(argc, argv);
 }

@@ -1,6 +1,8 @@
 // The Unitree H1, a real robot nobody here wrote, loaded at run time from ../shared (never copied
-// into the project) with the project's chain map. Skips, saying why, when the shared folder is absent.
-#define CATCH_CONFIG_RUNNER
+// into the project) with the project's chain map. Run by test_shared_robots (shared_robots_main.cpp),
+// which skips them, saying why, when the shared folder is absent.
+#include "shared_robots.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <taskmatrix/collision/grasp_skill.hpp>
@@ -24,20 +26,15 @@
 #include <random>
 
 using namespace taskmatrix;
+using shared_robots::random_configuration;
 
 namespace {
-std::string h1_urdf() { return std::string(TASKMATRIX_SHARED_ROBOTS_DIR) + "/unitree_h1/h1.urdf"; }
+using shared_robots::h1_urdf;
 std::string h1_chains() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_h1.chains.xml"; }
 
 const RobotModel<RuntimeRobot>& h1() {
   static const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(h1_urdf(), h1_chains());
   return model;
-}
-
-JointVector<RuntimeRobot> random_configuration(const RobotModel<RuntimeRobot>& m, std::mt19937& rng) {
-  JointVector<RuntimeRobot> q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) q(i) = std::uniform_real_distribution<double>(m.lower(i), m.upper(i))(rng);
-  return q;
 }
 }  // namespace
 
@@ -167,15 +164,4 @@ TEST_CASE("on H1, reach and wave run, and grasp is refused before it starts: no 
   const auto refused = run_task(grasp, sim, world, cup, 5.0);
   CHECK_FALSE(refused.admitted);
   CHECK_THAT(refused.reason, Catch::Contains("'singlehand' is absent on this robot"));
-}
-
-int main(int argc, char** argv) {
-  if (!std::ifstream(h1_urdf())) {
-    std::printf(
-        "SKIPPED: the Unitree H1 model is not at %s (it lives in the shared folder beside the project, "
-        "never in it); put ../shared/robots/unitree_h1/h1.urdf there to run these tests\n",
-        h1_urdf().c_str());
-    return 77;
-  }
-  return Catch::Session().run(argc, argv);
 }
