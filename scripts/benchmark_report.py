@@ -244,8 +244,8 @@ AREAS = {
 
 def rows() -> list[Row]:
     r: list[Row] = []
-    # Kinematics (UnitreeH1: read from the shared robots folder; its rows are absent when it is).
-    robots = ("Humanoid26", "DualArm", "UnitreeH1")
+    # Kinematics (UnitreeH1, UnitreeG1: read from the shared robots folder; their rows are absent when it is).
+    robots = ("Humanoid26", "DualArm", "UnitreeH1", "UnitreeG1")
     for robot in robots:
         r.append(Row("kinematics", f"FK, right-arm end pose, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_ArmEnd<{robot}>",
                      f"BM_KDL_FK_ArmEnd<{robot}>", "KDL ChainFkSolverPos_recursive", slower=SLOWER_FK))
@@ -259,7 +259,7 @@ def rows() -> list[Row]:
         r.append(Row("kinematics", f"Jacobian, right-arm end, {robot} (per call; FK included on both sides)", "bench_kinematics",
                      f"BM_Ours_Jacobian_ArmEnd<{robot}>", f"BM_KDL_Jacobian_ArmEnd<{robot}>", "KDL ChainJntToJacSolver",
                      slower=SLOWER_JACOBIAN))
-    for robot in ("DualArm", "Humanoid26", "UnitreeH1"):
+    for robot in ("DualArm", "Humanoid26", "UnitreeH1", "UnitreeG1"):
         r.append(Row("kinematics", f"IK, full pose, {robot} (mean per solve)", "bench_kinematics", f"BM_Ours_IK_Pose<{robot}>/iterations:{IK_POSES}",
                      f"BM_KDL_NR_JL_IK_Pose<{robot}>/iterations:{IK_POSES}", "KDL ChainIkSolverPos_NR_JL", note=NOTE_IK, slower=SLOWER_IK_NR,
                      extra=SUCCESS))

@@ -1,7 +1,7 @@
 // Forward kinematics, Jacobians and IK: ours (the Eigen kinematics policy) against Orocos KDL and
 // Simbody, same binary, same flags, KDL chains and trees built from the same URDF-loaded
-// description (the way kdl_parser builds them), on Humanoid26, DualArm and the Unitree H1 (read at
-// run time from the shared robots folder; skipped, saying so, when it is absent).
+// description (the way kdl_parser builds them), on Humanoid26, DualArm, the Unitree H1 and G1 (read at
+// run time from the shared robots folder; each skipped, saying so, when it is absent).
 //
 // IK follows the TRAC-IK protocol: 10,000 random reachable poses of the right arm (forward
 // kinematics of random configurations within the limits), tolerance 1e-5, 5 ms budget, seed at
@@ -41,6 +41,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 
 using namespace taskmatrix;
 
@@ -52,11 +53,13 @@ std::string repository_root() {
   for (int up = 0; up < 3; ++up) file = file.substr(0, file.find_last_of('/'));
   return file;
 }
-std::string h1_urdf() {
+std::string shared_robots() {
   const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
-  return (shared ? std::string(shared) : repository_root() + "/../shared/robots") + "/unitree_h1/h1.urdf";
+  return shared ? std::string(shared) : repository_root() + "/../shared/robots";
 }
-bool h1_present() { return std::ifstream(h1_urdf()).good(); }
+std::string h1_urdf() { return shared_robots() + "/unitree_h1/h1.urdf"; }
+std::string g1_urdf() { return shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
+bool present(const std::string& file) { return std::ifstream(file).good(); }
 
 struct UseHumanoid26 {
   using R = robots::Humanoid26;
@@ -76,6 +79,16 @@ struct UseUnitreeH1 {
     return loaded;
   }
   static constexpr const char* name = "UnitreeH1";
+};
+// The G1 as published (floating root, Dex3 hands, STL meshes resolved but not read here).
+struct UseUnitreeG1 {
+  using R = RuntimeRobot;
+  static const RobotModel<R>& model() {
+    static const auto loaded =
+        io::load_robot_model<RuntimeRobot>(g1_urdf(), repository_root() + "/tests/data/unitree_g1.chains.xml");
+    return loaded;
+  }
+  static constexpr const char* name = "UnitreeG1";
 };
 
 KDL::Frame to_kdl(const Eigen::Isometry3d& t) {
@@ -528,20 +541,24 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], flag, std::strlen(flag)) == 0 && std::atof(argv[i] + std::strlen(flag)) < 0.5)
       ik_poses = ik_short_poses;
   }
-  const bool h1 = h1_present();
-  if (!h1)
-    std::fprintf(stderr,
-                 "bench_kinematics: the Unitree H1 is skipped: %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n",
-                 h1_urdf().c_str());
+  const bool h1 = present(h1_urdf());
+  const bool g1 = present(g1_urdf());
+  for (const auto& [there, file] : {std::pair{h1, h1_urdf()}, std::pair{g1, g1_urdf()}}) {
+    if (!there)
+      std::fprintf(stderr, "bench_kinematics: skipped, %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n", file.c_str());
+  }
   // FK of the arm's end, every frame, then Jacobians, then IK, robot by robot.
   register_robot<UseHumanoid26>(true, false);
   register_robot<UseDualArm>(true, false);
   if (h1) register_robot<UseUnitreeH1>(true, false);
+  if (g1) register_robot<UseUnitreeG1>(true, false);
   register_robot<UseHumanoid26>(false, true);
   register_robot<UseDualArm>(false, true);
   if (h1) register_robot<UseUnitreeH1>(false, true);
+  if (g1) register_robot<UseUnitreeG1>(false, true);
   register_ik<UseDualArm>();
   register_ik<UseHumanoid26>();
   if (h1) register_ik<UseUnitreeH1>();
+  if (g1) register_ik<UseUnitreeG1>();
   return bench::run_main(argc, argv);
 }
