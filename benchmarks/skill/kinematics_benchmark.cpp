@@ -545,7 +545,8 @@ int main(int argc, char** argv) {
   const bool g1 = present(g1_urdf());
   for (const auto& [there, file] : {std::pair{h1, h1_urdf()}, std::pair{g1, g1_urdf()}}) {
     if (!there)
-      std::fprintf(stderr, "bench_kinematics: skipped, %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n", file.c_str());
+      std::fprintf(stderr, "bench_kinematics: skipped, %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n",
+                   file.c_str());
   }
   // FK of the arm's end, every frame, then Jacobians, then IK, robot by robot.
   register_robot<UseHumanoid26>(true, false);

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   for (int i = first; i < argc; ++i) args.push_back(argv[i]);
   Catch::Session session;
   if (const int bad = session.applyCommandLine(static_cast<int>(args.size()), args.data())) return bad;
-  session.configData().filenamesAsTags = true;                                       // -#
+  session.configData().filenamesAsTags = true;                                                     // -#
   if (session.configData().testsOrTags.empty()) session.configData().testsOrTags.push_back(spec);  // else: the caller's
   return session.run();
 }
