@@ -2,9 +2,10 @@
 # The README's test command: installs what is missing, builds the library's tests, examples,
 # tools and benchmarks with warnings as errors, and runs the whole ctest suite (unit tests, the
 # demos, the taskmatrix program's sessions, the must-not-compile checks, the package consumers,
-# the benchmarks' short runs and the replay pages in headless Chromium). About 18 minutes on a
-# fresh 2-core machine (docs/testing.md has the measured figure, over the 15 asked, and why). The longer checks (sanitizers, fuzzing) are scripts/long-checks.sh;
-# .ci/run runs scripts/check.sh, this, then that (docs/testing.md).
+# the benchmarks' short runs and the replay pages in headless Chromium). About 13 minutes on a
+# fresh 2-core machine (docs/testing.md has the measured figure). The longer checks (sanitizers,
+# fuzzing) are scripts/long-checks.sh; .ci/run runs scripts/check.sh, this, then that
+# (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
