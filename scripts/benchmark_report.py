@@ -160,6 +160,12 @@ SLOWER_IK_LMA = ("KDL's LMA stops at its iteration cap, has no restarts and igno
 SLOWER_IK_NR = ("KDL's NR_JL clamps to the limits and runs its 2,000 iterations on a goal it cannot reach; ours, with a time budget, "
                 "restarts from random configurations while time remains: the hard goals cost more time and are solved more often.")
 
+NOTE_FK = ("Target (issue 13): at least 3. Missed, by 12 % (Humanoid26), 17 % (DualArm) and 31 % (the H1 and G1). Ours "
+           "already folds fixed joints, specialises each turn by axis, skips identity origins and computes the path's "
+           "sines and cosines together; what is left is each joint's sine and cosine, which KDL computes too, the "
+           "rotation and offset products, and the base pose, which ours composes and KDL's chain (from the root) does "
+           "not: a larger share on the H1's and G1's short arms. Not yet measured apart. To try next: one fixed-size loop "
+           "per chain length, unrolled.")
 SLOWER_FK = ("The same product of joint transforms from the hand to the root on both sides. Ours is compiled once into "
              "KinematicsData: fixed joints folded into the next moving one, each joint's turn specialised by axis (a coordinate "
              "axis mixes two columns), identity origin rotations and zero offsets skipped, the path's sines and cosines "
@@ -248,7 +254,7 @@ def rows() -> list[Row]:
     robots = ("Humanoid26", "DualArm", "UnitreeH1", "UnitreeG1")
     for robot in robots:
         r.append(Row("kinematics", f"FK, right-arm end pose, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_ArmEnd<{robot}>",
-                     f"BM_KDL_FK_ArmEnd<{robot}>", "KDL ChainFkSolverPos_recursive", slower=SLOWER_FK))
+                     f"BM_KDL_FK_ArmEnd<{robot}>", "KDL ChainFkSolverPos_recursive", note=NOTE_FK, slower=SLOWER_FK))
     for robot in robots:
         r.append(Row("kinematics", f"FK, every link frame, {robot} (per call)", "bench_kinematics", f"BM_Ours_FK_AllFrames<{robot}>",
                      f"BM_Simbody_FK_AllFrames<{robot}>", "Simbody realizePosition + every link's transform",
