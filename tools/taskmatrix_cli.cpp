@@ -3,6 +3,13 @@
 // robot, load or add XML while they run, show the execution log, draw the timeline and machines.
 //
 //   taskmatrix [--robot humanoid26|dualarm] [--matrix FILE]... [--dynamic] [-c COMMAND]...
+//   taskmatrix --urdf ROBOT.urdf --chains CHAINS.xml [--package-path DIR]... [--robot-dir DIR] ...
+//
+// The second form runs every command on a robot loaded at run time (RuntimeRobot) from its URDF,
+// as published, and its chain map; its postures and motions are in DIR/postures and DIR/motions
+// (default: the chain map's folder), `package://` meshes are looked for in the --package-path
+// folders (and ROS_PACKAGE_PATH), and self-collision excludes adjacent links only. The matrix is
+// loaded in keep mode: a task the robot cannot run is listed as not applicable, with the reason.
 //
 // With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
 // standard input, one per line (an interactive shell on a terminal, a script otherwise). Type
@@ -120,20 +127,31 @@ struct Options {
   std::vector<std::string> matrices;
   std::vector<std::string> commands;
   bool dynamic = false;
+  std::string urdf, chains, robot_dir;     // a robot loaded at run time (--urdf, --chains, --robot-dir)
+  std::vector<std::string> package_paths;  // --package-path
+};
+
+// Where the robot's postures and motions are, and which self-collision pairs are excluded.
+struct RobotFolders {
+  std::string postures, motions;
+  bool adjacent_exclusions_only = false;  // a robot loaded at run time: no exclusions file of its own
 };
 
 // One session on robot R in simulator S.
 template <class R, class Simulator>
 class Session {
 public:
-  Session(const RobotModel<R>& model, Simulator& sim, const Options& options)
+  Session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotFolders& folders)
       : model_(model),
         sim_(sim),
         matrix_(model),
-        context_(model),
+        context_(model, folders.postures, folders.motions),
         manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}),
         command_(sim.hold()) {
-    taskmatrix::planning::use_standard_skills(context_);
+    if (folders.adjacent_exclusions_only)
+      taskmatrix::planning::use_standard_skills(context_, collision::adjacent_link_pairs(model.description));
+    else
+      taskmatrix::planning::use_standard_skills(context_);
     context_.missing_parts = io::MissingParts::keep;  // a task for a part this robot lacks is kept; `show` says why
     io::add_builtin_procedures(context_);
     for (const auto& file : options.matrices) {
@@ -505,8 +523,8 @@ private:
 };
 
 template <class R, class Simulator>
-int session(const RobotModel<R>& model, Simulator& sim, const Options& options) {
-  Session<R, Simulator> s(model, sim, options);
+int session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotFolders& folders) {
+  Session<R, Simulator> s(model, sim, options, folders);
   if (!options.commands.empty()) {
     for (const auto& command : options.commands) {
       std::cout << "> " << command << '\n';
@@ -516,7 +534,7 @@ int session(const RobotModel<R>& model, Simulator& sim, const Options& options) 
     return 0;
   }
   const bool terminal = isatty(STDIN_FILENO);
-  if (terminal) std::cout << "taskmatrix on " << R::name << ": type help for the commands\n";
+  if (terminal) std::cout << "taskmatrix on " << model.name << ": type help for the commands\n";
   int failures = 0;
   std::string line;
   while (!s.done()) {
@@ -528,19 +546,42 @@ int session(const RobotModel<R>& model, Simulator& sim, const Options& options) 
   return terminal || failures == 0 ? 0 : 1;
 }
 
+// Runs the session on `model` from its rest posture (`<postures>/rest.xml`; where there is none,
+// every joint at 0 or the limit nearest it), in the simulator the options ask for.
+template <class R>
+int simulate(const RobotModel<R>& model, const Options& options, const RobotFolders& folders) {
+  RobotState<R> rest(model);
+  rest.position = model.constant(0).cwiseMax(model.lower).cwiseMin(model.upper);
+  const std::string rest_file = folders.postures + "/rest.xml";
+  if (std::ifstream(rest_file).good()) io::read_posture(model, rest_file).apply_to(rest.position);
+  if (options.dynamic) {
+    DynamicSimulator<R> sim(model, 0.002, rest);
+    return session(model, sim, options, folders);
+  }
+  KinematicSimulator<R> sim(model, 0.005, rest);
+  return session(model, sim, options, folders);
+}
+
+// A built-in robot (--robot), from the installed robots folder.
 template <class R>
 int start(const Options& options) {
   const RobotModel<R> model = io::load_robot_model<R>();
-  RobotState<R> rest(model);
-  rest.position = model.constant(0);
-  io::read_posture(model, io::robots_directory() + "/" + std::string(R::name) + "/postures/rest.xml")
-      .apply_to(rest.position);
-  if (options.dynamic) {
-    DynamicSimulator<R> sim(model, 0.002, rest);
-    return session(model, sim, options);
+  const std::string folder = io::robots_directory() + "/" + std::string(R::name);
+  return simulate(model, options, RobotFolders{folder + "/postures", folder + "/motions", false});
+}
+
+// A robot loaded at run time (--urdf, --chains): what the loader noticed is said on standard error.
+int start_runtime(const Options& options) {
+  io::UrdfOptions urdf;
+  urdf.mesh_folders = options.package_paths;
+  const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(options.urdf, options.chains, urdf);
+  for (const auto& warning : model.description.warnings) std::cerr << "taskmatrix: " << warning << '\n';
+  std::string folder = options.robot_dir;
+  if (folder.empty()) {
+    const auto slash = options.chains.find_last_of('/');
+    folder = slash == std::string::npos ? "." : options.chains.substr(0, slash);
   }
-  KinematicSimulator<R> sim(model, 0.005, rest);
-  return session(model, sim, options);
+  return simulate(model, options, RobotFolders{folder + "/postures", folder + "/motions", true});
 }
 
 }  // namespace
@@ -549,14 +590,31 @@ int main(int argc, char** argv) {
   CLI::App app{
       "taskmatrix: query the task matrix and run its tasks on a simulated robot (the Task Selection Interface)"};
   Options options;
-  app.add_option("--robot", options.robot, "the robot: humanoid26 or dualarm")
-      ->check(CLI::IsMember({"humanoid26", "dualarm"}));
+  auto* robot = app.add_option("--robot", options.robot, "the robot: humanoid26 or dualarm")
+                    ->check(CLI::IsMember({"humanoid26", "dualarm"}));
+  auto* urdf = app.add_option("--urdf", options.urdf, "a robot loaded at run time: its URDF, as published")
+                   ->check(CLI::ExistingFile)
+                   ->excludes(robot);
+  auto* chains = app.add_option("--chains", options.chains, "the chain map of the --urdf robot")
+                     ->check(CLI::ExistingFile)
+                     ->excludes(robot);
+  urdf->needs(chains);
+  chains->needs(urdf);
+  app.add_option("--package-path", options.package_paths,
+                 "a folder where the --urdf robot's package:// meshes are looked for (repeatable)")
+      ->check(CLI::ExistingDirectory)
+      ->needs(urdf);
+  app.add_option("--robot-dir", options.robot_dir,
+                 "the --urdf robot's folder of postures/ and motions/ (default: the chain map's folder)")
+      ->check(CLI::ExistingDirectory)
+      ->needs(urdf);
   app.add_option("-m,--matrix", options.matrices, "a matrix file to load first (repeatable)")->check(CLI::ExistingFile);
   app.add_option("-c,--command", options.commands,
                  "a command to run instead of reading standard input (repeatable; `help` lists them)");
   app.add_flag("--dynamic", options.dynamic, "simulate with Simbody instead of the kinematic simulator");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!options.urdf.empty()) return start_runtime(options);
     return options.robot == "dualarm" ? start<robots::DualArm>(options) : start<robots::Humanoid26>(options);
   } catch (const std::exception& error) {
     std::cerr << "taskmatrix: " << error.what() << '\n';
