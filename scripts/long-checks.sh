@@ -1,12 +1,24 @@
 #!/usr/bin/env bash
-# The longer checks, after the README's test command (scripts/test.sh): the concurrency tests
-# under ThreadSanitizer, the whole suite under AddressSanitizer + UBSan, and the fuzz targets
-# (regression over the corpus, then short runs). About 35 minutes on a 2-core machine; .ci/run
-# runs it after test.sh (docs/testing.md).
+# The longer checks, after the README's test command (scripts/test.sh): the benchmarks' short runs,
+# the concurrency tests under ThreadSanitizer, the whole suite under AddressSanitizer + UBSan, and
+# the fuzz targets (regression over the corpus, then short runs). About 40 minutes on a 2-core
+# machine; .ci/run runs it after test.sh (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 start=$(date +%s)
+export CCACHE_DEPEND=${CCACHE_DEPEND:-true}  # as in test.sh: no preprocessor run on a cache miss
+
+# The benchmarks, ours and the peers, built in test.sh's directory (its flags; what it built is
+# reused) and run short under ctest: each proves it builds, runs and passes its correctness checks
+# (a failed check exits 1). Their figures come from scripts/benchmark_report.py's Release build.
+build=${BUILD_DIR:-build}
+phase=$(date +%s)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
+  -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_WERROR=ON -DTASKMATRIX_BUILD_BENCHMARKS=ON
+cmake --build "$build" -j "$(nproc)"
+ctest --test-dir "$build" -L benchmark -j "$(nproc)" --output-on-failure
+echo "long-checks.sh: benchmarks' short runs passed in $(( $(date +%s) - phase )) s"
 
 # The concurrency tests under ThreadSanitizer: a thread edits the task matrix while the execution
 # manager runs; the manager's stress test, with requests posted from another thread. Any data

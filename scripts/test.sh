@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
-# The README's test command: installs what is missing, builds the library's tests, examples,
-# tools and benchmarks with warnings as errors, and runs the whole ctest suite (unit tests, the
-# demos, the taskmatrix program's sessions, the must-not-compile checks, the package consumers,
-# the benchmarks' short runs and the replay pages in headless Chromium). About 13 minutes on a
-# fresh 2-core machine (docs/testing.md has the measured figure). The longer checks (sanitizers,
-# fuzzing) are scripts/long-checks.sh; .ci/run runs scripts/check.sh, this, then that
-# (docs/testing.md).
+# The README's test command: installs what is missing, builds the library's tests, examples and
+# tools with warnings as errors, and runs the whole ctest suite (unit tests, the demos, the
+# taskmatrix program's sessions, the must-not-compile checks, the package consumers and the replay
+# pages in headless Chromium). About 11 to 14 minutes on a fresh 2-core machine (docs/testing.md
+# has the measured figures). The longer checks (the benchmarks' short runs, sanitizers, fuzzing)
+# are scripts/long-checks.sh; .ci/run runs scripts/check.sh, this, then that (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 build=${BUILD_DIR:-build}
+# ccache's depend mode: on a miss (every file of a fresh clone) it runs the compiler alone, not the
+# preprocessor first as well, and keys the cache on the compiler's own dependency file.
+export CCACHE_DEPEND=${CCACHE_DEPEND:-true}
 start=$(date +%s)
 # -O1 without debug info: the suite checks behaviour, and -O3 costs half as long again to build.
-# Benchmark figures come from Release builds (scripts/benchmark_report.py); here they only run
-# short, to prove they build, run and pass their checks.
+# The benchmarks are built and run short by long-checks.sh, in this build directory; their figures
+# come from Release builds (scripts/benchmark_report.py).
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
-  -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_WERROR=ON -DTASKMATRIX_BUILD_BENCHMARKS=ON
+  -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_WERROR=ON -DTASKMATRIX_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
 echo "test.sh: build took $((built - start)) s"
