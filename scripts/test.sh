@@ -2,8 +2,8 @@
 # The README's test command: installs what is missing, builds the library's tests, examples and
 # tools with warnings as errors, and runs the whole ctest suite (unit tests, the demos, the
 # taskmatrix program's sessions, the must-not-compile checks, the package consumers and the replay
-# pages in headless Chromium). About 11 to 14 minutes on a fresh 2-core machine (docs/testing.md
-# has the measured figures). The longer checks (the benchmarks' short runs, sanitizers, fuzzing)
+# pages in headless Chromium). About 14 minutes on a fresh 2-core machine (docs/testing.md has
+# the measured figures). The longer checks (the benchmarks' short runs, sanitizers, fuzzing)
 # are scripts/long-checks.sh; .ci/run runs scripts/check.sh, this, then that (docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
