@@ -553,7 +553,10 @@ int simulate(const RobotModel<R>& model, const Options& options, const RobotFold
   RobotState<R> rest(model);
   rest.position = model.constant(0).cwiseMax(model.lower).cwiseMin(model.upper);
   const std::string rest_file = folders.postures + "/rest.xml";
-  if (std::ifstream(rest_file).good()) io::read_posture(model, rest_file).apply_to(rest.position);
+  if (std::ifstream(rest_file).good())
+    io::read_posture(model, rest_file).apply_to(rest.position);
+  else
+    std::cerr << "taskmatrix: no " << rest_file << ": the robot starts with every joint at 0 (or its nearest limit)\n";
   if (options.dynamic) {
     DynamicSimulator<R> sim(model, 0.002, rest);
     return session(model, sim, options, folders);
