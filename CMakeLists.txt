@@ -118,6 +118,19 @@ target_compile_definitions(taskmatrix_robots INTERFACE
 target_link_libraries(taskmatrix_robots INTERFACE taskmatrix)
 list(APPEND _tm_targets taskmatrix_robots)
 
+# The scenario layer (include/taskmatrix/scenario/): the demos' table world, their task library
+# and the run loop that checks every period with FCL, for any robot given by its files. It brings
+# TaskMatrix::robots for the folder of the installed matrix files (demos.matrix.xml).
+if(TARGET taskmatrix_exec AND TARGET taskmatrix_io AND TARGET taskmatrix_collision AND TARGET taskmatrix_planning
+   AND TARGET taskmatrix_simbody)
+  add_library(taskmatrix_scenario INTERFACE)
+  add_library(TaskMatrix::scenario ALIAS taskmatrix_scenario)
+  set_target_properties(taskmatrix_scenario PROPERTIES EXPORT_NAME scenario)
+  target_link_libraries(taskmatrix_scenario INTERFACE taskmatrix_exec taskmatrix_io taskmatrix_collision
+                        taskmatrix_planning taskmatrix_simbody taskmatrix_robots)
+  list(APPEND _tm_targets taskmatrix_scenario)
+endif()
+
 # --- Install and export. ---
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY robots/ DESTINATION ${TASKMATRIX_INSTALL_ROBOTSDIR})

@@ -2,7 +2,7 @@
 # Used by the build and, installed, by TaskMatrixConfig.cmake, so both see the same names.
 #
 # taskmatrix_find_dependencies(<REQUIRED|QUIET> [component...])
-#   components: simbody collision planning io exec viz plugin (the core needs only Eigen, always
+#   components: simbody collision planning io exec viz plugin scenario (the core needs only Eigen, always
 #   required). plugin (and io, whose matrix loader loads plugins) needs libelf (Debian's libelf-dev):
 #   target TaskMatrixDeps::libelf.
 
@@ -40,6 +40,9 @@ endmacro()
 macro(taskmatrix_find_dependencies mode)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   set(_tm_components ${ARGN})
+  if("scenario" IN_LIST _tm_components)  # the scenario layer needs all of these
+    list(APPEND _tm_components simbody collision planning io exec)
+  endif()
   foreach(_tm_component simbody collision planning io exec viz plugin)
     if(_tm_component IN_LIST _tm_components)
       set(_tm_mode REQUIRED)

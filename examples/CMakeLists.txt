@@ -56,3 +56,20 @@ target_compile_definitions(custom_kinematics PRIVATE
 if(TASKMATRIX_BUILD_TESTS)
   add_test(NAME example_custom_kinematics COMMAND custom_kinematics)
 endif()
+
+# The README's C++ blocks, compiled and run as written (scripts/readme_code.py makes one program of
+# them): the README cannot drift from the library.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_FOUND AND TARGET TaskMatrix::scenario)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_code.cpp
+                     COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/readme_code.py ${PROJECT_SOURCE_DIR}/README.md
+                             ${CMAKE_CURRENT_BINARY_DIR}/readme_code.cpp
+                     DEPENDS ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/scripts/readme_code.py
+                     COMMENT "README.md: its C++ blocks as one program")
+  add_executable(readme_code ${CMAKE_CURRENT_BINARY_DIR}/readme_code.cpp)
+  target_link_libraries(readme_code PRIVATE taskmatrix_warnings taskmatrix_demo_instances TaskMatrix::scenario)
+  if(TASKMATRIX_BUILD_TESTS)
+    add_test(NAME readme_code COMMAND readme_code)
+    set_tests_properties(readme_code PROPERTIES PASS_REGULAR_EXPRESSION "completed after")
+  endif()
+endif()

@@ -8,8 +8,8 @@
 //                       kinematic one
 #include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
 
+#include <taskmatrix/scenario/scenario.hpp>
 #include <taskmatrix_demo/demo_output.hpp>
-#include <taskmatrix_demo/demo_scenarios.hpp>
 
 #include <humanoid26/humanoid26.hpp>
 
@@ -22,26 +22,27 @@ using R = robots::Humanoid26;
 
 namespace {
 template <class Simulator>
-int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out,
+int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& sim, const std::string& out,
         const std::string& label) {
   {
-    const auto machine = lib.machine("facing-and-waving");  // from robots/demos.matrix.xml
+    const auto machine = lib.machine("facing-and-waving", installed_robots_directory() + "/demos.matrix.xml");
     WorldState world;
     world.people.push_back({"alice", Eigen::Vector3d(2.0, 2.5, 1.7)});
-    ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
+    ExecutionManager<R> manager(model, sim, world, ManagerOptions{64, 16384});
     // Alice walks across in front of the robot, from its left to its right, at 0.25 m/s; the
     // facing error is sampled as she goes.
     std::vector<std::pair<double, double>> errors;
     Recording<R> recording;  // for the replay page and the plot of the arm's joints against their limits
-    demo::RunSetup<R> setup;
+    scenario::RunSetup<R> setup;
     setup.each = [&](double t) {
       world.people[0].position = Eigen::Vector3d(2.0, 2.5 - 0.25 * t, 1.7);
       errors.emplace_back(t, std::abs(facing_error(sim.state().base, world.people[0].position.head<2>())));
     };
     setup.record = &recording;
+    setup.allowed = &lib.allowed;
     Parameters parameters;
     parameters.set("person", std::string("alice"));
-    const auto outcome = demo::run(manager, sim, world, machine, parameters, 60.0, setup);
+    const auto outcome = scenario::run(manager, sim, world, machine, parameters, 60.0, setup);
 
     demo::print_trace(manager.log(), model.chains);
     std::printf("facing-and-waving %s after %.2f s; collisions: %d%s%s\n", status_name(outcome.status), outcome.time,
@@ -83,10 +84,11 @@ int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim,
 int main(int argc, char** argv) {
   const demo::Arguments args(argc, argv);
   try {
-    const RobotModel<R> model = io::load_robot_model<R>();
-    demo::Library<R> lib(model);
+    const RobotResources files = installed_robot(R::name);  // robots/humanoid26/
+    const RobotModel<R> model = io::load_robot_model<R>(files);
+    const scenario::Library<R> lib(model, files);
     std::printf("facing-and-waving ");
-    return demo::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
+    return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
       return run(model, lib, sim, args.output, "facing-and-waving" + suffix);
     });
   } catch (const std::exception& error) {

@@ -10,8 +10,8 @@
 //     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
 #include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
 
+#include <taskmatrix/scenario/scenario.hpp>
 #include <taskmatrix_demo/demo_output.hpp>
-#include <taskmatrix_demo/demo_scenarios.hpp>
 
 #include <humanoid26/humanoid26.hpp>
 
@@ -25,24 +25,25 @@ using R = robots::Humanoid26;
 
 namespace {
 template <class Simulator>
-int run(const RobotModel<R>& model, const demo::Library<R>& lib, Simulator& sim, const std::string& out,
+int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& sim, const std::string& out,
         const std::string& scenario, const std::string& label) {
   {
-    const auto machine = lib.machine("pick-and-place");  // from robots/demos.matrix.xml
+    const auto machine = lib.machine("pick-and-place", installed_robots_directory() + "/demos.matrix.xml");
     WorldState world = scenario == "too-large"
-                           ? demo::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
-                           : demo::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
-    if (scenario == "holding") demo::hold_pen(model, sim.state().position, world);
-    ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
+                           ? scenario::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
+                           : scenario::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
+    if (scenario == "holding") scenario::hold_pen(model, lib.allowed, sim.state().position, world);
+    ExecutionManager<R> manager(model, sim, world, ManagerOptions{64, 16384});
     Parameters parameters;
     parameters.set("object", std::string("cup"));
-    const Eigen::Vector3d place = demo::place_for(world);
+    const Eigen::Vector3d place = scenario::place_for(world);
     parameters.set("place", place);
     Recording<R> recording;  // for the replay page and the plot of the arm's joints against their limits
-    demo::RunSetup<R> setup;
+    scenario::RunSetup<R> setup;
     setup.support = "table";
     setup.record = &recording;
-    const auto outcome = demo::run(manager, sim, world, machine, parameters, 120.0, setup);
+    setup.allowed = &lib.allowed;
+    const auto outcome = scenario::run(manager, sim, world, machine, parameters, 120.0, setup);
 
     demo::print_trace(manager.log(), model.chains);
     const WorldObject& cup = *world.find_object("cup");
@@ -103,10 +104,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const RobotModel<R> model = io::load_robot_model<R>();
-    demo::Library<R> lib(model);
+    const RobotResources files = installed_robot(R::name);  // robots/humanoid26/
+    const RobotModel<R> model = io::load_robot_model<R>(files);
+    const scenario::Library<R> lib(model, files);
     std::printf("pick-and-place (%s) ", scenario.c_str());
-    return demo::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
+    return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
       return run(model, lib, sim, args.output, scenario, scenario + suffix);
     });
   } catch (const std::exception& error) {

@@ -102,6 +102,16 @@ foreach(_tm_mode installed subdirectory)
   set_tests_properties(package_consumer_${_tm_mode} PROPERTIES LABELS package TIMEOUT 600 COST 60)
 endforeach()
 
+# A user's own robot from the install (tests/package/own_robot_test.cmake): the installed tools and
+# the scenario layer on a robot folder outside the source and the install. Label `long`: its
+# outside build instantiates everything for two robots (minutes), so scripts/long-checks.sh runs
+# it, not scripts/test.sh.
+add_test(NAME package_own_robot
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_own_robot
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/own_robot_test.cmake)
+set_tests_properties(package_own_robot PROPERTIES LABELS "package;long" TIMEOUT 1200 COST 60)
+
 # Plugins: a real one (the facing seed task) and two that must be refused.
 add_library(taskmatrix_facing_plugin MODULE plugins/facing_plugin.cpp)
 target_link_libraries(taskmatrix_facing_plugin PRIVATE TaskMatrix::taskmatrix taskmatrix_warnings)
@@ -145,7 +155,7 @@ target_compile_definitions(test_matrix PRIVATE
   TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>"
   TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
   TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
-# Task matrix files (the demos' machines are compared with examples/common/taskmatrix_demo/demo_scenarios.hpp,
+# Task matrix files (the demos' machines are compared with include/taskmatrix/scenario/scenario.hpp,
 # which needs Simbody), and fault containment with the real skills.
 taskmatrix_test(test_matrix_file io/matrix_file_test.cpp exec/fault_containment_test.cpp
                 LINK taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})

@@ -16,7 +16,9 @@
 // `help` for the commands.
 #include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
 
-#include <taskmatrix_demo/demo_world.hpp>
+#include <taskmatrix/scenario/table_world.hpp>
+
+#include "robot_commands.hpp"
 
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/exec/execution_manager.hpp>
@@ -36,6 +38,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <unistd.h>
 
 #include <fstream>
@@ -128,27 +131,23 @@ struct Options {
   std::vector<std::string> commands;
   bool dynamic = false;
   std::string urdf, chains, robot_dir;     // a robot loaded at run time (--urdf, --chains, --robot-dir)
+  std::string exclusions;                  // its self-collision exclusions (--exclusions)
   std::vector<std::string> package_paths;  // --package-path
 };
 
 // Where the robot's postures and motions are, and which self-collision pairs are excluded.
-struct RobotFolders {
-  std::string postures, motions;
-  bool adjacent_exclusions_only = false;  // a robot loaded at run time: no exclusions file of its own
-};
-
 // One session on robot R in simulator S.
 template <class R, class Simulator>
 class Session {
 public:
-  Session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotFolders& folders)
+  Session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotResources& folders)
       : model_(model),
         sim_(sim),
         matrix_(model),
-        context_(model, folders.postures, folders.motions),
-        manager_(model, sim.state(), world_, ManagerOptions{256, 65536, sim.step_size()}),
+        context_(model, folders),
+        manager_(model, sim, world_, ManagerOptions{256, 65536}),
         command_(sim.hold()) {
-    if (folders.adjacent_exclusions_only)
+    if (folders.exclusions.empty())  // said on standard error by start_runtime()
       taskmatrix::planning::use_standard_skills(context_, collision::adjacent_link_pairs(model.description));
     else
       taskmatrix::planning::use_standard_skills(context_);
@@ -499,12 +498,12 @@ private:
     return true;
   }
 
-  // The demos' table (examples/common/taskmatrix_demo/demo_world.hpp): level with the right shoulder as it is now, 25 cm
+  // The demos' table (include/taskmatrix/scenario/table_world.hpp): level with the right shoulder as it is now, 25 cm
   // outboard, a cup on it and a vase behind.
   void table() {
-    for (auto& object : demo::table_world(model_, sim_.state().position, 0.0).objects)
+    for (auto& object : scenario::table_world(model_, sim_.state().position, 0.0).objects)
       world_.objects.push_back(std::move(object));
-    const Eigen::Vector3d cup = world_.find_object("cup")->pose.translation(), place = demo::place_for(world_);
+    const Eigen::Vector3d cup = world_.find_object("cup")->pose.translation(), place = scenario::place_for(world_);
     std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << place.x() << ' '
               << place.y() << ' ' << place.z() << "\"\n";
   }
@@ -523,7 +522,7 @@ private:
 };
 
 template <class R, class Simulator>
-int session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotFolders& folders) {
+int session(const RobotModel<R>& model, Simulator& sim, const Options& options, const RobotResources& folders) {
   Session<R, Simulator> s(model, sim, options, folders);
   if (!options.commands.empty()) {
     for (const auto& command : options.commands) {
@@ -549,7 +548,7 @@ int session(const RobotModel<R>& model, Simulator& sim, const Options& options, 
 // Runs the session on `model` from its rest posture (`<postures>/rest.xml`; where there is none,
 // every joint at 0 or the limit nearest it), in the simulator the options ask for.
 template <class R>
-int simulate(const RobotModel<R>& model, const Options& options, const RobotFolders& folders) {
+int simulate(const RobotModel<R>& model, const Options& options, const RobotResources& folders) {
   RobotState<R> rest(model);
   rest.position = model.constant(0).cwiseMax(model.lower).cwiseMin(model.upper);
   const std::string rest_file = folders.postures + "/rest.xml";
@@ -568,28 +567,60 @@ int simulate(const RobotModel<R>& model, const Options& options, const RobotFold
 // A built-in robot (--robot), from the installed robots folder.
 template <class R>
 int start(const Options& options) {
-  const RobotModel<R> model = io::load_robot_model<R>();
-  const std::string folder = io::robots_directory() + "/" + std::string(R::name);
-  return simulate(model, options, RobotFolders{folder + "/postures", folder + "/motions", false});
+  const RobotResources resources = installed_robot(R::name);
+  const RobotModel<R> model = io::load_robot_model<R>(resources);
+  return simulate(model, options, resources);
 }
 
-// A robot loaded at run time (--urdf, --chains): what the loader noticed is said on standard error.
-int start_runtime(const Options& options) {
-  io::UrdfOptions urdf;
-  urdf.mesh_folders = options.package_paths;
-  const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(options.urdf, options.chains, urdf);
-  for (const auto& warning : model.description.warnings) std::cerr << "taskmatrix: " << warning << '\n';
+// The files of a robot loaded at run time (--urdf, --chains, --package-path, --exclusions,
+// --robot-dir: postures/ and motions/ there, default the chain map's folder).
+RobotResources runtime_resources(const Options& options) {
+  RobotResources resources;
+  resources.urdf = options.urdf;
+  resources.chain_map = options.chains;
+  resources.package_paths = options.package_paths;
+  resources.exclusions = options.exclusions;
   std::string folder = options.robot_dir;
   if (folder.empty()) {
     const auto slash = options.chains.find_last_of('/');
     folder = slash == std::string::npos ? "." : options.chains.substr(0, slash);
   }
-  return simulate(model, options, RobotFolders{folder + "/postures", folder + "/motions", true});
+  resources.folder = folder;
+  resources.postures = folder + "/postures";
+  resources.motions = folder + "/motions";
+  return resources;
+}
+
+// A robot loaded at run time (--urdf, --chains): what the loader noticed is said on standard error.
+int start_runtime(const Options& options) {
+  const RobotResources resources = runtime_resources(options);
+  const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(resources);
+  for (const auto& warning : model.description.warnings) std::cerr << "taskmatrix: " << warning << '\n';
+  if (resources.exclusions.empty())
+    std::cerr << "taskmatrix: no --exclusions file: only adjacent links are excluded from self-collision checks "
+                 "(`taskmatrix exclusions` writes a robot's file)\n";
+  return simulate(model, options, resources);
+}
+
+// Installed (the program in <prefix>/bin, its robots in <prefix>/share/taskmatrix/robots), the
+// robots folder is the install's: TASKMATRIX_ROBOTS_DIR is set to it unless the user set it.
+void use_installed_robots_folder() {
+#ifdef TASKMATRIX_CLI_ROBOTS_FROM_BIN
+  if (const char* set = std::getenv("TASKMATRIX_ROBOTS_DIR"); set && *set) return;
+  char exe[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return;
+  std::string bin(exe, static_cast<std::size_t>(n));
+  bin = bin.substr(0, bin.find_last_of('/'));
+  const std::string robots = bin + "/" + TASKMATRIX_CLI_ROBOTS_FROM_BIN;
+  if (std::ifstream(robots + "/demos.matrix.xml").good()) ::setenv("TASKMATRIX_ROBOTS_DIR", robots.c_str(), 0);
+#endif
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  use_installed_robots_folder();
   CLI::App app{
       "taskmatrix: query the task matrix and run its tasks on a simulated robot (the Task Selection Interface)"};
   Options options;
@@ -611,12 +642,45 @@ int main(int argc, char** argv) {
                  "the --urdf robot's folder of postures/ and motions/ (default: the chain map's folder)")
       ->check(CLI::ExistingDirectory)
       ->needs(urdf);
+  app.add_option("--exclusions", options.exclusions,
+                 "the --urdf robot's self-collision exclusions (`taskmatrix exclusions` writes them; default: "
+                 "adjacent links only)")
+      ->check(CLI::ExistingFile)
+      ->needs(urdf);
   app.add_option("-m,--matrix", options.matrices, "a matrix file to load first (repeatable)")->check(CLI::ExistingFile);
   app.add_option("-c,--command", options.commands,
                  "a command to run instead of reading standard input (repeatable; `help` lists them)");
   app.add_flag("--dynamic", options.dynamic, "simulate with Simbody instead of the kinematic simulator");
+  // The robot commands: `taskmatrix exclusions ...` and `taskmatrix check ...` (tools/robot_commands.hpp).
+  std::string output;
+  int samples = 100000;
+  std::uint64_t seed = 1;
+  auto* exclusions = app.add_subcommand(
+      "exclusions",
+      "write a robot's self-collision exclusions (the --robot's own file, or -o FILE for a --urdf robot)");
+  exclusions->add_option("-o,--output", output, "the exclusions file to write (user pairs in it are kept)");
+  exclusions->add_option("--samples", samples, "random configurations sampled (default 100000)")
+      ->check(CLI::Range(1, 100000000));
+  exclusions->add_option("--seed", seed, "the sampling seed (default 1)");
+  auto* check = app.add_subcommand(
+      "check", "check a robot before running tasks on it: mirror signs, postures (load, limits, self-collision)");
+  exclusions->fallthrough();  // the robot options (--urdf, --chains, ...) may come after the command's name
+  check->fallthrough();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*exclusions || *check) {
+      RobotResources resources = options.urdf.empty() ? installed_robot(options.robot) : runtime_resources(options);
+      const auto model = io::load_robot_model<RuntimeRobot>(resources);
+      for (const auto& warning : model.description.warnings) std::cerr << "taskmatrix: " << warning << '\n';
+      if (*check) return tools::check_robot(model, resources) == 0 ? 0 : 1;
+      if (output.empty()) output = options.urdf.empty() ? resources.exclusions : "";
+      if (output.empty()) {
+        std::cerr << "taskmatrix exclusions: say where to write them: -o " << model.name << ".collision.xml\n";
+        return 2;
+      }
+      tools::write_exclusions(model, output, samples, seed);
+      return 0;
+    }
     if (!options.urdf.empty()) return start_runtime(options);
     return options.robot == "dualarm" ? start<robots::DualArm>(options) : start<robots::Humanoid26>(options);
   } catch (const std::exception& error) {

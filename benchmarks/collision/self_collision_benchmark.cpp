@@ -30,7 +30,7 @@ namespace {
 
 const RobotModel<Humanoid26>& model() { return bench::model<Humanoid26>(); }
 const collision::AllowedCollisions& exclusions() {
-  static const auto allowed = collision::read_collision_exclusions(model());
+  static const auto allowed = collision::read_collision_exclusions(model(), taskmatrix::installed_robot(model().name));
   return allowed;
 }
 

@@ -37,7 +37,7 @@ namespace taskmatrix::compile_benchmark {
 template <class R>
 std::size_t matrix_file(const RobotModel<R>& model, const std::string& path) {
   TaskMatrix<R> matrix(model);
-  io::MatrixContext<R> context(model);
+  io::MatrixContext<R> context(model, taskmatrix::installed_robot(model.name));
   io::add_builtin_procedures(context);
   io::load_matrix(matrix, path, context);
   return matrix.snapshot()->tasks().size();
@@ -71,7 +71,8 @@ int manager(const RobotModel<R>& model, const TaskMatrix<R>& matrix, const std::
 /// Piece 7: self-collision of the robot from its exclusions file.
 template <class R>
 bool collision_check(const RobotModel<R>& model) {
-  collision::CollisionModel<R> check(model, collision::read_collision_exclusions(model));
+  collision::CollisionModel<R> check(
+      model, collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name)));
   const RobotState<R> state(model);
   check.update(state.position, state.base);
   return check.self_collision();
@@ -80,9 +81,9 @@ bool collision_check(const RobotModel<R>& model) {
 /// Piece 8: the planning and grasping skills a matrix's procedural tasks use.
 template <class R>
 bool skills(const RobotModel<R>& model) {
-  io::MatrixContext<R> context(model);
-  context.planner = std::make_shared<planning::PlanningSkill<R>>(model);
-  context.grasping = std::make_shared<collision::GraspSkill<R>>(model);
+  io::MatrixContext<R> context(model, taskmatrix::installed_robot(model.name));
+  context.planner = std::make_shared<planning::PlanningSkill<R>>(model, taskmatrix::installed_robot(model.name));
+  context.grasping = std::make_shared<collision::GraspSkill<R>>(model, taskmatrix::installed_robot(model.name));
   const RobotState<R> state(model);
   return context.planner->valid(state.position, state.base, WorldState{}, nullptr);
 }

@@ -54,9 +54,11 @@ const RobotModel<R>& model() { return bench::model<R>(); }
 // The context every load uses: the robot's folders, real skills, the built-in libraries.
 const io::MatrixContext<R>& context() {
   static const io::MatrixContext<R> c = [] {
-    io::MatrixContext<R> out(model());
-    out.planner = std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model());
-    out.grasping = std::make_shared<taskmatrix::collision::GraspSkill<R>>(model());
+    io::MatrixContext<R> out(model(), installed_robot(model().name));
+    out.planner =
+        std::make_shared<taskmatrix::planning::PlanningSkill<R>>(model(), taskmatrix::installed_robot(model().name));
+    out.grasping =
+        std::make_shared<taskmatrix::collision::GraspSkill<R>>(model(), taskmatrix::installed_robot(model().name));
     io::add_builtin_procedures(out);
     return out;
   }();

@@ -205,7 +205,7 @@ void BM_OnlineAddition_Xml(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   TaskMatrix<R> matrix(model());
   fill(matrix, n);
-  io::MatrixContext<R> context(model());
+  io::MatrixContext<R> context(model(), installed_robot(model().name));
   io::add_builtin_procedures(context);
   const std::string name = "online-face";
   const std::string fragment =

@@ -54,7 +54,8 @@ const Problem& problem() {
     for (int j : rest.joints) out.start(j) = rest.position(j);
     out.goal = out.start;
     for (int j : out.wave.joints) out.goal(j) = out.wave.position(j);
-    collision::CollisionModel<Humanoid26> check(m, collision::read_collision_exclusions(m));
+    collision::CollisionModel<Humanoid26> check(
+        m, collision::read_collision_exclusions(m, taskmatrix::installed_robot(m.name)));
     const int hand = *m.description.find_link("r_hand");
     check.update(((out.start + out.goal) / 2).eval());
     const Eigen::Vector3d mid = check.kinematics().link_pose[static_cast<std::size_t>(hand)].translation();
@@ -82,7 +83,8 @@ const Problem& problem() {
 
 void BM_TaskMatrix_MotionPlanner(benchmark::State& state) {
   const auto& p = problem();
-  planning::MotionPlanner<Humanoid26> planner(model(), collision::read_collision_exclusions(model()));
+  planning::MotionPlanner<Humanoid26> planner(
+      model(), collision::read_collision_exclusions(model(), taskmatrix::installed_robot(model().name)));
   planner.set_world(p.world);
   int solved = 0, run = 0;
   for (auto _ : state) {
@@ -103,7 +105,8 @@ void BM_BareOmpl_SimpleSetup(benchmark::State& state) {
   namespace og = ompl::geometric;
   const auto& p = problem();
   const auto& m = model();
-  collision::CollisionModel<Humanoid26> check(m, collision::read_collision_exclusions(m));
+  collision::CollisionModel<Humanoid26> check(
+      m, collision::read_collision_exclusions(m, taskmatrix::installed_robot(m.name)));
   check.set_world(p.world);
   const std::vector<int> joints = p.wave.joints;
   JointVector<Humanoid26> q = p.start;

@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
     const ChainId arm = model.chains.at("arm");
     KinematicSimulator<Planar3> sim(model, 0.005);
     WorldState world;
-    ExecutionManager<Planar3> manager(model, sim.state(), world, ManagerOptions{16, 1024, sim.step_size()});
+    ExecutionManager<Planar3> manager(model, sim, world, ManagerOptions{16, 1024});
 
     // A postural task: the arm folded to a ready posture, planned around its own links.
     auto planner =

@@ -5,6 +5,7 @@
 /// mapped to the standard ones by role. Tables from dualarm.urdf and dualarm.chains.xml.
 
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
@@ -22,8 +23,8 @@ struct DualArm {
   static constexpr int dof = 19;
   /// Robot name, as in its URDF.
   static constexpr std::string_view name = "dualarm";
-  /// Chain map, relative to the robots folder; it names the URDF.
-  static constexpr std::string_view chain_map_file = "dualarm/dualarm.chains.xml";
+  /// Its files: the folder the install keeps it in (URDF, chain map, exclusions, postures, motions).
+  static RobotResources resources() { return installed_robot(name); }
   /// The joint-vector order (the URDF's).
   static constexpr std::array<std::string_view, dof> joint_names = {
       "torso_lift", "neck_yaw", "neck_pitch", "arm_r_j1",         "arm_r_j2",        "arm_r_j3", "arm_r_j4",

@@ -4,6 +4,7 @@
 /// on a planar base. Its tables come from humanoid26.urdf and humanoid26.chains.xml beside this file.
 
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/simbody/fwd.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
@@ -21,8 +22,8 @@ struct Humanoid26 {
   static constexpr int dof = 26;
   /// Robot name, as in its URDF.
   static constexpr std::string_view name = "humanoid26";
-  /// Chain map, relative to the robots folder; it names the URDF.
-  static constexpr std::string_view chain_map_file = "humanoid26/humanoid26.chains.xml";
+  /// Its files: the folder the install keeps it in (URDF, chain map, exclusions, postures, motions).
+  static RobotResources resources() { return installed_robot(name); }
   /// The joint-vector order, grouped by chain (the URDF lists the hands with the arms).
   static constexpr std::array<std::string_view, dof> joint_names = {
       "neck_pan",         "neck_tilt",                                                                       // head

@@ -67,7 +67,8 @@ JointVector<R> posture_configuration(const std::string& file) {
 template <class R>
 collision::CollisionModel<R> collision_model() {
   const auto& model = test::model<R>();
-  return collision::CollisionModel<R>(model, collision::read_collision_exclusions(model));
+  return collision::CollisionModel<R>(
+      model, collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name)));
 }
 
 /// Distance from point `p` (world) to primitive `shape` placed at `pose`, from the textbook formulas.
@@ -245,7 +246,7 @@ TEMPLATE_TEST_CASE("an object held by the hand is not a collision with that hand
 
 TEMPLATE_TEST_CASE("the exclusion file is what the sampler computes", "[collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& model = test::model<TestType>();
-  const auto from_file = collision::read_collision_exclusions(model);
+  const auto from_file = collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name));
   REQUIRE(from_file.samples > 0);
   const auto computed = collision::compute_allowed_pairs(model, from_file.samples, from_file.seed);
   // Hand-written pairs aside (each must say why), the file is exactly what sampling gives.
@@ -323,7 +324,8 @@ TEST_CASE("exclusion files and meshes are checked", "[collision]") {
 TEST_CASE("a run-time robot gets the same collision model", "[collision]") {
   using H = test::Humanoid26;
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
-  collision::CollisionModel<RuntimeRobot> collision(model, collision::read_collision_exclusions(model));
+  collision::CollisionModel<RuntimeRobot> collision(
+      model, collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name)));
   // The compiled robot's configurations, moved over joint by joint by name.
   auto convert = [&](const JointVector<H>& fixed) {
     Eigen::VectorXd q = model.constant(0);

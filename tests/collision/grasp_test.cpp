@@ -20,7 +20,8 @@ TEMPLATE_TEST_CASE("grasps of a box, a cylinder and a sphere touch without penet
   const ChainId arm = m.chains.at("rightarm");
   collision::GraspPlanner<TestType> grasps(m, hand);
   InverseKinematics<TestType> ik(m, ChainSet::of(arm));
-  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(
+      m, collision::read_collision_exclusions(m, taskmatrix::installed_robot(m.name)));
   KinematicsData<TestType> data(m);
   const int hand_joint = m.chains[hand].joints.front();
   const int finger = *m.description.find_link(m.chains[hand].tip_link);

@@ -34,7 +34,7 @@ struct HeaderOnlyHumanoid26 {
   using scalar = double;
   static constexpr int dof = robots::Humanoid26::dof;
   static constexpr std::string_view name = robots::Humanoid26::name;
-  static constexpr std::string_view chain_map_file = robots::Humanoid26::chain_map_file;
+  static RobotResources resources() { return robots::Humanoid26::resources(); }
   static constexpr auto joint_names = robots::Humanoid26::joint_names;
   using kinematics_policy = EigenKinematics<HeaderOnlyHumanoid26>;
   using collision_policy = collision::CollisionModel<HeaderOnlyHumanoid26>;

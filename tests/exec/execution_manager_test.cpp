@@ -339,3 +339,67 @@ TEST_CASE("requests posted from another thread are admitted by service()", "[exe
   rig.run(5);
   CHECK(rig.manager.status(id) == TaskStatus::completed);
 }
+
+TEST_CASE("the manager's period is the loop's: taken from the simulator, a mismatch refused or caught",
+          "[exec][period]") {
+  using R = test::Humanoid26;
+  const auto& m = test::model<R>();
+  WorldState world;
+  KinematicSimulator<R> sim(m, 0.005, Rig<R>::rest_state());
+
+  SECTION("made from the simulator, the manager takes its period") {
+    ExecutionManager<R> manager(m, sim, world);
+    CHECK(manager.period() == 0.005);
+  }
+  SECTION("a period given beside a simulator that runs at another is refused, saying both") {
+    ManagerOptions options;
+    options.period = 0.001;
+    CHECK_THROWS_WITH(
+        (ExecutionManager<R>(m, sim, world, options)),
+        Catch::Contains("0.001") && Catch::Contains("0.005") && Catch::Contains("leave ManagerOptions::period at 0"));
+  }
+  SECTION("made from a bare state, the manager needs a period: there is no default") {
+    CHECK_THROWS_WITH((ExecutionManager<R>(m, sim.state(), world)),
+                      Catch::Contains("no control period") && Catch::Contains("ExecutionManager(model, sim, world)"));
+  }
+  SECTION("ticks at another period end every run with both periods and later requests are refused") {
+    ManagerOptions options;
+    options.period = 0.001;  // wrong: the loop below runs at the simulator's 5 ms
+    ExecutionManager<R> manager(m, sim.state(), world, options);
+    auto command = sim.hold();
+    const auto a = manager.request(scripted<R>("nod", "head"), params({{"ticks", 100000L}}));
+    REQUIRE(a);
+    for (int i = 0; i < 9; ++i) {
+      manager.service();
+      manager.tick(sim.time(), command);
+      sim.step(command);
+    }
+    CHECK(manager.status(a.id) == TaskStatus::running);  // nine ticks: not yet (a short stall is not a mismatch)
+    for (int i = 0; i < 3; ++i) {
+      manager.service();
+      manager.tick(sim.time(), command);
+      sim.step(command);
+    }
+    CHECK(manager.status(a.id) == TaskStatus::failed);
+    CHECK_THAT(manager.reason(a.id), Catch::Contains("every 0.005 s") && Catch::Contains("period is 0.001 s"));
+    CHECK(manager.chains_in_use().empty());
+    const auto b = manager.request(scripted<R>("nod", "head"));
+    CHECK_FALSE(b);
+    CHECK_THAT(b.reason, Catch::Contains("period is 0.001 s"));
+    CHECK_THAT(std::string(manager.period_fault()), Catch::Contains("ticks arrive every 0.005 s"));
+  }
+  SECTION("ticks at the right period, jitter and a repeated time included, never trip it") {
+    ExecutionManager<R> manager(m, sim, world);
+    auto command = sim.hold();
+    const auto a = manager.request(scripted<R>("nod", "head"), params({{"ticks", 100000L}}));
+    REQUIRE(a);
+    double t = 0;
+    for (int i = 0; i < 200; ++i) {
+      manager.tick(t, command);
+      if (i % 7 == 0) manager.tick(t, command);  // the same time twice
+      t += (i % 3 == 0) ? 0.0074 : 0.0045;       // jitter within half a period
+    }
+    CHECK(manager.status(a.id) == TaskStatus::running);
+    CHECK(manager.period_fault().empty());
+  }
+}

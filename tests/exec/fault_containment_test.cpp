@@ -5,7 +5,7 @@
 // with the reason, holds the head at its last safe set-point, releases it, and the demo's result
 // is exactly what it is without the fault.
 #include "../test_robots.hpp"
-#include <taskmatrix_demo/demo_scenarios.hpp>
+#include <taskmatrix/scenario/scenario.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -84,8 +84,8 @@ struct Outcome {
 
 Outcome run_with(Fault fault) {
   const auto& m = test::model<R>();
-  static const demo::Library<R> lib(m);
-  static const auto machine = lib.machine("facing-and-waving");
+  static const scenario::Library<R> lib(m, installed_robot(m.name));
+  static const auto machine = lib.machine("facing-and-waving", installed_robots_directory() + "/demos.matrix.xml");
   RobotState<R> start(m);
   start.position = test::posture_vector<R>("rest.xml");
   KinematicSimulator<R> sim(m, 0.005, start);
@@ -177,7 +177,7 @@ TEST_CASE("a plugin that cannot be loaded is refused with the reason, and the ma
           "[exec][faults][plugin]") {
   const auto& m = test::model<R>();
   TaskMatrix<R> matrix(m);
-  io::MatrixContext<R> context(m);
+  io::MatrixContext<R> context(m, taskmatrix::installed_robot(m.name));
   io::add_builtin_procedures(context);
   io::load_matrix_string(matrix, "good",
                          "<tasks><procedural name=\"face\" library=\"facing.so\" kinematic-chain=\"base\"/></tasks>",
@@ -224,7 +224,7 @@ TEST_CASE("the safety filter clamps what leaves the manager to the limits", "[ex
   start.position = test::posture_vector<R>("rest.xml");
   KinematicSimulator<R> sim(m, 0.005, start);
   WorldState world;
-  ExecutionManager<R> manager(m, sim.state(), world);
+  ExecutionManager<R> manager(m, sim, world);
   auto command = sim.hold();
   const auto run = manager.request(std::make_shared<Overshoot>());
   REQUIRE(run);

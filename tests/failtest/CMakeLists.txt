@@ -24,7 +24,7 @@ function(taskmatrix_failtests name source link)
   target_link_libraries(${name} PRIVATE ${link})
   add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DTARGET=${name}
-                   "-DIDENTIFIERS=${_identifiers_arg}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_errors.cmake)
+                   "-DIDENTIFIERS=${_identifiers_arg}" "-DMUST_SAY=${TASKMATRIX_FAILTEST_MUST_SAY}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_errors.cmake)
   set_tests_properties(${name} PROPERTIES RESOURCE_LOCK build_tree LABELS failtest COST 10)
 endfunction()
 
@@ -40,15 +40,19 @@ set(_tm_failtests
   "9 TASKMATRIX_ROBOT_TRAITS_MISSING_COLLISION_POLICY"
   "10 TASKMATRIX_ROBOT_TRAITS_MISSING_DYNAMICS_POLICY"
   "11 TASKMATRIX_CONDITION_CALLABLE_SIGNATURE"
-  "12 TASKMATRIX_ROBOT_TRAITS_MISSING_CHAIN_MAP_FILE")
+  "12 TASKMATRIX_ROBOT_TRAITS_MISSING_RESOURCES")
 
 # The control case compiles in the normal build, so a broken harness cannot pass as "fails".
 add_executable(failtest_control robot_traits_failtest.cpp)
 target_link_libraries(failtest_control PRIVATE TaskMatrix::io taskmatrix_warnings)
 target_compile_definitions(failtest_control PRIVATE TASKMATRIX_FAILTEST=0)
 
-# One compilation holds every case: 12 cases cost one compile.
+# One compilation holds every case: 12 cases cost one compile. The joint_names size mismatch
+# (case 7: 3 names, dof 2) must say both sizes.
+set(TASKMATRIX_FAILTEST_MUST_SAY "dof_is<2>, taskmatrix::detail::joint_names_given<3>")
 taskmatrix_failtests(failtest_traits robot_traits_failtest.cpp TaskMatrix::io ${_tm_failtests})
+
+set(TASKMATRIX_FAILTEST_MUST_SAY "")
 
 # The robot policies: one case per thing a kinematics (1xx), collision (2xx) or dynamics (3xx)
 # policy must provide (policy_failtest.cpp); the same harness.

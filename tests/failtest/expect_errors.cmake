@@ -1,6 +1,6 @@
 # Builds TARGET in BUILD_DIR and passes only when the build fails with exactly one compiler error
 # per identifier in IDENTIFIERS (comma-separated), each identifier's static_assert exactly once: many
-# mistakes in one compilation, one message each.
+# mistakes in one compilation, one message each; and, when MUST_SAY is given, holding that text.
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${TARGET}
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 set(all "${out}${err}")
@@ -20,5 +20,12 @@ foreach(identifier IN LISTS IDENTIFIERS)
 endforeach()
 if(NOT count EQUAL expected)
   message(FATAL_ERROR "${TARGET} gave ${count} errors, expected exactly ${expected} (one per case):\n${all}")
+endif()
+# MUST_SAY: text the compiler's output must hold besides (the sizes of a mismatch, say).
+if(MUST_SAY)
+  string(FIND "${all}" "${MUST_SAY}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${TARGET}: the output does not say '${MUST_SAY}':\n${all}")
+  endif()
 endif()
 message(STATUS "${TARGET}: ${count} errors, each identifier once")

@@ -37,7 +37,7 @@ const char* const known_entries = R"(<task-matrix>
 
 const io::MatrixContext<Robot>& context() {
   static const io::MatrixContext<Robot>* const made = [] {
-    auto* c = new io::MatrixContext<Robot>(fuzz::model());
+    auto* c = new io::MatrixContext<Robot>(fuzz::model(), taskmatrix::installed_robot(fuzz::model().name));
     io::add_builtin_procedures(*c);
     c->planner_unavailable = "the fuzzer gives no motion planner";
     c->grasping_unavailable = "the fuzzer gives no grasping skill";

@@ -25,7 +25,7 @@ using R = test::Humanoid26;
 
 // The context of these loads: the robot, the built-in procedures (facing.so), no skills.
 io::MatrixContext<R> structure_context() {
-  io::MatrixContext<R> c(test::model<R>());
+  io::MatrixContext<R> c(test::model<R>(), installed_robot(test::model<R>().name));
   io::add_builtin_procedures(c);
   return c;
 }

@@ -23,7 +23,7 @@ namespace {
 using R = test::Humanoid26;
 
 io::MatrixContext<R> xml_context() {
-  io::MatrixContext<R> c(test::model<R>());
+  io::MatrixContext<R> c(test::model<R>(), installed_robot(test::model<R>().name));
   io::add_builtin_procedures(c);
   return c;
 }

@@ -3,7 +3,7 @@
 // robots/*.matrix.xml survives load -> save -> load; each kind of error names file, line and
 // element and leaves the matrix as it was; fragments are added online, all or nothing.
 #include "../test_robots.hpp"
-#include <taskmatrix_demo/demo_scenarios.hpp>
+#include <taskmatrix/scenario/scenario.hpp>
 
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
@@ -21,19 +21,21 @@ namespace {
 
 template <class R>
 std::shared_ptr<planning::PlanningSkill<R>> planner() {
-  static const auto skill = std::make_shared<planning::PlanningSkill<R>>(test::model<R>());
+  static const auto skill =
+      std::make_shared<planning::PlanningSkill<R>>(test::model<R>(), installed_robot(test::model<R>().name));
   return skill;
 }
 template <class R>
 std::shared_ptr<collision::GraspSkill<R>> grasping() {
-  static const auto skill = std::make_shared<collision::GraspSkill<R>>(test::model<R>());
+  static const auto skill =
+      std::make_shared<collision::GraspSkill<R>>(test::model<R>(), installed_robot(test::model<R>().name));
   return skill;
 }
 
 // The context the tests load with: the robot's folders, the real skills, the built-ins.
 template <class R>
 io::MatrixContext<R> context(bool skills = true) {
-  io::MatrixContext<R> c(test::model<R>());
+  io::MatrixContext<R> c(test::model<R>(), installed_robot(test::model<R>().name));
   if (skills) {
     c.planner = planner<R>();
     c.grasping = grasping<R>();
@@ -346,9 +348,9 @@ TEMPLATE_TEST_CASE("demos.matrix.xml gives the machines of the C++ demos", "[io]
   TaskMatrix<TestType> matrix(m);
   io::load_matrix(matrix, robots_file("demos.matrix.xml"), context<TestType>());
   const auto s = matrix.snapshot();
-  const demo::Library<TestType> lib(m);
-  const auto pick = demo::pick_and_place(lib);
-  const auto wave = demo::facing_and_waving(lib);
+  const scenario::Library<TestType> lib(m, installed_robot(m.name));
+  const auto pick = scenario::pick_and_place(lib);
+  const auto wave = scenario::facing_and_waving(lib);
   const auto* loaded_pick = dynamic_cast<const MacroTask<TestType>*>(s->at("pick-and-place").task.get());
   const auto* loaded_wave = dynamic_cast<const MacroTask<TestType>*>(s->at("facing-and-waving").task.get());
   REQUIRE(loaded_pick);

@@ -97,7 +97,7 @@ TEST_CASE("a thread edits the matrix while the manager runs a macro task; nothin
 
   std::atomic<bool> stop{false};
   std::atomic<long> edits{0};
-  io::MatrixContext<R> context(test::model<R>());
+  io::MatrixContext<R> context(test::model<R>(), installed_robot(test::model<R>().name));
   io::add_builtin_procedures(context);
   // The fragments name the plugin by its path in the build tree: a folder plugins may come from.
   context.plugin_folders.push_back(std::filesystem::path(TASKMATRIX_FACING_PLUGIN).parent_path().string());

@@ -19,7 +19,8 @@ namespace {
 template <class R>
 planning::MotionPlanner<R> make_planner() {
   const auto& model = test::model<R>();
-  return planning::MotionPlanner<R>(model, collision::read_collision_exclusions(model));
+  return planning::MotionPlanner<R>(
+      model, collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name)));
 }
 
 /// World position of the centre of `link`'s first primitive at `q`.
@@ -243,7 +244,8 @@ TEST_CASE("planner names, chains and options are checked", "[planning]") {
 
 TEST_CASE("a run-time robot plans like the compiled one", "[planning]") {
   const auto model = io::load_robot_model<RuntimeRobot>(io::robots_directory() + "/humanoid26/humanoid26.chains.xml");
-  planning::MotionPlanner<RuntimeRobot> planner(model, collision::read_collision_exclusions(model));
+  planning::MotionPlanner<RuntimeRobot> planner(
+      model, collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name)));
   const auto wave = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/wave-posture.xml");
   const auto rest_posture = io::read_posture(model, io::robots_directory() + "/humanoid26/postures/rest.xml");
   Eigen::VectorXd start = model.constant(0);

@@ -70,7 +70,7 @@ struct Humanoid {
   using scalar = double;
   static constexpr int dof = robots::Humanoid26::dof;
   static constexpr std::string_view name = robots::Humanoid26::name;
-  static constexpr std::string_view chain_map_file = robots::Humanoid26::chain_map_file;
+  static RobotResources resources() { return robots::Humanoid26::resources(); }
   static constexpr auto joint_names = robots::Humanoid26::joint_names;
   using kinematics_policy = K<Humanoid>;
   using collision_policy =
@@ -106,7 +106,7 @@ struct ReachOutcome {
 template <class R>
 ReachOutcome reach_ahead() {
   const auto& m = test::model<R>();
-  ReachTask<R> reach(std::make_shared<planning::PlanningSkill<R>>(m));
+  ReachTask<R> reach(std::make_shared<planning::PlanningSkill<R>>(m, taskmatrix::installed_robot(m.name)));
   KinematicSimulator<R> sim(m, 0.005, resting(m));
   WorldState world;
   Parameters target;
@@ -166,7 +166,7 @@ TEST_CASE("a robot with no collision and no dynamic model: the tasks needing the
   static_assert(!has_collision_model<Bare> && !has_dynamic_model<Bare>);
   static_assert(has_collision_model<Plain> && has_dynamic_model<Plain>);
   const auto& m = test::model<Bare>();
-  io::MatrixContext<Bare> context(m);
+  io::MatrixContext<Bare> context(m, taskmatrix::installed_robot(m.name));
   context.missing_parts = io::MissingParts::keep;
   io::add_builtin_procedures(context);
   planning::use_standard_skills(context);
@@ -187,7 +187,7 @@ TEST_CASE("a robot with no collision and no dynamic model: the tasks needing the
   io::read_posture(m, io::robots_directory() + "/humanoid26/postures/wave-posture.xml").apply_to(start.position);
   KinematicSimulator<Bare> sim(m, 0.005, start);
   WorldState world;
-  ExecutionManager<Bare> manager(m, sim.state(), world, ManagerOptions{64, 4096, sim.step_size()});
+  ExecutionManager<Bare> manager(m, sim, world, ManagerOptions{64, 4096});
   Parameters p;
   p.set("duration", 2.0);
   p.set("period", 1.0);

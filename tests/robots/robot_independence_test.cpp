@@ -14,7 +14,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <taskmatrix_demo/demo_scenarios.hpp>
+#include <taskmatrix/scenario/scenario.hpp>
 
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/runtime_robot.hpp>
@@ -59,9 +59,10 @@ struct Robot {
 template <class R>
 const Robot<R>& project_robot() {
   static const RobotModel<R> model = io::load_robot_model<R>();
-  static const Robot<R> robot{
-      std::string(R::name), &model, io::robots_directory() + "/" + std::string(R::name) + "/postures",
-      io::robots_directory() + "/" + std::string(R::name) + "/motions", collision::read_collision_exclusions(model)};
+  static const Robot<R> robot{std::string(R::name), &model,
+                              io::robots_directory() + "/" + std::string(R::name) + "/postures",
+                              io::robots_directory() + "/" + std::string(R::name) + "/motions",
+                              collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name))};
   return robot;
 }
 
@@ -243,7 +244,7 @@ void facing_and_waving(const Robot<R>& robot) {
   REQUIRE(rest_is_free);  // the rest posture touches nothing
   WorldState world;
   world.people.push_back({"alice", Eigen::Vector3d(2.0, 2.5, 1.7)});
-  ExecutionManager<R> manager(*robot.model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
+  ExecutionManager<R> manager(*robot.model, sim, world, ManagerOptions{64, 16384});
   std::vector<std::pair<double, double>> errors;
   const auto walk = [&](double t) {
     world.people[0].position = Eigen::Vector3d(2.0, 2.5 - 0.25 * t, 1.7);
@@ -251,10 +252,10 @@ void facing_and_waving(const Robot<R>& robot) {
   };
   Parameters parameters;
   parameters.set("person", std::string("alice"));
-  demo::RunSetup<R> setup;  // the robot's exclusions passed in: the H1 has no robots/<name>/ folder
+  scenario::RunSetup<R> setup;  // the robot's exclusions passed in: the H1 has no robots/<name>/ folder
   setup.allowed = &robot.allowed;
   setup.each = walk;
-  const auto outcome = demo::run(manager, sim, world, entry.task, parameters, 60.0, setup);
+  const auto outcome = scenario::run(manager, sim, world, entry.task, parameters, 60.0, setup);
   INFO(outcome.reason << " " << outcome.first_collision);
   CHECK(outcome.status == TaskStatus::completed);
   const auto& log = manager.log();
@@ -281,7 +282,7 @@ void facing_and_waving(const Robot<R>& robot) {
   demo_results["facing-and-waving"][robot.label] = line;
 }
 
-// Pick-and-place from demos.matrix.xml in demo::table_world (the cup within reach, a vase behind
+// Pick-and-place from demos.matrix.xml in scenario::table_world (the cup within reach, a vase behind
 // it): reach, grasp, carry to the place, release (checks as examples/pick_and_place.cpp, near).
 template <class R>
 void pick_and_place(const Robot<R>& robot) {
@@ -292,16 +293,17 @@ void pick_and_place(const Robot<R>& robot) {
   const auto snapshot = matrix.snapshot();
   const auto& entry = snapshot->at("pick-and-place");
   KinematicSimulator<R> sim(*robot.model, 0.005, at_rest(robot));
-  WorldState world = demo::table_world(*robot.model, io::read_posture(*robot.model, robot.postures + "/rest.xml"), 0.0);
-  ExecutionManager<R> manager(*robot.model, sim.state(), world, ManagerOptions{64, 16384, sim.step_size()});
+  WorldState world =
+      scenario::table_world(*robot.model, io::read_posture(*robot.model, robot.postures + "/rest.xml"), 0.0);
+  ExecutionManager<R> manager(*robot.model, sim, world, ManagerOptions{64, 16384});
   Parameters parameters;
   parameters.set("object", std::string("cup"));
-  const Eigen::Vector3d place = demo::place_for(world);
+  const Eigen::Vector3d place = scenario::place_for(world);
   parameters.set("place", place);
-  demo::RunSetup<R> setup;
+  scenario::RunSetup<R> setup;
   setup.allowed = &robot.allowed;
   setup.support = "table";
-  const auto outcome = demo::run(manager, sim, world, entry.task, parameters, 120.0, setup);
+  const auto outcome = scenario::run(manager, sim, world, entry.task, parameters, 120.0, setup);
   INFO(outcome.reason << " " << outcome.first_collision);
   CHECK(outcome.status == TaskStatus::completed);
   auto ended_as = [&](const char* state) {
@@ -581,7 +583,7 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   }();
   KinematicSimulator<R> sim(model, 0.005, start);
   WorldState world;
-  ExecutionManager<R> manager(model, sim.state(), world, ManagerOptions{64, 4096, sim.step_size()});
+  ExecutionManager<R> manager(model, sim, world, ManagerOptions{64, 4096});
   const auto& wave = s->choose("wave", sim.state(), world);
   Parameters p;
   p.set("duration", 2.0);
@@ -617,11 +619,12 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
     io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
     const auto s = matrix.snapshot();
     KinematicSimulator<RuntimeRobot> sim(*h1().model, 0.005, at_rest(h1()));
-    WorldState world = demo::table_world(*h1().model, io::read_posture(*h1().model, h1().postures + "/rest.xml"), 0.0);
-    ExecutionManager<RuntimeRobot> manager(*h1().model, sim.state(), world, ManagerOptions{64, 4096, sim.step_size()});
+    WorldState world =
+        scenario::table_world(*h1().model, io::read_posture(*h1().model, h1().postures + "/rest.xml"), 0.0);
+    ExecutionManager<RuntimeRobot> manager(*h1().model, sim, world, ManagerOptions{64, 4096});
     Parameters parameters;
     parameters.set("object", std::string("cup"));
-    parameters.set("place", demo::place_for(world));
+    parameters.set("place", scenario::place_for(world));
     const Admission refused = manager.request(s->task("pick-and-place")->task, parameters);
     CHECK_FALSE(refused);
     CHECK_THAT(refused.reason,

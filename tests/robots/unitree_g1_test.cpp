@@ -242,7 +242,7 @@ TEST_CASE(
   io::read_posture(m, g1_data() + "/postures/wave-posture.xml").apply_to(start.position);
   KinematicSimulator<R> sim(m, 0.005, start);
   WorldState world;
-  ExecutionManager<R> manager(m, sim.state(), world, ManagerOptions{64, 4096, sim.step_size()});
+  ExecutionManager<R> manager(m, sim, world, ManagerOptions{64, 4096});
   const auto& wave = s->choose("wave", sim.state(), world);
   Parameters p;
   p.set("duration", 2.0);

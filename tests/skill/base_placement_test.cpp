@@ -163,7 +163,7 @@ TEMPLATE_TEST_CASE(
     "[base_placement][collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
-  planning::PlanningSkill<TestType> planner(m);
+  planning::PlanningSkill<TestType> planner(m, taskmatrix::installed_robot(m.name));
   BasePlacement<TestType> placement(m, arm);
   const IkGoal goal = tip_pose_from<TestType>(BasePose{2.0, 0.5, 0.4});
   // A table beyond the goal, its near edge 15 cm past it, its top 15 cm below it.
@@ -214,7 +214,7 @@ TEMPLATE_TEST_CASE("a pose a short step away gets a step within the step limits,
                    "[base_placement][collision]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const ChainId arm = m.chains.at("rightarm");
-  planning::PlanningSkill<TestType> planner(m);
+  planning::PlanningSkill<TestType> planner(m, taskmatrix::installed_robot(m.name));
   const IkGoal goal = tip_pose_from<TestType>(BasePose{0.12, -0.06, 0.15});
   const StandRequest<TestType> request = request_for<TestType>(goal);
   const WorldState world{};

@@ -30,7 +30,8 @@ TEMPLATE_TEST_CASE("the base walks around a crate to its goal without touching i
   CHECK(path.waypoints.size() >= 3);  // it had to go around
   CHECK(path.length() > 3.0);
 
-  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(
+      m, collision::read_collision_exclusions(m, taskmatrix::installed_robot(m.name)));
   collision.set_world(world);
   RobotState<TestType> initial(m);
   initial.position = q;

@@ -56,7 +56,7 @@ TEMPLATE_TEST_CASE("get-ready-to-wave plans to the posture, then wave plays and 
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
   const auto ready = postural_condition<TestType>("ready-to-wave", ready_posture);
-  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m);
+  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m, taskmatrix::installed_robot(m.name));
   PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture, planner);
   CannedTask<TestType> wave("wave", motion<TestType>("wave.xml"), true, "rightarm");
   wave.require(ready);
@@ -102,8 +102,9 @@ TEMPLATE_TEST_CASE("with the right arm busy, get-ready-to-wave takes the left ar
                    "[task][postural][mirror]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
   const auto ready_posture = test::posture<TestType>("wave-posture.xml");
-  PosturalTask<TestType> get_ready("get-ready-to-wave", "singlearm", ready_posture,
-                                   std::make_shared<planning::PlanningSkill<TestType>>(m));
+  PosturalTask<TestType> get_ready(
+      "get-ready-to-wave", "singlearm", ready_posture,
+      std::make_shared<planning::PlanningSkill<TestType>>(m, taskmatrix::installed_robot(m.name)));
   RobotState<TestType> initial(m);
   initial.position = test::posture_vector<TestType>("rest.xml");
   KinematicSimulator<TestType> sim(m, 0.002, initial);

@@ -80,7 +80,8 @@ Parameters reach_for(const char* name, ParameterValue value) {
 TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is out of reach", "[task][reach]",
                    TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  ReachTask<TestType> reach(std::make_shared<planning::PlanningSkill<TestType>>(m));
+  ReachTask<TestType> reach(
+      std::make_shared<planning::PlanningSkill<TestType>>(m, taskmatrix::installed_robot(m.name)));
   const int tip = *m.description.find_link(m.chains[m.chains.at("rightarm")].tip_link);
   WorldState world;
   double worst_velocity = 0;
@@ -121,7 +122,7 @@ TEMPLATE_TEST_CASE("reach brings the hand to a point, walking first when it is o
 TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves it where it is",
                    "[task][grasp][release]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  auto skill = std::make_shared<collision::GraspSkill<TestType>>(m);
+  auto skill = std::make_shared<collision::GraspSkill<TestType>>(m, taskmatrix::installed_robot(m.name));
   GraspTask<TestType> grasp(skill);
   ReleaseTask<TestType> release(test::posture<TestType>("ungrasp-posture.xml"));
   const ChainId hand = m.chains.at("righthand");
@@ -188,8 +189,8 @@ TEMPLATE_TEST_CASE("grasp holds the object, the hand carries it, release leaves 
 TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries a held object to a place",
                    "[task][reach][grasp][release]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
-  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m);
-  auto grasping = std::make_shared<collision::GraspSkill<TestType>>(m);
+  auto planner = std::make_shared<planning::PlanningSkill<TestType>>(m, taskmatrix::installed_robot(m.name));
+  auto grasping = std::make_shared<collision::GraspSkill<TestType>>(m, taskmatrix::installed_robot(m.name));
   ReachTask<TestType> reach(planner, "reach", grasping);
   GraspTask<TestType> grasp(grasping);
   ReleaseTask<TestType> release(test::posture<TestType>("ungrasp-posture.xml"));
@@ -200,7 +201,8 @@ TEMPLATE_TEST_CASE("reach brings the hand to an object's grasp pose, and carries
   // After every step: carry what is held, and check the whole robot against itself, the table and
   // the cup (the hand holding it excepted) with the full collision model. (The held cup itself may
   // touch the table: it stands on it until it is lifted off.)
-  collision::CollisionModel<TestType> collision(m, collision::read_collision_exclusions(m));
+  collision::CollisionModel<TestType> collision(
+      m, collision::read_collision_exclusions(m, taskmatrix::installed_robot(m.name)));
   KinematicsData<TestType> data(m);
   WorldState world;
   int contacts = 0;

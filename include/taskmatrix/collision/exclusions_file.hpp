@@ -18,12 +18,6 @@
 
 namespace taskmatrix::collision {
 
-/// Where a project robot's exclusion file lives: `<robots_directory()>/<robot>/<robot>.collision.xml`.
-template <class R>
-std::string collision_exclusions_path(const RobotModel<R>& model) {
-  return io::robots_directory() + "/" + model.name + "/" + model.name + ".collision.xml";
-}
-
 /// Reads the exclusions of `model` from `path`. Throws LoadError with file and line for a wrong
 /// robot, an unknown link, a pair of one link, a repeated pair or an unknown reason.
 template <class R>
@@ -63,10 +57,19 @@ AllowedCollisions read_collision_exclusions(const RobotModel<R>& model, const st
   return allowed;
 }
 
-/// Reads a project robot's exclusions from collision_exclusions_path().
+/// Reads the exclusions of `model` from `resources.exclusions`. Throws LoadError when the
+/// resources name none (generate them: `taskmatrix exclusions`, docs/adding-a-robot.md; or give
+/// adjacent_link_pairs(model.description) yourself, knowingly) and as the overload above.
 template <class R>
-AllowedCollisions read_collision_exclusions(const RobotModel<R>& model) {
-  return read_collision_exclusions(model, collision_exclusions_path(model));
+AllowedCollisions read_collision_exclusions(const RobotModel<R>& model, const RobotResources& resources) {
+  if (resources.exclusions.empty())
+    throw LoadError(resources.folder, 0, "",
+                    "robot '" + model.name +
+                        "' has no collision exclusions (RobotResources::exclusions is empty): generate them with "
+                        "`taskmatrix exclusions --urdf URDF --chains CHAIN_MAP -o " +
+                        model.name +
+                        ".collision.xml` and name the file, or pass collision::adjacent_link_pairs(model.description)");
+  return read_collision_exclusions(model, resources.exclusions);
 }
 
 namespace detail {

@@ -16,8 +16,10 @@ namespace taskmatrix::collision {
 template <class R>
 class GraspSkill final : public GraspingSkill<R> {
 public:
-  /// A skill for `model` (its hands are read lazily, on first use).
-  explicit GraspSkill(const RobotModel<R>& model) : GraspSkill(model, read_collision_exclusions(model)) {}
+  /// A skill for `model` with the collision exclusions its `resources` name (a LoadError when they
+  /// name none); its hands are read lazily, on first use.
+  GraspSkill(const RobotModel<R>& model, const RobotResources& resources)
+      : GraspSkill(model, read_collision_exclusions(model, resources)) {}
   /// A skill with explicit collision exclusions (for robots without an exclusions file).
   GraspSkill(const RobotModel<R>& model, const AllowedCollisions& allowed)
       : model_(&model), collision_(model, allowed) {}

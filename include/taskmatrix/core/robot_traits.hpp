@@ -81,16 +81,43 @@ constexpr bool joint_names_fit() {
   }
 }
 
-/// 0 when the joint names are fine (or not needed: dynamic dof), 1 when missing, 2 when wrong.
+/// The size of an array of names, 0 for anything else.
+template <class T>
+struct names_array_size : std::integral_constant<std::size_t, 0> {};
+template <std::size_t N>
+struct names_array_size<std::array<std::string_view, N>> : std::integral_constant<std::size_t, N> {};
+
+/// 0 when the joint names are fine (or not needed: dynamic dof), 1 when missing, 2 when wrong,
+/// 3 when an array of names of another size than dof.
 template <class R>
 constexpr int joint_names_state() {
   if constexpr (R::dof == Eigen::Dynamic)
     return 0;
   else if constexpr (!is_detected<R, joint_names_member>::value)
     return 1;
+  else if constexpr (names_array_size<std::remove_cv_t<decltype(R::joint_names)>>::value != 0 &&
+                     names_array_size<std::remove_cv_t<decltype(R::joint_names)>>::value !=
+                         static_cast<std::size_t>(R::dof))
+    return 3;
   else
     return joint_names_fit<R>() ? 0 : 2;
 }
+
+/// The two sizes of a joint_names mismatch, shown in the compiler's "in instantiation of" line.
+template <int N>
+struct dof_is {};
+template <std::size_t N>
+struct joint_names_given {};
+template <class Dof, class Given>
+struct joint_names_size_mismatch;
+template <int Dof, std::size_t Given>
+struct joint_names_size_mismatch<dof_is<Dof>, joint_names_given<Given>> {
+  static_assert(Dof == static_cast<int>(Given),
+                "TASKMATRIX_ROBOT_JOINT_NAMES_WRONG_SIZE: `joint_names` has another number of names than `dof` "
+                "(the two sizes are this template's arguments, dof_is<dof> and joint_names_given<names>, and the "
+                "comparison below); give one non-empty name per joint, in the joint vector's order");
+  static constexpr bool value = false;
+};
 
 }  // namespace detail
 
@@ -129,6 +156,10 @@ constexpr bool check_robot_traits() {
                   "its joint vector; write `static constexpr std::array<std::string_view, dof> joint_names = "
                   "{\"joint0\", ...};`");
     return false;
+  } else if constexpr (detail::joint_names_state<R>() == 3) {
+    return detail::joint_names_size_mismatch<
+        detail::dof_is<R::dof>,
+        detail::joint_names_given<detail::names_array_size<std::remove_cv_t<decltype(R::joint_names)>>::value>>::value;
   } else if constexpr (detail::joint_names_state<R>() == 2) {
     static_assert(detail::dependent_false<R>,
                   "TASKMATRIX_ROBOT_JOINT_NAMES_WRONG_SIZE: `joint_names` must be a std::array<std::string_view, "

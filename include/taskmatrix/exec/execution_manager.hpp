@@ -29,6 +29,7 @@
 /// and is answered), exec/detail/run_table.hpp (the slots, the live list, who holds each chain)
 /// and exec/detail/safety.hpp (the checks and the filter every command goes through).
 
+#include <taskmatrix/exec/detail/period.hpp>
 #include <taskmatrix/exec/detail/run_table.hpp>
 #include <taskmatrix/exec/detail/safety.hpp>
 #include <taskmatrix/exec/execution_log.hpp>
@@ -59,16 +60,27 @@ class ExecutionManager : private detail::manager::RunTable<R> {
 
 public:
   /// A manager for `model`, reading the measured state `robot` (it must outlive the manager and
-  /// hold the state of the current tick) and the shared `world`.
+  /// hold the state of the current tick) and the shared `world`. `options.period` must be the
+  /// period tick() is called at: there is no default (throws ModelError when it is 0). Prefer the
+  /// constructor from the simulator or robot interface, which takes its period.
   ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world,
                    ManagerOptions options = {})
       : Table(options.capacity == 0 ? 1 : options.capacity),
         model_(&model),
         robot_(&robot),
         world_(&world),
-        options_(options),
+        options_(detail::manager::with_checked_period(options)),
         safe_(model.constant(0)),
         log_(options.log_capacity) {}
+  /// A manager for `model` running against `source`, a simulator or robot interface: anything
+  /// with `state()` (the measured RobotState<R>, kept fresh every period) and `step_size()` or
+  /// `period()` (its control period, s), which becomes the manager's period. A nonzero
+  /// `options.period` that differs from the source's is refused (ModelError), not used.
+  template <class Source, class = std::enable_if_t<detail::manager::is_period_source<Source, R>::value>>
+  ExecutionManager(const RobotModel<R>& model, const Source& source, WorldState& world, ManagerOptions options = {})
+      : ExecutionManager(model, source.state(), world,
+                         detail::manager::with_source_period(
+                             options, detail::manager::is_period_source<Source, R>::period(source))) {}
   ExecutionManager(const ExecutionManager&) = delete;
   ExecutionManager& operator=(const ExecutionManager&) = delete;
 
@@ -76,6 +88,11 @@ public:
   const RobotModel<R>& model() const noexcept { return *model_; }
   /// The time of the last tick, s.
   double now() const noexcept { return now_; }
+  /// The control period the manager steps its tasks at, s.
+  double period() const noexcept { return options_.period; }
+  /// Empty, or why the manager stopped every run and refuses new ones: ticks kept arriving at
+  /// another period than period() (a manager made with the wrong ManagerOptions::period).
+  std::string_view period_fault() const noexcept { return period_watch_.fault.view(); }
   /// The log.
   const ExecutionLog& log() const noexcept { return log_; }
 
@@ -117,7 +134,12 @@ public:
   /// command every tick, made once from the simulator's hold(): set-points nobody writes are
   /// held), checks inconditions, delivers messages and releases the chains of ended tasks.
   /// Allocation-free and lock-free.
+  ///
+  /// The period is checked: when ten ticks in a row come more than half a period early or late
+  /// (the manager was made with another period than the loop runs at, so every task's timing is
+  /// wrong), every run ends failed and later requests are refused, both saying the two periods.
   void tick(double time, RobotCommand<R>& command) noexcept {
+    check_period(time);
     now_ = time;
     if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
       safe_ = command.position;
@@ -389,6 +411,7 @@ private:
       admission.reason = std::move(why);
       return admission;
     };
+    if (!period_watch_.fault.empty()) return refuse(std::string(period_watch_.fault.view()));
     Parameters bound;
     ChainRequest chains;
     try {
@@ -636,6 +659,17 @@ private:
     return any;
   }
 
+  // The manager's period is not the loop's (detail::manager::PeriodWatch): end every top-level run.
+  void check_period(double time) noexcept {
+    if (!period_watch_.observe(time, options_.period)) return;
+    now_ = time;
+    for (std::size_t k = 0; k < live_count_; ++k) {
+      const auto i = live_[k];
+      const Slot& slot = slots_[static_cast<std::size_t>(i)];
+      if (slot.phase == Phase::running && slot.parent < 0) end(i, TaskStatus::failed, period_watch_.fault.view());
+    }
+  }
+
   const RobotModel<R>* model_;
   const RobotState<R>* robot_;
   WorldState* world_;
@@ -645,6 +679,7 @@ private:
   RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   ExecutionLog log_;
   double now_ = 0;
+  detail::manager::PeriodWatch period_watch_;  // are ticks arriving at the period?
   TaskId next_id_ = 1;
   TaskId posted_id_ = 1u << 30;  // posted requests: ids of their own range, never clashing
   bool queueable_ = false;       // the last refusal could clear by waiting (chains, conditions, room)

@@ -32,8 +32,11 @@ struct Admission {
 struct ManagerOptions {
   std::size_t capacity = 256;        ///< most runs alive at once (macro tasks and their states count)
   std::size_t log_capacity = 16384;  ///< log entries kept
-  double period = 0.001;             ///< the control period, s (given to tasks as TaskContext::step)
-  double step_budget = 0;            ///< s one task's step() may take before it is ended as failed (0: no limit)
+  /// The control period, s (given to tasks as TaskContext::step). 0: taken from the simulator or
+  /// robot interface the manager is made with; a manager made from a bare RobotState needs it
+  /// set. Ticks that keep arriving at another period end every run (ExecutionManager::tick).
+  double period = 0;
+  double step_budget = 0;  ///< s one task's step() may take before it is ended as failed (0: no limit)
   /// how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
   double limit_tolerance = 1e-3;
 };

@@ -17,7 +17,7 @@
   KW ::taskmatrix::collision::AllowedCollisions taskmatrix::collision::read_collision_exclusions<R>( \
       const ::taskmatrix::RobotModel<R>&, const std::string&);                                       \
   KW ::taskmatrix::collision::AllowedCollisions taskmatrix::collision::read_collision_exclusions<R>( \
-      const ::taskmatrix::RobotModel<R>&);
+      const ::taskmatrix::RobotModel<R>&, const ::taskmatrix::RobotResources&);
 
 /// In every translation unit that uses robot `R`: the collision layer's instances are compiled elsewhere.
 #define TASKMATRIX_DECLARE_COLLISION_INSTANCES(R) TASKMATRIX_COLLISION_INSTANCES_WITH(TASKMATRIX_INSTANCE_DECLARE, R)

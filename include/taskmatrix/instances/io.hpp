@@ -12,11 +12,12 @@
 
 /// io's instances for robot `R`, each preceded by `KW`: the loaders are non-inline function
 /// templates, so a declaration spares their whole call tree (XML, URDF parsing, the tables).
-/// load_robot_model<R>() (from R::chain_map_file) is left out: it does not compile for a robot
-/// without a chain map file (RuntimeRobot); it is a one-line call of the one-argument form.
+/// load_robot_model<R>() (from R::resources()) is left out: it does not compile for a robot
+/// whose traits name no files (RuntimeRobot); it is a one-line call of the RobotResources form.
 #define TASKMATRIX_IO_INSTANCES_WITH(KW, R)                                                                           \
   KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&, const std::string&);         \
   KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const std::string&);                             \
+  KW ::taskmatrix::RobotModel<R> taskmatrix::io::load_robot_model<R>(const ::taskmatrix::RobotResources&);            \
   KW ::taskmatrix::Posture<R> taskmatrix::io::read_posture<R>(const ::taskmatrix::RobotModel<R>&, const std::string&, \
                                                               const ::taskmatrix::FileLimits&,                        \
                                                               const ::taskmatrix::Confinement&);                      \

@@ -87,18 +87,25 @@ using ProceduralFactory = std::function<std::shared_ptr<Task<R>>(const Procedura
 /// skills the built-in tasks use, and the procedural libraries known by name.
 template <class R>
 struct MatrixContext {
-  /// The context of `robot`, its postures and motions in `<robots_directory()>/<R::name>/postures`
-  /// and `/motions` (change posture_directory and motion_directory for a robot kept elsewhere).
-  explicit MatrixContext(const RobotModel<R>& robot)
-      : MatrixContext(robot, robots_directory() + "/" + std::string(R::name) + "/postures",
-                      robots_directory() + "/" + std::string(R::name) + "/motions") {}
-  /// The context of `robot` with its postures in `postures` and its motions in `motions`.
+  /// The context of `robot` whose files `robot_files` names: its postures and motions from there,
+  /// and its collision exclusions for planning::use_standard_skills(context).
+  MatrixContext(const RobotModel<R>& robot, RobotResources robot_files)
+      : model(&robot),
+        posture_directory(robot_files.postures),
+        motion_directory(robot_files.motions),
+        resources(std::move(robot_files)) {}
+  /// The context of `robot` with its postures in `postures` and its motions in `motions` (and no
+  /// other file: resources holds only those two).
   MatrixContext(const RobotModel<R>& robot, std::string postures, std::string motions)
-      : model(&robot), posture_directory(std::move(postures)), motion_directory(std::move(motions)) {}
+      : model(&robot), posture_directory(std::move(postures)), motion_directory(std::move(motions)) {
+    resources.postures = posture_directory;
+    resources.motions = motion_directory;
+  }
 
   const RobotModel<R>* model;                       ///< the robot (must outlive the tasks loaded)
   std::string posture_directory;                    ///< where `posture="x.xml"` files are
   std::string motion_directory;                     ///< where `trajectory-set="x.xml"` files are
+  RobotResources resources;                         ///< the robot's files, as given (exclusions for the skills)
   std::shared_ptr<MotionPlanningSkill<R>> planner;  ///< for postural tasks and reach.so; null: see planner_unavailable
   std::shared_ptr<GraspingSkill<R>>
       grasping;  ///< for grasp.so (and reach.so's `object`); null: see grasping_unavailable

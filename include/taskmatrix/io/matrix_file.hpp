@@ -5,7 +5,7 @@
 /// and written back from the definitions kept with each entry. The format is documented in
 /// docs/matrix-format.md.
 ///
-///     io::MatrixContext<R> context(model);
+///     io::MatrixContext<R> context(model, resources);  // the robot's files: RobotResources
 ///     context.planner = planner;        // std::shared_ptr<MotionPlanningSkill<R>>
 ///     context.grasping = grasping;      // std::shared_ptr<GraspingSkill<R>>
 ///     io::add_builtin_procedures(context);  // reach.so, grasp.so, release.so, facing.so

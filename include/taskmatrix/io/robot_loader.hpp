@@ -7,6 +7,7 @@
 /// docs/file-formats.md.
 
 #include <taskmatrix/core/robot_model.hpp>
+#include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/io/urdf.hpp>
 
@@ -31,7 +32,7 @@ inline std::string join_path(const std::string& directory, const std::string& fi
 }
 
 template <class R>
-using chain_map_file_member = decltype(std::string_view(R::chain_map_file));
+using resources_member = decltype(RobotResources(R::resources()));
 
 /// Fills the joint vector order: the traits' order for a fixed-dof robot, file order otherwise.
 template <class R>
@@ -230,29 +231,48 @@ RobotModel<R> load_robot_model(const std::string& chain_map_path) {
   return load_robot_model<R>(detail::join_path(detail::directory_of(chain_map_path), urdf), chain_map_path);
 }
 
-/// The folder holding the project's robots: $TASKMATRIX_ROBOTS_DIR if set, else the folder the
-/// TaskMatrix::robots target was configured with.
-inline std::string robots_directory() {
-  if (const char* env = std::getenv("TASKMATRIX_ROBOTS_DIR"); env && *env) return env;
-#ifdef TASKMATRIX_ROBOTS_DIR
-  return TASKMATRIX_ROBOTS_DIR;
-#else
-  throw LoadError("", 0, "", "no robots folder: set TASKMATRIX_ROBOTS_DIR or link TaskMatrix::robots");
-#endif
+/// Loads robot `R` from its resources: `resources.chain_map` (required), the URDF it names (or
+/// `resources.urdf` when set), meshes also looked for in `resources.package_paths`. Throws
+/// LoadError naming the file, line and element of the first problem, or the missing field.
+template <class R>
+RobotModel<R> load_robot_model(const RobotResources& resources) {
+  if (resources.chain_map.empty())
+    throw LoadError(resources.folder, 0, "",
+                    "the robot resources name no chain map: set RobotResources::chain_map (or use "
+                    "RobotResources::in_folder(folder, name) for the conventional layout)");
+  UrdfOptions options;
+  options.mesh_folders = resources.package_paths;
+  if (!resources.urdf.empty()) return load_robot_model<R>(resources.urdf, resources.chain_map, options);
+  const detail::XmlDocument xml(resources.chain_map);
+  const std::string urdf = xml.required(xml.root("chain-map"), "urdf");
+  return load_robot_model<R>(detail::join_path(detail::directory_of(resources.chain_map), urdf), resources.chain_map,
+                             options);
 }
 
-/// Loads a robot whose traits name their chain map (`static constexpr std::string_view
-/// chain_map_file = "humanoid26/humanoid26.chains.xml";`, relative to robots_directory()).
+/// The folder holding the robots the install ships (installed_robots_directory()); throws
+/// LoadError when none is known.
+inline std::string robots_directory() {
+  std::string folder = installed_robots_directory();
+  if (folder.empty())
+    throw LoadError("", 0, "", "no robots folder: set TASKMATRIX_ROBOTS_DIR or link TaskMatrix::robots");
+  return folder;
+}
+
+/// Loads a robot whose traits say where its files are: `static taskmatrix::RobotResources
+/// resources() { return taskmatrix::RobotResources::in_folder("/path/to/myrobot", "myrobot"); }`
+/// (the project's robots return installed_robot("humanoid26")). Without it, give the resources:
+/// load_robot_model<R>(resources).
 template <class R>
 RobotModel<R> load_robot_model() {
-  if constexpr (!taskmatrix::detail::is_detected<R, detail::chain_map_file_member>::value) {
+  if constexpr (!taskmatrix::detail::is_detected<R, detail::resources_member>::value) {
     static_assert(taskmatrix::detail::dependent_false<R>,
-                  "TASKMATRIX_ROBOT_TRAITS_MISSING_CHAIN_MAP_FILE: to load a robot without naming its files, its "
-                  "traits must say where its chain map is; write `static constexpr std::string_view chain_map_file = "
-                  "\"myrobot/myrobot.chains.xml\";` or call load_robot_model<R>(chain_map_path)");
+                  "TASKMATRIX_ROBOT_TRAITS_MISSING_RESOURCES: to load a robot without naming its files, its "
+                  "traits must say where they are; write `static taskmatrix::RobotResources resources() { return "
+                  "taskmatrix::RobotResources::in_folder(\"/path/to/myrobot\", \"myrobot\"); }` or call "
+                  "load_robot_model<R>(resources)");
     return RobotModel<R>{};
   } else {
-    return load_robot_model<R>(detail::join_path(robots_directory(), std::string(R::chain_map_file)));
+    return load_robot_model<R>(RobotResources(R::resources()));
   }
 }
 

@@ -12,9 +12,10 @@ namespace taskmatrix::planning {
 template <class R>
 class PlanningSkill final : public MotionPlanningSkill<R> {
 public:
-  /// A skill for `model` with its stored collision exclusions and `options` for every plan.
-  explicit PlanningSkill(const RobotModel<R>& model, PlannerOptions options = {})
-      : planner_(model, collision::read_collision_exclusions(model)), options_(options) {}
+  /// A skill for `model` with the collision exclusions its `resources` name (a LoadError when they
+  /// name none) and `options` for every plan.
+  PlanningSkill(const RobotModel<R>& model, const RobotResources& resources, PlannerOptions options = {})
+      : planner_(model, collision::read_collision_exclusions(model, resources)), options_(options) {}
   /// A skill with explicit exclusions.
   PlanningSkill(const RobotModel<R>& model, const collision::AllowedCollisions& allowed, PlannerOptions options = {})
       : planner_(model, allowed), options_(options) {}

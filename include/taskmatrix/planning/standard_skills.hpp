@@ -28,8 +28,8 @@ void without_collision_model(io::MatrixContext<R>& context) {
 }  // namespace detail
 
 /// Sets `context.planner` (PlanningSkill) and `context.grasping` (GraspSkill) for its robot, with
-/// the robot's stored collision exclusions (its `<robot>.collision.xml`; a LoadError when it has
-/// none: give them with the other overload). A robot that declares `collision_policy =
+/// the collision exclusions `context.resources` names (a LoadError when it names none: generate
+/// them, or give them with the other overload). A robot that declares `collision_policy =
 /// taskmatrix::no_collision` gets neither, and planner_unavailable / grasping_unavailable say so;
 /// a collision model the skills cannot use (a ModelError while making them) is kept as the reason
 /// the same way.
@@ -37,8 +37,9 @@ template <class R>
 void use_standard_skills(io::MatrixContext<R>& context) {
   if constexpr (has_collision_model<R>) {
     const RobotModel<R>& model = *context.model;
-    context.try_planner([&] { return std::make_shared<PlanningSkill<R>>(model); });
-    context.try_grasping([&] { return std::make_shared<collision::GraspSkill<R>>(model); });
+    const collision::AllowedCollisions allowed = collision::read_collision_exclusions(model, context.resources);
+    context.try_planner([&] { return std::make_shared<PlanningSkill<R>>(model, allowed); });
+    context.try_grasping([&] { return std::make_shared<collision::GraspSkill<R>>(model, allowed); });
   } else {
     detail::without_collision_model(context);
   }

@@ -13,7 +13,7 @@
 int main() {
   using taskmatrix::robots::Humanoid26;
   const auto model = taskmatrix::io::load_robot_model<Humanoid26>();
-  const auto allowed = taskmatrix::collision::read_collision_exclusions(model);
+  const auto allowed = taskmatrix::collision::read_collision_exclusions(model, taskmatrix::installed_robot(model.name));
   taskmatrix::collision::CollisionModel<Humanoid26> collision(model, allowed);
   const auto q = model.constant(0).cwiseMax(model.lower).cwiseMin(model.upper);
   collision.update(q, {});

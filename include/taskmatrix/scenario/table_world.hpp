@@ -1,7 +1,9 @@
 #pragma once
-// The pick-and-place world, shared by the demos, the tests that run them and the `taskmatrix`
-// program's `table` command: a table beside the robot's right arm with a cup on it and a vase
-// behind the cup. Core headers only (no FCL, no planner).
+/// \file table_world.hpp
+/// The pick-and-place world of the scenario layer (docs/scenarios.md): a table beside the robot's
+/// right arm with a cup on it and a vase behind the cup, placed from the robot's own shoulder, so
+/// it suits any robot with a `rightarm` chain. Used by the demos, the tests that run them and the
+/// `taskmatrix` program's `table` command. Core headers only (no FCL, no planner).
 
 #include <taskmatrix/core/posture.hpp>
 #include <taskmatrix/core/robot_model.hpp>
@@ -10,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-namespace taskmatrix::demo {
+namespace taskmatrix::scenario {
 
 /// The pick-and-place world: a table along the robot's right side, `ahead` metres further
 /// forward, a cup standing on it level with the right shoulder and 25 cm outboard of it (where
@@ -52,4 +54,4 @@ inline Eigen::Vector3d place_for(const WorldState& world) {
   return world.find_object("cup")->pose.translation() + Eigen::Vector3d(0.25, 0.0, 0.01);
 }
 
-}  // namespace taskmatrix::demo
+}  // namespace taskmatrix::scenario

@@ -1,20 +1,26 @@
 #pragma once
-// The paper's two demonstrations as macro tasks run by the execution manager (paper Figs. 4-7),
-// shared by the example programs and the tests that assert on them. The programs take the
-// machines from the matrix file robots/demos.matrix.xml (`Library::machine`); the same machines
-// are built here in C++ too (`pick_and_place`, `facing_and_waving`), and a test checks the two
-// agree:
+/// \file scenario.hpp
+/// The scenario layer (docs/scenarios.md): the paper's two demonstrations as macro tasks run by
+/// the execution manager (paper Figs. 4-7) on any robot given by its files (RobotResources), with
+/// the run loop that checks the world with FCL every period. The demos, their tests and the
+/// `taskmatrix` program use it, and so can a user's program for their own robot. The machines come
+/// from a matrix file (the installed `demos.matrix.xml`, `Library::machine`); the same machines
+/// are built here in C++ too (`pick_and_place`, `facing_and_waving`), and a test checks the two
+/// agree:
+///
+//// - pick-and-place: if already holding something, release it; reach the object (walking when it
+////   is out of reach), grasp it, reach the place, release it. When the object cannot be grasped,
+////   the recovery path lets go and brings the arm back to rest.
+/// - facing-and-waving: face a person who keeps walking (recurrent); when facing, get ready to wave
+////   while facing goes on; then wave; when the wave completes, stop facing.
 //
-// - pick-and-place: if already holding something, release it; reach the object (walking when it
-//   is out of reach), grasp it, reach the place, release it. When the object cannot be grasped,
-//   the recovery path lets go and brings the arm back to rest.
-// - facing-and-waving: face a person who keeps walking (recurrent); when facing, get ready to wave
-//   while facing goes on; then wave; when the wave completes, stop facing.
-//
-// The world is checked with FCL at every control period: no link may touch an obstacle, and the
-// robot may not touch itself.
+/// The world is checked with FCL at every control period: no link may touch an obstacle, and the
+/// robot may not touch itself.
+///
+/// Needs TaskMatrix::scenario (exec, io, collision, planning and simbody together).
 
-#include <taskmatrix_demo/demo_world.hpp>
+#include <taskmatrix/core/robot_resources.hpp>
+#include <taskmatrix/scenario/table_world.hpp>
 
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
@@ -43,15 +49,21 @@
 #include <memory>
 #include <string>
 
-namespace taskmatrix::demo {
+namespace taskmatrix::scenario {
 
-/// The robot's task programs the demos combine, with the skills behind them.
+/// The robot's task programs the demos combine, with the skills behind them, for the robot whose
+/// files `files` names: its collision exclusions (required: a LoadError when it names none), its
+/// postures (rest, wave-posture, ungrasp-posture and those the matrix file names) and motions
+/// (wave.xml).
 template <class R>
 struct Library {
-  explicit Library(const RobotModel<R>& m)
+  /// The library of `m` (it must outlive the library), its files in `robot_files`.
+  Library(const RobotModel<R>& m, RobotResources robot_files)
       : model(&m),
-        planner(std::make_shared<planning::PlanningSkill<R>>(m)),
-        grasping(std::make_shared<collision::GraspSkill<R>>(m)),
+        files(std::move(robot_files)),
+        allowed(collision::read_collision_exclusions(m, files)),
+        planner(std::make_shared<planning::PlanningSkill<R>>(m, allowed)),
+        grasping(std::make_shared<collision::GraspSkill<R>>(m, allowed)),
         reach(std::make_shared<ReachTask<R>>(planner, "reach", grasping)),
         grasp(std::make_shared<GraspTask<R>>(grasping)),
         release(std::make_shared<ReleaseTask<R>>(posture("ungrasp-posture.xml"))),
@@ -63,26 +75,33 @@ struct Library {
     wave->require(postural_condition<R>("ready-to-wave", posture("wave-posture.xml")));
   }
 
-  /// The macro task `name` of the demos' matrix file (robots/demos.matrix.xml), loaded with this
-  /// library's skills.
-  std::shared_ptr<const MacroTask<R>> machine(const std::string& name) const {
-    io::MatrixContext<R> context(*model);
+  /// The macro task `name` of the matrix file `matrix_file` (the demos' machines are in the
+  /// installed `demos.matrix.xml`: `installed_robots_directory() + "/demos.matrix.xml"`), loaded
+  /// with this library's skills and the robot's postures and motions.
+  std::shared_ptr<const MacroTask<R>> machine(const std::string& name, const std::string& matrix_file) const {
+    io::MatrixContext<R> context(*model, files);
     context.planner = planner;
     context.grasping = grasping;
     io::add_builtin_procedures(context);
     TaskMatrix<R> matrix(*model);
-    io::load_matrix(matrix, io::robots_directory() + "/demos.matrix.xml", context);
+    io::load_matrix(matrix, matrix_file, context);
     auto task = std::dynamic_pointer_cast<const MacroTask<R>>(matrix.snapshot()->at(name).task);
-    if (!task) throw ModelError("'" + name + "' in demos.matrix.xml is not a macro task");
+    if (!task) throw ModelError("'" + name + "' in " + matrix_file + " is not a macro task");
     return task;
   }
 
-  Posture<R> posture(const std::string& file) const {
-    return io::read_posture(*model, io::robots_directory() + "/" + std::string(R::name) + "/postures/" + file);
-  }
+  /// The robot's posture file `file` (in files.postures).
+  Posture<R> posture(const std::string& file) const { return io::read_posture(*model, files.postures + "/" + file); }
+  /// The robot's trajectory set `file` (in files.motions).
   std::shared_ptr<const TrajectorySet<R>> motion(const std::string& file) const {
-    return std::make_shared<const TrajectorySet<R>>(
-        io::read_trajectory_set(*model, io::robots_directory() + "/" + std::string(R::name) + "/motions/" + file));
+    return std::make_shared<const TrajectorySet<R>>(io::read_trajectory_set(*model, files.motions + "/" + file));
+  }
+  /// The robot standing at its rest posture (rest.xml; joints it does not set at 0).
+  RobotState<R> rest_state() const {
+    RobotState<R> state(*model);
+    state.position = model->constant(0);
+    posture("rest.xml").apply_to(state.position);
+    return state;
   }
   // The right-arm part of a whole-body posture (it is mirrored when the left arm is granted).
   Posture<R> arm_part(Posture<R> whole) const {
@@ -93,7 +112,9 @@ struct Library {
     return whole;
   }
 
-  const RobotModel<R>* model;
+  const RobotModel<R>* model;            ///< the robot
+  RobotResources files;                  ///< its files
+  collision::AllowedCollisions allowed;  ///< its self-collision exclusions (from files.exclusions)
   std::shared_ptr<planning::PlanningSkill<R>> planner;
   std::shared_ptr<collision::GraspSkill<R>> grasping;
   std::shared_ptr<ReachTask<R>> reach;
@@ -109,9 +130,7 @@ struct Library {
 /// returns what it returns.
 template <class R, class F>
 int with_simulator(bool dynamic, const RobotModel<R>& model, const Library<R>& lib, F&& f) {
-  RobotState<R> start(model);
-  start.position = model.constant(0);
-  lib.posture("rest.xml").apply_to(start.position);
+  const RobotState<R> start = lib.rest_state();
   std::printf("in the %s simulator\n", dynamic ? "dynamic (Simbody)" : "kinematic");
   if (dynamic) {
     DynamicSimulator<R> sim(model, 0.002, start);
@@ -204,12 +223,12 @@ struct Outcome {
   double worst_facing_error = 0;            ///< facing-and-waving: while waving, how far off facing (rad)
 };
 
-/// What demo::run does besides running the task.
+/// What run() does besides running the task.
 template <class R>
 struct RunSetup {
   std::string support;               ///< a held object may rest on this object (the table)
   std::function<void(double)> each;  ///< called every period, before the tick (people walk there)
-  /// the robot's self-collision exclusions; nullptr: robots/<name>/
+  /// the robot's self-collision exclusions (required: `&library.allowed`, or the robot's own)
   const collision::AllowedCollisions* allowed = nullptr;
   Recording<R>* record = nullptr;  ///< when set, every period is appended here (for the replay page)
 };
@@ -238,7 +257,8 @@ inline bool collision_world_changed(const WorldState& before, const WorldState& 
 }
 }  // namespace detail
 
-/// Runs `task` with `parameters` on `sim` in `world` until it ends or `limit` seconds pass:
+/// Runs `task` with `parameters` on `sim` in `world` until it ends or `limit` seconds pass (the
+/// manager must have been made from `sim`, so that its period is the simulator's):
 /// service, tick, simulate, carry held objects, check collisions with FCL, and record. Every robot
 /// link is checked against itself and every world object, and a held object against every other
 /// one, except that a held object may rest on `setup.support` (the table it is picked from and
@@ -250,7 +270,11 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world,
             const detail::same_t<RunSetup<R>>& setup = {}) {
   const auto& model = sim.model();
   Outcome outcome;
-  robot_collision<R> collision(model, setup.allowed ? *setup.allowed : collision::read_collision_exclusions(model));
+  if (!setup.allowed)
+    throw ModelError(
+        "scenario::run: RunSetup::allowed is not set: give the robot's self-collision exclusions "
+        "(&library.allowed, or collision::read_collision_exclusions(model, resources))");
+  robot_collision<R> collision(model, *setup.allowed);
   robot_kinematics_data<R> kinematics(model);
   auto command = sim.hold();
   const Admission admission = manager.request(std::move(task), parameters);
@@ -302,7 +326,8 @@ Outcome run(ExecutionManager<R>& manager, Simulator& sim, WorldState& world,
 /// Puts a pen in the robot's open right hand, held (for the scenario that starts holding
 /// something): where the grasp skill would have the hand close on it, the hand as it is.
 template <class R>
-void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world) {
+void hold_pen(const RobotModel<R>& m, const collision::AllowedCollisions& allowed, const JointVector<R>& q,
+              WorldState& world) {
   const ChainId hand = m.chains.at("righthand");
   const int palm = palm_link(m, hand);
   const Eigen::Isometry3d palm_now = pose_of_link(m, palm, q, BasePose{});
@@ -311,7 +336,7 @@ void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world
   WorldObject pen{"pen", Eigen::Isometry3d::Identity(), Shape::cylinder(0.01, 0.08), {}};
   pen.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -fingers).toRotationMatrix();
   pen.pose.translation() = palm_now.translation() + 0.12 * fingers;
-  collision::GraspSkill<R> skill(m);
+  collision::GraspSkill<R> skill(m, allowed);
   const auto plan = skill.configure(hand, pen, palm_now);
   if (!plan.success) throw ModelError("the pen does not fit the hand: " + plan.reason);
   pen.pose.translation() += palm_now.translation() - plan.palm_pose.translation();
@@ -320,4 +345,4 @@ void hold_pen(const RobotModel<R>& m, const JointVector<R>& q, WorldState& world
   world.objects.push_back(pen);
 }
 
-}  // namespace taskmatrix::demo
+}  // namespace taskmatrix::scenario

@@ -1,0 +1,57 @@
+# The robot commands on robots nobody here wrote and on a broken copy of one of ours:
+#   taskmatrix exclusions: writes the H1's exclusions from its URDF and chain map alone;
+#   taskmatrix check: passes on the H1 with those exclusions and its postures, and fails, naming
+#   the chains, on humanoid26 with one mirror sign flipped.
+#   cmake -DPROGRAM=... -DSOURCE_DIR=... -DSHARED_DIR=... -DWORK_DIR=... -P robot_commands_test.cmake
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(run expect_code)
+  execute_process(COMMAND ${PROGRAM} ${ARGN} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE code)
+  message("$ taskmatrix ${ARGN}\n${out}${err}")
+  if(NOT code EQUAL expect_code)
+    message(FATAL_ERROR "taskmatrix exited with ${code}, expected ${expect_code}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+endfunction()
+function(expect text)
+  string(FIND "${out}" "${text}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "the output lacks: ${text}")
+  endif()
+endfunction()
+
+# A broken robot of ours: the right/left shoulder roll mirror sign flipped.
+file(READ ${SOURCE_DIR}/robots/humanoid26/humanoid26.chains.xml chains)
+string(REPLACE "<mirror right=\"r_shoulder_roll\" left=\"l_shoulder_roll\" sign=\"-1\"/>"
+               "<mirror right=\"r_shoulder_roll\" left=\"l_shoulder_roll\" sign=\"1\"/>" broken "${chains}")
+if(broken STREQUAL chains)
+  message(FATAL_ERROR "the mirror line to break is not in humanoid26.chains.xml: update this test")
+endif()
+file(WRITE ${WORK_DIR}/broken.chains.xml "${broken}")
+run(1 check --urdf ${SOURCE_DIR}/robots/humanoid26/humanoid26.urdf --chains ${WORK_DIR}/broken.chains.xml
+    --robot-dir ${SOURCE_DIR}/robots/humanoid26 --exclusions ${SOURCE_DIR}/robots/humanoid26/humanoid26.collision.xml)
+expect("FAIL  mirror rightarm / leftarm: the mirrored tip is")
+expect("ok    posture rest.xml")
+# The robot as shipped passes.
+run(0 check --robot humanoid26)
+expect("all checks passed")
+
+set(h1 ${SHARED_DIR}/robots/unitree_h1/h1.urdf)
+if(NOT EXISTS ${h1})
+  message("SKIPPED: ${h1} is not there (the shared robots live beside the project, never in it)")
+  return()
+endif()
+run(0 exclusions --urdf ${h1} --chains ${SOURCE_DIR}/tests/data/unitree_h1.chains.xml -o ${WORK_DIR}/h1.collision.xml
+    --samples 3000)
+expect("h1.collision.xml: ")
+file(READ ${WORK_DIR}/h1.collision.xml written)
+string(FIND "${written}" "reason=\"adjacent\"" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the H1's exclusions hold no adjacent pair:\n${written}")
+endif()
+run(0 check --urdf ${h1} --chains ${SOURCE_DIR}/tests/data/unitree_h1.chains.xml --robot-dir ${SOURCE_DIR}/tests/data/unitree_h1
+    --exclusions ${WORK_DIR}/h1.collision.xml)
+expect("ok    mirror")
+expect("ok    posture rest.xml")
+expect("all checks passed")
