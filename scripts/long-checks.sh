@@ -20,6 +20,12 @@ cmake --build "$build" -j "$(nproc)"
 ctest --test-dir "$build" -L benchmark -j "$(nproc)" --output-on-failure
 echo "long-checks.sh: benchmarks' short runs passed in $(( $(date +%s) - phase )) s"
 
+# The tests labelled `long` in test.sh's build: a user's own robot from the install
+# (tests/package/own_robot_test.cmake: install, the installed tools, an outside build, both demos).
+phase=$(date +%s)
+ctest --test-dir "$build" -L long -j "$(nproc)" --output-on-failure
+echo "long-checks.sh: the long tests passed in $(( $(date +%s) - phase )) s"
+
 # The concurrency tests under ThreadSanitizer: a thread edits the task matrix while the execution
 # manager runs; the manager's stress test, with requests posted from another thread. Any data
 # race fails the run.
@@ -48,7 +54,7 @@ cmake --build "$asan" -j "$(nproc)"
 echo "long-checks.sh: AddressSanitizer+UBSan build took $(( $(date +%s) - phase )) s"
 ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0" \
 UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-  ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure
+  ctest --test-dir "$asan" -LE long -j "$(nproc)" --output-on-failure
 echo "long-checks.sh: AddressSanitizer+UBSan job passed in $(( $(date +%s) - phase )) s"
 
 # The fuzz targets (tests/fuzz/, docs/fuzzing.md): every corpus file once, then each target for a

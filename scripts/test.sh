@@ -21,5 +21,5 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
 echo "test.sh: build took $((built - start)) s"
-ctest --test-dir "$build" -j "$(nproc)" --output-on-failure
+ctest --test-dir "$build" -LE long -j "$(nproc)" --output-on-failure  # `long`: scripts/long-checks.sh
 echo "test.sh: tests took $(( $(date +%s) - built )) s; all done in $(( $(date +%s) - start )) s (install not counted)"
