@@ -3,23 +3,32 @@
 // of their own (any URDF and chain map) to the library, installed with the program.
 //   taskmatrix exclusions --urdf U --chains C [--package-path D]... -o FILE [--samples N] [--seed S]
 //   taskmatrix check --urdf U --chains C [--package-path D]... [--robot-dir D] [--exclusions FILE]
-// (or --robot humanoid26|dualarm for the robots the install ships).
+// (or --robot humanoid26|dualarm for the robots the install ships), and
+//   taskmatrix init --urdf U -o CHAIN_MAP: a first chain map (and rest posture) from a URDF alone.
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/io/urdf.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <dirent.h>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <vector>
 
 namespace taskmatrix::tools {
@@ -166,6 +175,178 @@ int check_robot(const RobotModel<R>& model, const RobotResources& resources) {
   }
   std::cout << (failures == 0 ? "all checks passed\n" : std::to_string(failures) + " check(s) failed\n");
   return failures;
+}
+
+namespace detail {
+inline std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+inline bool has_any(const std::string& text, std::initializer_list<const char*> words) {
+  return std::any_of(words.begin(), words.end(), [&](const char* w) { return text.find(w) != std::string::npos; });
+}
+// 'l', 'r' or 0: the side a joint's name says ("left_...", "l_...", "..._l_...", "..._l").
+inline char side_of(const std::string& name) {
+  const std::string n = lowercase(name);
+  if (n.find("left") != std::string::npos) return 'l';
+  if (n.find("right") != std::string::npos) return 'r';
+  auto tagged = [&](char c) {
+    const std::string a = std::string(1, c) + "_", b = "_" + std::string(1, c) + "_", e = "_" + std::string(1, c);
+    return n.rfind(a, 0) == 0 || n.find(b) != std::string::npos || (n.size() > 2 && n.compare(n.size() - 2, 2, e) == 0);
+  };
+  return tagged('l') ? 'l' : tagged('r') ? 'r' : 0;
+}
+// The standard role a joint's name says, or "".
+inline std::string role_of(const std::string& name) {
+  const std::string n = lowercase(name);
+  if (has_any(n, {"hand", "gripper", "finger", "thumb", "index", "middle", "palm"})) return "hand";
+  if (has_any(n, {"shoulder", "elbow", "wrist", "arm"})) return "arm";
+  if (has_any(n, {"hip", "knee", "ankle", "leg", "foot"})) return "leg";
+  if (has_any(n, {"neck", "head"})) return "head";
+  if (has_any(n, {"torso", "waist", "spine", "chest"})) return "torso";
+  return "";
+}
+// The other side's name of `name`, or "" when it names no side.
+inline std::string partner_name(const std::string& name) {
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"left", "right"}, {"right", "left"}, {"Left", "Right"}, {"Right", "Left"}}) {
+    const auto at = name.find(a);
+    if (at != std::string::npos) return name.substr(0, at) + b + name.substr(at + a.size());
+  }
+  if (name.rfind("l_", 0) == 0) return "r_" + name.substr(2);
+  if (name.rfind("r_", 0) == 0) return "l_" + name.substr(2);
+  return "";
+}
+}  // namespace detail
+
+/// Writes a first chain map for the URDF at `urdf` to `chain_map` and, beside it, a rest posture
+/// (`postures/rest.xml`: every chained joint at 0, or the limit nearest it) unless one exists.
+/// From the names of the actuated joints: chains of the standard vocabulary (leftarm, rightarm,
+/// lefthand, righthand, leftleg, rightleg, head, torso) and the abstract singlearm, singlehand and
+/// singleleg; mirror pairs (left/right, l_/r_ names) with their signs computed from the joint axes
+/// at zero (a pitch axis keeps its sign, roll and yaw flip it); the base at the root link, its
+/// height the root's above the lowest link origin. What it could not decide is said in the file
+/// and on standard output. Returns 0 when written.
+inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, const std::string& chain_map) {
+  const RobotDescription d = io::read_urdf(urdf, FileLimits{}, options);
+  // Link poses at zero, parents first.
+  std::vector<Eigen::Isometry3d> pose(d.links.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t l = 1; l < d.links.size(); ++l) {
+    const auto& j = d.joints[static_cast<std::size_t>(d.links[l].parent_joint)];
+    pose[l] = pose[static_cast<std::size_t>(j.parent_link)] * j.origin;
+  }
+  double lowest = 0;
+  for (const auto& p : pose) lowest = std::min(lowest, p.translation().z());
+  // Chains by role and side, in file order; what no rule names is listed.
+  std::map<std::string, std::vector<int>> chains;
+  std::vector<std::string> unplaced;
+  std::vector<std::string> order;
+  for (std::size_t k = 0; k < d.joints.size(); ++k) {
+    const auto& j = d.joints[k];
+    if (j.type == JointType::fixed) continue;
+    const std::string role = detail::role_of(j.name);
+    const char side = detail::side_of(j.name);
+    std::string chain;
+    if (role == "head" || role == "torso")
+      chain = role;
+    else if (!role.empty() && side)
+      chain = std::string(side == 'l' ? "left" : "right") + role;
+    if (chain.empty()) {
+      unplaced.push_back(j.name);
+      continue;
+    }
+    if (!chains.count(chain)) order.push_back(chain);
+    chains[chain].push_back(static_cast<int>(k));
+  }
+  std::ostringstream xml;
+  xml << "<?xml version=\"1.0\"?>\n<!-- Written by `taskmatrix init` from " << urdf
+      << ": a start, from the joints' names.\n     Check the chains, the base and the limits, then run `taskmatrix "
+         "check`"
+      << " (docs/adding-a-robot.md). -->\n";
+  char absolute[4096];
+  const std::string urdf_path = ::realpath(urdf.c_str(), absolute) ? std::string(absolute) : urdf;
+  xml << "<chain-map robot=\"" << d.name << "\" urdf=\"" << urdf_path << "\">\n";
+  xml << "  <!-- height: the root link's origin above the lowest link origin at zero; measure it standing. -->\n";
+  xml << "  <base root-link=\"" << d.links.front().name << "\" height=\"" << std::max(0.0, -lowest)
+      << "\" max-linear-velocity=\"0.5\" max-angular-velocity=\"1.0\"/>\n";
+  xml << "  <acceleration-limits default=\"8.0\"/>  <!-- rad/s^2 or m/s^2: set your robot's -->\n";
+  std::vector<std::string> said;
+  for (const auto& name : order) {
+    const auto& joints = chains[name];
+    xml << "  <chain name=\"" << name << "\"";
+    if (name.rfind("left", 0) == 0) xml << " side=\"left\"";
+    if (name.rfind("right", 0) == 0) xml << " side=\"right\"";
+    xml << " tip-link=\""
+        << d.links[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(joints.back())].child_link)].name
+        << "\"\n         joints=\"";
+    for (std::size_t k = 0; k < joints.size(); ++k)
+      xml << (k ? " " : "") << d.joints[static_cast<std::size_t>(joints[k])].name;
+    xml << "\"/>\n";
+  }
+  xml << "  <chain name=\"base\" base=\"true\"/>\n";
+  for (const char* part : {"arm", "hand", "leg"})
+    if (chains.count(std::string("right") + part) && chains.count(std::string("left") + part))
+      xml << "  <abstract name=\"single" << part << "\" of=\"right" << part << " left" << part << "\"/>\n";
+  // Mirror pairs: the right joint's axis reflected in the robot's x-z plane against the left's.
+  const Eigen::Vector3d flip(1, -1, 1);
+  for (const auto& name : order) {
+    if (name.rfind("right", 0) != 0) continue;
+    for (int k : chains[name]) {
+      const auto& right = d.joints[static_cast<std::size_t>(k)];
+      const int other = d.find_joint(detail::partner_name(right.name)).value_or(-1);
+      if (other < 0 || d.joints[static_cast<std::size_t>(other)].type != right.type) {
+        said.push_back("no mirror partner for " + right.name);
+        continue;
+      }
+      const auto& left = d.joints[static_cast<std::size_t>(other)];
+      auto world_axis = [&](const JointDescription& j) {
+        return (pose[static_cast<std::size_t>(j.parent_link)].linear() * j.origin.linear() * j.axis).normalized();
+      };
+      const Eigen::Vector3d reflected = flip.cwiseProduct(world_axis(right));
+      const double along =
+          world_axis(left).dot(right.type == JointType::revolute ? Eigen::Vector3d(-reflected) : reflected);
+      if (std::abs(along) < 0.9) {
+        said.push_back(right.name + " and " + left.name + " are not mirror images (axes): no mirror pair written");
+        continue;
+      }
+      xml << "  <mirror right=\"" << right.name << "\" left=\"" << left.name << "\" sign=\"" << (along > 0 ? 1 : -1)
+          << "\"/>\n";
+    }
+  }
+  for (const auto& joint : unplaced) said.push_back("joint " + joint + " is in no chain: its name says no role");
+  for (const auto& line : said) xml << "  <!-- " << line << " -->\n";
+  xml << "</chain-map>\n";
+  const auto slash = chain_map.find_last_of('/');
+  const std::string here = slash == std::string::npos ? std::string(".") : chain_map.substr(0, slash);
+  if (::mkdir(here.c_str(), 0755) != 0 && errno != EEXIST) throw LoadError(here, 0, "", "cannot make the folder");
+  std::ofstream(chain_map) << xml.str();
+  if (!std::ifstream(chain_map).good()) throw LoadError(chain_map, 0, "", "cannot write file");
+  std::cout << chain_map << ": " << order.size() << " chains (";
+  for (std::size_t k = 0; k < order.size(); ++k) std::cout << (k ? " " : "") << order[k];
+  std::cout << ")\n";
+  for (const auto& line : said) std::cout << "note  " << line << '\n';
+  // The rest posture, beside the chain map: every chained joint at 0 (or its nearest limit).
+  const std::string folder = here + "/postures";
+  const std::string rest = folder + "/rest.xml";
+  if (std::ifstream(rest).good()) {
+    std::cout << "note  " << rest << " exists: left as it is\n";
+    return 0;
+  }
+  if (::mkdir(folder.c_str(), 0755) != 0 && errno != EEXIST) throw LoadError(folder, 0, "", "cannot make the folder");
+  std::ofstream out(rest);
+  out << "<?xml version=\"1.0\"?>\n<!-- Written by `taskmatrix init`: every joint at 0 (or its nearest limit). Set "
+         "your "
+         "robot's rest. -->\n<posture name=\"rest\" chains=\"";
+  for (std::size_t k = 0; k < order.size(); ++k) out << (k ? " " : "") << order[k];
+  out << "\">\n";
+  for (const auto& name : order)
+    for (int k : chains[name]) {
+      const auto& j = d.joints[static_cast<std::size_t>(k)];
+      out << "  <joint name=\"" << j.name << "\" position=\"" << std::min(std::max(0.0, j.lower), j.upper) << "\"/>\n";
+    }
+  out << "</posture>\n";
+  std::cout << rest << ": the rest posture, every joint at 0 or its nearest limit\n";
+  return 0;
 }
 
 }  // namespace taskmatrix::tools

@@ -632,8 +632,7 @@ int main(int argc, char** argv) {
   auto* chains = app.add_option("--chains", options.chains, "the chain map of the --urdf robot")
                      ->check(CLI::ExistingFile)
                      ->excludes(robot);
-  urdf->needs(chains);
-  chains->needs(urdf);
+  chains->needs(urdf);  // --urdf needs --chains too, but for `init` (checked below)
   app.add_option("--package-path", options.package_paths,
                  "a folder where the --urdf robot's package:// meshes are looked for (repeatable)")
       ->check(CLI::ExistingDirectory)
@@ -666,8 +665,27 @@ int main(int argc, char** argv) {
       "check", "check a robot before running tasks on it: mirror signs, postures (load, limits, self-collision)");
   exclusions->fallthrough();  // the robot options (--urdf, --chains, ...) may come after the command's name
   check->fallthrough();
+  std::string init_output;
+  auto* init = app.add_subcommand("init",
+                                  "write a first chain map (and rest posture) for a --urdf robot from its "
+                                  "joints' names: chains, mirror signs from the axes, the base");
+  init->add_option("-o,--output", init_output, "the chain map to write (postures/rest.xml goes beside it)")->required();
+  init->fallthrough();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*init) {
+      if (options.urdf.empty()) {
+        std::cerr << "taskmatrix init: say which URDF: --urdf ROBOT.urdf\n";
+        return 2;
+      }
+      io::UrdfOptions urdf_options;
+      urdf_options.mesh_folders = options.package_paths;
+      return tools::init_robot(options.urdf, urdf_options, init_output);
+    }
+    if (!options.urdf.empty() && options.chains.empty()) {
+      std::cerr << "taskmatrix: --urdf needs --chains (write one with `taskmatrix init --urdf ... -o ...`)\n";
+      return 2;
+    }
     if (*exclusions || *check) {
       RobotResources resources = options.urdf.empty() ? installed_robot(options.robot) : runtime_resources(options);
       const auto model = io::load_robot_model<RuntimeRobot>(resources);

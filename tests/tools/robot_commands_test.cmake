@@ -1,4 +1,6 @@
 # The robot commands on robots nobody here wrote and on a broken copy of one of ours:
+#   taskmatrix init: writes first chain maps for the H1 and the G1 (Dex3 hands) from their URDFs
+#   alone, with mirror signs that `taskmatrix check` then passes;
 #   taskmatrix exclusions: writes the H1's exclusions from its URDF and chain map alone;
 #   taskmatrix check: passes on the H1 with those exclusions and its postures, and fails, naming
 #   the chains, on humanoid26 with one mirror sign flipped.
@@ -54,4 +56,22 @@ run(0 check --urdf ${h1} --chains ${SOURCE_DIR}/tests/data/unitree_h1.chains.xml
     --exclusions ${WORK_DIR}/h1.collision.xml)
 expect("ok    mirror")
 expect("ok    posture rest.xml")
+expect("all checks passed")
+
+# init from the URDFs alone: chains, abstract chains, mirror signs from the axes; check passes them.
+run(0 init --urdf ${h1} -o ${WORK_DIR}/h1-init/h1.chains.xml)
+expect("5 chains (leftleg rightleg torso leftarm rightarm)")
+run(0 check --urdf ${h1} --chains ${WORK_DIR}/h1-init/h1.chains.xml)
+expect("ok    mirror leftarm / rightarm")
+expect("all checks passed")
+set(g1 ${SHARED_DIR}/robots/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf)
+run(0 init --urdf ${g1} -o ${WORK_DIR}/g1-init/g1.chains.xml)
+expect("7 chains (leftleg rightleg torso leftarm lefthand rightarm righthand)")
+file(STRINGS ${WORK_DIR}/g1-init/g1.chains.xml mirrors REGEX "<mirror ")
+list(LENGTH mirrors pairs)
+if(NOT pairs EQUAL 20)
+  message(FATAL_ERROR "the G1's generated map has ${pairs} mirror pairs, not 20 (6 leg, 7 arm, 7 hand joints)")
+endif()
+run(0 check --urdf ${g1} --chains ${WORK_DIR}/g1-init/g1.chains.xml)
+expect("ok    mirror lefthand / righthand")
 expect("all checks passed")

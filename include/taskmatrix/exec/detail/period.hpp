@@ -25,16 +25,14 @@ template <class S, class R>
 struct is_period_source<
     S, R,
     std::enable_if_t<std::is_convertible_v<decltype(std::declval<const S&>().state()), const RobotState<R>&> &&
-                     std::is_convertible_v<decltype(std::declval<const S&>().step_size()), double>>>
-    : std::true_type {
+                     std::is_convertible_v<decltype(std::declval<const S&>().step_size()), double>>> : std::true_type {
   static double period(const S& source) { return source.step_size(); }
 };
 template <class S, class R>
 struct is_period_source<
     S, R,
     std::enable_if_t<std::is_convertible_v<decltype(std::declval<const S&>().state()), const RobotState<R>&> &&
-                     std::is_convertible_v<decltype(std::declval<const S&>().period()), double>>>
-    : std::true_type {
+                     std::is_convertible_v<decltype(std::declval<const S&>().period()), double>>> : std::true_type {
   static double period(const S& source) { return source.period(); }
 };
 
