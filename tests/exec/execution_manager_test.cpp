@@ -340,6 +340,43 @@ TEST_CASE("requests posted from another thread are admitted by service()", "[exe
   CHECK(rig.manager.status(id) == TaskStatus::completed);
 }
 
+namespace {
+// Tasks that throw where the manager asks them things: their chain request (a std::exception that
+// is not a ModelError), or their instantiation (something that is not a std::exception at all).
+template <class R>
+struct ThrowingRequest final : test::ScriptedTask<R> {
+  ThrowingRequest() : test::ScriptedTask<R>("bad-request", "head") {}
+  ChainRequest chain_request(const RobotModel<R>&) const override { throw std::runtime_error("no chains today"); }
+};
+template <class R>
+struct ThrowingInstantiate final : test::ScriptedTask<R> {
+  ThrowingInstantiate() : test::ScriptedTask<R>("bad-instance", "head") {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override { throw 42; }
+};
+}  // namespace
+
+TEST_CASE("a request that throws is refused alone, holding nothing; the others are admitted", "[exec][post]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  auto& manager = rig.manager;
+  SECTION("posted: the bad one refused with the reason, the one posted after it admitted") {
+    const TaskId bad = manager.post(std::make_shared<ThrowingRequest<R>>());
+    const TaskId good = manager.post(scripted<R>("nod", "head"), params({{"ticks", 3L}}));
+    rig.run(5);
+    CHECK(manager.status(bad) == TaskStatus::refused);
+    CHECK_THAT(manager.reason(bad), Catch::Contains("the request threw: no chains today"));
+    CHECK(manager.status(good) == TaskStatus::completed);
+  }
+  SECTION("requested: an instantiation that throws a non-exception is refused, and no chain is taken") {
+    const auto a = manager.request(std::make_shared<ThrowingInstantiate<R>>());
+    CHECK_FALSE(a);
+    CHECK_THAT(a.reason, Catch::Contains("could not be prepared") && Catch::Contains("not a std::exception"));
+    CHECK(manager.chains_in_use().empty());
+    const auto b = manager.request(scripted<R>("nod", "head"));
+    CHECK(b);
+  }
+}
+
 TEST_CASE("the manager's period is the loop's: taken from the simulator, a mismatch refused or caught",
           "[exec][period]") {
   using R = test::Humanoid26;

@@ -166,17 +166,10 @@ public:
       TaskContext<R> context = context_of(slot);
       slot.guard->bind(command);
       slot.outbox.clear();
-      StepResult result;
       const bool timed = options_.step_budget > 0;  // reading the clock twice a task costs: only when asked
       const auto began = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      try {
-        result = slot.run->step(context, *slot.guard, slot.outbox);
-      } catch (const std::exception& error) {
-        result = StepResult::failed(error.what());
-        result.reason.format("step threw: %s", error.what());
-      } catch (...) {
-        result = StepResult::failed("step threw something that is not a std::exception");
-      }
+      const StepResult result =
+          detail::manager::contained("step", [&] { return slot.run->step(context, *slot.guard, slot.outbox); });
       const double took = timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count() : 0.0;
       deliver(static_cast<int>(i));
       if (slot.phase != Phase::running) continue;
@@ -456,6 +449,9 @@ private:
       run = task.instantiate(*model_, bound);
     } catch (const std::exception& error) {
       return refuse("task '" + task.name() + "' could not be prepared: " + error.what());
+    } catch (...) {
+      return refuse("task '" + task.name() +
+                    "' could not be prepared: it threw something that is not a std::exception");
     }
     // Granted: take the chains, then start.
     compact_live();  // the free slot may still be listed from its last run
@@ -480,16 +476,18 @@ private:
     admission.status = TaskStatus::running;
     admission.granted = slot.granted;
     if (slot.macro) {
-      slot.macro->begin(now_, view_of(slot));
-      act(index);
+      try {  // its chains are claimed: whatever it throws ends it, releasing them
+        slot.macro->begin(now_, view_of(slot));
+        act(index);
+      } catch (const std::exception& error) {
+        end(index, TaskStatus::failed, std::string("start threw: ") + error.what());
+      } catch (...) {
+        end(index, TaskStatus::failed, "start threw something that is not a std::exception");
+      }
     } else {
       TaskContext<R> context = context_of(slot);
-      StepResult result;
-      try {
-        result = slot.run->start(context, slot.outbox);
-      } catch (const std::exception& error) {
-        result = StepResult::failed(std::string("start threw: ") + error.what());
-      }
+      const StepResult result =
+          detail::manager::contained("start", [&] { return slot.run->start(context, slot.outbox); });
       deliver(index);
       finish(index, result);
     }
@@ -521,9 +519,22 @@ private:
       std::lock_guard<std::mutex> lock(inbox_mutex_);
       posted.swap(inbox_);
     }
-    for (auto& p : posted) {
+    for (auto& p : posted) {  // a request that throws is refused alone; the rest are still admitted
       p.since = now_;
-      admit_or_queue(std::move(p));
+      const TaskId id = p.id;
+      const std::string name = p.task->name();
+      std::string why;
+      try {
+        admit_or_queue(std::move(p));
+      } catch (const std::exception& error) {
+        why = std::string("the request threw: ") + error.what();
+      } catch (...) {
+        why = "the request threw something that is not a std::exception";
+      }
+      if (!why.empty()) {
+        log_entry(LogEvent::refused, id, 0, name).detail.assign(why);
+        remember(id, TaskStatus::refused, why);
+      }
     }
   }
 
@@ -647,12 +658,8 @@ private:
       if (slot.phase != Phase::running || slot.macro || !slot.run->needs_service()) continue;
       any = true;
       TaskContext<R> context = context_of(slot);
-      StepResult result;
-      try {
-        result = slot.run->service(context, slot.outbox);
-      } catch (const std::exception& error) {
-        result = StepResult::failed(std::string("service threw: ") + error.what());
-      }
+      const StepResult result =
+          detail::manager::contained("service", [&] { return slot.run->service(context, slot.outbox); });
       deliver(static_cast<int>(i));
       finish(static_cast<int>(i), result);
     }

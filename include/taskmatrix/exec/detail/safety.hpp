@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 namespace taskmatrix::detail::manager {
 
@@ -82,6 +83,24 @@ bool unsafe_command(const RobotModel<R>& m, ChainSet granted, const RobotCommand
     }
   });
   return bad;
+}
+
+// Runs `call` (a task's start, step or service, returning its StepResult); whatever it throws
+// becomes a failed result saying "<what> threw: ..." instead of leaving the manager.
+// Allocation-free: the reason is the result's FixedString.
+template <class F>
+StepResult contained(const char* what, F&& call) noexcept {
+  try {
+    return call();
+  } catch (const std::exception& error) {
+    StepResult result = StepResult::failed("");
+    result.reason.format("%s threw: %s", what, error.what());
+    return result;
+  } catch (...) {
+    StepResult result = StepResult::failed("");
+    result.reason.format("%s threw something that is not a std::exception", what);
+    return result;
+  }
 }
 
 // The last word on every command leaving the manager: set-points inside the joint limits (one
