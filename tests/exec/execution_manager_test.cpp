@@ -388,6 +388,16 @@ TEST_CASE("the manager's period is the loop's: taken from the simulator, a misma
     ExecutionManager<R> manager(m, sim, world);
     CHECK(manager.period() == 0.005);
   }
+  SECTION("a robot interface with period() (and a step_size() too) gives its period()") {
+    struct Interface {
+      const KinematicSimulator<R>* sim;
+      const RobotState<R>& state() const { return sim->state(); }
+      double period() const { return 0.002; }
+      double step_size() const { return 0.005; }
+    };
+    ExecutionManager<R> manager(m, Interface{&sim}, world);
+    CHECK(manager.period() == 0.002);
+  }
   SECTION("a period given beside a simulator that runs at another is refused, saying both") {
     ManagerOptions options;
     options.period = 0.001;

@@ -6,6 +6,7 @@
 
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/fixed_string.hpp>
+#include <taskmatrix/core/robot_traits.hpp>
 #include <taskmatrix/core/state.hpp>
 #include <taskmatrix/exec/manager_options.hpp>
 
@@ -17,23 +18,27 @@
 
 namespace taskmatrix::detail::manager {
 
+template <class S>
+using state_member = decltype(std::declval<const S&>().state());
+template <class S>
+using step_size_member = decltype(double(std::declval<const S&>().step_size()));
+template <class S>
+using period_member = decltype(double(std::declval<const S&>().period()));
+
 /// Whether `S` is something a manager can run against: `state()` gives a RobotState<R> and
-/// `step_size()` or `period()` its control period, s; period(s) reads that period.
+/// `period()` (a robot interface) or `step_size()` (a simulator) its control period, s; period(s)
+/// reads it, preferring period() when a type has both.
 template <class S, class R, class = void>
 struct is_period_source : std::false_type {};
 template <class S, class R>
-struct is_period_source<
-    S, R,
-    std::enable_if_t<std::is_convertible_v<decltype(std::declval<const S&>().state()), const RobotState<R>&> &&
-                     std::is_convertible_v<decltype(std::declval<const S&>().step_size()), double>>> : std::true_type {
-  static double period(const S& source) { return source.step_size(); }
-};
-template <class S, class R>
-struct is_period_source<
-    S, R,
-    std::enable_if_t<std::is_convertible_v<decltype(std::declval<const S&>().state()), const RobotState<R>&> &&
-                     std::is_convertible_v<decltype(std::declval<const S&>().period()), double>>> : std::true_type {
-  static double period(const S& source) { return source.period(); }
+struct is_period_source<S, R, std::enable_if_t<std::is_convertible_v<state_member<S>, const RobotState<R>&>>>
+    : std::bool_constant<is_detected<S, period_member>::value || is_detected<S, step_size_member>::value> {
+  static double period(const S& source) {
+    if constexpr (is_detected<S, period_member>::value)
+      return source.period();
+    else
+      return source.step_size();
+  }
 };
 
 /// `options` when its period is set (positive, finite); throws ModelError saying what to do otherwise.
