@@ -37,6 +37,14 @@ find_package(Threads REQUIRED)
 taskmatrix_benchmark(bench_matrix_load io/matrix_load_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision ${CMAKE_DL_LIBS})
 taskmatrix_benchmark(bench_online_addition matrix/online_addition_benchmark.cpp LINK TaskMatrix::exec Threads::Threads ${CMAKE_DL_LIBS})
 
+# The ControlLoop at 1 kHz for 60 s under SCHED_FIFO and without (issue 15); ctest's short run
+# lasts 2 s a row.
+taskmatrix_benchmark(bench_control_loop exec/control_loop_benchmark.cpp LINK TaskMatrix::exec TaskMatrix::planning
+                     TaskMatrix::collision Threads::Threads)
+if(TASKMATRIX_BUILD_TESTS)
+  set_tests_properties(benchmark_bench_control_loop PROPERTIES ENVIRONMENT TASKMATRIX_CONTROL_LOOP_SECONDS=2)
+endif()
+
 # A failed correctness check fails the run (taskmatrix_bench/common.hpp): this one must exit 1.
 add_executable(bench_check_fails_the_run common/check_fails_the_run.cpp)
 target_include_directories(bench_check_fails_the_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)

@@ -57,6 +57,17 @@ if(TASKMATRIX_BUILD_TESTS)
   add_test(NAME example_custom_kinematics COMMAND custom_kinematics)
 endif()
 
+# A robot in another process over a local socket, driven by the ControlLoop as a real robot's
+# driver would be; its watchdog trips when the robot freezes (issue 15; docs/execution.md).
+find_package(Threads REQUIRED)
+add_executable(hardware_loopback hardware_loopback/hardware_loopback.cpp)
+target_link_libraries(hardware_loopback PRIVATE taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
+                      Threads::Threads)
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME example_hardware_loopback COMMAND hardware_loopback)
+  set_tests_properties(example_hardware_loopback PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
+endif()
+
 # The README's C++ blocks, compiled and run as written (scripts/readme_code.py makes one program of
 # them): the README cannot drift from the library.
 find_package(Python3 COMPONENTS Interpreter QUIET)

@@ -50,7 +50,12 @@ BINARIES = [
     "bench_matrix_query",
     "bench_online_addition",
     "bench_chain_claim",
+    "bench_control_loop",
 ]
+
+# Binaries whose one iteration is a long fixed-time run (the control loop: 60 s a row): run once,
+# not `--repetitions` times; `--quick` shortens them through the environment.
+SINGLE_RUN = {"bench_control_loop": ("TASKMATRIX_CONTROL_LOOP_SECONDS", "60", "5")}
 
 PEER_PACKAGES = [  # Debian packages whose versions the header lists (when dpkg-query is there)
     ("Orocos KDL", "liborocos-kdl-dev"),
@@ -518,9 +523,14 @@ def bench_flags(args: argparse.Namespace, out: Path) -> list[str]:
     return flags
 
 
-def run_binary(binary: Path, flags: list[str]) -> tuple[bool, float, str]:
+def run_binary(binary: Path, flags: list[str], quick: bool = False) -> tuple[bool, float, str]:
+    env = dict(os.environ)
+    if binary.name in SINGLE_RUN:
+        variable, full, short = SINGLE_RUN[binary.name]
+        env[variable] = short if quick else full
+        flags = [f for f in flags if not f.startswith("--benchmark_repetitions=")] + ["--benchmark_repetitions=1"]
     started = time.monotonic()
-    done = subprocess.run([str(binary), *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    done = subprocess.run([str(binary), *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
     return done.returncode == 0, time.monotonic() - started, done.stderr.strip()
 
 
@@ -609,6 +619,31 @@ def absolute_tables(results: Results, ran: set[str]) -> list[str]:
                 worst_add = "—" if kind == "NoAddition" else fmt_ns(Metric("worst_addition_us", 1e3).value(e))
                 lines.append(f"| {what} | {n:,} tasks | {latency} | {worst_add} | {fmt_ns(WORST_TICK.value(e))} | {fmt_ns(WORST_PERIOD.value(e))} | "
                              f"{count(float(e.get('missed_deadlines', 0)))} / {count(float(e.get('ticks', 0)))} |")
+        lines.append("")
+    if "bench_control_loop" in ran:
+        lines += ["### The control loop at 1 kHz", "",
+                  "bench_control_loop: ControlLoop<Humanoid26> against the kinematic simulator as a robot interface (SimulatedRobot), "
+                  "once for 60 s (one run, not three): eight tasks on the eight chains (seven that run throughout, and a postural task "
+                  "on the left arm planned by OMPL with a 2 s budget on the manager's planning worker, posted every 5 s), and an online "
+                  "addition (a 50 ms left-hand task posted from another thread) every 100 ms. /fifo asks for SCHED_FIFO priority 80 and "
+                  "mlockall; /normal runs under SCHED_OTHER. A missed deadline is a period whose command was written after the period "
+                  "ended; the period is the time between two wake-ups (absolute clock_nanosleep). Target: 0 missed with SCHED_FIFO. "
+                  "No peer: ros2_control's controller manager is not packaged for Debian 12.", "",
+                  "| scheduling | periods | missed | worst tick | worst service() | worst wake-up | worst period | 99.9th pct period | "
+                  "plans / posted | additions |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for mode in ("fifo", "normal"):
+            e = results.get("bench_control_loop", f"BM_ControlLoop/{mode}/iterations:1/manual_time")
+            if problem(e):
+                lines.append(f"| {mode} | {problem(e)} | | | | | | | | |")
+                continue
+            what = "SCHED_FIFO" if mode == "fifo" else "SCHED_OTHER"
+            if mode == "fifo" and not float(e.get("fifo", 0)):
+                what = "SCHED_FIFO refused: " + str(e.get("label", "?"))
+            us = lambda key: fmt_ns(float(e.get(key, 0)) * 1e3)
+            lines.append(f"| {cell(what)} | {count(float(e.get('periods', 0)))} | {count(float(e.get('missed', 0)))} | "
+                         f"{us('worst_tick_us')} | {us('worst_service_us')} | {us('worst_wake_us')} | {us('worst_period_us')} | "
+                         f"{us('p999_period_us')} | {count(float(e.get('plans', 0)))} / {count(float(e.get('plans_posted', 0)))} | "
+                         f"{count(float(e.get('additions', 0)))} |")
         lines.append("")
     if "bench_matrix_query" in ran:
         lines += ["### One matrix edit, no control loop", "",
@@ -749,7 +784,7 @@ def main() -> int:
         if out.exists():
             out.unlink()
         log(f"running {name}")
-        ok, secs, err = run_binary(binary, bench_flags(args, out))
+        ok, secs, err = run_binary(binary, bench_flags(args, out), args.quick)
         runs.append((name, ok, secs, err))
         log(f"  {name}: {'done' if ok else 'FAILED'} in {secs:.0f} s")
         if out.exists():

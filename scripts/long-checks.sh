@@ -27,17 +27,19 @@ ctest --test-dir "$build" -L long -j "$(nproc)" --output-on-failure
 echo "long-checks.sh: the long tests passed in $(( $(date +%s) - phase )) s"
 
 # The concurrency tests under ThreadSanitizer: a thread edits the task matrix while the execution
-# manager runs; the manager's stress test, with requests posted from another thread. Any data
-# race fails the run.
+# manager runs; the manager's stress test, with requests posted from another thread; planning on
+# the manager's workers while the loop ticks (test_async_planning), the ControlLoop and its watchdog
+# (test_realtime). Any data race fails the run.
 tsan=${TSAN_BUILD_DIR:-build-tsan}
 phase=$(date +%s)
 cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=OFF \
   -DTASKMATRIX_BUILD_TOOLS=OFF -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=ON \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread"
-cmake --build "$tsan" --target test_matrix test_exec -j "$(nproc)"
+cmake --build "$tsan" --target test_matrix test_exec test_realtime -j "$(nproc)"
 # Their files' cases only (Catch2's -# tags each case with its file's name).
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_matrix -# "[#online_additions_test]"
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_exec -# "[#execution_manager_test]"
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan"/tests/test_realtime
 echo "long-checks.sh: ThreadSanitizer job passed in $(( $(date +%s) - phase )) s"
 
 # The whole suite again, examples and demos included, under AddressSanitizer (with LeakSanitizer)

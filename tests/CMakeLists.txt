@@ -43,6 +43,13 @@ add_test(NAME test_policies COMMAND test_skills "-#" "[#policies_test]")
 set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 taskmatrix_test(test_exec exec/execution_manager_test.cpp mdm/macro_task_test.cpp exec/tick_allocation_test.cpp
                 exec/counting_allocator.cpp LINK TaskMatrix::exec)
+# The manager on a real control loop (issue 15): planning on the manager's workers while a loop
+# paced by the wall clock ticks (test_async_planning runs those cases), and the ControlLoop with
+# its watchdog. An executable of its own, so ThreadSanitizer (scripts/long-checks.sh) builds one
+# small translation unit for it.
+taskmatrix_test(test_realtime exec/async_planning_test.cpp exec/control_loop_test.cpp
+                LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision)
+add_test(NAME test_async_planning COMMAND test_realtime "-#" "[#async_planning_test]")
 taskmatrix_test(test_viz viz/timeline_test.cpp viz/replay_page_test.cpp viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
 # The declarations here, the definitions in another translation unit: those of
 # taskmatrix_demo_instances, which the demos and the heavier tests use too.
@@ -156,8 +163,10 @@ target_compile_definitions(test_matrix PRIVATE
   TASKMATRIX_NO_ENTRY_PLUGIN="$<TARGET_FILE:taskmatrix_no_entry_plugin>"
   TASKMATRIX_BAD_VERSION_PLUGIN="$<TARGET_FILE:taskmatrix_bad_version_plugin>")
 # Task matrix files (the demos' machines are compared with include/taskmatrix/scenario/scenario.hpp,
-# which needs Simbody), and fault containment with the real skills.
+# which needs Simbody), fault containment with the real skills, and the demos' ticks counted for
+# allocations (every built-in task).
 taskmatrix_test(test_matrix_file io/matrix_file_test.cpp exec/fault_containment_test.cpp
+                exec/demo_allocation_test.cpp exec/counting_allocator.cpp
                 LINK taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")

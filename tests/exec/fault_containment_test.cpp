@@ -218,24 +218,99 @@ private:
 };
 }  // namespace
 
-TEST_CASE("the safety filter clamps what leaves the manager to the limits", "[exec][faults][filter]") {
-  const auto& m = test::model<R>();
-  RobotState<R> start(m);
-  start.position = test::posture_vector<R>("rest.xml");
-  KinematicSimulator<R> sim(m, 0.005, start);
+// The robot at rest in the kinematic simulator at `period`, and a manager made from it.
+struct FilterRig {
+  explicit FilterRig(double period)
+      : sim(test::model<R>(), period, rest()), manager(test::model<R>(), sim, world), command(sim.hold()) {}
+  static RobotState<R> rest() {
+    RobotState<R> start(test::model<R>());
+    start.position = test::posture_vector<R>("rest.xml");
+    return start;
+  }
+  KinematicSimulator<R> sim;
   WorldState world;
-  ExecutionManager<R> manager(m, sim, world);
-  auto command = sim.hold();
+  ExecutionManager<R> manager;
+  RobotCommand<R> command;
+};
+
+TEST_CASE("the safety filter clamps what leaves the manager to the limits, one period's move at a time",
+          "[exec][faults][filter]") {
+  const auto& m = test::model<R>();
+  const double period = 0.005;
+  FilterRig rig(period);
+  auto& [sim, world, manager, command] = rig;
   const auto run = manager.request(std::make_shared<Overshoot>());
   REQUIRE(run);
-  manager.tick(0.0, command);
   const int pan = m.chains[m.chains.at("head")].joints.front();
+  const double most = 1.05 * m.max_velocity(pan) * period;  // what one period may move it
+  double was = command.position(pan);
+  int ticks = 0;
+  for (; ticks < 2000 && command.position(pan) != m.upper(pan); ++ticks) {
+    manager.tick(ticks * period, command);
+    CHECK(std::abs(command.position(pan) - was) <= most + 1e-12);
+    was = command.position(pan);
+  }
   CHECK(manager.status(run.id) == TaskStatus::running);  // within tolerance: clamped, not ended
-  CHECK(command.position(pan) == m.upper(pan));
+  CHECK(command.position(pan) == m.upper(pan));          // and there in the end
+  CHECK(ticks > 1);                                      // not in one jump
   CHECK(command.velocity(pan) == m.max_velocity(pan));
-  // Set-points nobody writes are brought inside the limits too.
+  // Set-points nobody writes are brought inside the limits, and held to a period's move, too.
   const int wrist = m.chains[m.chains.at("rightarm")].joints.back();
+  const double wrist_was = command.position(wrist);
   command.position(wrist) = m.upper(wrist) + 1.0;
-  manager.tick(0.005, command);
-  CHECK(command.position(wrist) == m.upper(wrist));
+  manager.tick(ticks * period, command);
+  CHECK(command.position(wrist) <= m.upper(wrist));
+  CHECK(command.position(wrist) - wrist_was == Approx(1.05 * m.max_velocity(wrist) * period));
+}
+
+namespace {
+// Commands the right elbow half a radian from where it stands, inside its limits, in one step.
+class Jump final : public Task<R> {
+public:
+  Jump() : Task<R>("jump", TaskClass::procedural, "rightarm", ParameterSchema{}) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& m, const Parameters&) const override {
+    return std::make_unique<Run>(m.chains[m.chains.at("rightarm")].joints[3]);
+  }
+
+private:
+  class Run final : public TaskRun<R> {
+  public:
+    explicit Run(int joint) : joint_(joint) {}
+    StepResult start(TaskContext<R>& context, Outbox&) override {
+      goal_ = static_cast<double>(context.robot.position(joint_)) - 0.5;
+      return StepResult::running();
+    }
+    StepResult step(TaskContext<R>&, GuardedCommand<R>& command, Outbox&) override {
+      command.set(joint_, goal_);
+      return StepResult::running();
+    }
+
+  private:
+    int joint_;
+    double goal_ = 0;
+  };
+};
+}  // namespace
+
+TEST_CASE("a jump within the limits reaches the robot as a slew at the joint's velocity limit",
+          "[exec][faults][filter]") {
+  const auto& m = test::model<R>();
+  const double period = 0.002;
+  FilterRig rig(period);
+  auto& [sim, world, manager, command] = rig;
+  const int elbow = m.chains[m.chains.at("rightarm")].joints[3];
+  const double from = sim.state().position(elbow);
+  REQUIRE(from - 0.5 > m.lower(elbow));  // the jump is inside the limits
+  REQUIRE(manager.request(std::make_shared<Jump>()));
+  const double most = 1.05 * m.max_velocity(elbow) * period;
+  double was = from;
+  int ticks = 0;
+  for (; ticks < 5000 && std::abs(sim.state().position(elbow) - (from - 0.5)) > 1e-9; ++ticks) {
+    manager.tick(sim.time(), command);
+    sim.step(command);
+    CHECK(std::abs(command.position(elbow) - was) <= most + 1e-12);
+    was = command.position(elbow);
+  }
+  CHECK(sim.state().position(elbow) == Approx(from - 0.5));  // it gets there
+  CHECK(ticks >= static_cast<int>(0.5 / most));              // no faster than the limit allows
 }

@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <mutex>
 
 namespace taskmatrix::collision {
 
-/// The grasp skill over FCL for every hand of robot `R`.
+/// The grasp skill over FCL for every hand of robot `R`. Safe to share between threads (a grasp
+/// measures its gap on the execution manager's planning worker): its calls are serialised.
 template <class R>
 class GraspSkill final : public GraspingSkill<R> {
 public:
@@ -25,6 +27,7 @@ public:
       : model_(&model), collision_(model, allowed) {}
 
   GraspPlan configure(ChainId hand, const WorldObject& object, const Eigen::Isometry3d& palm_now) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     const auto grasp = planner(hand).configure(object, palm_now);
     GraspPlan out;
     out.success = grasp.success;
@@ -36,6 +39,7 @@ public:
   }
 
   double clearance(ChainId hand, const JointVector<R>& q, const BasePose& base, const WorldObject& object) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     WorldState world;
     world.objects.push_back(object);
     world.objects.back().held_by.reset();  // measure against the hand, whoever holds it
@@ -72,6 +76,7 @@ private:
     if (it == planners_.end()) it = planners_.emplace(hand, std::make_unique<GraspPlanner<R>>(*model_, hand)).first;
     return *it->second;
   }
+  std::mutex mutex_;
   const RobotModel<R>* model_;
   robot_collision<R> collision_;
   std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;

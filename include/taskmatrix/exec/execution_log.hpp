@@ -16,7 +16,7 @@
 namespace taskmatrix {
 
 /// A run's identity in one execution manager (0: none). Never reused.
-using TaskId = std::uint32_t;
+using TaskId = std::uint64_t;
 
 /// How a run ended, or where a request stands.
 enum class TaskStatus : std::uint8_t {

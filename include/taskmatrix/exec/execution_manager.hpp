@@ -14,11 +14,12 @@
 ///   preempt and force-quit requests, and releases the chains of every task that ends, for any
 ///   reason. The tick allocates nothing and takes no lock: everything it touches was sized when
 ///   the manager or the run was made.
-/// - **Service** (`service()`, between ticks): the work that may allocate or take long — admitting
-///   queued requests, making and starting the states macro tasks asked for (planning happens
-///   here), the long work a run asked for (TaskRun::needs_service), and freeing finished runs.
-///   service() and tick() must not run at the same time (call them from one thread, or serialise
-///   them); other threads hand requests in through post().
+/// - **Service** (`service()`, between ticks): what may allocate — admitting posted and queued
+///   requests, starting the states macro tasks asked for, the long work runs ask for
+///   (TaskRun::needs_service: planning), and freeing finished runs. With planning workers
+///   (ManagerOptions::planning_threads) that long work runs on them and nothing waits for a plan
+///   (docs/execution.md). service() and tick() must not run at the same time (call them from one
+///   thread, or serialise them); other threads hand requests in through post().
 /// - **The log** (ExecutionLog): admissions, refusals, grants, messages and endings, with times.
 ///
 /// Macro tasks (MacroTask) run as tasks that reserve the union of their states' chains; their
@@ -32,20 +33,20 @@
 #include <taskmatrix/exec/detail/period.hpp>
 #include <taskmatrix/exec/detail/run_table.hpp>
 #include <taskmatrix/exec/detail/safety.hpp>
+#include <taskmatrix/exec/detail/service_pool.hpp>
 #include <taskmatrix/exec/execution_log.hpp>
 #include <taskmatrix/exec/manager_options.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/task/task.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace taskmatrix {
@@ -55,8 +56,8 @@ template <class R>
 class ExecutionManager : private detail::manager::RunTable<R> {
   using Table = detail::manager::RunTable<R>;
   using Table::compact_live, Table::find, Table::free_slot, Table::holder_name, Table::parent_id, Table::release,
-      Table::request_stop;
-  using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_;
+      Table::remember, Table::request_stop;
+  using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_, Table::history_;
 
 public:
   /// A manager for `model`, reading the measured state `robot` (it must outlive the manager and
@@ -65,13 +66,14 @@ public:
   /// constructor from the simulator or robot interface, which takes its period.
   ExecutionManager(const RobotModel<R>& model, const RobotState<R>& robot, WorldState& world,
                    ManagerOptions options = {})
-      : Table(options.capacity == 0 ? 1 : options.capacity),
+      : Table(options.capacity == 0 ? 1 : options.capacity, options.history_capacity),
         model_(&model),
         robot_(&robot),
         world_(&world),
         options_(detail::manager::with_checked_period(options)),
         safe_(model.constant(0)),
-        log_(options.log_capacity) {}
+        log_(options.log_capacity),
+        pool_(model, options.planning_threads) {}
   /// A manager for `model` running against `source`, a simulator or robot interface: anything
   /// with `state()` (the measured RobotState<R>, kept fresh every period) and `step_size()` or
   /// `period()` (its control period, s), which becomes the manager's period. A nonzero
@@ -109,16 +111,18 @@ public:
   /// its id: see status().
   TaskId post(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {}, RequestOptions options = {}) {
     if (!task) throw ModelError("post: no task");
-    std::lock_guard<std::mutex> lock(inbox_mutex_);
-    const TaskId id = posted_id_++;
-    inbox_.push_back({id, std::move(task), parameters, options, 0.0});
+    const TaskId id = next_id_++;
+    inbox_.push({id, std::move(task), parameters, options, 0.0});
     return id;
   }
 
   /// Between ticks: admits posted and queued requests, starts the states macro tasks asked for,
-  /// does the long work runs asked for, and frees finished runs. May allocate and plan.
+  /// hands the long work runs ask for to the planning workers and acts on what they answered
+  /// (or, without workers, does it), and frees finished runs. May allocate; with planning
+  /// workers it never waits for a plan.
   void service() {
     take_posted();
+    take_served();
     for (int round = 0; round < 64; ++round) {  // states that end as they start can chain on; bounded
       bool progress = reap();
       progress = start_pending_states() || progress;
@@ -162,7 +166,9 @@ public:
         continue;
       }
       if (!inconditions_hold(static_cast<int>(i))) continue;
-      if (slot.macro || slot.run->needs_service()) continue;  // machines act on messages; serviced runs wait
+      // Machines act on messages; a run waiting for its long work (its service() maybe running on a
+      // worker: in_service first, so the run is not even asked) holds still.
+      if (slot.macro || slot.in_service || slot.run->needs_service()) continue;
       TaskContext<R> context = context_of(slot);
       slot.guard->bind(command);
       slot.outbox.clear();
@@ -183,7 +189,7 @@ public:
       }
       finish(static_cast<int>(i), result);
     }
-    detail::manager::filter_command(*model_, safe_, command);
+    detail::manager::filter_command(*model_, safe_, options_.period, command);
     safe_ = command.position;
     tick_command_ = nullptr;
     compact_live();
@@ -199,69 +205,19 @@ public:
     if (const Slot* slot = find(id)) return slot->status;
     for (const auto& pending : queue_)
       if (pending.id == id) return TaskStatus::queued;
-    const auto it = history_.find(id);
-    return it == history_.end() ? TaskStatus::unknown : it->second.status;
+    const detail::manager::Record* record = history_.find(id);
+    return record ? record->status : TaskStatus::unknown;
   }
-  /// Why run `id` ended, failed or was refused (empty otherwise).
-  std::string reason(TaskId id) const {
-    if (const Slot* slot = find(id)) return slot->reason.str();
-    const auto it = history_.find(id);
-    return it == history_.end() ? std::string() : it->second.reason;
-  }
-  /// The outputs of run `id` (a macro task: its states' outputs, the last finished last).
-  Parameters outputs(TaskId id) const {
-    if (const Slot* slot = find(id)) {
-      Parameters out = slot->run->outputs();
-      if (slot->macro) {  // states that ended since the last service() have not been handed over yet
-        std::vector<const Slot*> states;
-        for (const auto& s : slots_)
-          if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot &&
-              s.status == TaskStatus::completed)
-            states.push_back(&s);
-        std::sort(states.begin(), states.end(), [](const Slot* a, const Slot* b) { return a->ended < b->ended; });
-        for (const Slot* s : states)
-          for (const auto& [name, value] : s->run->outputs().entries()) out.set(name, value);
-      }
-      return out;
-    }
-    const auto it = history_.find(id);
-    return it == history_.end() ? Parameters{} : it->second.outputs;
-  }
-
-  /// The chains held by top-level runs (macro tasks hold their whole reservation).
-  ChainSet chains_in_use() const noexcept { return in_use_; }
-  /// The innermost run holding `chain`, or 0.
-  TaskId holder(ChainId chain) const noexcept {
-    const int slot = owner_[chain];
-    return slot < 0 ? 0 : slots_[static_cast<std::size_t>(slot)].id;
-  }
-  /// Calls `f(id, task name, granted chains, parent id)` for every running run.
-  template <class F>
-  void for_each_running(F&& f) const {
-    for (const auto& slot : slots_)
-      if (slot.phase == Phase::running)
-        f(slot.id, slot.task->name(), slot.granted,
-          slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
-  }
-  /// Runs alive (running or awaiting service).
-  std::size_t running() const noexcept {
-    std::size_t n = 0;
-    for (const auto& slot : slots_) n += slot.phase == Phase::running ? 1 : 0;
-    return n;
-  }
+  using Table::chains_in_use, Table::for_each_running, Table::holder, Table::outputs, Table::reason, Table::running;
   /// Requests waiting in the queue.
   std::size_t queued() const noexcept { return queue_.size(); }
   /// True when nothing runs, waits or is posted.
-  bool idle() const {
-    std::lock_guard<std::mutex> lock(inbox_mutex_);
-    return running() == 0 && queue_.empty() && inbox_.empty();
-  }
+  bool idle() const { return running() == 0 && queue_.empty() && inbox_.empty(); }
 
 private:
   using Phase = detail::manager::Phase;
   using Slot = detail::manager::Slot<R>;
   using Pending = detail::manager::Pending<R>;
-  using Record = detail::manager::Record;
 
   // ---- the tick's helpers (allocation-free) ----
 
@@ -319,7 +275,13 @@ private:
         if (slot.phase != Phase::running) break;  // the machine terminated the sender
       }
     }
+    const std::size_t dropped = slot.outbox.dropped();
     slot.outbox.clear();
+    if (dropped > 0 && slot.phase == Phase::running) {
+      FixedString<192> why;
+      why.format("posted %zu messages more than its outbox holds (%zu) in one period", dropped, Outbox::capacity);
+      end(index, TaskStatus::failed, why.view());
+    }
   }
 
   // Carries out a machine's queued actions, then ends it if it is done.
@@ -333,6 +295,13 @@ private:
           end(static_cast<int>(i), TaskStatus::force_quit, "terminated by its macro task");
     }
     if (machine.phase != Phase::running) return;
+    if (machine.macro->dropped_actions() > 0) {
+      FixedString<192> why;
+      why.format("its transitions queued %d actions more than it holds at once (it loops on itself)",
+                 machine.macro->dropped_actions());
+      end(index, TaskStatus::failed, why.view());
+      return;
+    }
     const MacroOutcome outcome = machine.macro->outcome();
     if (outcome == MacroOutcome::completed)
       end(index, TaskStatus::completed, {});
@@ -354,7 +323,10 @@ private:
           end(static_cast<int>(i), TaskStatus::force_quit, "its macro task ended");
     if (status != TaskStatus::completed) {
       try {
-        slot.run->stop();
+        if (slot.in_service)
+          slot.stop_deferred = true;  // a worker is in its service(): stopped when that returns
+        else
+          slot.run->stop();
       } catch (...) {}
       if (tick_command_) detail::manager::hold_safe(*model_, slot.granted, safe_, *tick_command_);
     }
@@ -494,10 +466,6 @@ private:
     return admission;
   }
 
-  void remember(TaskId id, TaskStatus status, const std::string& reason, Parameters outputs = {}) {
-    history_[id] = Record{status, reason, std::move(outputs)};
-  }
-
   // Admits a top-level request, or queues it (when asked to and waiting could help), or refuses it.
   Admission admit_or_queue(Pending pending) {
     Admission admission = try_admit(pending, -1, -1);
@@ -514,12 +482,7 @@ private:
   }
 
   void take_posted() {
-    std::deque<Pending> posted;
-    {
-      std::lock_guard<std::mutex> lock(inbox_mutex_);
-      posted.swap(inbox_);
-    }
-    for (auto& p : posted) {  // a request that throws is refused alone; the rest are still admitted
+    for (auto& p : inbox_.take()) {  // a request that throws is refused alone; the rest are still admitted
       p.since = now_;
       const TaskId id = p.id;
       const std::string name = p.task->name();
@@ -586,7 +549,7 @@ private:
     bool any = false;
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       Slot& slot = slots_[i];
-      if (slot.phase != Phase::ended) continue;
+      if (slot.phase != Phase::ended || slot.in_service) continue;  // a worker still has it
       bool children_left = false;
       for (const auto& other : slots_)
         children_left = children_left || (other.phase != Phase::free && other.parent == static_cast<int>(i));
@@ -650,12 +613,24 @@ private:
     return any;
   }
 
-  // The long work runs asked for (planning after walking, say).
+  // The long work runs asked for (planning after walking, say): handed to the workers (no
+  // progress to report: it comes back later), or done here when there are none.
   bool serve_runs() {
     bool any = false;
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       Slot& slot = slots_[i];
-      if (slot.phase != Phase::running || slot.macro || !slot.run->needs_service()) continue;
+      if (slot.phase != Phase::running || slot.macro || slot.in_service || !slot.run->needs_service()) continue;
+      if (pool_.enabled()) {
+        auto job =
+            std::make_unique<detail::manager::ServiceJob<R>>(*slot.run, slot.id, static_cast<int>(i), *robot_, *world_);
+        job->time = now_;
+        job->step = options_.period;
+        job->granted = slot.granted;
+        job->resolved = slot.resolved;
+        slot.in_service = true;
+        pool_.submit(std::move(job));
+        continue;
+      }
       any = true;
       TaskContext<R> context = context_of(slot);
       const StepResult result =
@@ -664,6 +639,25 @@ private:
       finish(static_cast<int>(i), result);
     }
     return any;
+  }
+
+  // The long work the workers finished: delivered and acted on when its run still runs; dropped
+  // (the run stopped now) when it ended meanwhile.
+  void take_served() {
+    for (auto& job : pool_.take_finished()) {
+      Slot& slot = slots_[static_cast<std::size_t>(job->slot)];
+      if (slot.id != job->id || !slot.in_service) continue;  // cannot happen: the slot waited for it
+      slot.in_service = false;
+      if (slot.phase != Phase::running) {
+        if (slot.stop_deferred) try {
+            slot.run->stop();
+          } catch (...) {}
+        continue;
+      }
+      slot.outbox = job->outbox;
+      deliver(job->slot);
+      finish(job->slot, job->result);
+    }
   }
 
   // The manager's period is not the loop's (detail::manager::PeriodWatch): end every top-level run.
@@ -687,13 +681,11 @@ private:
   ExecutionLog log_;
   double now_ = 0;
   detail::manager::PeriodWatch period_watch_;  // are ticks arriving at the period?
-  TaskId next_id_ = 1;
-  TaskId posted_id_ = 1u << 30;  // posted requests: ids of their own range, never clashing
-  bool queueable_ = false;       // the last refusal could clear by waiting (chains, conditions, room)
+  std::atomic<TaskId> next_id_{1};             // request() and post() (any thread) draw ids from it
+  bool queueable_ = false;                     // the last refusal could clear by waiting (chains, conditions, room)
   std::deque<Pending> queue_;
-  std::deque<Pending> inbox_;
-  mutable std::mutex inbox_mutex_;
-  std::unordered_map<TaskId, Record> history_;
+  detail::manager::Inbox<R> inbox_;       // what post() hands in, from any thread
+  detail::manager::ServicePool<R> pool_;  // last: its workers are joined before anything they use goes
 };
 
 }  // namespace taskmatrix

@@ -39,6 +39,14 @@ struct ManagerOptions {
   double step_budget = 0;  ///< s one task's step() may take before it is ended as failed (0: no limit)
   /// how far (rad or m) a set-point may stray past a joint limit and be clamped, not refused
   double limit_tolerance = 1e-3;
+  /// Outcomes of ended runs and refused requests kept for status(), reason() and outputs(); the
+  /// oldest are forgotten beyond it (they then answer unknown).
+  std::size_t history_capacity = 4096;
+  /// Worker threads that do the long work runs ask for (planning, IK searches: TaskRun::service)
+  /// off the control thread. 0: service() does it itself, and the control loop waits while it
+  /// plans: right in simulation, where time stops meanwhile (and runs are reproducible); on a
+  /// robot, give at least 1.
+  std::size_t planning_threads = 0;
 };
 
 }  // namespace taskmatrix

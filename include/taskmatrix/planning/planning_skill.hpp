@@ -6,9 +6,13 @@
 #include <taskmatrix/planning/planner.hpp>
 #include <taskmatrix/skill/motion_planning.hpp>
 
+#include <mutex>
+
 namespace taskmatrix::planning {
 
 /// MotionPlanningSkill<R> over MotionPlanner<R> (RRTConnect by default, FCL validity checks).
+/// Safe to share between threads (the execution manager's planning workers, say): its calls are
+/// serialised, one plan or check at a time, each against the world it is given.
 template <class R>
 class PlanningSkill final : public MotionPlanningSkill<R> {
 public:
@@ -22,6 +26,7 @@ public:
 
   PlannedPath<R> plan(ChainSet chains, const JointVector<R>& start, const JointVector<R>& goal, const BasePose& base,
                       const WorldState& world) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     planner_.set_world(world);
     PlannerOptions options = options_;
     options.base = base;
@@ -35,14 +40,16 @@ public:
   }
 
   bool valid(const JointVector<R>& q, const BasePose& base, const WorldState& world, std::string* why) override {
+    std::lock_guard<std::mutex> lock(mutex_);
     planner_.set_world(world);
     return planner_.valid(q, base, why);
   }
 
-  /// The planner, for settings and checks.
+  /// The planner, for settings and checks (not serialised: not while the skill may be planning).
   MotionPlanner<R>& planner() noexcept { return planner_; }
 
 private:
+  std::mutex mutex_;
   MotionPlanner<R> planner_;
   PlannerOptions options_;
 };

@@ -5,6 +5,7 @@
 /// the object; the hand closes to it, and the task succeeds only if the object is then held
 /// (contact, no penetration), recording which hand holds it. The hand must already be at the
 /// object (reach it first): otherwise it fails before moving, saying how far off the palm is.
+/// Whether the closed hand touches the object is measured (FCL) in service(), not in the tick.
 /// Given a closed-hand posture (the paper's `posture=grasp-posture.xml`), it also fails before
 /// moving when the contact opening lies beyond it: the object is too thin for the hand.
 /// release(): opens the hand to its release posture; the object stays where it is.
@@ -112,20 +113,38 @@ public:
   }
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+    if (verified_) {  // service() found the hand on the object: it is held from now on
+      WorldObject* object = context.world.find_object(object_);
+      if (!object) return StepResult::failed("the object to grasp disappeared");
+      object->held_by = hand_;
+      object->grip =
+          pose(palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
+      return StepResult::completed();  // output `object` was declared in start(): nothing allocates here
+    }
     const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
     const double s = quintic_ease(u);
     command.set(joint_, from_ + (to_ - from_) * s);
     if (u < 1.0 || std::abs(static_cast<double>(context.robot.velocity(joint_))) > 1e-4) return StepResult::running();
-    WorldObject* object = context.world.find_object(object_);
+    verify_ = true;  // closed and still: service() measures the gap (FCL), off the tick
+    return StepResult::running();
+  }
+
+  /// True once the hand has closed and come to rest, until service() has measured the gap.
+  bool needs_service() const noexcept override { return verify_; }
+
+  /// Measures the gap between the closed hand and the object (FCL distance): touching, it is
+  /// held at the next step; penetrating or apart, the grasp failed.
+  StepResult service(TaskContext<R>& context, Outbox&) override {
+    verify_ = false;
+    const WorldObject* object = context.world.find_object(object_);
     if (!object) return StepResult::failed("object '" + object_ + "' disappeared");
     const double gap = skill_->clearance(hand_, context.robot.position, context.robot.base, *object);
     if (gap < 0) return StepResult::failed("the hand penetrates '" + object_ + "'");
     if (gap > 1e-3)
       return StepResult::failed("object '" + object_ + "' is not held: the hand is " + std::to_string(gap) +
                                 " m from it");
-    object->held_by = hand_;
-    object->grip = pose(palm_link(*model_, hand_), context.robot.position, context.robot.base).inverse() * object->pose;
-    return StepResult::completed();  // output `object` was declared in start(): nothing allocates here
+    verified_ = true;
+    return StepResult::running();
   }
 
 private:
@@ -143,6 +162,7 @@ private:
   ChainId hand_ = 0;
   int joint_ = -1;
   double from_ = 0, to_ = 0, start_ = 0;
+  bool verify_ = false, verified_ = false;  // closed: the gap to measure (service()); measured: touching
 };
 }  // namespace detail
 

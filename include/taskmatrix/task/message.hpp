@@ -97,8 +97,11 @@ public:
   std::size_t size() const noexcept { return size_; }
   /// Messages that did not fit.
   std::size_t dropped() const noexcept { return dropped_; }
-  /// Empties it.
-  void clear() noexcept { size_ = 0; }
+  /// Empties it (and forgets what was dropped).
+  void clear() noexcept {
+    size_ = 0;
+    dropped_ = 0;
+  }
 
 private:
   std::array<Message, capacity> messages_{};

@@ -1,7 +1,9 @@
 #pragma once
 /// \file postural.hpp
 /// Postural tasks (paper V-A2): drive the declared chains to a named posture along a collision-free
-/// path from the motion-planning skill, announcing `planning-started` first. Used to satisfy
+/// path from the motion-planning skill, announcing `planning-started` first. The path is planned
+/// in service() (needs_service()), off the control thread when the execution manager has
+/// planning workers. Used to satisfy
 /// postural preconditions (get-ready-to-wave) and for gestures. A posture authored for one limb is
 /// mirrored when the run is granted the other.
 
@@ -57,27 +59,41 @@ public:
     } catch (const ModelError&) {}
   }
 
-  // Plans here, synchronously: the execution manager will move planning off the control thread.
+  // Picks the posture for the granted chains and asks for a plan: service() plans, off the
+  // control thread when the manager has planning workers; the joints hold still until then.
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
-    const Posture<R>* target = nullptr;
     if (context.granted.contains(posture_.chains))
-      target = &posture_;
+      target_ = &posture_;
     else if (has_mirror_ && context.granted.contains(mirrored_.chains))
-      target = &mirrored_;
+      target_ = &mirrored_;
     else
       return StepResult::failed("the posture is for chains this run was not granted");
     outbox.post(MessageKind::planning_started, context.time);
+    planned_ = false;
+    return StepResult::running();
+  }
+
+  /// True until service() has planned the path.
+  bool needs_service() const noexcept override { return !planned_; }
+
+  /// Plans from where the robot stands (it holds still meanwhile) to the posture.
+  StepResult service(TaskContext<R>& context, Outbox&) override {
+    planned_ = true;
     JointVector<R> goal = context.robot.position;
-    target->apply_to(goal);
-    const auto path = planner_->plan(target->chains, context.robot.position, goal, context.robot.base, context.world);
+    target_->apply_to(goal);
+    const auto path = planner_->plan(target_->chains, context.robot.position, goal, context.robot.base, context.world);
     if (!path.success) return StepResult::failed(path.reason);
-    trajectory_ = time_path(context.model, target->chains, path.waypoints);
-    at_posture_ = std::make_unique<Condition<R>>(postural_condition<R>(target->name, *target, tolerance_));
-    start_time_ = context.time;
+    trajectory_ = time_path(context.model, target_->chains, path.waypoints);
+    at_posture_ = std::make_unique<Condition<R>>(postural_condition<R>(target_->name, *target_, tolerance_));
+    clock_started_ = false;  // the motion starts at the next step, however long the plan took
     return StepResult::running();
   }
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+    if (!clock_started_) {
+      start_time_ = context.time;
+      clock_started_ = true;
+    }
     const double t = context.time - start_time_;
     command_trajectory(command, trajectory_, t, q_, qd_, qdd_);
     if (t < trajectory_.duration()) return StepResult::running();
@@ -90,6 +106,8 @@ public:
 private:
   Posture<R> posture_, mirrored_;
   bool has_mirror_ = false;
+  const Posture<R>* target_ = &posture_;  // the posture or its mirror, as granted
+  bool planned_ = true, clock_started_ = false;
   std::shared_ptr<MotionPlanningSkill<R>> planner_;
   PostureTolerance tolerance_;
   JointTrajectory<R> trajectory_;

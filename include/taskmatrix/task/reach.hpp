@@ -27,8 +27,9 @@
 /// The hand is the `singlehand` chain whose palm is the arm's tip link or hangs below it (else the
 /// one on the arm's side). `target`, `object` and `place` are declared with "not given" defaults
 /// (NaN, "" and NaN): the parameter schema has no optional parameter without a default. What is
-/// planned after walking, stepping or lifting is planned in service() (needs_service()), never
-/// in step().
+/// searched for and planned, at the start and after walking, stepping or lifting, is done in
+/// service() (needs_service()), never in start() or step(): off the control thread when the
+/// execution manager has planning workers.
 
 #include <taskmatrix/motion/path_timing.hpp>
 #include <taskmatrix/skill/base_placement.hpp>
@@ -105,7 +106,7 @@ public:
         qd_(model.constant(0)),
         qdd_(model.constant(0)) {}
 
-  StepResult start(TaskContext<R>& context, Outbox& outbox) override {
+  StepResult start(TaskContext<R>& context, Outbox&) override {
     const auto& m = *model_;
     arm_ = context.resolved[0];
     tip_ = *m.description.find_link(m.chains[arm_].tip_link);
@@ -123,29 +124,16 @@ public:
       palm_ = palm_link(m, hand_);
     }
     if (auto failure = set_goals(context)) return *failure;
-    if (mode_ == ReachMode::place) {
-      // A held object standing on something touches it (or all but): lift it clear first, then plan
-      // from there. Standing means: 5 mm lower, it would touch something.
-      std::string why;
-      const Eigen::Matrix3d palm = pose(palm_, context.robot.position, context.robot.base).linear();
-      WorldState lower = context.world;
-      for (auto& object : lower.objects)
-        if (object.held_by && *object.held_by == hand_)
-          object.grip.translation() -= palm.transpose() * Eigen::Vector3d(0, 0, 0.005);
-      if (!planner_->valid(context.robot.position, context.robot.base, lower, &why)) {
-        why.clear();
-        const auto lifted = lift(context, why);
-        if (!lifted) return StepResult::failed("the held object cannot be lifted off what it stands on: " + why);
-        trajectory_ = time_path(m, ChainSet::of(arm_), std::vector<JointVector<R>>{context.robot.position, *lifted});
-        start_ = context.time;
-        phase_ = Phase::lifting;
-        return StepResult::running();
-      }
-    }
-    return begin(context, outbox);
+    phase_ = Phase::starting;  // the rest searches and plans: service(), maybe on a planning worker
+    serviced_ = false;
+    return StepResult::running();
   }
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+    if (!clock_started_) {  // the first step after service(): what it planned starts now
+      start_ = stepping_since_ = context.time;
+      clock_started_ = true;
+    }
     if (phase_ == Phase::walking) {
       command.set_base(walker_->command(context.robot.base));
       if (!walker_->done()) return StepResult::running();
@@ -199,13 +187,38 @@ public:
     return StepResult::running();
   }
 
-  /// True after walking, stepping or lifting, until service() has planned what comes next.
+  /// True after starting, walking, stepping or lifting, until service() has planned what comes next.
   bool needs_service() const noexcept override { return !serviced_; }
 
-  /// Plans from where the robot now is: the arm's motion after walking or stepping; after lifting,
+  /// Searches and plans from where the robot now is: at the start, whether to lift a held object
+  /// and then whatever reaching takes; the arm's motion after walking or stepping; after lifting,
   /// whatever reaching the place takes.
   StepResult service(TaskContext<R>& context, Outbox& outbox) override {
+    const auto& m = *model_;
     serviced_ = true;
+    clock_started_ = false;
+    if (phase_ == Phase::starting) {
+      phase_ = Phase::idle;
+      if (mode_ == ReachMode::place) {
+        // A held object standing on something touches it (or all but): lift it clear first, then plan
+        // from there. Standing means: 5 mm lower, it would touch something.
+        std::string why;
+        const Eigen::Matrix3d palm = pose(palm_, context.robot.position, context.robot.base).linear();
+        WorldState lower = context.world;
+        for (auto& object : lower.objects)
+          if (object.held_by && *object.held_by == hand_)
+            object.grip.translation() -= palm.transpose() * Eigen::Vector3d(0, 0, 0.005);
+        if (!planner_->valid(context.robot.position, context.robot.base, lower, &why)) {
+          why.clear();
+          const auto lifted = lift(context, why);
+          if (!lifted) return StepResult::failed("the held object cannot be lifted off what it stands on: " + why);
+          trajectory_ = time_path(m, ChainSet::of(arm_), std::vector<JointVector<R>>{context.robot.position, *lifted});
+          phase_ = Phase::lifting;
+          return StepResult::running();
+        }
+      }
+      return begin(context, outbox);
+    }
     if (phase_ == Phase::lifting) {
       phase_ = Phase::idle;
       return begin(context, outbox);
@@ -218,7 +231,7 @@ public:
   }
 
 private:
-  enum class Phase { idle, lifting, walking, stepping, moving };
+  enum class Phase { starting, idle, lifting, walking, stepping, moving };
 
   /// How far a held object is lifted off what it stands on before it is carried, m.
   static constexpr double lift_height = 0.03;
@@ -502,6 +515,7 @@ private:
   bool walk_first_ = false;
   double stepping_since_ = 0;
   bool serviced_ = true;
+  bool clock_started_ = true;  // false after service(): the next step restarts start_ and stepping_since_
   Phase phase_ = Phase::idle;
   JointTrajectory<R> trajectory_;
   double start_ = 0;

@@ -13,12 +13,16 @@
 #include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/task/task.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -46,7 +50,9 @@ struct Slot {
   FixedString<64> name;  // for the log: `machine/state` or the task's name
   FixedString<192> reason;
   Outbox outbox;
-  int stop_request = 0;  // 1 preempt, 2 force-quit (set between ticks)
+  int stop_request = 0;        // 1 preempt, 2 force-quit (set between ticks)
+  bool in_service = false;     // its service() is running on a planning worker: not stepped, stopped or freed
+  bool stop_deferred = false;  // ended while in service: stop() when the job is back
 };
 
 // A request not admitted yet: posted, queued, or a state its machine asked for.
@@ -59,11 +65,67 @@ struct Pending {
   double since;
 };
 
+// Requests posted from any thread, under a mutex only post() and service() take.
+template <class R>
+class Inbox {
+public:
+  // Hands `pending` in.
+  void push(Pending<R> pending) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    items_.push_back(std::move(pending));
+  }
+  // Everything handed in so far, oldest first.
+  std::deque<Pending<R>> take() {
+    std::deque<Pending<R>> taken;
+    std::lock_guard<std::mutex> lock(mutex_);
+    taken.swap(items_);
+    return taken;
+  }
+  // True when nothing waits.
+  bool empty() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return items_.empty();
+  }
+
+private:
+  mutable std::mutex mutex_;
+  std::deque<Pending<R>> items_;
+};
+
 // How a freed run ended, for status(), reason() and outputs().
 struct Record {
   TaskStatus status;
   std::string reason;
   Parameters outputs;
+};
+
+// The outcomes of freed runs and refused requests, the newest `capacity` kept (a bounded ring:
+// a robot that runs for months does not grow): older ids answer unknown.
+class History {
+public:
+  explicit History(std::size_t capacity) : capacity_(capacity == 0 ? 1 : capacity) {}
+  // Keeps `record` for `id`, forgetting the oldest beyond the capacity.
+  void remember(TaskId id, Record record) {
+    const auto [it, fresh] = records_.insert_or_assign(id, std::move(record));
+    (void)it;
+    if (fresh) order_.push_back(id);
+    while (order_.size() > capacity_) {
+      records_.erase(order_.front());
+      order_.pop_front();
+    }
+  }
+  // The record of `id`, or null when it never ended or was forgotten.
+  const Record* find(TaskId id) const {
+    const auto it = records_.find(id);
+    return it == records_.end() ? nullptr : &it->second;
+  }
+  // Records kept.
+  std::size_t size() const noexcept { return records_.size(); }
+
+private:
+  std::size_t capacity_;
+  std::unordered_map<TaskId, Record> records_;
+  std::deque<TaskId> order_;  // oldest first
 };
 
 // Chains resolved for a request: the resolution, and inside a machine the chains it wanted outside
@@ -74,11 +136,70 @@ struct Grant {
   bool inside = false;
 };
 
-// The slots, the live list and the chain owners. ExecutionManager derives from it.
+// The slots, the live list, the chain owners and the history of ended runs, and the queries on
+// them that ExecutionManager (which derives from it) makes public.
 template <class R>
 class RunTable {
+public:
+  /// Why run `id` ended, failed or was refused (empty otherwise).
+  std::string reason(TaskId id) const {
+    if (const Slot<R>* slot = find(id)) return slot->reason.str();
+    const Record* record = history_.find(id);
+    return record ? record->reason : std::string();
+  }
+  /// The outputs of run `id` (a macro task: its states' outputs, the last finished last); none
+  /// while a planning worker is serving it.
+  Parameters outputs(TaskId id) const {
+    if (const Slot<R>* slot = find(id)) {
+      if (slot->in_service) return {};
+      Parameters out = slot->run->outputs();
+      if (slot->macro) {  // states that ended since the last service() have not been handed over yet
+        std::vector<const Slot<R>*> states;
+        for (const auto& s : slots_)
+          if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot &&
+              s.status == TaskStatus::completed)
+            states.push_back(&s);
+        std::sort(states.begin(), states.end(), [](const Slot<R>* a, const Slot<R>* b) { return a->ended < b->ended; });
+        for (const Slot<R>* s : states)
+          for (const auto& [name, value] : s->run->outputs().entries()) out.set(name, value);
+      }
+      return out;
+    }
+    const Record* record = history_.find(id);
+    return record ? record->outputs : Parameters{};
+  }
+
+  /// The chains held by top-level runs (macro tasks hold their whole reservation).
+  ChainSet chains_in_use() const noexcept { return in_use_; }
+  /// The innermost run holding `chain`, or 0.
+  TaskId holder(ChainId chain) const noexcept {
+    const int slot = owner_[chain];
+    return slot < 0 ? 0 : slots_[static_cast<std::size_t>(slot)].id;
+  }
+  /// Calls `f(id, task name, granted chains, parent id)` for every running run.
+  template <class F>
+  void for_each_running(F&& f) const {
+    for (const auto& slot : slots_)
+      if (slot.phase == Phase::running)
+        f(slot.id, slot.task->name(), slot.granted,
+          slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
+  }
+  /// Runs alive (running or awaiting service).
+  std::size_t running() const noexcept {
+    std::size_t n = 0;
+    for (const auto& slot : slots_) n += slot.phase == Phase::running ? 1 : 0;
+    return n;
+  }
+
 protected:
-  explicit RunTable(std::size_t capacity) : slots_(capacity), live_(slots_.size(), -1) { owner_.fill(-1); }
+  RunTable(std::size_t capacity, std::size_t history) : slots_(capacity), live_(slots_.size(), -1), history_(history) {
+    owner_.fill(-1);
+  }
+
+  // Keeps how run or request `id` ended.
+  void remember(TaskId id, TaskStatus status, const std::string& reason, Parameters outputs = {}) {
+    history_.remember(id, Record{status, reason, std::move(outputs)});
+  }
 
   // The slot at `index`.
   Slot<R>& at(int index) noexcept { return slots_[static_cast<std::size_t>(index)]; }
@@ -185,6 +306,7 @@ protected:
   std::size_t live_count_ = 0;
   std::array<int, max_chains> owner_{};  // the innermost slot holding each chain, or -1
   ChainSet in_use_;                      // what top-level runs hold
+  History history_;                      // how freed runs and refused requests ended
 };
 
 }  // namespace taskmatrix::detail::manager

@@ -103,15 +103,27 @@ StepResult contained(const char* what, F&& call) noexcept {
   }
 }
 
+// How much faster than its velocity limit a set-point may move in one period before the filter
+// holds it back: room for a trajectory at the limit and for rounding, not for a jump.
+inline constexpr double step_margin = 1.05;
+
 // The last word on every command leaving the manager: set-points inside the joint limits (one
-// that is not a number takes its `safe` value), feed-forward inside the velocity and acceleration
+// that is not a number takes its `safe` value) and no farther from last period's `safe` set-point
+// than the joint's velocity limit moves it in one `period` (a jump within the limits is bounded
+// too, not sent to a position controller), feed-forward inside the velocity and acceleration
 // limits, the base inside its own.
 template <class R>
-void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, RobotCommand<R>& command) noexcept {
+void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, double period,
+                    RobotCommand<R>& command) noexcept {
   for (int j = 0; j < m.dof(); ++j) {
     auto& q = command.position(j);
     if (!std::isfinite(static_cast<double>(q))) q = safe(j);
     q = std::clamp(q, m.lower(j), m.upper(j));
+    const double reach = step_margin * static_cast<double>(m.max_velocity(j)) * period;
+    if (std::isfinite(reach) && reach > 0) {
+      const double from = static_cast<double>(safe(j));
+      q = static_cast<robot_scalar<R>>(std::clamp(static_cast<double>(q), from - reach, from + reach));
+    }
     if (command.velocity.size() == m.dof()) {
       auto& v = command.velocity(j);
       v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j))

@@ -1,0 +1,148 @@
+// The ControlLoop (issue 15): the manager run against a robot interface on its own thread at a
+// fixed period, paced by the clock; its watchdog, which stops every task and holds when the
+// measured state goes stale, a read fails or a write fails. Under ThreadSanitizer too.
+#include "../test_robots.hpp"
+
+#include <taskmatrix/exec/control_loop.hpp>
+#include <taskmatrix/io/trajectory_set_file.hpp>
+#include <taskmatrix/sim/kinematic_simulator.hpp>
+#include <taskmatrix/task/canned.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+using namespace taskmatrix;
+using Arm = test::DualArm;
+
+namespace {
+
+RobotState<Arm> ready_to_wave() {
+  RobotState<Arm> state(test::model<Arm>());
+  state.position = test::posture_vector<Arm>("rest.xml");
+  test::posture<Arm>("wave-posture.xml").apply_to(state.position);
+  return state;
+}
+
+std::shared_ptr<CannedTask<Arm>> waving() {
+  return std::make_shared<CannedTask<Arm>>(
+      "wave",
+      std::make_shared<const TrajectorySet<Arm>>(
+          io::read_trajectory_set(test::model<Arm>(), io::robots_directory() + "/dualarm/motions/wave.xml")),
+      true, "rightarm");
+}
+
+Parameters wave_for(double seconds) {
+  Parameters p;
+  p.set("duration", seconds);
+  p.set("period", 1.0);
+  return p;
+}
+
+// A driver that goes wrong after `good` periods: its state stops coming (stale: the stamp stays,
+// or lost: read() fails), or its writes fail.
+enum class Breaks { never, stale, lost, write };
+class FlakyDriver {
+public:
+  FlakyDriver(KinematicSimulator<Arm>& sim, Breaks breaks, int good) : robot_(sim), breaks_(breaks), good_(good) {}
+  double period() const noexcept { return robot_.period(); }
+  bool read(RobotState<Arm>& state, double& stamp) {
+    if (broken() && breaks_ == Breaks::lost) return false;
+    if (broken() && breaks_ == Breaks::stale) {
+      state = robot_.simulator().state();
+      stamp = last_;
+      return true;
+    }
+    robot_.read(state, stamp);
+    last_ = stamp;
+    return true;
+  }
+  bool write(const RobotCommand<Arm>& command) {
+    ++writes;
+    if (broken() && breaks_ == Breaks::write) return false;
+    return robot_.write(command);
+  }
+  std::atomic<int> writes{0};
+
+private:
+  bool broken() const noexcept { return breaks_ != Breaks::never && writes >= good_; }
+  SimulatedRobot<KinematicSimulator<Arm>> robot_;
+  Breaks breaks_;
+  int good_;
+  double last_ = 0;
+};
+
+static_assert(is_robot_interface<SimulatedRobot<KinematicSimulator<Arm>>, Arm>::value);
+static_assert(is_robot_interface<FlakyDriver, Arm>::value);
+static_assert(!is_robot_interface<KinematicSimulator<Arm>, Arm>::value);
+
+}  // namespace
+
+TEST_CASE("the control loop runs the manager on its own thread at the robot's period", "[exec][loop]") {
+  const auto& m = test::model<Arm>();
+  KinematicSimulator<Arm> sim(m, 0.002, ready_to_wave());
+  SimulatedRobot<KinematicSimulator<Arm>> robot(sim);
+  WorldState world;
+  ControlLoop<Arm, SimulatedRobot<KinematicSimulator<Arm>>> loop(m, robot, world);
+  CHECK(loop.period() == 0.002);
+  const TaskId id = loop.manager().post(waving(), wave_for(30.0));  // from this thread, while it runs
+  loop.start();
+  INFO(loop.realtime());
+  CHECK_FALSE(loop.realtime().empty());
+  const JointVector<Arm> before = sim.state().position;
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  loop.stop();
+  const ControlLoopStats stats = loop.stats();
+  INFO("periods " << stats.periods << ", missed " << stats.missed << ", worst period " << stats.worst_period * 1e3
+                  << " ms, p99.9 " << stats.p999_period * 1e3 << " ms, worst tick " << stats.worst_tick * 1e6 << " us");
+  CHECK(stats.periods >= 200);  // 300 in 0.6 s at 2 ms; a loaded machine may lose some
+  CHECK(stats.periods <= 310);  // but it never runs faster than its period
+  CHECK(stats.mean_period == Approx(0.002).epsilon(0.2));
+  CHECK(stats.p999_period >= 0.0015);
+  CHECK(stats.worst_period >= stats.p999_period);
+  CHECK(loop.manager().status(id) == TaskStatus::running);
+  CHECK_FALSE(loop.tripped());
+  double moved = 0;
+  for (int joint : m.chains[m.chains.at("rightarm")].joints)
+    moved = std::max(moved, std::abs(sim.state().position(joint) - before(joint)));
+  CHECK(moved > 0.01);  // the wave ran on the simulated robot
+  CHECK(sim.time() == Approx(stats.periods * 0.002));
+}
+
+TEST_CASE("the watchdog stops every task and holds when the robot's state or command fails", "[exec][loop]") {
+  const auto& m = test::model<Arm>();
+  for (const Breaks breaks : {Breaks::stale, Breaks::lost, Breaks::write}) {
+    DYNAMIC_SECTION("breaks: " << static_cast<int>(breaks)) {
+      KinematicSimulator<Arm> sim(m, 0.002, ready_to_wave());
+      FlakyDriver driver(sim, breaks, 100);
+      WorldState world;
+      ControlLoopOptions options;
+      options.max_state_age = 0.010;
+      ControlLoop<Arm, FlakyDriver> loop(m, driver, world, options);
+      const TaskId id = loop.manager().post(waving(), wave_for(30.0));
+      loop.start();
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      while (!loop.tripped() && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      REQUIRE(loop.tripped());
+      const int at_trip = driver.writes;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const RobotCommand<Arm> held = loop.command();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      const RobotCommand<Arm> later = loop.command();
+      loop.stop();
+      INFO(loop.watchdog());
+      if (breaks == Breaks::stale) CHECK_THAT(loop.watchdog(), Catch::Contains("ms old"));
+      if (breaks == Breaks::lost) CHECK_THAT(loop.watchdog(), Catch::Contains("gave no state"));
+      if (breaks == Breaks::write) CHECK_THAT(loop.watchdog(), Catch::Contains("could not be written"));
+      CHECK_THAT(loop.watchdog(), Catch::Contains("every task stopped"));
+      CHECK(loop.manager().status(id) == TaskStatus::force_quit);
+      CHECK(loop.manager().running() == 0);
+      CHECK(held.position == later.position);  // holding still
+      // It tripped soon after the driver broke: within the state's age limit and a few periods.
+      CHECK(at_trip < 100 + 20);
+    }
+  }
+}
