@@ -628,9 +628,19 @@ def absolute_tables(results: Results, ran: set[str]) -> list[str]:
                   "addition (a 50 ms left-hand task posted from another thread) every 100 ms. /fifo asks for SCHED_FIFO priority 80 and "
                   "mlockall; /normal runs under SCHED_OTHER. A missed deadline is a period whose command was written after the period "
                   "ended; the period is the time between two wake-ups (absolute clock_nanosleep). Target: 0 missed with SCHED_FIFO. "
-                  "No peer: ros2_control's controller manager is not packaged for Debian 12.", "",
+                  "No peer: ros2_control's controller manager is not packaged for Debian 12; the first row is the machine's own floor "
+                  "(BM_PlatformFloor: a thread that only sleeps the same way under SCHED_FIFO; a wake-up more than a period late is a "
+                  "missed deadline there too). This machine's kernel is PREEMPT_NONE in a VM: a real-time thread that does nothing still "
+                  "wakes milliseconds late a few dozen times a minute, so 0 missed needs a PREEMPT_RT (or preempt=full) kernel on "
+                  "dedicated cores.", "",
                   "| scheduling | periods | missed | worst tick | worst service() | worst wake-up | worst period | 99.9th pct period | "
                   "plans / posted | additions |", "|---|---|---|---|---|---|---|---|---|---|"]
+        floor = results.get("bench_control_loop", "BM_PlatformFloor/fifo/iterations:1/manual_time")
+        if not problem(floor):
+            us = lambda key: fmt_ns(float(floor.get(key, 0)) * 1e3)
+            lines.append(f"| the machine's floor: a bare SCHED_FIFO 1 ms sleep loop, nothing else | {count(float(floor.get('periods', 0)))} | "
+                         f"{count(float(floor.get('missed', 0)))} | — | — | {us('worst_wake_us')} | {us('worst_period_us')} | "
+                         f"{us('p999_period_us')} | — | — |")
         for mode in ("fifo", "normal"):
             e = results.get("bench_control_loop", f"BM_ControlLoop/{mode}/iterations:1/manual_time")
             if problem(e):

@@ -17,8 +17,10 @@
 // The check: the loop did not trip its watchdog, every plan posted completed but the last, and
 // the additions completed; otherwise the run fails.
 //
-// There is no peer row: ros2_control's controller manager, the comparable loop, is not packaged
-// for Debian 12 (docs/benchmarks.md).
+// The floor, BM_PlatformFloor/fifo: a thread that does nothing but the same absolute 1 ms sleep
+// under SCHED_FIFO priority 80 with locked memory, for as long: what the machine itself allows (a
+// wake-up more than a period late is a missed deadline there too). There is no peer loop:
+// ros2_control's controller manager, the comparable one, is not packaged for Debian 12.
 #include <taskmatrix_bench/common.hpp>
 
 #include <taskmatrix/exec/control_loop.hpp>
@@ -33,6 +35,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -199,8 +208,66 @@ void BM_ControlLoop(benchmark::State& state, bool fifo) {
   state.counters["fifo"] = label.rfind("SCHED_FIFO", 0) == 0 ? 1 : 0;
 }
 
+// The platform's own floor (see the file's comment).
+void BM_PlatformFloor(benchmark::State& state) {
+  const double seconds = seconds_to_run();
+  long missed = 0, periods = 0;
+  double worst_wake = 0, worst_period = 0;
+  std::vector<long> histogram(100000, 0);
+  bool fifo = false;
+  for (auto _ : state) {
+    std::thread sleeper([&] {
+      sched_param param{};
+      param.sched_priority = 80;
+      fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+      const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+      const long long period = 1000000;
+      auto now = [] {
+        timespec t{};
+        clock_gettime(CLOCK_MONOTONIC, &t);
+        return static_cast<long long>(t.tv_sec) * 1000000000LL + t.tv_nsec;
+      };
+      long long wake = now(), last = 0;
+      const long long end = wake + static_cast<long long>(seconds * 1e9);
+      while (wake < end) {
+        wake += period;
+        timespec at{static_cast<time_t>(wake / 1000000000LL), static_cast<long>(wake % 1000000000LL)};
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {}
+        const long long woke = now();
+        ++periods;
+        if (woke > wake + period) ++missed;
+        worst_wake = std::max(worst_wake, static_cast<double>(woke - wake) * 1e-9);
+        if (last != 0) {
+          worst_period = std::max(worst_period, static_cast<double>(woke - last) * 1e-9);
+          ++histogram[static_cast<std::size_t>(std::clamp<long long>((woke - last) / 1000, 0, 99999))];
+        }
+        last = woke;
+      }
+      if (locked) munlockall();
+    });
+    sleeper.join();
+    state.SetIterationTime(seconds);
+  }
+  long seen = 0, intervals = 0;
+  for (long n : histogram) intervals += n;
+  double p999 = worst_period;
+  for (std::size_t bin = 0; bin < histogram.size(); ++bin)
+    if ((seen += histogram[bin]) >= static_cast<long>(std::ceil(0.999 * static_cast<double>(intervals)))) {
+      p999 = std::min((static_cast<double>(bin) + 1) * 1e-6, worst_period);
+      break;
+    }
+  state.SetLabel(fifo ? "SCHED_FIFO priority 80" : "SCHED_FIFO refused");
+  state.counters["periods"] = static_cast<double>(periods);
+  state.counters["missed"] = static_cast<double>(missed);
+  state.counters["worst_wake_us"] = worst_wake * 1e6;
+  state.counters["worst_period_us"] = worst_period * 1e6;
+  state.counters["p999_period_us"] = p999 * 1e6;
+  state.counters["fifo"] = fifo ? 1 : 0;
+}
+
 }  // namespace
 
+BENCHMARK(BM_PlatformFloor)->Name("BM_PlatformFloor/fifo")->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ControlLoop, fifo, true)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_ControlLoop, normal, false)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 

@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <map>
 #include <random>
 #include <set>
@@ -169,6 +170,35 @@ TEST_CASE("the tick ends runs for every reason and always releases their chains"
     CHECK(n == 1);
     CHECK(ended[id] <= 1);
   }
+}
+
+TEMPLATE_TEST_CASE("preempt and force-quit from another thread, while the loop ticks, end the runs at a later tick",
+                   "[exec][threads]", TASKMATRIX_TEST_ROBOTS) {
+  Rig<TestType> rig;
+  auto& manager = rig.manager;
+  const auto a = manager.request(scripted<TestType>("look", "head"), params({{"ticks", 0L}}));
+  const auto b = manager.request(scripted<TestType>("turn", "base"), params({{"ticks", 0L}}));
+  REQUIRE(a);
+  REQUIRE(b);
+  rig.run(2);  // the control thread is this one
+  std::atomic<bool> go{false};
+  std::atomic<int> accepted{0}, refused{0};
+  std::thread other([&] {
+    while (!go) std::this_thread::yield();
+    accepted += manager.preempt(a.id) ? 1 : 0;
+    accepted += manager.force_quit(b.id) ? 1 : 0;
+    refused += manager.preempt(0) ? 0 : 1;                   // never issued
+    refused += manager.force_quit(TaskId{1} << 40) ? 0 : 1;  // not issued yet
+  });
+  go = true;
+  for (int i = 0; i < 200; ++i) rig.cycle();  // ticking all along
+  other.join();
+  rig.run(1);
+  CHECK(accepted == 2);
+  CHECK(refused == 2);
+  CHECK(manager.status(a.id) == TaskStatus::preempted);
+  CHECK(manager.status(b.id) == TaskStatus::force_quit);
+  CHECK(manager.chains_in_use().empty());
 }
 
 TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never give a chain two holders",

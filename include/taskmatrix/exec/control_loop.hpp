@@ -16,8 +16,9 @@
 /// that fails or a write that fails stops every task (force-quit), holds the last safe set-points
 /// (standing still) and says why (watchdog()); the loop then only holds, until it is stopped.
 ///
-/// While it runs, other threads may call manager().post() (any thread, always) and the loop's
-/// own accessors; everything else on the manager only while the loop is stopped.
+/// While it runs, other threads may call manager().post(), preempt() and force_quit() (any
+/// thread, always) and the loop's own accessors; everything else on the manager only while the
+/// loop is stopped.
 
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/exec/robot_interface.hpp>
@@ -91,7 +92,8 @@ public:
   /// Stops the loop (see stop()).
   ~ControlLoop() { stop(); }
 
-  /// The manager: post() from any thread at any time; the rest only while the loop is stopped.
+  /// The manager: post(), preempt() and force_quit() from any thread at any time; the rest only
+  /// while the loop is stopped.
   ExecutionManager<R>& manager() noexcept { return manager_; }
   /// The control period, s.
   double period() const noexcept { return options_.manager.period; }

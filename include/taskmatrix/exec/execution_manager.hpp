@@ -56,7 +56,7 @@ template <class R>
 class ExecutionManager : private detail::manager::RunTable<R> {
   using Table = detail::manager::RunTable<R>;
   using Table::compact_live, Table::find, Table::free_slot, Table::holder_name, Table::parent_id, Table::release,
-      Table::remember, Table::request_stop;
+      Table::remember;
   using Table::slots_, Table::live_, Table::live_count_, Table::owner_, Table::in_use_, Table::history_;
 
 public:
@@ -121,6 +121,7 @@ public:
   /// (or, without workers, does it), and frees finished runs. May allocate; with planning
   /// workers it never waits for a plan.
   void service() {
+    this->take_stops();
     take_posted();
     take_served();
     for (int round = 0; round < 64; ++round) {  // states that end as they start can chain on; bounded
@@ -143,6 +144,7 @@ public:
   /// (the manager was made with another period than the loop runs at, so every task's timing is
   /// wrong), every run ends failed and later requests are refused, both saying the two periods.
   void tick(double time, RobotCommand<R>& command) noexcept {
+    this->take_stops();
     check_period(time);
     now_ = time;
     if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
@@ -195,10 +197,12 @@ public:
     compact_live();
   }
 
-  /// Ends run `id` as preempted at the next tick; false when it is not running. Lock-free.
-  bool preempt(TaskId id) noexcept { return request_stop(id, 1); }
-  /// Ends run `id` as force-quit at the next tick; false when it is not running. Lock-free.
-  bool force_quit(TaskId id) noexcept { return request_stop(id, 2); }
+  /// Ends run `id` as preempted at the next tick. From any thread, lock-free: on the control
+  /// thread (the one calling tick()) false when it is not running; from another, false when `id`
+  /// was never issued (a request for a run that has ended by the tick is ignored).
+  bool preempt(TaskId id) noexcept { return this->stop_from_any_thread(id, 1, next_id_.load()); }
+  /// Ends run `id` as force-quit at the next tick; from any thread, as preempt().
+  bool force_quit(TaskId id) noexcept { return this->stop_from_any_thread(id, 2, next_id_.load()); }
 
   /// Where request or run `id` stands.
   TaskStatus status(TaskId id) const {

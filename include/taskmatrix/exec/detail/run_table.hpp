@@ -15,12 +15,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <unordered_map>
 #include <utility>
@@ -90,6 +92,39 @@ public:
 private:
   mutable std::mutex mutex_;
   std::deque<Pending<R>> items_;
+};
+
+// Stop requests (preempt, force-quit) handed to the tick from other threads, lock-free: a fixed
+// set of cells, each empty (0) or holding an id and a kind; the tick empties them.
+class StopRequests {
+public:
+  static constexpr std::size_t capacity = 64;  // requests waiting at once
+  // Queues stopping `id` as `kind` (1 preempt, 2 force-quit); false when every cell is taken.
+  bool push(TaskId id, int kind) noexcept {
+    const std::uint64_t value = (id << 2) | static_cast<std::uint64_t>(kind);
+    for (auto& cell : cells_) {
+      std::uint64_t empty = 0;
+      if (cell.compare_exchange_strong(empty, value, std::memory_order_acq_rel)) {
+        pending_.fetch_add(1, std::memory_order_release);
+        return true;
+      }
+    }
+    return false;
+  }
+  // Calls `f(id, kind)` for each queued request and empties its cell. Allocation-free.
+  template <class F>
+  void drain(F&& f) noexcept {
+    if (pending_.load(std::memory_order_acquire) <= 0) return;
+    for (auto& cell : cells_)
+      if (const std::uint64_t value = cell.exchange(0, std::memory_order_acq_rel); value != 0) {
+        pending_.fetch_sub(1, std::memory_order_relaxed);
+        f(value >> 2, static_cast<int>(value & 3));
+      }
+  }
+
+private:
+  std::array<std::atomic<std::uint64_t>, capacity> cells_{};
+  std::atomic<int> pending_{0};
 };
 
 // How a freed run ended, for status(), reason() and outputs().
@@ -269,6 +304,20 @@ protected:
     live_count_ = kept;
   }
 
+  // preempt() and force_quit(): on the control thread (the one that last ticked or serviced), at
+  // once, false when `id` is not running; from another thread queued for the next tick, false
+  // when `id` was never issued (0, or not below `issued`) or the queue is full. Lock-free.
+  bool stop_from_any_thread(TaskId id, int kind, TaskId issued) noexcept {
+    if (std::this_thread::get_id() == control_thread_.load(std::memory_order_relaxed)) return request_stop(id, kind);
+    return id != 0 && id < issued && stops_.push(id, kind);
+  }
+  // The tick's and service()'s part: this is the control thread; the stops other threads asked
+  // for are applied. Allocation-free.
+  void take_stops() noexcept {
+    control_thread_.store(std::this_thread::get_id(), std::memory_order_relaxed);
+    stops_.drain([this](TaskId id, int kind) { request_stop(id, kind); });
+  }
+
   // Asks running run `id` to stop at the next tick (1 preempt, 2 force-quit); false when it is not running.
   bool request_stop(TaskId id, int kind) noexcept {
     for (auto& slot : slots_)
@@ -307,6 +356,8 @@ protected:
   std::array<int, max_chains> owner_{};  // the innermost slot holding each chain, or -1
   ChainSet in_use_;                      // what top-level runs hold
   History history_;                      // how freed runs and refused requests ended
+  StopRequests stops_;                   // from other threads, for the tick
+  std::atomic<std::thread::id> control_thread_{};
 };
 
 }  // namespace taskmatrix::detail::manager
