@@ -87,11 +87,11 @@ TEST_CASE("the control loop runs the manager on its own thread at the robot's pe
   WorldState world;
   ControlLoop<Arm, SimulatedRobot<KinematicSimulator<Arm>>> loop(m, robot, world);
   CHECK(loop.period() == 0.002);
-  const TaskId id = loop.manager().post(waving(), wave_for(30.0));  // from this thread, while it runs
+  const JointVector<Arm> before = sim.state().position;  // the loop's own once it starts
   loop.start();
+  const TaskId id = loop.manager().post(waving(), wave_for(30.0));  // from this thread, while it runs
   INFO(loop.realtime());
   CHECK_FALSE(loop.realtime().empty());
-  const JointVector<Arm> before = sim.state().position;
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   loop.stop();
   const ControlLoopStats stats = loop.stats();

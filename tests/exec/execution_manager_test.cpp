@@ -201,6 +201,66 @@ TEMPLATE_TEST_CASE("preempt and force-quit from another thread, while the loop t
   CHECK(manager.chains_in_use().empty());
 }
 
+namespace {
+// Posts `messages` user messages in its first step (an outbox holds Outbox::capacity).
+template <class R>
+class Chatty final : public Task<R> {
+public:
+  explicit Chatty(int messages) : Task<R>("chatty", TaskClass::procedural, "head", ParameterSchema{}), n_(messages) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
+    return std::make_unique<Run>(n_);
+  }
+
+private:
+  class Run final : public TaskRun<R> {
+  public:
+    explicit Run(int n) : n_(n) {}
+    StepResult step(TaskContext<R>& context, GuardedCommand<R>&, Outbox& outbox) override {
+      for (int i = 0; i < n_; ++i) outbox.post(MessageKind::user, context.time, "hello");
+      return StepResult::running();
+    }
+
+  private:
+    int n_;
+  };
+  int n_;
+};
+}  // namespace
+
+TEMPLATE_TEST_CASE("a run whose messages overflow its outbox ends failed, saying so; none is dropped silently",
+                   "[exec][faults]", TASKMATRIX_TEST_ROBOTS) {
+  Rig<TestType> rig;
+  const auto fits = rig.manager.request(std::make_shared<Chatty<TestType>>(static_cast<int>(Outbox::capacity)));
+  REQUIRE(fits);
+  rig.run(3);
+  CHECK(rig.manager.status(fits.id) == TaskStatus::running);  // a full outbox is fine
+  REQUIRE(rig.manager.preempt(fits.id));
+  rig.run(1);
+  const auto overflows =
+      rig.manager.request(std::make_shared<Chatty<TestType>>(static_cast<int>(Outbox::capacity) + 3));
+  REQUIRE(overflows);
+  rig.run(1);
+  CHECK(rig.manager.status(overflows.id) == TaskStatus::failed);
+  CHECK_THAT(rig.manager.reason(overflows.id), Catch::Contains("posted 3 messages more than its outbox holds (16)"));
+  CHECK(rig.manager.chains_in_use().empty());
+}
+
+TEMPLATE_TEST_CASE("the history of ended runs is a bounded ring; ids are 64-bit", "[exec]", TASKMATRIX_TEST_ROBOTS) {
+  ManagerOptions options;
+  options.history_capacity = 4;
+  Rig<TestType> rig(0.002, options);
+  std::vector<TaskId> ids;
+  for (int i = 0; i < 10; ++i) {
+    const auto a = rig.manager.request(scripted<TestType>("nod", "head"), params({{"ticks", 1L}}));
+    REQUIRE(a);
+    ids.push_back(a.id);
+    rig.run(3);
+  }
+  for (int i = 0; i < 6; ++i) CHECK(rig.manager.status(ids[static_cast<std::size_t>(i)]) == TaskStatus::unknown);
+  for (int i = 6; i < 10; ++i) CHECK(rig.manager.status(ids[static_cast<std::size_t>(i)]) == TaskStatus::completed);
+  static_assert(sizeof(TaskId) == 8);
+}
+
 TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never give a chain two holders",
                    "[exec][stress]", TASKMATRIX_TEST_ROBOTS) {
   const auto& m = test::model<TestType>();
