@@ -53,6 +53,8 @@ macro(taskmatrix_find_dependencies mode)
       _taskmatrix_find(${_tm_mode} Simbody)
     elseif(_tm_component STREQUAL "collision")
       _taskmatrix_find(${_tm_mode} fcl)
+      _taskmatrix_find(${_tm_mode} assimp)  # mesh files
+      _taskmatrix_find(${_tm_mode} Qhull)   # convex hulls of meshes
     elseif(_tm_component STREQUAL "planning")
       _taskmatrix_find(${_tm_mode} ompl)
       # OMPL's config defines variables, not a target.

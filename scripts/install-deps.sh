@@ -8,7 +8,7 @@ packages=(
   clang-format python3                # scripts/check.sh: the format and the generated robot files
   libeigen3-dev                       # core
   libsimbody-dev                      # dynamics adapter
-  libfcl-dev                          # collision adapter
+  libfcl-dev libassimp-dev libqhull-dev  # collision adapter (meshes: assimp reads them, qhull makes hulls)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # planning adapter
   libmuparser-dev                     # macro-task guards (execution manager)
   libcli11-dev                        # the taskmatrix command-line program

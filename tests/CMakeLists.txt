@@ -30,7 +30,7 @@ taskmatrix_test(test_core core/chain_table_test.cpp core/robot_model_test.cpp co
                 io/robot_loader_test.cpp)
 taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
                 sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp planning/planner_test.cpp
+taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp collision/mesh_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
                 policies/policies_test.cpp
                 LINK taskmatrix_demo_instances TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)

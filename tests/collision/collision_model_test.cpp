@@ -316,9 +316,9 @@ TEST_CASE("exclusion files and meshes are checked", "[collision]") {
   RobotModel<R> with_mesh = model;
   auto& shape = with_mesh.description.links[1].collision.at(0).shape;
   shape.kind = Shape::Kind::mesh;
-  shape.mesh_file = "torso.stl";
+  shape.mesh_file = "no-such-torso.stl";
   CHECK_THROWS_WITH(collision::CollisionModel<R>(with_mesh),
-                    Catch::Contains("not supported yet") && Catch::Contains("primitives"));
+                    Catch::Contains("', link '") && Catch::Contains(": collision mesh 'no-such-torso.stl'"));
 }
 
 TEST_CASE("a run-time robot gets the same collision model", "[collision]") {

@@ -532,8 +532,8 @@ TEST_CASE("the rule: a part the robot lacks is not an error, a typo still is", "
 
 TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, and the tasks needing one do not apply",
           "[robots][applicability][meshes]") {
-  // The humanoid with one link described by a mesh, which the FCL adapter refuses: written here,
-  // in the build folder, from robots/humanoid26/humanoid26.urdf.
+  // The humanoid with one link described by an empty mesh file, which the FCL adapter
+  // refuses: written here, in the build folder, from robots/humanoid26/humanoid26.urdf.
   using R = RuntimeRobot;
   std::ifstream in(robots_file("humanoid26/humanoid26.urdf"));
   std::stringstream text;
@@ -555,7 +555,8 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   const auto c = context_for(robot);
   REQUIRE_FALSE(c.planner);
   REQUIRE_FALSE(c.grasping);
-  CHECK_THAT(c.planner_unavailable, Catch::Contains("mesh collision geometry ('meshes/torso.stl') is not supported"));
+  CHECK_THAT(c.planner_unavailable, Catch::Contains("link 'torso': collision mesh '") &&
+                                        Catch::Contains("meshes/torso.stl': the file has no triangles"));
   TaskMatrix<R> matrix(model);
   io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
   const auto s = matrix.snapshot();
@@ -568,7 +569,7 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
                                                    "pick-and-place", "facing-and-waving"});
   CHECK_THAT(s->task("get-ready-to-wave")->why_not,
              Catch::Contains("needs a motion-planning skill, and humanoid26_meshes can have none") &&
-                 Catch::Contains("mesh collision geometry"));
+                 Catch::Contains("the file has no triangles"));
   CHECK_THAT(s->task("grasp")->why_not, Catch::Contains("needs a grasping skill"));
   CHECK_THAT(s->task("facing-and-waving")->why_not,
              Catch::Contains("state get-ready-to-wave runs 'get-ready-to-wave'"));

@@ -2,6 +2,7 @@
 /// \file collision_model.hpp
 /// CollisionModel<R>: the robot's collision primitives as FCL objects, placed from forward
 /// kinematics, checked against themselves (minus an allowed-collision set) and against the world.
+/// Links described by meshes get their convex hulls or their triangles (mesh.hpp).
 /// compute_allowed_pairs() builds that set by random sampling, as MoveIt's setup assistant does.
 /// Objects a hand holds are carried with it (placed from its palm at every update()) and checked
 /// against the other world objects and the rest of the robot, never against the hand itself.
@@ -10,6 +11,7 @@
 
 #include <taskmatrix/collision/allowed_collisions.hpp>
 #include <taskmatrix/collision/fwd.hpp>
+#include <taskmatrix/collision/mesh.hpp>
 #include <taskmatrix/collision/policy.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_model.hpp>
@@ -41,27 +43,47 @@ namespace taskmatrix::collision {
 
 namespace detail {
 
-/// An FCL geometry for `shape`; meshes are refused with a ModelError naming `owner`.
-inline std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const Shape& shape, const std::string& owner) {
+/// FCL geometry for a shape with its local bounding box (centre and half extents, own frame).
+struct Geometry {
+  std::shared_ptr<fcl::CollisionGeometryd> fcl;      ///< what FCL checks
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< bounding box centre
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();    ///< bounding box half extents
+  std::shared_ptr<const MeshGeometry> mesh;          ///< a mesh's shared geometry (keeps it alive)
+};
+
+/// An FCL geometry for `shape`: a primitive, or a mesh (mesh_geometry(), as `meshes` says).
+/// Throws ModelError naming `owner` for a degenerate primitive or a mesh that cannot be used.
+inline Geometry make_geometry(const Shape& shape, const std::string& owner, MeshCollision meshes) {
+  Geometry out;
   switch (shape.kind) {
     case Shape::Kind::box:
       if (!(shape.size.minCoeff() > 0)) throw ModelError(owner + ": a box needs three positive extents");
-      return std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+      out.fcl = std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+      out.half = shape.size / 2;
+      return out;
     case Shape::Kind::sphere:
       if (!(shape.radius > 0)) throw ModelError(owner + ": a sphere needs a positive radius");
-      return std::make_shared<fcl::Sphered>(shape.radius);
+      out.fcl = std::make_shared<fcl::Sphered>(shape.radius);
+      out.half = Eigen::Vector3d::Constant(shape.radius);
+      return out;
     case Shape::Kind::cylinder:
       if (!(shape.radius > 0) || !(shape.length > 0))
         throw ModelError(owner + ": a cylinder needs a positive radius and length");
-      return std::make_shared<fcl::Cylinderd>(shape.radius, shape.length);
+      out.fcl = std::make_shared<fcl::Cylinderd>(shape.radius, shape.length);
+      out.half = {shape.radius, shape.radius, shape.length / 2};
+      return out;
     case Shape::Kind::mesh:
       break;
   }
-  throw ModelError(owner + ": mesh collision geometry ('" + shape.mesh_file +
-                   "') is not supported yet; describe the link with box, sphere or cylinder primitives");
+  out.mesh = mesh_geometry(shape, meshes, owner);
+  out.fcl = out.mesh->geometry;
+  out.center = out.mesh->center;
+  out.half = out.mesh->half;
+  return out;
 }
 
-/// Half extents of `shape` along its own axes (the local bounding box).
+/// Half extents of primitive `shape` along its own axes (its local bounding box, centred); zero
+/// for a mesh (whose box is off its origin: make_geometry() gives it).
 inline Eigen::Vector3d half_extents(const Shape& shape) {
   switch (shape.kind) {
     case Shape::Kind::box:
@@ -95,7 +117,8 @@ public:
   explicit CollisionModel(const RobotModel<R>& model) : CollisionModel(model, adjacent_link_pairs(model.description)) {}
 
   /// Builds the objects of `model` with the exclusions `allowed` (adjacent pairs are added to them).
-  /// Throws ModelError for a mesh or a degenerate primitive.
+  /// Meshes become convex hulls or triangle trees as `model.mesh_collision` says (mesh.hpp).
+  /// Throws ModelError for a degenerate primitive or a mesh that cannot be read or used.
   CollisionModel(const RobotModel<R>& model, const AllowedCollisions& allowed)
       : model_(&model), data_(model), request_(1, false) {
     const auto& links = model.description.links;
@@ -103,9 +126,10 @@ public:
       for (std::size_t g = 0; g < links[l].collision.size(); ++g) {
         const auto& geometry = links[l].collision[g];
         const std::string owner = "robot '" + model.name + "', link '" + links[l].name + "'";
-        auto object = std::make_unique<fcl::CollisionObjectd>(detail::make_geometry(geometry.shape, owner));
-        robot_.push_back({static_cast<int>(l), geometry.origin, detail::half_extents(geometry.shape), std::move(object),
-                          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+        detail::Geometry made = detail::make_geometry(geometry.shape, owner, model.mesh_collision);
+        auto object = std::make_unique<fcl::CollisionObjectd>(made.fcl);
+        robot_.push_back({static_cast<int>(l), geometry.origin, made.center, made.half, std::move(object),
+                          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), std::move(made.mesh)});
       }
     }
     set_allowed(allowed);
@@ -158,8 +182,9 @@ public:
       entry.object->computeAABB();
       // Our own tight box (|R| h) for the self-collision pre-test; FCL's is a bounding sphere's.
       const Eigen::Vector3d half = pose.linear().cwiseAbs() * entry.half;
-      entry.lower = pose.translation() - half;
-      entry.upper = pose.translation() + half;
+      const Eigen::Vector3d center = pose * entry.center;
+      entry.lower = center - half;
+      entry.upper = center + half;
     }
     for (auto& entry : world_) {
       if (entry.palm < 0) continue;
@@ -206,7 +231,7 @@ public:
   /// moves with the hand instead of standing where it was: every update() places it at the palm's
   /// pose times its `grip` (as carry_held_objects() does), and world_collision() checks it against
   /// the other world objects and the robot's other links. Until the first update() it stands at
-  /// `pose`. Throws ModelError for a mesh. Allocates; call it when the world changes, not every tick.
+  /// `pose`. A mesh object is read as the robot's meshes are. Allocates; call it when the world changes, not every tick.
   void set_world(const WorldState& world) {
     manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
     world_.clear();
@@ -215,8 +240,10 @@ public:
     for (const auto& object : world.objects) {
       WorldEntry entry;
       entry.name = object.name;
-      entry.object = std::make_unique<fcl::CollisionObjectd>(
-          detail::make_geometry(object.shape, "world object '" + object.name + "'"), object.pose);
+      detail::Geometry made =
+          detail::make_geometry(object.shape, "world object '" + object.name + "'", model_->mesh_collision);
+      entry.object = std::make_unique<fcl::CollisionObjectd>(made.fcl, object.pose);
+      entry.mesh = std::move(made.mesh);
       entry.object->computeAABB();
       entry.ignored.assign(link_count, 0);
       if (object.held_by) {
@@ -396,15 +423,18 @@ private:
   struct RobotEntry {
     int link;
     Eigen::Isometry3d origin;  // primitive in the link frame
+    Eigen::Vector3d center;    // local bounding box centre (a mesh's is off its origin)
     Eigen::Vector3d half;      // local half extents
     std::unique_ptr<fcl::CollisionObjectd> object;
-    Eigen::Vector3d lower, upper;  // world bounding box from the last update()
+    Eigen::Vector3d lower, upper;              // world bounding box from the last update()
+    std::shared_ptr<const MeshGeometry> mesh;  // a mesh's shared geometry, or null
   };
   struct WorldEntry {
     std::string name;
     std::unique_ptr<fcl::CollisionObjectd> object;
-    std::vector<char> ignored;  // per link: 1 when this (held) object may touch it
-    int palm = -1;              // held: the link it moves with; -1: it stands still (in the tree)
+    std::shared_ptr<const MeshGeometry> mesh;  // a mesh's shared geometry, or null
+    std::vector<char> ignored;                 // per link: 1 when this (held) object may touch it
+    int palm = -1;                             // held: the link it moves with; -1: it stands still (in the tree)
     Eigen::Isometry3d grip = Eigen::Isometry3d::Identity();  // held: its pose in the palm frame
   };
   struct WorldQuery {

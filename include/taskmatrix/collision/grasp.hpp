@@ -45,7 +45,10 @@ public:
   GraspPlanner(const RobotModel<R>& model, ChainId hand) : model_(&model), hand_(hand) {
     const auto& chain = model.chains[hand];
     const std::string who = "grasp skill, hand '" + chain.name + "'";
-    if (chain.joints.size() != 1) throw ModelError(who + ": needs a one-joint gripper");
+    if (chain.joints.size() != 1)
+      throw ModelError(who + ": has " + std::to_string(chain.joints.size()) +
+                       " joints; the grasp planner needs a one-joint (prismatic) gripper, and hands with "
+                       "many fingers are not supported yet");
     joint_ = model.joint_of_index[static_cast<std::size_t>(chain.joints.front())];
     const auto& joint = model.description.joints[static_cast<std::size_t>(joint_)];
     if (joint.type != JointType::prismatic) throw ModelError(who + ": the gripper joint must be prismatic");
@@ -54,7 +57,8 @@ public:
     // The finger: collision primitives of the link the joint moves. The palm side: primitives of
     // links fixed to the palm (the palm itself included).
     for (const auto& geometry : links[static_cast<std::size_t>(joint.child_link)].collision)
-      finger_.push_back({Eigen::Isometry3d::Identity(), geometry, detail::make_geometry(geometry.shape, who)});
+      finger_.push_back({Eigen::Isometry3d::Identity(), geometry,
+                         detail::make_geometry(geometry.shape, who, model.mesh_collision).fcl});
     std::vector<Eigen::Isometry3d> fixed_pose(links.size(), Eigen::Isometry3d::Identity());
     std::vector<char> on_palm(links.size(), 0);
     on_palm[static_cast<std::size_t>(palm_link_)] = 1;
@@ -70,7 +74,8 @@ public:
     for (std::size_t l = 0; l < links.size(); ++l)
       if (on_palm[l])
         for (const auto& geometry : links[l].collision)
-          palm_.push_back({fixed_pose[l], geometry, detail::make_geometry(geometry.shape, who)});
+          palm_.push_back(
+              {fixed_pose[l], geometry, detail::make_geometry(geometry.shape, who, model.mesh_collision).fcl});
     if (finger_.empty()) throw ModelError(who + ": the finger link has no collision geometry");
     closing_axis_ = (joint.origin.linear() * joint.axis).normalized();
     const Eigen::Vector3d finger_centre = joint.origin * finger_.front().geometry.origin.translation();
@@ -144,8 +149,9 @@ public:
       return palm;
     };
     // The object's FCL geometry, made once for the whole search.
-    const fcl::CollisionObjectd target_object(detail::make_geometry(object.shape, "object '" + object.name + "'"),
-                                              fcl_transform(object.pose));
+    const fcl::CollisionObjectd target_object(
+        detail::make_geometry(object.shape, "object '" + object.name + "'", m.mesh_collision).fcl,
+        fcl_transform(object.pose));
     auto clearance = [&](double q, double& finger, double& jaw) {
       const Eigen::Isometry3d palm = palm_at(q);
       Eigen::Isometry3d finger_frame = palm * joint.origin;

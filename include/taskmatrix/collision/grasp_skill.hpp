@@ -22,9 +22,27 @@ public:
   /// name none); its hands are read lazily, on first use.
   GraspSkill(const RobotModel<R>& model, const RobotResources& resources)
       : GraspSkill(model, read_collision_exclusions(model, resources)) {}
-  /// A skill with explicit collision exclusions (for robots without an exclusions file).
+  /// A skill with explicit collision exclusions (for robots without an exclusions file). The
+  /// robot's hands (`lefthand`, `righthand`) are checked now: when it has hands and the grasp
+  /// planner can use none of them (a many-fingered hand, say), this throws ModelError with each
+  /// hand's reason, so that grasping tasks load as not applicable instead of failing when they run.
   GraspSkill(const RobotModel<R>& model, const AllowedCollisions& allowed)
-      : model_(&model), collision_(model, allowed) {}
+      : model_(&model), collision_(model, allowed) {
+    std::string refused;
+    bool any_hand = false, usable = false;
+    for (const char* name : {"lefthand", "righthand"}) {
+      const auto hand = model.chains.find(name);
+      if (!hand || model.chains[*hand].joints.empty()) continue;
+      any_hand = true;
+      try {
+        planner(*hand);
+        usable = true;
+      } catch (const ModelError& error) {
+        refused += std::string(refused.empty() ? "" : "; ") + error.what();
+      }
+    }
+    if (any_hand && !usable) throw ModelError(refused);
+  }
 
   GraspPlan configure(ChainId hand, const WorldObject& object, const Eigen::Isometry3d& palm_now) override {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -8,6 +8,18 @@
 
 namespace taskmatrix {
 
+/// How a robot's collision meshes become collision geometry (the chain map's
+/// `<collision meshes="convex|triangles"/>`).
+enum class MeshCollision {
+  convex,    ///< each mesh's convex hull (qhull): fast, conservative; the default
+  triangles  ///< the triangles themselves in a bounding-volume tree: exact, slower
+};
+
+/// "convex" or "triangles".
+inline const char* mesh_collision_name(MeshCollision kind) noexcept {
+  return kind == MeshCollision::convex ? "convex" : "triangles";
+}
+
 /// A collision or object shape, in its own frame (box and cylinder centred, cylinder along z,
 /// as in URDF).
 struct Shape {

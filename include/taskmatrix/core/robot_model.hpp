@@ -33,18 +33,19 @@ struct RobotModel {
   /// One value per joint.
   using Vector = JointVector<R>;
 
-  std::string name;                      ///< robot name
-  RobotDescription description;          ///< the kinematic tree
-  std::vector<std::string> joint_names;  ///< in joint-vector order
-  std::vector<int> joint_of_index;       ///< description joint index for each joint-vector index
-  Vector lower;                          ///< position lower limits
-  Vector upper;                          ///< position upper limits
-  Vector max_velocity;                   ///< |velocity| limits
-  Vector max_acceleration;               ///< |acceleration| limits
-  Vector max_effort;                     ///< |effort| limits
-  ChainTable chains;                     ///< specific and abstract chains
-  MirrorMap mirror;                      ///< left/right joint correspondence
-  BaseSpec base;                         ///< the planar base
+  std::string name;                                      ///< robot name
+  RobotDescription description;                          ///< the kinematic tree
+  std::vector<std::string> joint_names;                  ///< in joint-vector order
+  std::vector<int> joint_of_index;                       ///< description joint index for each joint-vector index
+  Vector lower;                                          ///< position lower limits
+  Vector upper;                                          ///< position upper limits
+  Vector max_velocity;                                   ///< |velocity| limits
+  Vector max_acceleration;                               ///< |acceleration| limits
+  Vector max_effort;                                     ///< |effort| limits
+  ChainTable chains;                                     ///< specific and abstract chains
+  MirrorMap mirror;                                      ///< left/right joint correspondence
+  BaseSpec base;                                         ///< the planar base
+  MeshCollision mesh_collision = MeshCollision::convex;  ///< how collision meshes are checked
 
   /// Number of joints (the joint-vector size).
   int dof() const noexcept { return static_cast<int>(joint_names.size()); }

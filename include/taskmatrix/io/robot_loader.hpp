@@ -95,7 +95,7 @@ template <class R>
 void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
   const pugi::xml_node root = xml.root("chain-map");
   xml.allow_attributes(root, {"robot", "urdf"});
-  bool have_base = false, have_acceleration = false;
+  bool have_base = false, have_acceleration = false, have_collision = false;
   std::vector<std::pair<std::string, std::vector<std::string>>> abstract;
   std::vector<pugi::xml_node> abstract_nodes;
   for (const pugi::xml_node& node : root.children()) {
@@ -114,6 +114,17 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       model.base.max_angular_velocity = xml.number(node, "max-angular-velocity", 0);
       if (model.base.max_linear_velocity < 0 || model.base.max_angular_velocity < 0)
         xml.fail(node, "base velocity limits must not be negative");
+    } else if (element == "collision") {
+      xml.allow_attributes(node, {"meshes"});
+      if (have_collision) xml.fail(node, "a chain map has one <collision>");
+      have_collision = true;
+      const std::string meshes = node.attribute("meshes").value();
+      if (meshes == "convex")
+        model.mesh_collision = MeshCollision::convex;
+      else if (meshes == "triangles")
+        model.mesh_collision = MeshCollision::triangles;
+      else
+        xml.fail(node, "meshes='" + meshes + "': write meshes=\"convex\" (convex hulls) or meshes=\"triangles\"");
     } else if (element == "acceleration-limits") {
       xml.allow_attributes(node, {"default"});
       have_acceleration = true;
