@@ -2,10 +2,12 @@
 // simulator: the robot keeps facing a person who walks past, and, once it faces them, gets ready
 // to wave and waves while facing goes on; when the wave completes, facing is terminated.
 //
-//   facing_and_waving [output-directory] [--dynamic]
+//   facing_and_waving [output-directory] [NAME] [--dynamic] [--urdf U --chains C --robot-dir D --exclusions E]
 //     output-directory  where the pictures go (default: the current directory)
 //     --dynamic         the Simbody dynamic simulator (computed-torque tracking) instead of the
 //                       kinematic one
+//     --urdf ...        another robot, loaded at run time, NAME in its pictures' names
+//                       (scripts/demo.sh --robot g1: the Unitree G1 from ../shared, its files in tests/data)
 #include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
 
 #include <taskmatrix/scenario/scenario.hpp>
@@ -18,10 +20,9 @@
 #include <vector>
 
 using namespace taskmatrix;
-using R = robots::Humanoid26;
 
 namespace {
-template <class Simulator>
+template <class R, class Simulator>
 int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& sim, const std::string& out,
         const std::string& label) {
   {
@@ -79,18 +80,26 @@ int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& 
     return check.exit_code();
   }
 }
+
+// The demo on robot `R` with the files `files`.
+template <class R>
+int demo_on(const RobotResources& files, const demo::Arguments& args, const std::string& label) {
+  const RobotModel<R> model = io::load_robot_model<R>(files);
+  const scenario::Library<R> lib(model, files);
+  std::printf("facing-and-waving on %s ", model.name.c_str());
+  return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
+    return run(model, lib, sim, args.output, label + suffix);
+  });
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  const demo::Arguments args(argc, argv);
   try {
-    const RobotResources files = installed_robot(R::name);  // robots/humanoid26/
-    const RobotModel<R> model = io::load_robot_model<R>(files);
-    const scenario::Library<R> lib(model, files);
-    std::printf("facing-and-waving ");
-    return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
-      return run(model, lib, sim, args.output, "facing-and-waving" + suffix);
-    });
+    const demo::Arguments args(argc, argv);
+    if (args.runtime_robot())
+      return demo_on<RuntimeRobot>(args.robot, args, "facing-and-waving-" + (args.word.empty() ? "robot" : args.word));
+    return demo_on<robots::Humanoid26>(installed_robot(robots::Humanoid26::name), args,  // robots/humanoid26/
+                                       "facing-and-waving");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "facing_and_waving: %s\n", error.what());
     return 1;

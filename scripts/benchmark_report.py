@@ -218,8 +218,9 @@ AREAS = {
                    "as kdl_parser builds them. IK follows the TRAC-IK protocol: 10,000 random reachable poses of the right arm, tolerance "
                    "1e-5, 5 ms budget, mid-range seed; the time is the mean per solve, failures included, and a solve counts only within "
                    "the budget and the joint limits."),
-    "collision": ("Self-collision: ours vs raw FCL", "bench_self_collision: TaskMatrix's CollisionModel against raw FCL on the same primitives, "
-                  "link poses and exclusions. The peer is FCL as its users run self-collision: a DynamicAABBTreeCollisionManager "
+    "collision": ("Self-collision: ours vs raw FCL", "bench_self_collision: TaskMatrix's CollisionModel against raw FCL on the same geometry "
+                  "(Humanoid26's primitives; the G1's 38 STL meshes as the very same shared fcl::Convex hulls), link poses and exclusions. "
+                  "Ours culls pairs by a tight box, then an oriented-box separating-axis test, before FCL's narrow phase. The peer is FCL as its users run self-collision: a DynamicAABBTreeCollisionManager "
                   "broadphase (refitted to the new poses each check, the exclusions in its callback), which culls by bounding box as ours "
                   "does. The binary also times every allowed pair through fcl::collide with no box test (BM_RawFcl_EveryPairNoBoxCull), "
                   "for information only: without the cull ours has it is no fair peer, so no ratio is reported against it. All agree on "
@@ -278,11 +279,12 @@ def rows() -> list[Row]:
                      f"BM_KDL_LMA_IK_Pose<{robot}>/iterations:{IK_POSES}", "KDL ChainIkSolverPos_LMA", note=NOTE_IK, slower=SLOWER_IK_LMA,
                      extra=SUCCESS + [("outside limits", "outside_limits", pct)]))
     # Self-collision.
-    for free, what in ((1, "collision-free configurations"), (0, "random configurations")):
-        # The tree only: BM_RawFcl_EveryPairNoBoxCull lacks the box cull ours has (informational, no ratio).
-        r.append(Row("collision", f"Humanoid self-collision check, {what} (per check)", "bench_self_collision",
-                     f"BM_TaskMatrix_SelfCollision/free_only:{free}", f"BM_RawFcl_DynamicAABBTree/free_only:{free}",
-                     "raw FCL, dynamic AABB tree broadphase", slower=SLOWER_COLLISION))
+    for robot, suffix in (("Humanoid26 (primitives)", ""), ("Unitree G1 (38 STL meshes as convex hulls)", "_G1")):
+        for free, what in ((1, "collision-free configurations"), (0, "random configurations")):
+            # The tree only: BM_RawFcl_EveryPairNoBoxCull lacks the box cull ours has (informational, no ratio).
+            r.append(Row("collision", f"{robot} self-collision check, {what} (per check)", "bench_self_collision",
+                         f"BM_TaskMatrix_SelfCollision{suffix}/free_only:{free}", f"BM_RawFcl_DynamicAABBTree{suffix}/free_only:{free}",
+                         "raw FCL, dynamic AABB tree broadphase", slower=SLOWER_COLLISION))
     # Planning.
     r.append(Row("planning", "Posture plan, right arm among boxes (per plan)", "bench_planning", "BM_TaskMatrix_MotionPlanner/iterations:100",
                  "BM_BareOmpl_SimpleSetup/iterations:100", "bare OMPL SimpleSetup + RRTConnect", note=NOTE_PLANNING,

@@ -86,13 +86,15 @@ if(TARGET taskmatrix_cli)
   foreach(_tm_robot h1 g1)
     if(_tm_robot STREQUAL "h1")
       set(_tm_urdf ${TASKMATRIX_SHARED_ROBOTS_DIR}/unitree_h1/h1.urdf)
+      set(_tm_exclusions "")
     else()
       set(_tm_urdf ${TASKMATRIX_SHARED_ROBOTS_DIR}/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf)
+      set(_tm_exclusions ";--exclusions;${CMAKE_CURRENT_SOURCE_DIR}/data/unitree_g1.exclusions.xml")
     endif()
     add_test(NAME taskmatrix_cli_${_tm_robot}
              COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:taskmatrix_cli> -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/tools/${_tm_robot}_session.txt
                      -DEXPECT=${CMAKE_CURRENT_SOURCE_DIR}/tools/${_tm_robot}_session.expect -DEXIT_CODE=0 -DREQUIRE=${_tm_urdf}
-                     "-DARGS=--urdf;${_tm_urdf};--chains;${CMAKE_CURRENT_SOURCE_DIR}/data/unitree_${_tm_robot}.chains.xml;--robot-dir;${CMAKE_CURRENT_SOURCE_DIR}/data/unitree_${_tm_robot};--matrix;${PROJECT_SOURCE_DIR}/robots/demos.matrix.xml"
+                     "-DARGS=--urdf;${_tm_urdf};--chains;${CMAKE_CURRENT_SOURCE_DIR}/data/unitree_${_tm_robot}.chains.xml;--robot-dir;${CMAKE_CURRENT_SOURCE_DIR}/data/unitree_${_tm_robot};--matrix;${PROJECT_SOURCE_DIR}/robots/demos.matrix.xml${_tm_exclusions}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.cmake)
     set_tests_properties(taskmatrix_cli_${_tm_robot} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
   endforeach()

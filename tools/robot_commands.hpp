@@ -19,6 +19,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
 #include <fstream>
@@ -126,13 +127,19 @@ int check_robot(const RobotModel<R>& model, const RobotResources& resources) {
       pair.worst = std::max(pair.worst, (b - Eigen::Vector3d(a.x(), -a.y(), a.z())).norm());
     }
   }
-  for (const auto& pair : pairs)
-    report("mirror " + model.chains[pair.a].name + " / " + model.chains[pair.b].name,
+  for (const auto& pair : pairs) {
+    char measured[96];
+    std::snprintf(measured, sizeof measured, " (joint by joint; mirrored tips within %.1e m over 50 configurations)",
+                  pair.worst);
+    report("mirror " + model.chains[pair.a].name + " / " + model.chains[pair.b].name +
+               (pair.worst <= 1e-4 ? measured : ""),
            pair.worst <= 1e-4
                ? ""
                : "the mirrored tip is " + std::to_string(pair.worst) +
                      " m from the mirror image: check the mirror signs in the chain map "
-                     "(+1 about y, -1 about x or z and along y) and that the two limbs are mirror images");
+                     "(+1 about y, -1 about x or z and along y), their offsets, and that the two limbs are mirror "
+                     "images");
+  }
   // Postures: each loads, and none collides with the robot itself.
   const auto files = detail::xml_files(resources.postures);
   if (resources.postures.empty() || files.empty())

@@ -1,10 +1,13 @@
 // Humanoid self-collision checks per second: TaskMatrix's CollisionModel (update + self_collision)
-// against raw FCL on the same primitives, the same link poses and the same exclusions. The peer is
-// FCL as its users run self-collision (MoveIt's FCL environment among them): a
-// DynamicAABBTreeCollisionManager broadphase, its tree refitted to the new poses, the exclusions in
-// its callback, which culls pairs by bounding box in the tree as ours culls its pair list by box.
-// Same binary, same flags. BM_RawFcl_EveryPairNoBoxCull (every allowed pair through fcl::collide,
-// no box test) is informational only: it lacks the box cull ours has, so it is no fair peer and
+// against raw FCL on the same geometry, the same link poses and the same exclusions, on Humanoid26
+// (primitives) and the Unitree G1 (38 STL meshes as convex hulls, read from ../shared as published;
+// skipped, saying so, when it is absent). The peer is FCL as its users run self-collision (MoveIt's
+// FCL environment among them): a DynamicAABBTreeCollisionManager broadphase, its tree refitted to
+// the new poses, the exclusions in its callback, which culls pairs by bounding box in the tree as
+// ours culls its pair list by box. The peer gets the very FCL geometry ours checks (the same
+// fcl::Convex hulls of the meshes, shared), so the narrow phase is the same work. Same binary, same
+// flags. BM_RawFcl_EveryPairNoBoxCull (every allowed pair through fcl::collide, no box test) is
+// informational only: it lacks the box cull ours has, so it is no fair peer and
 // scripts/benchmark_report.py reports no ratio against it. Before timing, all three must agree on
 // every configuration, or the binary exits 1.
 #include <taskmatrix_bench/common.hpp>
@@ -13,14 +16,20 @@
 #include <taskmatrix/collision/exclusions_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 
+#include <taskmatrix/runtime_robot.hpp>
+
 #include <humanoid26/humanoid26.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace taskmatrix;
@@ -28,23 +37,54 @@ using robots::Humanoid26;
 
 namespace {
 
-const RobotModel<Humanoid26>& model() { return bench::model<Humanoid26>(); }
-const collision::AllowedCollisions& exclusions() {
-  static const auto allowed = collision::read_collision_exclusions(model(), taskmatrix::installed_robot(model().name));
-  return allowed;
+std::string repository_root() {
+  std::string file = __FILE__;  // <root>/benchmarks/collision/self_collision_benchmark.cpp
+  for (int up = 0; up < 3; ++up) file = file.substr(0, file.find_last_of('/'));
+  return file;
+}
+std::string g1_urdf() {
+  const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
+  return (shared ? std::string(shared) : repository_root() + "/../shared/robots") +
+         "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf";
 }
 
+// A robot as this benchmark uses it: its model and its exclusions.
+struct UseHumanoid26 {
+  using R = Humanoid26;
+  static const RobotModel<R>& model() { return bench::model<R>(); }
+  static const collision::AllowedCollisions& exclusions() {
+    static const auto allowed =
+        collision::read_collision_exclusions(model(), taskmatrix::installed_robot(model().name));
+    return allowed;
+  }
+};
+struct UseUnitreeG1 {
+  using R = RuntimeRobot;
+  static const RobotModel<R>& model() {
+    static const auto loaded =
+        io::load_robot_model<R>(g1_urdf(), repository_root() + "/tests/data/unitree_g1.chains.xml");
+    return loaded;
+  }
+  static const collision::AllowedCollisions& exclusions() {
+    static const auto allowed =
+        collision::read_collision_exclusions(model(), repository_root() + "/tests/data/unitree_g1.exclusions.xml");
+    return allowed;
+  }
+};
+
 /// Link poses of seeded random configurations; `free_only` keeps those without self-collision.
-std::vector<KinematicsData<Humanoid26>> poses(bool free_only) {
-  const auto& m = model();
-  collision::CollisionModel<Humanoid26> check(m, exclusions());
+template <class Use>
+std::vector<KinematicsData<typename Use::R>> poses(bool free_only) {
+  using R = typename Use::R;
+  const auto& m = Use::model();
+  collision::CollisionModel<R> check(m, Use::exclusions());
   std::mt19937_64 rng(42);
-  std::vector<KinematicsData<Humanoid26>> out;
+  std::vector<KinematicsData<R>> out;
   while (out.size() < 256) {
-    JointVector<Humanoid26> q = m.constant(0);
+    JointVector<R> q = m.constant(0);
     for (int i = 0; i < m.dof(); ++i)
       q(i) = m.lower(i) + collision::detail::unit_interval(rng) * (m.upper(i) - m.lower(i));
-    KinematicsData<Humanoid26> data(m);
+    KinematicsData<R> data(m);
     forward_kinematics(m, data, q, BasePose{});
     check.update(data);
     if (free_only && check.self_collision()) continue;
@@ -53,8 +93,10 @@ std::vector<KinematicsData<Humanoid26>> poses(bool free_only) {
   return out;
 }
 
-/// Raw FCL: one object per primitive, the allowed pairs listed once.
+/// Raw FCL: one object per collision geometry, the allowed pairs listed once.
+template <class Use>
 struct RawFcl {
+  using R = typename Use::R;
   std::vector<int> link;
   std::vector<Eigen::Isometry3d> origin;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
@@ -62,24 +104,25 @@ struct RawFcl {
   fcl::DynamicAABBTreeCollisionManagerd manager;
 
   RawFcl() {
-    const auto& links = model().description.links;
+    const auto& m = Use::model();
+    const auto& links = m.description.links;
     for (std::size_t l = 0; l < links.size(); ++l)
       for (const auto& g : links[l].collision) {
         link.push_back(static_cast<int>(l));
         origin.push_back(g.origin);
-        objects.push_back(
-            std::make_unique<fcl::CollisionObjectd>(collision::detail::make_geometry(g.shape, links[l].name)));
+        objects.push_back(std::make_unique<fcl::CollisionObjectd>(
+            collision::detail::make_geometry(g.shape, links[l].name, m.mesh_collision).fcl));
       }
     for (std::size_t i = 0; i < objects.size(); ++i) {
       objects[i]->setUserData(&link[i]);
       manager.registerObject(objects[i].get());
       for (std::size_t j = i + 1; j < objects.size(); ++j)
-        if (!exclusions().allowed(link[i], link[j]) && link[i] != link[j])
+        if (!Use::exclusions().allowed(link[i], link[j]) && link[i] != link[j])
           pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
     manager.setup();
   }
-  void place(const KinematicsData<Humanoid26>& data) {
+  void place(const KinematicsData<R>& data) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
       objects[i]->setTransform(data.link_pose[static_cast<std::size_t>(link[i])] * origin[i]);
       objects[i]->computeAABB();
@@ -102,7 +145,7 @@ struct RawFcl {
   static bool callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
     auto& query = *static_cast<Query*>(data);
     const int la = *static_cast<int*>(a->getUserData()), lb = *static_cast<int*>(b->getUserData());
-    if (la == lb || exclusions().allowed(la, lb)) return false;
+    if (la == lb || Use::exclusions().allowed(la, lb)) return false;
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     if (fcl::collide(a, b, request, result)) query.hit = true;
@@ -116,9 +159,10 @@ struct RawFcl {
   }
 };
 
-bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
-  collision::CollisionModel<Humanoid26> ours(model(), exclusions());
-  RawFcl raw;
+template <class Use>
+bool agree(const std::vector<KinematicsData<typename Use::R>>& set) {
+  collision::CollisionModel<typename Use::R> ours(Use::model(), Use::exclusions());
+  RawFcl<Use> raw;
   for (const auto& data : set) {
     ours.update(data);
     raw.place(data);
@@ -128,10 +172,11 @@ bool agree(const std::vector<KinematicsData<Humanoid26>>& set) {
   return true;
 }
 
+template <class Use>
 void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
-  const auto set = poses(state.range(0) != 0);
-  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
-  collision::CollisionModel<Humanoid26> ours(model(), exclusions());
+  const auto set = poses<Use>(state.range(0) != 0);
+  if (!agree<Use>(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
+  collision::CollisionModel<typename Use::R> ours(Use::model(), Use::exclusions());
   std::size_t i = 0;
   for (auto _ : state) {
     ours.update(set[i++ & 255]);
@@ -141,13 +186,13 @@ void BM_TaskMatrix_SelfCollision(benchmark::State& state) {
   state.counters["checks_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TaskMatrix_SelfCollision)->Arg(0)->Arg(1)->ArgName("free_only");
 
 // Informational: no box cull, unlike ours, so no fair peer (the report pairs ours with the tree).
+template <class Use>
 void BM_RawFcl_EveryPairNoBoxCull(benchmark::State& state) {
-  const auto set = poses(state.range(0) != 0);
-  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
-  RawFcl raw;
+  const auto set = poses<Use>(state.range(0) != 0);
+  if (!agree<Use>(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
+  RawFcl<Use> raw;
   std::size_t i = 0;
   for (auto _ : state) {
     raw.place(set[i++ & 255]);
@@ -157,13 +202,13 @@ void BM_RawFcl_EveryPairNoBoxCull(benchmark::State& state) {
   state.counters["checks_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RawFcl_EveryPairNoBoxCull)->Arg(0)->Arg(1)->ArgName("free_only");
 
 // The peer.
+template <class Use>
 void BM_RawFcl_DynamicAABBTree(benchmark::State& state) {
-  const auto set = poses(state.range(0) != 0);
-  if (!agree(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
-  RawFcl raw;
+  const auto set = poses<Use>(state.range(0) != 0);
+  if (!agree<Use>(set)) return bench::fail(state, "TaskMatrix and raw FCL disagree");
+  RawFcl<Use> raw;
   std::size_t i = 0;
   for (auto _ : state) {
     raw.place(set[i++ & 255]);
@@ -173,8 +218,32 @@ void BM_RawFcl_DynamicAABBTree(benchmark::State& state) {
   state.counters["checks_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RawFcl_DynamicAABBTree)->Arg(0)->Arg(1)->ArgName("free_only");
+
+// Humanoid26 under the names the report has always used; the G1 with a suffix.
+template <class Use>
+void register_robot(const std::string& suffix) {
+  benchmark::RegisterBenchmark(("BM_TaskMatrix_SelfCollision" + suffix).c_str(), BM_TaskMatrix_SelfCollision<Use>)
+      ->Arg(0)
+      ->Arg(1)
+      ->ArgName("free_only");
+  benchmark::RegisterBenchmark(("BM_RawFcl_EveryPairNoBoxCull" + suffix).c_str(), BM_RawFcl_EveryPairNoBoxCull<Use>)
+      ->Arg(0)
+      ->Arg(1)
+      ->ArgName("free_only");
+  benchmark::RegisterBenchmark(("BM_RawFcl_DynamicAABBTree" + suffix).c_str(), BM_RawFcl_DynamicAABBTree<Use>)
+      ->Arg(0)
+      ->Arg(1)
+      ->ArgName("free_only");
+}
 
 }  // namespace
 
-TASKMATRIX_BENCHMARK_MAIN()
+int main(int argc, char** argv) {
+  register_robot<UseHumanoid26>("");
+  if (std::ifstream(g1_urdf()).good())
+    register_robot<UseUnitreeG1>("_G1");
+  else
+    std::fprintf(stderr, "bench_self_collision: the G1 rows skipped, %s not found (set TASKMATRIX_SHARED_ROBOTS_DIR)\n",
+                 g1_urdf().c_str());
+  return bench::run_main(argc, argv);
+}

@@ -277,6 +277,55 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
   }
 }
 
+TEST_CASE("a mirror pair may carry an offset; <collision meshes> chooses hulls or triangles", "[io][chainmap]") {
+  const std::string good = read_file(humanoid_chains());
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    return text;
+  };
+  // A left shoulder roll mounted 0.2 rad off the right one's mirror image: left = -right + 0.2.
+  const TempFile offset("offset.chains.xml",
+                        with("<mirror right=\"r_shoulder_roll\" left=\"l_shoulder_roll\" sign=\"-1\"/>",
+                             "<mirror right=\"r_shoulder_roll\" left=\"l_shoulder_roll\" sign=\"-1\" offset=\"0.2\"/>\n"
+                             "  <collision meshes=\"triangles\"/>"));
+  const auto m = io::load_robot_model<Humanoid26>(humanoid_urdf(), offset.path);
+  const int right = m.joint_index("r_shoulder_roll"), left = m.joint_index("l_shoulder_roll");
+  CHECK(m.mirror.offset(right) == 0.2);
+  CHECK(m.mirror.offset(left) == Approx(0.2));  // right = -left + 0.2 too
+  CHECK(m.mirror.offset(m.joint_index("r_elbow")) == 0);
+  CHECK(m.mesh_collision == MeshCollision::triangles);
+  JointVector<Humanoid26> q = m.constant(0), image = m.constant(0), back = m.constant(0);
+  q(right) = -0.5;
+  m.mirror.apply({right}, q, image);
+  CHECK(image(left) == Approx(0.7));
+  m.mirror.apply({left}, image, back);
+  CHECK(back(right) == Approx(-0.5));
+  // A mirrored trajectory carries the offset in its positions.
+  JointTrajectory<Humanoid26> path(ChainSet::of(m.chains.at("rightarm")), {right}, {0.0, 1.0},
+                                   Eigen::MatrixXd{{-0.5, 0.1}});
+  const auto mirrored = path.mirrored(m);
+  CHECK(mirrored.joints() == std::vector<int>{left});
+  CHECK(mirrored.positions()(0, 0) == Approx(0.7));
+  CHECK(mirrored.positions()(0, 1) == Approx(0.1));
+  CHECK(io::load_robot_model<Humanoid26>().mesh_collision == MeshCollision::convex);  // the default
+
+  const TempFile bad("meshes.chains.xml",
+                     with("<acceleration-limits", "<collision meshes=\"exact\"/>\n  <acceleration-limits"));
+  const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), bad.path); });
+  CHECK(error.element() == "collision");
+  CHECK_THAT(error.what(),
+             Catch::Contains("meshes='exact': write meshes=\"convex\" (convex hulls) or meshes=\"triangles\""));
+  const TempFile twice(
+      "twice.chains.xml",
+      with("<acceleration-limits",
+           "<collision meshes=\"convex\"/>\n  <collision meshes=\"convex\"/>\n  <acceleration-limits"));
+  CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), twice.path); }).what(),
+             Catch::Contains("a chain map has one <collision>"));
+}
+
 TEST_CASE("posture-file errors name the joint and the line", "[io][posture]") {
   const auto& m = test::model<Humanoid26>();
   SECTION("outside the joint's limits") {

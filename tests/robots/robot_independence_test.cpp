@@ -77,6 +77,23 @@ const Robot<RuntimeRobot>& h1() {
   return robot;
 }
 
+// The G1 with Dex3 hands: URDF and STL meshes from ../shared, as published; chain map, postures,
+// motions and the sampled exclusions (`taskmatrix exclusions`) from tests/data.
+std::string g1_urdf() {
+  return std::string(TASKMATRIX_SHARED_ROBOTS_DIR) + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf";
+}
+bool g1_present() { return static_cast<bool>(std::ifstream(g1_urdf())); }
+const Robot<RuntimeRobot>& g1() {
+  static const RobotModel<RuntimeRobot> model =
+      io::load_robot_model<RuntimeRobot>(g1_urdf(), std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.chains.xml");
+  static const Robot<RuntimeRobot> robot{
+      "unitree_g1", &model, std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1/postures",
+      std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1/motions",
+      collision::read_collision_exclusions(model,
+                                           std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.exclusions.xml")};
+  return robot;
+}
+
 // The context the matrix files are loaded with: the robot's folders, its skills (when its
 // collision geometry allows them), the built-in libraries, and tasks needing a part it lacks kept.
 template <class R>
@@ -632,6 +649,28 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
                Catch::Contains("not applicable on robot 'h1_description'") && Catch::Contains("has no hand"));
     demo_results["pick-and-place"]["unitree_h1"] = "refused: " + refused.reason;
   }
+  if (g1_present()) {
+    // The G1's collision geometry is 38 STL meshes (convex hulls in FCL): planned and checked with them.
+    labels.push_back("unitree_g1");
+    facing_and_waving(g1());
+    // Its Dex3 hands have 7 joints each: the grasp planner cannot use them, so pick-and-place does
+    // not apply, and the manager says why.
+    const auto c = context_for(g1());
+    REQUIRE_FALSE(c.grasping);
+    TaskMatrix<RuntimeRobot> matrix(*g1().model);
+    io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
+    KinematicSimulator<RuntimeRobot> sim(*g1().model, 0.005, at_rest(g1()));
+    WorldState world;
+    ExecutionManager<RuntimeRobot> manager(*g1().model, sim, world, ManagerOptions{64, 4096});
+    Parameters parameters;
+    parameters.set("object", std::string("cup"));
+    parameters.set("place", ParameterValue(Eigen::Vector3d(0.5, 0, 0.8)));
+    const Admission refused = manager.request(matrix.snapshot()->task("pick-and-place")->task, parameters);
+    CHECK_FALSE(refused);
+    CHECK_THAT(refused.reason, Catch::Contains("not applicable on robot 'g1_29dof_with_hand_rev_1_0'") &&
+                                   Catch::Contains("state grasp runs 'grasp', which is not applicable"));
+    demo_results["pick-and-place"]["unitree_g1"] = "refused: " + refused.reason;
+  }
   std::printf("\nthe demos from robots/demos.matrix.xml (kinematic simulator, FCL-checked every period)\n");
   for (const auto& [demo_name, by_robot] : demo_results) {
     std::printf("  %s\n", demo_name.c_str());
@@ -639,6 +678,7 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
       std::printf("    %-12s %s\n", label.c_str(), by_robot.count(label) ? by_robot.at(label).c_str() : "-");
   }
   if (!h1_present()) std::printf("  unitree_h1 SKIPPED: %s\n", h1_skipped().c_str());
+  if (!g1_present()) std::printf("  unitree_g1 SKIPPED: the G1 is not at %s\n", g1_urdf().c_str());
   std::printf("  (%.1f s of wall time)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }

@@ -37,6 +37,7 @@ using shared_robots::g1_folder;
 using shared_robots::g1_urdf;
 std::string g1_chains() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.chains.xml"; }
 std::string g1_data() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1"; }
+std::string g1_exclusions() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.exclusions.xml"; }
 
 const RobotModel<RuntimeRobot>& g1() {
   static const RobotModel<RuntimeRobot> model = io::load_robot_model<RuntimeRobot>(g1_urdf(), g1_chains());
@@ -200,21 +201,20 @@ TEST_CASE("G1's mirror map, written by the project, reflects its arms, legs and 
 }
 
 TEST_CASE(
-    "robots/demos.matrix.xml on the G1: its mesh collision geometry leaves the tasks needing a planner "
-    "not applicable, and the wave runs",
+    "robots/demos.matrix.xml on the G1: planning with its meshes; grasping not applicable (Dex3 hands), and the "
+    "wave runs",
     "[g1][matrix]") {
   using R = RuntimeRobot;
   const auto& m = g1();
   io::MatrixContext<R> c(m, g1_data() + "/postures", g1_data() + "/motions");
   c.missing_parts = io::MissingParts::keep;
-  const auto allowed = collision::adjacent_link_pairs(m.description);
-  planning::use_standard_skills(c, allowed);
+  planning::use_standard_skills(c, collision::read_collision_exclusions(m, g1_exclusions()));
   io::add_builtin_procedures(c);
-  REQUIRE_FALSE(c.planner);
-  REQUIRE_FALSE(c.grasping);
   INFO(c.planner_unavailable);
-  CHECK_THAT(c.planner_unavailable,
-             Catch::Contains("mesh collision geometry ('meshes/pelvis_contour_link.STL') is not supported"));
+  REQUIRE(c.planner);  // its 38 STL meshes are convex hulls in FCL
+  REQUIRE_FALSE(c.grasping);
+  CHECK_THAT(c.grasping_unavailable,
+             Catch::Contains("hand 'lefthand': has 7 joints") && Catch::Contains("hand 'righthand': has 7 joints"));
 
   TaskMatrix<R> matrix(m);
   io::load_matrix(matrix, std::string(TASKMATRIX_PROJECT_ROBOTS_DIR) + "/demos.matrix.xml", c);
@@ -224,15 +224,20 @@ TEST_CASE(
     not_applicable.push_back(e->task->name());
     std::printf("  not applicable on the G1: %s: %s\n", e->task->name().c_str(), e->why_not.c_str());
   }
-  CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave",
-                                                   "pick-and-place", "facing-and-waving"});
-  CHECK_THAT(s->task("reach")->why_not,
-             Catch::Contains("needs a motion-planning skill, and " + m.name + " can have none") &&
-                 Catch::Contains("mesh collision geometry ('meshes/"));
-  CHECK_THAT(s->task("grasp")->why_not, Catch::Contains("needs a grasping skill") && Catch::Contains("mesh"));
-  CHECK(s->task("wave")->why_not.empty());
-  CHECK(s->task("release")->why_not.empty());
-  CHECK(s->task("facing")->why_not.empty());
+  CHECK(not_applicable == std::vector<std::string>{"grasp", "pick-and-place"});
+  CHECK_THAT(s->task("grasp")->why_not,
+             Catch::Contains("needs a grasping skill") && Catch::Contains("the grasp planner needs a one-joint"));
+  for (const char* task :
+       {"reach", "arm-to-rest", "get-ready-to-wave", "facing-and-waving", "wave", "release", "facing"})
+    CHECK(s->task(task)->why_not.empty());
+
+  // The rest posture is free of self-collision, meshes and all.
+  RobotState<R> rest(m);
+  rest.position = m.constant(0);
+  io::read_posture(m, g1_data() + "/postures/rest.xml").apply_to(rest.position);
+  std::string why;
+  CHECK(c.planner->valid(rest.position, BasePose{}, WorldState{}, &why));
+  INFO(why);
 
   // The wave, canned, from the matrix, from the wave-ready posture, through the ExecutionManager
   // in the kinematic simulator.

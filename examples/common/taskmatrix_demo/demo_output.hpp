@@ -4,6 +4,7 @@
 // drawing (.dot, and .svg when Graphviz's `dot` is installed), the right arm's joints against
 // their limits (SVG) and the replay page (HTML: the robot in 3D beside the timeline).
 
+#include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/exec/execution_log.hpp>
 #include <taskmatrix/viz/graphviz.hpp>
 #include <taskmatrix/viz/replay_page.hpp>
@@ -13,30 +14,55 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 namespace taskmatrix::demo {
 
-/// The demos' command line: `[output-directory] [word] [--dynamic]`, in any order after the
-/// directory.
+/// The demos' command line: `[output-directory] [word] [--dynamic] [--urdf FILE --chains FILE
+/// --robot-dir DIR --exclusions FILE [--package-path DIR]...]`, in any order after the directory.
+/// With `--urdf`, the demo runs on that robot loaded at run time (a RuntimeRobot), its postures
+/// and motions in DIR/postures and DIR/motions, as the `taskmatrix` program's options of the same
+/// names do.
 struct Arguments {
-  /// Parses argv.
+  /// Parses argv; throws std::invalid_argument for an option without its value.
   Arguments(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
       if (a == "--dynamic")
         dynamic = true;
-      else if (!has_output) {
+      else if (a == "--urdf")
+        robot.urdf = value();
+      else if (a == "--chains")
+        robot.chain_map = value();
+      else if (a == "--exclusions")
+        robot.exclusions = value();
+      else if (a == "--package-path")
+        robot.package_paths.push_back(value());
+      else if (a == "--robot-dir") {
+        robot.folder = value();
+        robot.postures = robot.folder + "/postures";
+        robot.motions = robot.folder + "/motions";
+      } else if (!has_output) {
         output = a;
         has_output = true;
       } else
         word = a;
     }
+    if (!robot.urdf.empty() && (robot.chain_map.empty() || robot.folder.empty() || robot.exclusions.empty()))
+      throw std::invalid_argument("--urdf needs --chains, --robot-dir and --exclusions too");
   }
+  /// Whether a robot was given with --urdf (else the demo's own robot).
+  bool runtime_robot() const { return !robot.urdf.empty(); }
   std::string output = ".";  ///< where the pictures go
   std::string word;          ///< the scenario, for programs that have several
   bool dynamic = false;      ///< the Simbody dynamic simulator instead of the kinematic one
   bool has_output = false;   ///< an output directory was given
+  RobotResources robot;      ///< with --urdf: the robot's files
 };
 
 /// The demo's own assertions: each is printed; any failure makes the program exit non-zero, so

@@ -98,6 +98,29 @@ inline Eigen::Vector3d half_extents(const Shape& shape) {
   return Eigen::Vector3d::Zero();
 }
 
+/// Whether two oriented boxes (centre, axes as columns, half extents) are disjoint: the separating
+/// axis test over their 15 axes (Ericson, Real-Time Collision Detection, 4.4.1). The narrow phase's
+/// cheap first cut: two links whose boxes do not meet cannot touch.
+inline bool boxes_disjoint(const Eigen::Vector3d& ca, const Eigen::Matrix3d& ra, const Eigen::Vector3d& ha,
+                           const Eigen::Vector3d& cb, const Eigen::Matrix3d& rb, const Eigen::Vector3d& hb) {
+  const Eigen::Matrix3d r = ra.transpose() * rb;
+  const Eigen::Vector3d t = ra.transpose() * (cb - ca);
+  const Eigen::Matrix3d a = r.cwiseAbs().array() + 1e-9;  // parallel edges: no false separation
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t(i)) > ha(i) + hb.dot(a.row(i))) return true;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t.dot(r.col(j))) > ha.dot(a.col(j)) + hb(j)) return true;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double extent = ha(i1) * a(i2, j) + ha(i2) * a(i1, j) + hb(j1) * a(i, j2) + hb(j2) * a(i, j1);
+      if (std::abs(t(i2) * r(i1, j) - t(i1) * r(i2, j)) > extent) return true;
+    }
+  }
+  return false;
+}
+
 /// A uniform double in [0, 1) from a 64-bit generator, the same on every standard library
 /// (std::uniform_real_distribution is not), so sampled exclusion files are reproducible.
 inline double unit_interval(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -129,7 +152,8 @@ public:
         detail::Geometry made = detail::make_geometry(geometry.shape, owner, model.mesh_collision);
         auto object = std::make_unique<fcl::CollisionObjectd>(made.fcl);
         robot_.push_back({static_cast<int>(l), geometry.origin, made.center, made.half, std::move(object),
-                          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), std::move(made.mesh)});
+                          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                          Eigen::Matrix3d::Identity(), std::move(made.mesh)});
       }
     }
     set_allowed(allowed);
@@ -182,9 +206,10 @@ public:
       entry.object->computeAABB();
       // Our own tight box (|R| h) for the self-collision pre-test; FCL's is a bounding sphere's.
       const Eigen::Vector3d half = pose.linear().cwiseAbs() * entry.half;
-      const Eigen::Vector3d center = pose * entry.center;
-      entry.lower = center - half;
-      entry.upper = center + half;
+      entry.world_center = pose * entry.center;
+      entry.axes = pose.linear();
+      entry.lower = entry.world_center - half;
+      entry.upper = entry.world_center + half;
     }
     for (auto& entry : world_) {
       if (entry.palm < 0) continue;
@@ -213,6 +238,7 @@ public:
       const auto& a = robot_[static_cast<std::size_t>(pair.first)];
       const auto& b = robot_[static_cast<std::size_t>(pair.second)];
       if ((a.lower.array() > b.upper.array()).any() || (b.lower.array() > a.upper.array()).any()) continue;
+      if (detail::boxes_disjoint(a.world_center, a.axes, a.half, b.world_center, b.axes, b.half)) continue;
       // A link with several primitives meets another link through several object pairs.
       if (colliding &&
           std::find(colliding->begin(), colliding->end(), std::pair<int, int>(a.link, b.link)) != colliding->end())
@@ -426,7 +452,9 @@ private:
     Eigen::Vector3d center;    // local bounding box centre (a mesh's is off its origin)
     Eigen::Vector3d half;      // local half extents
     std::unique_ptr<fcl::CollisionObjectd> object;
-    Eigen::Vector3d lower, upper;              // world bounding box from the last update()
+    Eigen::Vector3d lower, upper;                            // world bounding box from the last update()
+    Eigen::Vector3d world_center = Eigen::Vector3d::Zero();  // the local box's centre and axes in the world
+    Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
     std::shared_ptr<const MeshGeometry> mesh;  // a mesh's shared geometry, or null
   };
   struct WorldEntry {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,19 +21,26 @@ class MirrorMap {
 public:
   /// An empty map for `dof` joints (every joint is its own partner-less self).
   explicit MirrorMap(int dof = 0)
-      : partner_(static_cast<std::size_t>(dof), -1), sign_(static_cast<std::size_t>(dof), 1.0) {}
+      : partner_(static_cast<std::size_t>(dof), -1),
+        sign_(static_cast<std::size_t>(dof), 1.0),
+        offset_(static_cast<std::size_t>(dof), 0.0) {}
 
-  /// Declares `a` and `b` mirror partners: q_b = sign * q_a and q_a = sign * q_b.
-  void add_pair(int a, int b, double sign) {
+  /// Declares `a` and `b` mirror partners: q_b = sign * q_a + offset, so q_a = sign * q_b - sign *
+  /// offset. The offset is for limbs mounted so that one joint's zero is not the other's mirror
+  /// image (a different mounting rotation); it applies to positions, not to velocities.
+  void add_pair(int a, int b, double sign, double offset = 0) {
     check(a);
     check(b);
     if (a == b) throw ModelError("mirror map: a joint cannot be its own mirror partner");
     if (partner_[static_cast<std::size_t>(a)] >= 0 || partner_[static_cast<std::size_t>(b)] >= 0)
       throw ModelError("mirror map: joint already has a mirror partner");
     if (sign != 1.0 && sign != -1.0) throw ModelError("mirror map: sign must be 1 or -1");
+    if (!std::isfinite(offset)) throw ModelError("mirror map: the offset must be a finite number");
     partner_[static_cast<std::size_t>(a)] = b;
     partner_[static_cast<std::size_t>(b)] = a;
     sign_[static_cast<std::size_t>(a)] = sign_[static_cast<std::size_t>(b)] = sign;
+    offset_[static_cast<std::size_t>(a)] = offset;
+    offset_[static_cast<std::size_t>(b)] = -sign * offset;
   }
 
   /// The partner of `joint`, or -1.
@@ -44,6 +52,11 @@ public:
   double sign(int joint) const {
     check(joint);
     return sign_[static_cast<std::size_t>(joint)];
+  }
+  /// What is added to sign(joint) * q(joint) to give the partner's position (0 when it has none).
+  double offset(int joint) const {
+    check(joint);
+    return offset_[static_cast<std::size_t>(joint)];
   }
   /// Number of joints the map covers.
   int size() const noexcept { return static_cast<int>(partner_.size()); }
@@ -77,14 +90,16 @@ public:
     return out;
   }
 
-  /// Writes into `out` the mirror image of the values `in` holds for `joints`: out[partner(j)] =
-  /// sign(j) * in[j]. Entries of `out` for other joints are left as they are. Allocation-free.
+  /// Writes into `out` the mirror image of the positions `in` holds for `joints`: out[partner(j)] =
+  /// sign(j) * in[j] + offset(j). Entries of `out` for other joints are left as they are.
+  /// Allocation-free.
   template <class In, class Out>
   void apply(const std::vector<int>& joints, const Eigen::MatrixBase<In>& in, Eigen::MatrixBase<Out>& out) const {
     for (int joint : joints) {
       const int p = partner(joint);
       if (p < 0) throw ModelError("mirror map: joint " + std::to_string(joint) + " has no mirror partner");
-      out(p) = static_cast<typename Out::Scalar>(sign_[static_cast<std::size_t>(joint)]) * in(joint);
+      out(p) = static_cast<typename Out::Scalar>(sign_[static_cast<std::size_t>(joint)]) * in(joint) +
+               static_cast<typename Out::Scalar>(offset_[static_cast<std::size_t>(joint)]);
     }
   }
 
@@ -95,6 +110,7 @@ private:
   }
   std::vector<int> partner_;
   std::vector<double> sign_;
+  std::vector<double> offset_;
 };
 
 }  // namespace taskmatrix

@@ -175,18 +175,19 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       abstract.emplace_back(xml.name(node, "name"), std::move(candidates));
       abstract_nodes.push_back(node);
     } else if (element == "mirror") {
-      xml.allow_attributes(node, {"left", "right", "sign"});
+      xml.allow_attributes(node, {"left", "right", "sign", "offset"});
       const auto left = model.find_joint(xml.required(node, "left"));
       const auto right = model.find_joint(xml.required(node, "right"));
       if (!left || !right) xml.fail(node, "unknown joint in mirror pair");
       try {
-        model.mirror.add_pair(*right, *left, xml.required_number(node, "sign"));
+        model.mirror.add_pair(*right, *left, xml.required_number(node, "sign"), xml.number(node, "offset", 0));
       } catch (const ModelError& error) {
         xml.fail(node, error.what());
       }
     } else {
       xml.fail(node,
-               "unknown element (allowed: base, acceleration-limits, acceleration-limit, chain, abstract, mirror)");
+               "unknown element (allowed: base, acceleration-limits, acceleration-limit, collision, chain, abstract, "
+               "mirror)");
     }
   }
   // Abstract chains name specific chains, which may come later in the file.

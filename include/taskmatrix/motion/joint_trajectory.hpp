@@ -140,7 +140,10 @@ public:
         throw ModelError("joint '" + model.joint_names[static_cast<std::size_t>(joints_[j])] +
                          "' has no mirror partner");
       joints.push_back(partner);
-      positions.row(static_cast<Eigen::Index>(j)) *= static_cast<scalar>(model.mirror.sign(joints_[j]));
+      auto row = positions.row(static_cast<Eigen::Index>(j));
+      row = (row.array() * static_cast<scalar>(model.mirror.sign(joints_[j])) +
+             static_cast<scalar>(model.mirror.offset(joints_[j])))
+                .matrix();
     }
     return JointTrajectory(model.mirror.mirror_chains(model.chains, chains_), std::move(joints), times_,
                            std::move(positions), interpolation_, boundary_);

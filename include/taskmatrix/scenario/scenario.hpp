@@ -54,7 +54,9 @@ namespace taskmatrix::scenario {
 /// The robot's task programs the demos combine, with the skills behind them, for the robot whose
 /// files `files` names: its collision exclusions (required: a LoadError when it names none), its
 /// postures (rest, wave-posture, ungrasp-posture and those the matrix file names) and motions
-/// (wave.xml).
+/// (wave.xml). A robot whose hands the grasp skill cannot use (the G1's 7-joint Dex3 hands) gets
+/// no `grasping` and no `grasp` task, `grasping_unavailable` saying why; its machines that grasp
+/// are then not applicable (machine() says so) and the others run.
 template <class R>
 struct Library {
   /// The library of `m` (it must outlive the library), its files in `robot_files`.
@@ -63,9 +65,9 @@ struct Library {
         files(std::move(robot_files)),
         allowed(collision::read_collision_exclusions(m, files)),
         planner(std::make_shared<planning::PlanningSkill<R>>(m, allowed)),
-        grasping(std::make_shared<collision::GraspSkill<R>>(m, allowed)),
+        grasping(make_grasping(m, allowed, grasping_unavailable)),
         reach(std::make_shared<ReachTask<R>>(planner, "reach", grasping)),
-        grasp(std::make_shared<GraspTask<R>>(grasping)),
+        grasp(grasping ? std::make_shared<GraspTask<R>>(grasping) : nullptr),
         release(std::make_shared<ReleaseTask<R>>(posture("ungrasp-posture.xml"))),
         rest_arm(std::make_shared<PosturalTask<R>>("arm-to-rest", "singlearm", arm_part(posture("rest.xml")), planner)),
         get_ready(
@@ -82,6 +84,8 @@ struct Library {
     io::MatrixContext<R> context(*model, files);
     context.planner = planner;
     context.grasping = grasping;
+    context.grasping_unavailable = grasping_unavailable;
+    if (!grasping) context.missing_parts = io::MissingParts::keep;  // what grasps loads as not applicable
     io::add_builtin_procedures(context);
     TaskMatrix<R> matrix(*model);
     io::load_matrix(matrix, matrix_file, context);
@@ -103,6 +107,17 @@ struct Library {
     posture("rest.xml").apply_to(state.position);
     return state;
   }
+  // The grasp skill, or null with the reason in `why` (the skill refuses hands it cannot use).
+  static std::shared_ptr<collision::GraspSkill<R>> make_grasping(const RobotModel<R>& m,
+                                                                 const collision::AllowedCollisions& allowed,
+                                                                 std::string& why) {
+    try {
+      return std::make_shared<collision::GraspSkill<R>>(m, allowed);
+    } catch (const ModelError& error) {
+      why = error.what();
+      return nullptr;
+    }
+  }
   // The right-arm part of a whole-body posture (it is mirrored when the left arm is granted).
   Posture<R> arm_part(Posture<R> whole) const {
     const ChainId arm = model->chains.at("rightarm");
@@ -115,8 +130,9 @@ struct Library {
   const RobotModel<R>* model;            ///< the robot
   RobotResources files;                  ///< its files
   collision::AllowedCollisions allowed;  ///< its self-collision exclusions (from files.exclusions)
+  std::string grasping_unavailable;      ///< why `grasping` is null (set before it, see make_grasping())
   std::shared_ptr<planning::PlanningSkill<R>> planner;
-  std::shared_ptr<collision::GraspSkill<R>> grasping;
+  std::shared_ptr<collision::GraspSkill<R>> grasping;  ///< null when the robot's hands cannot grasp
   std::shared_ptr<ReachTask<R>> reach;
   std::shared_ptr<GraspTask<R>> grasp;
   std::shared_ptr<ReleaseTask<R>> release;
@@ -140,9 +156,13 @@ int with_simulator(bool dynamic, const RobotModel<R>& model, const Library<R>& l
   return f(sim, std::string());
 }
 
-/// Pick-and-place (paper Fig. 4), with its recovery path.
+/// Pick-and-place (paper Fig. 4), with its recovery path. Throws ModelError, saying why, for a
+/// robot without a grasp skill (Library::grasping_unavailable).
 template <class R>
 std::shared_ptr<const MacroTask<R>> pick_and_place(const Library<R>& lib) {
+  if (!lib.grasp)
+    throw ModelError("pick-and-place needs a grasp skill, and robot '" + lib.model->name +
+                     "' has none: " + lib.grasping_unavailable);
   return MacroBuilder<R>("pick-and-place")
       .chains("singlearm singlehand base")
       .parameter("object", ParameterType::object)
