@@ -96,8 +96,14 @@ int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& 
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   const demo::Arguments args(argc, argv);
+  if (args.runtime_robot()) {
+    // The scenarios place the cup for humanoid26's hand; another robot's pick-and-place is the
+    // taskmatrix program's (`table`, then `run pick-and-place ...`).
+    std::fprintf(stderr, "pick_and_place: runs on humanoid26 only; --urdf is for facing_and_waving and taskmatrix\n");
+    return 2;
+  }
   const std::string scenario = args.word.empty() ? "near" : args.word;
   if (scenario != "near" && scenario != "far" && scenario != "too-large" && scenario != "holding") {
     std::fprintf(stderr, "pick_and_place: unknown scenario '%s' (near, far, too-large or holding)\n", scenario.c_str());
@@ -115,4 +121,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pick_and_place: %s\n", error.what());
     return 1;
   }
+} catch (const std::exception& error) {  // the command line
+  std::fprintf(stderr, "pick_and_place: %s\n", error.what());
+  return 2;
 }

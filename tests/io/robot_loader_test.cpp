@@ -125,6 +125,23 @@ TEST_CASE("a floating joint that is not the root joint is refused with the line 
                                                  "'world' has mass or geometry"));
 }
 
+TEST_CASE("a mimic joint loads as a joint of its own, and the load says so", "[io][urdf]") {
+  const TempFile gripper("mimic.urdf", R"(<robot name="gripper">
+  <link name="palm"/>
+  <link name="left"/>
+  <link name="right"/>
+  <joint name="finger" type="prismatic"><parent link="palm"/><child link="left"/><axis xyz="0 1 0"/>
+    <limit lower="0" upper="0.04" effort="10" velocity="0.1"/></joint>
+  <joint name="finger_mirror" type="prismatic"><parent link="palm"/><child link="right"/><axis xyz="0 -1 0"/>
+    <limit lower="0" upper="0.04" effort="10" velocity="0.1"/><mimic joint="finger" multiplier="1" offset="0"/></joint>
+</robot>)");
+  const RobotDescription d = io::read_urdf(gripper.path);
+  REQUIRE(d.joints.size() == 2);
+  REQUIRE(d.warnings.size() == 1);
+  CHECK_THAT(d.warnings.front(), Catch::Contains(":7: joint 'finger_mirror' mimics 'finger'") &&
+                                     Catch::Contains("does not follow yet") && Catch::Contains("with its leader"));
+}
+
 TEST_CASE("a continuous joint without <limit> loads, its velocity and effort limits defaulted", "[io][urdf]") {
   const TempFile wheel("continuous.urdf", R"(<robot name="r">
   <link name="a"/>
@@ -192,6 +209,18 @@ TEST_CASE("mesh file names resolve through the search path, or are refused namin
              Catch::Contains("link 'c': collision mesh 'package://other_pkg/meshes/c.stl' was not found") &&
                  Catch::Contains((top / "my_robot" / "urdf" / "other_pkg" / "meshes" / "c.stl").string()) &&
                  Catch::Contains("mesh_folders or ROS_PACKAGE_PATH"));
+  // ... unless the caller asks for it to be left out: then it is, and the warnings list it.
+  io::UrdfOptions lenient;
+  lenient.use_ros_package_path = false;
+  lenient.missing_meshes = io::UrdfOptions::MissingMesh::leave_out;
+  const RobotDescription partial = io::read_urdf(urdf, FileLimits{}, lenient);
+  CHECK(partial.links[0].collision.size() == 1);
+  CHECK(partial.links[2].collision.empty());
+  REQUIRE(partial.warnings.size() == 1);
+  CHECK_THAT(partial.warnings.front(),
+             Catch::Contains(":4: link 'c': collision mesh 'package://other_pkg/meshes/c.stl' "
+                             "was not found") &&
+                 Catch::Contains("left out of collision checks"));
   fs::remove_all(top);
 }
 

@@ -19,7 +19,7 @@ template <class R>
 class GraspSkill final : public GraspingSkill<R> {
 public:
   /// A skill for `model` with the collision exclusions its `resources` name (a LoadError when they
-  /// name none); its hands are read lazily, on first use.
+  /// name none); its hands are checked as by the constructor below.
   GraspSkill(const RobotModel<R>& model, const RobotResources& resources)
       : GraspSkill(model, read_collision_exclusions(model, resources)) {}
   /// A skill with explicit collision exclusions (for robots without an exclusions file). The

@@ -30,6 +30,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -62,7 +63,8 @@ struct MeshLimits {
   /// Convex hulls: faces whose centres lie within this distance (m) of a neighbour's plane are
   /// merged (qhull's `C-n` pre-merging), and the points that then lie on a face are dropped. The
   /// hull's vertices stay points of the mesh, so it lies inside the exact hull by about this much
-  /// at most; over the G1's 49 mesh files it keeps 3,231 of 53,979 hull vertices (0.5 mm). 0: the exact hull.
+  /// at most (and still encloses the mesh but for such slivers); over the G1's 49 mesh files it
+  /// keeps 3,231 of 53,979 hull vertices (0.5 mm). 0: the exact hull.
   double hull_tolerance = 5e-4;
 };
 
@@ -105,7 +107,9 @@ inline std::string mesh_format(const std::string& path) {
 
 // Bakes every node's transform into the vertices it places (Collada files nest their meshes).
 inline void collect_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, TriangleMesh& out,
-                         const Eigen::Vector3d& scale, const MeshLimits& limits, const std::string& where) {
+                         const Eigen::Vector3d& scale, const MeshLimits& limits, const std::string& where,
+                         int depth = 0) {
+  if (depth > 256) throw ModelError(where + ": its nodes nest more than 256 deep; flatten the file's hierarchy");
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     if (node.mMeshes[m] >= scene.mNumMeshes) throw ModelError(where + ": names a mesh the file does not have");
@@ -132,7 +136,7 @@ inline void collect_node(const aiScene& scene, const aiNode& node, const aiMatri
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
-    collect_node(scene, *node.mChildren[c], transform, out, scale, limits, where);
+    collect_node(scene, *node.mChildren[c], transform, out, scale, limits, where, depth + 1);
 }
 
 }  // namespace detail
@@ -323,6 +327,8 @@ inline std::shared_ptr<const MeshGeometry> mesh_geometry(const Shape& shape, Mes
   auto made = std::make_shared<const MeshGeometry>(
       make_mesh_geometry(read_mesh(path, shape.mesh_scale, owner, limits), kind, where, limits));
   std::lock_guard<std::mutex> lock(cache.mutex);
+  for (auto it = cache.entries.begin(); it != cache.entries.end();)  // forget meshes nobody holds
+    it = it->second.expired() && it->first != key ? cache.entries.erase(it) : std::next(it);
   auto& slot = cache.entries[key];
   if (auto other = slot.lock()) return other;  // read twice at once: keep the first
   slot = made;

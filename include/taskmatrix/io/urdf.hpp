@@ -43,6 +43,11 @@ struct UrdfOptions {
   double default_velocity = 2.0;
   /// Effort limit (Nm) given to a joint whose URDF has no <limit> (a continuous joint).
   double default_effort = 100.0;
+  /// What a collision mesh found nowhere does: refuse the file (the default: a LoadError at its
+  /// <mesh> naming the link, the file and the places searched), or leave that geometry out of
+  /// collision checks, each left out listed in RobotDescription::warnings. Never a silent skip.
+  enum class MissingMesh { refuse, leave_out };
+  MissingMesh missing_meshes = MissingMesh::refuse;  ///< see MissingMesh
 };
 
 /// Where a mesh named by a URDF was found: `path` (absolute; empty when it was not found) and every
@@ -367,6 +372,14 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
                        std::to_string(options.default_effort) + " Nm");
   }
   if (!(out.velocity > 0)) throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
+  // Not followed yet: said, never silently ignored.
+  if (joint.mimic)
+    warnings.push_back(path + ":" + std::to_string(line) + ": joint '" + excerpt(name) + "' mimics '" +
+                       excerpt(joint.mimic->joint_name) +
+                       "' in the URDF, which TaskMatrix does not follow yet: it is a joint of its own in the joint "
+                       "vector, so postures, motions and commands must set it with its leader (multiplier " +
+                       std::to_string(joint.mimic->multiplier) + ", offset " + std::to_string(joint.mimic->offset) +
+                       ")");
   if (!(out.lower <= out.upper))
     throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
   out.index = index;
@@ -378,13 +391,20 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
 inline void resolve_meshes(RobotDescription& description, const XmlDocument& xml, const pugi::xml_node& robot,
                            const UrdfOptions& options) {
   for (auto& link : description.links)
-    for (auto& geometry : link.collision) {
-      if (geometry.shape.kind != Shape::Kind::mesh) continue;
+    for (std::size_t g = 0; g < link.collision.size();) {
+      auto& geometry = link.collision[g];
+      if (geometry.shape.kind != Shape::Kind::mesh) {
+        ++g;
+        continue;
+      }
       MeshResolution found = resolve_mesh(geometry.shape.mesh_file, description.source, options);
       if (!found.path.empty()) {
         geometry.shape.mesh_path = std::move(found.path);
+        ++g;
         continue;
       }
+      const std::string searched =
+          found.searched.empty() ? std::string("nowhere (the name gives no file)") : listed(found.searched);
       pugi::xml_node at = robot;  // the <mesh> element, for its line
       for (const auto& node : robot.children("link"))
         if (link.name == node.attribute("name").value())
@@ -394,11 +414,18 @@ inline void resolve_meshes(RobotDescription& description, const XmlDocument& xml
               at = mesh;
               break;
             }
-      xml.fail(at,
-               "link '" + excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
-                   "' was not found; searched " +
-                   (found.searched.empty() ? std::string("nowhere (the name gives no file)") : listed(found.searched)) +
-                   ": put the file there, or give its folder in UrdfOptions::mesh_folders or ROS_PACKAGE_PATH");
+      if (options.missing_meshes == UrdfOptions::MissingMesh::leave_out) {
+        description.warnings.push_back(description.source + ":" + std::to_string(xml.line_of(at)) + ": link '" +
+                                       excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
+                                       "' was not found (searched " + searched +
+                                       "); left out of collision checks (UrdfOptions::missing_meshes)");
+        link.collision.erase(link.collision.begin() + static_cast<std::ptrdiff_t>(g));
+        continue;
+      }
+      xml.fail(at, "link '" + excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
+                       "' was not found; searched " + searched +
+                       ": put the file there, or give its folder in UrdfOptions::mesh_folders or ROS_PACKAGE_PATH, "
+                       "or leave it out with UrdfOptions::missing_meshes = leave_out");
     }
 }
 
