@@ -37,16 +37,8 @@ using robots::Humanoid26;
 
 namespace {
 
-std::string repository_root() {
-  std::string file = __FILE__;  // <root>/benchmarks/collision/self_collision_benchmark.cpp
-  for (int up = 0; up < 3; ++up) file = file.substr(0, file.find_last_of('/'));
-  return file;
-}
-std::string g1_urdf() {
-  const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
-  return (shared ? std::string(shared) : repository_root() + "/../shared/robots") +
-         "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf";
-}
+using bench::repository_root;
+std::string g1_urdf() { return bench::shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
 
 // A robot as this benchmark uses it: its model and its exclusions.
 struct UseHumanoid26 {

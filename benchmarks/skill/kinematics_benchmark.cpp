@@ -48,15 +48,8 @@ using namespace taskmatrix;
 namespace {
 
 // --- The robots ---
-std::string repository_root() {
-  std::string file = __FILE__;  // <root>/benchmarks/skill/kinematics_benchmark.cpp
-  for (int up = 0; up < 3; ++up) file = file.substr(0, file.find_last_of('/'));
-  return file;
-}
-std::string shared_robots() {
-  const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
-  return shared ? std::string(shared) : repository_root() + "/../shared/robots";
-}
+using bench::repository_root;
+using bench::shared_robots;
 std::string h1_urdf() { return shared_robots() + "/unitree_h1/h1.urdf"; }
 std::string g1_urdf() { return shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
 bool present(const std::string& file) { return std::ifstream(file).good(); }

@@ -40,6 +40,15 @@ std::string robots_dir() { return io::robots_directory(); }
 std::string humanoid_urdf() { return robots_dir() + "/humanoid26/humanoid26.urdf"; }
 std::string humanoid_chains() { return robots_dir() + "/humanoid26/humanoid26.chains.xml"; }
 
+/// humanoid26's chain map with the first `from` replaced by `to`.
+std::string humanoid_chains_with(const std::string& from, const std::string& to) {
+  std::string text = read_file(humanoid_chains());
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  return text;
+}
+
 using test::load_error;
 
 }  // namespace
@@ -243,14 +252,7 @@ TEST_CASE("a run-time robot takes its joint count and order from the file", "[io
 }
 
 TEST_CASE("chain-map errors name the file, the line and the element", "[io][chainmap]") {
-  const std::string good = read_file(humanoid_chains());
-  auto with = [&](const std::string& from, const std::string& to) {
-    std::string text = good;
-    const auto at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-    return text;
-  };
+  const auto with = humanoid_chains_with;
   auto line_of = [](const std::string& text, const std::string& needle) {
     const auto at = text.find(needle);
     return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
@@ -307,14 +309,7 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
 }
 
 TEST_CASE("a mirror pair may carry an offset; <collision meshes> chooses hulls or triangles", "[io][chainmap]") {
-  const std::string good = read_file(humanoid_chains());
-  auto with = [&](const std::string& from, const std::string& to) {
-    std::string text = good;
-    const auto at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-    return text;
-  };
+  const auto with = humanoid_chains_with;
   // A left shoulder roll mounted 0.2 rad off the right one's mirror image: left = -right + 0.2.
   const TempFile offset("offset.chains.xml",
                         with("<mirror right=\"r_shoulder_roll\" left=\"l_shoulder_roll\" sign=\"-1\"/>",

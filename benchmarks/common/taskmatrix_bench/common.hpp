@@ -12,9 +12,23 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace taskmatrix::bench {
+
+/// The repository's root folder (benchmarks read tests/data from it).
+inline std::string repository_root() {
+  std::string file = __FILE__;  // <root>/benchmarks/common/taskmatrix_bench/common.hpp
+  for (int up = 0; up < 4; ++up) file = file.substr(0, file.find_last_of('/'));
+  return file;
+}
+
+/// The shared robots folder: $TASKMATRIX_SHARED_ROBOTS_DIR, else ../shared/robots beside the repository.
+inline std::string shared_robots() {
+  const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
+  return shared ? std::string(shared) : repository_root() + "/../shared/robots";
+}
 
 /// Robot `R`'s model from its files (robots/<name>/), loaded on first use and kept.
 template <class R>
