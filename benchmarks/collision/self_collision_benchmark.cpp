@@ -37,8 +37,8 @@ using robots::Humanoid26;
 
 namespace {
 
+using bench::g1_urdf;
 using bench::repository_root;
-std::string g1_urdf() { return bench::shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
 
 // A robot as this benchmark uses it: its model and its exclusions.
 struct UseHumanoid26 {
@@ -52,11 +52,7 @@ struct UseHumanoid26 {
 };
 struct UseUnitreeG1 {
   using R = RuntimeRobot;
-  static const RobotModel<R>& model() {
-    static const auto loaded =
-        io::load_robot_model<R>(g1_urdf(), repository_root() + "/tests/data/unitree_g1.chains.xml");
-    return loaded;
-  }
+  static const RobotModel<R>& model() { return bench::unitree_g1(); }
   static const collision::AllowedCollisions& exclusions() {
     static const auto allowed =
         collision::read_collision_exclusions(model(), repository_root() + "/tests/data/unitree_g1.exclusions.xml");

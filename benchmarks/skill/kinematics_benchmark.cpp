@@ -48,10 +48,8 @@ using namespace taskmatrix;
 namespace {
 
 // --- The robots ---
-using bench::repository_root;
-using bench::shared_robots;
-std::string h1_urdf() { return shared_robots() + "/unitree_h1/h1.urdf"; }
-std::string g1_urdf() { return shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
+using bench::g1_urdf;
+using bench::h1_urdf;
 bool present(const std::string& file) { return std::ifstream(file).good(); }
 
 struct UseHumanoid26 {
@@ -66,21 +64,13 @@ struct UseDualArm {
 };
 struct UseUnitreeH1 {
   using R = RuntimeRobot;
-  static const RobotModel<R>& model() {
-    static const auto loaded =
-        io::load_robot_model<RuntimeRobot>(h1_urdf(), repository_root() + "/tests/data/unitree_h1.chains.xml");
-    return loaded;
-  }
+  static const RobotModel<R>& model() { return bench::unitree_h1(); }
   static constexpr const char* name = "UnitreeH1";
 };
 // The G1 as published (floating root, Dex3 hands, STL meshes resolved but not read here).
 struct UseUnitreeG1 {
   using R = RuntimeRobot;
-  static const RobotModel<R>& model() {
-    static const auto loaded =
-        io::load_robot_model<RuntimeRobot>(g1_urdf(), repository_root() + "/tests/data/unitree_g1.chains.xml");
-    return loaded;
-  }
+  static const RobotModel<R>& model() { return bench::unitree_g1(); }
   static constexpr const char* name = "UnitreeG1";
 };
 

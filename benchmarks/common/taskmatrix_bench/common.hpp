@@ -7,6 +7,7 @@
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
+#include <taskmatrix/runtime_robot.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -28,6 +29,23 @@ inline std::string repository_root() {
 inline std::string shared_robots() {
   const char* shared = std::getenv("TASKMATRIX_SHARED_ROBOTS_DIR");
   return shared ? std::string(shared) : repository_root() + "/../shared/robots";
+}
+/// The Unitree H1's URDF in the shared robots folder.
+inline std::string h1_urdf() { return shared_robots() + "/unitree_h1/h1.urdf"; }
+/// The Unitree G1's URDF in the shared robots folder.
+inline std::string g1_urdf() { return shared_robots() + "/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf"; }
+
+/// The H1 as published, with the project's chain map (tests/data), loaded on first use and kept.
+inline const RobotModel<RuntimeRobot>& unitree_h1() {
+  static const auto loaded =
+      io::load_robot_model<RuntimeRobot>(h1_urdf(), repository_root() + "/tests/data/unitree_h1.chains.xml");
+  return loaded;
+}
+/// The G1 as published (floating root, Dex3 hands, STL meshes), with the project's chain map.
+inline const RobotModel<RuntimeRobot>& unitree_g1() {
+  static const auto loaded =
+      io::load_robot_model<RuntimeRobot>(g1_urdf(), repository_root() + "/tests/data/unitree_g1.chains.xml");
+  return loaded;
 }
 
 /// Robot `R`'s model from its files (robots/<name>/), loaded on first use and kept.
