@@ -43,6 +43,22 @@ namespace taskmatrix::collision {
 
 namespace detail {
 
+/// Half extents of primitive `shape` along its own axes (its local bounding box, centred); zero
+/// for a mesh (whose box is off its origin: make_geometry() gives it).
+inline Eigen::Vector3d half_extents(const Shape& shape) {
+  switch (shape.kind) {
+    case Shape::Kind::box:
+      return shape.size / 2;
+    case Shape::Kind::sphere:
+      return Eigen::Vector3d::Constant(shape.radius);
+    case Shape::Kind::cylinder:
+      return {shape.radius, shape.radius, shape.length / 2};
+    case Shape::Kind::mesh:
+      break;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 /// FCL geometry for a shape with its local bounding box (centre and half extents, own frame).
 struct Geometry {
   std::shared_ptr<fcl::CollisionGeometryd> fcl;      ///< what FCL checks
@@ -59,18 +75,18 @@ inline Geometry make_geometry(const Shape& shape, const std::string& owner, Mesh
     case Shape::Kind::box:
       if (!(shape.size.minCoeff() > 0)) throw ModelError(owner + ": a box needs three positive extents");
       out.fcl = std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
-      out.half = shape.size / 2;
+      out.half = half_extents(shape);
       return out;
     case Shape::Kind::sphere:
       if (!(shape.radius > 0)) throw ModelError(owner + ": a sphere needs a positive radius");
       out.fcl = std::make_shared<fcl::Sphered>(shape.radius);
-      out.half = Eigen::Vector3d::Constant(shape.radius);
+      out.half = half_extents(shape);
       return out;
     case Shape::Kind::cylinder:
       if (!(shape.radius > 0) || !(shape.length > 0))
         throw ModelError(owner + ": a cylinder needs a positive radius and length");
       out.fcl = std::make_shared<fcl::Cylinderd>(shape.radius, shape.length);
-      out.half = {shape.radius, shape.radius, shape.length / 2};
+      out.half = half_extents(shape);
       return out;
     case Shape::Kind::mesh:
       break;
@@ -80,22 +96,6 @@ inline Geometry make_geometry(const Shape& shape, const std::string& owner, Mesh
   out.center = out.mesh->center;
   out.half = out.mesh->half;
   return out;
-}
-
-/// Half extents of primitive `shape` along its own axes (its local bounding box, centred); zero
-/// for a mesh (whose box is off its origin: make_geometry() gives it).
-inline Eigen::Vector3d half_extents(const Shape& shape) {
-  switch (shape.kind) {
-    case Shape::Kind::box:
-      return shape.size / 2;
-    case Shape::Kind::sphere:
-      return Eigen::Vector3d::Constant(shape.radius);
-    case Shape::Kind::cylinder:
-      return {shape.radius, shape.radius, shape.length / 2};
-    case Shape::Kind::mesh:
-      break;
-  }
-  return Eigen::Vector3d::Zero();
 }
 
 /// Whether two oriented boxes (centre, axes as columns, half extents) are disjoint: the separating
