@@ -63,7 +63,12 @@ int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& 
       const LogEntry* e = demo::find_entry(log, LogEvent::ended, std::string("pick-and-place/") + state);
       return e ? e->status : TaskStatus::unknown;
     };
-    check(outcome.status == TaskStatus::completed, "the machine completed");
+    if (scenario == "too-large")
+      check(outcome.status == TaskStatus::recovered &&
+                outcome.reason.find("recovered at 'retreat' from: state '") != std::string::npos,
+            "the machine ended recovered (not completed), saying what failed");
+    else
+      check(outcome.status == TaskStatus::completed, "the machine completed");
     if (scenario == "holding")
       check(ended_as("let-go-first") == TaskStatus::completed && !world.find_object("pen")->held_by,
             "the pen it held at the start was let go first");

@@ -56,7 +56,8 @@ const char* const help_text = R"(commands:
   list [kind=K] [tag=T] [on=CHAIN] [param=P] [takes=TYPE] [class=CLASS]   tasks matching all given
   can-start                     the tasks that could be admitted now
   show TASK                     chains, parameters, conditions, and why it cannot start now
-  run TASK [name=value ...]     request it and simulate until it ends (see `limit`)
+  run TASK [name=value ...]     request it and simulate until it ends (see `limit`); anything
+                                but completed (failed, recovered, ...) counts as a failed command
   start TASK [name=value ...]   request it and return (then `step`)
   step SECONDS                  simulate that long
   stop ID                       force-quit run ID

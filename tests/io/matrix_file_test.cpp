@@ -92,6 +92,7 @@ void same_machine(const MacroTask<R>& a, const MacroTask<R>& b) {
     same_schema<R>(x.task->schema(), y.task->schema());
     CHECK(names_of(x.task->preconditions()) == names_of(y.task->preconditions()));
     CHECK(x.final == y.final);
+    CHECK(x.outcome == y.outcome);
     CHECK(x.wait == y.wait);
     REQUIRE(x.wires.size() == y.wires.size());
     for (std::size_t w = 0; w < x.wires.size(); ++w) {
@@ -356,6 +357,8 @@ TEMPLATE_TEST_CASE("demos.matrix.xml gives the machines of the C++ demos", "[io]
   REQUIRE(loaded_pick);
   REQUIRE(loaded_wave);
   same_machine(*pick, *loaded_pick);
+  CHECK(loaded_pick->states()[static_cast<std::size_t>(loaded_pick->state_index("retreat"))].outcome ==
+        FinalOutcome::recovered);
   same_machine(*wave, *loaded_wave);
   CHECK(loaded_pick->task_class() == TaskClass::macro);
 
@@ -547,6 +550,16 @@ TEST_CASE("each kind of error names file, line and element, and changes nothing"
                 "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\" final=\"yes\"/>\n</macro>\n</tasks>", 3,
                 "state"),
         Catch::Contains("final must be true or false"));
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\" final=\"true\" "
+                       "outcome=\"fine\"/>\n</macro>\n</tasks>",
+                       3, "state"),
+               Catch::Contains("outcome must be completed, failed or recovered, not 'fine'"));
+    CHECK_THAT(refused(matrix, c,
+                       "<tasks>\n<macro name=\"m\">\n<state name=\"s\" task=\"wave\" final=\"true\"/>\n"
+                       "<state name=\"t\" task=\"wave\" outcome=\"recovered\"/>\n</macro>\n</tasks>",
+                       4, "state"),
+               Catch::Contains("outcome says how a final state ends the machine: add final=\"true\""));
   }
   SECTION("missing attribute") {
     CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\"/>\n</tasks>", 2, "pcanned"),

@@ -262,6 +262,77 @@ TEST_CASE("a caught task-failed runs the recovery path; an uncaught one fails th
   }
 }
 
+TEST_CASE("final states carry an outcome: completed, recovered (naming the failure) or failed", "[mdm][outcome]") {
+  Rig<R> rig;
+  // grasp fails when asked to; its recovery path ends at `retreat`, whose outcome is `how`.
+  auto pick = [](FinalOutcome how) {
+    return MacroBuilder<R>("pick")
+        .parameter("fail", ParameterType::boolean, ParameterValue(false))
+        .state("grasp", scripted<R>("grasp", "singlehand"))
+        .wire("fail", from_parameter("fail"))
+        .state("place", scripted<R>("place", "singlehand"))
+        .final()
+        .state("retreat", scripted<R>("retreat", "singlehand"))
+        .final(how)
+        .on_start()
+        .execute("grasp")
+        .on("grasp", "task-complete")
+        .execute("place")
+        .on("grasp", "task-failed")
+        .execute("retreat")
+        .build();
+  };
+  auto run = [&](const std::shared_ptr<const MacroTask<R>>& machine, bool fail) {
+    const auto a = rig.manager.request(machine, params({{"fail", fail}}));
+    REQUIRE(a);
+    REQUIRE(rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 200));
+    return a.id;
+  };
+  SECTION("the normal path completes, whatever the recovery state's outcome") {
+    const TaskId id = run(pick(FinalOutcome::recovered), false);
+    CHECK(rig.manager.status(id) == TaskStatus::completed);
+    CHECK(rig.manager.reason(id).empty());
+  }
+  SECTION("a recovery path ends recovered, not completed, and says what it recovered from") {
+    const TaskId id = run(pick(FinalOutcome::recovered), true);
+    CHECK(rig.manager.status(id) == TaskStatus::recovered);
+    CHECK_THAT(rig.manager.reason(id), Catch::StartsWith("recovered at 'retreat' from: state 'grasp' failed: ") &&
+                                           Catch::Contains("scripted failure"));
+    CHECK(ended_as(rig.manager.log(), "pick/retreat") == TaskStatus::completed);
+    const LogEntry* end = nullptr;
+    rig.manager.log().for_each([&](const LogEntry& e) {
+      if (e.event == LogEvent::ended && e.name == "pick") end = &e;
+    });
+    REQUIRE(end);
+    CHECK(end->status == TaskStatus::recovered);
+    CHECK(std::string(status_name(end->status)) == "recovered");
+    CHECK(end->detail.view() == rig.manager.reason(id));
+  }
+  SECTION("a final state marked failed ends the machine failed, after the failure it caught") {
+    const TaskId id = run(pick(FinalOutcome::failed), true);
+    CHECK(rig.manager.status(id) == TaskStatus::failed);
+    CHECK_THAT(rig.manager.reason(id),
+               Catch::StartsWith("final state 'retreat' ends the machine failed after: state 'grasp' failed"));
+  }
+  SECTION("a machine whose completed final state recovered is recovered too; a non-final one is caught") {
+    auto outer = MacroBuilder<R>("outer")
+                     .parameter("fail", ParameterType::boolean, ParameterValue(false))
+                     .state("pick", pick(FinalOutcome::recovered))
+                     .wire("fail", from_parameter("fail"))
+                     .final()
+                     .on_start()
+                     .execute("pick")
+                     .build();
+    const TaskId id = run(outer, true);
+    CHECK(ended_as(rig.manager.log(), "outer/pick") == TaskStatus::recovered);
+    CHECK(rig.manager.status(id) == TaskStatus::recovered);
+    CHECK_THAT(rig.manager.reason(id), Catch::StartsWith("final state 'pick' recovered: recovered at 'retreat'"));
+    const TaskId fine = run(outer, false);
+    CHECK(rig.manager.status(fine) == TaskStatus::completed);
+  }
+  CHECK(rig.manager.chains_in_use().empty());
+}
+
 TEST_CASE("user messages trigger transitions, and machines nest", "[mdm][nested]") {
   Rig<R> rig;
   auto inner = MacroBuilder<R>("inner")

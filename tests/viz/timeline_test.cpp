@@ -257,6 +257,41 @@ TEST_CASE("the timeline stays well-formed for odd logs: empty, overwritten, cut 
   CHECK(svg.find("a &lt; b &amp;&amp; c &gt; d") != std::string::npos);
 }
 
+TEST_CASE("a macro task that ended recovered has its own end cap and legend entry, with the failure in its title",
+          "[viz][timeline][outcome]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  const ChainTable& table = test::model<R>().chains;
+  const auto machine = MacroBuilder<R>("pick")
+                           .state("grasp", scripted<R>("grasp", "righthand"))
+                           .set("fail", true)
+                           .state("retreat", scripted<R>("retreat", "righthand"))
+                           .final(FinalOutcome::recovered)
+                           .on_start()
+                           .execute("grasp")
+                           .on("grasp", "task-failed")
+                           .execute("retreat")
+                           .build();
+  const auto a = rig.manager.request(machine);
+  REQUIRE(a);
+  REQUIRE(rig.run_until([&] { return ended(rig.manager.status(a.id)); }, 200));
+  REQUIRE(rig.manager.status(a.id) == TaskStatus::recovered);
+  const std::string svg = timeline_svg(rig.manager.log(), table, {1000, 30, "recovered"});
+  pugi::xml_document doc;
+  REQUIRE(doc.load_string(svg.c_str()));
+  const pugi::xml_node band = group_of(doc, "reservation", a.id, table[rig.chain("righthand")].name);
+  REQUIRE(band);
+  CHECK(std::string(band.attribute("data-status").value()) == "recovered");
+  CHECK(band.find_child_by_attribute("rect", "class", "end end-recovered"));
+  CHECK_THAT(band.child("title").child_value(), Catch::Contains("recovered at 'retreat' from: state 'grasp' failed"));
+  bool listed = false;
+  for (const auto& text : doc.select_nodes("//g[@class='legend']//text"))
+    listed = listed || std::string(text.node().child_value()) == "recovered";
+  CHECK(listed);
+  // A log with no recovered run keeps the legend as it was.
+  CHECK(timeline_svg(ExecutionLog(4), table).find(">recovered<") == std::string::npos);
+}
+
 TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines",
           "[viz][graphviz]") {
   using R = test::Humanoid26;
@@ -268,6 +303,16 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
   CHECK_THAT(dot, Catch::Contains("\"look\" [label=\"look\\n(look)\""));
   CHECK_THAT(dot, Catch::Contains("\"roll\" [label=\"roll\\n(roll)\", tooltip=\"chains: base\", peripheries=2];"));
   CHECK_THAT(dot, !Catch::Contains("\"look\" [label=\"look\\n(look)\", tooltip=\"chains: head\", peripheries=2"));
+  const auto ends_recovered = MacroBuilder<R>("m")
+                                  .state("try", scripted<R>("try", "head"))
+                                  .state("give-up", scripted<R>("rest", "head"))
+                                  .final(FinalOutcome::recovered)
+                                  .on_start()
+                                  .execute("try")
+                                  .on("try", "task-failed")
+                                  .execute("give-up")
+                                  .build();
+  CHECK_THAT(graphviz(*ends_recovered), Catch::Contains("\"give-up\" [label=\"give-up\\n(rest)\\nends: recovered\""));
   CHECK_THAT(dot, Catch::Contains("\"start\" -> \"look\" [label=\"\"];"));
   CHECK_THAT(dot, Catch::Contains("\"look\" -> \"roll\" [label=\"goal-achieved [failures < 1]\"];"));
   CHECK_THAT(dot, Catch::Contains("\"roll\" -> \"look\" [label=\"terminate on task-complete\", style=dashed"));

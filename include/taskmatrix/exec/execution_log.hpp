@@ -29,6 +29,8 @@ enum class TaskStatus : std::uint8_t {
   force_quit,  ///< ended by force_quit(), by its macro task, or because its macro task ended
   refused,     ///< never admitted
   timed_out,   ///< queued, and its timeout passed before it could be admitted
+  recovered,   ///< a macro task that ended through a recovery path (a final state marked
+               ///< recovered): the job was not done, the failure was caught; the reason names it
 };
 
 /// The word for `status` in traces (`force-quit`).
@@ -52,6 +54,8 @@ inline const char* status_name(TaskStatus status) noexcept {
       return "refused";
     case TaskStatus::timed_out:
       return "timed-out";
+    case TaskStatus::recovered:
+      return "recovered";
   }
   return "?";
 }

@@ -311,6 +311,8 @@ private:
       end(index, TaskStatus::completed, {});
     else if (outcome == MacroOutcome::failed)
       end(index, TaskStatus::failed, machine.macro->reason().view());
+    else if (outcome == MacroOutcome::recovered)
+      end(index, TaskStatus::recovered, machine.macro->reason().view());
   }
 
   // Ends a running slot: its states first (a machine), then its chains, then tells its machine.
@@ -325,7 +327,7 @@ private:
       for (std::size_t i = 0; i < slots_.size(); ++i)
         if (slots_[i].phase == Phase::running && slots_[i].parent == index)
           end(static_cast<int>(i), TaskStatus::force_quit, "its macro task ended");
-    if (status != TaskStatus::completed) {
+    if (status != TaskStatus::completed && status != TaskStatus::recovered) {  // not a final state's end
       try {
         if (slot.in_service)
           slot.stop_deferred = true;  // a worker is in its service(): stopped when that returns
@@ -342,12 +344,13 @@ private:
     if (slot.parent >= 0 && slots_[static_cast<std::size_t>(slot.parent)].phase == Phase::running) {
       Slot& parent = slots_[static_cast<std::size_t>(slot.parent)];
       Message message;
-      message.kind = status == TaskStatus::completed ? MessageKind::task_complete
-                     : status == TaskStatus::failed  ? MessageKind::task_failed
-                                                     : MessageKind::force_quit;
+      const bool recovered = status == TaskStatus::recovered;
+      message.kind = status == TaskStatus::completed || recovered ? MessageKind::task_complete
+                     : status == TaskStatus::failed               ? MessageKind::task_failed
+                                                                  : MessageKind::force_quit;
       message.detail.assign(reason);
       message.time = now_;
-      parent.macro->on_ended(slot.state, message, view_of(parent));
+      parent.macro->on_ended(slot.state, message, view_of(parent), recovered);
       act(slot.parent);
     }
   }
@@ -558,7 +561,7 @@ private:
       for (const auto& other : slots_)
         children_left = children_left || (other.phase != Phase::free && other.parent == static_cast<int>(i));
       if (children_left) continue;  // a machine goes after its states, so their outputs have somewhere to go
-      if (slot.parent >= 0 && slot.status == TaskStatus::completed)
+      if (slot.parent >= 0 && (slot.status == TaskStatus::completed || slot.status == TaskStatus::recovered))
         slots_[static_cast<std::size_t>(slot.parent)].macro->record_outputs(slot.state, slot.run->outputs());
       remember(slot.id, slot.status, slot.reason.str(), slot.run->outputs());
       slot = Slot{};

@@ -30,6 +30,7 @@
 #include <taskmatrix/task/task.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -65,14 +66,28 @@ inline FromParameter from_parameter(std::string name) { return {std::move(name)}
 /// Output `name` of state `state`, for wire().
 inline FromOutput from_output(std::string state, std::string name) { return {std::move(state), std::move(name)}; }
 
+/// How a machine ends when one of its final states completes.
+enum class FinalOutcome : std::uint8_t {
+  completed,  ///< it did its job (the normal path)
+  failed,     ///< it did not: a path that gives up cleanly, but whose caller must know
+  recovered,  ///< a recovery path: the job was not done, but the failure was caught and the robot
+              ///< left safe; the run's reason names the failure it recovered from
+};
+
+/// The word for `outcome` in matrix files (`completed`, `failed`, `recovered`).
+inline const char* outcome_name(FinalOutcome outcome) noexcept {
+  return outcome == FinalOutcome::failed ? "failed" : outcome == FinalOutcome::recovered ? "recovered" : "completed";
+}
+
 /// One state: a name, the task it runs, how its parameters are wired, whether it is final.
 template <class R>
 struct MacroState {
-  std::string name;                     ///< unique in the machine
-  std::shared_ptr<const Task<R>> task;  ///< the task program (a primitive task or a macro task)
-  std::vector<Wire> wires;              ///< its parameters
-  bool final = false;                   ///< ending it ends the machine
-  double wait = 1.0;                    ///< s it may wait to be admitted (a precondition settling)
+  std::string name;                                ///< unique in the machine
+  std::shared_ptr<const Task<R>> task;             ///< the task program (a primitive task or a macro task)
+  std::vector<Wire> wires;                         ///< its parameters
+  bool final = false;                              ///< ending it ends the machine
+  FinalOutcome outcome = FinalOutcome::completed;  ///< final: how the machine ends when it completes
+  double wait = 1.0;                               ///< s it may wait to be admitted (a precondition settling)
 };
 
 /// What a guard can read, besides the machine's numeric parameters: the machine's world view.
@@ -218,7 +233,7 @@ public:
   /// A state called `name` running `task`. Following wire()/set()/final() calls apply to it.
   MacroBuilder& state(std::string name, std::shared_ptr<const Task<R>> task) {
     if (!task) throw ModelError("macro task '" + name_ + "': state '" + name + "' has no task");
-    states_.push_back({std::move(name), std::move(task), {}, false, 1.0});
+    states_.push_back({std::move(name), std::move(task), {}, false, FinalOutcome::completed, 1.0});
     return *this;
   }
   /// Wires the last state's parameter `target` to the machine's parameter.
@@ -237,9 +252,14 @@ public:
     last_state("set").wires.push_back({std::move(target), Wire::Source::constant, {}, {}, std::move(value)});
     return *this;
   }
-  /// Marks the last state final: when it ends, the machine ends (completed if it completed).
-  MacroBuilder& final() {
-    last_state("final").final = true;
+  /// Marks the last state final: when it ends, the machine ends. If the state completed, the
+  /// machine ends with `outcome`: completed (the default), failed, or recovered (a recovery
+  /// path; the run's reason then names the failure it recovered from). A final state that fails
+  /// or is stopped fails the machine whatever its outcome.
+  MacroBuilder& final(FinalOutcome outcome = FinalOutcome::completed) {
+    MacroState<R>& state = last_state("final");
+    state.final = true;
+    state.outcome = outcome;
     return *this;
   }
   /// How long the last state may wait to be admitted once a transition executes it (default 1 s):
@@ -428,267 +448,6 @@ private:
   bool open_ = false;
 };
 
-/// What a machine asks the manager to do, in order.
-struct MacroAction {
-  bool execute = true;  ///< start (true) or terminate (false)
-  int state = -1;       ///< the state
-};
-
-/// How a machine stands.
-enum class MacroOutcome : std::uint8_t { running, completed, failed };
-
-/// One run of a macro task. The ExecutionManager drives it: it tells the run when its states
-/// start and end and what they say, and carries out the actions the run queues. Everything it
-/// does in the tick is allocation-free (queues are sized when the run is made).
-template <class R>
-class MacroRun final : public TaskRun<R> {
-public:
-  /// A run of `task` with bound `parameters`.
-  MacroRun(const MacroTask<R>& task, Parameters parameters)
-      : task_(&task),
-        parameters_(std::move(parameters)),
-        values_(task.variable_names().size(), 0.0),
-        active_(task.states().size(), 0),
-        pending_(task.states().size(), 0),
-        completed_(task.states().size(), 0),
-        pending_since_(task.states().size(), 0.0),
-        outputs_of_(task.states().size()) {
-    actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
-    guards_.resize(task.transitions().size());
-    for (std::size_t i = 0; i < task.transitions().size(); ++i) {
-      const auto& t = task.transitions()[i];
-      if (!t.guard.empty())
-        guards_[i] = detail::Guard(t.guard, task.variable_names(), values_, "macro task '" + task.name() + "'");
-    }
-    // Numeric parameters are constant for the run: fill them once.
-    const GuardLayout& layout = task.guard_layout();
-    const auto& names = task.parameter_variables_of();
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const ParameterValue* value = parameters_.find(names[i]);
-      if (!value) continue;
-      double& slot = values_[layout.parameter(i)];
-      if (const double* d = std::get_if<double>(value))
-        slot = *d;
-      else if (const long* l = std::get_if<long>(value))
-        slot = static_cast<double>(*l);
-      else if (const bool* b = std::get_if<bool>(value))
-        slot = *b ? 1.0 : 0.0;
-    }
-  }
-
-  /// A macro task only runs under an ExecutionManager (run_task cannot run one).
-  StepResult start(TaskContext<R>&, Outbox&) override {
-    return StepResult::failed("macro task '" + task_->name() + "' runs under an ExecutionManager, not run_task");
-  }
-  /// The machine itself commands nothing; it ends through its states.
-  StepResult step(TaskContext<R>&, GuardedCommand<R>&, Outbox&) override { return StepResult::running(); }
-
-  /// The task.
-  const MacroTask<R>& task() const noexcept { return *task_; }
-  /// The machine's bound parameters.
-  const Parameters& parameters() const noexcept { return parameters_; }
-
-  /// Starts the machine: fires the start transitions. Allocation-free.
-  void begin(double time, const MacroView<R>& view) noexcept {
-    Message start;
-    start.kind = MessageKind::task_complete;
-    start.time = time;
-    fire(-1, start, view);
-    check_stuck();
-  }
-  /// A message from state `state` while it runs (planning-started, goal-achieved, user).
-  void on_message(int state, const Message& message, const MacroView<R>& view) noexcept { fire(state, message, view); }
-  /// State `state` has started.
-  void on_started(int state) noexcept {
-    set_active(state, true);
-    set_pending(state, false);
-  }
-  /// State `state` has ended (or could not start) with `message` (task-complete, task-failed or
-  /// force-quit). Fires transitions; an uncaught task-failed fails the machine; a final state
-  /// ends it; a machine with nothing left to do fails as stuck.
-  void on_ended(int state, const Message& message, const MacroView<R>& view) noexcept {
-    set_active(state, false);
-    set_pending(state, false);
-    if (message.kind == MessageKind::task_failed) ++failures_;  // guards see this one counted
-    if (message.kind == MessageKind::task_complete) ++completed_[static_cast<std::size_t>(state)];
-    const bool caught = fire(state, message, view);
-    if (outcome_ != MacroOutcome::running) return;
-    const auto& s = task_->states()[static_cast<std::size_t>(state)];
-    if (message.kind == MessageKind::task_failed && !caught) {
-      outcome_ = MacroOutcome::failed;
-      reason_.format("state '%s' failed and no transition catches it: %s", s.name.c_str(), message.detail.c_str());
-      return;
-    }
-    if (s.final) {
-      outcome_ = message.kind == MessageKind::task_complete ? MacroOutcome::completed : MacroOutcome::failed;
-      if (outcome_ == MacroOutcome::failed)
-        reason_.format("final state '%s' ended with %s", s.name.c_str(), message_name(message.kind));
-      return;
-    }
-    check_stuck();
-  }
-  /// Takes the next queued action; false when there is none.
-  bool next_action(MacroAction& action) noexcept {
-    if (action_first_ == action_size_) return false;
-    action = actions_[action_first_++ % actions_.size()];
-    return true;
-  }
-  /// True when state `state` is waiting to be started (by service()).
-  bool pending(int state) const noexcept { return pending_[static_cast<std::size_t>(state)] != 0; }
-  /// When state `state` was last executed by a transition (for its wait).
-  double pending_since(int state) const noexcept { return pending_since_[static_cast<std::size_t>(state)]; }
-  /// True when some state waits to be started.
-  bool any_pending() const noexcept { return pending_count_ > 0; }
-  /// Marks `state` pending (the manager calls this for execute actions).
-  void mark_pending(int state) noexcept { set_pending(state, true); }
-  /// True when state `state` is running.
-  bool active(int state) const noexcept { return active_[static_cast<std::size_t>(state)] != 0; }
-  /// How the machine stands.
-  MacroOutcome outcome() const noexcept { return outcome_; }
-  /// Why it failed.
-  const FixedString<192>& reason() const noexcept { return reason_; }
-  /// Task-failed messages received from states so far.
-  int failures() const noexcept { return failures_; }
-  /// Actions dropped because the queue was full (a machine that loops on itself).
-  int dropped_actions() const noexcept { return dropped_; }
-  /// Guard evaluations that threw (a C++ guard's exception, a muParser error): each counted as
-  /// a guard that does not hold.
-  int guard_errors() const noexcept { return guard_errors_; }
-
-  /// Records the outputs of a finished run of `state` (between ticks; allocates).
-  void record_outputs(int state, const Parameters& outputs) {
-    outputs_of_[static_cast<std::size_t>(state)] = outputs;
-    for (const auto& [name, value] : outputs.entries()) this->outputs_.set(name, value);
-  }
-  /// The parameters for starting `state`, from its wires (between ticks; allocates). Throws
-  /// ModelError when a wired output does not exist yet.
-  Parameters parameters_for(int state) const {
-    const auto& s = task_->states()[static_cast<std::size_t>(state)];
-    Parameters p;
-    for (const auto& wire : s.wires) {
-      switch (wire.source) {
-        case Wire::Source::constant:
-          p.set(wire.target, wire.value);
-          break;
-        case Wire::Source::parameter: {
-          const ParameterValue* value = parameters_.find(wire.name);
-          if (value) p.set(wire.target, *value);  // absent optional parameters leave the state's default
-          break;
-        }
-        case Wire::Source::output: {
-          const int from = task_->state_index(wire.state);
-          const ParameterValue* value = outputs_of_[static_cast<std::size_t>(from)].find(wire.name);
-          if (!value)
-            throw ModelError("state '" + s.name + "' needs output '" + wire.name + "' of state '" + wire.state +
-                             "', which has not produced it (has it finished?)");
-          p.set(wire.target, *value);
-          break;
-        }
-      }
-    }
-    return p;
-  }
-
-private:
-  // Fires every transition from `state` matching `message` whose guard holds; true if any matched.
-  bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
-    bool refreshed = false, caught = false;
-    const auto& transitions = task_->transitions();
-    for (const int index : task_->transitions_from(state)) {
-      const auto i = static_cast<std::size_t>(index);
-      const auto& t = transitions[i];
-      if (!t.message.matches(message)) continue;
-      if (guards_[i] || t.function) {
-        if (!refreshed) {
-          refresh(view);
-          refreshed = true;
-        }
-        if (!holds(i, t)) continue;
-      }
-      caught = true;
-      push({t.execute, t.target_index});
-      if (t.execute && !pending_[static_cast<std::size_t>(t.target_index)]) {
-        set_pending(t.target_index, true);
-        pending_since_[static_cast<std::size_t>(t.target_index)] = message.time;
-      }
-    }
-    return caught;
-  }
-  // Whether transition `i`'s guard (string or C++) holds over the refreshed variables. A guard
-  // that throws does not hold, and is counted.
-  bool holds(std::size_t i, const Transition& t) noexcept {
-    try {
-      if (t.function)
-        return (*t.function)(GuardVariables(task_->variable_names(), values_.data(), task_->guard_layout()));
-      return guards_[i].evaluate() != 0;  // byte code does not throw on numbers
-    } catch (...) {
-      ++guard_errors_;
-      return false;
-    }
-  }
-  void refresh(const MacroView<R>& view) noexcept {
-    const GuardLayout& layout = task_->guard_layout();
-    values_[GuardLayout::time] = view.elapsed;
-    int holding = 0;
-    for (const auto& object : view.world.objects)
-      if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
-    values_[GuardLayout::holding] = holding;
-    values_[GuardLayout::failures] = failures_;
-    for (std::size_t k = 0; k < active_.size(); ++k) {
-      values_[layout.active(k)] = active_[k] != 0 ? 1.0 : 0.0;
-      values_[layout.done(k)] = completed_[k];
-    }
-    MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
-    for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i)
-      values_[layout.variable(i)] = task_->user_variables_of()[i].second(with_failures);
-  }
-  void push(MacroAction action) noexcept {
-    if (action_size_ - action_first_ == actions_.size()) {
-      ++dropped_;
-      return;
-    }
-    actions_[action_size_++ % actions_.size()] = action;
-  }
-  void set_active(int state, bool on) noexcept {
-    char& flag = active_[static_cast<std::size_t>(state)];
-    active_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
-    flag = on ? 1 : 0;
-  }
-  void set_pending(int state, bool on) noexcept {
-    char& flag = pending_[static_cast<std::size_t>(state)];
-    pending_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
-    flag = on ? 1 : 0;
-  }
-  void check_stuck() noexcept {
-    if (outcome_ != MacroOutcome::running) return;
-    const bool busy = active_count_ > 0 || pending_count_ > 0;
-    if (!busy) {
-      outcome_ = MacroOutcome::failed;
-      reason_.assign("no state is running and none is to start: the machine is stuck (no transition fired)");
-    }
-  }
-
-  const MacroTask<R>* task_;
-  Parameters parameters_;
-  std::vector<double> values_;         // guard variables; the parsers hold pointers into it: never resized
-  std::vector<detail::Guard> guards_;  // the string guards, by transition (empty: none)
-  std::vector<char> active_, pending_;
-  int active_count_ = 0, pending_count_ = 0;
-  std::vector<int> completed_;
-  std::vector<double> pending_since_;
-  std::vector<Parameters> outputs_of_;
-  std::vector<MacroAction> actions_;
-  std::size_t action_first_ = 0, action_size_ = 0;
-  int dropped_ = 0;
-  int guard_errors_ = 0;
-  int failures_ = 0;
-  MacroOutcome outcome_ = MacroOutcome::running;
-  FixedString<192> reason_;
-};
-
-template <class R>
-std::unique_ptr<TaskRun<R>> MacroTask<R>::instantiate(const RobotModel<R>&, const Parameters& parameters) const {
-  return std::make_unique<MacroRun<R>>(*this, parameters);
-}
-
 }  // namespace taskmatrix
+
+#include <taskmatrix/mdm/macro_run.hpp>

@@ -178,7 +178,7 @@ std::shared_ptr<const MacroTask<R>> pick_and_place(const Library<R>& lib) {
       .final()
       .state("let-go", lib.release)
       .state("retreat", lib.rest_arm)
-      .final()
+      .final(FinalOutcome::recovered)  // the object was not moved: the caller must know
       // The paper's figure 4, one line per arrow:
       .on_start()
       .execute("let-go-first")
@@ -236,7 +236,7 @@ std::shared_ptr<const MacroTask<R>> facing_and_waving(const Library<R>& lib) {
 struct Outcome {
   TaskId id = 0;                            ///< the macro task's run
   TaskStatus status = TaskStatus::unknown;  ///< how it ended
-  std::string reason;                       ///< why, when it failed
+  std::string reason;                       ///< why, when it failed; what it recovered from
   double time = 0;                          ///< simulated seconds it took
   int collisions = 0;                       ///< control periods in which the robot touched an obstacle or itself
   std::string first_collision;              ///< what touched what, first

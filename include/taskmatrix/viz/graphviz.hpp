@@ -4,7 +4,7 @@
 /// the way the paper draws it.
 ///
 /// The start is a point; each state is a box `name` over `(task name)`, final states with a
-/// double border; *execute* transitions are solid edges labelled with the message they fire on
+/// double border (and `ends: recovered` or `ends: failed` under a final state with that outcome); *execute* transitions are solid edges labelled with the message they fire on
 /// (and `[guard]` when they have one, `[C++ guard]` for a when(callable) guard), *terminate* transitions dashed red edges labelled
 /// `terminate on <message>`. A state whose task is itself a macro task is drawn as a cluster
 /// holding that machine, its node names prefixed with the state's path so they cannot clash.
@@ -73,7 +73,10 @@ void write_machine(std::ostream& out, const MacroTask<R>& task, const std::strin
       << " [shape=point, width=0.15, label=\"\", tooltip=" << dot_string("start of " + task.name()) << "];\n";
   for (std::size_t i = 0; i < states.size(); ++i) {
     const auto& state = states[i];
-    const std::string label = state.name + "\n(" + state.task->name() + ")";
+    const std::string label =
+        state.name + "\n(" + state.task->name() + ")" +
+        (state.final && state.outcome != FinalOutcome::completed ? std::string("\nends: ") + outcome_name(state.outcome)
+                                                                 : std::string());
     const std::string tooltip =
         "chains: " + (state.task->chains().empty() ? std::string("none") : state.task->chains());
     if (depth < max_depth) nested[i] = dynamic_cast<const MacroTask<R>*>(state.task.get());

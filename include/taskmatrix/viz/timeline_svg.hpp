@@ -103,6 +103,7 @@ inline const char* text_colour_on(const char* colour) {
 // Colours of the ends and the marks.
 inline constexpr const char* failed_colour = "#d62728";
 inline constexpr const char* stopped_colour = "#7f7f7f";
+inline constexpr const char* recovered_colour = "#b35900";
 inline constexpr const char* goal_colour = "#2ca02c";
 inline constexpr const char* planning_colour = "#1f77b4";
 inline constexpr const char* user_colour = "#9467bd";
@@ -349,6 +350,9 @@ inline Legend legend_of(const Story& story, const Colours& colours, const Layout
                        MessageKind::user});
   items.push_back({Item::failed, "failed", failed_colour, MessageKind::user});
   items.push_back({Item::stopped, "force-quit / preempted", stopped_colour, MessageKind::user});
+  if (std::any_of(story.runs.begin(), story.runs.end(),
+                  [](const Run& run) { return run.ended && run.status == TaskStatus::recovered; }))
+    items.push_back({Item::stopped, "recovered", recovered_colour, MessageKind::user});
   items.push_back({Item::open, "not ended in the log", "#ffffff", MessageKind::user});
   items.push_back({Item::mark, "goal-achieved", goal_colour, MessageKind::goal_achieved});
   items.push_back({Item::mark, "planning-started", planning_colour, MessageKind::planning_started});
@@ -456,10 +460,11 @@ inline std::string span_text(const Run& run) {
 }
 
 // The cap at the end (x_end) of a bar at y, h high, that shows how a run ended: red for failed,
-// grey for force-quit and preempted; none otherwise.
+// grey for force-quit and preempted, dark orange for recovered; none otherwise.
 inline std::string end_cap(const Run& run, double x_end, double y, double h) {
   const char* colour = run.status == TaskStatus::failed                                              ? failed_colour
                        : run.status == TaskStatus::force_quit || run.status == TaskStatus::preempted ? stopped_colour
+                       : run.status == TaskStatus::recovered                                         ? recovered_colour
                                                                                                      : nullptr;
   if (!run.ended || colour == nullptr) return std::string();
   return "<rect class=\"end end-" + std::string(status_name(run.status)) + "\" x=\"" + px(x_end - 4) + "\" y=\"" +

@@ -192,7 +192,7 @@ public:
         std::vector<const Slot<R>*> states;
         for (const auto& s : slots_)
           if (s.phase == Phase::ended && s.parent >= 0 && &slots_[static_cast<std::size_t>(s.parent)] == slot &&
-              s.status == TaskStatus::completed)
+              (s.status == TaskStatus::completed || s.status == TaskStatus::recovered))
             states.push_back(&s);
         std::sort(states.begin(), states.end(), [](const Slot<R>* a, const Slot<R>* b) { return a->ended < b->ended; });
         for (const Slot<R>* s : states)

@@ -81,7 +81,7 @@ struct MatrixElements {
   static const std::array<ElementSpec<MacroPartReader>, 3>& macro() {
     static const std::array<ElementSpec<MacroPartReader>, 3> table{{
         {"parameter", "name type default", &MacroReader<R>::read_parameter},
-        {"state", "name task final wait", &MacroReader<R>::read_state},
+        {"state", "name task final outcome wait", &MacroReader<R>::read_state},
         {"transition", "from on execute terminate when", &MacroReader<R>::read_transition},
     }};
     return table;

@@ -94,11 +94,21 @@ public:
       inapplicable_states_[group].second.push_back(name);
     }
     for (const auto& wire : reader_.elements(child)) read_state_child(wire, task_name, *task, not_applicable);
-    if (const auto is_final = reader_.optional(child, "final")) {
-      if (*is_final == "true")
-        builder_.final();
-      else if (*is_final != "false")
-        reader_.fail(child, "final must be true or false, not '" + excerpt(*is_final) + "'");
+    const auto is_final = reader_.optional(child, "final");
+    if (is_final && *is_final != "true" && *is_final != "false")
+      reader_.fail(child, "final must be true or false, not '" + excerpt(*is_final) + "'");
+    const auto outcome = reader_.optional(child, "outcome");
+    if (outcome && (!is_final || *is_final != "true"))
+      reader_.fail(child, "outcome says how a final state ends the machine: add final=\"true\", or drop outcome");
+    if (is_final && *is_final == "true") {
+      FinalOutcome how = FinalOutcome::completed;
+      if (outcome && *outcome == "failed")
+        how = FinalOutcome::failed;
+      else if (outcome && *outcome == "recovered")
+        how = FinalOutcome::recovered;
+      else if (outcome && *outcome != "completed")
+        reader_.fail(child, "outcome must be completed, failed or recovered, not '" + excerpt(*outcome) + "'");
+      builder_.final(how);
     }
     if (child.attribute("wait")) {
       const double wait = reader_.number(child, "wait", 1.0);

@@ -35,7 +35,7 @@
       </state>
       <state name="release" task="release" final="true"/>
       <state name="let-go" task="release"/>
-      <state name="retreat" task="arm-to-rest" final="true"/>
+      <state name="retreat" task="arm-to-rest" final="true" outcome="recovered"/>
       <transition from="start" on="task-complete" execute="let-go-first" when="holding > 0"/>
       <transition from="start" on="task-complete" execute="reach-object" when="holding == 0"/>
       <transition from="let-go-first" on="task-complete" execute="reach-object"/>
