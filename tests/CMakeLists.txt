@@ -41,8 +41,8 @@ add_test(NAME test_policies COMMAND test_skills "-#" "[#policies_test]")
 # The scheduler, macro tasks and the allocation-free tick. The counting allocator stays a
 # translation unit of its own, as it says: in one with the tests, the compiler sees through it.
 set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-taskmatrix_test(test_exec exec/execution_manager_test.cpp mdm/macro_task_test.cpp exec/tick_allocation_test.cpp
-                exec/counting_allocator.cpp LINK TaskMatrix::exec)
+taskmatrix_test(test_exec exec/execution_manager_test.cpp exec/priority_test.cpp mdm/macro_task_test.cpp
+                exec/tick_allocation_test.cpp exec/counting_allocator.cpp LINK TaskMatrix::exec)
 # The manager on a real control loop (issue 15): planning on the manager's workers while a loop
 # paced by the wall clock ticks (test_async_planning runs those cases), and the ControlLoop with
 # its watchdog. An executable of its own, so ThreadSanitizer (scripts/long-checks.sh) builds one

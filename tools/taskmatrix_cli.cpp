@@ -56,9 +56,12 @@ const char* const help_text = R"(commands:
   list [kind=K] [tag=T] [on=CHAIN] [param=P] [takes=TYPE] [class=CLASS]   tasks matching all given
   can-start                     the tasks that could be admitted now
   show TASK                     chains, parameters, conditions, and why it cannot start now
-  run TASK [name=value ...]     request it and simulate until it ends (see `limit`); anything
-                                but completed (failed, recovered, ...) counts as a failed command
-  start TASK [name=value ...]   request it and return (then `step`)
+  run TASK [name=value ...] [priority=N] [preempt]
+                                request it and simulate until it ends (see `limit`); anything
+                                but completed (failed, recovered, ...) counts as a failed command;
+                                priority=N (default: the entry's) and preempt: take its chains
+                                from runs of lower priority
+  start TASK [name=value ...] [priority=N] [preempt]   request it and return (then `step`)
   step SECONDS                  simulate that long
   stop ID                       force-quit run ID
   status                        what runs and what holds each chain
@@ -406,9 +409,31 @@ private:
     return true;
   }
 
+  // The request options among words `from`.. (`priority=N`, `preempt`); the rest are parameters.
+  static RequestOptions request_options(const std::vector<std::string>& w, std::size_t from) {
+    RequestOptions options;
+    for (std::size_t i = from; i < w.size(); ++i) {
+      if (w[i] == "preempt") options.preempt = true;
+      if (w[i].rfind("priority=", 0) != 0) continue;
+      const std::string value = w[i].substr(9);
+      std::size_t used = 0;
+      int priority = 0;
+      try {
+        priority = std::stoi(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (value.empty() || used != value.size())
+        throw ModelError("priority must be a whole number (priority=5), not '" + value + "'");
+      options.priority = priority;
+    }
+    return options;
+  }
+
   Parameters parameters(const Task<R>& task, const std::vector<std::string>& w, std::size_t from) const {
     Parameters p;
     for (std::size_t i = from; i < w.size(); ++i) {
+      if (w[i] == "preempt" || w[i].rfind("priority=", 0) == 0) continue;  // request options
       const auto eq = w[i].find('=');
       if (eq == std::string::npos)
         throw ModelError("'" + w[i] +
@@ -429,7 +454,7 @@ private:
   bool run(const std::vector<std::string>& w, bool wait) {
     const auto snapshot = matrix_.snapshot();
     const auto& entry = snapshot->at(w[1]);
-    const Admission admission = manager_.request(entry.task, parameters(*entry.task, w, 2));
+    const Admission admission = manager_.request(entry.task, parameters(*entry.task, w, 2), request_options(w, 2));
     if (!admission) {
       std::cout << "refused: " << admission.reason << '\n';
       return false;

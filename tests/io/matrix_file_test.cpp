@@ -560,6 +560,28 @@ TEST_CASE("each kind of error names file, line and element, and changes nothing"
                        "<state name=\"t\" task=\"wave\" outcome=\"recovered\"/>\n</macro>\n</tasks>",
                        4, "state"),
                Catch::Contains("outcome says how a final state ends the machine: add final=\"true\""));
+    CHECK_THAT(
+        refused(matrix, c, "<tasks>\n<pcanned name=\"w2\" trajectory-set=\"wave.xml\" priority=\"1.5\"/>\n</tasks>", 2,
+                "pcanned"),
+        Catch::Contains("priority must be a whole number from -1000 to 1000"));
+  }
+  SECTION("priorities: an entry's default and a state's") {
+    io::load_matrix_string(
+        matrix, "priorities.matrix.xml",
+        "<tasks>\n<pcanned name=\"urgent-wave\" kinematic-chain=\"rightarm\" trajectory-set=\"wave.xml\" "
+        "priority=\"7\"/>\n"
+        "<macro name=\"careful\" priority=\"2\">\n<state name=\"w\" task=\"urgent-wave\" "
+        "final=\"true\" priority=\"9\">\n<set parameter=\"duration\" value=\"2\"/>\n<set parameter=\"period\" "
+        "value=\"1\"/>\n</state>\n<transition from=\"start\" on=\"task-complete\" "
+        "execute=\"w\"/>\n</macro>\n</tasks>",
+        c);
+    const auto s = matrix.snapshot();
+    CHECK(s->at("urgent-wave").task->priority() == 7);
+    CHECK(s->at("wave").task->priority() == 0);
+    const auto* careful = dynamic_cast<const MacroTask<R>*>(s->at("careful").task.get());
+    REQUIRE(careful);
+    CHECK(careful->priority() == 2);
+    CHECK(careful->states()[0].priority == std::optional<int>(9));
   }
   SECTION("missing attribute") {
     CHECK_THAT(refused(matrix, c, "<tasks>\n<pcanned name=\"w2\"/>\n</tasks>", 2, "pcanned"),

@@ -292,6 +292,33 @@ TEST_CASE("a macro task that ended recovered has its own end cap and legend entr
   CHECK(timeline_svg(ExecutionLog(4), table).find(">recovered<") == std::string::npos);
 }
 
+TEST_CASE("a preemption is marked on the rows the run lost, saying who preempted it", "[viz][timeline][priority]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  const ChainTable& table = test::model<R>().chains;
+  const auto low = rig.manager.request(scripted<R>("hold", "rightarm"), params({{"ticks", 0L}}));
+  REQUIRE(low);
+  rig.run(5);
+  RequestOptions options;
+  options.priority = 5;
+  options.preempt = true;
+  const auto high = rig.manager.request(scripted<R>("wave", "rightarm"), params({{"ticks", 5L}}), options);
+  REQUIRE(high);
+  rig.run(10);
+  const std::string svg = timeline_svg(rig.manager.log(), table, {1000, 30, "preemption"});
+  pugi::xml_document doc;
+  REQUIRE(doc.load_string(svg.c_str()));
+  const pugi::xml_node mark = group_of(doc, "preemption", low.id, table[rig.chain("rightarm")].name);
+  REQUIRE(mark);
+  CHECK_THAT(mark.child("title").child_value(),
+             Catch::Contains("hold (#" + std::to_string(low.id) + "): lost these chains") &&
+                 Catch::Contains("preempted by run " + std::to_string(high.id) + " 'wave' (priority 5 over 0)"));
+  bool listed = false;
+  for (const auto& text : doc.select_nodes("//g[@class='legend']//text"))
+    listed = listed || std::string(text.node().child_value()).rfind("preempted (", 0) == 0;
+  CHECK(listed);
+}
+
 TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and terminate edges, guards, nested machines",
           "[viz][graphviz]") {
   using R = test::Humanoid26;

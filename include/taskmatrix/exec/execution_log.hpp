@@ -67,11 +67,12 @@ inline bool ended(TaskStatus status) noexcept {
 
 /// What a log entry records.
 enum class LogEvent : std::uint8_t {
-  queued,    ///< a request waits (detail: why it cannot run yet)
-  refused,   ///< a request was refused (detail: which condition or chain, held by whom)
-  admitted,  ///< a run was admitted (chains: what it was granted)
-  message,   ///< a run sent a message (message, detail)
-  ended,     ///< a run ended (status, detail: the reason)
+  queued,     ///< a request waits (detail: why it cannot run yet)
+  refused,    ///< a request was refused (detail: which condition or chain, held by whom)
+  admitted,   ///< a run was admitted (chains: what it was granted)
+  message,    ///< a run sent a message (message, detail)
+  ended,      ///< a run ended (status, detail: the reason)
+  preempted,  ///< a run lost chains to a higher-priority request (chains: those; detail: by whom)
 };
 
 /// The word for `event` in traces.
@@ -87,6 +88,8 @@ inline const char* event_name(LogEvent event) noexcept {
       return "message";
     case LogEvent::ended:
       return "ended";
+    case LogEvent::preempted:
+      return "preempted";
   }
   return "?";
 }

@@ -345,9 +345,10 @@ private:
       Slot& parent = slots_[static_cast<std::size_t>(slot.parent)];
       Message message;
       const bool recovered = status == TaskStatus::recovered;
-      message.kind = status == TaskStatus::completed || recovered ? MessageKind::task_complete
-                     : status == TaskStatus::failed               ? MessageKind::task_failed
-                                                                  : MessageKind::force_quit;
+      // A preempted state failed its machine's purpose: the machine hears task-failed, and may recover.
+      message.kind = status == TaskStatus::completed || recovered                      ? MessageKind::task_complete
+                     : status == TaskStatus::failed || status == TaskStatus::preempted ? MessageKind::task_failed
+                                                                                       : MessageKind::force_quit;
       message.detail.assign(reason);
       message.time = now_;
       parent.macro->on_ended(slot.state, message, view_of(parent), recovered);
@@ -369,187 +370,22 @@ private:
   // Admits `pending` at top level (parent < 0) or as state `state` of machine `parent`.
   // `reserved` chains count as taken (an older queued request waits for them). Refusals are not
   // logged here: the caller knows whether the request will wait.
-  Admission try_admit(Pending& pending, int parent, int state, ChainSet reserved = {}) {
-    Admission admission;
-    admission.id = pending.id;
-    const Task<R>& task = *pending.task;
-    std::string name = task.name();
-    if (parent >= 0)
-      name = slots_[static_cast<std::size_t>(parent)].name.str() + "/" +
-             slots_[static_cast<std::size_t>(parent)].macro->task().states()[static_cast<std::size_t>(state)].name;
-    queueable_ = false;
-    auto refuse = [&](std::string why) {
-      admission.status = TaskStatus::refused;
-      admission.reason = std::move(why);
-      return admission;
-    };
-    if (!period_watch_.fault.empty()) return refuse(std::string(period_watch_.fault.view()));
-    Parameters bound;
-    ChainRequest chains;
-    try {
-      bound = task.schema().bind(task.name(), pending.parameters);
-      chains = task.chain_request(*model_);
-    } catch (const ModelError& error) {
-      return refuse(error.what());
-    }
-    // The chains: all at once, or none (inside a machine, all inside its reservation).
-    const detail::manager::Grant grant = this->resolve_chains(model_->chains, chains, parent, reserved);
-    const ChainResolution& resolution = grant.resolution;
-    if (!grant.struck.empty() && !grant.inside) {
-      std::string names;
-      grant.struck.for_each([&](ChainId c) { names += " " + model_->chains[c].name; });
-      return refuse("task '" + task.name() + "' needs chains outside its macro task's '" +
-                    slots_[static_cast<std::size_t>(parent)].task->chains() + "' (it wanted" + names +
-                    "): declare them in the macro task's chains");
-    }
-    if (!resolution) {
-      queueable_ = true;
-      return refuse("task '" + task.name() + "' cannot have its chains: " +
-                    model_->chains.describe(chains, resolution, [&](ChainId c) { return holder_name(c); }));
-    }
-    {
-      const ConditionContext<R> context{*model_, *robot_, *world_, in_use_};
-      for (const auto& condition : task.preconditions()) {
-        const auto answer = condition.explain(context);
-        if (!answer.holds) {
-          queueable_ = true;
-          return refuse("task '" + task.name() + "' cannot start: precondition " + answer.reason);
-        }
-      }
-    }
-    const int index = free_slot();
-    if (index < 0) {
-      queueable_ = true;
-      return refuse("the execution manager is full (" + std::to_string(slots_.size()) +
-                    " runs): raise ManagerOptions::capacity");
-    }
-    std::unique_ptr<TaskRun<R>> run;
-    try {
-      run = task.instantiate(*model_, bound);
-    } catch (const std::exception& error) {
-      return refuse("task '" + task.name() + "' could not be prepared: " + error.what());
-    } catch (...) {
-      return refuse("task '" + task.name() +
-                    "' could not be prepared: it threw something that is not a std::exception");
-    }
-    // Granted: take the chains, then start.
-    compact_live();  // the free slot may still be listed from its last run
-    Slot& slot = slots_[static_cast<std::size_t>(index)];
-    slot = Slot{};
-    slot.id = pending.id;
-    slot.phase = Phase::running;
-    slot.status = TaskStatus::running;
-    slot.task = pending.task;
-    slot.run = std::move(run);
-    slot.macro = dynamic_cast<MacroRun<R>*>(slot.run.get());
-    slot.guard.emplace(*model_, resolution.granted);
-    slot.granted = resolution.granted;
-    slot.resolved = resolution.chosen;
-    slot.parent = parent;
-    slot.state = state;
-    slot.started = now_;
-    slot.name.assign(name);
-    this->grant_chains(index, resolution.granted);
-    log_entry(LogEvent::admitted, slot.id, parent_id(slot), slot.name.view()).chains = slot.granted;
-    if (parent >= 0) slots_[static_cast<std::size_t>(parent)].macro->on_started(state);
-    admission.status = TaskStatus::running;
-    admission.granted = slot.granted;
-    if (slot.macro) {
-      try {  // its chains are claimed: whatever it throws ends it, releasing them
-        slot.macro->begin(now_, view_of(slot));
-        act(index);
-      } catch (const std::exception& error) {
-        end(index, TaskStatus::failed, std::string("start threw: ") + error.what());
-      } catch (...) {
-        end(index, TaskStatus::failed, "start threw something that is not a std::exception");
-      }
-    } else {
-      TaskContext<R> context = context_of(slot);
-      const StepResult result =
-          detail::manager::contained("start", [&] { return slot.run->start(context, slot.outbox); });
-      deliver(index);
-      finish(index, result);
-    }
-    return admission;
-  }
-
+  Admission try_admit(Pending& pending, int parent, int state, ChainSet reserved = {});
   // Admits a top-level request, or queues it (when asked to and waiting could help), or refuses it.
-  Admission admit_or_queue(Pending pending) {
-    Admission admission = try_admit(pending, -1, -1);
-    if (admission.status != TaskStatus::refused) return admission;
-    if (pending.options.queue && queueable_) {
-      admission.status = TaskStatus::queued;
-      log_entry(LogEvent::queued, pending.id, 0, pending.task->name()).detail.assign(admission.reason);
-      queue_.push_back(std::move(pending));
-    } else {
-      log_entry(LogEvent::refused, pending.id, 0, pending.task->name()).detail.assign(admission.reason);
-      remember(pending.id, TaskStatus::refused, admission.reason);
-    }
-    return admission;
-  }
-
-  void take_posted() {
-    for (auto& p : inbox_.take()) {  // a request that throws is refused alone; the rest are still admitted
-      p.since = now_;
-      const TaskId id = p.id;
-      const std::string name = p.task->name();
-      std::string why;
-      try {
-        admit_or_queue(std::move(p));
-      } catch (const std::exception& error) {
-        why = std::string("the request threw: ") + error.what();
-      } catch (...) {
-        why = "the request threw something that is not a std::exception";
-      }
-      if (!why.empty()) {
-        log_entry(LogEvent::refused, id, 0, name).detail.assign(why);
-        remember(id, TaskStatus::refused, why);
-      }
-    }
-  }
-
-  // Queued requests, oldest first. A waiting request keeps the specific chains it names from
-  // younger requests, so a stream of small requests cannot starve a large one.
-  void admit_queued() {
-    ChainSet kept;
-    for (auto it = queue_.begin(); it != queue_.end();) {
-      Pending& p = *it;
-      if (now_ - p.since > p.options.timeout) {
-        const std::string why = "waited " + std::to_string(p.options.timeout) + " s without being admitted";
-        LogEntry& entry = log_entry(LogEvent::ended, p.id, 0, p.task->name());
-        entry.status = TaskStatus::timed_out;
-        entry.detail.assign(why);
-        remember(p.id, TaskStatus::timed_out, why);
-        it = queue_.erase(it);
-        continue;
-      }
-      ChainSet specific;
-      ChainRequest chains;
-      try {
-        chains = p.task->chain_request(*model_);
-      } catch (const ModelError&) {}
-      for (int t = 0; t < chains.size; ++t)
-        if (!chains.terms[static_cast<std::size_t>(t)].abstract)
-          specific.insert(chains.terms[static_cast<std::size_t>(t)].index);
-      bool blocked = false;
-      specific.for_each([&](ChainId c) { blocked = blocked || model_->chains[c].conflicts.intersects(kept); });
-      if (!blocked) {
-        const Admission admission = try_admit(p, -1, -1, kept);  // not what an older request waits for
-        if (admission) {
-          it = queue_.erase(it);
-          continue;
-        }
-        if (!queueable_) {  // it can never run (a parameter is wrong): refuse it now
-          log_entry(LogEvent::refused, p.id, 0, p.task->name()).detail.assign(admission.reason);
-          remember(p.id, TaskStatus::refused, admission.reason);
-          it = queue_.erase(it);
-          continue;
-        }
-      }
-      kept |= specific;
-      ++it;
-    }
-  }
+  Admission admit_or_queue(Pending pending);
+  // Posted requests, in the order posted: each admitted, queued or refused alone.
+  void take_posted();
+  // Queued requests, by priority raised by aging, then oldest first (detail/admission.hpp).
+  void admit_queued();
+  // The priority `pending` was given, or its task's.
+  int priority_of(const Pending& pending) const noexcept;
+  // The priority top-level run `index` stands at: its own, raised by any running state within it.
+  int standing(int index) const noexcept;
+  // Frees the chains `pending` needs by preempting lower-priority holders; false (and `why`)
+  // when it may not or it would not help.
+  bool preempt_for(const Pending& pending, ChainSet reserved, std::string& why);
+  // Machine `index` loses chains `lost`; its states on them end preempted.
+  void shrink(int index, ChainSet lost, std::string_view why);
 
   // Frees ended runs, keeping their outcome (and giving their outputs to their machine).
   bool reap() {
@@ -696,3 +532,5 @@ private:
 };
 
 }  // namespace taskmatrix
+
+#include <taskmatrix/exec/detail/admission.hpp>

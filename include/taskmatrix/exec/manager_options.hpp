@@ -8,6 +8,7 @@
 #include <taskmatrix/exec/execution_log.hpp>
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace taskmatrix {
@@ -16,6 +17,13 @@ namespace taskmatrix {
 struct RequestOptions {
   bool queue = false;    ///< wait until it can run, instead of being refused
   double timeout = 1e9;  ///< s a queued request may wait before it is given up (timed-out)
+  /// Its priority; higher wins. Empty: the task's own (Task::priority, a matrix entry's
+  /// `priority`). It orders the queue, and with `preempt` lets it take chains from lower ones.
+  std::optional<int> priority{};
+  /// When the chains it needs are held by runs of lower priority (never equal), preempt exactly
+  /// those holders and run at once; a macro task holder loses only the chains taken, and its
+  /// states there end preempted (the machine hears task-failed and may recover).
+  bool preempt = false;
 };
 
 /// The answer to a request.
@@ -47,6 +55,10 @@ struct ManagerOptions {
   /// plans: right in simulation, where time stops meanwhile (and runs are reproducible); on a
   /// robot, give at least 1.
   std::size_t planning_threads = 0;
+  /// s a queued request waits to rise one priority level in the queue's order (0: it never
+  /// rises), so a low-priority request is admitted in the end however many higher ones arrive.
+  /// Aging orders the queue only: preempting takes the priority the request was given.
+  double aging = 1.0;
 };
 
 }  // namespace taskmatrix

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -88,6 +89,10 @@ struct MacroState {
   bool final = false;                              ///< ending it ends the machine
   FinalOutcome outcome = FinalOutcome::completed;  ///< final: how the machine ends when it completes
   double wait = 1.0;                               ///< s it may wait to be admitted (a precondition settling)
+  /// Its run's priority (empty: its machine's). While it runs, its machine's top-level run stands
+  /// at the highest priority of its running states, so a critical state shields its machine from
+  /// preemption (ExecutionManager: priorities).
+  std::optional<int> priority{};
 };
 
 /// What a guard can read, besides the machine's numeric parameters: the machine's world view.
@@ -262,6 +267,17 @@ public:
     state.outcome = outcome;
     return *this;
   }
+  /// The last state's priority (default: its machine's): while it runs, its machine cannot be
+  /// preempted by a request of this priority or lower.
+  MacroBuilder& state_priority(int priority) {
+    last_state("state_priority").priority = priority;
+    return *this;
+  }
+  /// The machine's priority when its request gives none (Task::priority).
+  MacroBuilder& priority(int priority) {
+    priority_ = priority;
+    return *this;
+  }
   /// How long the last state may wait to be admitted once a transition executes it (default 1 s):
   /// a precondition that holds only once the robot has settled (a posture's at-rest check). After
   /// that, not starting is a task-failed of the state.
@@ -331,6 +347,7 @@ public:
     for (const auto& c : pre_) task->require(c);
     for (const auto& c : in_) task->maintain(c);
     for (const auto& word : tags_) task->tag(word);
+    task->priority(priority_);
     task->states_ = states_;
     // Each name's first state, looked up in constant time: a large machine builds in linear time.
     std::unordered_map<std::string_view, int> index(2 * states_.size());
@@ -446,6 +463,7 @@ private:
   std::vector<Transition> transitions_;
   std::vector<std::pair<std::string, MacroVariable<R>>> user_variables_;
   bool open_ = false;
+  int priority_ = 0;
 };
 
 }  // namespace taskmatrix

@@ -185,6 +185,9 @@ public:
   const std::vector<Condition<R>>& inconditions() const noexcept { return inconditions_; }
   /// Semantic tags for queries.
   const std::vector<std::string>& tags() const noexcept { return tags_; }
+  /// The priority its requests have when they give none (RequestOptions::priority); higher
+  /// wins. 0 unless set (a matrix file's `priority` attribute).
+  int priority() const noexcept { return priority_; }
 
   /// Adds a precondition.
   Task& require(Condition<R> condition) {
@@ -201,6 +204,11 @@ public:
     tags_.push_back(std::move(tag));
     return *this;
   }
+  /// Sets the priority its requests have when they give none.
+  Task& priority(int value) noexcept {
+    priority_ = value;
+    return *this;
+  }
 
   /// A new run with parameters already bound to the schema (see ParameterSchema::bind). Runs are
   /// made when a request is made, not in the tick: this may allocate and compute.
@@ -214,6 +222,7 @@ private:
   std::vector<Condition<R>> preconditions_;
   std::vector<Condition<R>> inconditions_;
   std::vector<std::string> tags_;
+  int priority_ = 0;
 };
 
 }  // namespace taskmatrix

@@ -7,7 +7,8 @@
 /// end is drawn to the log's last time, with a dashed outline). Bars are coloured by task name
 /// (a stable hash into a palette; two names of one picture that pick the same colour are moved
 /// apart) and labelled with it where there is room; their end shows how
-/// they ended (a red cap for failed, a grey one for force-quit and preempted). A macro task's
+/// they ended (a red cap for failed, a grey one for force-quit and preempted, dark orange for
+/// recovered); a preemption is a dark mark on the rows the run lost, saying by whom. A macro task's
 /// reservation is a light hatched band behind its states' bars, in the rows of its chains.
 /// Messages are small markers on the sender's rows at the time they were sent (goal-achieved a
 /// green diamond, planning-started a blue triangle, user messages a purple circle), each with a
@@ -104,6 +105,7 @@ inline const char* text_colour_on(const char* colour) {
 inline constexpr const char* failed_colour = "#d62728";
 inline constexpr const char* stopped_colour = "#7f7f7f";
 inline constexpr const char* recovered_colour = "#b35900";
+inline constexpr const char* preemption_colour = "#1a1a1a";
 inline constexpr const char* goal_colour = "#2ca02c";
 inline constexpr const char* planning_colour = "#1f77b4";
 inline constexpr const char* user_colour = "#9467bd";
@@ -133,6 +135,7 @@ struct Mark {
   MessageKind kind = MessageKind::user;
   std::string message;
   std::string detail;
+  bool preemption = false;  // not a message: the run lost `chains` to a higher priority (detail: to whom)
 };
 
 // The words for a message in tooltips and the legend.
@@ -144,7 +147,7 @@ inline std::string message_text(MessageKind kind, std::string_view name) {
 // The mark for a message of `kind` centred at (x, y), `size` px from centre to tip, in a group of
 // class `group`, with its tooltip `title` (escaped already) and attributes `extra` (escaped already).
 inline void append_marker(std::string& svg, const char* group, MessageKind kind, double x, double y, double size,
-                          const std::string& title, const std::string& extra) {
+                          const std::string& title, const std::string& extra, const char* fill = nullptr) {
   const std::string open =
       "<g class=\"" + std::string(group) + "\" data-kind=\"" + std::string(message_name(kind)) + "\"" + extra + ">";
   svg += open;
@@ -167,7 +170,10 @@ inline void append_marker(std::string& svg, const char* group, MessageKind kind,
     default:
       svg += "<rect x=\"" + px(x - size * 0.75) + "\" y=\"" + px(y - size * 0.75) + "\" width=\"" + px(size * 1.5) +
              "\" height=\"" + px(size * 1.5) + "\" fill=\"" +
-             (kind == MessageKind::task_failed ? failed_colour : other_message_colour) + "\"" + outline + "/>";
+             (fill                               ? fill
+              : kind == MessageKind::task_failed ? failed_colour
+                                                 : other_message_colour) +
+             "\"" + outline + "/>";
       break;
   }
   svg += "</g>";
@@ -218,6 +224,18 @@ inline void read_entry(Story& story, std::unordered_map<TaskId, std::size_t>& ru
         run_of[e.task] = story.runs.size();
         story.runs.push_back(std::move(run));
       }
+      break;
+    }
+    case LogEvent::preempted: {
+      Mark mark;
+      mark.time = e.time;
+      mark.task = e.task;
+      mark.name = e.name.str();
+      mark.chains = e.chains;
+      mark.kind = MessageKind::force_quit;
+      mark.detail = e.detail.str();
+      mark.preemption = true;
+      story.marks.push_back(std::move(mark));
       break;
     }
     case LogEvent::message: {
@@ -357,11 +375,15 @@ inline Legend legend_of(const Story& story, const Colours& colours, const Layout
   items.push_back({Item::mark, "goal-achieved", goal_colour, MessageKind::goal_achieved});
   items.push_back({Item::mark, "planning-started", planning_colour, MessageKind::planning_started});
   items.push_back({Item::mark, "user message", user_colour, MessageKind::user});
-  bool other = false;
-  for (const auto& mark : story.marks)
-    other = other || (mark.kind != MessageKind::goal_achieved && mark.kind != MessageKind::planning_started &&
-                      mark.kind != MessageKind::user);
+  bool other = false, preempted = false;
+  for (const auto& mark : story.marks) {
+    preempted = preempted || mark.preemption;
+    other = other || (!mark.preemption && mark.kind != MessageKind::goal_achieved &&
+                      mark.kind != MessageKind::planning_started && mark.kind != MessageKind::user);
+  }
   if (other) items.push_back({Item::mark, "other message", other_message_colour, MessageKind::task_complete});
+  if (preempted)
+    items.push_back({Item::mark, "preempted (its tooltip: by whom)", preemption_colour, MessageKind::force_quit});
 
   legend.top = layout.plot_bottom + 50;
   double x = 16, y = legend.top + 20;
@@ -559,21 +581,26 @@ inline void append_messages(std::string& svg, const std::vector<Mark>& marks, co
   svg += "<g class=\"messages\">\n";
   for (const auto& mark : marks) {
     const double x = at.x_of(mark.time);
-    std::string title = mark.name + " (#" + std::to_string(mark.task) + "): " + message_text(mark.kind, mark.message) +
-                        " at " + fixed(mark.time, 3) + " s";
+    std::string title =
+        mark.name + " (#" + std::to_string(mark.task) +
+        "): " + (mark.preemption ? std::string("lost these chains") : message_text(mark.kind, mark.message)) + " at " +
+        fixed(mark.time, 3) + " s";
     if (!mark.detail.empty()) title += ": " + mark.detail;
     mark.chains.for_each([&](ChainId c) {
       if (!at.on_table(c)) return;
       const double y = at.row_top(c);
-      const char* colour = mark.kind == MessageKind::goal_achieved      ? goal_colour
+      const char* colour = mark.preemption                              ? preemption_colour
+                           : mark.kind == MessageKind::goal_achieved    ? goal_colour
                            : mark.kind == MessageKind::planning_started ? planning_colour
                            : mark.kind == MessageKind::user             ? user_colour
                                                                         : other_message_colour;
       svg += "<line x1=\"" + px(x) + "\" y1=\"" + px(y + at.row * 0.17) + "\" x2=\"" + px(x) + "\" y2=\"" +
              px(y + at.row * 0.95) + "\" stroke=\"" + colour + "\" stroke-width=\"1\" stroke-opacity=\"0.7\"/>\n";
-      append_marker(svg, "message", mark.kind, x, y + at.row * 0.17, at.mark_size, escaped(title),
+      append_marker(svg, mark.preemption ? "preemption" : "message", mark.kind, x, y + at.row * 0.17, at.mark_size,
+                    escaped(title),
                     " data-task=\"" + std::to_string(mark.task) + "\" data-chain=\"" + escaped(chains[c].name) +
-                        "\" data-time=\"" + fixed(mark.time, 6) + "\"");
+                        "\" data-time=\"" + fixed(mark.time, 6) + "\"",
+                    colour);
       svg += '\n';
     });
   }
@@ -612,7 +639,7 @@ inline void append_legend(std::string& svg, const Legend& legend) {
                "stroke-dasharray=\"3 2\"/>";
         break;
       case Item::mark:
-        append_marker(svg, "legend-mark", item.kind, x + 8, sy + 6, 5, {}, {});
+        append_marker(svg, "legend-mark", item.kind, x + 8, sy + 6, 5, {}, {}, item.colour);
         break;
     }
     svg += "<text x=\"" + px(x + 22) + "\" y=\"" + px(y) + "\" font-size=\"" + px(legend.size) +

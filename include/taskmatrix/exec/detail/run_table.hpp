@@ -52,6 +52,7 @@ struct Slot {
   FixedString<64> name;  // for the log: `machine/state` or the task's name
   FixedString<192> reason;
   Outbox outbox;
+  int priority = 0;            // its own (a state: its state's, else its machine's)
   int stop_request = 0;        // 1 preempt, 2 force-quit (set between ticks)
   bool in_service = false;     // its service() is running on a planning worker: not stepped, stopped or freed
   bool stop_deferred = false;  // ended while in service: stop() when the job is back

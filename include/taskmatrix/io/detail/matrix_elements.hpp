@@ -60,7 +60,7 @@ struct MatrixElements {
   }
 
   /// The attributes every element of `<tasks>` takes, before those of its row.
-  static constexpr std::string_view task_attributes = "name kind tags preconditions inconditions";
+  static constexpr std::string_view task_attributes = "name kind tags preconditions inconditions priority";
 
   /// The elements of `<tasks>`.
   static const std::array<ElementSpec<TaskBuilder>, 5>& tasks() {
@@ -81,7 +81,7 @@ struct MatrixElements {
   static const std::array<ElementSpec<MacroPartReader>, 3>& macro() {
     static const std::array<ElementSpec<MacroPartReader>, 3> table{{
         {"parameter", "name type default", &MacroReader<R>::read_parameter},
-        {"state", "name task final outcome wait", &MacroReader<R>::read_state},
+        {"state", "name task final outcome wait priority", &MacroReader<R>::read_state},
         {"transition", "from on execute terminate when", &MacroReader<R>::read_transition},
     }};
     return table;

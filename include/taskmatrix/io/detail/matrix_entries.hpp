@@ -88,6 +88,7 @@ struct TaskCommon {
   std::vector<Condition<R>> pre;  ///< `preconditions`
   std::vector<Condition<R>> in;   ///< `inconditions`
   std::vector<std::string> tags;  ///< `tags`
+  int priority = 0;               ///< `priority`: its requests' priority when they give none
 };
 
 /// The loader of one document into one edit (detail/matrix_loader.hpp), which the element

@@ -407,6 +407,7 @@ private:
     common.pre = conditions_of(node, "preconditions", item.info.uses, item.needs);
     common.in = conditions_of(node, "inconditions", item.info.uses, item.needs);
     common.tags = reader_.names(node, "tags");
+    common.priority = reader_.priority(node);
     if (const auto chains = reader_.optional(node, "kinematic-chain")) rules_.note_lacking(*chains, item.needs);
     return row.build(*this, item, common);
   }

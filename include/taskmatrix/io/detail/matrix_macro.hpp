@@ -110,6 +110,7 @@ public:
         reader_.fail(child, "outcome must be completed, failed or recovered, not '" + excerpt(*outcome) + "'");
       builder_.final(how);
     }
+    if (child.attribute("priority")) builder_.state_priority(reader_.priority(child));
     if (child.attribute("wait")) {
       const double wait = reader_.number(child, "wait", 1.0);
       if (wait < 0) reader_.fail(child, "wait must be 0 s or more");
@@ -268,6 +269,7 @@ private:
   std::shared_ptr<const Task<R>> build() {
     std::shared_ptr<const MacroTask<R>> built;
     for (const auto& tag : common_.tags) builder_.tag(tag);
+    builder_.priority(common_.priority);
     try {
       built = builder_.build();
     } catch (const ModelError& error) {
@@ -291,6 +293,7 @@ private:
     for (const auto& c : common_.pre) task->require(c);
     for (const auto& c : common_.in) task->maintain(c);
     for (const auto& tag : common_.tags) task->tag(tag);
+    task->priority(common_.priority);
     loader_.rules().check_chains(node_, *task, item_.needs);
     return task;
   }

@@ -13,6 +13,7 @@
 
 #include <pugixml.hpp>
 
+#include <cmath>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -137,6 +138,16 @@ public:
   /// The attribute `name` of `node` as a finite number, or `fallback` when absent.
   double number(const pugi::xml_node& node, const char* name, double fallback) const {
     return xml_.number(node, name, fallback);
+  }
+
+  /// The attribute `priority` of `node`: a whole number from -1000 to 1000 (0 when absent).
+  int priority(const pugi::xml_node& node) const {
+    if (!node.attribute("priority")) return 0;
+    const double value = number(node, "priority", 0);
+    if (value != std::floor(value) || value < -1000 || value > 1000)
+      fail(node, "priority must be a whole number from -1000 to 1000 (higher wins), not '" +
+                     excerpt(node.attribute("priority").value()) + "'");
+    return static_cast<int>(value);
   }
 
   /// The element children of `node`; text is an error (XmlDocument::elements).

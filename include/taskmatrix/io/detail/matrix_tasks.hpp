@@ -76,6 +76,7 @@ std::shared_ptr<const Task<R>> finish_task(MatrixLoader<R>& loader, TaskItem<R>&
   for (const auto& c : common.pre) task->require(c);
   for (const auto& c : common.in) task->maintain(c);
   for (const auto& t : common.tags) task->tag(t);
+  task->priority(common.priority);
   return task;
 }
 
