@@ -111,6 +111,16 @@ TEST_CASE("the control loop runs the manager on its own thread at the robot's pe
     moved = std::max(moved, std::abs(sim.state().position(joint) - before(joint)));
   CHECK(moved > 0.01);  // the wave ran on the simulated robot
   CHECK(sim.time() == Approx(stats.periods * 0.002));
+
+  // Restarted, the manager's clock goes on from where it stopped: the wave keeps its timing and
+  // the manager sees no jump back in time.
+  const double stopped_at = loop.manager().now();
+  loop.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  loop.stop();
+  CHECK(loop.manager().now() > stopped_at);
+  CHECK(loop.manager().period_fault().empty());
+  CHECK(loop.manager().status(id) == TaskStatus::running);
 }
 
 TEST_CASE("the watchdog stops every task and holds when the robot's state or command fails", "[exec][loop]") {

@@ -76,8 +76,7 @@ public:
   /// A loop for `model` on `robot` (both must outlive it) in `world`. Reads the robot once to
   /// start from its state; throws ModelError when it cannot.
   ControlLoop(const RobotModel<R>& model, Interface& robot, WorldState& world, ControlLoopOptions options = {})
-      : model_(&model),
-        robot_(&robot),
+      : robot_(&robot),
         options_(with_defaults(options, robot.period())),
         measured_(model),
         manager_(model, measured_, world, options_.manager),
@@ -98,7 +97,8 @@ public:
   /// The control period, s.
   double period() const noexcept { return options_.manager.period; }
 
-  /// Starts the loop's thread (no effect when it runs).
+  /// Starts the loop's thread (no effect when it runs). After stop(), the manager's clock goes on
+  /// from where it stopped (a run keeps its timing; the manager never sees time go back).
   void start() {
     if (thread_.joinable()) return;
     running_ = true;
@@ -227,8 +227,7 @@ private:
     const long long period = static_cast<long long>(std::llround(options_.manager.period * 1e9));
     long long wake = now_ns();
     long long last_wake = 0;
-    long k = 0;
-    bool held = false;
+    bool held = tripped_;  // restarted after a trip: still holding
     while (running_) {
       wake += period;
       const timespec at = to_timespec(wake);
@@ -246,7 +245,7 @@ private:
         trip(why);
       }
       const long long ticked_from = now_ns();
-      if (!held) manager_.tick(static_cast<double>(k) * options_.manager.period, command_);
+      if (!held) manager_.tick(static_cast<double>(ticks_) * options_.manager.period, command_);
       if (tripped_ && !held) {  // the tick ended every run, leaving its joints at their safe set-points
         held = true;
         held_ = command_;
@@ -283,18 +282,18 @@ private:
         written_.position = (held ? held_ : command_).position;  // sized once: no allocation
         mutex_.unlock();
       }
-      ++k;
+      ++ticks_;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     stats_ = own_;
     written_.position = (held ? held_ : command_).position;
   }
 
-  const RobotModel<R>* model_;
   Interface* robot_;
   ControlLoopOptions options_;
   RobotState<R> measured_;  // what the manager reads: refreshed every period
   ExecutionManager<R> manager_;
+  long long ticks_ = 0;  // periods ticked: the manager's clock, kept across stop() and start()
   RobotCommand<R> command_, held_, written_;
   std::vector<long> histogram_;
   long intervals_ = 0;
