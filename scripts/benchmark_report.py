@@ -148,10 +148,14 @@ NOTE_LOAD = ("Raw pugixml only parses. Ours parses the same text with pugixml, t
              "snapshot.")
 SLOWER_LOAD = ("By construction: the peer is only the parse, which ours does too, with the same pugixml; the ratio is the cost of "
                "everything ours does after it (above the table).")
-SLOWER_LOAD_GENERATED = (SLOWER_LOAD + " At 1,000 tasks most of ours' time is one known flaw: every element's origin (its line, for "
-                         "messages) is found by XmlDocument::line_of_offset, which counts the newlines from the start of the text each "
-                         "time, so the load is quadratic in the file's size (in a profile, about 90 % of the time is build_procedural "
-                         "and resolve_task computing origins). Counting line starts once per document would make it linear.")
+SLOWER_LOAD_GENERATED = (SLOWER_LOAD + " At 1,000 tasks (perf record --call-graph dwarf on this row, 2026-12-23): no single "
+                         "hot spot is left. The line lookup is a binary search over newlines counted once, and the attribute "
+                         "check a word search (it was 18 % of the time: splitting each allowed list per attribute). What remains "
+                         "is spread over the loader's bookkeeping: string-keyed std::map lookups of conditions and entries "
+                         "(~10 %), pugixml attribute lookups by name (~6 %), copying each element into its Definition for "
+                         "save_matrix (~6 %), the parse and its checks (UTF-8, characters, duplicates: ~10 %), building each "
+                         "task's schema (~5 %), reindexing and freeing the snapshot (~9 %), and malloc/free throughout (~20 %). "
+                         "Reaching 10x the bare parse needs an arena and string_view keys for the whole load, not a fix.")
 
 # bench_kinematics solves the TRAC-IK protocol's 10,000 poses per robot; a short run (--benchmark_min_time under
 # 0.5 s: ctest's entry, --quick here) solves the first 200, and its IK rows are then absent.

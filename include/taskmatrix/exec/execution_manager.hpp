@@ -8,6 +8,9 @@
 ///   resolved to free specific ones). No request ever waits holding part of what it needs, so
 ///   chains cannot deadlock. A refusal says which condition or chain stopped it, and who holds
 ///   the chain. A request may instead be queued until it can run, with a timeout.
+/// - **Priorities** (RequestOptions::priority, Task::priority): the queue is served by priority,
+///   each waiting request rising a level per ManagerOptions::aging; a request that asks to
+///   preempt takes exactly the chains it needs from runs standing below it (never equal ones).
 /// - **The tick** (`tick()`, every control period): steps every running task through a command
 ///   guard (their commands are disjoint by construction), checks inconditions (a failing one ends
 ///   its task as failed), delivers messages to macro tasks (which fire transitions), carries out
@@ -27,8 +30,9 @@
 /// task holds once it has started.
 ///
 /// This header is the entry point; its parts are exec/manager_options.hpp (what a request asks
-/// and is answered), exec/detail/run_table.hpp (the slots, the live list, who holds each chain)
-/// and exec/detail/safety.hpp (the checks and the filter every command goes through).
+/// and is answered), exec/detail/run_table.hpp (the slots, the live list, who holds each chain),
+/// exec/detail/admission.hpp (admission, the queue and preemption, out of line) and
+/// exec/detail/safety.hpp (the checks and the filter every command goes through).
 
 #include <taskmatrix/exec/detail/period.hpp>
 #include <taskmatrix/exec/detail/run_table.hpp>

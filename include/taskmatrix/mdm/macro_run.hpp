@@ -101,8 +101,9 @@ public:
     set_pending(state, false);
     const auto& s = task_->states()[static_cast<std::size_t>(state)];
     if (message.kind == MessageKind::task_failed) {
-      ++failures_;  // guards see this one counted
-      last_failure_.format("state '%s' failed: %s", s.name.c_str(), message.detail.c_str());
+      ++failures_;           // guards see this one counted
+      last_failed_ = state;  // a copy, not a format: dispatch stays a few ns (bench_mdm_dispatch)
+      last_failure_.assign(message.detail.view());
     }
     if (message.kind == MessageKind::task_complete) ++completed_[static_cast<std::size_t>(state)];
     const bool caught = fire(state, message, view);
@@ -253,17 +254,21 @@ private:
   // Ends the machine at final state `s`, which ended with `message`.
   void end_at_final(const MacroState<R>& s, const Message& message, bool recovered) noexcept {
     const char* name = s.name.c_str();
+    FixedString<192> failure;  // what failed last, said once the machine ends
+    if (failures_ > 0)
+      failure.format("state '%s' failed: %s", task_->states()[static_cast<std::size_t>(last_failed_)].name.c_str(),
+                     last_failure_.c_str());
     if (message.kind != MessageKind::task_complete) {
       outcome_ = MacroOutcome::failed;
       reason_.format("final state '%s' ended with %s", name, message_name(message.kind));
     } else if (s.outcome == FinalOutcome::failed) {
       outcome_ = MacroOutcome::failed;
       reason_.format("final state '%s' ends the machine failed%s%s", name, failures_ > 0 ? " after: " : "",
-                     failures_ > 0 ? last_failure_.c_str() : "");
+                     failure.c_str());
     } else if (s.outcome == FinalOutcome::recovered) {
       outcome_ = MacroOutcome::recovered;
       if (failures_ > 0)
-        reason_.format("recovered at '%s' from: %s", name, last_failure_.c_str());
+        reason_.format("recovered at '%s' from: %s", name, failure.c_str());
       else
         reason_.format("ended at recovery state '%s', though no state had failed", name);
     } else if (recovered) {
@@ -297,7 +302,9 @@ private:
   int guard_errors_ = 0;
   int failures_ = 0;
   MacroOutcome outcome_ = MacroOutcome::running;
-  FixedString<192> reason_, last_failure_;
+  FixedString<192> reason_;
+  int last_failed_ = -1;           // the state of the last task-failed
+  FixedString<160> last_failure_;  // its detail
 };
 
 template <class R>

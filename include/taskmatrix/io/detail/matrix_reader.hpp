@@ -68,9 +68,9 @@ public:
   /// order ("allowed: name, of"), or says the element takes none.
   void check_attributes(const pugi::xml_node& node, std::initializer_list<std::string_view> lists) const {
     for (const auto& attribute : node.attributes()) {
+      const std::string_view given = attribute.name();
       bool ok = false;
-      for (const auto list : lists)
-        ChainTable::for_each_word(list, [&](std::string_view name) { ok = ok || name == attribute.name(); });
+      for (const auto list : lists) ok = ok || has_word(list, given);
       if (ok) continue;
       std::string names;
       for (const auto list : lists)
@@ -80,6 +80,17 @@ public:
                      (names.empty() ? std::string("it takes none") : "allowed: " + names) +
                      "): remove it or correct its spelling");
     }
+  }
+
+  /// True when `word` is one of the space-separated words of `list` (a search, not a split: the
+  /// loader asks this for every attribute of every element).
+  static bool has_word(std::string_view list, std::string_view word) noexcept {
+    if (word.empty()) return false;
+    for (std::size_t at = list.find(word); at != std::string_view::npos; at = list.find(word, at + 1)) {
+      const std::size_t end = at + word.size();
+      if ((at == 0 || list[at - 1] == ' ') && (end == list.size() || list[end] == ' ')) return true;
+    }
+    return false;
   }
 
   /// The attribute `name` of `node`, when it has one (perhaps empty).
