@@ -337,15 +337,7 @@ TEMPLATE_TEST_CASE("stress: random requests, failures and terminations never giv
     rig.cycle();
     // After every tick: no chain (or joint) has two holders, unless one is the macro task the
     // other runs in; a state holds only chains of its machine; the innermost holder is the owner.
-    struct Run {
-      TaskId id;
-      ChainSet granted;
-      TaskId parent;
-    };
-    std::vector<Run> running;
-    manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) {
-      running.push_back({id, granted, parent});
-    });
+    const std::vector<test::Running> running = test::running_runs(manager);
     auto parent_of = [&](TaskId id) {
       for (const auto& r : running)
         if (r.id == id) return r.parent;

@@ -79,7 +79,10 @@ TEST_CASE("a higher priority that asks to preempt takes exactly the chains it ne
   SECTION("equal and lower priorities never preempt, and say why") {
     const auto same = manager.request(scripted<R>("reach", "leftarm"), {}, with_priority(2, true));
     CHECK(same.status == TaskStatus::refused);
-    CHECK_THAT(same.reason, Catch::Contains("cannot preempt") && Catch::Contains("priority 2"));
+    CHECK_THAT(same.reason, Catch::Contains("it cannot preempt: at priority 2") &&
+                                Catch::Contains("what it needs is held by 'hold-left' (#" + std::to_string(left.id) +
+                                                ") at priority 2"));
+    CHECK_THAT(same.reason, !Catch::Contains("hold-right"));  // only the holders in its way
     const auto lower = manager.request(scripted<R>("reach", "leftarm"), {}, with_priority(1, true));
     CHECK(lower.status == TaskStatus::refused);
     CHECK(manager.status(left.id) == TaskStatus::running);
@@ -308,15 +311,7 @@ TEMPLATE_TEST_CASE("stress: a million random operations with priorities never gi
       ++ticks;
       // After every tick: no chain has two holders outside one machine's nesting; a state holds
       // only chains of its machine; the top-level holders are exactly the chains in use.
-      struct Run {
-        TaskId id;
-        ChainSet granted;
-        TaskId parent;
-      };
-      std::vector<Run> running;
-      manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) {
-        running.push_back({id, granted, parent});
-      });
+      const std::vector<test::Running> running = test::running_runs(manager);
       ChainSet all;
       for (std::size_t i = 0; i < running.size(); ++i) {
         if (running[i].parent != 0) {

@@ -6,6 +6,9 @@
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 
+#include <string>
+#include <vector>
+
 namespace taskmatrix::test {
 
 template <class R>
@@ -49,5 +52,22 @@ struct Rig {
   ExecutionManager<R> manager;
   RobotCommand<R> command;
 };
+
+// One running run, as ExecutionManager::for_each_running tells it.
+struct Running {
+  TaskId id;
+  ChainSet granted;
+  TaskId parent;
+};
+
+// Every running run of `manager` (the stress tests check them after each tick).
+template <class R>
+std::vector<Running> running_runs(const ExecutionManager<R>& manager) {
+  std::vector<Running> running;
+  manager.for_each_running([&](TaskId id, const std::string&, ChainSet granted, TaskId parent) {
+    running.push_back({id, granted, parent});
+  });
+  return running;
+}
 
 }  // namespace taskmatrix::test

@@ -187,7 +187,8 @@ struct Story {
 };
 
 // Adds what entry `e` tells to `story`: a run admitted, a run ended (one admitted before the first
-// entry the ring kept is drawn from the first entry), a message. `run_of` finds a task's run.
+// entry the ring kept is drawn from the first entry), a message or a preemption. `run_of` finds a
+// task's run.
 inline void read_entry(Story& story, std::unordered_map<TaskId, std::size_t>& run_of, const LogEntry& e) {
   switch (e.event) {
     case LogEvent::admitted: {
@@ -226,26 +227,16 @@ inline void read_entry(Story& story, std::unordered_map<TaskId, std::size_t>& ru
       }
       break;
     }
-    case LogEvent::preempted: {
-      Mark mark;
-      mark.time = e.time;
-      mark.task = e.task;
-      mark.name = e.name.str();
-      mark.chains = e.chains;
-      mark.kind = MessageKind::force_quit;
-      mark.detail = e.detail.str();
-      mark.preemption = true;
-      story.marks.push_back(std::move(mark));
-      break;
-    }
+    case LogEvent::preempted:  // drawn like a message, on the rows the run lost
     case LogEvent::message: {
       Mark mark;
       mark.time = e.time;
       mark.task = e.task;
       mark.name = e.name.str();
       mark.chains = e.chains;
-      mark.kind = e.message;
-      mark.message = e.message_name.str();
+      mark.preemption = e.event == LogEvent::preempted;
+      mark.kind = mark.preemption ? MessageKind::force_quit : e.message;
+      if (!mark.preemption) mark.message = e.message_name.str();
       mark.detail = e.detail.str();
       story.marks.push_back(std::move(mark));
       break;

@@ -271,23 +271,33 @@ bool ExecutionManager<R>::preempt_for(const Pending& pending, ChainSet reserved,
   } catch (const ModelError&) {
     return false;
   }
+  ChainSet wanted;  // every chain it could be given, and what shares joints with them
+  for (int t = 0; t < chains.size; ++t) {
+    const auto& term = chains.terms[static_cast<std::size_t>(t)];
+    const auto add = [&](ChainId c) { wanted |= ChainSet::of(c) | model_->chains[c].conflicts; };
+    if (!term.abstract)
+      add(term.index);
+    else
+      for (const ChainId c : model_->chains.abstract_chains()[term.index].candidates) add(c);
+  }
   ChainSet shielded = reserved;  // held at this priority or higher: never preempted
-  std::string shields;
+  std::string shields;           // those of them in its way, for the refusal
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     const Slot& slot = slots_[i];
     if (slot.phase != Phase::running || slot.parent >= 0) continue;
     const int stands = standing(static_cast<int>(i));
     if (stands < priority) continue;
     shielded |= slot.granted;
-    if (shields.size() < 200)
+    if (slot.granted.intersects(wanted) && shields.size() < 200)
       shields += (shields.empty() ? "" : ", ") + std::string("'") + slot.name.str() + "' (#" + std::to_string(slot.id) +
                  ") at priority " + std::to_string(stands);
   }
   const ChainResolution resolution = model_->chains.resolve(chains, shielded);
   if (!resolution) {
-    why = "it cannot preempt: at priority " + std::to_string(priority) + " it may take chains only from lower " +
-          "priorities, and " + (shields.empty() ? std::string("what it needs is reserved") : shields) +
-          " hold what it needs";
+    why = "it cannot preempt: at priority " + std::to_string(priority) +
+          " it may take chains only from lower priorities, and " +
+          (shields.empty() ? std::string("what it needs is reserved for a request before it")
+                           : "what it needs is held by " + shields);
     return false;
   }
   ChainSet taken;
