@@ -11,6 +11,7 @@ option(TASKMATRIX_BUILD_EXAMPLES "Build the examples" ${_tm_top_level})
 option(TASKMATRIX_BUILD_BENCHMARKS "Build the benchmarks" OFF)
 option(TASKMATRIX_BUILD_COMPILE_BENCHMARKS "Configure the compile-time benchmark (scripts/compile_time.py)" OFF)
 option(TASKMATRIX_BUILD_TOOLS "Build the taskmatrix program and the robot-file generators" ${_tm_top_level})
+option(TASKMATRIX_BUILD_PYTHON "Build the taskmatrix Python module (needs Python 3, pybind11 and numpy)" ${_tm_top_level})
 option(TASKMATRIX_WERROR "Treat warnings as errors in the project's own targets" OFF)
 
 if(_tm_top_level)
@@ -149,7 +150,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TaskMatrixConfig.cmake
         DESTINATION ${TASKMATRIX_INSTALL_CMAKEDIR})
 
 # --- The project's own targets: warnings on, and errors in CI. ---
-if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_BENCHMARKS OR TASKMATRIX_BUILD_TOOLS)
+if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_BENCHMARKS OR TASKMATRIX_BUILD_TOOLS OR
+   TASKMATRIX_BUILD_PYTHON)
   add_library(taskmatrix_warnings INTERFACE)
   target_compile_options(taskmatrix_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${TASKMATRIX_WERROR}>:-Werror>)
 endif()
@@ -160,7 +162,7 @@ endif()
 # three.js for the replay pages (viz/replay_page.hpp), from the npm registry at build time, into
 # the build tree (never into the sources). Target `threejs`; TASKMATRIX_THREE_MODULE is the file
 # the pages inline. Without npm the demos say why they wrote no replay page.
-if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES)
+if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_PYTHON)
   set(TASKMATRIX_THREE_VERSION 0.170.0 CACHE STRING "three.js version the replay pages inline")
   set(TASKMATRIX_THREE_MODULE ${CMAKE_BINARY_DIR}/web/node_modules/three/build/three.module.min.js)
   find_program(TASKMATRIX_NPM npm)
@@ -180,7 +182,7 @@ if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES)
 endif()
 # The demos' shared headers (the pick-and-place world, the scenarios, their pictures), used by the
 # examples, the tests that run the demos and the taskmatrix program, by target (not exported).
-if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_TOOLS)
+if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_TOOLS OR TASKMATRIX_BUILD_PYTHON)
   add_library(taskmatrix_demo INTERFACE)
   target_include_directories(taskmatrix_demo INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/examples/common)
   target_link_libraries(taskmatrix_demo INTERFACE taskmatrix)
@@ -193,7 +195,9 @@ if(TASKMATRIX_BUILD_TESTS OR TASKMATRIX_BUILD_EXAMPLES OR TASKMATRIX_BUILD_TOOLS
     examples/common/taskmatrix_demo/instances_runtime_robot.cpp)
   target_link_libraries(taskmatrix_demo_instances PUBLIC taskmatrix_demo TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
                         TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody PRIVATE taskmatrix_warnings)
-  target_compile_definitions(taskmatrix_demo_instances INTERFACE TASKMATRIX_DEMO_INSTANCES)  # tests/test_robots.hpp
+  target_compile_definitions(taskmatrix_demo_instances INTERFACE TASKMATRIX_DEMO_INSTANCES)
+  # Position-independent: the Python module (a shared object) links it too.
+  set_target_properties(taskmatrix_demo_instances PROPERTIES POSITION_INDEPENDENT_CODE ON)  # tests/test_robots.hpp
 endif()
 if(TASKMATRIX_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -203,6 +207,9 @@ if(TASKMATRIX_BUILD_TOOLS)
 endif()
 if(TASKMATRIX_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(TASKMATRIX_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(TASKMATRIX_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

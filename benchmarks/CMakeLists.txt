@@ -45,6 +45,19 @@ if(TASKMATRIX_BUILD_TESTS)
   set_tests_properties(benchmark_bench_control_loop PROPERTIES ENVIRONMENT TASKMATRIX_CONTROL_LOOP_SECONDS=2)
 endif()
 
+# What Python costs: a period driven from Python and a Python task against the same in C++ (the
+# module imported into an interpreter this binary embeds; docs/python.md).
+if(TARGET taskmatrix_python)
+  # Imported targets are the folder's own: found again here, the interpreter python/ found.
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Embed)
+  find_package(pybind11 QUIET CONFIG)
+endif()
+if(TARGET taskmatrix_python AND TARGET pybind11::embed AND TARGET Python3::Python)
+  taskmatrix_benchmark(bench_python python/python_overhead.cpp LINK TaskMatrix::exec pybind11::embed)
+  target_compile_definitions(bench_python PRIVATE TASKMATRIX_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
+  add_dependencies(bench_python taskmatrix_python)
+endif()
+
 # A failed correctness check fails the run (taskmatrix_bench/common.hpp): this one must exit 1.
 add_executable(bench_check_fails_the_run common/check_fails_the_run.cpp)
 target_include_directories(bench_check_fails_the_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)

@@ -19,6 +19,7 @@ packages=(
   libbenchmark-dev liborocos-kdl-dev libboost-dev  # benchmarks (peers: KDL, Boost.MSM, Boost.Statechart)
   clang-14 libclang-rt-14-dev llvm-14  # fuzzing: libFuzzer, the sanitizer runtimes, llvm-symbolizer (scripts/fuzz.sh, docs/fuzzing.md)
   chromium python3                    # the replay page's test: headless Chromium, and a PNG check (docs/pictures.md)
+  python3-dev pybind11-dev python3-numpy python3-pytest  # the taskmatrix Python module and its tests (docs/python.md)
 )
 # npm fetches three.js for the replay pages at build time. Machines of this kind have Node.js and
 # npm already (not from Debian: then Debian's npm would conflict); elsewhere Debian's npm does.

@@ -33,7 +33,7 @@ echo "long-checks.sh: the long tests passed in $(( $(date +%s) - phase )) s"
 tsan=${TSAN_BUILD_DIR:-build-tsan}
 phase=$(date +%s)
 cmake -S . -B "$tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=OFF \
-  -DTASKMATRIX_BUILD_TOOLS=OFF -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=ON \
+  -DTASKMATRIX_BUILD_TOOLS=OFF -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_BUILD_PYTHON=OFF -DTASKMATRIX_WERROR=ON \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread"
 cmake --build "$tsan" --target test_matrix test_exec test_realtime -j "$(nproc)"
 # Their files' cases only (Catch2's -# tags each case with its file's name).
@@ -50,6 +50,7 @@ phase=$(date +%s)
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_BUILD_BENCHMARKS=OFF -DTASKMATRIX_WERROR=OFF \
+  -DTASKMATRIX_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build "$asan" -j "$(nproc)"

@@ -16,7 +16,11 @@ start=$(date +%s)
 # -O1 without debug info: the suite checks behaviour, and -O3 costs half as long again to build.
 # The benchmarks are built and run short by long-checks.sh, in this build directory; their figures
 # come from Release builds (scripts/benchmark_report.py).
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
+# The Python module is built for Debian's interpreter, where install-deps.sh puts numpy and pytest (a
+# pyenv or virtualenv python3 earlier on PATH may have neither; docs/python.md).
+python=()
+if [[ -x /usr/bin/python3 ]]; then python=(-DPython3_EXECUTABLE=/usr/bin/python3); fi
+cmake -S . -B "$build" "${python[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
   -DTASKMATRIX_BUILD_TESTS=ON -DTASKMATRIX_BUILD_EXAMPLES=ON -DTASKMATRIX_WERROR=ON -DTASKMATRIX_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
