@@ -51,6 +51,7 @@ BINARIES = [
     "bench_online_addition",
     "bench_chain_claim",
     "bench_control_loop",
+    "bench_python",
 ]
 
 # Binaries whose one iteration is a long fixed-time run (the control loop: 60 s a row): run once,
@@ -255,6 +256,13 @@ AREAS = {
               "ros2_control's do). The peer builds its names once, as a resource manager does (the candidate lists and the names in "
               "use, from the same chains as ours), and grants its pre-built lists: no string is made or copied per claim. Both grant "
               "the same joints before timing."),
+    "python": ("Python: a period and a task from Python vs the same in C++",
+               "bench_python: the taskmatrix module imported into an interpreter the binary embeds, its Session stepped "
+               "through the CPython API (as a Python loop calls it), against the same period written in C++ (service, tick, "
+               "kinematic simulator, forward kinematics, carrying held objects; no recording, no FCL on either side), on the "
+               "humanoid loaded as RuntimeRobot. The task holds the head's tilt joint every period: a C++ TaskRun, and a "
+               "taskmatrix.Task subclass whose step takes the GIL. Here the \"peer\" is the same work in C++: the ratio is what "
+               "Python costs, not a contest (docs/python.md)."),
 }
 
 
@@ -326,6 +334,16 @@ def rows() -> list[Row]:
         r.append(Row("claim", f"Claim `singlearm base`{', right arm busy' if busy else ''}", "bench_chain_claim",
                      f"BM_TaskMatrix_ResolveSingleArmBase/right_arm_busy:{busy}", f"BM_StringSet_ClaimSingleArmBase/right_arm_busy:{busy}",
                      "std::set of interface names, built once", slower=SLOWER_CLAIM))
+    # Python's costs: ours from Python, the "peer" the same in C++.
+    r.append(Row("python", "One control period, nothing running (session.step() from Python)", "bench_python",
+                 "BM_Period/python/task:0", "BM_Period/cpp/task:0", "the same period in C++",
+                 note="The difference is the binding: argument parsing, releasing and taking back the GIL."))
+    r.append(Row("python", "One control period, one task on the head (Python task vs C++ task)", "bench_python",
+                 "BM_Period/python/task:1", "BM_Period/cpp/task:1", "C++ task, period in C++"))
+    r.append(Row("python", "The manager's tick with that task (Python task vs C++ task)", "bench_python",
+                 "BM_Tick/python_task/manual_time", "BM_Tick/cpp_task/manual_time", "the C++ task's tick",
+                 note="A Python task's step takes the GIL and calls into the interpreter every period: outside hard real "
+                      "time (docs/python.md)."))
     return r
 
 
@@ -492,6 +510,8 @@ def configure_and_build(build: Path, targets: list[str], jobs: int) -> dict[str,
     """Configures `build` and builds `targets`; returns the targets that failed to build, with the error."""
     # Always Release: scripts/test.sh builds build/ at -O1 for speed, and figures need -O3.
     cmd = ["cmake", "-S", str(ROOT), "-B", str(build), "-DTASKMATRIX_BUILD_BENCHMARKS=ON", "-DCMAKE_BUILD_TYPE=Release"]
+    if Path("/usr/bin/python3").exists():  # bench_python: Debian's interpreter, with numpy (docs/python.md)
+        cmd.append("-DPython3_EXECUTABLE=/usr/bin/python3")
     log("configuring: " + shlex.join(cmd))
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     cmd = ["cmake", "--build", str(build), "--target", *targets, f"-j{jobs}"]

@@ -10,9 +10,12 @@
 #include <taskmatrix/viz/replay_page.hpp>
 #include <taskmatrix/viz/timeline_svg.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace taskmatrix::python {
 
@@ -58,6 +61,35 @@ struct RunOutcome {
 
 class Session {
 public:
+  /// Held by each call from Python for its duration: one thread at a time uses a session (a step
+  /// in one thread and a request in another would race in the manager). Waiting for it, the
+  /// caller lets go of the GIL (the holder may need it for a Python task's step). A call from the
+  /// session's own tick (a Python task or condition calling the session) is refused: it would
+  /// change the manager in the middle of its tick.
+  class Use {
+  public:
+    explicit Use(const Session& s) : s_(s) {
+      if (s.owner_.load() == std::this_thread::get_id())
+        throw std::runtime_error(
+            "taskmatrix.Session: called from inside its own tick (a task's step or a condition): a task reads the "
+            "robot and the world through its Run, and requests other tasks through a macro task");
+      if (!s.mutex_.try_lock()) {
+        py::gil_scoped_release release;
+        s.mutex_.lock();
+      }
+      s.owner_ = std::this_thread::get_id();
+    }
+    Use(const Use&) = delete;
+    Use& operator=(const Use&) = delete;
+    ~Use() {
+      s_.owner_ = std::thread::id();
+      s_.mutex_.unlock();
+    }
+
+  private:
+    const Session& s_;
+  };
+
   Session(std::shared_ptr<Matrix> matrix, bool dynamic, double period, const py::object& position, bool record,
           bool check_collisions, std::size_t planning_threads, double step_budget, std::size_t capacity,
           std::size_t log_capacity)
@@ -152,6 +184,7 @@ public:
   }
 
   std::vector<LogRecord> log() const {
+    Use use(*this);
     std::vector<LogRecord> out;
     manager_->log().for_each([&](const LogEntry& e) {
       out.push_back({e.time, event_name(e.event), std::string(e.name.view()),
@@ -164,12 +197,14 @@ public:
     return out;
   }
   std::string trace() const {
+    Use use(*this);
     std::ostringstream out;
     manager_->log().for_each([&](const LogEntry& e) { write_trace_line(out, e); });
     return out.str();
   }
 
   void replay_page(const std::string& path, const std::string& title, const std::string& three_module) const {
+    Use use(*this);
     if (!record_) throw ModelError("replay_page: this session does not record (make it with record=True)");
     ReplayOptions options;
     if (!title.empty()) options.title = title;
@@ -230,6 +265,8 @@ private:
                          collision_->describe(self_) + " at " + std::to_string(sim_->time()) + " s";
   }
 
+  mutable std::mutex mutex_;                      // see Use
+  mutable std::atomic<std::thread::id> owner_{};  // the thread in a call, while it is
   std::shared_ptr<Matrix> matrix_;
   RobotPtr robot_;
   const RobotModel<R>& model_;
@@ -270,6 +307,7 @@ py::dict object_dict(const RobotModel<R>& model, const WorldObject& o) {
 
 void put_object(World& w, const std::string& name, const std::string& shape, const std::vector<double>& size,
                 const py::object& pose) {
+  Session::Use use(*w.session);
   const std::size_t wanted = shape == "box" ? 3 : shape == "cylinder" ? 2 : shape == "sphere" ? 1 : 0;
   if (wanted == 0) throw ModelError("unknown shape '" + shape + "': use box, cylinder or sphere");
   if (size.size() != wanted)
@@ -291,7 +329,8 @@ void put_object(World& w, const std::string& name, const std::string& shape, con
 
 }  // namespace
 
-void bind_session(py::module_& m) {
+// What the manager answers: admissions, log records, run outcomes, whether a task can start.
+static void bind_answers(py::module_& m) {
   py::class_<Admission>(m, "Admission", "The answer to a request: admitted (true), queued or refused, and why.")
       .def_readonly("id", &Admission::id, "The run's id (also for queued and refused requests).")
       .def_property_readonly(
@@ -337,7 +376,10 @@ void bind_session(py::module_& m) {
         return s.can_start ? std::string("<Startable: it can start>")
                            : "<Startable: it cannot start: " + s.reason + ">";
       });
+}
 
+// The session's world.
+static void bind_world(py::module_& m) {
   py::class_<World>(m, "World", "The session's world: objects (obstacles and things to grasp) and people.")
       .def("add_object", &put_object, py::arg("name"), py::arg("shape"), py::arg("size"), py::arg("pose"),
            "Puts an object in the world: shape box (size: x, y, z extents), cylinder (radius, length along z) or "
@@ -345,6 +387,7 @@ void bind_session(py::module_& m) {
       .def(
           "add_person",
           [](World& w, const std::string& name, const py::object& position, const py::object& velocity) {
+            Session::Use use(*w.session);
             auto& people = w.session->world().people;
             people.erase(std::remove_if(people.begin(), people.end(), [&](const Person& p) { return p.name == name; }),
                          people.end());
@@ -362,6 +405,7 @@ void bind_session(py::module_& m) {
       .def(
           "add_table",
           [](World& w, double ahead, double cup_radius) {
+            Session::Use use(*w.session);
             auto& objects = w.session->world().objects;
             for (auto& o :
                  scenario::table_world(w.session->robot().model, w.session->sim().state().position, ahead, cup_radius)
@@ -375,11 +419,16 @@ void bind_session(py::module_& m) {
           "The demos' pick-and-place world: a table beside the right arm, level with the right shoulder as it is "
           "now and `ahead` m further forward, a cup on it (14 mm radius fits the hand) and a vase behind.")
       .def(
-          "place_for", [](const World& w) { return to_numpy(scenario::place_for(w.session->world())); },
+          "place_for",
+          [](const World& w) {
+            Session::Use use(*w.session);
+            return to_numpy(scenario::place_for(w.session->world()));
+          },
           "Where pick-and-place puts the cup: 25 cm further along the table.")
       .def(
           "remove",
           [](World& w, const std::string& name) {
+            Session::Use use(*w.session);
             auto& world = w.session->world();
             const auto before = world.objects.size() + world.people.size();
             world.objects.erase(std::remove_if(world.objects.begin(), world.objects.end(),
@@ -395,6 +444,7 @@ void bind_session(py::module_& m) {
       .def_property_readonly(
           "objects",
           [](const World& w) {
+            Session::Use use(*w.session);
             py::list out;
             for (const auto& o : w.session->world().objects) out.append(object_dict(w.session->robot().model, o));
             return out;
@@ -403,12 +453,16 @@ void bind_session(py::module_& m) {
       .def_property_readonly(
           "people",
           [](const World& w) {
+            Session::Use use(*w.session);
             py::dict out;
             for (const auto& p : w.session->world().people) out[py::str(p.name)] = to_numpy(p.position);
             return out;
           },
           "The people: name -> position.");
+}
 
+// The session.
+static void bind_session_class(py::module_& m) {
   py::class_<Session, std::shared_ptr<Session>>(
       m, "Session",
       "A robot in a simulator with its world and the execution manager running the matrix's tasks: request "
@@ -424,37 +478,82 @@ void bind_session(py::module_& m) {
            "(record). planning_threads > 0 plans off the control thread; step_budget (s) ends a task whose step "
            "takes longer.")
       .def_property_readonly(
-          "robot", [](const Session& s) { return s.matrix()->robot; }, "The robot.")
+          "robot",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.matrix()->robot;
+          },
+          "The robot.")
       .def_property_readonly("matrix", &Session::matrix, "The matrix whose tasks it runs.")
       .def_property_readonly("dynamic", &Session::dynamic, "True in Simbody's simulator.")
       .def_property_readonly(
-          "time", [](const Session& s) { return s.sim().time(); }, "Simulated time, s.")
+          "time",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.sim().time();
+          },
+          "Simulated time, s.")
       .def_property_readonly(
-          "period", [](const Session& s) { return s.sim().step_size(); }, "The control period, s.")
+          "period",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.sim().step_size();
+          },
+          "The control period, s.")
       .def_property_readonly(
-          "position", [](const Session& s) { return to_numpy(s.sim().state().position); },
+          "position",
+          [](const Session& s) {
+            Session::Use use(s);
+            return to_numpy(s.sim().state().position);
+          },
           "The robot's joint positions.")
       .def_property_readonly(
-          "velocity", [](const Session& s) { return to_numpy(s.sim().state().velocity); },
+          "velocity",
+          [](const Session& s) {
+            Session::Use use(s);
+            return to_numpy(s.sim().state().velocity);
+          },
           "The robot's joint velocities.")
       .def_property_readonly(
           "base",
           [](const Session& s) {
+            Session::Use use(s);
             const auto& b = s.sim().state().base;
             return py::make_tuple(b.x, b.y, b.yaw);
           },
           "The base pose (x, y, yaw).")
       .def_property_readonly(
           "world", [](const std::shared_ptr<Session>& s) { return World{s}; }, "The world (objects, people).")
-      .def_readwrite("support", &Session::support,
-                     "The object a held object may rest on without counting as a collision (default: table).")
-      .def_property_readonly("collisions", &Session::collisions,
-                             "Control periods so far in which the robot touched an obstacle or itself.")
-      .def_property_readonly("first_collision", &Session::first_collision, "What touched what, first.")
+      .def_property(
+          "support",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.support;
+          },
+          [](Session& s, const std::string& object) {
+            Session::Use use(s);
+            s.support = object;
+          },
+          "The object a held object may rest on without counting as a collision (default: table).")
+      .def_property_readonly(
+          "collisions",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.collisions();
+          },
+          "Control periods so far in which the robot touched an obstacle or itself.")
+      .def_property_readonly(
+          "first_collision",
+          [](const Session& s) {
+            Session::Use use(s);
+            return s.first_collision();
+          },
+          "What touched what, first.")
       .def(
           "request",
           [](Session& s, const py::object& task, const py::object& parameters, const py::object& priority, bool preempt,
              bool queue, double timeout, const py::kwargs& more) {
+            Session::Use use(s);
             py::dict p = parameters.is_none() ? py::dict() : py::dict(parameters);
             for (const auto& [k, v] : more) p[k] = v;
             return s.request(task, p, priority, preempt, queue, timeout);
@@ -468,12 +567,14 @@ void bind_session(py::module_& m) {
       .def(
           "step",
           [](Session& s, const py::object& seconds) {
+            Session::Use use(s);
             s.simulate(seconds.is_none() ? 1 : s.periods(seconds.cast<double>()), 0);
           },
           py::arg("seconds") = py::none(), "Simulates `seconds` (default: one control period).")
       .def(
           "run_until_done",
           [](Session& s, TaskId id, double limit) {
+            Session::Use use(s);
             s.simulate(s.periods(limit), id);
             return status_name(s.manager().status(id));
           },
@@ -483,6 +584,7 @@ void bind_session(py::module_& m) {
           "run",
           [](Session& s, const py::object& task, const py::object& parameters, const py::object& priority, bool preempt,
              double limit, const py::kwargs& more) {
+            Session::Use use(s);
             py::dict p = parameters.is_none() ? py::dict() : py::dict(parameters);
             for (const auto& [k, v] : more) p[k] = v;
             return s.run(task, p, priority, preempt, limit);
@@ -491,24 +593,46 @@ void bind_session(py::module_& m) {
           py::arg("preempt") = false, py::arg("limit") = 120.0,
           "Requests `task` and simulates until it ends (or `limit` s pass): its RunOutcome.")
       .def(
-          "status", [](Session& s, TaskId id) { return status_name(s.manager().status(id)); }, py::arg("id"),
+          "status",
+          [](Session& s, TaskId id) {
+            Session::Use use(s);
+            return status_name(s.manager().status(id));
+          },
+          py::arg("id"),
           "Where run `id` stands: queued, running, completed, failed, recovered, preempted, force-quit, refused, "
           "timed-out or unknown.")
       .def(
-          "reason", [](Session& s, TaskId id) { return s.manager().reason(id); }, py::arg("id"),
-          "Why run `id` failed or was refused, or what it recovered from.")
+          "reason",
+          [](Session& s, TaskId id) {
+            Session::Use use(s);
+            return s.manager().reason(id);
+          },
+          py::arg("id"), "Why run `id` failed or was refused, or what it recovered from.")
       .def(
-          "outputs", [](Session& s, TaskId id) { return parameters_to_dict(s.manager().outputs(id)); }, py::arg("id"),
-          "The outputs of run `id` (the grasped object, the reached pose).")
+          "outputs",
+          [](Session& s, TaskId id) {
+            Session::Use use(s);
+            return parameters_to_dict(s.manager().outputs(id));
+          },
+          py::arg("id"), "The outputs of run `id` (the grasped object, the reached pose).")
       .def(
-          "preempt", [](Session& s, TaskId id) { return s.manager().preempt(id); }, py::arg("id"),
-          "Ends run `id` as preempted at the next tick; False when it is not running.")
+          "preempt",
+          [](Session& s, TaskId id) {
+            Session::Use use(s);
+            return s.manager().preempt(id);
+          },
+          py::arg("id"), "Ends run `id` as preempted at the next tick; False when it is not running.")
       .def(
-          "force_quit", [](Session& s, TaskId id) { return s.manager().force_quit(id); }, py::arg("id"),
-          "Ends run `id` as force-quit at the next tick; False when it is not running.")
+          "force_quit",
+          [](Session& s, TaskId id) {
+            Session::Use use(s);
+            return s.manager().force_quit(id);
+          },
+          py::arg("id"), "Ends run `id` as force-quit at the next tick; False when it is not running.")
       .def(
           "running",
           [](Session& s) {
+            Session::Use use(s);
             py::list out;
             s.manager().for_each_running([&](TaskId id, const std::string& name, ChainSet granted, TaskId parent) {
               py::dict d;
@@ -523,13 +647,22 @@ void bind_session(py::module_& m) {
           "The runs alive: dicts with id, name, chains and parent.")
       .def(
           "holder",
-          [](Session& s, const std::string& chain) { return s.manager().holder(s.robot().model.chains.at(chain)); },
+          [](Session& s, const std::string& chain) {
+            Session::Use use(s);
+            return s.manager().holder(s.robot().model.chains.at(chain));
+          },
           py::arg("chain"), "The run holding `chain`, or 0.")
       .def_property_readonly(
-          "idle", [](Session& s) { return s.manager().idle(); }, "True when nothing runs, waits or is posted.")
+          "idle",
+          [](Session& s) {
+            Session::Use use(s);
+            return s.manager().idle();
+          },
+          "True when nothing runs, waits or is posted.")
       .def(
           "can_start",
           [](Session& s, const std::string& name) {
+            Session::Use use(s);
             const auto snapshot = s.matrix()->matrix.snapshot();
             return snapshot->can_start(snapshot->at(name), s.sim().state(), s.world(), s.manager().chains_in_use());
           },
@@ -539,6 +672,7 @@ void bind_session(py::module_& m) {
       .def(
           "startable",
           [](Session& s) {
+            Session::Use use(s);
             std::vector<std::string> names;
             const auto snapshot = s.matrix()->matrix.snapshot();
             for (const auto& e : snapshot->tasks())
@@ -552,6 +686,7 @@ void bind_session(py::module_& m) {
       .def(
           "timeline_svg",
           [](Session& s, const std::string& path) {
+            Session::Use use(s);
             write_timeline_svg_file(path, s.manager().log(), s.robot().model.chains);
           },
           py::arg("path"), "Draws the log as a timeline, a row per chain (SVG).")
@@ -561,6 +696,7 @@ void bind_session(py::module_& m) {
       .def_property_readonly(
           "tick_stats",
           [](const Session& s) {
+            Session::Use use(s);
             py::dict d;
             d["ticks"] = s.ticks;
             d["last"] = s.tick_last;
@@ -569,6 +705,12 @@ void bind_session(py::module_& m) {
             return d;
           },
           "The manager's tick, wall-clock s (last, max, mean over ticks): what Python tasks' steps cost.");
+}
+
+void bind_session(py::module_& m) {
+  bind_answers(m);
+  bind_world(m);
+  bind_session_class(m);
 }
 
 }  // namespace taskmatrix::python

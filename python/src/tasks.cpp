@@ -227,7 +227,8 @@ Condition<R> condition_from(const py::handle& value) {
                        std::string(py::str(py::type::of(value).attr("__name__"))));
 }
 
-void bind_tasks(py::module_& m) {
+// What a Python task's start() and step() return.
+static void bind_results(py::module_& m) {
   py::class_<StepResult>(m, "Result",
                          "What a Python task's start() or step() returns: RUNNING, COMPLETED or failed(why).")
       .def_property_readonly(
@@ -250,7 +251,10 @@ void bind_tasks(py::module_& m) {
   m.def(
       "failed", [](const std::string& why) { return StepResult::failed(why); }, py::arg("why"),
       "The result of a step that failed because `why` (at most 191 bytes are kept).");
+}
 
+// What Python tasks and conditions see; conditions.
+static void bind_runs_and_conditions(py::module_& m) {
   py::class_<RunView>(m, "Run",
                       "One run of a Python task, given to its start(run), step(run) and stop(run). Its robot, world "
                       "and command are there during start() and step() only; `data` keeps the run's own state.")
@@ -385,7 +389,10 @@ void bind_tasks(py::module_& m) {
       .def(py::init(&make_python_condition), py::arg("name"), py::arg("function"))
       .def_property_readonly(
           "name", [](const PyCondition& c) { return c.condition.name(); }, "Its name.");
+}
 
+// The macro builder.
+static void bind_macro_builder(py::module_& m) {
   using Builder = MacroBuilder<R>;
   constexpr auto self = py::return_value_policy::reference_internal;
   py::class_<Builder>(m, "MacroBuilder", py::dynamic_attr(),
@@ -481,7 +488,10 @@ void bind_tasks(py::module_& m) {
             return TaskHandle{self.cast<Builder&>().build(), model};
           },
           "Checks the machine and returns it.");
+}
 
+// Graphviz drawings of macro tasks.
+static void bind_graphviz(py::module_& m) {
   m.def(
       "graphviz",
       [](const py::object& task) {
@@ -493,6 +503,13 @@ void bind_tasks(py::module_& m) {
       py::arg("task"), "The Graphviz (dot) drawing of a macro task (paper Figs. 4 and 6).");
   m.def("render_graphviz", &render_graphviz, py::arg("dot_path"), py::arg("svg_path"),
         "Renders a .dot file to SVG with Graphviz's dot; False when dot is not installed.");
+}
+
+void bind_tasks(py::module_& m) {
+  bind_results(m);
+  bind_runs_and_conditions(m);
+  bind_macro_builder(m);
+  bind_graphviz(m);
 }
 
 }  // namespace taskmatrix::python

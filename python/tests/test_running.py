@@ -223,3 +223,41 @@ def test_a_task_loaded_for_another_robot_is_refused(demos, dualarm):
     with pytest.raises(tm.ModelError, match="another robot"):
         tm.MacroBuilder("mixed").state("a", demos["wave"]).state("b", other["wave"])
     assert session.run("get-ready-to-wave").status == "completed"  # its own matrix's task runs
+
+
+def test_other_threads_run_while_a_session_simulates_and_wait_to_use_it(demos):
+    import threading
+    session = tm.Session(demos)
+    session.world.add_person("alice", (2.0, 2.5, 1.7), velocity=(0.0, -0.25))
+    results = {}
+    worker = threading.Thread(target=lambda: results.update(outcome=session.run("facing-and-waving", person="alice")))
+    worker.start()
+    spins = 0
+    while worker.is_alive():  # the GIL is let go while simulating: this thread runs meanwhile
+        spins += 1
+    worker.join()
+    assert results["outcome"].status == "completed", results
+    assert spins > 1000, spins
+    # A call from another thread waits for the run, then sees where it ended.
+    worker = threading.Thread(target=lambda: results.update(second=session.run("get-ready-to-wave")))
+    worker.start()
+    now = session.time
+    worker.join()
+    assert results["second"].status == "completed"
+    assert now >= results["outcome"].time - 1e-9
+
+
+def test_a_task_calling_its_own_session_from_its_step_is_refused(demos):
+    session = tm.Session(demos)
+
+    class Meddles(tm.Task):
+        def __init__(self):
+            super().__init__("meddles", chains="head")
+
+        def step(self, run):
+            session.status(1)
+            return tm.RUNNING
+
+    run = session.request(Meddles())
+    assert session.run_until_done(run.id, limit=1.0) == "failed"
+    assert "called from inside its own tick" in session.reason(run.id)
