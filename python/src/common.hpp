@@ -110,7 +110,12 @@ std::vector<std::string> chain_names(const RobotModel<R>& model, ChainSet chains
 struct TaskHandle {
   std::shared_ptr<const Task<R>> task;   ///< the task
   const RobotModel<R>* model = nullptr;  ///< the robot it was loaded for; null: any robot (Python tasks)
+  /// What the task refers to and must outlive it (its matrix and robot: a task's skills refer to
+  /// the robot's model), kept by whoever keeps the handle, sessions that run it included.
+  std::shared_ptr<const void> keep;
 };
+/// What the task behind `value` must not outlive (see TaskHandle::keep), or null.
+std::shared_ptr<const void> keep_of(const py::handle& value);
 /// The robot the task behind `value` was loaded for (a TaskHandle's or an Entry's), or null for
 /// one that runs on any robot (a Python task).
 const RobotModel<R>* model_of(const py::handle& value);

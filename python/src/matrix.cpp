@@ -145,7 +145,10 @@ void bind_matrix(py::module_& m) {
           },
           "A macro task's states (dicts with name, task, final and outcome); empty for other tasks.")
       .def_property_readonly(
-          "task", [](const Entry& e) { return TaskHandle{e.entry->task}; },
+          "task",
+          [](const Entry& e) {
+            return TaskHandle{e.entry->task, &e.matrix->robot->model, e.matrix};
+          },
           "The task, to request or to use in a macro task.")
       .def("__repr__", [](const Entry& e) {
         return "<Entry " + e.entry->task->name() + " [" + class_word(inner_task(*e.entry).task_class()) + "] chains '" +
@@ -215,14 +218,14 @@ void bind_matrix(py::module_& m) {
           py::arg("condition"), "Adds a condition (a taskmatrix.Condition), which matrix files may then name.")
       .def(
           "tasks",
-          [](const Matrix& x, const py::object& kind, const py::object& tag, const py::object& chain,
+          [](const std::shared_ptr<Matrix>& x, const py::object& kind, const py::object& tag, const py::object& chain,
              const py::object& parameter, const py::object& takes, const py::object& task_class,
              bool include_inapplicable) {
-            const auto snapshot = x.matrix.snapshot();
+            const auto snapshot = x->matrix.snapshot();
             std::vector<Entry> out;
             for (const auto* e :
                  snapshot->select(query_of(kind, tag, chain, parameter, takes, task_class, include_inapplicable)))
-              out.push_back(Entry{snapshot, e});
+              out.push_back(Entry{snapshot, e, x});
             return out;
           },
           py::arg("kind") = py::none(), py::arg("tag") = py::none(), py::arg("chain") = py::none(),
@@ -234,9 +237,9 @@ void bind_matrix(py::module_& m) {
           "applicable on this robot are left out unless include_inapplicable.")
       .def(
           "__getitem__",
-          [](const Matrix& x, const std::string& name) {
-            const auto snapshot = x.matrix.snapshot();
-            return Entry{snapshot, &snapshot->at(name)};  // at(): ModelError naming what there is
+          [](const std::shared_ptr<Matrix>& x, const std::string& name) {
+            const auto snapshot = x->matrix.snapshot();
+            return Entry{snapshot, &snapshot->at(name), x};  // at(): ModelError naming what there is
           },
           py::arg("name"), "The entry of task `name` (ModelError naming the tasks there are, when absent).")
       .def(

@@ -19,6 +19,7 @@ struct Matrix {
 struct Entry {
   std::shared_ptr<const MatrixSnapshot<R>> snapshot;  ///< the version it is from
   const TaskEntry<R>* entry = nullptr;                ///< the entry, in that version
+  std::shared_ptr<const Matrix> matrix;               ///< its matrix (and so its robot), kept alive
 };
 
 }  // namespace taskmatrix::python

@@ -131,9 +131,11 @@ public:
   const std::string& first_collision() const { return first_collision_; }
   std::string support = "table";  ///< a held object may rest on this object
 
-  std::shared_ptr<const Task<R>> task_of(const py::object& task) const {
+  std::shared_ptr<const Task<R>> task_of(const py::object& task) {
     if (py::isinstance<py::str>(task)) return matrix_->matrix.snapshot()->at(task.cast<std::string>()).task;
     check_robot_of(task, model_, "Session.request");
+    if (auto keep = keep_of(task))  // what its runs refer to, kept while the session lasts
+      if (std::find(kept_.begin(), kept_.end(), keep) == kept_.end()) kept_.push_back(std::move(keep));
     return task_from(task);
   }
 
@@ -286,6 +288,7 @@ private:
   std::string first_collision_;
   bool record_ = true;
   Recording<R> recording_;
+  std::vector<std::shared_ptr<const void>> kept_;  // what requested tasks refer to (their matrices)
 };
 
 /// The session's world, as Session.world gives it.

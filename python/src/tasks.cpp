@@ -39,14 +39,15 @@ struct RunView {
   }
 };
 
-/// Calls `method` of the Python task with `view`, with the GIL, and reads its StepResult.
-StepResult call(const GilObject& self, const char* method, RunView& view) {
+/// Calls `method` of the Python task with the run's view `handle` (a RunView owned by Python), with
+/// the GIL, and reads its StepResult.
+StepResult call(const GilObject& self, const char* method, const GilObject& handle, const std::string& task) {
   py::gil_scoped_acquire gil;
   try {
-    const py::object result = self.get().attr(method)(py::cast(&view, py::return_value_policy::reference));
+    const py::object result = self.get().attr(method)(handle.get());
     if (result.is_none()) return StepResult::running();
     if (py::isinstance<StepResult>(result)) return result.cast<StepResult>();
-    throw std::runtime_error(std::string(method) + "() of Python task '" + view.task + "' returned a " +
+    throw std::runtime_error(std::string(method) + "() of Python task '" + task + "' returned a " +
                              std::string(py::str(py::type::of(result).attr("__name__"))) +
                              ": return taskmatrix.RUNNING (or None), taskmatrix.COMPLETED or taskmatrix.failed(why)");
   } catch (py::error_already_set& error) {
@@ -59,18 +60,27 @@ public:
   PythonRun(std::shared_ptr<GilObject> self, std::string name, Parameters parameters)
       : self_(std::move(self)), name_(std::move(name)), parameters_(std::move(parameters)) {}
   ~PythonRun() override {
+    if (!view_) return;
     py::gil_scoped_acquire gil;
-    view_.reset();
+    // The view is Python's: a task that kept `run` finds it empty (its methods raise), not dangling.
+    view_->context = nullptr;
+    view_->command = nullptr;
+    view_->outbox = nullptr;
+    view_->outputs = nullptr;
+    handle_.reset();
   }
 
   StepResult start(TaskContext<R>& context, Outbox& outbox) override {
     {
       py::gil_scoped_acquire gil;
-      view_ = std::make_unique<RunView>();
-      view_->task = name_;
-      view_->parameters = parameters_to_dict(parameters_);
-      view_->started = context.time;
-      view_->outputs = &outputs_;
+      RunView view;
+      view.task = name_;
+      view.parameters = parameters_to_dict(parameters_);
+      view.started = context.time;
+      view.outputs = &outputs_;
+      py::object object = py::cast(std::move(view));
+      view_ = &object.cast<RunView&>();
+      handle_ = std::make_unique<GilObject>(std::move(object));
     }
     return with(context, nullptr, outbox, "start");
   }
@@ -80,7 +90,7 @@ public:
   void stop() override {
     if (!view_) return;
     try {
-      call(*self_, "stop", *view_);
+      call(*self_, "stop", *handle_, name_);
     } catch (const std::exception&) {
       // stop() cannot fail the run further: it is ending already
     }
@@ -99,13 +109,14 @@ private:
         v.outbox = nullptr;
       }
     } clear{*view_};
-    return call(*self_, method, *view_);
+    return call(*self_, method, *handle_, name_);
   }
 
   std::shared_ptr<GilObject> self_;
   std::string name_;
   Parameters parameters_;
-  std::unique_ptr<RunView> view_;
+  std::unique_ptr<GilObject> handle_;  // the Python object of the view
+  RunView* view_ = nullptr;            // the view, inside handle_
 };
 
 class PythonTask final : public Task<R> {
@@ -171,9 +182,11 @@ PyCondition make_python_condition(const std::string& name, const py::function& f
   auto fn = std::make_shared<GilObject>(function);
   auto body = [fn, name](const ConditionContext<R>& context, std::string* why) -> bool {
     py::gil_scoped_acquire gil;
-    ConditionView view{&context};
+    // The view is Python's (a function that keeps it finds it empty afterwards, not dangling).
+    py::object handle = py::cast(ConditionView{&context});
+    ConditionView& view = handle.cast<ConditionView&>();
     try {
-      const py::object result = fn->get()(py::cast(&view, py::return_value_policy::reference));
+      const py::object result = fn->get()(handle);
       view.context = nullptr;
       if (py::isinstance<py::tuple>(result) && py::len(result) == 2) {
         const bool holds = py::cast<py::tuple>(result)[0].cast<bool>();
@@ -209,7 +222,13 @@ std::shared_ptr<const Task<R>> task_from(const py::handle& value) {
 
 const RobotModel<R>* model_of(const py::handle& value) {
   if (py::isinstance<TaskHandle>(value)) return value.cast<const TaskHandle&>().model;
-  if (py::isinstance<Entry>(value)) return &value.cast<const Entry&>().snapshot->model();
+  if (py::isinstance<Entry>(value)) return &value.cast<const Entry&>().matrix->robot->model;
+  return nullptr;
+}
+
+std::shared_ptr<const void> keep_of(const py::handle& value) {
+  if (py::isinstance<TaskHandle>(value)) return value.cast<const TaskHandle&>().keep;
+  if (py::isinstance<Entry>(value)) return value.cast<const Entry&>().matrix;
   return nullptr;
 }
 
@@ -348,6 +367,7 @@ static void bind_runs_and_conditions(py::module_& m) {
       .def(
           "output",
           [](RunView& v, const std::string& name, const py::object& value) {
+            if (!v.outputs) throw std::runtime_error("taskmatrix.Run.output: the run has ended");
             v.outputs->set(name, parameter_guess(value, name));
           },
           py::arg("name"), py::arg("value"), "Sets an output other states may be wired to once the run completes.");
@@ -430,6 +450,10 @@ static void bind_macro_builder(py::module_& m) {
                                  "'): its task was loaded for another robot than the machine's other states");
               self.attr("_robot") = address;
             }
+            if (auto keep = keep_of(task)) {
+              if (!py::hasattr(self, "_keep")) self.attr("_keep") = py::list();
+              self.attr("_keep").attr("append")(task);
+            }
             return self.cast<Builder&>().state(name, task_from(task));
           },
           py::arg("name"), py::arg("task"), self, "Adds a state running `task` (an Entry, TaskHandle or Python task).")
@@ -485,7 +509,10 @@ static void bind_macro_builder(py::module_& m) {
                 py::hasattr(self, "_robot")
                     ? reinterpret_cast<const RobotModel<R>*>(self.attr("_robot").cast<std::uintptr_t>())
                     : nullptr;
-            return TaskHandle{self.cast<Builder&>().build(), model};
+            // The machine keeps its states' handles (their matrices and robots) alive.
+            auto keep = py::hasattr(self, "_keep") ? std::make_shared<GilObject>(py::list(self.attr("_keep")))
+                                                   : std::shared_ptr<GilObject>();
+            return TaskHandle{self.cast<Builder&>().build(), model, keep};
           },
           "Checks the machine and returns it.");
 }

@@ -261,3 +261,46 @@ def test_a_task_calling_its_own_session_from_its_step_is_refused(demos):
     run = session.request(Meddles())
     assert session.run_until_done(run.id, limit=1.0) == "failed"
     assert "called from inside its own tick" in session.reason(run.id)
+
+
+def test_views_kept_past_their_call_raise_instead_of_reading_freed_memory(demos):
+    kept = {}
+
+    class Keeps(tm.Task):
+        def __init__(self):
+            super().__init__("keeps", chains="head")
+
+        def step(self, run):
+            kept["run"] = run
+            return tm.COMPLETED
+
+    def remember(view):
+        kept["view"] = view
+        return True
+
+    session = tm.Session(demos)
+    run = session.request(Keeps())
+    assert session.run_until_done(run.id, limit=1.0) == "completed"
+    gated = Nod(preconditions=[tm.Condition("remembers", remember)])
+    assert session.request(gated)
+    session.step(0.1)
+    del session
+    with pytest.raises(RuntimeError, match="only during start"):
+        kept["run"].position
+    with pytest.raises(RuntimeError, match="the run has ended"):
+        kept["run"].output("x", 1.0)
+    with pytest.raises(RuntimeError, match="used after its condition returned"):
+        kept["view"].position
+
+
+def test_an_entry_keeps_its_matrix_and_robot_alive():
+    import gc
+    matrix = tm.Matrix(tm.humanoid26())
+    from conftest import DEMOS
+    matrix.load(str(DEMOS))
+    entry = matrix["get-ready-to-wave"]
+    handle = entry.task
+    del matrix
+    gc.collect()
+    assert entry.name == "get-ready-to-wave" and handle.name == "get-ready-to-wave"
+    assert entry.line > 0 and entry.definition
