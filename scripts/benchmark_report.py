@@ -266,6 +266,13 @@ AREAS = {
 }
 
 
+SLOWER_PYTHON = ("Expected: this row measures what Python costs, against the same work in C++. A call from Python parses "
+                 "its arguments and lets go of the GIL and takes it back (about 1 µs a period); a Python task's step "
+                 "takes the GIL, calls a Python method and makes Python objects for what it reads (about 0.8 µs more a "
+                 "period). Both are a fraction of a per cent of a 5 ms period, and the reason Python tasks are for "
+                 "simulation and supervision, not hard real time (docs/python.md).")
+
+
 def rows() -> list[Row]:
     r: list[Row] = []
     # Kinematics (UnitreeH1, UnitreeG1: read from the shared robots folder; their rows are absent when it is).
@@ -337,13 +344,14 @@ def rows() -> list[Row]:
     # Python's costs: ours from Python, the "peer" the same in C++.
     r.append(Row("python", "One control period, nothing running (session.step() from Python)", "bench_python",
                  "BM_Period/python/task:0", "BM_Period/cpp/task:0", "the same period in C++",
-                 note="The difference is the binding: argument parsing, releasing and taking back the GIL."))
+                 note="The difference is the binding: argument parsing, releasing and taking back the GIL.",
+                 slower=SLOWER_PYTHON))
     r.append(Row("python", "One control period, one task on the head (Python task vs C++ task)", "bench_python",
-                 "BM_Period/python/task:1", "BM_Period/cpp/task:1", "C++ task, period in C++"))
+                 "BM_Period/python/task:1", "BM_Period/cpp/task:1", "C++ task, period in C++", slower=SLOWER_PYTHON))
     r.append(Row("python", "The manager's tick with that task (Python task vs C++ task)", "bench_python",
                  "BM_Tick/python_task/manual_time", "BM_Tick/cpp_task/manual_time", "the C++ task's tick",
                  note="A Python task's step takes the GIL and calls into the interpreter every period: outside hard real "
-                      "time (docs/python.md)."))
+                      "time (docs/python.md).", slower=SLOWER_PYTHON))
     return r
 
 
