@@ -296,6 +296,13 @@ struct World {
   std::shared_ptr<Session> session;
 };
 
+// `t` s with millisecond digits, for reprs.
+std::string seconds(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f s", t);
+  return text;
+}
+
 py::dict object_dict(const RobotModel<R>& model, const WorldObject& o) {
   py::dict d;
   d["name"] = o.name;
@@ -355,7 +362,7 @@ static void bind_answers(py::module_& m) {
       .def_readonly("status", &LogRecord::status, "For ended entries: how it ended.")
       .def_readonly("detail", &LogRecord::detail, "The reason or note.")
       .def("__repr__", [](const LogRecord& r) {
-        return "<LogRecord " + std::to_string(r.time) + " #" + std::to_string(r.task) + " " + r.name + " " + r.event +
+        return "<LogRecord " + seconds(r.time) + " #" + std::to_string(r.task) + " " + r.name + " " + r.event +
                (r.status.empty() ? "" : " " + r.status) + ">";
       });
   py::class_<RunOutcome>(m, "RunOutcome", "What Session.run found.")
@@ -368,7 +375,7 @@ static void bind_answers(py::module_& m) {
       .def_readonly("first_collision", &RunOutcome::first_collision, "What touched what, first.")
       .def("__bool__", [](const RunOutcome& o) { return o.status == "completed"; })
       .def("__repr__", [](const RunOutcome& o) {
-        return "<RunOutcome #" + std::to_string(o.id) + " " + o.status + " after " + std::to_string(o.time) + " s" +
+        return "<RunOutcome #" + std::to_string(o.id) + " " + o.status + " after " + seconds(o.time) +
                (o.reason.empty() ? "" : ": " + o.reason) + ">";
       });
   py::class_<Startable>(m, "Startable", "Whether a task could be admitted now (its parameters aside), and why not.")
