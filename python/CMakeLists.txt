@@ -55,15 +55,14 @@ set(_tm_three "${TASKMATRIX_THREE_MODULE}")
 set(_tm_paths_kind "the build tree")
 configure_file(paths.py.in ${_tm_package}/_paths.py @ONLY)
 
-# Installed: <prefix>/<site-packages>/taskmatrix. The site-packages folder relative to the prefix:
-# the interpreter's own when it lies under the prefix (Debian: lib/python3.11/dist-packages under
-# /usr/local), else lib/pythonX.Y/site-packages.
+# Installed: <prefix>/<site-packages>/taskmatrix, where <site-packages> is the tail of the interpreter's own
+# platlib folder (Debian: lib/python3.11/dist-packages, on sys.path under /usr/local; elsewhere
+# lib/pythonX.Y/site-packages).
 if(NOT TASKMATRIX_PYTHON_INSTALL_DIR)
-  file(TO_CMAKE_PATH "${Python3_SITEARCH}" _tm_site)
-  file(TO_CMAKE_PATH "${CMAKE_INSTALL_PREFIX}" _tm_prefix)
-  string(FIND "${_tm_site}" "${_tm_prefix}/" _tm_at)
-  if(_tm_at EQUAL 0)
-    file(RELATIVE_PATH _tm_site_rel "${_tm_prefix}" "${_tm_site}")
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE _tm_platlib OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_tm_platlib MATCHES "(lib/python[0-9.]+/(site|dist)-packages)$")
+    set(_tm_site_rel "${CMAKE_MATCH_1}")
   else()
     set(_tm_site_rel "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
   endif()
