@@ -151,6 +151,11 @@ ParameterSchema schema_of(const std::string& task, const py::dict& declared) {
 }
 
 std::shared_ptr<const Task<R>> wrap_python_task(const py::handle& object) {
+  for (const char* attribute : {"name", "chains", "parameters", "task_class", "tags", "priority", "preconditions",
+                                "inconditions"})
+    if (!py::hasattr(object, attribute))
+      throw ModelError("Python task of class " + std::string(py::str(py::type::of(object).attr("__name__"))) +
+                       " has no '" + attribute + "': call super().__init__(name, chains, ...) in its __init__");
   const std::string name = py::str(object.attr("name"));
   if (!py::hasattr(object, "step")) throw ModelError("Python task '" + name + "' has no step(self, run) method");
   auto task =
@@ -173,6 +178,14 @@ struct ConditionView {
   }
 };
 
+/// True for a Python bool or a numpy one (what `array[i] > x` gives), not for other numbers.
+bool is_bool(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return true;
+  const py::handle type = py::type::of(value);
+  return py::str(type.attr("__name__")).cast<std::string>().rfind("bool", 0) == 0 &&
+         py::str(type.attr("__module__")).cast<std::string>() == "numpy";
+}
+
 /// A condition as Python holds it.
 struct PyCondition {
   Condition<R> condition;
@@ -188,16 +201,17 @@ PyCondition make_python_condition(const std::string& name, const py::function& f
     try {
       const py::object result = fn->get()(handle);
       view.context = nullptr;
-      if (py::isinstance<py::tuple>(result) && py::len(result) == 2) {
-        const bool holds = py::cast<py::tuple>(result)[0].cast<bool>();
+      const bool pair = py::isinstance<py::tuple>(result) && py::len(result) == 2;
+      const py::handle value = pair ? py::handle(py::cast<py::tuple>(result)[0]) : py::handle(result);
+      if (!is_bool(value))
+        throw std::runtime_error("condition '" + name + "' returned a " +
+                                 std::string(py::str(py::type::of(value).attr("__name__"))) +
+                                 ": return a bool, or (bool, why)");
+      const bool holds = value.cast<bool>();
+      if (pair) {
         if (!holds && why) *why = py::str(py::cast<py::tuple>(result)[1]);
         return holds;
       }
-      if (!py::isinstance<py::bool_>(result))
-        throw std::runtime_error("condition '" + name + "' returned a " +
-                                 std::string(py::str(py::type::of(result).attr("__name__"))) +
-                                 ": return a bool, or (bool, why)");
-      const bool holds = result.cast<bool>();
       if (!holds && why) *why = "'" + name + "' is false";
       return holds;
     } catch (py::error_already_set& error) {

@@ -304,3 +304,26 @@ def test_an_entry_keeps_its_matrix_and_robot_alive():
     gc.collect()
     assert entry.name == "get-ready-to-wave" and handle.name == "get-ready-to-wave"
     assert entry.line > 0 and entry.definition
+
+
+def test_a_condition_may_answer_with_numpy_bools_but_not_with_other_numbers(demos):
+    session = tm.Session(demos)
+    numpy_answer = Nod(preconditions=[tm.Condition("numpy", lambda v: v.position[0] > 100.0)])
+    refused = session.request(numpy_answer)
+    assert not refused and "'numpy' is false" in refused.reason
+    distance = Nod(preconditions=[tm.Condition("distance", lambda v: 0.5)])
+    with pytest.raises(RuntimeError, match="returned a float: return a bool"):
+        session.request(distance)
+    assert session.request(Nod())  # nothing was taken by the request that raised
+
+
+def test_a_task_that_forgot_super_init_is_refused_saying_so(demos):
+    class Forgot(tm.Task):
+        def __init__(self):
+            pass
+
+        def step(self, run):
+            return tm.COMPLETED
+
+    with pytest.raises(tm.ModelError, match="call super\\(\\).__init__"):
+        tm.Session(demos).request(Forgot())

@@ -41,7 +41,10 @@ public:
         completed_(task.states().size(), 0),
         pending_since_(task.states().size(), 0.0),
         outputs_of_(task.states().size()) {
-    actions_.resize(4 * task.transitions().size() + 2 * task.states().size() + 8);
+    // The action ring, a power of two long (an index is masked, not divided).
+    std::size_t ring = 8;
+    while (ring < 4 * task.transitions().size() + 2 * task.states().size() + 8) ring *= 2;
+    actions_.resize(ring);
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
       const auto& t = task.transitions()[i];
@@ -105,7 +108,10 @@ public:
       last_failed_ = state;  // a copy, not a format: dispatch stays a few ns (bench_mdm_dispatch)
       last_failure_.assign(message.detail.view());
     }
-    if (message.kind == MessageKind::task_complete) ++completed_[static_cast<std::size_t>(state)];
+    if (message.kind == MessageKind::task_complete) {
+      const auto k = static_cast<std::size_t>(state);
+      values_[task_->guard_layout().done(k)] = ++completed_[k];  // and its guard variable
+    }
     const bool caught = fire(state, message, view);
     if (outcome_ != MacroOutcome::running) return;
     if (message.kind == MessageKind::task_failed && !caught) {
@@ -122,7 +128,7 @@ public:
   /// Takes the next queued action; false when there is none.
   bool next_action(MacroAction& action) noexcept {
     if (action_first_ == action_size_) return false;
-    action = actions_[action_first_++ % actions_.size()];
+    action = actions_[action_first_++ & (actions_.size() - 1)];
     return true;
   }
   /// True when state `state` is waiting to be started (by service()).
@@ -183,25 +189,27 @@ public:
 
 private:
   // Fires every transition from `state` matching `message` whose guard holds; true if any matched.
+  // Reads the compiled table (MacroTask::dispatch_from); the declared transitions only for a user
+  // message's name and a guard.
   bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
     bool refreshed = false, caught = false;
-    const auto& transitions = task_->transitions();
-    for (const int index : task_->transitions_from(state)) {
-      const auto i = static_cast<std::size_t>(index);
-      const auto& t = transitions[i];
-      if (!t.message.matches(message)) continue;
-      if (guards_[i] || t.function) {
+    const auto span = task_->dispatch_from(state);
+    for (const CompiledTransition* t = span.first; t != span.second; ++t) {
+      if (t->kind != message.kind) continue;
+      const auto i = static_cast<std::size_t>(t->index);
+      if (t->kind == MessageKind::user && !task_->transitions()[i].message.matches(message)) continue;
+      if (t->guarded) {
         if (!refreshed) {
           refresh(view);
           refreshed = true;
         }
-        if (!holds(i, t)) continue;
+        if (!holds(i, task_->transitions()[i])) continue;
       }
       caught = true;
-      push({t.execute, t.target_index});
-      if (t.execute && !pending_[static_cast<std::size_t>(t.target_index)]) {
-        set_pending(t.target_index, true);
-        pending_since_[static_cast<std::size_t>(t.target_index)] = message.time;
+      push({t->execute, t->target});
+      if (t->execute && !pending_[static_cast<std::size_t>(t->target)]) {
+        set_pending(t->target, true);
+        pending_since_[static_cast<std::size_t>(t->target)] = message.time;
       }
     }
     return caught;
@@ -226,10 +234,7 @@ private:
       if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
     values_[GuardLayout::holding] = holding;
     values_[GuardLayout::failures] = failures_;
-    for (std::size_t k = 0; k < active_.size(); ++k) {
-      values_[layout.active(k)] = active_[k] != 0 ? 1.0 : 0.0;
-      values_[layout.done(k)] = completed_[k];
-    }
+    // The states' variables (active, done) are kept as they change: set_active(), on_ended().
     MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
     for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i)
       values_[layout.variable(i)] = task_->user_variables_of()[i].second(with_failures);
@@ -239,12 +244,13 @@ private:
       ++dropped_;
       return;
     }
-    actions_[action_size_++ % actions_.size()] = action;
+    actions_[action_size_++ & (actions_.size() - 1)] = action;
   }
   void set_active(int state, bool on) noexcept {
     char& flag = active_[static_cast<std::size_t>(state)];
     active_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
     flag = on ? 1 : 0;
+    values_[task_->guard_layout().active(static_cast<std::size_t>(state))] = on ? 1.0 : 0.0;  // its guard variable
   }
   void set_pending(int state, bool on) noexcept {
     char& flag = pending_[static_cast<std::size_t>(state)];

@@ -35,6 +35,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <type_traits>
 #include <unordered_map>
@@ -125,6 +126,12 @@ public:
   const std::vector<int>& transitions_from(int state) const noexcept {
     return by_source_[static_cast<std::size_t>(state + 1)];
   }
+  /// The transitions from state `state` (-1: the start) as dispatch reads them, in declared
+  /// order: [first, second).
+  std::pair<const CompiledTransition*, const CompiledTransition*> dispatch_from(int state) const noexcept {
+    const auto s = static_cast<std::size_t>(state + 1);
+    return {compiled_.data() + compiled_start_[s], compiled_.data() + compiled_start_[s + 1]};
+  }
   /// The index of state `name`, or -1.
   int state_index(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < states_.size(); ++i)
@@ -187,6 +194,8 @@ private:
   std::vector<MacroState<R>> states_;
   std::vector<Transition> transitions_;
   std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
+  std::vector<CompiledTransition> compiled_;  // the same, flat, compiled (dispatch_from)
+  std::vector<std::uint32_t> compiled_start_;  // where source state + 1's span starts in compiled_; one past: the end
   // Guard variables: built-in (t, holding, failures), the numeric parameters, the states', the
   // user variables (GuardLayout).
   std::vector<std::string> variable_names_;
@@ -400,6 +409,14 @@ public:
     task->by_source_.resize(states_.size() + 1);
     for (std::size_t i = 0; i < task->transitions_.size(); ++i)
       task->by_source_[static_cast<std::size_t>(task->transitions_[i].from_index + 1)].push_back(static_cast<int>(i));
+    for (const auto& from : task->by_source_) {
+      task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
+      for (const int i : from) {
+        const Transition& t = task->transitions_[static_cast<std::size_t>(i)];
+        task->compiled_.push_back({t.message.kind, t.execute, t.has_guard(), t.target_index, i});
+      }
+    }
+    task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
     define_variables(*task, where);
     for (const auto& t : task->transitions_)
       if (!t.guard.empty())

@@ -36,6 +36,17 @@ struct MessagePattern {
   std::string text() const { return kind == MessageKind::user ? name : message_name(kind); }
 };
 
+/// A transition as dispatch reads it (MacroTask::dispatch_from): what it listens for and what it
+/// does, 16 bytes, the transitions from one state contiguous, so a message touches a cache line or
+/// two instead of the declared transitions' strings.
+struct CompiledTransition {
+  MessageKind kind = MessageKind::task_complete;  ///< what it listens for (a user message: check its name too)
+  bool execute = true;                            ///< start (true) or terminate the target
+  bool guarded = false;                           ///< it has a guard (string or C++): evaluate it first
+  int target = -1;                                ///< the state acted on
+  int index = -1;                                 ///< its index in MacroTask::transitions() (its guard, its name)
+};
+
 /// One transition: on `message` from `from` (a state, or the start), if its guard holds (the
 /// expression `guard`, or the C++ `function`; neither: always), execute or terminate `target`.
 struct Transition {
