@@ -133,15 +133,18 @@ SLOWER_PLANNING = ("Ours is a SimpleSetup too; per plan it also checks the start
 
 NOTE_MSM = ("Boost.MSM compiles the transition table into templates at compile time: one active state, a dispatch table per event "
             "type indexed by state id, guards inlined.")
-SLOWER_MSM = ("Ours is built at run time (from XML or MacroBuilder) with concurrent states: per message it updates every state's "
-              "activity, scans the whole transition table for all rows matching (sender, message), evaluates guards as muParser byte "
-              "code and queues the actions for the manager. MSM resolves that at compile time for one active state. The price of "
-              "a machine loaded from a file, with concurrency; still ns per message, far below a 1 ms tick.")
+SLOWER_MSM = ("Ours is built at run time (from XML or MacroBuilder) with concurrent states. Its transitions are compiled, when the "
+              "machine is built, to a flat table indexed by (sender, message kind), so a message reads only the rows it can "
+              "fire; per message it still keeps the sender's and the target's activity and counts (for concurrency and the "
+              "stuck check), keeps the guard variables current when the machine has guards (muParser byte code reads them), "
+              "and queues the actions for the manager in a ring it drains. MSM resolves all of that at compile time for one "
+              "active state. The price of a machine loaded from a file, with concurrency; still ns per message, far below a "
+              "1 ms tick.")
 NOTE_SC = "Boost.Statechart allocates and frees a state object on every transition (its default allocator), as it is usually used."
 SLOWER_SC = SLOWER_MSM
 NOTE_SWITCH = "The switch is the floor: a hand-written next-state function (out of line), no machine at all."
 SLOWER_SWITCH = ("The floor knows the machine at compile time and only picks the next state; ours does what a run-time, concurrent "
-                 "machine must: activity of every state, a scan of the transition table, guards in muParser, an action queue.")
+                 "machine must: the states' activity, a table lookup, guards in muParser, an action queue.")
 
 NOTE_LOAD = ("Raw pugixml only parses. Ours parses the same text with pugixml, then checks every element's attributes, makes each "
              "task with its library, reads and checks its postures and trajectory sets from robots/humanoid26 (and retimes the "

@@ -151,8 +151,8 @@ ParameterSchema schema_of(const std::string& task, const py::dict& declared) {
 }
 
 std::shared_ptr<const Task<R>> wrap_python_task(const py::handle& object) {
-  for (const char* attribute : {"name", "chains", "parameters", "task_class", "tags", "priority", "preconditions",
-                                "inconditions"})
+  for (const char* attribute :
+       {"name", "chains", "parameters", "task_class", "tags", "priority", "preconditions", "inconditions"})
     if (!py::hasattr(object, attribute))
       throw ModelError("Python task of class " + std::string(py::str(py::type::of(object).attr("__name__"))) +
                        " has no '" + attribute + "': call super().__init__(name, chains, ...) in its __init__");

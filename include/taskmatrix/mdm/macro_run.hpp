@@ -36,10 +36,9 @@ public:
       : task_(&task),
         parameters_(std::move(parameters)),
         values_(task.variable_names().size(), 0.0),
-        active_(task.states().size(), 0),
-        pending_(task.states().size(), 0),
-        completed_(task.states().size(), 0),
-        pending_since_(task.states().size(), 0.0),
+        slots_(task.states().size()),
+        variables_(!task.variable_names().empty() && std::any_of(task.transitions().begin(), task.transitions().end(),
+                                                                 [](const Transition& t) { return t.has_guard(); })),
         outputs_of_(task.states().size()) {
     // The action ring, a power of two long (an index is masked, not divided).
     std::size_t ring = 8;
@@ -110,7 +109,8 @@ public:
     }
     if (message.kind == MessageKind::task_complete) {
       const auto k = static_cast<std::size_t>(state);
-      values_[task_->guard_layout().done(k)] = ++completed_[k];  // and its guard variable
+      const int done = ++slots_[k].completed;
+      if (variables_) values_[task_->guard_layout().done(k)] = done;  // its guard variable
     }
     const bool caught = fire(state, message, view);
     if (outcome_ != MacroOutcome::running) return;
@@ -132,15 +132,15 @@ public:
     return true;
   }
   /// True when state `state` is waiting to be started (by service()).
-  bool pending(int state) const noexcept { return pending_[static_cast<std::size_t>(state)] != 0; }
+  bool pending(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].pending != 0; }
   /// When state `state` was last executed by a transition (for its wait).
-  double pending_since(int state) const noexcept { return pending_since_[static_cast<std::size_t>(state)]; }
+  double pending_since(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].pending_since; }
   /// True when some state waits to be started.
   bool any_pending() const noexcept { return pending_count_ > 0; }
   /// Marks `state` pending (the manager calls this for execute actions).
   void mark_pending(int state) noexcept { set_pending(state, true); }
   /// True when state `state` is running.
-  bool active(int state) const noexcept { return active_[static_cast<std::size_t>(state)] != 0; }
+  bool active(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].active != 0; }
   /// How the machine stands.
   MacroOutcome outcome() const noexcept { return outcome_; }
   /// Why it failed, or what it recovered from.
@@ -193,9 +193,8 @@ private:
   // message's name and a guard.
   bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
     bool refreshed = false, caught = false;
-    const auto span = task_->dispatch_from(state);
+    const auto span = task_->dispatch_from(state, message.kind);
     for (const CompiledTransition* t = span.first; t != span.second; ++t) {
-      if (t->kind != message.kind) continue;
       const auto i = static_cast<std::size_t>(t->index);
       if (t->kind == MessageKind::user && !task_->transitions()[i].message.matches(message)) continue;
       if (t->guarded) {
@@ -207,9 +206,9 @@ private:
       }
       caught = true;
       push({t->execute, t->target});
-      if (t->execute && !pending_[static_cast<std::size_t>(t->target)]) {
+      if (t->execute && !slots_[static_cast<std::size_t>(t->target)].pending) {
         set_pending(t->target, true);
-        pending_since_[static_cast<std::size_t>(t->target)] = message.time;
+        slots_[static_cast<std::size_t>(t->target)].pending_since = message.time;
       }
     }
     return caught;
@@ -247,13 +246,13 @@ private:
     actions_[action_size_++ & (actions_.size() - 1)] = action;
   }
   void set_active(int state, bool on) noexcept {
-    char& flag = active_[static_cast<std::size_t>(state)];
+    char& flag = slots_[static_cast<std::size_t>(state)].active;
     active_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
     flag = on ? 1 : 0;
-    values_[task_->guard_layout().active(static_cast<std::size_t>(state))] = on ? 1.0 : 0.0;  // its guard variable
+    if (variables_) values_[task_->guard_layout().active(static_cast<std::size_t>(state))] = on ? 1.0 : 0.0;
   }
   void set_pending(int state, bool on) noexcept {
-    char& flag = pending_[static_cast<std::size_t>(state)];
+    char& flag = slots_[static_cast<std::size_t>(state)].pending;
     pending_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
     flag = on ? 1 : 0;
   }
@@ -297,10 +296,15 @@ private:
   Parameters parameters_;
   std::vector<double> values_;         // guard variables; the parsers hold pointers into it: never resized
   std::vector<detail::Guard> guards_;  // the string guards, by transition (empty: none)
-  std::vector<char> active_, pending_;
+  // What the machine keeps per state, together: a message touches one of these.
+  struct StateSlot {
+    char active = 0, pending = 0;  // running; waiting to be started
+    int completed = 0;             // task-complete messages so far
+    double pending_since = 0;      // when it was last executed
+  };
+  std::vector<StateSlot> slots_;
+  bool variables_ = false;  // some transition has a guard: keep the states' guard variables (active, done)
   int active_count_ = 0, pending_count_ = 0;
-  std::vector<int> completed_;
-  std::vector<double> pending_since_;
   std::vector<Parameters> outputs_of_;
   std::vector<MacroAction> actions_;
   std::size_t action_first_ = 0, action_size_ = 0;

@@ -35,11 +35,11 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <utility>
 #include <string_view>
 #include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace taskmatrix {
@@ -126,10 +126,12 @@ public:
   const std::vector<int>& transitions_from(int state) const noexcept {
     return by_source_[static_cast<std::size_t>(state + 1)];
   }
-  /// The transitions from state `state` (-1: the start) as dispatch reads them, in declared
-  /// order: [first, second).
-  std::pair<const CompiledTransition*, const CompiledTransition*> dispatch_from(int state) const noexcept {
-    const auto s = static_cast<std::size_t>(state + 1);
+  /// The transitions from state `state` (-1: the start) listening for messages of `kind`, as
+  /// dispatch reads them, in declared order: [first, second). A table indexed by (state, kind):
+  /// a message looks at no transition of another kind.
+  std::pair<const CompiledTransition*, const CompiledTransition*> dispatch_from(int state,
+                                                                                MessageKind kind) const noexcept {
+    const auto s = static_cast<std::size_t>(state + 1) * message_kinds + static_cast<std::size_t>(kind);
     return {compiled_.data() + compiled_start_[s], compiled_.data() + compiled_start_[s + 1]};
   }
   /// The index of state `name`, or -1.
@@ -194,8 +196,9 @@ private:
   std::vector<MacroState<R>> states_;
   std::vector<Transition> transitions_;
   std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
-  std::vector<CompiledTransition> compiled_;  // the same, flat, compiled (dispatch_from)
-  std::vector<std::uint32_t> compiled_start_;  // where source state + 1's span starts in compiled_; one past: the end
+  static constexpr std::size_t message_kinds = static_cast<std::size_t>(MessageKind::user) + 1;
+  std::vector<CompiledTransition> compiled_;   // the same, flat, by (source state + 1, kind) (dispatch_from)
+  std::vector<std::uint32_t> compiled_start_;  // where each (source + 1, kind) span starts in compiled_; then the end
   // Guard variables: built-in (t, holding, failures), the numeric parameters, the states', the
   // user variables (GuardLayout).
   std::vector<std::string> variable_names_;
@@ -409,13 +412,15 @@ public:
     task->by_source_.resize(states_.size() + 1);
     for (std::size_t i = 0; i < task->transitions_.size(); ++i)
       task->by_source_[static_cast<std::size_t>(task->transitions_[i].from_index + 1)].push_back(static_cast<int>(i));
-    for (const auto& from : task->by_source_) {
-      task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
-      for (const int i : from) {
-        const Transition& t = task->transitions_[static_cast<std::size_t>(i)];
-        task->compiled_.push_back({t.message.kind, t.execute, t.has_guard(), t.target_index, i});
+    for (const auto& from : task->by_source_)
+      for (std::size_t kind = 0; kind < MacroTask<R>::message_kinds; ++kind) {
+        task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
+        for (const int i : from) {
+          const Transition& t = task->transitions_[static_cast<std::size_t>(i)];
+          if (static_cast<std::size_t>(t.message.kind) == kind)
+            task->compiled_.push_back({t.message.kind, t.execute, t.has_guard(), t.target_index, i});
+        }
       }
-    }
     task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
     define_variables(*task, where);
     for (const auto& t : task->transitions_)
