@@ -30,6 +30,7 @@
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
+#include <taskmatrix/task/task_class_names.hpp>
 #include <taskmatrix/viz/graphviz.hpp>
 #include <taskmatrix/viz/timeline_svg.hpp>
 
@@ -322,7 +323,7 @@ private:
       else if (key == "takes")
         q.taking(ParameterSchema::parse_type(value));
       else if (key == "class")
-        q.of_class(class_of(value));
+        q.of_class(parse_task_class(value));
       else
         throw ModelError("unknown filter '" + key + "': use kind, tag, on, param, takes or class");
     }
@@ -336,34 +337,10 @@ private:
     return true;
   }
 
-  static TaskClass class_of(const std::string& word) {
-    if (word == "pcanned" || word == "periodic") return TaskClass::canned_periodic;
-    if (word == "acanned" || word == "aperiodic") return TaskClass::canned_aperiodic;
-    if (word == "postural") return TaskClass::postural;
-    if (word == "procedural") return TaskClass::procedural;
-    if (word == "macro") return TaskClass::macro;
-    throw ModelError("unknown class '" + word + "': use pcanned, acanned, postural, procedural or macro");
-  }
-  static const char* class_name(TaskClass c) {
-    switch (c) {
-      case TaskClass::canned_periodic:
-        return "pcanned";
-      case TaskClass::canned_aperiodic:
-        return "acanned";
-      case TaskClass::postural:
-        return "postural";
-      case TaskClass::procedural:
-        return "procedural";
-      case TaskClass::macro:
-        return "macro";
-    }
-    return "?";
-  }
-
   void print_line(const TaskEntry<R>& entry) const {
     const auto& t = *entry.task;
-    std::cout << "  " << t.name() << "  [" << class_name(t.task_class()) << "]  kind " << entry.kind << "  chains '"
-              << t.chains() << "'";
+    std::cout << "  " << t.name() << "  [" << task_class_name(t.task_class()) << "]  kind " << entry.kind
+              << "  chains '" << t.chains() << "'";
     if (!t.tags().empty()) {
       std::cout << "  tags";
       for (const auto& tag : t.tags()) std::cout << ' ' << tag;

@@ -16,6 +16,7 @@
 #include <taskmatrix/matrix/task_matrix.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/runtime_robot.hpp>
+#include <taskmatrix/task/task_class_names.hpp>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -99,10 +100,6 @@ std::shared_ptr<const Task<R>> task_from(const py::handle& value);
 /// The condition behind a Python value: a taskmatrix.Condition. TypeError otherwise.
 Condition<R> condition_from(const py::handle& value);
 
-/// The words for task classes in matrix files and queries (`pcanned`, `macro`, ...).
-const char* class_word(TaskClass task_class) noexcept;
-/// The class for `word`; ModelError naming the words otherwise.
-TaskClass class_from_word(const std::string& word);
 /// The names of the chains in `chains`.
 std::vector<std::string> chain_names(const RobotModel<R>& model, ChainSet chains);
 

@@ -60,7 +60,7 @@ TaskQuery query_of(const py::object& kind, const py::object& tag, const py::obje
   if (!chain.is_none()) q.on(chain.cast<std::string>());
   if (!parameter.is_none()) q.with_parameter(parameter.cast<std::string>());
   if (!takes.is_none()) q.taking(ParameterSchema::parse_type(takes.cast<std::string>()));
-  if (!task_class.is_none()) q.of_class(class_from_word(task_class.cast<std::string>()));
+  if (!task_class.is_none()) q.of_class(parse_task_class(task_class.cast<std::string>()));
   q.including_inapplicable(include_inapplicable);
   return q;
 }
@@ -74,7 +74,7 @@ void bind_matrix(py::module_& m) {
       .def_property_readonly(
           "name", [](const TaskHandle& t) { return t.task->name(); }, "Its name.")
       .def_property_readonly(
-          "task_class", [](const TaskHandle& t) { return class_word(t.task->task_class()); },
+          "task_class", [](const TaskHandle& t) { return task_class_name(t.task->task_class()); },
           "Its class: pcanned, acanned, postural, procedural or macro.")
       .def_property_readonly(
           "chains", [](const TaskHandle& t) { return t.task->chains(); }, "The chains it declares, as written.")
@@ -92,7 +92,7 @@ void bind_matrix(py::module_& m) {
       .def_property_readonly(
           "kind", [](const Entry& e) { return e.entry->kind; }, "What it does; variants share it (default: the name).")
       .def_property_readonly(
-          "task_class", [](const Entry& e) { return class_word(inner_task(*e.entry).task_class()); },
+          "task_class", [](const Entry& e) { return task_class_name(inner_task(*e.entry).task_class()); },
           "pcanned, acanned, postural, procedural or macro.")
       .def_property_readonly(
           "chains", [](const Entry& e) { return e.entry->task->chains(); }, "The chains it declares, as written.")
@@ -151,8 +151,8 @@ void bind_matrix(py::module_& m) {
           },
           "The task, to request or to use in a macro task.")
       .def("__repr__", [](const Entry& e) {
-        return "<Entry " + e.entry->task->name() + " [" + class_word(inner_task(*e.entry).task_class()) + "] chains '" +
-               e.entry->task->chains() + "'" + (e.entry->applicable ? "" : " (not applicable)") + ">";
+        return "<Entry " + e.entry->task->name() + " [" + task_class_name(inner_task(*e.entry).task_class()) +
+               "] chains '" + e.entry->task->chains() + "'" + (e.entry->applicable ? "" : " (not applicable)") + ">";
       });
 
   py::class_<Matrix, std::shared_ptr<Matrix>>(

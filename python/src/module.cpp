@@ -169,31 +169,6 @@ py::dict parameters_to_dict(const Parameters& parameters) {
   return out;
 }
 
-const char* class_word(TaskClass task_class) noexcept {
-  switch (task_class) {
-    case TaskClass::canned_periodic:
-      return "pcanned";
-    case TaskClass::canned_aperiodic:
-      return "acanned";
-    case TaskClass::postural:
-      return "postural";
-    case TaskClass::procedural:
-      return "procedural";
-    case TaskClass::macro:
-      return "macro";
-  }
-  return "?";
-}
-
-TaskClass class_from_word(const std::string& word) {
-  if (word == "pcanned") return TaskClass::canned_periodic;
-  if (word == "acanned") return TaskClass::canned_aperiodic;
-  if (word == "postural") return TaskClass::postural;
-  if (word == "procedural") return TaskClass::procedural;
-  if (word == "macro") return TaskClass::macro;
-  throw ModelError("unknown task class '" + word + "': use pcanned, acanned, postural, procedural or macro");
-}
-
 std::vector<std::string> chain_names(const RobotModel<R>& model, ChainSet chains) {
   std::vector<std::string> names;
   chains.for_each([&](ChainId id) { names.push_back(model.chains[id].name); });

@@ -158,10 +158,10 @@ std::shared_ptr<const Task<R>> wrap_python_task(const py::handle& object) {
                        " has no '" + attribute + "': call super().__init__(name, chains, ...) in its __init__");
   const std::string name = py::str(object.attr("name"));
   if (!py::hasattr(object, "step")) throw ModelError("Python task '" + name + "' has no step(self, run) method");
-  auto task =
-      std::make_shared<PythonTask>(std::make_shared<GilObject>(py::reinterpret_borrow<py::object>(object)), name,
-                                   class_from_word(py::str(object.attr("task_class"))), py::str(object.attr("chains")),
-                                   schema_of(name, object.attr("parameters").cast<py::dict>()));
+  auto task = std::make_shared<PythonTask>(
+      std::make_shared<GilObject>(py::reinterpret_borrow<py::object>(object)), name,
+      parse_task_class(py::str(object.attr("task_class")).cast<std::string>()), py::str(object.attr("chains")),
+      schema_of(name, object.attr("parameters").cast<py::dict>()));
   for (const auto& tag : object.attr("tags")) task->tag(py::str(tag));
   task->priority(object.attr("priority").cast<int>());
   for (const auto& c : object.attr("preconditions")) task->require(condition_from(c));
