@@ -152,11 +152,11 @@ Parameters parameters_for(const Task<R>& task, const py::dict& given) {
   for (const auto& [key, value] : given) {
     const std::string name = py::str(key);
     const ParameterSpec* spec = task.schema().find(name);
-    if (!spec) {
-      std::string known;
-      for (const auto& s : task.schema().specs()) known += " " + s.name + "=" + type_name(s.type);
-      throw ModelError("task '" + task.name() + "' has no parameter '" + name +
-                       "' (it takes:" + (known.empty() ? " nothing" : known) + ")");
+    if (!spec) {  // the schema's own refusal, which names what the task takes
+      Parameters unknown;
+      unknown.set(name, 0.0);
+      task.schema().bind(task.name(), unknown);
+      throw ModelError("task '" + task.name() + "' has no parameter '" + name + "'");  // (bind threw already)
     }
     parameters.set(name, parameter_from(spec->type, value, name));
   }
