@@ -68,6 +68,8 @@ private:
 /// that the manager contains like any task's failure. Call with the GIL held.
 std::string describe_python_error(py::error_already_set& error);
 
+/// The robot at its rest posture (postures/rest.xml), other joints at 0 or the limit nearest it.
+JointVector<R> rest_position(const Robot& robot);
 /// A joint vector from a Python sequence or numpy array of `model`'s size; ModelError, naming
 /// `what` and the sizes, otherwise.
 JointVector<R> joint_vector(const RobotModel<R>& model, const py::handle& values, const char* what);

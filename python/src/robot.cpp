@@ -10,6 +10,14 @@
 
 namespace taskmatrix::python {
 
+// The robot at its rest posture (postures/rest.xml), other joints at 0 or the limit nearest it.
+JointVector<R> rest_position(const Robot& robot) {
+  JointVector<R> q = robot.model.constant(0).cwiseMax(robot.model.lower).cwiseMin(robot.model.upper);
+  const std::string file = robot.resources.postures + "/rest.xml";
+  if (std::ifstream(file).good()) io::read_posture(robot.model, file).apply_to(q);
+  return q;
+}
+
 namespace {
 
 RobotPtr load(RobotResources resources) {
@@ -63,14 +71,6 @@ BasePose base_from(const py::object& base) {
   if (base.is_none()) return {};
   const auto v = vector3_from(base, "base (x, y, yaw)");
   return BasePose{v.x(), v.y(), v.z()};
-}
-
-// The robot at its rest posture (postures/rest.xml), other joints at 0 or the limit nearest it.
-JointVector<R> rest_position(const Robot& robot) {
-  JointVector<R> q = robot.model.constant(0).cwiseMax(robot.model.lower).cwiseMin(robot.model.upper);
-  const std::string file = robot.resources.postures + "/rest.xml";
-  if (std::ifstream(file).good()) io::read_posture(robot.model, file).apply_to(q);
-  return q;
 }
 
 // The chains whose joints move `link`.

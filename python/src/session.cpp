@@ -95,7 +95,7 @@ public:
           std::size_t log_capacity)
       : matrix_(std::move(matrix)), robot_(matrix_->robot), model_(robot_->model), kinematics_(model_) {
     RobotState<R> start(model_);
-    start.position = position.is_none() ? rest() : joint_vector(model_, position, "Session: position");
+    start.position = position.is_none() ? rest_position(*robot_) : joint_vector(model_, position, "Session: position");
     if (dynamic)
       sim_ = std::make_unique<SimulatorOf<DynamicSimulator<R>>>(model_, period > 0 ? period : 0.002, start);
     else
@@ -223,13 +223,6 @@ public:
   long ticks = 0;
 
 private:
-  JointVector<R> rest() const {
-    JointVector<R> q = model_.constant(0).cwiseMax(model_.lower).cwiseMin(model_.upper);
-    const std::string file = robot_->resources.postures + "/rest.xml";
-    if (std::ifstream(file).good()) io::read_posture(model_, file).apply_to(q);
-    return q;
-  }
-
   void period() {
     const double dt = sim_->step_size();
     for (auto& person : world_.people)
