@@ -154,7 +154,7 @@ endif()
 # plugins, and hostile input (issue 19): files (opening, confinement, plugins inspected before they
 # load), structure (depth, size, time, URDF values), the XML layer (NUL, duplicates, DOCTYPE,
 # names, encodings, ranges).
-taskmatrix_test(test_matrix matrix/task_matrix_test.cpp matrix/online_additions_test.cpp task/plugin_test.cpp
+taskmatrix_test(test_matrix matrix/task_matrix_test.cpp matrix/persistent_map_test.cpp matrix/online_additions_test.cpp task/plugin_test.cpp
                 io/hostile_files_test.cpp io/hostile_structure_test.cpp io/hostile_xml_test.cpp LINK taskmatrix_demo_instances TaskMatrix::exec ${CMAKE_DL_LIBS})
 add_dependencies(test_matrix taskmatrix_facing_plugin taskmatrix_no_entry_plugin taskmatrix_bad_version_plugin
                  taskmatrix_marker_plugin taskmatrix_marker_entry_plugin)

@@ -82,24 +82,28 @@ TaskQuery query(int which) {
   }
 }
 
-// The peer: a scan of every task, each task's chain keys computed once (here, outside the timed
-// loop), as MatrixSnapshot::reindex() computes them for its index: the chain words the task
-// declares, the candidates of an abstract one, the abstract chains a specific one is a candidate of.
+// The peer: a scan of every task, as a user who kept the tasks in a list (a vector, copied out of
+// the snapshot once) would write it, each task's chain keys computed once (here, outside the timed
+// loop), as MatrixSnapshot indexes them: the chain words the task declares, the candidates of an
+// abstract one, the abstract chains a specific one is a candidate of.
 class PrecomputedScan {
 public:
   explicit PrecomputedScan(const MatrixSnapshot<R>& matrix) : matrix_(&matrix) {
+    tasks_.reserve(matrix.tasks().size());
     keys_.reserve(matrix.tasks().size());
-    for (const auto& entry : matrix.tasks()) keys_.push_back(chain_keys(*entry.task));
+    for (const auto& entry : matrix.tasks()) {
+      tasks_.push_back(&entry);
+      keys_.push_back(chain_keys(*entry.task));
+    }
   }
 
   // The tasks matching `query`, in the order added (what select() answers).
   std::vector<const TaskEntry<R>*> select(const TaskQuery& query) const {
-    const auto& tasks = matrix_->tasks();
     const std::string_view chain = query.runs_on ? chain_key(*query.runs_on) : std::string_view();
     std::vector<const TaskEntry<R>*> out;
     const std::vector<std::string>* keys = keys_.data();
-    for (const auto& entry : tasks) {
-      if (matches(entry, *keys, query, chain)) out.push_back(&entry);
+    for (const TaskEntry<R>* entry : tasks_) {
+      if (matches(*entry, *keys, query, chain)) out.push_back(entry);
       ++keys;
     }
     return out;
@@ -168,6 +172,7 @@ private:
   }
 
   const MatrixSnapshot<R>* matrix_;
+  std::vector<const TaskEntry<R>*> tasks_;      // in the order added
   std::vector<std::vector<std::string>> keys_;  // per task, in the order added
 };
 
@@ -210,7 +215,8 @@ void Sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"tasks", "query"})->Unit(benchmark::kMicrosecond);
 }
 
-// One online addition to a matrix of `n` tasks: copy, check, reindex, publish.
+// One online addition to a matrix of `n` tasks: copy (share), check what it touched, index the
+// task, publish; from the 11th iteration on, a replacement of one of ten tasks.
 void BM_MatrixEdit(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   matrix_of(n);

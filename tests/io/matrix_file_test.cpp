@@ -120,6 +120,14 @@ void same_machine(const MacroTask<R>& a, const MacroTask<R>& b) {
   CHECK(a.variable_names() == b.variable_names());
 }
 
+// The tasks of `s`, in the order added.
+template <class R>
+std::vector<const TaskEntry<R>*> in_order(const MatrixSnapshot<R>& s) {
+  std::vector<const TaskEntry<R>*> out;
+  for (const auto& entry : s.tasks()) out.push_back(&entry);
+  return out;
+}
+
 // Same matrix: entries, kinds, definitions, chains, schemas, conditions, machines.
 template <class R>
 void same_matrix(const MatrixSnapshot<R>& a, const MatrixSnapshot<R>& b) {
@@ -140,9 +148,10 @@ void same_matrix(const MatrixSnapshot<R>& a, const MatrixSnapshot<R>& b) {
   CHECK(pa == pb);
   CHECK(ma == mb);
   REQUIRE(a.tasks().size() == b.tasks().size());
-  for (std::size_t i = 0; i < a.tasks().size(); ++i) {
-    const auto& x = a.tasks()[i];
-    const auto& y = b.tasks()[i];
+  const std::vector<const TaskEntry<R>*> as = in_order(a), bs = in_order(b);
+  for (std::size_t i = 0; i < as.size(); ++i) {
+    const auto& x = *as[i];
+    const auto& y = *bs[i];
     INFO("task " << x.task->name());
     CHECK(x.task->name() == y.task->name());
     CHECK(x.kind == y.kind);
@@ -453,8 +462,9 @@ TEST_CASE("conditions and tasks may be written in any order; composites resolve 
                          context<R>());
   const auto s = matrix.snapshot();
   REQUIRE(s->tasks().size() == 4);
-  CHECK(s->tasks()[0].task->name() == "outer");  // in the order written, though built last
-  CHECK(s->tasks()[1].task->name() == "greet");
+  const auto order = in_order(*s);
+  CHECK(order[0]->task->name() == "outer");  // in the order written, though built last
+  CHECK(order[1]->task->name() == "greet");
   CHECK(dynamic_cast<const MacroTask<R>&>(*s->at("outer").task).states()[0].task ==
         s->at("greet").task);  // a macro in a macro
   const auto& greet = s->at("greet");

@@ -213,3 +213,103 @@ TEST_CASE("replacing a task: new requests see it, macro tasks are rebound, runni
                     Catch::Contains("has no parameter 'ticks', which the machine sets"));
   CHECK(matrix.version() == version);
 }
+
+TEST_CASE("edits share what they do not touch: random edits keep every index exact and every old snapshot intact",
+          "[matrix][edit][persistent]") {
+  using R = test::Humanoid26;
+  TaskMatrix<R> matrix(test::model<R>());
+  std::mt19937 rng(23);
+  const std::vector<std::string> chains{"singlehand", "righthand", "lefthand", "rightarm", "leftarm",
+                                        "singlearm",  "base",      "head",     "singlearm base"},
+      tags{"a", "b", "c", "d", "e"}, kinds{"k0", "k1", "k2", "k3"};
+  auto random_task = [&](const std::string& name) {
+    auto task = std::make_shared<test::ScriptedTask<R>>(name, chains[rng() % chains.size()]);
+    task->tag(tags[rng() % tags.size()]);
+    if (rng() % 2) task->tag(tags[rng() % tags.size()]);
+    return task;
+  };
+  // The expected matrix: names in the order added, with their kinds.
+  std::vector<std::pair<std::string, std::string>> expected;
+  std::vector<std::pair<std::shared_ptr<const MatrixSnapshot<R>>, std::vector<std::pair<std::string, std::string>>>>
+      kept;
+  auto listed = [](const MatrixSnapshot<R>& s) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& entry : s.tasks()) out.emplace_back(entry.task->name(), entry.kind);
+    return out;
+  };
+  for (int step = 0; step < 600; ++step) {
+    const std::string name = "t" + std::to_string(rng() % 120);
+    const auto it = std::find_if(expected.begin(), expected.end(), [&](const auto& e) { return e.first == name; });
+    const auto before = matrix.snapshot();
+    if (it != expected.end() && rng() % 3 == 0) {
+      matrix.edit([&](MatrixEdit<R>& e) { e.remove(Reference::Kind::task, name); });
+      expected.erase(it);
+    } else {
+      const std::string kind = kinds[rng() % kinds.size()];
+      matrix.edit([&](MatrixEdit<R>& e) { e.put_task(random_task(name), kind); });
+      if (it != expected.end())
+        it->second = kind;  // a replaced task keeps its place
+      else
+        expected.emplace_back(name, kind);
+    }
+    const auto now = matrix.snapshot();
+    REQUIRE(listed(*now) == expected);
+    // Entries the edit did not touch are the very objects of the version before.
+    for (const auto& entry : before->tasks())
+      if (entry.task->name() != name) REQUIRE(now->task(entry.task->name()) == &entry);
+    if (step % 50 == 0) kept.emplace_back(now, expected);
+    for (int q = 0; q < 10; ++q) {
+      TaskQuery query;
+      if (rng() % 2) query.of_kind(kinds[rng() % kinds.size()]);
+      if (rng() % 2) query.tagged(tags[rng() % tags.size()]);
+      if (rng() % 2) query.on(chains[rng() % chains.size()]);
+      if (rng() % 4 == 0) query.with_parameter("ticks");
+      REQUIRE(names<R>(now->select(query)) == names<R>(now->select_by_scan(query)));
+    }
+  }
+  for (const auto& [snapshot, tasks] : kept) CHECK(listed(*snapshot) == tasks);
+}
+
+TEST_CASE("references are checked through the edit's reach: a removal still used, a removal put back, "
+          "macro tasks rebound through two levels",
+          "[matrix][edit][persistent]") {
+  using R = test::Humanoid26;
+  TaskMatrix<R> matrix(test::model<R>());
+  matrix.edit([&](MatrixEdit<R>& e) {
+    e.add_task(scripted<R>("look", "head"));
+    e.add_task(MacroBuilder<R>("inner")
+                   .chains("head")
+                   .state("look", e.current().at("look").task)
+                   .set("ticks", 5L)
+                   .final()
+                   .on_start()
+                   .execute("look")
+                   .build());
+    e.add_task(MacroBuilder<R>("outer")
+                   .chains("head")
+                   .state("inner", e.current().at("inner").task)
+                   .final()
+                   .on_start()
+                   .execute("inner")
+                   .build());
+  });
+  const auto before = matrix.snapshot();
+  CHECK_THROWS_WITH(matrix.edit([&](MatrixEdit<R>& e) { e.remove(Reference::Kind::task, "look"); }),
+                    Catch::Contains("task 'inner' (C++) uses task 'look', which is not in the matrix"));
+  CHECK(matrix.snapshot() == before);
+  // Removed and put back in one edit: nothing dangles.
+  matrix.edit([&](MatrixEdit<R>& e) {
+    e.remove(Reference::Kind::task, "look");
+    e.put_task(scripted<R>("look", "head"));
+  });
+  const auto now = matrix.snapshot();
+  const auto& outer = dynamic_cast<const MacroTask<R>&>(*now->at("outer").task);
+  const auto& inner = dynamic_cast<const MacroTask<R>&>(*outer.states()[0].task);
+  CHECK(outer.states()[0].task == now->at("inner").task);
+  CHECK(inner.states()[0].task == now->at("look").task);
+  CHECK(now->at("look").task != before->at("look").task);
+  // The look at the end of the list now: it was removed, then added.
+  std::vector<std::string> order;
+  for (const auto& entry : now->tasks()) order.push_back(entry.task->name());
+  CHECK(order == std::vector<std::string>{"inner", "outer", "look"});
+}

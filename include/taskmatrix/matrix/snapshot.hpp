@@ -2,22 +2,23 @@
 /// \file snapshot.hpp
 /// MatrixSnapshot<R>: one immutable version of the task matrix, its entries by name and the
 /// indexes its queries intersect.
+///
+/// Every store of a snapshot (its entries, the name table, each posting list, the references
+/// between entries) is a PersistentMap: the next version shares every node an edit did not touch,
+/// so an edit costs what it changes (O(log n) per entry changed), not the size of the matrix.
 
+#include <taskmatrix/core/persistent_map.hpp>
 #include <taskmatrix/matrix/entries.hpp>
+#include <taskmatrix/matrix/entry_views.hpp>
 #include <taskmatrix/matrix/not_applicable.hpp>
 #include <taskmatrix/matrix/query.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
-#include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
-#include <unordered_map>
+#include <string_view>
 #include <vector>
 
 namespace taskmatrix {
@@ -42,8 +43,8 @@ public:
   const MotionEntry<R>* motion(std::string_view name) const { return find(motions_, name); }
   /// The task `name`, or nullptr.
   const TaskEntry<R>* task(std::string_view name) const {
-    const auto it = task_index_.find(std::string(name));
-    return it == task_index_.end() ? nullptr : &tasks_[it->second];
+    const auto* id = task_index_.find(name);
+    return id ? tasks_.find(*id)->get() : nullptr;
   }
   /// The task `name`; throws ModelError saying which names exist when there is none, and saying
   /// why when it is not applicable on this robot (task() still gives its entry).
@@ -55,31 +56,35 @@ public:
       return *entry;
     }
     std::string known;
-    for (std::size_t i = 0; i < tasks_.size() && i < 20; ++i) known += (i ? ", " : "") + tasks_[i].task->name();
+    std::size_t listed = 0;
+    for (const auto& entry : tasks()) {
+      if (listed == 20) break;
+      known += (listed++ ? ", " : "") + entry.task->name();
+    }
     throw ModelError("the task matrix has no task '" + std::string(name) + "'" +
                      (tasks_.empty() ? std::string(" (it is empty)")
                                      : " (it has " + known + (tasks_.size() > 20 ? ", ..." : "") + ")"));
   }
-  /// Every task, in the order added.
-  const std::vector<TaskEntry<R>>& tasks() const noexcept { return tasks_; }
+  /// Every task, in the order added (a replaced task keeps its place).
+  EntriesInOrder<TaskEntry<R>> tasks() const noexcept { return EntriesInOrder<TaskEntry<R>>(tasks_); }
   /// Every condition, by name.
-  const std::map<std::string, ConditionEntry<R>>& conditions() const noexcept { return conditions_; }
+  EntriesByName<ConditionEntry<R>> conditions() const noexcept { return EntriesByName<ConditionEntry<R>>(conditions_); }
   /// Every posture, by name.
-  const std::map<std::string, PostureEntry<R>>& postures() const noexcept { return postures_; }
+  EntriesByName<PostureEntry<R>> postures() const noexcept { return EntriesByName<PostureEntry<R>>(postures_); }
   /// Every motion, by name.
-  const std::map<std::string, MotionEntry<R>>& motions() const noexcept { return motions_; }
+  EntriesByName<MotionEntry<R>> motions() const noexcept { return EntriesByName<MotionEntry<R>>(motions_); }
 
   /// The tasks that are not applicable on this robot, in the order added (each says why).
   std::vector<const TaskEntry<R>*> inapplicable() const {
     std::vector<const TaskEntry<R>*> out;
-    for (const auto& entry : tasks_)
+    for (const auto& entry : tasks())
       if (!entry.applicable) out.push_back(&entry);
     return out;
   }
   /// The conditions that are not applicable on this robot, by name (each says why).
   std::vector<const ConditionEntry<R>*> inapplicable_conditions() const {
     std::vector<const ConditionEntry<R>*> out;
-    for (const auto& [name, entry] : conditions_)
+    for (const auto& [name, entry] : conditions())
       if (!entry.applicable) out.push_back(&entry);
     return out;
   }
@@ -87,11 +92,11 @@ public:
   /// The tasks matching `query`, in the order added: posting lists intersected, smallest first.
   /// Tasks not applicable on this robot are left out unless `query.include_inapplicable`.
   std::vector<const TaskEntry<R>*> select(const TaskQuery& query) const {
-    std::vector<const std::vector<std::uint32_t>*> lists;
-    static const std::vector<std::uint32_t> none;
+    std::vector<const PostingList*> lists;
+    static const PostingList none;
     auto add = [&](const auto& index, const auto& key) {
-      const auto it = index.find(key);
-      lists.push_back(it == index.end() ? &none : &it->second);
+      const auto* list = index.find(key);
+      lists.push_back(list ? list : &none);
     };
     if (query.kind) add(by_kind_, *query.kind);
     for (const auto& tag : query.tags) add(by_tag_, tag);
@@ -101,17 +106,26 @@ public:
     if (query.runs_on) add(by_chain_, chain_key(*query.runs_on));
     std::vector<const TaskEntry<R>*> out;
     if (lists.empty()) {
-      for (const auto& entry : tasks_)
+      for (const auto& entry : tasks())
         if (entry.applicable || query.include_inapplicable) out.push_back(&entry);
       return out;
     }
     std::sort(lists.begin(), lists.end(), [](const auto* a, const auto* b) { return a->size() < b->size(); });
-    for (std::uint32_t id : *lists.front()) {
-      if (!tasks_[id].applicable && !query.include_inapplicable) continue;
+    // The smallest list walked in order; a cursor in each other list moves on to each of its ids.
+    std::vector<typename PostingList::const_iterator> cursors;
+    cursors.reserve(lists.size() - 1);
+    for (std::size_t l = 1; l < lists.size(); ++l) cursors.push_back(lists[l]->begin());
+    for (const auto [id, entry] : *lists.front()) {
       bool everywhere = true;
-      for (std::size_t l = 1; l < lists.size() && everywhere; ++l)
-        everywhere = std::binary_search(lists[l]->begin(), lists[l]->end(), id);
-      if (everywhere) out.push_back(&tasks_[id]);
+      for (auto& cursor : cursors) {
+        cursor.seek(id);
+        if (cursor == typename PostingList::const_iterator()) return out;  // a list has no more ids
+        if ((*cursor).first != id) {
+          everywhere = false;
+          break;
+        }
+      }
+      if (everywhere && (entry->applicable || query.include_inapplicable)) out.push_back(entry);
     }
     return out;
   }
@@ -119,8 +133,8 @@ public:
   /// The same answer by looking at every task (the benchmark's baseline; also a cross-check).
   std::vector<const TaskEntry<R>*> select_by_scan(const TaskQuery& query) const {
     std::vector<const TaskEntry<R>*> out;
-    for (std::uint32_t id = 0; id < tasks_.size(); ++id)
-      if (matches(id, query)) out.push_back(&tasks_[id]);
+    for (const auto& entry : tasks())
+      if (matches(entry, query)) out.push_back(&entry);
     return out;
   }
 
@@ -183,10 +197,15 @@ private:
   template <class>
   friend class MatrixEdit;
 
-  template <class Map>
-  static const typename Map::mapped_type* find(const Map& map, std::string_view name) {
-    const auto it = map.find(std::string(name));
-    return it == map.end() ? nullptr : &it->second;
+  // A posting list: the tasks with one index key, by id (so in the order added).
+  using PostingList = PersistentMap<std::uint64_t, const TaskEntry<R>*>;
+  template <class E>
+  using ByName = PersistentMap<std::string, std::shared_ptr<const E>>;
+
+  template <class E>
+  static const E* find(const ByName<E>& map, std::string_view name) {
+    const auto* entry = map.find(name);
+    return entry ? entry->get() : nullptr;
   }
 
   // The index key of a chain word: the robot's own name for a specific chain (or role), the name
@@ -196,8 +215,7 @@ private:
     return word;
   }
 
-  bool matches(std::uint32_t id, const TaskQuery& query) const {
-    const TaskEntry<R>& entry = tasks_[id];
+  bool matches(const TaskEntry<R>& entry, const TaskQuery& query) const {
     const Task<R>& task = *entry.task;
     if (!entry.applicable && !query.include_inapplicable) return false;
     if (query.kind && entry.kind != *query.kind) return false;
@@ -262,43 +280,129 @@ private:
     }
   }
 
-  // Rebuilds every index and the name table from tasks_.
-  void reindex() {
-    task_index_.clear();
-    by_kind_.clear();
-    by_tag_.clear();
-    by_class_.clear();
-    by_parameter_.clear();
-    by_type_.clear();
-    by_chain_.clear();
-    for (std::uint32_t id = 0; id < tasks_.size(); ++id) {
-      const TaskEntry<R>& entry = tasks_[id];
-      const Task<R>& task = *entry.task;
-      task_index_.emplace(task.name(), id);
-      by_kind_[entry.kind].push_back(id);
-      for (const auto& tag : task.tags()) push_unique(by_tag_[tag], id);
-      by_class_[static_cast<int>(task.task_class())].push_back(id);
-      for (const auto& spec : task.schema().specs()) {
-        by_parameter_[spec.name].push_back(id);
-        push_unique(by_type_[static_cast<int>(spec.type)], id);
-      }
-      for (const auto& key : chain_keys(task)) by_chain_[key].push_back(id);
+  // The references key of an entry: its kind as one character, then its name.
+  static std::string reference_key(Reference::Kind kind, std::string_view name) {
+    std::string key(1, static_cast<char>('0' + static_cast<int>(kind)));
+    key += name;
+    return key;
+  }
+  static Reference::Kind reference_kind(const std::string& key) {
+    return static_cast<Reference::Kind>(key.front() - '0');
+  }
+
+  // Adds `entry` (with `id`) to the posting lists of its keys, or removes it (`add` false).
+  void index(std::uint64_t id, const TaskEntry<R>& entry, bool add) {
+    const Task<R>& task = *entry.task;
+    const TaskEntry<R>* value = add ? &entry : nullptr;
+    post(by_kind_, entry.kind, id, value);
+    for (const auto& tag : task.tags()) post(by_tag_, tag, id, value);
+    post(by_class_, static_cast<int>(task.task_class()), id, value);
+    for (const auto& spec : task.schema().specs()) {
+      post(by_parameter_, spec.name, id, value);
+      post(by_type_, static_cast<int>(spec.type), id, value);
+    }
+    for (const auto& key : chain_keys(task)) post(by_chain_, key, id, value);
+  }
+  // Puts `id` (with `entry`) into the posting list of `key`, or takes it out (`entry` null).
+  template <class Index, class Key>
+  static void post(Index& index, const Key& key, std::uint64_t id, const TaskEntry<R>* entry) {
+    const PostingList* found = index.find(key);
+    if (!found && !entry) return;
+    PostingList list = found ? *found : PostingList();
+    if (entry)
+      list.set(id, entry);
+    else
+      list.erase(id);
+    if (list.empty())
+      index.erase(key);
+    else
+      index.set(typename Index::key_type(key), std::move(list));
+  }
+
+  // Records (or forgets) that entry `name` of `kind` uses what `info` lists.
+  void link(Reference::Kind kind, std::string_view name, const EntryInfo& info, bool add) {
+    const std::string user = reference_key(kind, name);
+    for (const auto& r : info.uses) {
+      std::string used = reference_key(r.kind, r.name);
+      const auto* found = used_by_.find(used);
+      if (!found && !add) continue;
+      PersistentSet<std::string> users = found ? *found : PersistentSet<std::string>();
+      if (add)
+        users.set(user);
+      else
+        users.erase(user);
+      if (users.empty())
+        used_by_.erase(used);
+      else
+        used_by_.set(std::move(used), std::move(users));
     }
   }
-  static void push_unique(std::vector<std::uint32_t>& list, std::uint32_t id) {
-    if (list.empty() || list.back() != id) list.push_back(id);
+  // The entries that use entry `name` of `kind`, as reference keys; nullptr when none does.
+  const PersistentSet<std::string>* users_of(Reference::Kind kind, std::string_view name) const {
+    return used_by_.find(reference_key(kind, name));
+  }
+
+  // Adds or replaces the task entry of `entry`'s name (a replaced task keeps its place); returns
+  // whether one was replaced.
+  bool put_task_entry(std::shared_ptr<const TaskEntry<R>> entry) {
+    const std::string& name = entry->task->name();
+    std::uint64_t id = next_id_;
+    const bool replaced = remove_task_entry(name, &id);
+    if (!replaced) {
+      ++next_id_;
+      task_index_.set(name, id);
+    }
+    index(id, *entry, true);
+    link(Reference::Kind::task, name, entry->info, true);
+    tasks_.set(id, std::move(entry));
+    return replaced;
+  }
+  // Takes task `name` out of every index (out of the name table too unless `keep_id` is given,
+  // which then receives its id, for put_task_entry); returns whether there was one.
+  bool remove_task_entry(std::string_view name, std::uint64_t* keep_id = nullptr) {
+    const auto* found = task_index_.find(name);
+    if (!found) return false;
+    const std::uint64_t id = *found;
+    const std::shared_ptr<const TaskEntry<R>> old = *tasks_.find(id);
+    index(id, *old, false);
+    link(Reference::Kind::task, name, old->info, false);
+    if (keep_id) {
+      *keep_id = id;
+    } else {
+      tasks_.erase(id);
+      task_index_.erase(name);
+    }
+    return true;
+  }
+  // Adds or replaces the entry `name` of a by-name store.
+  template <class E>
+  void put_named(ByName<E>& map, Reference::Kind kind, std::string name, std::shared_ptr<const E> entry) {
+    remove_named(map, kind, name);
+    link(kind, name, entry->info, true);
+    map.set(std::move(name), std::move(entry));
+  }
+  // Removes the entry `name` of a by-name store; returns whether there was one.
+  template <class E>
+  bool remove_named(ByName<E>& map, Reference::Kind kind, std::string_view name) {
+    const auto* found = map.find(name);
+    if (!found) return false;
+    link(kind, name, (*found)->info, false);
+    map.erase(name);
+    return true;
   }
 
   const RobotModel<R>* model_;
   std::uint64_t version_ = 0;
-  std::map<std::string, ConditionEntry<R>> conditions_;
-  std::map<std::string, PostureEntry<R>> postures_;
-  std::map<std::string, MotionEntry<R>> motions_;
-  std::vector<TaskEntry<R>> tasks_;
-  std::unordered_map<std::string, std::uint32_t> task_index_;
-  // Posting lists: task ids in increasing order.
-  std::unordered_map<std::string, std::vector<std::uint32_t>> by_kind_, by_tag_, by_parameter_, by_chain_;
-  std::unordered_map<int, std::vector<std::uint32_t>> by_class_, by_type_;
+  std::uint64_t next_id_ = 0;  // the id of the next task added: ids only grow, so they keep the order added
+  ByName<ConditionEntry<R>> conditions_;
+  ByName<PostureEntry<R>> postures_;
+  ByName<MotionEntry<R>> motions_;
+  PersistentMap<std::uint64_t, std::shared_ptr<const TaskEntry<R>>> tasks_;  // by id
+  PersistentMap<std::string, std::uint64_t> task_index_;                    // name to id
+  PersistentMap<std::string, PostingList> by_kind_, by_tag_, by_parameter_, by_chain_;
+  PersistentMap<int, PostingList> by_class_, by_type_;
+  // Reference key of an entry to the reference keys of the entries that use it.
+  PersistentMap<std::string, PersistentSet<std::string>> used_by_;
 };
 
 }  // namespace taskmatrix

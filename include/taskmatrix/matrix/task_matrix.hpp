@@ -5,9 +5,10 @@
 /// extended while the robot runs.
 ///
 /// - **Snapshots.** The matrix is a sequence of immutable MatrixSnapshot<R>s. Readers take the
-///   current one (`snapshot()`) and keep it as long as they like; an edit copies the current one,
-///   applies every change, checks the result and publishes it in one step, or throws and publishes
-///   nothing. A running task holds its Task object, so it keeps the version it started with; new
+///   current one (`snapshot()`) and keep it as long as they like; an edit copies the current one
+///   (sharing all of it: its stores are persistent maps), applies every change, checks what it
+///   touched and publishes the result in one step, or throws and publishes nothing. An edit costs
+///   what it changes, not the size of the matrix. A running task holds its Task object, so it keeps the version it started with; new
 ///   requests see the new version. The execution manager's tick never reads the matrix at all.
 /// - **References.** Every entry lists what it uses (conditions, postures, motions, tasks). An edit
 ///   that leaves a reference dangling, or makes macro tasks contain themselves, is refused naming
@@ -40,6 +41,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace taskmatrix {
@@ -55,26 +57,31 @@ public:
   /// Adds condition `condition` (named by its name); throws ModelError when the name is taken.
   void add_condition(Condition<R> condition, EntryInfo info = {}) {
     const std::string name = condition.name();
-    if (next_->conditions_.count(name))
-      throw ModelError("condition '" + name + "' is already in the matrix (from " +
-                       next_->conditions_.at(name).info.origin.describe() +
+    if (const auto* existing = next_->condition(name))
+      throw ModelError("condition '" + name + "' is already in the matrix (from " + existing->info.origin.describe() +
                        "): replace it, or give this one another name");
-    next_->conditions_.emplace(name, condition_entry(std::move(condition), std::move(info)));
+    put_condition(std::move(condition), std::move(info));
   }
   /// Adds or replaces condition `condition`. A not_applicable_condition() makes its entry not applicable.
   void put_condition(Condition<R> condition, EntryInfo info = {}) {
-    const std::string name = condition.name();
-    next_->conditions_.insert_or_assign(name, condition_entry(std::move(condition), std::move(info)));
+    std::string name = condition.name();
+    touched_.push_back({Reference::Kind::condition, name});
+    next_->put_named(next_->conditions_, Reference::Kind::condition, std::move(name),
+                     condition_entry(std::move(condition), std::move(info)));
   }
   /// Adds posture `name` (a file name, `wave-posture.xml`); an existing one is replaced.
   void put_posture(std::string name, std::shared_ptr<const Posture<R>> posture, EntryInfo info = {}) {
     if (!posture) throw ModelError("posture '" + name + "' is empty");
-    next_->postures_.insert_or_assign(std::move(name), PostureEntry<R>{std::move(posture), std::move(info)});
+    touched_.push_back({Reference::Kind::posture, name});
+    next_->put_named(next_->postures_, Reference::Kind::posture, std::move(name),
+                     std::make_shared<const PostureEntry<R>>(PostureEntry<R>{std::move(posture), std::move(info)}));
   }
   /// Adds motion `name` (a file name, `wave.xml`); an existing one is replaced.
   void put_motion(std::string name, std::shared_ptr<const TrajectorySet<R>> motion, EntryInfo info = {}) {
     if (!motion) throw ModelError("motion '" + name + "' is empty");
-    next_->motions_.insert_or_assign(std::move(name), MotionEntry<R>{std::move(motion), std::move(info)});
+    touched_.push_back({Reference::Kind::motion, name});
+    next_->put_named(next_->motions_, Reference::Kind::motion, std::move(name),
+                     std::make_shared<const MotionEntry<R>>(MotionEntry<R>{std::move(motion), std::move(info)}));
   }
   /// Adds task `task` of `kind` (empty: its name); throws ModelError when the name is taken. A
   /// macro task's states are recorded as references.
@@ -97,15 +104,17 @@ public:
               return r.kind == Reference::Kind::task && r.name == state.task->name();
             }))
           info.uses.push_back({Reference::Kind::task, state.task->name()});
-    TaskEntry<R> entry{task, kind.empty() ? task->name() : std::move(kind), std::move(info), !not_applicable,
-                       not_applicable ? not_applicable->reason() : std::string()};
-    if (const auto it = next_->task_index_.find(task->name()); it != next_->task_index_.end()) {
-      next_->tasks_[it->second] = std::move(entry);
-      replaced_.push_back(task->name());
-    } else {
-      next_->task_index_.emplace(task->name(), static_cast<std::uint32_t>(next_->tasks_.size()));
-      next_->tasks_.push_back(std::move(entry));
-    }
+    std::string name = task->name();
+    std::string entry_kind = kind.empty() ? name : std::move(kind);
+    auto entry = std::make_shared<const TaskEntry<R>>(TaskEntry<R>{
+        std::move(task), std::move(entry_kind), std::move(info), !not_applicable,
+        not_applicable ? not_applicable->reason() : std::string()});
+    // A task removed earlier in this edit and put back counts as replaced: what used it is rebound.
+    const bool was_removed = std::any_of(removed_.begin(), removed_.end(), [&](const Reference& r) {
+      return r.kind == Reference::Kind::task && r.name == name;
+    });
+    if (next_->put_task_entry(std::move(entry)) || was_removed) replaced_.push_back(name);
+    touched_.push_back({Reference::Kind::task, std::move(name)});
   }
   /// Removes the entry `name` of kind `kind`; throws ModelError when there is none. (Entries still
   /// referring to it make the edit fail when it is checked.)
@@ -113,41 +122,36 @@ public:
     bool removed = false;
     switch (kind) {
       case Reference::Kind::condition:
-        removed = next_->conditions_.erase(name) > 0;
+        removed = next_->remove_named(next_->conditions_, kind, name);
         break;
       case Reference::Kind::posture:
-        removed = next_->postures_.erase(name) > 0;
+        removed = next_->remove_named(next_->postures_, kind, name);
         break;
       case Reference::Kind::motion:
-        removed = next_->motions_.erase(name) > 0;
+        removed = next_->remove_named(next_->motions_, kind, name);
         break;
-      case Reference::Kind::task: {
-        auto& tasks = next_->tasks_;
-        const auto it =
-            std::find_if(tasks.begin(), tasks.end(), [&](const TaskEntry<R>& e) { return e.task->name() == name; });
-        removed = it != tasks.end();
-        if (removed) {
-          tasks.erase(it);
-          next_->task_index_.clear();
-          for (std::uint32_t id = 0; id < tasks.size(); ++id) next_->task_index_.emplace(tasks[id].task->name(), id);
-        }
+      case Reference::Kind::task:
+        removed = next_->remove_task_entry(name);
         break;
-      }
     }
     if (!removed) throw ModelError(std::string("there is no ") + reference_name(kind) + " '" + name + "' to remove");
+    removed_.push_back({kind, name});
   }
 
 private:
   template <class>
   friend class TaskMatrix;
   explicit MatrixEdit(std::shared_ptr<MatrixSnapshot<R>> next) : next_(std::move(next)) {}
-  static ConditionEntry<R> condition_entry(Condition<R> condition, EntryInfo info) {
+  static std::shared_ptr<const ConditionEntry<R>> condition_entry(Condition<R> condition, EntryInfo info) {
     const auto* body = detail::not_applicable_body(condition);
     std::string why_not = body ? body->reason : std::string();
-    return ConditionEntry<R>{std::move(condition), std::move(info), body == nullptr, std::move(why_not)};
+    return std::make_shared<const ConditionEntry<R>>(
+        ConditionEntry<R>{std::move(condition), std::move(info), body == nullptr, std::move(why_not)});
   }
   std::shared_ptr<MatrixSnapshot<R>> next_;
-  std::vector<std::string> replaced_;
+  std::vector<std::string> replaced_;  // tasks replaced (macro tasks using them are rebound)
+  std::vector<Reference> touched_;     // entries added or replaced (their references are checked)
+  std::vector<Reference> removed_;     // entries removed (nothing may still use them)
 };
 
 /// The task matrix of robot `R`: a published snapshot and the edits that replace it.
@@ -173,9 +177,8 @@ public:
     auto next = std::make_shared<MatrixSnapshot<R>>(*snapshot());
     MatrixEdit<R> edit(next);
     change(edit);
-    rebind(*next, edit.replaced_);
-    check(*next);
-    next->reindex();
+    rebind(*next, std::move(edit.replaced_), edit.touched_);
+    check(*next, edit.touched_, edit.removed_);
     next->version_ += 1;
     std::atomic_store(&current_, std::shared_ptr<const MatrixSnapshot<R>>(std::move(next)));
     return version();
@@ -183,54 +186,74 @@ public:
 
 private:
   // Macro tasks that use a replaced task are rebuilt to use the new one (and so, in turn, those
-  // that use them).
-  static void rebind(MatrixSnapshot<R>& next, std::vector<std::string> replaced) {
-    for (std::size_t round = 0; !replaced.empty() && round <= next.tasks_.size(); ++round) {
+  // that use them), found through the references kept in the snapshot, not by looking at every
+  // task. A loop among macro tasks stops the rounds (check() then refuses it).
+  static void rebind(MatrixSnapshot<R>& next, std::vector<std::string> replaced, std::vector<Reference>& touched) {
+    std::unordered_set<std::string> seen;
+    for (std::size_t round = 0; !replaced.empty() && round <= seen.size(); ++round) {
       std::vector<std::string> again;
-      for (auto& entry : next.tasks_) {
-        const auto* macro = dynamic_cast<const MacroTask<R>*>(entry.task.get());
-        if (!macro) continue;
-        const bool affected = std::any_of(macro->states().begin(), macro->states().end(), [&](const MacroState<R>& s) {
-          return std::find(replaced.begin(), replaced.end(), s.task->name()) != replaced.end();
-        });
-        if (!affected) continue;
-        entry.task = macro->rebound([&](const std::string& name) -> std::shared_ptr<const Task<R>> {
-          const auto* current = next.task(name);
-          return current ? current->task : nullptr;
-        });
-        again.push_back(entry.task->name());
+      for (const auto& name : replaced) {
+        const auto* found = next.users_of(Reference::Kind::task, name);
+        if (!found) continue;
+        const PersistentSet<std::string> users = *found;  // rebinding changes the references
+        for (const std::string& key : users) {
+          if (MatrixSnapshot<R>::reference_kind(key) != Reference::Kind::task) continue;
+          std::string user = key.substr(1);
+          const auto* entry = next.task(user);
+          const auto* macro = entry ? dynamic_cast<const MacroTask<R>*>(entry->task.get()) : nullptr;
+          if (!macro) continue;
+          auto rebound = std::make_shared<TaskEntry<R>>(*entry);
+          rebound->task = macro->rebound([&](const std::string& state) -> std::shared_ptr<const Task<R>> {
+            const auto* current = next.task(state);
+            return current ? current->task : nullptr;
+          });
+          next.put_task_entry(std::move(rebound));
+          touched.push_back({Reference::Kind::task, user});
+          seen.insert(user);
+          if (std::find(again.begin(), again.end(), user) == again.end()) again.push_back(std::move(user));
+        }
       }
       replaced = std::move(again);
     }
   }
 
-  // Every reference resolves; macro tasks do not contain themselves.
-  static void check(const MatrixSnapshot<R>& next) {
-    auto has = [&](const Reference& r) {
-      switch (r.kind) {
+  // What the edit touched is consistent: every reference of an entry added or replaced resolves,
+  // nothing still uses an entry removed, and no macro task contains itself. (The rest of the
+  // matrix was consistent before, and nothing it refers to changed.)
+  static void check(const MatrixSnapshot<R>& next, const std::vector<Reference>& touched,
+                    const std::vector<Reference>& removed) {
+    auto info_of = [&](Reference::Kind kind, std::string_view name) -> const EntryInfo* {
+      switch (kind) {
         case Reference::Kind::condition:
-          return next.conditions_.count(r.name) > 0;
+          return next.condition(name) ? &next.condition(name)->info : nullptr;
         case Reference::Kind::posture:
-          return next.postures_.count(r.name) > 0;
+          return next.posture(name) ? &next.posture(name)->info : nullptr;
         case Reference::Kind::motion:
-          return next.motions_.count(r.name) > 0;
+          return next.motion(name) ? &next.motion(name)->info : nullptr;
         case Reference::Kind::task:
-          return next.task(r.name) != nullptr;
+          return next.task(name) ? &next.task(name)->info : nullptr;
       }
-      return false;
+      return nullptr;
     };
-    auto verify = [&](const char* what, const std::string& name, const EntryInfo& info) {
+    auto verify = [&](Reference::Kind kind, const std::string& name, const EntryInfo& info) {
       for (const auto& r : info.uses)
-        if (!has(r))
-          throw ModelError(std::string(what) + " '" + name + "' (" + info.origin.describe() + ") uses " +
-                           reference_name(r.kind) + " '" + r.name +
+        if (!info_of(r.kind, r.name))
+          throw ModelError(std::string(reference_name(kind)) + " '" + name + "' (" + info.origin.describe() +
+                           ") uses " + reference_name(r.kind) + " '" + r.name +
                            "', which is not in the matrix: add it, or change the reference");
     };
-    for (const auto& [name, entry] : next.conditions_) verify("condition", name, entry.info);
-    for (const auto& [name, entry] : next.postures_) verify("posture", name, entry.info);
-    for (const auto& [name, entry] : next.motions_) verify("trajectory set", name, entry.info);
-    for (const auto& entry : next.tasks_) verify("task", entry.task->name(), entry.info);
-    // Cycles among tasks: depth-first, naming the loop.
+    for (const auto& r : touched)
+      if (const auto* info = info_of(r.kind, r.name)) verify(r.kind, r.name, *info);
+    for (const auto& r : removed) {
+      if (info_of(r.kind, r.name)) continue;  // put back in the same edit
+      const auto* users = next.users_of(r.kind, r.name);
+      if (!users || users->empty()) continue;
+      const std::string& key = *users->begin();
+      const Reference user{MatrixSnapshot<R>::reference_kind(key), key.substr(1)};
+      verify(user.kind, user.name, *info_of(user.kind, user.name));  // throws: it uses `r`
+    }
+    // Cycles among tasks: only a task added or replaced can close a loop; depth-first from each,
+    // naming the loop.
     std::unordered_map<std::string, int> mark;  // 1: on the path, 2: done
     std::vector<std::string> path;
     std::function<void(const TaskEntry<R>&)> visit = [&](const TaskEntry<R>& entry) {
@@ -246,13 +269,15 @@ private:
           throw ModelError("macro tasks contain themselves: " + loop + r.name + " (" + entry.info.origin.describe() +
                            ")");
         }
-        if (m == 0) visit(*next.task(r.name));
+        if (m == 0)
+          if (const auto* used = next.task(r.name)) visit(*used);
       }
       path.pop_back();
       mark[name] = 2;
     };
-    for (const auto& entry : next.tasks_)
-      if (mark[entry.task->name()] == 0) visit(entry);
+    for (const auto& r : touched)
+      if (r.kind == Reference::Kind::task && mark[r.name] == 0)
+        if (const auto* entry = next.task(r.name)) visit(*entry);
   }
 
   std::shared_ptr<const MatrixSnapshot<R>> current_;
