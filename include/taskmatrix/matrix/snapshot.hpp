@@ -15,6 +15,7 @@
 #include <taskmatrix/mdm/macro_task.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -93,6 +94,7 @@ public:
   /// Tasks not applicable on this robot are left out unless `query.include_inapplicable`.
   std::vector<const TaskEntry<R>*> select(const TaskQuery& query) const {
     std::vector<const PostingList*> lists;
+    lists.reserve(4 + query.tags.size() + query.parameters.size());
     static const PostingList none;
     auto add = [&](const auto& index, const auto& key) {
       const auto* list = index.find(key);
@@ -112,21 +114,23 @@ public:
     }
     std::sort(lists.begin(), lists.end(), [](const auto* a, const auto* b) { return a->size() < b->size(); });
     // The smallest list walked in order; a cursor in each other list moves on to each of its ids.
-    std::vector<typename PostingList::const_iterator> cursors;
-    cursors.reserve(lists.size() - 1);
-    for (std::size_t l = 1; l < lists.size(); ++l) cursors.push_back(lists[l]->begin());
-    for (const auto [id, entry] : *lists.front()) {
-      bool everywhere = true;
-      for (auto& cursor : cursors) {
+    using Cursor = typename PostingList::const_iterator;
+    std::array<Cursor, 7> few;  // in place for the usual query; `many` when it names more
+    std::vector<Cursor> many;
+    const std::size_t others = lists.size() - 1;
+    if (others > few.size()) many.resize(others);
+    Cursor* const cursors = others > few.size() ? many.data() : few.data();
+    for (std::size_t l = 0; l < others; ++l) cursors[l] = lists[l + 1]->begin();
+    lists.front()->for_each_until([&](std::uint64_t id, const TaskEntry<R>* entry) {
+      for (std::size_t l = 0; l < others; ++l) {
+        Cursor& cursor = cursors[l];
         cursor.seek(id);
-        if (cursor == typename PostingList::const_iterator()) return out;  // a list has no more ids
-        if ((*cursor).first != id) {
-          everywhere = false;
-          break;
-        }
+        if (cursor == Cursor()) return false;  // a list has no more ids: nothing more can match
+        if ((*cursor).first != id) return true;
       }
-      if (everywhere && (entry->applicable || query.include_inapplicable)) out.push_back(entry);
-    }
+      if (entry->applicable || query.include_inapplicable) out.push_back(entry);
+      return true;
+    });
     return out;
   }
 
@@ -399,7 +403,7 @@ private:
   ByName<MotionEntry<R>> motions_;
   PersistentMap<std::uint64_t, std::shared_ptr<const TaskEntry<R>>> tasks_;  // by id
   PersistentMap<std::string, std::uint64_t> task_index_;                    // name to id
-  PersistentMap<std::string, PostingList> by_kind_, by_tag_, by_parameter_, by_chain_;
+  PersistentStringMap<PostingList> by_kind_, by_tag_, by_parameter_, by_chain_;
   PersistentMap<int, PostingList> by_class_, by_type_;
   // Reference key of an entry to the reference keys of the entries that use it.
   PersistentMap<std::string, PersistentSet<std::string>> used_by_;
