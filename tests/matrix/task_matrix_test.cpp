@@ -219,7 +219,7 @@ TEST_CASE("edits share what they do not touch: random edits keep every index exa
   using R = test::Humanoid26;
   TaskMatrix<R> matrix(test::model<R>());
   std::mt19937 rng(23);
-  const std::vector<std::string> chains{"singlehand", "righthand", "lefthand", "rightarm", "leftarm",
+  const std::vector<std::string> chains{"singlehand", "righthand", "lefthand", "rightarm",      "leftarm",
                                         "singlearm",  "base",      "head",     "singlearm base"},
       tags{"a", "b", "c", "d", "e"}, kinds{"k0", "k1", "k2", "k3"};
   auto random_task = [&](const std::string& name) {
@@ -270,9 +270,10 @@ TEST_CASE("edits share what they do not touch: random edits keep every index exa
   for (const auto& [snapshot, tasks] : kept) CHECK(listed(*snapshot) == tasks);
 }
 
-TEST_CASE("references are checked through the edit's reach: a removal still used, a removal put back, "
-          "macro tasks rebound through two levels",
-          "[matrix][edit][persistent]") {
+TEST_CASE(
+    "references are checked through the edit's reach: a removal still used, a removal put back, "
+    "macro tasks rebound through two levels",
+    "[matrix][edit][persistent]") {
   using R = test::Humanoid26;
   TaskMatrix<R> matrix(test::model<R>());
   matrix.edit([&](MatrixEdit<R>& e) {

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -38,8 +39,8 @@ class PersistentMap {
   // Keys in a leaf: small plain keys and values (ids to pointers: a posting list) get wide
   // leaves, so that a walk over them (lists intersected) stays in few, contiguous ones, and a copy
   // is one memcpy. Others, and inner nodes (copying one copies its children's pointers), fewer.
-  static constexpr bool kPlain = std::is_trivially_copyable_v<K> && sizeof(K) <= 8 &&
-                                 std::is_trivially_copyable_v<V> && sizeof(V) <= 8;
+  static constexpr bool kPlain =
+      std::is_trivially_copyable_v<K> && sizeof(K) <= 8 && std::is_trivially_copyable_v<V> && sizeof(V) <= 8;
   static constexpr std::uint32_t kLeafWidth = kPlain ? 256 : 32;
   static constexpr std::uint32_t kInnerWidth = 32;
 
@@ -57,18 +58,25 @@ class PersistentMap {
     std::array<K, kLeafWidth> keys{};
     std::array<V, kLeafWidth> values{};
   };
-  struct PlainLeaf : Node {};  // plain: followed by `count` keys, then (maps) `count` values
+  struct PlainLeaf : Node {  // plain: followed by `capacity` keys, then (maps) `capacity` values
+    std::uint32_t capacity = 0;
+  };
   static constexpr std::size_t kKeysAt = (sizeof(PlainLeaf) + alignof(K) - 1) / alignof(K) * alignof(K);
-  static constexpr std::size_t values_at(std::uint32_t count) {
-    return (kKeysAt + count * sizeof(K) + alignof(V) - 1) / alignof(V) * alignof(V);
+  static constexpr std::size_t values_at(std::uint32_t capacity) {
+    return (kKeysAt + capacity * sizeof(K) + alignof(V) - 1) / alignof(V) * alignof(V);
   }
   struct Inner : Node {
-    static constexpr std::uint32_t kCapacity = kInnerWidth;
     Inner() { this->leaf = false; }
     std::array<K, kInnerWidth> keys{};
     std::array<NodePtr, kInnerWidth> children{};
   };
   static const Inner& inner_of(const Node& node) { return static_cast<const Inner&>(node); }
+  static std::uint32_t capacity_of(const Node& node) {
+    if constexpr (kPlain)
+      return static_cast<const PlainLeaf&>(node).capacity;
+    else
+      return kLeafWidth;
+  }
   static const K* leaf_keys(const Node& node) {
     if constexpr (kPlain)
       return reinterpret_cast<const K*>(reinterpret_cast<const char*>(&node) + kKeysAt);
@@ -77,27 +85,58 @@ class PersistentMap {
   }
   static const V* leaf_values(const Node& node) {
     if constexpr (kPlain)
-      return reinterpret_cast<const V*>(reinterpret_cast<const char*>(&node) + values_at(node.count));
+      return reinterpret_cast<const V*>(reinterpret_cast<const char*>(&node) + values_at(capacity_of(node)));
     else
       return static_cast<const Leaf&>(node).values.data();
   }
   static const K* keys_of(const Node& node) { return node.leaf ? leaf_keys(node) : inner_of(node).keys.data(); }
-  // A new leaf of `count` keys, which `fill(keys, values)` writes (`values` unused for a set).
+  // Room for a leaf of `count` keys: some to spare, so that the next keys an edit adds to a leaf
+  // it made go in place.
+  static constexpr std::uint32_t room(std::uint32_t count) { return std::min(kLeafWidth, count + count / 2 + 2); }
+  // A new leaf of `count` keys (room for `capacity`), which `fill(keys, values)` writes (`values`
+  // unused for a set).
   template <class Fill>
-  static NodePtr make_leaf(std::uint32_t count, Fill&& fill) {
+  static NodePtr make_leaf(std::uint32_t count, std::uint32_t capacity, Fill&& fill) {
     if constexpr (kPlain) {
-      const std::size_t bytes = kHasValue ? values_at(count) + count * sizeof(V) : kKeysAt + count * sizeof(K);
+      const std::size_t bytes = kHasValue ? values_at(capacity) + capacity * sizeof(V) : kKeysAt + capacity * sizeof(K);
       char* block = static_cast<char*>(::operator new(bytes));
       auto* leaf = new (block) PlainLeaf();
       leaf->count = count;
-      fill(reinterpret_cast<K*>(block + kKeysAt), reinterpret_cast<V*>(block + values_at(count)));
-      return NodePtr(static_cast<const Node*>(leaf), [](const Node* node) { ::operator delete(const_cast<Node*>(node)); });
+      leaf->capacity = capacity;
+      fill(reinterpret_cast<K*>(block + kKeysAt), reinterpret_cast<V*>(block + values_at(capacity)));
+      return NodePtr(static_cast<const Node*>(leaf),
+                     [](const Node* node) { ::operator delete(const_cast<Node*>(node)); });
     } else {
       auto leaf = std::make_shared<Leaf>();
       leaf->count = count;
       fill(leaf->keys.data(), leaf->values.data());
       return leaf;
     }
+  }
+  // Whether the node `slot` holds is held there alone. Called only on a slot this map owns (its
+  // root, or a slot of a node it owns), so that no other map can reach the node: it may then be
+  // changed in place (the nodes an edit made, as it goes on adding to them). The fence pairs
+  // with the release of the reference that made the count 1.
+  static bool owned(const NodePtr& slot) {
+    if (slot.use_count() != 1) return false;
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return true;
+  }
+  template <class N>
+  static N& writable(const NodePtr& slot) {
+    return const_cast<N&>(static_cast<const N&>(*slot));
+  }
+  static K* keys_in(const NodePtr& slot) { return const_cast<K*>(leaf_keys(*slot)); }
+  static V* values_in(const NodePtr& slot) { return const_cast<V*>(leaf_values(*slot)); }
+  // The node of `slot`, made this map's own (copied when shared), for changing in place.
+  static Node& own(NodePtr& slot) {
+    if (!owned(slot)) {
+      if (slot->leaf)
+        slot = leaf_copy(*slot, nullptr);
+      else
+        slot = std::make_shared<Inner>(inner_of(*slot));
+    }
+    return writable<Node>(slot);
   }
 
 public:
@@ -130,10 +169,13 @@ public:
     return i < leaf->count && equal(leaf_keys(*leaf)[i], key);
   }
 
-  /// Sets `key` to `value`, adding it when it is not there; returns whether it was added.
+  /// Sets `key` to `value`, adding it when it is not there; returns whether it was added. Nodes
+  /// this map shares with a copy are copied (the path to the key); nodes it alone holds, as
+  /// those an edit made, are changed in place, so that many sets in a row cost little more than
+  /// in a mutable tree.
   bool set(K key, V value = V()) {
     if (!root_) {
-      root_ = make_leaf(1, [&](K* keys, V* values) {
+      root_ = make_leaf(1, room(1), [&](K* keys, V* values) {
         keys[0] = std::move(key);
         if constexpr (kHasValue) values[0] = std::move(value);
       });
@@ -141,17 +183,15 @@ public:
       return true;
     }
     bool added = false;
-    auto [left, right] = insert(*root_, std::move(key), std::move(value), added);
+    NodePtr right = insert(root_, std::move(key), std::move(value), added);
     if (right) {
       auto top = std::make_shared<Inner>();
-      top->keys[0] = keys_of(*left)[0];
+      top->keys[0] = keys_of(*root_)[0];
       top->keys[1] = keys_of(*right)[0];
-      top->children[0] = std::move(left);
+      top->children[0] = std::move(root_);
       top->children[1] = std::move(right);
       top->count = 2;
       root_ = std::move(top);
-    } else {
-      root_ = std::move(left);
     }
     size_ += added ? 1 : 0;
     return added;
@@ -159,12 +199,23 @@ public:
   /// Removes `key`; returns whether it was there.
   template <class Key>
   bool erase(const Key& key) {
-    if (!root_) return false;
-    NodePtr next = remove(root_, key);
-    if (next == root_) return false;
-    root_ = std::move(next);
+    if (!contains(key)) return false;
+    remove(root_, key);
     size_ -= 1;
     return true;
+  }
+  /// The value of `key`, to change in place, or nullptr (maps only). The path to it is made this
+  /// map's own first (copied where shared), so that the change reaches no copy.
+  template <class Key>
+  V* find_mut(const Key& key) {
+    static_assert(kHasValue, "a set has no values");
+    if (!contains(key)) return nullptr;
+    NodePtr* slot = &root_;
+    for (;;) {
+      Node& node = own(*slot);
+      if (node.leaf) return values_in(*slot) + lower(node, key);
+      slot = &static_cast<Inner&>(node).children[child_for(node, key)];
+    }
   }
 
   /// An iterator over the keys (sets) or (key, value) pairs (maps), in key order.
@@ -338,8 +389,7 @@ private:
       }
       return static_cast<std::uint32_t>(base - keys) + (less(*base, key) ? 1 : 0);
     } else {
-      const K* it =
-          std::lower_bound(keys, keys + count, key, [](const K& a, const Key& b) { return less(a, b); });
+      const K* it = std::lower_bound(keys, keys + count, key, [](const K& a, const Key& b) { return less(a, b); });
       return static_cast<std::uint32_t>(it - keys);
     }
   }
@@ -375,7 +425,21 @@ private:
     return node;
   }
 
-  // `leaf` with `key` and `value` put at slot `at`: the new leaf, and the right half when it split.
+  // A copy of `leaf`, without slot `*take` when `take` is given.
+  static NodePtr leaf_copy(const Node& leaf, const std::uint32_t* take) {
+    const std::uint32_t n = take ? leaf.count - 1 : leaf.count;
+    const K* keys = leaf_keys(leaf);
+    const V* values = leaf_values(leaf);
+    return make_leaf(n, room(n), [&](K* k, V* v) {
+      for (std::uint32_t d = 0; d < n; ++d) {
+        const std::uint32_t s = take && d >= *take ? d + 1 : d;
+        k[d] = keys[s];
+        if constexpr (kHasValue) v[d] = values[s];
+      }
+    });
+  }
+  // `leaf`, with `key` and `value` put at slot `at`, as new leaves: the left one, and the right
+  // half when it split (a full leaf splits into two halves).
   static std::pair<NodePtr, NodePtr> leaf_insert(const Node& leaf, std::uint32_t at, K&& key, V&& value) {
     const std::uint32_t n = leaf.count;
     const K* keys = leaf_keys(leaf);
@@ -396,117 +460,131 @@ private:
         }
       };
     };
-    if (n < kLeafWidth) return {make_leaf(n + 1, fill(0, n + 1)), nullptr};
+    if (n < kLeafWidth) return {make_leaf(n + 1, room(n + 1), fill(0, n + 1)), nullptr};
     const std::uint32_t half = (n + 1) / 2;
-    NodePtr left = make_leaf(half, fill(0, half));
-    NodePtr right = make_leaf(n + 1 - half, fill(half, n + 1));
-    return {std::move(left), std::move(right)};
-  }
-  // `leaf` with the value at slot `at` replaced, or (`value` null) slot `at` taken out.
-  static NodePtr leaf_change(const Node& leaf, std::uint32_t at, V* value) {
-    const K* keys = leaf_keys(leaf);
-    const V* values = leaf_values(leaf);
-    const std::uint32_t n = value ? leaf.count : leaf.count - 1;
-    return make_leaf(n, [&](K* k, V* v) {
-      for (std::uint32_t d = 0; d < n; ++d) {
-        const std::uint32_t s = value || d < at ? d : d + 1;
-        k[d] = keys[s];
-        if constexpr (kHasValue) v[d] = value && d == at ? std::move(*value) : values[s];
-      }
-    });
-  }
-
-  // Puts `key` and `child` at slot `at` of a copy of inner node `node`: the copy, and the right
-  // half when it split (a full node splits into two halves).
-  template <class N, class Item>
-  static std::pair<NodePtr, NodePtr> place(const N& node, std::uint32_t at, K&& key, Item&& item,
-                                           std::array<std::decay_t<Item>, N::kCapacity> N::*items) {
-    constexpr std::uint32_t kWidth = N::kCapacity;
-    if (node.count < kWidth) {
-      auto copy = std::make_shared<N>(node);
-      for (std::uint32_t j = node.count; j > at; --j) {
-        copy->keys[j] = std::move(copy->keys[j - 1]);
-        ((*copy).*items)[j] = std::move(((*copy).*items)[j - 1]);
-      }
-      copy->keys[at] = std::move(key);
-      ((*copy).*items)[at] = std::move(item);
-      copy->count += 1;
-      return {std::move(copy), nullptr};
-    }
-    auto left = std::make_shared<N>(), right = std::make_shared<N>();
-    constexpr std::uint32_t half = (kWidth + 1) / 2;
-    for (std::uint32_t j = 0; j <= kWidth; ++j) {
-      N& to = j < half ? *left : *right;
-      const std::uint32_t k = j < half ? j : j - half;
-      if (j == at) {
-        to.keys[k] = std::move(key);
-        (to.*items)[k] = std::move(item);
-      } else {
-        const std::uint32_t from = j < at ? j : j - 1;
-        to.keys[k] = node.keys[from];
-        (to.*items)[k] = (node.*items)[from];
-      }
-    }
-    left->count = half;
-    right->count = kWidth + 1 - half;
+    NodePtr left = make_leaf(half, room(half), fill(0, half));
+    NodePtr right = make_leaf(n + 1 - half, room(n + 1 - half), fill(half, n + 1));
     return {std::move(left), std::move(right)};
   }
 
-  // `node` with `key` set: the new node, and the right half when it split.
-  static std::pair<NodePtr, NodePtr> insert(const Node& node, K&& key, V&& value, bool& added) {
-    const std::uint32_t at = node.leaf ? lower(node, key) : child_for(node, key);
+  // Sets `key` in the subtree `slot` holds (a slot this map owns), putting the new version of
+  // its node there; returns the right half when the node split.
+  static NodePtr insert(NodePtr& slot, K&& key, V&& value, bool& added) {
+    const Node& node = *slot;
     if (node.leaf) {
-      if (at < node.count && equal(leaf_keys(node)[at], key)) return {leaf_change(node, at, &value), nullptr};
+      const std::uint32_t at = lower(node, key);
+      const bool mine = owned(slot);
+      if (at < node.count && equal(leaf_keys(node)[at], key)) {
+        if constexpr (kHasValue) {
+          if (!mine) slot = leaf_copy(node, nullptr);
+          values_in(slot)[at] = std::move(value);
+        }
+        return nullptr;
+      }
       added = true;
-      return leaf_insert(node, at, std::move(key), std::move(value));
+      if (mine && node.count < capacity_of(node)) {  // in place
+        K* k = keys_in(slot);
+        V* v = values_in(slot);
+        for (std::uint32_t j = node.count; j > at; --j) {
+          k[j] = std::move(k[j - 1]);
+          if constexpr (kHasValue) v[j] = std::move(v[j - 1]);
+        }
+        k[at] = std::move(key);
+        if constexpr (kHasValue) v[at] = std::move(value);
+        writable<Node>(slot).count += 1;
+        return nullptr;
+      }
+      auto [left, right] = leaf_insert(node, at, std::move(key), std::move(value));
+      slot = std::move(left);
+      return right;
     }
-    const Inner& inner = inner_of(node);
-    auto [left, right] = insert(*inner.children[at], std::move(key), std::move(value), added);
-    auto copy = std::make_shared<Inner>(inner);
-    copy->keys[at] = keys_of(*left)[0];
-    copy->children[at] = std::move(left);
-    if (!right) return {std::move(copy), nullptr};
+    Inner& inner = static_cast<Inner&>(own(slot));
+    const std::uint32_t at = child_for(inner, key);
+    NodePtr right = insert(inner.children[at], std::move(key), std::move(value), added);
+    inner.keys[at] = keys_of(*inner.children[at])[0];
+    if (!right) return nullptr;
     K first = keys_of(*right)[0];
-    return place(*copy, at + 1, std::move(first), std::move(right), &Inner::children);
-  }
-
-  // Takes slot `at` out of a copy of inner node `node`, the vacated last slot reset.
-  template <class N, class Item>
-  static NodePtr take(const N& node, std::uint32_t at, std::array<Item, N::kCapacity> N::*items) {
-    auto copy = std::make_shared<N>(node);
-    for (std::uint32_t j = at; j + 1 < node.count; ++j) {
-      copy->keys[j] = std::move(copy->keys[j + 1]);
-      ((*copy).*items)[j] = std::move(((*copy).*items)[j + 1]);
+    if (inner.count < kInnerWidth) {
+      for (std::uint32_t j = inner.count; j > at + 1; --j) {
+        inner.keys[j] = std::move(inner.keys[j - 1]);
+        inner.children[j] = std::move(inner.children[j - 1]);
+      }
+      inner.keys[at + 1] = std::move(first);
+      inner.children[at + 1] = std::move(right);
+      inner.count += 1;
+      return nullptr;
     }
-    copy->count -= 1;
-    copy->keys[copy->count] = K();
-    ((*copy).*items)[copy->count] = Item();
-    return copy;
+    // Full: the upper half (with the new child where it falls) moves to a new node.
+    auto upper = std::make_shared<Inner>();
+    constexpr std::uint32_t half = (kInnerWidth + 1) / 2;
+    std::array<K, kInnerWidth + 1> keys;
+    std::array<NodePtr, kInnerWidth + 1> children;
+    for (std::uint32_t j = 0, s = 0; j <= kInnerWidth; ++j) {
+      if (j == at + 1) {
+        keys[j] = std::move(first);
+        children[j] = std::move(right);
+      } else {
+        keys[j] = std::move(inner.keys[s]);
+        children[j] = std::move(inner.children[s]);
+        ++s;
+      }
+    }
+    for (std::uint32_t j = 0; j <= kInnerWidth; ++j) {
+      Inner& to = j < half ? inner : *upper;
+      to.keys[j < half ? j : j - half] = std::move(keys[j]);
+      to.children[j < half ? j : j - half] = std::move(children[j]);
+    }
+    for (std::uint32_t j = half; j < kInnerWidth; ++j) inner.keys[j] = K();  // its children went
+    inner.count = half;
+    upper->count = kInnerWidth + 1 - half;
+    return upper;
   }
 
-  // `node` without `key`: itself when `key` is not there, nullptr when nothing is left. An inner
-  // node left with one child is replaced by that child (leaves need not be at one depth).
+  // Takes `key`, which is there, out of the subtree `slot` holds (a slot this map owns); the
+  // slot is left empty when nothing is left. An inner node left with one child is replaced by
+  // that child (leaves need not be at one depth).
   template <class Key>
-  static NodePtr remove(const NodePtr& node, const Key& key) {
-    if (node->leaf) {
-      const std::uint32_t i = lower(*node, key);
-      if (i >= node->count || !equal(leaf_keys(*node)[i], key)) return node;
-      if (node->count == 1) return nullptr;
-      return leaf_change(*node, i, nullptr);
+  static void remove(NodePtr& slot, const Key& key) {
+    if (slot->leaf) {
+      const std::uint32_t at = lower(*slot, key);
+      const std::uint32_t n = slot->count;
+      if (n == 1) {
+        slot = nullptr;
+      } else if (owned(slot)) {
+        K* k = keys_in(slot);
+        V* v = values_in(slot);
+        for (std::uint32_t j = at; j + 1 < n; ++j) {
+          k[j] = std::move(k[j + 1]);
+          if constexpr (kHasValue) v[j] = std::move(v[j + 1]);
+        }
+        k[n - 1] = K();  // keep nothing alive
+        if constexpr (kHasValue) v[n - 1] = V();
+        writable<Node>(slot).count -= 1;
+      } else {
+        slot = leaf_copy(*slot, &at);
+      }
+      return;
     }
-    const Inner& inner = inner_of(*node);
-    const std::uint32_t i = child_for(inner, key);
-    NodePtr child = remove(inner.children[i], key);
-    if (child == inner.children[i]) return node;
-    if (!child) {
-      if (inner.count <= 2) return inner.count == 2 ? inner.children[1 - i] : nullptr;
-      return take(inner, i, &Inner::children);
+    Inner& inner = static_cast<Inner&>(own(slot));
+    const std::uint32_t at = child_for(inner, key);
+    remove(inner.children[at], key);
+    if (inner.children[at]) {
+      inner.keys[at] = keys_of(*inner.children[at])[0];
+      return;
     }
-    if (inner.count == 1) return child;
-    auto copy = std::make_shared<Inner>(inner);
-    copy->keys[i] = keys_of(*child)[0];
-    copy->children[i] = std::move(child);
-    return copy;
+    for (std::uint32_t j = at; j + 1 < inner.count; ++j) {
+      inner.keys[j] = std::move(inner.keys[j + 1]);
+      inner.children[j] = std::move(inner.children[j + 1]);
+    }
+    inner.count -= 1;
+    inner.keys[inner.count] = K();
+    inner.children[inner.count] = nullptr;
+    if (inner.count == 1) {
+      NodePtr only = std::move(inner.children[0]);
+      slot = std::move(only);
+    } else if (inner.count == 0) {
+      slot = nullptr;
+    }
   }
 
   NodePtr root_;
@@ -547,6 +625,25 @@ public:
     if (slot->others)
       for (const auto& [other, value] : *slot->others)
         if (other == key) return &value;
+    return nullptr;
+  }
+  /// The value of `key`, to change in place, or nullptr (see PersistentMap::find_mut()).
+  V* find_mut(std::string_view key) {
+    const std::uint64_t h = hash(key);
+    const Slot* found = by_hash_.find(h);
+    if (!found) return nullptr;
+    if (found->key != key) {
+      if (!found->others) return nullptr;
+      const auto it =
+          std::find_if(found->others->begin(), found->others->end(), [&](const auto& o) { return o.first == key; });
+      if (it == found->others->end()) return nullptr;
+    }
+    Slot* slot = by_hash_.find_mut(h);
+    if (slot->key == key) return &slot->value;
+    auto others = std::make_shared<std::vector<std::pair<std::string, V>>>(*slot->others);  // shared: copy
+    slot->others = others;
+    for (auto& [other, value] : *others)
+      if (other == key) return &value;
     return nullptr;
   }
   /// Sets `key` to `value`, adding it when it is not there; returns whether it was added.
@@ -599,7 +696,8 @@ public:
       slot.key = found->key;
       slot.value = found->value;
     }
-    if (!others.empty()) slot.others = std::make_shared<const std::vector<std::pair<std::string, V>>>(std::move(others));
+    if (!others.empty())
+      slot.others = std::make_shared<const std::vector<std::pair<std::string, V>>>(std::move(others));
     by_hash_.set(h, std::move(slot));
     --size_;
     return true;

@@ -44,8 +44,8 @@ public:
   const MotionEntry<R>* motion(std::string_view name) const { return find(motions_, name); }
   /// The task `name`, or nullptr.
   const TaskEntry<R>* task(std::string_view name) const {
-    const auto* id = task_index_.find(name);
-    return id ? tasks_.find(*id)->get() : nullptr;
+    const auto* slot = task_index_.find(name);
+    return slot ? slot->entry : nullptr;
   }
   /// The task `name`; throws ModelError saying which names exist when there is none, and saying
   /// why when it is not applicable on this robot (task() still gives its entry).
@@ -310,17 +310,16 @@ private:
   // Puts `id` (with `entry`) into the posting list of `key`, or takes it out (`entry` null).
   template <class Index, class Key>
   static void post(Index& index, const Key& key, std::uint64_t id, const TaskEntry<R>* entry) {
-    const PostingList* found = index.find(key);
-    if (!found && !entry) return;
-    PostingList list = found ? *found : PostingList();
-    if (entry)
-      list.set(id, entry);
-    else
-      list.erase(id);
-    if (list.empty())
-      index.erase(key);
-    else
-      index.set(typename Index::key_type(key), std::move(list));
+    if (PostingList* list = index.find_mut(key)) {
+      if (entry)
+        list->set(id, entry);
+      else if (list->erase(id) && list->empty())
+        index.erase(key);
+    } else if (entry) {
+      PostingList added;
+      added.set(id, entry);
+      index.set(typename Index::key_type(key), std::move(added));
+    }
   }
 
   // Records (or forgets) that entry `name` of `kind` uses what `info` lists.
@@ -328,17 +327,16 @@ private:
     const std::string user = reference_key(kind, name);
     for (const auto& r : info.uses) {
       std::string used = reference_key(r.kind, r.name);
-      const auto* found = used_by_.find(used);
-      if (!found && !add) continue;
-      PersistentSet<std::string> users = found ? *found : PersistentSet<std::string>();
-      if (add)
+      if (auto* users = used_by_.find_mut(used)) {
+        if (add)
+          users->set(user);
+        else if (users->erase(user) && users->empty())
+          used_by_.erase(used);
+      } else if (add) {
+        PersistentSet<std::string> users;
         users.set(user);
-      else
-        users.erase(user);
-      if (users.empty())
-        used_by_.erase(used);
-      else
         used_by_.set(std::move(used), std::move(users));
+      }
     }
   }
   // The entries that use entry `name` of `kind`, as reference keys; nullptr when none does.
@@ -352,10 +350,8 @@ private:
     const std::string& name = entry->task->name();
     std::uint64_t id = next_id_;
     const bool replaced = remove_task_entry(name, &id);
-    if (!replaced) {
-      ++next_id_;
-      task_index_.set(name, id);
-    }
+    if (!replaced) ++next_id_;
+    task_index_.set(name, TaskSlot{id, entry.get()});
     index(id, *entry, true);
     link(Reference::Kind::task, name, entry->info, true);
     tasks_.set(id, std::move(entry));
@@ -366,7 +362,7 @@ private:
   bool remove_task_entry(std::string_view name, std::uint64_t* keep_id = nullptr) {
     const auto* found = task_index_.find(name);
     if (!found) return false;
-    const std::uint64_t id = *found;
+    const std::uint64_t id = found->id;
     const std::shared_ptr<const TaskEntry<R>> old = *tasks_.find(id);
     index(id, *old, false);
     link(Reference::Kind::task, name, old->info, false);
@@ -402,11 +398,15 @@ private:
   ByName<PostureEntry<R>> postures_;
   ByName<MotionEntry<R>> motions_;
   PersistentMap<std::uint64_t, std::shared_ptr<const TaskEntry<R>>> tasks_;  // by id
-  PersistentMap<std::string, std::uint64_t> task_index_;                    // name to id
+  struct TaskSlot {
+    std::uint64_t id;
+    const TaskEntry<R>* entry;  // held by tasks_
+  };
+  PersistentStringMap<TaskSlot> task_index_;  // name to id and entry
   PersistentStringMap<PostingList> by_kind_, by_tag_, by_parameter_, by_chain_;
   PersistentMap<int, PostingList> by_class_, by_type_;
   // Reference key of an entry to the reference keys of the entries that use it.
-  PersistentMap<std::string, PersistentSet<std::string>> used_by_;
+  PersistentStringMap<PersistentSet<std::string>> used_by_;
 };
 
 }  // namespace taskmatrix

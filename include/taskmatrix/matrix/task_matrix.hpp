@@ -106,9 +106,9 @@ public:
           info.uses.push_back({Reference::Kind::task, state.task->name()});
     std::string name = task->name();
     std::string entry_kind = kind.empty() ? name : std::move(kind);
-    auto entry = std::make_shared<const TaskEntry<R>>(TaskEntry<R>{
-        std::move(task), std::move(entry_kind), std::move(info), !not_applicable,
-        not_applicable ? not_applicable->reason() : std::string()});
+    auto entry = std::make_shared<const TaskEntry<R>>(
+        TaskEntry<R>{std::move(task), std::move(entry_kind), std::move(info), !not_applicable,
+                     not_applicable ? not_applicable->reason() : std::string()});
     // A task removed earlier in this edit and put back counts as replaced: what used it is rebound.
     const bool was_removed = std::any_of(removed_.begin(), removed_.end(), [&](const Reference& r) {
       return r.kind == Reference::Kind::task && r.name == name;
@@ -223,15 +223,16 @@ private:
   static void check(const MatrixSnapshot<R>& next, const std::vector<Reference>& touched,
                     const std::vector<Reference>& removed) {
     auto info_of = [&](Reference::Kind kind, std::string_view name) -> const EntryInfo* {
+      auto info = [](const auto* entry) -> const EntryInfo* { return entry ? &entry->info : nullptr; };
       switch (kind) {
         case Reference::Kind::condition:
-          return next.condition(name) ? &next.condition(name)->info : nullptr;
+          return info(next.condition(name));
         case Reference::Kind::posture:
-          return next.posture(name) ? &next.posture(name)->info : nullptr;
+          return info(next.posture(name));
         case Reference::Kind::motion:
-          return next.motion(name) ? &next.motion(name)->info : nullptr;
+          return info(next.motion(name));
         case Reference::Kind::task:
-          return next.task(name) ? &next.task(name)->info : nullptr;
+          return info(next.task(name));
       }
       return nullptr;
     };
@@ -275,9 +276,13 @@ private:
       path.pop_back();
       mark[name] = 2;
     };
+    auto uses_tasks = [](const TaskEntry<R>& entry) {
+      return std::any_of(entry.info.uses.begin(), entry.info.uses.end(),
+                         [](const Reference& r) { return r.kind == Reference::Kind::task; });
+    };
     for (const auto& r : touched)
-      if (r.kind == Reference::Kind::task && mark[r.name] == 0)
-        if (const auto* entry = next.task(r.name)) visit(*entry);
+      if (r.kind == Reference::Kind::task)
+        if (const auto* entry = next.task(r.name); entry && uses_tasks(*entry) && mark[r.name] == 0) visit(*entry);
   }
 
   std::shared_ptr<const MatrixSnapshot<R>> current_;
