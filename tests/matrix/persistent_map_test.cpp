@@ -1,6 +1,7 @@
 // PersistentMap, the store under every matrix snapshot: the same answers as std::map over long
 // random runs of sets and erases, while every copy taken along the way keeps exactly what it had.
 #include <taskmatrix/core/persistent_map.hpp>
+#include <taskmatrix/core/persistent_string_map.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -130,4 +131,48 @@ TEST_CASE("a persistent map's cursor seeks forward as lower_bound does", "[persi
     cursor.seek(0u);  // behind: it stays
     CHECK(cursor == here);
   }
+}
+
+namespace {
+// A poor hash: keys of one length collide, so that the string map must tell them apart.
+struct ByLength {
+  std::size_t operator()(std::string_view key) const noexcept { return key.size(); }
+};
+}  // namespace
+
+TEST_CASE("a persistent string map tells apart keys whose hashes collide, and its copies never change",
+          "[persistent_map]") {
+  taskmatrix::PersistentStringMap<int, ByLength> map;
+  std::map<std::string, int> model;
+  std::mt19937 rng(3);
+  std::vector<std::pair<taskmatrix::PersistentStringMap<int, ByLength>, std::map<std::string, int>>> copies;
+  for (int step = 0; step < 4000; ++step) {
+    const std::string key = "k" + std::to_string(rng() % 300);  // 2 to 4 characters: 3 hashes
+    if (rng() % 3 != 0) {
+      const int value = static_cast<int>(rng() % 1000);
+      CHECK(map.set(key, value) == (model.count(key) == 0));
+      model[key] = value;
+    } else {
+      CHECK(map.erase(key) == (model.erase(key) > 0));
+    }
+    if (rng() % 5 == 0)
+      if (int* value = map.find_mut(key)) {
+        *value += 1;
+        model[key] += 1;
+      }
+    REQUIRE(map.size() == model.size());
+    if (step % 500 == 0) copies.emplace_back(map, model);
+  }
+  auto same = [](const auto& m, const std::map<std::string, int>& expected) {
+    for (int k = 0; k < 300; ++k) {
+      const std::string key = "k" + std::to_string(k);
+      const auto it = expected.find(key);
+      const int* found = m.find(key);
+      if ((found != nullptr) != (it != expected.end())) return false;
+      if (found && *found != it->second) return false;
+    }
+    return true;
+  };
+  CHECK(same(map, model));
+  for (const auto& [copy, expected] : copies) CHECK(same(copy, expected));
 }

@@ -1,9 +1,9 @@
 #pragma once
 /// \file persistent_map.hpp
 /// PersistentMap<K, V>: an ordered map whose copies share structure, so that a copy costs one
-/// pointer and a change to a copy costs what it touches (O(log n) nodes), not the whole map; and
-/// PersistentStringMap<V>, the same found by a string's hash. The task matrix keeps every
-/// snapshot's entries and indexes in these (docs/task-matrix.md).
+/// pointer and a change to a copy costs what it touches (O(log n) nodes), not the whole map. The
+/// task matrix keeps every snapshot's entries and indexes in these (docs/task-matrix.md);
+/// persistent_string_map.hpp has the same found by a string's hash.
 ///
 /// It is a B+-tree of immutable nodes held by shared_ptr: a change copies the path from the root
 /// to the leaf it changes (path copying) and shares every other node with the map it was copied
@@ -19,11 +19,8 @@
 #include <memory>
 #include <new>
 #include <stdexcept>
-#include <string>
-#include <string_view>
 #include <type_traits>
 #include <utility>
-#include <vector>
 
 namespace taskmatrix {
 
@@ -594,119 +591,5 @@ private:
 /// A PersistentMap used as an ordered set of `K`.
 template <class K, class Compare = std::less<>>
 using PersistentSet = PersistentMap<K, NoValue, Compare>;
-
-/// A map from strings to `V` with structure-sharing copies, found by the string's hash: a lookup
-/// hashes once and compares integers down the tree, then the one string, where an ordered map of
-/// strings compares strings at every level. Not iterable in any useful order (use PersistentMap
-/// for that).
-template <class V>
-class PersistentStringMap {
-  // The keys of one hash: the first in place, any other (almost never one) beside it.
-  struct Slot {
-    std::string key;
-    V value;
-    std::shared_ptr<const std::vector<std::pair<std::string, V>>> others;
-  };
-
-public:
-  using key_type = std::string;  ///< the keys
-  using mapped_type = V;         ///< the values
-
-  /// The number of keys.
-  std::size_t size() const noexcept { return size_; }
-  /// Whether there are none.
-  bool empty() const noexcept { return size_ == 0; }
-
-  /// The value of `key`, or nullptr.
-  const V* find(std::string_view key) const {
-    const Slot* slot = by_hash_.find(hash(key));
-    if (!slot) return nullptr;
-    if (slot->key == key) return &slot->value;
-    if (slot->others)
-      for (const auto& [other, value] : *slot->others)
-        if (other == key) return &value;
-    return nullptr;
-  }
-  /// The value of `key`, to change in place, or nullptr (see PersistentMap::find_mut()).
-  V* find_mut(std::string_view key) {
-    const std::uint64_t h = hash(key);
-    const Slot* found = by_hash_.find(h);
-    if (!found) return nullptr;
-    if (found->key != key) {
-      if (!found->others) return nullptr;
-      const auto it =
-          std::find_if(found->others->begin(), found->others->end(), [&](const auto& o) { return o.first == key; });
-      if (it == found->others->end()) return nullptr;
-    }
-    Slot* slot = by_hash_.find_mut(h);
-    if (slot->key == key) return &slot->value;
-    auto others = std::make_shared<std::vector<std::pair<std::string, V>>>(*slot->others);  // shared: copy
-    slot->others = others;
-    for (auto& [other, value] : *others)
-      if (other == key) return &value;
-    return nullptr;
-  }
-  /// Sets `key` to `value`, adding it when it is not there; returns whether it was added.
-  bool set(std::string key, V value) {
-    const std::uint64_t h = hash(key);
-    const Slot* found = by_hash_.find(h);
-    if (!found) {
-      by_hash_.set(h, Slot{std::move(key), std::move(value), nullptr});
-      ++size_;
-      return true;
-    }
-    Slot slot = *found;
-    bool added = false;
-    if (slot.key == key) {
-      slot.value = std::move(value);
-    } else {
-      auto others = slot.others ? *slot.others : std::vector<std::pair<std::string, V>>();
-      const auto it = std::find_if(others.begin(), others.end(), [&](const auto& o) { return o.first == key; });
-      added = it == others.end();
-      if (added)
-        others.emplace_back(std::move(key), std::move(value));
-      else
-        it->second = std::move(value);
-      slot.others = std::make_shared<const std::vector<std::pair<std::string, V>>>(std::move(others));
-    }
-    by_hash_.set(h, std::move(slot));
-    size_ += added ? 1 : 0;
-    return added;
-  }
-  /// Removes `key`; returns whether it was there.
-  bool erase(std::string_view key) {
-    const std::uint64_t h = hash(key);
-    const Slot* found = by_hash_.find(h);
-    if (!found) return false;
-    auto others = found->others ? *found->others : std::vector<std::pair<std::string, V>>();
-    Slot slot;
-    if (found->key == key) {
-      if (others.empty()) {
-        by_hash_.erase(h);
-        --size_;
-        return true;
-      }
-      slot.key = std::move(others.front().first);
-      slot.value = std::move(others.front().second);
-      others.erase(others.begin());
-    } else {
-      const auto it = std::find_if(others.begin(), others.end(), [&](const auto& o) { return o.first == key; });
-      if (it == others.end()) return false;
-      others.erase(it);
-      slot.key = found->key;
-      slot.value = found->value;
-    }
-    if (!others.empty())
-      slot.others = std::make_shared<const std::vector<std::pair<std::string, V>>>(std::move(others));
-    by_hash_.set(h, std::move(slot));
-    --size_;
-    return true;
-  }
-
-private:
-  static std::uint64_t hash(std::string_view key) noexcept { return std::hash<std::string_view>()(key); }
-  PersistentMap<std::uint64_t, Slot> by_hash_;
-  std::size_t size_ = 0;
-};
 
 }  // namespace taskmatrix

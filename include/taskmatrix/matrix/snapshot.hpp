@@ -8,6 +8,7 @@
 /// so an edit costs what it changes (O(log n) per entry changed), not the size of the matrix.
 
 #include <taskmatrix/core/persistent_map.hpp>
+#include <taskmatrix/core/persistent_string_map.hpp>
 #include <taskmatrix/matrix/entries.hpp>
 #include <taskmatrix/matrix/entry_views.hpp>
 #include <taskmatrix/matrix/not_applicable.hpp>
