@@ -149,16 +149,17 @@ SLOWER_SWITCH = ("The floor knows the machine at compile time and only picks the
 NOTE_LOAD = ("Raw pugixml only parses. Ours parses the same text with pugixml, then checks every element's attributes, makes each "
              "task with its library, reads and checks its postures and trajectory sets from robots/humanoid26 (and retimes the "
              "motions), builds the macro machines (muParser compiles the guards), checks every reference and publishes an indexed "
-             "snapshot.")
+             "snapshot (its stores persistent maps, built task by task in place).")
 SLOWER_LOAD = ("By construction: the peer is only the parse, which ours does too, with the same pugixml; the ratio is the cost of "
                "everything ours does after it (above the table).")
-SLOWER_LOAD_GENERATED = (SLOWER_LOAD + " At 1,000 tasks (perf record --call-graph dwarf on this row, 2026-12-23): no single "
-                         "hot spot is left. The line lookup is a binary search over newlines counted once, and the attribute "
-                         "check a word search (it was 18 % of the time: splitting each allowed list per attribute). What remains "
-                         "is spread over the loader's bookkeeping: string-keyed std::map lookups of conditions and entries "
-                         "(~10 %), pugixml attribute lookups by name (~6 %), copying each element into its Definition for "
-                         "save_matrix (~6 %), the parse and its checks (UTF-8, characters, duplicates: ~10 %), building each "
-                         "task's schema (~5 %), reindexing and freeing the snapshot (~9 %), and malloc/free throughout (~20 %). "
+SLOWER_LOAD_GENERATED = (SLOWER_LOAD + " At 1,000 tasks (perf record --call-graph dwarf on this row, 2026-12-24): no single "
+                         "hot spot is left. Since the snapshots became persistent maps (issue 16) the load builds the matrix's "
+                         "trees task by task: adding the 1,000 tasks to the edit (entries, name table, a dozen posting lists "
+                         "and the references each) is ~26 % of the time, its check ~6 % and freeing the snapshot ~4 %, about "
+                         "1.3 ms more than the arrays rebuilt once (3.5 ms before): the price of edits that cost 3 us instead "
+                         "of a copy of the matrix. The rest is the loader's: building each task (~30 %: its conditions, "
+                         "schema and element checks), the parse and its checks (~9 %), copying each element into its "
+                         "Definition for save_matrix (~5 %), std::map lookups by name and malloc/free throughout. "
                          "Reaching 10x the bare parse needs an arena and string_view keys for the whole load, not a fix.")
 
 # bench_kinematics solves the TRAC-IK protocol's 10,000 poses per robot; a short run (--benchmark_min_time under
@@ -200,8 +201,8 @@ SLOWER_QUERY = ("The indexed query intersects sorted posting lists; a scan can w
 SLOWER_CLAIM = "Ours tests bitsets of chain ids; the peer compares strings in a std::set. Slower would be noise."
 SLOWER_ONLINE = ("The tick itself never reads the matrix and takes no lock an edit holds, so a longer worst tick with additions comes "
                  "from the machine, not from waiting on the edit: the editing thread and the control thread share this machine's "
-                 "cores (two here) with everything else, so the control thread is sometimes preempted inside tick(), and copying "
-                 "and indexing a large snapshot evicts the tick's data from the shared caches. Worst-case figures over a few "
+                 "cores (two here) with everything else, so the control thread is sometimes preempted inside tick(), and an "
+                 "addition's parsing and allocations evict the tick's data from the shared caches. Worst-case figures over a few "
                  "hundred ticks vary a lot from run to run; see the missed deadlines.")
 
 SLOWER_PERIOD = ("A period is the wake-up of sleep_until plus service, tick and step. The control thread runs at normal "
@@ -244,7 +245,8 @@ AREAS = {
              "each iteration, with real skills (planning::PlanningSkill, collision::GraspSkill, made once), against pugi::xml_document::load_string "
              "of the same text in memory: the floor, parsing only. generated: 1,000 facing.so tasks over 100 conditions. " + NOTE_LOAD),
     "query": ("Matrix queries: indexed vs scan", "bench_matrix_query: the same queries on matrices of 1,000 to 100,000 tasks, answered "
-              "by the indexed select() (posting lists intersected) and by a scan testing every task, written as a user would, with each "
+              "by the indexed select() (posting lists, persistent B+-trees of task ids, intersected by cursors that seek forward) "
+              "and by a scan testing every task, written as a user would (over a vector of the entries), with each "
               "task's chain keys computed once before timing (not per query): the same answers, checked against select_by_scan() too. "
               "query 0: a kind; 1: a tag and a chain request; 2: an object parameter, a chain request and a tag."),
     "online": ("Online additions during a 1 kHz control loop: worst tick and period, with and without additions",
@@ -640,7 +642,7 @@ def absolute_tables(results: Results, ran: set[str]) -> list[str]:
     if "bench_online_addition" in ran:
         lines += ["### Online addition latency during the 1 kHz loop", "",
                   "bench_online_addition: the time of one addition, from the start of the call to the publication of the new snapshot "
-                  "(load_matrix_string for the XML fragment: parse, check, make the task, copy, check, reindex, publish; "
+                  "(load_matrix_string for the XML fragment: parse, check, make the task, share the snapshot, index, check, publish; "
                   "TaskMatrix::edit for put_task), median and worst over the window, while the control loop runs; and the loop's "
                   "missed deadlines. The XML variant removes the task again after each addition (an untimed second edit).", "",
                   "| addition | matrix | latency (median) | worst addition | worst tick | worst period | missed deadlines / ticks |",
@@ -694,8 +696,9 @@ def absolute_tables(results: Results, ran: set[str]) -> list[str]:
         lines.append("")
     if "bench_matrix_query" in ran:
         lines += ["### One matrix edit, no control loop", "",
-                  "bench_matrix_query BM_MatrixEdit: one put_task into a matrix of that many tasks (copy, check, reindex, publish), "
-                  "the benchmark thread alone.", "", "| matrix | time per edit |", "|---|---|"]
+                  "bench_matrix_query BM_MatrixEdit: one put_task into a matrix of that many tasks (share the snapshot, index the "
+                  "task, check what it touched, publish), the benchmark thread alone. Target (issue 16): at 100,000 tasks within 3x "
+                  "of 1,000 and under 1 ms.", "", "| matrix | time per edit |", "|---|---|"]
         for n in (1000, 10000, 100000):
             e = results.get("bench_matrix_query", f"BM_MatrixEdit/tasks:{n}")
             lines.append(f"| {n:,} tasks | {problem(e) or fmt_ns(REAL.value(e))} |")
