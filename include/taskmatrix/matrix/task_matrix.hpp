@@ -167,10 +167,12 @@ public:
   /// The current version number.
   std::uint64_t version() const { return snapshot()->version(); }
 
-  /// Applies `change(MatrixEdit<R>&)` to a copy of the current matrix, checks it (every reference
-  /// resolves, no macro task contains itself) and publishes it; returns the new version. When
-  /// `change` or the check throws, nothing is published and the exception goes on to the caller.
-  /// Edits are serialised among themselves; readers never wait for them.
+  /// Applies `change(MatrixEdit<R>&)` to a copy of the current matrix (one that shares all of it),
+  /// checks what the change touched (every reference of an entry added or replaced resolves,
+  /// nothing uses an entry removed, no macro task contains itself) and publishes it; returns the
+  /// new version. When `change` or the check throws, nothing is published and the exception goes
+  /// on to the caller. Edits are serialised among themselves; readers never wait for them. The
+  /// cost is what the change touches (O(log n) per entry), not the size of the matrix.
   template <class F>
   std::uint64_t edit(F&& change) {
     std::lock_guard<std::mutex> lock(edit_mutex_);  // writers only: snapshot() never takes it
