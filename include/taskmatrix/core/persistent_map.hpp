@@ -22,6 +22,18 @@
 #include <type_traits>
 #include <utility>
 
+// Whether ThreadSanitizer instruments this build (GCC says so one way, Clang another).
+#if defined(__SANITIZE_THREAD__)
+#define TASKMATRIX_PERSISTENT_MAP_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define TASKMATRIX_PERSISTENT_MAP_TSAN 1
+#endif
+#endif
+#ifndef TASKMATRIX_PERSISTENT_MAP_TSAN
+#define TASKMATRIX_PERSISTENT_MAP_TSAN 0
+#endif
+
 namespace taskmatrix {
 
 /// The value type of a PersistentMap used as a set: the map stores no values at all.
@@ -112,11 +124,16 @@ class PersistentMap {
   }
   // Whether the node `slot` holds is held there alone. Called only on a slot this map owns (its
   // root, or a slot of a node it owns), so that no other map can reach the node: it may then be
-  // changed in place (the nodes an edit made, as it goes on adding to them). The fence pairs
-  // with the release of the reference that made the count 1.
+  // changed in place (the nodes an edit made, as it goes on adding to them). When the count came
+  // to 1 because a copy on another thread let the node go, the fence pairs with that release,
+  // so that the copy's reads happen before these writes. ThreadSanitizer does not model fences
+  // (GCC refuses them under it); the matrix never needs this one, as the nodes it changes in
+  // place were never published.
   static bool owned(const NodePtr& slot) {
     if (slot.use_count() != 1) return false;
+#if !TASKMATRIX_PERSISTENT_MAP_TSAN
     std::atomic_thread_fence(std::memory_order_acquire);
+#endif
     return true;
   }
   template <class N>
