@@ -16,6 +16,34 @@
 
 namespace taskmatrix {
 
+namespace detail {
+/// What both views' iterators share: they step and compare the PersistentMap iterator they wrap.
+template <class Derived, class Inner>
+class WrappedIterator {
+public:
+  /// The next entry.
+  Derived& operator++() {
+    ++it_;
+    return static_cast<Derived&>(*this);
+  }
+  /// Post-increment.
+  Derived operator++(int) {
+    Derived was = static_cast<Derived&>(*this);
+    ++it_;
+    return was;
+  }
+  /// Equality.
+  friend bool operator==(const Derived& a, const Derived& b) { return a.it_ == b.it_; }
+  /// Inequality.
+  friend bool operator!=(const Derived& a, const Derived& b) { return a.it_ != b.it_; }
+
+protected:
+  WrappedIterator() = default;
+  explicit WrappedIterator(Inner it) : it_(it) {}
+  Inner it_;  ///< the map's iterator
+};
+}  // namespace detail
+
 /// Entries of type `E` in the order they were added (a snapshot's tasks): iterate for `const E&`.
 template <class E>
 class EntriesInOrder {
@@ -24,7 +52,7 @@ public:
   using Map = PersistentMap<std::uint64_t, std::shared_ptr<const E>>;
 
   /// An iterator yielding `const E&`, in the order added.
-  class const_iterator {
+  class const_iterator : public detail::WrappedIterator<const_iterator, typename Map::const_iterator> {
   public:
     using iterator_category = std::forward_iterator_tag;  ///< forward only
     using difference_type = std::ptrdiff_t;               ///< unused
@@ -35,29 +63,14 @@ public:
     /// The end.
     const_iterator() = default;
     /// The entry.
-    reference operator*() const { return *(*it_).second; }
+    reference operator*() const { return *(*this->it_).second; }
     /// Its members.
-    pointer operator->() const { return (*it_).second.get(); }
-    /// The next entry.
-    const_iterator& operator++() {
-      ++it_;
-      return *this;
-    }
-    /// Post-increment.
-    const_iterator operator++(int) {
-      const_iterator was = *this;
-      ++it_;
-      return was;
-    }
-    /// Equality.
-    friend bool operator==(const const_iterator& a, const const_iterator& b) { return a.it_ == b.it_; }
-    /// Inequality.
-    friend bool operator!=(const const_iterator& a, const const_iterator& b) { return a.it_ != b.it_; }
+    pointer operator->() const { return (*this->it_).second.get(); }
 
   private:
     friend class EntriesInOrder;
-    explicit const_iterator(typename Map::const_iterator it) : it_(it) {}
-    typename Map::const_iterator it_;
+    explicit const_iterator(typename Map::const_iterator it)
+        : detail::WrappedIterator<const_iterator, typename Map::const_iterator>(it) {}
   };
 
   /// A view of `map`.
@@ -84,7 +97,7 @@ public:
   using Map = PersistentMap<std::string, std::shared_ptr<const E>>;
 
   /// An iterator yielding `std::pair<const std::string&, const E&>`, in name order.
-  class const_iterator {
+  class const_iterator : public detail::WrappedIterator<const_iterator, typename Map::const_iterator> {
   public:
     using iterator_category = std::forward_iterator_tag;         ///< forward only
     using difference_type = std::ptrdiff_t;                      ///< unused
@@ -96,29 +109,14 @@ public:
     const_iterator() = default;
     /// The name and the entry.
     reference operator*() const {
-      const auto [name, entry] = *it_;
+      const auto [name, entry] = *this->it_;
       return {name, *entry};
     }
-    /// The next entry.
-    const_iterator& operator++() {
-      ++it_;
-      return *this;
-    }
-    /// Post-increment.
-    const_iterator operator++(int) {
-      const_iterator was = *this;
-      ++it_;
-      return was;
-    }
-    /// Equality.
-    friend bool operator==(const const_iterator& a, const const_iterator& b) { return a.it_ == b.it_; }
-    /// Inequality.
-    friend bool operator!=(const const_iterator& a, const const_iterator& b) { return a.it_ != b.it_; }
 
   private:
     friend class EntriesByName;
-    explicit const_iterator(typename Map::const_iterator it) : it_(it) {}
-    typename Map::const_iterator it_;
+    explicit const_iterator(typename Map::const_iterator it)
+        : detail::WrappedIterator<const_iterator, typename Map::const_iterator>(it) {}
   };
 
   /// A view of `map`.
