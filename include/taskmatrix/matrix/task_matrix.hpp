@@ -8,8 +8,9 @@
 ///   current one (`snapshot()`) and keep it as long as they like; an edit copies the current one
 ///   (sharing all of it: its stores are persistent maps), applies every change, checks what it
 ///   touched and publishes the result in one step, or throws and publishes nothing. An edit costs
-///   what it changes, not the size of the matrix. A running task holds its Task object, so it keeps the version it started with; new
-///   requests see the new version. The execution manager's tick never reads the matrix at all.
+///   what it changes, not the size of the matrix. A running task holds its Task object, so it
+///   keeps the version it started with; new requests see the new version. The execution
+///   manager's tick never reads the matrix at all.
 /// - **References.** Every entry lists what it uses (conditions, postures, motions, tasks). An edit
 ///   that leaves a reference dangling, or makes macro tasks contain themselves, is refused naming
 ///   both ends. Replacing a task rebinds the macro tasks that use it, so they run the new one.
