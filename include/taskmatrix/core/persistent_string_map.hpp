@@ -53,22 +53,17 @@ public:
   }
   /// The value of `key`, to change in place, or nullptr (see PersistentMap::find_mut()).
   V* find_mut(std::string_view key) {
-    const std::uint64_t h = hash(key);
-    const Slot* found = by_hash_.find(h);
-    if (!found) return nullptr;
-    if (found->key != key) {
-      if (!found->others) return nullptr;
-      const auto it =
-          std::find_if(found->others->begin(), found->others->end(), [&](const auto& o) { return o.first == key; });
-      if (it == found->others->end()) return nullptr;
-    }
-    Slot* slot = by_hash_.find_mut(h);
+    Slot* slot = by_hash_.find_mut(hash(key));  // nullptr, without copying, when the hash is not there
+    if (!slot) return nullptr;
     if (slot->key == key) return &slot->value;
+    if (!slot->others) return nullptr;
+    const auto it =
+        std::find_if(slot->others->begin(), slot->others->end(), [&](const auto& o) { return o.first == key; });
+    if (it == slot->others->end()) return nullptr;
+    const auto at = it - slot->others->begin();
     auto others = std::make_shared<std::vector<std::pair<std::string, V>>>(*slot->others);  // shared: copy
     slot->others = others;
-    for (auto& [other, value] : *others)
-      if (other == key) return &value;
-    return nullptr;
+    return &(*others)[static_cast<std::size_t>(at)].second;
   }
   /// Sets `key` to `value`, adding it when it is not there; returns whether it was added.
   bool set(std::string key, V value) {

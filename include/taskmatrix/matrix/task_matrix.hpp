@@ -251,7 +251,7 @@ private:
     for (const auto& r : removed) {
       if (info_of(r.kind, r.name)) continue;  // put back in the same edit
       const auto* users = next.users_of(r.kind, r.name);
-      if (!users || users->empty()) continue;
+      if (!users) continue;  // (a set of users is dropped when it empties)
       const std::string& key = *users->begin();
       const Reference user{MatrixSnapshot<R>::reference_kind(key), key.substr(1)};
       verify(user.kind, user.name, *info_of(user.kind, user.name));  // throws: it uses `r`
