@@ -20,7 +20,7 @@ function(taskmatrix_test name)
   target_compile_definitions(${name} PRIVATE
     TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
-    TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+    TASKMATRIX_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
@@ -75,7 +75,7 @@ target_compile_definitions(test_shared_robots PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_PROJECT_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
-  TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  TASKMATRIX_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 foreach(_tm_robot h1 g1)
   add_test(NAME unitree_${_tm_robot} COMMAND test_shared_robots ${_tm_robot})
   set_tests_properties(unitree_${_tm_robot} PROPERTIES SKIP_RETURN_CODE 77)
@@ -183,6 +183,6 @@ target_link_libraries(test_robot_independence PRIVATE Catch2::Catch2 taskmatrix_
 target_compile_definitions(test_robot_independence PRIVATE
   TASKMATRIX_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TASKMATRIX_SHARED_ROBOTS_DIR="${TASKMATRIX_SHARED_ROBOTS_DIR}"
-  TASKMATRIX_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  TASKMATRIX_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME robot_independence COMMAND test_robot_independence)
 set_tests_properties(robot_independence PROPERTIES SKIP_RETURN_CODE 77)

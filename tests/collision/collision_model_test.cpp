@@ -5,6 +5,7 @@
 // every inlined delete as mismatched, which it is not.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/collision/collision_model.hpp>
@@ -285,7 +286,7 @@ TEMPLATE_TEST_CASE("update and self_collision allocate nothing", "[collision]", 
 TEST_CASE("exclusion files and meshes are checked", "[collision]") {
   using R = test::Humanoid26;
   const auto& model = test::model<R>();
-  const std::string dir = TASKMATRIX_TEST_TMP_DIR;
+  const std::string dir = taskmatrix::test::tmp_dir();
   const std::string path = dir + "/bad.collision.xml";
   auto write = [&](const std::string& text) { std::ofstream(path) << text; };
   write(

@@ -1,6 +1,7 @@
 // Mesh collision geometry: STL, OBJ and Collada files read with assimp into FCL as convex hulls
 // (qhull) or triangle trees; a link described by a mesh of its box collides exactly as the box
 // does; bad mesh files are refused naming the link, the file and what to do; a file is read once.
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/collision/collision_model.hpp>
@@ -19,7 +20,7 @@ using namespace taskmatrix;
 
 namespace {
 
-std::string mesh_test_path(const std::string& name) { return std::string(TASKMATRIX_TEST_TMP_DIR) + "/" + name; }
+std::string mesh_test_path(const std::string& name) { return taskmatrix::test::tmp_dir() + "/" + name; }
 
 // The 8 corners of a box of full extents `size` centred at `centre`, and its 12 triangles (outward).
 std::vector<Eigen::Vector3d> box_corners(const Eigen::Vector3d& size, const Eigen::Vector3d& centre) {

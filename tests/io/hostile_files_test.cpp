@@ -3,6 +3,7 @@
 // links pointing out), and plugin libraries that are not TaskMatrix plugins (whose constructors
 // must never run).
 #include "../load_error.hpp"
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/core/file_access.hpp>
@@ -34,7 +35,7 @@ using R = test::Humanoid26;
 
 // A fresh folder under the build tree's test folder.
 fs::path scratch(const std::string& name) {
-  const fs::path folder = fs::path(TASKMATRIX_TEST_TMP_DIR) / "hostile_files" / name;
+  const fs::path folder = fs::path(taskmatrix::test::tmp_dir()) / "hostile_files" / name;
   fs::remove_all(folder);
   fs::create_directories(folder);
   return folder;

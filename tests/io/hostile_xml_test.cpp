@@ -4,6 +4,7 @@
 // not read, with the right line for UTF-16 and UTF-8 with a byte-order mark; values are checked
 // against their parameter's declared range at load. Each refusal names file, line and element
 // and leaves the matrix as it was.
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/matrix_file.hpp>
@@ -75,7 +76,7 @@ std::string xml_refused(const std::string& text, int line, const std::string& el
 
 // A file in the scratch folder holding `bytes`; returns its path.
 std::string scratch(const std::string& file, const std::string& bytes) {
-  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/hostile-xml-" + file;
+  const std::string path = taskmatrix::test::tmp_dir() + "/hostile-xml-" + file;
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }

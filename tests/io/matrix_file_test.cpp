@@ -2,6 +2,7 @@
 // chains and parameters; robots/demos.matrix.xml gives the same machines as the C++ demos; every
 // robots/*.matrix.xml survives load -> save -> load; each kind of error names file, line and
 // element and leaves the matrix as it was; fragments are added online, all or nothing.
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 #include <taskmatrix/scenario/scenario.hpp>
 
@@ -403,7 +404,7 @@ TEMPLATE_TEST_CASE("every robots/*.matrix.xml survives load, save, load", "[io][
     same_matrix(*first.snapshot(), *second.snapshot());
     CHECK(saved(*second.snapshot()) == text);
     // Through a file, too.
-    const std::string out = std::string(TASKMATRIX_TEST_TMP_DIR) + "/roundtrip-" + std::string(TestType::name) + "-" +
+    const std::string out = taskmatrix::test::tmp_dir() + "/roundtrip-" + std::string(TestType::name) + "-" +
                             file.path().filename().string();
     io::save_matrix_file(*first.snapshot(), out);
     TaskMatrix<TestType> third(m);

@@ -1,5 +1,6 @@
 // URDF and chain-map import: good files load; bad ones say which file, which line, what is wrong.
 #include "../load_error.hpp"
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -29,7 +30,7 @@ std::string read_file(const std::string& path) {
 
 /// A file in the build's temporary folder holding `text`, removed at scope exit.
 struct TempFile {
-  TempFile(const std::string& name, const std::string& text) : path(std::string(TASKMATRIX_TEST_TMP_DIR) + "/" + name) {
+  TempFile(const std::string& name, const std::string& text) : path(taskmatrix::test::tmp_dir() + "/" + name) {
     std::ofstream(path) << text;
   }
   ~TempFile() { std::remove(path.c_str()); }
@@ -175,7 +176,7 @@ TEST_CASE("a continuous joint without <limit> loads, its velocity and effort lim
 TEST_CASE("mesh file names resolve through the search path, or are refused naming where they were looked for",
           "[io][urdf][meshes]") {
   namespace fs = std::filesystem;
-  const fs::path top = fs::path(TASKMATRIX_TEST_TMP_DIR) / "mesh_search";
+  const fs::path top = fs::path(taskmatrix::test::tmp_dir()) / "mesh_search";
   fs::remove_all(top);
   fs::create_directories(top / "my_robot" / "urdf");
   fs::create_directories(top / "my_robot" / "meshes");

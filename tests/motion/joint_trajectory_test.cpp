@@ -1,5 +1,6 @@
 // Joint trajectories and trajectory sets: interpolation, continuity, boundaries, scaling,
 // mirroring, and the per-robot trajectory-set files.
+#include "../temp_dir.hpp"
 #include "../test_robots.hpp"
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
@@ -161,7 +162,7 @@ TEMPLATE_TEST_CASE("the wave and bow motions load per robot; the wave mirrors to
 TEST_CASE("trajectory-set file errors name the line and the problem", "[motion][io]") {
   using test::Humanoid26;
   const auto& m = test::model<Humanoid26>();
-  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/bad_motion.xml";
+  const std::string path = taskmatrix::test::tmp_dir() + "/bad_motion.xml";
   auto error_of = [&](const std::string& text) -> std::string {
     std::ofstream(path) << text;
     try {

@@ -22,6 +22,7 @@
 #include <dualarm/dualarm.hpp>
 #include <humanoid26/humanoid26.hpp>
 
+#include "../temp_dir.hpp"
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -523,7 +524,7 @@ TEST_CASE("the rule: a part the robot lacks is not an error, a typo still is", "
   // A file that is there but for chains the robot lacks (written here, in the build folder) makes
   // the task not applicable; any other fault in a file stays an error.
   io::MatrixContext<R> elsewhere = keep;
-  elsewhere.posture_directory = std::string(TASKMATRIX_TEST_TMP_DIR) + "/robot_independence_postures";
+  elsewhere.posture_directory = taskmatrix::test::tmp_dir() + "/robot_independence_postures";
   std::filesystem::create_directories(elsewhere.posture_directory);
   std::ofstream(elsewhere.posture_directory + "/kick-ready.xml")
       << "<posture name=\"kick-ready\" chains=\"rightleg\"><joint name=\"r_knee\" position=\"0.3\"/></posture>\n";
@@ -561,11 +562,11 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   REQUIRE(collision != std::string::npos);
   urdf.replace(collision, box.size(), "<geometry><mesh filename=\"meshes/torso.stl\"/></geometry>");
   urdf.replace(urdf.find("<robot name=\"humanoid26\">"), 25, "<robot name=\"humanoid26_meshes\">");
-  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/humanoid26_meshes.urdf";
+  const std::string path = taskmatrix::test::tmp_dir() + "/humanoid26_meshes.urdf";
   std::ofstream(path) << urdf;
   // The loader resolves every mesh the URDF names (a missing one is refused): give it the file.
-  std::filesystem::create_directories(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes");
-  std::ofstream(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes/torso.stl") << "solid torso\nendsolid torso\n";
+  std::filesystem::create_directories(taskmatrix::test::tmp_dir() + "/meshes");
+  std::ofstream(taskmatrix::test::tmp_dir() + "/meshes/torso.stl") << "solid torso\nendsolid torso\n";
   static const RobotModel<R> model = io::load_robot_model<R>(path, robots_file("humanoid26/humanoid26.chains.xml"));
   const Robot<R> robot{"humanoid26_meshes", &model, robots_file("humanoid26/postures"),
                        robots_file("humanoid26/motions"), collision::adjacent_link_pairs(model.description)};

@@ -2,6 +2,7 @@
 // as published (never copied into the project, never edited) with the project's chain map. Run by
 // test_shared_robots (shared_robots_main.cpp), which skips them, saying why, when the shared folder
 // is absent.
+#include "../temp_dir.hpp"
 #include "shared_robots.hpp"
 
 #include <catch2/catch.hpp>
@@ -81,7 +82,7 @@ TEST_CASE("G1 with its floating root joint uncommented: the joint is the base, t
   REQUIRE(from != std::string::npos);
   text.replace(text.find(close, from), close.size(), "</joint>");
   text.replace(from, open.size(), "<link name=\"world\"></link>");
-  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/g1_floating.urdf";
+  const std::string path = taskmatrix::test::tmp_dir() + "/g1_floating.urdf";
   std::ofstream(path) << text;
   io::UrdfOptions options;
   options.mesh_folders = {g1_folder()};
@@ -101,10 +102,9 @@ TEST_CASE("G1 with its floating root joint uncommented: the joint is the base, t
     FAIL("a G1 without its meshes loaded");
   } catch (const LoadError& error) {
     CHECK(error.element() == "mesh");
-    CHECK_THAT(error.what(),
-               Catch::Contains("link 'pelvis_contour_link': collision mesh "
-                               "'meshes/pelvis_contour_link.STL' was not found; searched ") &&
-                   Catch::Contains(std::string(TASKMATRIX_TEST_TMP_DIR) + "/meshes/pelvis_contour_link.STL"));
+    CHECK_THAT(error.what(), Catch::Contains("link 'pelvis_contour_link': collision mesh "
+                                             "'meshes/pelvis_contour_link.STL' was not found; searched ") &&
+                                 Catch::Contains(taskmatrix::test::tmp_dir() + "/meshes/pelvis_contour_link.STL"));
   }
   std::remove(path.c_str());
 }

@@ -7,6 +7,7 @@
 // headless Chromium.
 #include "../exec/rig.hpp"
 #include "../exec/scripted_task.hpp"
+#include "../temp_dir.hpp"
 
 #include <taskmatrix/runtime_robot.hpp>
 #include <taskmatrix/viz/replay_page.hpp>
@@ -174,7 +175,7 @@ std::string decode_base64(const std::string& text) {
 
 // A stand-in for three.js's module file: the page only inlines it (Chromium runs the real one).
 std::string fake_three() {
-  const std::string path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/fake-three.module.js";
+  const std::string path = taskmatrix::test::tmp_dir() + "/fake-three.module.js";
   std::ofstream(path, std::ios::binary)
       << "export class WebGLRenderer {} // \xc3\xa9 bytes \x01\xff and </script> inside\n";
   return path;
@@ -351,7 +352,7 @@ TEST_CASE("a replay page is refused, saying why, for no samples, the wrong robot
                     Catch::Contains("/nonexistent/three.module.min.js") && Catch::Contains("npm install three@"));
 
   ReplayOptions not_three = options;
-  not_three.three_module = std::string(TASKMATRIX_TEST_TMP_DIR) + "/not-three.js";
+  not_three.three_module = taskmatrix::test::tmp_dir() + "/not-three.js";
   std::ofstream(not_three.three_module) << "console.log('hello');\n";
   CHECK_THROWS_WITH(replay_html(model, recording, nullptr, not_three), Catch::Contains("not three.js's module build"));
 
@@ -381,7 +382,7 @@ TEST_CASE("the replay page inlines its script from replay_page.js, and is refuse
 
   // Given a script, the page inlines that one.
   ReplayOptions mine = options;
-  mine.script = std::string(TASKMATRIX_TEST_TMP_DIR) + "/my-replay.js";
+  mine.script = taskmatrix::test::tmp_dir() + "/my-replay.js";
   std::ofstream(mine.script, std::ios::binary) << "console.log('mine');\n";
   CHECK(script_text(replay_html(model, recording, nullptr, mine), "<script type=\"module\">") ==
         "\nconsole.log('mine');\n");
@@ -393,7 +394,7 @@ TEST_CASE("the replay page inlines its script from replay_page.js, and is refuse
   CHECK_THROWS_WITH(replay_html(model, recording, nullptr, missing), Catch::Contains("'/nonexistent/replay_page.js'") &&
                                                                          Catch::Contains("TASKMATRIX_VIZ_DIR") &&
                                                                          Catch::Contains("ReplayOptions::script"));
-  const std::string empty_dir = std::string(TASKMATRIX_TEST_TMP_DIR) + "/no-viz-files";
+  const std::string empty_dir = taskmatrix::test::tmp_dir() + "/no-viz-files";
   std::filesystem::create_directories(empty_dir);
   ::setenv("TASKMATRIX_VIZ_DIR", empty_dir.c_str(), 1);
   CHECK(viz_directory() == empty_dir);

@@ -3,6 +3,7 @@
 // (states, final states, execute and terminate edges, guards, nested machines, rendering by `dot`).
 #include "../exec/rig.hpp"
 #include "../exec/scripted_task.hpp"
+#include "../temp_dir.hpp"
 
 #include <taskmatrix/viz/graphviz.hpp>
 #include <taskmatrix/viz/timeline_svg.hpp>
@@ -94,8 +95,8 @@ TEMPLATE_TEST_CASE(
   const ExecutionLog& log = manager.log();
 
   const std::string svg = timeline_svg(log, table, {1000, 30, "timeline <test>"});
-  write_timeline_svg_file(std::string(TASKMATRIX_TEST_TMP_DIR) + "/timeline_" + std::string(TestType::name) + ".svg",
-                          log, table, {1000, 30, "timeline <test>"});
+  write_timeline_svg_file(taskmatrix::test::tmp_dir() + "/timeline_" + std::string(TestType::name) + ".svg", log, table,
+                          {1000, 30, "timeline <test>"});
 
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_string(svg.c_str());
@@ -207,7 +208,7 @@ TEMPLATE_TEST_CASE(
   }
 
   SECTION("the file writer names the path it cannot write") {
-    const std::string bad = std::string(TASKMATRIX_TEST_TMP_DIR) + "/no-such-folder/timeline.svg";
+    const std::string bad = taskmatrix::test::tmp_dir() + "/no-such-folder/timeline.svg";
     CHECK_THROWS_AS(write_timeline_svg_file(bad, log, table), std::runtime_error);
     CHECK_THROWS_WITH(write_timeline_svg_file(bad, log, table), Catch::Contains(bad));
     std::ostringstream out;
@@ -400,8 +401,8 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
   }
 
   SECTION("dot renders it to SVG when it is installed, and render_graphviz says false when it is not") {
-    const std::string dot_path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/look-and-roll.dot";
-    const std::string svg_path = std::string(TASKMATRIX_TEST_TMP_DIR) + "/look-and-roll.svg";
+    const std::string dot_path = taskmatrix::test::tmp_dir() + "/look-and-roll.dot";
+    const std::string svg_path = taskmatrix::test::tmp_dir() + "/look-and-roll.svg";
     { std::ofstream(dot_path) << dot; }
     std::filesystem::remove(svg_path);
     if (detail::graphviz::find_program("dot").empty()) {
@@ -413,10 +414,10 @@ TEST_CASE("a macro task as Graphviz DOT: states, final states, execute and termi
       CHECK_FALSE(svg.empty());
       CHECK_THAT(svg, Catch::Contains("<svg"));
       CHECK_THAT(svg, Catch::Contains("look"));
-      CHECK_FALSE(render_graphviz(std::string(TASKMATRIX_TEST_TMP_DIR) + "/no-such.dot", svg_path + ".none"));
+      CHECK_FALSE(render_graphviz(taskmatrix::test::tmp_dir() + "/no-such.dot", svg_path + ".none"));
       // dot reads the nested clusters and the escaped names too.
       for (const auto& [name, text] : {std::pair{"outer", graphviz(*outer)}, std::pair{"quoted", graphviz(*quoting)}}) {
-        const std::string base = std::string(TASKMATRIX_TEST_TMP_DIR) + "/" + name;
+        const std::string base = taskmatrix::test::tmp_dir() + "/" + name;
         { std::ofstream(base + ".dot") << text; }
         std::filesystem::remove(base + ".svg");
         INFO(name);
