@@ -173,6 +173,11 @@ taskmatrix_test(test_matrix_file io/matrix_file_test.cpp exec/fault_containment_
 add_dependencies(test_matrix_file taskmatrix_facing_plugin)
 target_compile_definitions(test_matrix_file PRIVATE TASKMATRIX_FACING_PLUGIN="$<TARGET_FILE:taskmatrix_facing_plugin>")
 
+# The sequence planner (issue 17): effects, plans from goals over the demos' matrix, run with the
+# real planning skill.
+taskmatrix_test(test_sequence_planner sequence/sequence_planner_test.cpp
+                LINK taskmatrix_demo_instances TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision ${CMAKE_DL_LIBS})
+
 # One matrix, three robots (paper VI-D): the demos' and Figure 2's matrix files on humanoid26,
 # dualarm and the shared Unitree H1. Its own main: without the shared folder it still runs the two
 # project robots and exits 0 on their result, saying why the H1 was left out (77 is kept as the

@@ -27,6 +27,7 @@
 #include <taskmatrix/matrix/task_matrix.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/planning/standard_skills.hpp>
+#include <taskmatrix/sequence/sequence_planner.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
@@ -57,11 +58,14 @@ const char* const help_text = R"(commands:
   list [kind=K] [tag=T] [on=CHAIN] [param=P] [takes=TYPE] [class=CLASS]   tasks matching all given
   can-start                     the tasks that could be admitted now
   show TASK                     chains, parameters, conditions, and why it cannot start now
-  run TASK [name=value ...] [priority=N] [preempt]
+  run TASK [name=value ...] [priority=N] [preempt] [satisfy]
                                 request it and simulate until it ends (see `limit`); anything
                                 but completed (failed, recovered, ...) counts as a failed command;
                                 priority=N (default: the entry's) and preempt: take its chains
-                                from runs of lower priority
+                                from runs of lower priority; satisfy: when its preconditions are
+                                false, plan the tasks that make them true and run those first
+  plan CONDITION [false]        the tasks that make the condition true (or false) from now, and
+  plan TASK [name=value ...]    the plan as a <macro> element; or those that let the task run
   start TASK [name=value ...] [priority=N] [preempt]   request it and return (then `step`)
   step SECONDS                  simulate that long
   stop ID                       force-quit run ID
@@ -181,9 +185,9 @@ public:
 private:
   bool dispatch(const std::vector<std::string>& w, const std::string& line) {
     const std::string& c = w[0];
-    const std::vector<std::string> known{"list",  "can-start", "show",  "run",  "start",    "step", "stop",   "status",
-                                         "load",  "add",       "save",  "log",  "timeline", "draw", "person", "object",
-                                         "table", "world",     "limit", "help", "quit",     "exit"};
+    const std::vector<std::string> known{"list",   "can-start", "show",  "run",   "start", "step",     "stop", "status",
+                                         "plan",   "load",      "add",   "save",  "log",   "timeline", "draw", "person",
+                                         "object", "table",     "world", "limit", "help",  "quit",     "exit"};
     auto need = [&](std::size_t n, const char* usage) {
       if (w.size() < n + 1) throw ModelError(std::string("'") + c + "' needs more: type " + usage);
     };
@@ -204,6 +208,10 @@ private:
     if (c == "run" || c == "start") {
       need(1, (c + " TASK [name=value ...]").c_str());
       return run(w, c == "run");
+    }
+    if (c == "plan") {
+      need(1, "plan CONDITION [false], or plan TASK [name=value ...]");
+      return plan(w);
     }
     if (c == "step") {
       need(1, "step SECONDS");
@@ -410,7 +418,7 @@ private:
   Parameters parameters(const Task<R>& task, const std::vector<std::string>& w, std::size_t from) const {
     Parameters p;
     for (std::size_t i = from; i < w.size(); ++i) {
-      if (w[i] == "preempt" || w[i].rfind("priority=", 0) == 0) continue;  // request options
+      if (w[i] == "preempt" || w[i] == "satisfy" || w[i].rfind("priority=", 0) == 0) continue;  // request options
       const auto eq = w[i].find('=');
       if (eq == std::string::npos)
         throw ModelError("'" + w[i] +
@@ -428,10 +436,45 @@ private:
     return p;
   }
 
+  // A plan from now to `goal`, printed; throws ModelError saying why when there is none.
+  sequence::SequencePlan<R> plan_from_now(const sequence::Goal<R>& goal, const std::string& name) const {
+    const ConditionContext<R> now{model_, sim_.state(), world_, manager_.chains_in_use()};
+    auto found = sequence::plan(*matrix_.snapshot(), now, goal, name);
+    if (!found) throw ModelError("no plan: " + found.reason);
+    std::cout << "plan: " << found.describe() << '\n';
+    return found;
+  }
+
+  bool plan(const std::vector<std::string>& w) {
+    const auto snapshot = matrix_.snapshot();
+    sequence::Goal<R> goal;
+    if (const auto* condition = snapshot->condition(w[1])) {
+      if (w.size() > 3 || (w.size() == 3 && w[2] != "false" && w[2] != "true"))
+        throw ModelError("type: plan CONDITION [false]");
+      goal = sequence::Goal<R>::holds(condition->condition, w.size() < 3 || w[2] == "true");
+    } else if (const auto* entry = snapshot->task(w[1])) {
+      goal = sequence::Goal<R>::run(entry->task, parameters(*entry->task, w, 2));
+    } else {
+      throw ModelError("'" + w[1] + "' is neither a condition nor a task of the matrix: type `list` for the tasks");
+    }
+    const auto found = plan_from_now(goal, "plan-" + w[1]);
+    if (found.definition) std::cout << io::definition_xml(*found.definition);
+    if (!found.reason.empty()) std::cout << found.reason << '\n';
+    return true;
+  }
+
   bool run(const std::vector<std::string>& w, bool wait) {
     const auto snapshot = matrix_.snapshot();
     const auto& entry = snapshot->at(w[1]);
-    const Admission admission = manager_.request(entry.task, parameters(*entry.task, w, 2), request_options(w, 2));
+    std::shared_ptr<const Task<R>> task = entry.task;
+    Parameters given = parameters(*entry.task, w, 2);
+    if (std::find(w.begin() + 2, w.end(), "satisfy") != w.end() &&
+        !snapshot->can_start(entry, sim_.state(), world_, manager_.chains_in_use()).can_start) {
+      const auto found = plan_from_now(sequence::Goal<R>::run(entry.task, given), "satisfy-" + w[1]);
+      task = found.macro;
+      given = {};  // the plan sets them on its last state
+    }
+    const Admission admission = manager_.request(task, given, request_options(w, 2));
     if (!admission) {
       std::cout << "refused: " << admission.reason << '\n';
       return false;

@@ -230,9 +230,7 @@ public:
         placeholder && !placeholder->inner()) {
       auto out = std::make_shared<NotApplicableTask<R>>(task->name(), task->task_class(), task->chains(),
                                                         task->schema(), reason);
-      for (const auto& tag : task->tags()) out->tag(tag);
-      for (const auto& c : task->preconditions()) out->require(c);
-      for (const auto& c : task->inconditions()) out->maintain(c);
+      out->adopt(*task);
       return out;
     }
     return std::make_shared<NotApplicableTask<R>>(std::move(task), reason);

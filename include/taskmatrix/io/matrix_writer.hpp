@@ -13,6 +13,7 @@
 
 #include <fstream>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,16 @@ void save_matrix(const MatrixSnapshot<R>& snapshot, std::ostream& out) {
     document.insert_child_before(pugi::node_comment, root).set_value(text.c_str());
   }
   document.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+}
+
+/// `definition` as matrix-file XML (one element, its children indented), to print or to put in
+/// a `<tasks>` section: a planned sequence's `<macro>`, say (sequence/sequence_planner.hpp).
+inline std::string definition_xml(const Definition& definition) {
+  pugi::xml_document document;
+  detail::write_definition(document, definition);
+  std::ostringstream out;
+  document.save(out, "  ", pugi::format_default | pugi::format_no_declaration, pugi::encoding_utf8);
+  return out.str();
 }
 
 /// save_matrix() to the file `path`; throws LoadError when it cannot be written.

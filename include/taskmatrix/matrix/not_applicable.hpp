@@ -27,9 +27,7 @@ public:
       : Task<R>(inner->name(), inner->task_class(), inner->chains(), inner->schema()),
         reason_(std::move(reason)),
         inner_(std::move(inner)) {
-    for (const auto& tag : inner_->tags()) this->tag(tag);
-    for (const auto& c : inner_->preconditions()) this->require(c);
-    for (const auto& c : inner_->inconditions()) this->maintain(c);
+    this->adopt_declarations(*inner_);
   }
   /// A task that could not even be made here, known by its name, class, chains and (declared)
   /// parameters only.
@@ -37,6 +35,8 @@ public:
                     std::string reason)
       : Task<R>(std::move(name), task_class, std::move(chains), std::move(schema)), reason_(std::move(reason)) {}
 
+  /// Takes `other`'s tags, conditions and effects (a stand-in made after the task it stands for).
+  void adopt(const Task<R>& other) { this->adopt_declarations(other); }
   /// Why it cannot run on this robot.
   const std::string& reason() const noexcept { return reason_; }
   /// The task as made with stand-ins (to show its states, say), or nullptr. Never run it.

@@ -246,6 +246,11 @@ public:
     in_.push_back(std::move(condition));
     return *this;
   }
+  /// An effect of the machine: once it completes, `condition` holds (`value` true) or does not.
+  MacroBuilder& effect(Condition<R> condition, bool value = true) {
+    effects_.push_back({std::move(condition), value});
+    return *this;
+  }
 
   /// A state called `name` running `task`. Following wire()/set()/final() calls apply to it.
   MacroBuilder& state(std::string name, std::shared_ptr<const Task<R>> task) {
@@ -358,6 +363,7 @@ public:
     auto task = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(name_, chains, schema_));
     for (const auto& c : pre_) task->require(c);
     for (const auto& c : in_) task->maintain(c);
+    for (const auto& e : effects_) task->effect(e.condition, e.value);
     for (const auto& word : tags_) task->tag(word);
     task->priority(priority_);
     task->states_ = states_;
@@ -481,6 +487,7 @@ private:
   bool has_chains_ = false;
   ParameterSchema schema_;
   std::vector<Condition<R>> pre_, in_;
+  std::vector<Effect<R>> effects_;
   std::vector<MacroState<R>> states_;
   std::vector<Transition> transitions_;
   std::vector<std::pair<std::string, MacroVariable<R>>> user_variables_;

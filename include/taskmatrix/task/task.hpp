@@ -159,6 +159,14 @@ protected:
   Parameters outputs_;
 };
 
+/// What a task makes true or false when it completes (a postcondition), for planning sequences
+/// of tasks (sequence/sequence_planner.hpp). The matrix never checks it at run time.
+template <class R>
+struct Effect {
+  Condition<R> condition;  ///< the condition the task sets
+  bool value = true;       ///< true: it holds once the task completed; false: it does not
+};
+
 /// The immutable description of a task program, shared by all its runs.
 template <class R>
 class Task {
@@ -183,6 +191,9 @@ public:
   const std::vector<Condition<R>>& preconditions() const noexcept { return preconditions_; }
   /// Conditions that must keep holding while it runs.
   const std::vector<Condition<R>>& inconditions() const noexcept { return inconditions_; }
+  /// What it makes true or false when it completes, as declared (a postural task's own effect on
+  /// the postural conditions of its posture is implied, not listed: sequence::effects_of).
+  const std::vector<Effect<R>>& effects() const noexcept { return effects_; }
   /// Semantic tags for queries.
   const std::vector<std::string>& tags() const noexcept { return tags_; }
   /// The priority its requests have when they give none (RequestOptions::priority); higher
@@ -197,6 +208,11 @@ public:
   /// Adds an incondition.
   Task& maintain(Condition<R> condition) {
     inconditions_.push_back(std::move(condition));
+    return *this;
+  }
+  /// Declares an effect: once it completes, `condition` holds (`value` true) or does not.
+  Task& effect(Condition<R> condition, bool value = true) {
+    effects_.push_back({std::move(condition), value});
     return *this;
   }
   /// Adds a tag.
@@ -214,6 +230,16 @@ public:
   /// made when a request is made, not in the tick: this may allocate and compute.
   virtual std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const = 0;
 
+protected:
+  /// Takes `other`'s tags, pre- and inconditions and effects: for tasks that wrap or stand in for
+  /// another (a renamed plugin task, a task not applicable here).
+  void adopt_declarations(const Task<R>& other) {
+    for (const auto& t : other.tags()) tag(t);
+    for (const auto& c : other.preconditions()) require(c);
+    for (const auto& c : other.inconditions()) maintain(c);
+    for (const auto& e : other.effects()) effect(e.condition, e.value);
+  }
+
 private:
   std::string name_;
   TaskClass class_;
@@ -221,6 +247,7 @@ private:
   ParameterSchema schema_;
   std::vector<Condition<R>> preconditions_;
   std::vector<Condition<R>> inconditions_;
+  std::vector<Effect<R>> effects_;
   std::vector<std::string> tags_;
   int priority_ = 0;
 };

@@ -85,10 +85,11 @@ struct LoadEntries {
 /// runs: its pre- and inconditions (resolved) and its tags.
 template <class R>
 struct TaskCommon {
-  std::vector<Condition<R>> pre;  ///< `preconditions`
-  std::vector<Condition<R>> in;   ///< `inconditions`
-  std::vector<std::string> tags;  ///< `tags`
-  int priority = 0;               ///< `priority`: its requests' priority when they give none
+  std::vector<Condition<R>> pre;   ///< `preconditions`
+  std::vector<Condition<R>> in;    ///< `inconditions`
+  std::vector<Effect<R>> effects;  ///< its `<effect>` children
+  std::vector<std::string> tags;   ///< `tags`
+  int priority = 0;                ///< `priority`: its requests' priority when they give none
 };
 
 /// The loader of one document into one edit (detail/matrix_loader.hpp), which the element

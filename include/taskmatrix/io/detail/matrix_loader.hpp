@@ -134,6 +134,8 @@ public:
                              ": a macro task cannot be a state of itself, directly or through others");
     check_nesting(static_cast<int>(task_path_.size()) + 1, task_path_, name, "macro tasks nest", from);
     item.mark = 1;
+    // As written, before the builder reads it (effects_of takes the <effect> children out).
+    item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
     task_path_.push_back(name);
     const int outer = std::exchange(below_tasks_, 0);
     try {
@@ -147,7 +149,6 @@ public:
     below_tasks_ = std::max(outer, item.depth);
     item.mark = 2;
     item.info.origin = reader_.origin(item.node);
-    item.info.definition = std::make_shared<const Definition>(make_definition(item.node));
     return item.task;
   }
 
@@ -406,6 +407,7 @@ private:
     TaskCommon<R> common;
     common.pre = conditions_of(node, "preconditions", item.info.uses, item.needs);
     common.in = conditions_of(node, "inconditions", item.info.uses, item.needs);
+    common.effects = effects_of(node, item.info.uses);
     common.tags = reader_.names(node, "tags");
     common.priority = reader_.priority(node);
     if (const auto chains = reader_.optional(node, "kinematic-chain")) rules_.note_lacking(*chains, item.needs);
@@ -421,6 +423,28 @@ private:
       out.push_back(resolve_condition(name, node));
       use(uses, Reference::Kind::condition, name);
       rules_.note_condition(role, name, out.back(), needs);
+    }
+    return out;
+  }
+
+  // The `<effect condition="NAME" value="true|false"/>` children of a task element, recorded as
+  // used, then taken out of the element so that its own builder sees only its own children.
+  std::vector<Effect<R>> effects_of(const pugi::xml_node& node, std::vector<Reference>& uses) {
+    std::vector<Effect<R>> out;
+    pugi::xml_node element = node;  // a handle: the document is this load's own
+    for (const pugi::xml_node& child : reader_.elements(node)) {
+      if (std::string_view(child.name()) != "effect") continue;
+      reader_.check_attributes(child, {"condition value"});
+      reader_.no_children(child);
+      const std::string name = reader_.name(child, "condition", "the condition it makes true or false");
+      const std::string value = reader_.optional(child, "value").value_or("true");
+      if (value != "true" && value != "false")
+        reader_.fail(child, "value '" + excerpt(value) +
+                                "' is neither true nor false: write value=\"false\" for a "
+                                "condition the task makes false, or leave it out for one it makes true");
+      out.push_back({resolve_condition(name, child), value == "true"});
+      use(uses, Reference::Kind::condition, name);
+      element.remove_child(child);
     }
     return out;
   }

@@ -61,6 +61,7 @@ public:
     read_all("transition");
     for (const auto& c : common_.pre) builder_.require(c);
     for (const auto& c : common_.in) builder_.maintain(c);
+    for (const auto& e : common_.effects) builder_.effect(e.condition, e.value);
     return build();
   }
 

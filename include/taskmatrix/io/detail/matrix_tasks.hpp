@@ -31,9 +31,7 @@ public:
   /// `inner` called `name`, with its tags and conditions.
   RenamedTask(std::string name, std::shared_ptr<const Task<R>> inner)
       : Task<R>(std::move(name), inner->task_class(), inner->chains(), inner->schema()), inner_(std::move(inner)) {
-    for (const auto& tag : inner_->tags()) this->tag(tag);
-    for (const auto& c : inner_->preconditions()) this->require(c);
-    for (const auto& c : inner_->inconditions()) this->maintain(c);
+    this->adopt_declarations(*inner_);
   }
   /// The inner task's request.
   ChainRequest chain_request(const RobotModel<R>& model) const override { return inner_->chain_request(model); }
@@ -75,6 +73,7 @@ std::shared_ptr<const Task<R>> finish_task(MatrixLoader<R>& loader, TaskItem<R>&
   loader.rules().check_chains(item.node, *task, item.needs);
   for (const auto& c : common.pre) task->require(c);
   for (const auto& c : common.in) task->maintain(c);
+  for (const auto& e : common.effects) task->effect(e.condition, e.value);
   for (const auto& t : common.tags) task->tag(t);
   task->priority(common.priority);
   return task;
