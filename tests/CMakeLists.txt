@@ -30,7 +30,8 @@ taskmatrix_test(test_core core/chain_table_test.cpp core/robot_model_test.cpp co
                 io/robot_loader_test.cpp)
 taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
                 sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
-taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp collision/mesh_test.cpp planning/planner_test.cpp
+taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp collision/force_closure_test.cpp
+                collision/mesh_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
                 policies/policies_test.cpp
                 LINK taskmatrix_demo_instances TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)
@@ -38,6 +39,8 @@ taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_t
 # 13). Its cases live in test_skills (they link the same adapters, and one translation unit fewer
 # saves a minute of the suite's build); this entry runs them by their file's tag.
 add_test(NAME test_policies COMMAND test_skills "-#" "[#policies_test]")
+# test_force_closure: grasp quality (issue 17), likewise in test_skills.
+add_test(NAME test_force_closure COMMAND test_skills "-#" "[#force_closure_test]")
 # The scheduler, macro tasks and the allocation-free tick. The counting allocator stays a
 # translation unit of its own, as it says: in one with the tests, the compiler sees through it.
 set_source_files_properties(exec/counting_allocator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -10,6 +10,7 @@
 /// fixed jaw on the palm; the finger, jaw and palm are read off the robot's collision geometry.
 
 #include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/grasp_quality.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
 
@@ -34,6 +35,8 @@ struct GraspConfiguration {
   double gripper_position = 0;                                  ///< the hand joint's position at contact
   double finger_distance = 0;                                   ///< finger to object, m (>= 0)
   double jaw_distance = 0;                                      ///< jaw to object, m (>= 0)
+  std::vector<GraspContact> contacts;                           ///< where finger and jaw touch the object
+  GraspQuality quality;                                         ///< how well those contacts hold it
 };
 
 /// Grasp configurations for one hand of robot `R`.
@@ -99,6 +102,11 @@ public:
 
   /// The palm link.
   int palm_link() const noexcept { return palm_link_; }
+  /// The Coulomb friction of the finger and jaw pads on objects (default 0.5), for grasp quality.
+  void set_friction(double friction) {
+    if (!(friction >= 0) || !std::isfinite(friction)) throw ModelError("grasp friction must be a finite number >= 0");
+    friction_ = friction;
+  }
   /// The way the fingers point, in the palm frame.
   const Eigen::Vector3d& finger_direction() const noexcept { return finger_direction_; }
 
@@ -187,6 +195,17 @@ public:
     out.gripper_position = open;
     out.palm_pose = palm_at(open);
     clearance(open, out.finger_distance, out.jaw_distance);
+    // Where the pads touch (within 1.5 mm past the contact gap), and how well that holds.
+    Eigen::Isometry3d finger_frame = out.palm_pose * joint.origin;
+    finger_frame.translate(joint.axis * open);
+    const Piece& jaw = palm_[static_cast<std::size_t>(jaw_)];
+    for (const auto& [piece, frame] : {std::pair<const Piece*, Eigen::Isometry3d>{&finger_.front(), finger_frame},
+                                       std::pair<const Piece*, Eigen::Isometry3d>{&jaw, out.palm_pose * jaw.frame}}) {
+      const auto touched = touching(detail::half_extents(piece->geometry.shape), frame * piece->geometry.origin,
+                                    object.shape, object.pose, contact + 1.5e-3, friction_);
+      out.contacts.insert(out.contacts.end(), touched.begin(), touched.end());
+    }
+    out.quality = grasp_quality(out.contacts, object.pose.translation(), torque_scale_of(object.shape));
     out.success = true;
     return out;
   }
@@ -228,6 +247,7 @@ private:
   std::vector<Piece> palm_;
   Eigen::Vector3d closing_axis_, finger_direction_, jaw_centre_;
   double finger_length_ = 0;
+  double friction_ = 0.5;
 };
 
 }  // namespace taskmatrix::collision

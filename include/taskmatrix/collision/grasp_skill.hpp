@@ -7,6 +7,7 @@
 #include <taskmatrix/skill/grasping.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -53,8 +54,19 @@ public:
     out.palm_link = grasp.palm_link;
     out.palm_pose = grasp.palm_pose;
     out.gripper_position = grasp.gripper_position;
+    out.force_closure = grasp.quality.force_closure;
+    out.quality = grasp.quality.epsilon;
+    if (out.success && require_force_closure_ && !out.force_closure) {
+      out.success = false;
+      out.reason = "the grasp of '" + object.name + "' is not force-closure (" + std::to_string(grasp.contacts.size()) +
+                   " contacts): " + grasp.quality.reason;
+    }
     return out;
   }
+
+  /// Refuse grasps that are not force-closure (default: accept them, as a parallel gripper's
+  /// pinch of a ball is often good enough in practice). Safe to call while the skill is in use.
+  void require_force_closure(bool required = true) noexcept { require_force_closure_ = required; }
 
   double clearance(ChainId hand, const JointVector<R>& q, const BasePose& base, const WorldObject& object) override {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -95,6 +107,7 @@ private:
     return *it->second;
   }
   std::mutex mutex_;
+  std::atomic<bool> require_force_closure_{false};
   const RobotModel<R>* model_;
   robot_collision<R> collision_;
   std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;

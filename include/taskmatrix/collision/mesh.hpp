@@ -12,6 +12,7 @@
 ///
 /// This folder is the only place that includes FCL, assimp and qhull.
 
+#include <taskmatrix/collision/qhull.hpp>
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/file_access.hpp>
 #include <taskmatrix/core/geometry.hpp>
@@ -44,13 +45,6 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-
-extern "C" {
-#include <libqhull_r/libqhull_r.h>
-}
-// qhull's headers define these as macros; nothing below needs them, and users' code must not get them.
-#undef True
-#undef False
 
 namespace taskmatrix::collision {
 
@@ -192,58 +186,40 @@ inline ConvexPolytope convex_hull(const std::vector<Eigen::Vector3d>& points, co
   std::vector<double> coordinates;
   coordinates.reserve(points.size() * 3);
   for (const auto& p : points) coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
-  // qhull writes its errors to a FILE: a memory one, so that they go into the message.
-  char* error_text = nullptr;
-  std::size_t error_size = 0;
-  std::FILE* errors = open_memstream(&error_text, &error_size);
-  auto qh = std::make_unique<qhT>();
-  qh_zero(qh.get(), errors);
   char options[64];
   if (tolerance > 0)
     std::snprintf(options, sizeof options, "qhull Qt C-%.9g", tolerance);
   else
     std::snprintf(options, sizeof options, "qhull Qt");
-  const int code =
-      qh_new_qhull(qh.get(), 3, static_cast<int>(points.size()), coordinates.data(), 0, options, nullptr, errors);
+  const detail::QhullRun qhull(3, coordinates, options);
   ConvexPolytope out;
-  if (code == 0) {
-    std::vector<int> index(points.size(), -1);  // input point -> hull vertex
-    for (facetT* facet = qh->facet_list; facet && facet->next; facet = facet->next) {
-      if (!facet->vertices) continue;
-      std::array<int, 3> corner{};
-      int n = 0;
-      for (int k = 0; k < facet->vertices->maxsize && facet->vertices->e[k].p && n < 3; ++k) {
-        const int id = qh_pointid(qh.get(), static_cast<vertexT*>(facet->vertices->e[k].p)->point);
-        if (id < 0 || id >= static_cast<int>(points.size())) continue;
-        if (index[static_cast<std::size_t>(id)] < 0) {
-          index[static_cast<std::size_t>(id)] = static_cast<int>(out.vertices.size());
-          out.vertices.push_back(points[static_cast<std::size_t>(id)]);
-        }
-        corner[static_cast<std::size_t>(n++)] = index[static_cast<std::size_t>(id)];
+  std::vector<int> index(points.size(), -1);  // input point -> hull vertex
+  qhull.for_each_facet([&](const facetT& facet) {
+    if (!facet.vertices) return;
+    std::array<int, 3> corner{};
+    int n = 0;
+    for (int k = 0; k < facet.vertices->maxsize && facet.vertices->e[k].p && n < 3; ++k) {
+      const int id = qh_pointid(qhull.get(), static_cast<vertexT*>(facet.vertices->e[k].p)->point);
+      if (id < 0 || id >= static_cast<int>(points.size())) continue;
+      if (index[static_cast<std::size_t>(id)] < 0) {
+        index[static_cast<std::size_t>(id)] = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(points[static_cast<std::size_t>(id)]);
       }
-      if (n != 3) continue;
-      // Counter-clockwise seen from outside: along the facet's outward normal.
-      const Eigen::Vector3d a = out.vertices[static_cast<std::size_t>(corner[0])];
-      const Eigen::Vector3d normal = (out.vertices[static_cast<std::size_t>(corner[1])] - a)
-                                         .cross(out.vertices[static_cast<std::size_t>(corner[2])] - a);
-      const Eigen::Vector3d outward(facet->normal[0], facet->normal[1], facet->normal[2]);
-      if (normal.dot(outward) < 0) std::swap(corner[1], corner[2]);
-      out.faces.insert(out.faces.end(), {3, corner[0], corner[1], corner[2]});
-      ++out.face_count;
+      corner[static_cast<std::size_t>(n++)] = index[static_cast<std::size_t>(id)];
     }
-  }
-  qh_freeqhull(qh.get(), 0);
-  int long_blocks = 0, long_bytes = 0;
-  qh_memfreeshort(qh.get(), &long_blocks, &long_bytes);
-  std::fclose(errors);
-  std::string message = error_text ? std::string(error_text, error_size) : std::string();
-  std::free(error_text);
-  if (code != 0 || out.face_count < 4) {
-    const auto line = message.find('\n');
-    throw ModelError(where + ": its points span no convex hull (qhull: " +
-                     (message.empty() ? "code " + std::to_string(code) : message.substr(0, line)) +
+    if (n != 3) return;
+    // Counter-clockwise seen from outside: along the facet's outward normal.
+    const Eigen::Vector3d a = out.vertices[static_cast<std::size_t>(corner[0])];
+    const Eigen::Vector3d normal = (out.vertices[static_cast<std::size_t>(corner[1])] - a)
+                                       .cross(out.vertices[static_cast<std::size_t>(corner[2])] - a);
+    const Eigen::Vector3d outward(facet.normal[0], facet.normal[1], facet.normal[2]);
+    if (normal.dot(outward) < 0) std::swap(corner[1], corner[2]);
+    out.faces.insert(out.faces.end(), {3, corner[0], corner[1], corner[2]});
+    ++out.face_count;
+  });
+  if (!qhull.ok() || out.face_count < 4)
+    throw ModelError(where + ": its points span no convex hull (qhull: " + qhull.first_error_line() +
                      "); a flat or degenerate mesh needs primitives, or the triangle-mesh collision mode");
-  }
   return out;
 }
 

@@ -19,6 +19,8 @@ struct GraspPlan {
   int palm_link = -1;                                           ///< the link `palm_pose` is for
   Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< world pose of the palm
   double gripper_position = 0;                                  ///< the hand joint at contact
+  bool force_closure = false;  ///< the contacts can resist any wrench on the object (collision/grasp_quality.hpp)
+  double quality = 0;          ///< the Ferrari–Canny epsilon of the contacts (0: not force-closure)
 };
 
 /// Grasp configurations and contact checks for robot `R`.
