@@ -28,8 +28,10 @@ endfunction()
 taskmatrix_test(test_core core/chain_table_test.cpp core/robot_model_test.cpp condition/condition_test.cpp
                 sim/kinematic_simulator_test.cpp motion/joint_trajectory_test.cpp motion/operational_trajectory_test.cpp
                 io/robot_loader_test.cpp)
-taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
-                sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody)
+taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp simbody/balance_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
+                sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody TaskMatrix::exec)
+# test_balance: static balance (issue 17), in test_dynamics (it needs the Simbody model to compare with).
+add_test(NAME test_balance COMMAND test_dynamics "-#" "[#balance_test]")
 taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp collision/force_closure_test.cpp
                 collision/mesh_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp

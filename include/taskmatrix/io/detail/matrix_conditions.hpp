@@ -1,6 +1,6 @@
 #pragma once
 /// \file matrix_conditions.hpp
-/// The builders of the condition elements (`postural`, `chains-free`, `all`, `any`, `not`), the
+/// The builders of the condition elements (`postural`, `chains-free`, `balance`, `all`, `any`, `not`), the
 /// rows of MatrixElements<R>::conditions(): each makes the condition of one element, whose
 /// children and attributes the loader has checked.
 
@@ -12,7 +12,9 @@
 #include <taskmatrix/io/detail/word_lists.hpp>
 #include <taskmatrix/io/matrix_applicability.hpp>
 #include <taskmatrix/matrix/not_applicable.hpp>
+#include <taskmatrix/skill/balance.hpp>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +39,28 @@ Condition<R> build_chains_free_condition(MatrixLoader<R>& loader, ConditionItem<
   } catch (const ModelError& error) {
     if (loader.rules().note_lacking(chains, item.needs)) return not_applicable_condition<R>(item.name, "");
     loader.reader().fail(item.node, std::string("chains: ") + error.what() + ": use chains this robot has");
+  }
+}
+
+/// `<balance>`: true when the centre of mass is over the feet (skill/balance.hpp), `margin` m
+/// inside their support polygon. Not applicable on a robot without legs, with MissingParts::keep.
+template <class R>
+Condition<R> build_balance_condition(MatrixLoader<R>& loader, ConditionItem<R>& item) {
+  const ElementReader& reader = loader.reader();
+  BalanceOptions options;
+  options.margin = reader.number(item.node, "margin", options.margin);
+  if (!(options.margin >= 0) || !std::isfinite(options.margin))
+    reader.fail(item.node, "attribute 'margin' must be a distance of 0 m or more");
+  options.contact_height = reader.number(item.node, "contact-height", options.contact_height);
+  if (!(options.contact_height > 0) || !std::isfinite(options.contact_height))
+    reader.fail(item.node, "attribute 'contact-height' must be a positive distance");
+  options.feet = reader.names(item.node, "feet");
+  try {
+    return balance_condition<R>(item.name, loader.model(), options);
+  } catch (const ModelError& error) {
+    if (options.feet.empty() && loader.rules().note_lacking("rightleg leftleg", item.needs))
+      return not_applicable_condition<R>(item.name, "");
+    reader.fail(item.node, error.what());
   }
 }
 

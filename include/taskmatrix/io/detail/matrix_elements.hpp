@@ -47,11 +47,12 @@ struct MatrixElements {
   }
 
   /// The elements of `<conditions>`.
-  static const std::array<ElementSpec<ConditionBuilder>, 5>& conditions() {
-    static const std::array<ElementSpec<ConditionBuilder>, 5> table{{
+  static const std::array<ElementSpec<ConditionBuilder>, 6>& conditions() {
+    static const std::array<ElementSpec<ConditionBuilder>, 6> table{{
         {"postural", "name posture posture-chains position-tolerance velocity-tolerance acceleration-tolerance",
          &build_postural_condition<R>},
         {"chains-free", "name chains", &build_chains_free_condition<R>},
+        {"balance", "name margin contact-height feet", &build_balance_condition<R>},
         {"all", "name of", &build_all_condition<R>},
         {"any", "name of", &build_any_condition<R>},
         {"not", "name of", &build_not_condition<R>},
