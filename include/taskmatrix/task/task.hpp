@@ -192,7 +192,7 @@ public:
   /// Conditions that must keep holding while it runs.
   const std::vector<Condition<R>>& inconditions() const noexcept { return inconditions_; }
   /// What it makes true or false when it completes, as declared (a postural task's own effect on
-  /// the postural conditions of its posture is implied, not listed: sequence::effects_of).
+  /// the postural conditions of its posture is implied, not listed: sequence::effect_on).
   const std::vector<Effect<R>>& effects() const noexcept { return effects_; }
   /// Semantic tags for queries.
   const std::vector<std::string>& tags() const noexcept { return tags_; }
