@@ -57,9 +57,12 @@ inline GraspQuality grasp_quality(const std::vector<GraspContact>& contacts, con
     out.reason = "the torque scale must be positive and the friction cone needs 3 edges or more";
     return out;
   }
+  // The wrenches' Gram matrix (6 x 6, fixed size) gives their rank: its eigenvalues are the
+  // squared singular values of the wrench matrix. Fixed-size Eigen types only: libompl
+  // instantiates the dynamic-size SVD too, and the dynamic linker would hand it ours.
   std::vector<double> coordinates;
-  Eigen::MatrixXd wrenches(6, static_cast<Eigen::Index>(contacts.size()) * cone_edges);
-  Eigen::Index column = 0;
+  coordinates.reserve(contacts.size() * static_cast<std::size_t>(cone_edges) * 6);
+  Eigen::Matrix<double, 6, 6> gram = Eigen::Matrix<double, 6, 6>::Zero();
   for (const auto& contact : contacts) {
     const Eigen::Vector3d n = contact.normal.normalized();
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
@@ -68,13 +71,13 @@ inline GraspQuality grasp_quality(const std::vector<GraspContact>& contacts, con
       const Eigen::Vector3d force = (n + contact.friction * (std::cos(angle) * t1 + std::sin(angle) * t2)).normalized();
       Eigen::Matrix<double, 6, 1> wrench;
       wrench << force, (contact.point - centre).cross(force) / torque_scale;
-      wrenches.col(column++) = wrench;
+      gram += wrench * wrench.transpose();
       coordinates.insert(coordinates.end(), wrench.data(), wrench.data() + 6);
     }
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(wrenches);
-  const auto& singular = svd.singularValues();
-  const double floor = 1e-9 * std::max(1.0, singular(0));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(gram, Eigen::EigenvaluesOnly);
+  const Eigen::Matrix<double, 6, 1> singular = eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const double floor = 1e-6 * std::max(1.0, singular.maxCoeff());  // eigenvalue noise is ~1e-16 of the largest
   out.rank = static_cast<int>((singular.array() > floor).count());
   if (out.rank < 6) {
     out.reason = "the contact wrenches span " + std::to_string(out.rank) +
