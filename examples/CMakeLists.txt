@@ -83,6 +83,16 @@ if(TASKMATRIX_BUILD_TESTS)
   set_tests_properties(example_hardware_loopback PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
 endif()
 
+# The imitative mode: a BVH clip played as a live feed into a run the ControlLoop steps (issue 17;
+# docs/motion-capture.md).
+add_executable(imitate imitate.cpp)
+target_link_libraries(imitate PRIVATE taskmatrix_warnings TaskMatrix::exec TaskMatrix::io TaskMatrix::robots
+                      Threads::Threads)
+if(TASKMATRIX_BUILD_TESTS)
+  add_test(NAME example_imitate COMMAND imitate)
+  set_tests_properties(example_imitate PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
+endif()
+
 # The README's C++ blocks, compiled and run as written (scripts/readme_code.py makes one program of
 # them): the README cannot drift from the library.
 find_package(Python3 COMPONENTS Interpreter QUIET)

@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-all_targets=(matrix_xml posture_file trajectory_set_file urdf guard)
+all_targets=(matrix_xml posture_file trajectory_set_file urdf guard bvh)
 cxx=${CXX:-clang++-14}
 nice_level=${FUZZ_NICE:-10}
 timeout=${FUZZ_TIMEOUT:-10}

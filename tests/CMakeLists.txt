@@ -27,7 +27,9 @@ endfunction()
 # The robot-generic layers, grouped by what they link.
 taskmatrix_test(test_core core/chain_table_test.cpp core/robot_model_test.cpp condition/condition_test.cpp
                 sim/kinematic_simulator_test.cpp motion/joint_trajectory_test.cpp motion/operational_trajectory_test.cpp
-                io/robot_loader_test.cpp)
+                motion/bvh_test.cpp io/robot_loader_test.cpp)
+# test_bvh: motion capture read and retargeted (issue 17), in test_core (it needs no adapter).
+add_test(NAME test_bvh COMMAND test_core "-#" "[#bvh_test]")
 taskmatrix_test(test_dynamics simbody/dynamic_model_test.cpp simbody/balance_test.cpp motion/retiming_test.cpp skill/kinematics_test.cpp
                 sim/dynamic_simulator_test.cpp LINK TaskMatrix::simbody TaskMatrix::exec)
 # test_balance: static balance (issue 17), in test_dynamics (it needs the Simbody model to compare with).
@@ -52,9 +54,11 @@ taskmatrix_test(test_exec exec/execution_manager_test.cpp exec/priority_test.cpp
 # paced by the wall clock ticks (test_async_planning runs those cases), and the ControlLoop with
 # its watchdog. An executable of its own, so ThreadSanitizer (scripts/long-checks.sh) builds one
 # small translation unit for it.
-taskmatrix_test(test_realtime exec/async_planning_test.cpp exec/control_loop_test.cpp
+taskmatrix_test(test_realtime exec/async_planning_test.cpp exec/control_loop_test.cpp exec/imitation_test.cpp
                 LINK TaskMatrix::exec TaskMatrix::planning TaskMatrix::collision)
 add_test(NAME test_async_planning COMMAND test_realtime "-#" "[#async_planning_test]")
+# test_imitation: the imitative mode (issue 17), a capture stream followed in the control loop.
+add_test(NAME test_imitation COMMAND test_realtime "-#" "[#imitation_test]")
 taskmatrix_test(test_viz viz/timeline_test.cpp viz/replay_page_test.cpp viz/trajectory_plot_test.cpp LINK TaskMatrix::viz)
 # The declarations here, the definitions in another translation unit: those of
 # taskmatrix_demo_instances, which the demos and the heavier tests use too.

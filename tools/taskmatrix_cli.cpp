@@ -22,15 +22,18 @@
 
 #include <taskmatrix/collision/grasp_skill.hpp>
 #include <taskmatrix/exec/execution_manager.hpp>
+#include <taskmatrix/io/bvh_mapping_file.hpp>
 #include <taskmatrix/io/matrix_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
 #include <taskmatrix/matrix/task_matrix.hpp>
+#include <taskmatrix/motion/bvh_player.hpp>
 #include <taskmatrix/planning/planning_skill.hpp>
 #include <taskmatrix/planning/standard_skills.hpp>
 #include <taskmatrix/sequence/sequence_planner.hpp>
 #include <taskmatrix/sim/dynamic_simulator.hpp>
 #include <taskmatrix/sim/kinematic_simulator.hpp>
 #include <taskmatrix/skill/grasping.hpp>
+#include <taskmatrix/task/imitation.hpp>
 #include <taskmatrix/task/task_class_names.hpp>
 #include <taskmatrix/viz/graphviz.hpp>
 #include <taskmatrix/viz/timeline_svg.hpp>
@@ -43,11 +46,13 @@
 #include <cstdlib>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace taskmatrix;
@@ -81,6 +86,15 @@ const char* const help_text = R"(commands:
   table                         the pick-and-place table, cup and vase
   world                         what is in the world
   limit SECONDS                 how long `run` may simulate (default 120)
+  retarget CAPTURE.bvh MAPPING.xml [OUT.xml]   motion capture onto the robot through the mapping
+                                (docs/motion-capture.md), within its position, velocity and
+                                acceleration limits; OUT.xml: saved as a trajectory-set file.
+                                Relative names not found here are looked up in the robots folder
+  imitate CAPTURE.bvh MAPPING.xml [speed=S] [stall=T] [wait=T]   the imitative mode: the capture
+                                played at its frame rate (times S) on a thread of its own, as a
+                                live feed, into a run that follows it on the mapped joints; the
+                                simulation is paced by the clock while it runs. The run completes
+                                when the clip ends, fails when no frame came for T s (stall)
   help, quit)";
 
 // The words of a command line; "quoted words" keep their spaces.
@@ -185,9 +199,10 @@ public:
 private:
   bool dispatch(const std::vector<std::string>& w, const std::string& line) {
     const std::string& c = w[0];
-    const std::vector<std::string> known{"list",   "can-start", "show",  "run",   "start", "step",     "stop", "status",
-                                         "plan",   "load",      "add",   "save",  "log",   "timeline", "draw", "person",
-                                         "object", "table",     "world", "limit", "help",  "quit",     "exit"};
+    const std::vector<std::string> known{"list",  "can-start", "show", "run",    "start",  "step",
+                                         "stop",  "status",    "plan", "load",   "add",    "save",
+                                         "log",   "timeline",  "draw", "person", "object", "table",
+                                         "world", "limit",     "help", "quit",   "exit",   "retarget"};
     auto need = [&](std::size_t n, const char* usage) {
       if (w.size() < n + 1) throw ModelError(std::string("'") + c + "' needs more: type " + usage);
     };
@@ -283,6 +298,14 @@ private:
       return true;
     }
     if (c == "object") return object(w);
+    if (c == "imitate") {
+      need(2, "imitate CAPTURE.bvh MAPPING.xml [speed=S] [stall=T] [wait=T]");
+      return imitate(w);
+    }
+    if (c == "retarget") {
+      need(2, "retarget CAPTURE.bvh MAPPING.xml [OUT.xml]");
+      return retarget(w);
+    }
     if (c == "table") {
       table();
       return true;
@@ -445,6 +468,72 @@ private:
     return found;
   }
 
+  // `path`, or, when it is relative and not found from here, the robots folder's file of that name.
+  static std::string located(const std::string& path) {
+    if (path.empty() || path.front() == '/' || ::access(path.c_str(), F_OK) == 0) return path;
+    const std::string shipped = io::robots_directory() + "/" + path;
+    return ::access(shipped.c_str(), F_OK) == 0 ? shipped : path;
+  }
+
+  // imitate CAPTURE.bvh MAPPING.xml [speed=S] [stall=T] [wait=T]: the capture played into a stream
+  // an ImitationTask run follows, the simulation paced by the clock until the run ends.
+  bool imitate(const std::vector<std::string>& w) {
+    BvhPlayOptions play;
+    std::vector<std::string> rest(w.begin(), w.begin() + 3);
+    for (std::size_t i = 3; i < w.size(); ++i) {
+      if (w[i].rfind("speed=", 0) == 0)
+        play.speed = number(w[i].substr(6), "speed");
+      else
+        rest.push_back(w[i]);
+    }
+    const BvhMotion clip = io::read_bvh(located(w[1]));
+    const BvhMapping<R> mapping = io::read_bvh_mapping(model_, located(w[2]));
+    BvhFrameMapper<R> mapper(model_, clip, mapping);
+    auto stream = std::make_shared<JointStream>(mapper.joints().size());
+    auto task = std::make_shared<ImitationTask<R>>("imitate-" + mapping.name, model_, stream, mapper.joints());
+    const Parameters given = parameters(*task, rest, 3);
+    const Admission admission = manager_.request(task, given);
+    if (!admission) {
+      std::cout << "refused: " << admission.reason << '\n';
+      return false;
+    }
+    std::cout << "run " << admission.id << " imitating " << clip.frames() << " frames at " << 1 / clip.frame_time
+              << " fps x " << play.speed << '\n';
+    BvhPlayer<R> player(clip, std::move(mapper), stream);
+    player.start(play);
+    simulate(limit_, admission.id, true);
+    player.stop();
+    const TaskStatus status = manager_.status(admission.id);
+    std::cout << "run " << admission.id << " " << status_name(status) << " after " << stream->published() << " frames";
+    const std::string why = manager_.reason(admission.id);
+    std::cout << (why.empty() ? "" : ": " + why) << '\n';
+    return status == TaskStatus::completed;
+  }
+
+  // retarget CAPTURE.bvh MAPPING.xml [OUT.xml]: what retarget_bvh made of the capture, saved with OUT.
+  bool retarget(const std::vector<std::string>& w) {
+    const auto result = io::retarget_bvh_file(model_, located(w[1]), located(w[2]), model_.constant(0));
+    const auto& motion = result.motion;
+    std::size_t waypoints = 0;
+    for (const auto& trajectory : motion.trajectories()) waypoints += trajectory.times().size();
+    std::string chains;
+    motion.chains().for_each([&](ChainId id) { chains += (chains.empty() ? "" : " ") + model_.chains[id].name; });
+    std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(2);
+    line << "retargeted '" << motion.name() << "' onto " << chains << ": " << waypoints << " way-points over "
+         << motion.duration() << " s, " << result.factor << "x the capture's time ("
+         << (result.limiting.empty() ? std::string("within every limit as captured") : "limited by " + result.limiting)
+         << "), " << result.clamped << " positions clamped";
+    if (result.clamped) line << " (at most " << result.worst_excess << " rad past " << result.worst_joint << ")";
+    std::cout << line.str() << '\n';
+    if (w.size() > 3) {
+      io::save_trajectory_set(model_, motion, w[3]);
+      std::cout << "wrote " << w[3] << '\n';
+    }
+    return true;
+  }
+
   bool plan(const std::vector<std::string>& w) {
     const auto snapshot = matrix_.snapshot();
     sequence::Goal<R> goal;
@@ -492,10 +581,15 @@ private:
   }
 
   // Simulates `seconds` (or until run `until` ends), printing log entries as they come.
-  void simulate(double seconds, TaskId until) {
+  // `paced`: no faster than the clock (for a run fed from another thread in real time).
+  void simulate(double seconds, TaskId until, bool paced = false) {
     robot_kinematics_data<R> kinematics(model_);
-    const double end = sim_.time() + seconds;
+    const double begin = sim_.time(), end = begin + seconds;
+    const auto wall = std::chrono::steady_clock::now();
     while (sim_.time() < end - 1e-9 && !(until != 0 && ended(manager_.status(until)))) {
+      if (paced)
+        std::this_thread::sleep_until(wall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                 std::chrono::duration<double>(sim_.time() - begin)));
       for (auto& person : world_.people)
         if (const auto it = walking_.find(person.name); it != walking_.end())
           person.position.template head<2>() += it->second * sim_.step_size();

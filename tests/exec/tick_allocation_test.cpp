@@ -2,15 +2,18 @@
 // armed only around ExecutionManager::tick(), over a scenario that exercises everything the tick
 // does: stepping canned, facing and scripted tasks, messages routed to a macro task whose guards
 // (muParser byte code) fire execute and terminate transitions, a caught failure, a failing
-// incondition, a command outside the grant, preemption and force-quit.
+// incondition, a command outside the grant, preemption and force-quit; and an imitation run
+// following a capture stream to its end, and to a stall.
 #include "counting_allocator.hpp"
 #include "rig.hpp"
 #include "scripted_task.hpp"
 
+#include <taskmatrix/io/bvh_mapping_file.hpp>
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
 #include <taskmatrix/task/canned.hpp>
 #include <taskmatrix/task/facing.hpp>
+#include <taskmatrix/task/imitation.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -122,4 +125,37 @@ TEST_CASE("the tick performs no heap allocation", "[exec][realtime]") {
   CHECK(strays == 1);
   CHECK(goals >= 1);
   CHECK(byes == 1);
+}
+
+TEST_CASE("an imitation run's steps allocate nothing, following a stream, at its end and when it stalls",
+          "[exec][realtime]") {
+  test::Rig<R> rig(0.005);
+  const auto& m = test::model<R>();
+  const BvhMotion clip = io::read_bvh(io::robots_directory() + "/capture/wave.bvh");
+  BvhFrameMapper<R> mapper(m, clip,
+                           io::read_bvh_mapping(m, io::robots_directory() + "/humanoid26/capture/wave.mapping.xml"));
+  std::vector<double> values(mapper.joints().size());
+  for (const bool stall : {false, true}) {
+    auto stream = std::make_shared<JointStream>(values.size());
+    auto task = std::make_shared<ImitationTask<R>>("imitate", m, stream, mapper.joints());
+    const auto run = rig.manager.request(task, params({{"stall", 0.1}}));
+    REQUIRE(run);
+    test::reset_allocations();
+    std::size_t frame = 0;
+    for (int i = 0; i < 2000 && rig.manager.status(run.id) == TaskStatus::running; ++i) {
+      // A frame every 7 ticks (35 ms: the clip's 30 fps), the producer's side outside the count.
+      if (i % 7 == 0 && frame < clip.frames() && !(stall && frame == 10)) {
+        mapper.map(clip.values.data() + frame++ * static_cast<std::size_t>(clip.channel_count), values.data());
+        stream->publish(values.data(), rig.sim.time());
+        if (frame == clip.frames()) stream->finish();
+      }
+      rig.manager.service();
+      test::count_allocations(true);
+      rig.manager.tick(rig.sim.time(), rig.command);
+      test::count_allocations(false);
+      rig.sim.step(rig.command);
+    }
+    CHECK(test::allocations() == 0);
+    CHECK(rig.manager.status(run.id) == (stall ? TaskStatus::failed : TaskStatus::completed));
+  }
 }

@@ -23,10 +23,9 @@ TrajectorySet<R> motion(const std::string& file) {
 
 template <class R>
 JointTrajectory<R> random_trajectory(const RobotModel<R>& m, std::mt19937& rng, Interpolation interpolation,
-                                     Boundary boundary) {
+                                     Boundary boundary, int k = 5) {
   const ChainId arm = m.chains.at("rightarm");
   const auto& joints = m.chains[arm].joints;
-  const int k = 5;
   std::vector<double> times{0};
   std::uniform_real_distribution<double> gap(0.2, 1.0);
   for (int i = 1; i < k; ++i) times.push_back(times.back() + gap(rng));
@@ -98,6 +97,46 @@ TEMPLATE_TEST_CASE("splines pass through their way-points, are C2, and have cons
         trajectory.evaluate(eps, q2, qd2, qdd2);
         for (int j : joints) {
           CHECK(q(j) == Approx(q2(j)).margin(1e-5));
+          CHECK(qd(j) == Approx(qd2(j)).margin(1e-4));
+          CHECK(qdd(j) == Approx(qdd2(j)).margin(1e-3));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("splines of two, three and twenty thousand way-points are C2 through them (the knot system in O(n))",
+          "[motion]") {
+  // A long capture is tens of thousands of way-points: the knot velocities come from a
+  // tridiagonal solve, not a dense one (20000 way-points densely: 3.2 GB and 10^12 operations).
+  const auto& m = test::model<test::Humanoid26>();
+  std::mt19937 rng(11);
+  for (int k : {2, 3, 4, 20000}) {
+    for (auto boundary : {Boundary::rest, Boundary::periodic}) {
+      if (k == 2 && boundary == Boundary::periodic) continue;  // a periodic pair is one point
+      const auto trajectory = random_trajectory(m, rng, Interpolation::cubic, boundary, k);
+      auto q = m.constant(0), qd = q, qdd = q, q2 = q, qd2 = q, qdd2 = q;
+      const auto& joints = trajectory.joints();
+      for (std::size_t c : {std::size_t{0}, trajectory.times().size() / 2, trajectory.times().size() - 1}) {
+        trajectory.evaluate(trajectory.times()[c], q, qd, qdd);
+        for (std::size_t j = 0; j < joints.size(); ++j)
+          CHECK(
+              q(joints[j]) ==
+              Approx(trajectory.positions()(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c))).margin(1e-9));
+      }
+      const double eps = 1e-7;
+      for (std::size_t c = 1; c + 1 < trajectory.times().size(); c += 997) {
+        trajectory.evaluate(trajectory.times()[c] - eps, q, qd, qdd);
+        trajectory.evaluate(trajectory.times()[c] + eps, q2, qd2, qdd2);
+        for (int j : joints) {
+          CHECK(qd(j) == Approx(qd2(j)).margin(1e-4));
+          CHECK(qdd(j) == Approx(qdd2(j)).margin(1e-3));
+        }
+      }
+      if (boundary == Boundary::periodic) {  // smooth across the wrap
+        trajectory.evaluate(trajectory.duration() - eps, q, qd, qdd);
+        trajectory.evaluate(eps, q2, qd2, qdd2);
+        for (int j : joints) {
           CHECK(qd(j) == Approx(qd2(j)).margin(1e-4));
           CHECK(qdd(j) == Approx(qdd2(j)).margin(1e-3));
         }

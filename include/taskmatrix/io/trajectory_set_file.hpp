@@ -5,6 +5,8 @@
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/motion/trajectory_set.hpp>
 
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,6 +126,63 @@ TrajectorySet<R> read_trajectory_set(const RobotModel<R>& model, const std::stri
   } catch (const ModelError& error) {
     xml.fail(root, error.what());
   }
+}
+
+/// `set` as a trajectory-set file of `model` that read_trajectory_set() reads back: each trajectory
+/// with its chains, joints, interpolation and boundary, way-points to nine significant digits.
+template <class R>
+std::string trajectory_set_xml(const RobotModel<R>& model, const TrajectorySet<R>& set) {
+  // Nine significant digits, or all seventeen where nine would round a value past its limits
+  // (a position clamped at a limit must read back inside it).
+  auto number = [](double value, double lower = -HUGE_VAL, double upper = HUGE_VAL) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    const double back = std::strtod(text, nullptr);
+    if (back < lower || back > upper) std::snprintf(text, sizeof text, "%.17g", value);
+    return std::string(text);
+  };
+  pugi::xml_document document;
+  pugi::xml_node root = document.append_child("trajectory-set");
+  root.append_attribute("name").set_value(set.name().c_str());
+  for (const auto& trajectory : set.trajectories()) {
+    std::string chains, joints;
+    trajectory.chains().for_each([&](ChainId id) { chains += (chains.empty() ? "" : " ") + model.chains[id].name; });
+    for (int joint : trajectory.joints())
+      joints += (joints.empty() ? "" : " ") + model.joint_names[static_cast<std::size_t>(joint)];
+    pugi::xml_node node = root.append_child("joint-trajectory");
+    node.append_attribute("chains").set_value(chains.c_str());
+    node.append_attribute("joints").set_value(joints.c_str());
+    const Interpolation i = trajectory.interpolation();
+    node.append_attribute("interpolation")
+        .set_value(i == Interpolation::cubic     ? "cubic"
+                   : i == Interpolation::quintic ? "quintic"
+                                                 : "stop-at-waypoints");
+    node.append_attribute("boundary").set_value(trajectory.boundary() == Boundary::periodic ? "periodic" : "rest");
+    for (std::size_t c = 0; c < trajectory.times().size(); ++c) {
+      std::string positions;
+      for (Eigen::Index j = 0; j < trajectory.positions().rows(); ++j) {
+        const int joint = trajectory.joints()[static_cast<std::size_t>(j)];
+        positions +=
+            (j ? " " : "") + number(static_cast<double>(trajectory.positions()(j, static_cast<Eigen::Index>(c))),
+                                    static_cast<double>(model.lower(joint)), static_cast<double>(model.upper(joint)));
+      }
+      pugi::xml_node waypoint = node.append_child("waypoint");
+      waypoint.append_attribute("time").set_value(number(trajectory.times()[c]).c_str());
+      waypoint.append_attribute("positions").set_value(positions.c_str());
+    }
+  }
+  std::ostringstream out;
+  document.save(out, "  ");
+  return out.str();
+}
+
+/// Writes trajectory_set_xml() to `path`; throws LoadError when the file cannot be written.
+template <class R>
+void save_trajectory_set(const RobotModel<R>& model, const TrajectorySet<R>& set, const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << trajectory_set_xml(model, set);
+  out.close();
+  if (!out) throw LoadError(path, 0, "", "cannot write the trajectory set: check the folder exists and is writable");
 }
 
 }  // namespace taskmatrix::io

@@ -9,7 +9,6 @@
 #include <taskmatrix/core/robot_model.hpp>
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -197,6 +196,62 @@ private:
     a = static_cast<scalar>((s00 * p0 + s10 * v0 + s20 * a0 + s01 * p1 + s11 * v1 + s21 * a1) / (h * h));
   }
 
+  // Solves, for each of `columns` right-hand sides (rhs, row-major), the tridiagonal system with
+  // sub-diagonal `a`, diagonal `b`, super-diagonal `c` (row i: a_i x_{i-1} + b_i x_i + c_i x_{i+1});
+  // cyclic when `cyclic` (a_0 multiplies x_{m-1}, c_{m-1} multiplies x_0). Diagonally dominant
+  // (b_i = 2 (a_i + c_i), or 1 with a_i = c_i = 0), so no pivoting is needed.
+  static std::vector<double> solve_knot_system(const std::vector<double>& a, const std::vector<double>& b,
+                                               const std::vector<double>& c, const std::vector<double>& rhs,
+                                               std::size_t columns, bool cyclic) {
+    const std::size_t m = b.size();
+    std::vector<double> x = rhs;
+    auto thomas = [&](const std::vector<double>& diagonal, std::vector<double>& values, std::size_t width) {
+      std::vector<double> scratch(m);  // the modified super-diagonal
+      for (std::size_t i = 0; i < m; ++i) {
+        const double lower = i > 0 ? a[i] : 0.0;
+        const double pivot = diagonal[i] - (i > 0 ? lower * scratch[i - 1] : 0.0);
+        scratch[i] = i + 1 < m ? c[i] / pivot : 0.0;
+        for (std::size_t j = 0; j < width; ++j)
+          values[i * width + j] = (values[i * width + j] - (i > 0 ? lower * values[(i - 1) * width + j] : 0.0)) / pivot;
+      }
+      for (std::size_t i = m - 1; i-- > 0;)
+        for (std::size_t j = 0; j < width; ++j) values[i * width + j] -= scratch[i] * values[(i + 1) * width + j];
+    };
+    if (!cyclic) {
+      thomas(b, x, columns);
+      return x;
+    }
+    if (m <= 2) {  // x_{i-1} and x_{i+1} are one unknown (m = 2) or x_i itself (m = 1)
+      if (m == 1) {
+        for (std::size_t j = 0; j < columns; ++j) x[j] = rhs[j] / (a[0] + b[0] + c[0]);
+        return x;
+      }
+      const double p = b[0], q = a[0] + c[0], r = a[1] + c[1], s = b[1], det = p * s - q * r;
+      for (std::size_t j = 0; j < columns; ++j) {
+        x[j] = (s * rhs[j] - q * rhs[columns + j]) / det;
+        x[columns + j] = (p * rhs[columns + j] - r * rhs[j]) / det;
+      }
+      return x;
+    }
+    // Sherman-Morrison: the cyclic matrix is a tridiagonal one plus u v^T, with the corners
+    // beta = a_0 (row 0, column m-1) and alpha = c_{m-1} (row m-1, column 0).
+    const double beta = a[0], alpha = c[m - 1], gamma = -b[0];
+    std::vector<double> diagonal = b;
+    diagonal[0] -= gamma;
+    diagonal[m - 1] -= alpha * beta / gamma;
+    thomas(diagonal, x, columns);
+    std::vector<double> z(m, 0.0);
+    z[0] = gamma;
+    z[m - 1] = alpha;
+    thomas(diagonal, z, 1);
+    const double denominator = 1 + z[0] + beta * z[m - 1] / gamma;
+    for (std::size_t j = 0; j < columns; ++j) {
+      const double factor = (x[j] + beta * x[(m - 1) * columns + j] / gamma) / denominator;
+      for (std::size_t i = 0; i < m; ++i) x[i * columns + j] -= factor * z[i];
+    }
+    return x;
+  }
+
   // Knot velocities of the C2 cubic spline (clamped to zero at the ends, or periodic), and the
   // knot accelerations that go with them; the quintic uses both, with zero end accelerations.
   void compute_knot_derivatives() {
@@ -208,35 +263,39 @@ private:
     for (Eigen::Index i = 0; i + 1 < k; ++i)
       h[static_cast<std::size_t>(i)] = times_[static_cast<std::size_t>(i + 1)] - times_[static_cast<std::size_t>(i)];
     const bool periodic = boundary_ == Boundary::periodic;
-    // Unknowns: v_0..v_{k-1} (rest: v_0 = v_{k-1} = 0; periodic: v_{k-1} = v_0).
+    // Unknowns: v_0..v_{k-1} (rest: v_0 = v_{k-1} = 0; periodic: v_{k-1} = v_0). Row i of the
+    // (cyclic, for periodic) tridiagonal system: h_i v_{i-1} + 2 (h_{i-1} + h_i) v_i + h_{i-1} v_{i+1}.
+    // Solved in O(k) (Thomas' algorithm; Sherman-Morrison for the cyclic one), so a trajectory of
+    // many way-points (a long capture) costs memory and time in proportion to its length.
     const Eigen::Index m = periodic ? k - 1 : k;
-    Eigen::MatrixXd system = Eigen::MatrixXd::Zero(m, m);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, n);
     auto wrap = [&](Eigen::Index i) { return periodic ? (i % m + m) % m : i; };
+    std::vector<double> sub(static_cast<std::size_t>(m)), diagonal(static_cast<std::size_t>(m)),
+        super(static_cast<std::size_t>(m)), rhs(static_cast<std::size_t>(m * n), 0.0);
     for (Eigen::Index i = 0; i < m; ++i) {
-      const bool end = !periodic && (i == 0 || i == k - 1);
-      if (end) {
-        system(i, i) = 1;
+      const auto row = static_cast<std::size_t>(i);
+      if (!periodic && (i == 0 || i == k - 1)) {  // a rest end: v = 0
+        diagonal[row] = 1;
         continue;
       }
-      const Eigen::Index prev = wrap(i - 1);
       const double hp = h[static_cast<std::size_t>(periodic ? (i - 1 + m) % m : i - 1)];
       const double hn = h[static_cast<std::size_t>(i)];
-      const Eigen::Index next = wrap(i + 1);
-      system(i, prev) += hn;
-      system(i, i) += 2 * (hp + hn);
-      system(i, next) += hp;
+      sub[row] = hn;
+      diagonal[row] = 2 * (hp + hn);
+      super[row] = hp;
       for (Eigen::Index j = 0; j < n; ++j) {
         const double p = static_cast<double>(positions_(j, i));
         const double pp = static_cast<double>(positions_(j, periodic ? (i - 1 + m) % m : i - 1));
         const double pn = static_cast<double>(positions_(j, i + 1));
-        rhs(i, j) = 3 * (hn / hp * (p - pp) + hp / hn * (pn - p));
+        rhs[row * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)] =
+            3 * (hn / hp * (p - pp) + hp / hn * (pn - p));
       }
     }
-    const Eigen::MatrixXd v = system.fullPivLu().solve(rhs);
+    const std::vector<double> v = solve_knot_system(sub, diagonal, super, rhs, static_cast<std::size_t>(n), periodic);
     for (Eigen::Index i = 0; i < k; ++i)
       for (Eigen::Index j = 0; j < n; ++j)
-        velocity_(j, i) = static_cast<scalar>(v(wrap(i == k - 1 && periodic ? 0 : i), j));
+        velocity_(j, i) = static_cast<scalar>(
+            v[static_cast<std::size_t>(wrap(i == k - 1 && periodic ? 0 : i)) * static_cast<std::size_t>(n) +
+              static_cast<std::size_t>(j)]);
     // Knot accelerations of that spline (continuous by construction); zero at rest ends for quintics.
     for (Eigen::Index i = 0; i < k; ++i) {
       for (Eigen::Index j = 0; j < n; ++j) {
