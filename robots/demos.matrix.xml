@@ -16,6 +16,9 @@
     <pcanned name="wave" kinematic-chain="singlearm" trajectory-set="wave.xml" parameters="duration=float period=float"
              preconditions="ready-to-wave"/>
     <procedural name="facing" library="facing.so" kinematic-chain="base"/>
+    <!-- A bow on whatever chains the robot's own bow.xml drives (the head and legs of a humanoid,
+         the head and arms of the dual-arm robot); not applicable where a robot has no bow. -->
+    <acanned name="bow" trajectory-set="bow.xml" parameters="duration=float"/>
 
     <!-- Pick-and-place (paper Fig. 4), with its recovery path: when the object cannot be grasped
          (the reach for its grasp pose finds none, or the closing hand does not hold it), let go and
@@ -65,6 +68,23 @@
                   when="get_ready_to_wave_done == 0 &amp;&amp; not(get_ready_to_wave_active)"/>
       <transition from="get-ready-to-wave" on="task-complete" execute="wave"/>
       <transition from="wave" on="task-complete" terminate="facing"/>
+    </macro>
+
+    <!-- The greeting (paper Fig. 3): a bow, then a wave. The bow's chains are the robot's (those its
+         bow.xml drives), so the machine declares none and reserves what its states' tasks need. -->
+    <macro name="greeting">
+      <parameter name="waves" type="float" default="2.0"/>
+      <state name="bow" task="bow">
+        <set parameter="duration" value="3.0"/>
+      </state>
+      <state name="get-ready-to-wave" task="get-ready-to-wave"/>
+      <state name="wave" task="wave" final="true">
+        <wire parameter="duration" from-parameter="waves"/>
+        <set parameter="period" value="1.0"/>
+      </state>
+      <transition from="start" on="task-complete" execute="bow"/>
+      <transition from="bow" on="task-complete" execute="get-ready-to-wave"/>
+      <transition from="get-ready-to-wave" on="task-complete" execute="wave"/>
     </macro>
   </tasks>
 </task-matrix>

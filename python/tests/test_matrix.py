@@ -6,7 +6,7 @@ from conftest import DEMOS, SOURCE
 
 
 def test_the_demos_file_loads_with_where_each_entry_was_defined(demos):
-    assert len(demos) == 9
+    assert len(demos) == 11  # with the bow and the greeting (Fig. 3)
     assert "pick-and-place" in demos and "nothing" not in demos
     entry = demos["pick-and-place"]
     assert entry.task_class == "macro" and entry.chains == "singlearm singlehand base"
@@ -22,7 +22,7 @@ def test_the_demos_file_loads_with_where_each_entry_was_defined(demos):
 
 def test_queries_by_kind_tag_chain_parameter_type_and_class(demos):
     names = lambda entries: sorted(e.name for e in entries)  # noqa: E731
-    assert names(demos.tasks(task_class="macro")) == ["facing-and-waving", "pick-and-place"]
+    assert names(demos.tasks(task_class="macro")) == ["facing-and-waving", "greeting", "pick-and-place"]
     assert names(demos.tasks(takes="person")) == ["facing", "facing-and-waving"]
     assert "wave" in names(demos.tasks(chain="rightarm"))
     assert "facing" not in names(demos.tasks(chain="rightarm"))
@@ -33,7 +33,7 @@ def test_queries_by_kind_tag_chain_parameter_type_and_class(demos):
     demos.add('<tasks><postural name="salute" kinematic-chain="singlearm" posture="wave-posture.xml" '
               'kind="greeting" tags="social polite"/></tasks>')
     assert names(demos.tasks(tag="social")) == ["salute"]
-    assert names(demos.tasks(kind="greeting")) == ["salute"]
+    assert names(demos.tasks(kind="greeting")) == ["greeting", "salute"]  # the Fig. 3 macro is one too
     with pytest.raises(tm.ModelError, match="unknown task class"):
         demos.tasks(task_class="canned")
 

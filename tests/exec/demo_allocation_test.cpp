@@ -96,3 +96,37 @@ TEST_CASE("facing-and-waving allocates nothing in any tick", "[exec][realtime]")
   CHECK(states.size() >= 2);  // get-ready and wave at least (facing is terminated, not completed)
   CHECK(allocations == 0);
 }
+
+TEMPLATE_TEST_CASE("the greeting (paper Fig. 3) bows with the robot's own bow, then waves, allocating nothing",
+                   "[demo][greeting]", TASKMATRIX_TEST_ROBOTS) {
+  using T = TestType;
+  const auto& m = test::model<T>();
+  const scenario::Library<T> lib(m, installed_robot(m.name));
+  // Its chains are its states' on this robot: the bow's (head and legs, or head and both arms) and an arm.
+  const auto machine = lib.machine("greeting", installed_robots_directory() + "/demos.matrix.xml");
+  KinematicSimulator<T> sim(m, 0.005, lib.rest_state());
+  WorldState world;
+  ExecutionManager<T> manager(m, sim, world);
+  auto command = sim.hold();
+  Parameters parameters;
+  parameters.set("waves", 2.0);
+  const auto admission = manager.request(machine, parameters);
+  INFO(admission.reason);
+  REQUIRE(admission);
+  test::reset_allocations();
+  while (sim.time() < 30 && !ended(manager.status(admission.id))) {
+    manager.service();
+    test::count_allocations(true);
+    manager.tick(sim.time(), command);
+    test::count_allocations(false);
+    sim.step(command);
+  }
+  INFO(manager.reason(admission.id));
+  CHECK(manager.status(admission.id) == TaskStatus::completed);
+  CHECK(test::allocations() == 0);
+  std::vector<std::string> order;
+  manager.log().for_each([&](const LogEntry& e) {
+    if (e.event == LogEvent::admitted && e.parent == admission.id) order.emplace_back(e.name.c_str());
+  });
+  CHECK(order == std::vector<std::string>{"greeting/bow", "greeting/get-ready-to-wave", "greeting/wave"});
+}

@@ -178,7 +178,7 @@ TEST_CASE("a robot with no collision and no dynamic model: the tasks needing the
   std::vector<std::string> not_applicable;
   for (const auto* e : s->inapplicable()) not_applicable.push_back(e->task->name());
   CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave",
-                                                   "pick-and-place", "facing-and-waving"});
+                                                   "pick-and-place", "facing-and-waving", "greeting"});
   CHECK_THAT(s->task("reach")->why_not, Catch::Contains("declares no collision model"));
   CHECK_THAT(s->task("grasp")->why_not, Catch::Contains("declares no collision model"));
 

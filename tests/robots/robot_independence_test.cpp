@@ -372,9 +372,13 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
   const auto& demos = all[0].second.at("demos.matrix.xml");
   CHECK(demos.applies.at("tasks on singlearm") == std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave",
                                                                            "wave", "pick-and-place",
-                                                                           "facing-and-waving"});
+                                                                           "facing-and-waving", "greeting"});
   CHECK(demos.applies.at("tasks taking an object") == std::vector<std::string>{"reach", "grasp", "pick-and-place"});
-  CHECK(all[1].second.at("demos.matrix.xml").applies == demos.applies);  // the same answers on the dual-arm robot
+  // The same answers on the dual-arm robot, but for its bow, which moves both arms (the humanoid's, its legs).
+  auto dual_arm_answers = demos.applies;
+  auto& on_arm = dual_arm_answers.at("tasks on singlearm");
+  on_arm.insert(std::find(on_arm.begin(), on_arm.end(), "wave") + 1, "bow");
+  CHECK(all[1].second.at("demos.matrix.xml").applies == dual_arm_answers);
   if (!h1_present()) return;
 
   // The H1: no hand, so nothing that grasps or lets go; no head. Everything else applies.
@@ -393,7 +397,7 @@ TEST_CASE("one matrix, several robots: the same files load on each, and each say
   CHECK_THAT(hd.why_not.at("pick-and-place"), Catch::Contains("states let-go-first, release, let-go run 'release'") &&
                                                   Catch::Contains("state grasp runs 'grasp'"));
   CHECK(hd.applies.at("tasks on singlearm") ==
-        std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave", "wave", "facing-and-waving"});
+        std::vector<std::string>{"reach", "arm-to-rest", "get-ready-to-wave", "wave", "facing-and-waving", "greeting"});
   CHECK(hd.not_applicable.at("tasks on singlearm") == std::vector<std::string>{"pick-and-place"});
   CHECK(hd.applies.at("tasks taking an object") == std::vector<std::string>{"reach"});
   CHECK(hd.not_applicable.at("tasks taking an object") == std::vector<std::string>{"grasp", "pick-and-place"});
@@ -584,7 +588,7 @@ TEST_CASE("a robot whose collision geometry the planner cannot use: no planner, 
   std::vector<std::string> not_applicable;
   for (const auto* e : s->inapplicable()) not_applicable.push_back(e->task->name());
   CHECK(not_applicable == std::vector<std::string>{"reach", "grasp", "arm-to-rest", "get-ready-to-wave",
-                                                   "pick-and-place", "facing-and-waving"});
+                                                   "pick-and-place", "facing-and-waving", "greeting"});
   CHECK_THAT(s->task("get-ready-to-wave")->why_not,
              Catch::Contains("needs a motion-planning skill, and humanoid26_meshes can have none") &&
                  Catch::Contains("the file has no triangles"));

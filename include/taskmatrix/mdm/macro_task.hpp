@@ -117,6 +117,54 @@ class MacroRun;
 template <class R>
 class MacroTask : public Task<R> {
 public:
+  /// The chains it needs on `model`: those declared (MacroBuilder::chains, the file's
+  /// `kinematic-chain`); when none were, every distinct term of its states' tasks' own requests on
+  /// this robot, so a state whose chains come from the robot (a canned task playing the robot's
+  /// bow.xml) is covered too. An abstract term one of whose candidates another state names
+  /// specifically is covered by it (the bow's two arms cover the wave's `singlearm`); a state that
+  /// cannot run here gives the chains it declares. Throws ModelError when the terms are more than a
+  /// request holds (then declare the machine's chains).
+  ChainRequest chain_request(const RobotModel<R>& model) const override {
+    if (declared_chains_) return Task<R>::chain_request(model);
+    ChainRequest merged;
+    auto add = [&](const ChainRequest::Term& term) {
+      for (int k = 0; k < merged.size; ++k) {
+        const auto& other = merged.terms[static_cast<std::size_t>(k)];
+        if (other.abstract == term.abstract && other.index == term.index) return;
+      }
+      if (merged.size == max_request_terms)
+        throw ModelError("macro task '" + this->name() + "': its states need more than " +
+                         std::to_string(max_request_terms) + " chains: declare the machine's chains");
+      merged.terms[static_cast<std::size_t>(merged.size++)] = term;
+    };
+    for (const auto& state : states_) {
+      ChainRequest request;
+      try {
+        request = state.task->chain_request(model);
+      } catch (const ModelError&) {  // not applicable here: what it declares, if this robot has it
+        if (state.task->chains().empty()) continue;
+        try {
+          request = model.chains.parse(state.task->chains());
+        } catch (const ModelError&) {
+          continue;
+        }
+      }
+      for (int i = 0; i < request.size; ++i) add(request.terms[static_cast<std::size_t>(i)]);
+    }
+    ChainRequest out;  // without the abstract terms a specific term covers
+    for (int i = 0; i < merged.size; ++i) {
+      const auto& term = merged.terms[static_cast<std::size_t>(i)];
+      bool covered = false;
+      if (term.abstract)
+        for (ChainId candidate : model.chains.abstract_chains()[term.index].candidates)
+          for (int k = 0; k < merged.size; ++k)
+            covered = covered || (!merged.terms[static_cast<std::size_t>(k)].abstract &&
+                                  merged.terms[static_cast<std::size_t>(k)].index == candidate);
+      if (!covered) out.terms[static_cast<std::size_t>(out.size++)] = term;
+    }
+    if (out.size == 0) return Task<R>::chain_request(model);  // the declared words (or their error)
+    return out;
+  }
   /// The states, in the order declared.
   const std::vector<MacroState<R>>& states() const noexcept { return states_; }
   /// The transitions, in the order declared (the order they fire in on one message).
@@ -194,6 +242,7 @@ private:
       : Task<R>(std::move(name), TaskClass::macro, std::move(chains), std::move(schema)) {}
 
   std::vector<MacroState<R>> states_;
+  bool declared_chains_ = true;  // false: chain_request() takes its states' requests
   std::vector<Transition> transitions_;
   std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
   static constexpr std::size_t message_kinds = static_cast<std::size_t>(MessageKind::user) + 1;
@@ -367,6 +416,7 @@ public:
     for (const auto& word : tags_) task->tag(word);
     task->priority(priority_);
     task->states_ = states_;
+    task->declared_chains_ = has_chains_;
     // Each name's first state, looked up in constant time: a large machine builds in linear time.
     std::unordered_map<std::string_view, int> index(2 * states_.size());
     for (std::size_t i = states_.size(); i-- > 0;) index[states_[i].name] = static_cast<int>(i);

@@ -273,9 +273,10 @@ private:
 /// Each way-point is a frame (every `mapping.every`-th, and the last); a mapped joint's position is
 /// its angle about the map's axis plus its offset, unwrapped from frame to frame; positions past a
 /// limit are clamped or refused (mapping.out_of_limits), and where the spline through clamped
-/// way-points would swing past the limit, those way-points are pulled in until it does not. Throws LoadError at the mapping file's
-/// line (ModelError for a mapping built in C++) when a BVH joint is missing, a periodic clip does
-/// not end where it starts, or a position is refused.
+/// way-points would swing past the limit, those way-points are pulled in until it does not.
+/// Throws LoadError at the mapping file's line (ModelError for a mapping built in C++) when a BVH
+/// joint is missing, the clip has fewer than two frames or more way-points than
+/// max_retarget_waypoints, a periodic clip does not end where it starts, or a position is refused.
 template <class R>
 RetargetResult<R> retarget_bvh(const RobotModel<R>& model, const BvhMotion& clip, const BvhMapping<R>& mapping,
                                const JointVector<R>& context,
