@@ -47,8 +47,8 @@ public:
   /// Stops playing and joins the thread.
   ~BvhPlayer() { stop(); }
 
-  /// Starts playing (no effect while it plays). Throws ModelError for a speed that is not
-  /// positive and finite.
+  /// Starts playing. No effect until a previous start() has been stopped or joined (call join()
+  /// before playing again). Throws ModelError for a speed that is not positive and finite.
   void start(const BvhPlayOptions& options = {}) {
     if (thread_.joinable()) return;
     if (!(options.speed > 0) || !std::isfinite(options.speed)) throw ModelError("BvhPlayer: speed must be positive");
