@@ -516,8 +516,7 @@ private:
     const auto& motion = result.motion;
     std::size_t waypoints = 0;
     for (const auto& trajectory : motion.trajectories()) waypoints += trajectory.times().size();
-    std::string chains;
-    motion.chains().for_each([&](ChainId id) { chains += (chains.empty() ? "" : " ") + model_.chains[id].name; });
+    const std::string chains = model_.chains.names(motion.chains());
     std::ostringstream line;
     line.setf(std::ios::fixed);
     line.precision(2);

@@ -107,6 +107,13 @@ public:
   const std::vector<ChainInfo>& chains() const noexcept { return chains_; }
   /// All abstract chains.
   const std::vector<AbstractChain>& abstract_chains() const noexcept { return abstract_; }
+  /// The names of the chains in `set`, space-separated in chain order (`"head rightleg leftleg"`),
+  /// as a chain request reads them back.
+  std::string names(ChainSet set) const {
+    std::string out;
+    set.for_each([&](ChainId id) { out += (out.empty() ? "" : " ") + chains_[id].name; });
+    return out;
+  }
 
   /// The specific chain with this name or role.
   std::optional<ChainId> find(std::string_view name) const noexcept {

@@ -145,8 +145,8 @@ std::string trajectory_set_xml(const RobotModel<R>& model, const TrajectorySet<R
   pugi::xml_node root = document.append_child("trajectory-set");
   root.append_attribute("name").set_value(set.name().c_str());
   for (const auto& trajectory : set.trajectories()) {
-    std::string chains, joints;
-    trajectory.chains().for_each([&](ChainId id) { chains += (chains.empty() ? "" : " ") + model.chains[id].name; });
+    const std::string chains = model.chains.names(trajectory.chains());
+    std::string joints;
     for (int joint : trajectory.joints())
       joints += (joints.empty() ? "" : " ") + model.joint_names[static_cast<std::size_t>(joint)];
     pugi::xml_node node = root.append_child("joint-trajectory");

@@ -68,10 +68,8 @@ struct RetargetResult {
 
 namespace detail {
 
-inline double wrap_angle(double angle) noexcept {
-  angle = std::remainder(angle, 2 * 3.14159265358979323846);
-  return angle;
-}
+// `angle` in [-pi, pi].
+inline double wrap_angle(double angle) noexcept { return std::remainder(angle, 2 * 3.14159265358979323846); }
 // `angle` plus the multiple of 2 pi that brings it nearest `previous`.
 inline double unwrap_near(double angle, double previous) noexcept { return previous + wrap_angle(angle - previous); }
 

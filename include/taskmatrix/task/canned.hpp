@@ -38,9 +38,7 @@ public:
   /// The declared chains, or the motion's own.
   ChainRequest chain_request(const RobotModel<R>& model) const override {
     if (!this->chains().empty()) return model.chains.parse(this->chains());
-    std::string names;
-    motion_->chains().for_each([&](ChainId id) { names += model.chains[id].name + " "; });
-    return model.chains.parse(names);
+    return model.chains.parse(model.chains.names(motion_->chains()));
   }
 
   std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& model, const Parameters& parameters) const override;

@@ -54,10 +54,8 @@ private:
       if (joint < 0 || joint >= model.dof()) throw ModelError("imitation: joint index " + std::to_string(joint));
       chains |= model.chains.chains_of_joint(joint);
     }
-    std::string names;
-    chains.for_each([&](ChainId id) { names += (names.empty() ? "" : " ") + model.chains[id].name; });
-    if (names.empty()) throw ModelError("imitation: the joints are in no chain");
-    return names;
+    if (chains.size() == 0) throw ModelError("imitation: the joints are in no chain");
+    return model.chains.names(chains);
   }
   static ParameterSchema make_schema() {
     ParameterSchema s;
@@ -118,12 +116,12 @@ public:
       q_[j] = target_[j] = std::clamp(static_cast<double>(context.robot.position(joints_[j])), lower_[j], upper_[j]);
       v_[j] = 0;
     }
-    start_ = last_frame_ = context.time;
+    last_frame_ = context.time;
     return StepResult::running();
   }
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
-    if (!stopping_) {
+    if (ending_ == Ending::none) {
       JointStream::Frame frame;
       bool fresh = stream_->latest(frame);
       const bool finished = stream_->finished();
@@ -135,22 +133,16 @@ public:
         frames_ = frame.sequence;
       }
       const double silent = context.time - last_frame_;
-      if (finished) {
-        stop_reason_ = nullptr;
-      } else if (frames_ == 0 && silent > wait_) {
-        stop_reason_ = "the capture stream sent no frame";
-      } else if (frames_ > 0 && silent > stall_) {
-        stop_reason_ = "the capture stream stalled";
-      } else {
-        stop_reason_ = "";
-      }
-      stopping_ = finished || (stop_reason_ && *stop_reason_);
+      if (finished)
+        ending_ = Ending::finished;
+      else if (silent > (frames_ == 0 ? wait_ : stall_))
+        ending_ = Ending::silent;
       stalled_for_ = silent;
     }
     bool still = true;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       double a = 0;
-      if (stopping_) {  // come to rest where the joint is, as fast as its limit allows
+      if (ending_ != Ending::none) {  // come to rest where the joint is, as fast as its limit allows
         a = std::clamp(-v_[j] / context.step, -max_acceleration_[j], max_acceleration_[j]);
         v_[j] += a * context.step;
         q_[j] += v_[j] * context.step;
@@ -164,12 +156,12 @@ public:
       still = still && v_[j] == 0.0;
       command.set(joints_[j], q_[j], v_[j], a);
     }
-    if (!stopping_ || !still) return StepResult::running();
-    if (!stop_reason_) return StepResult::completed();
+    if (ending_ == Ending::none || !still) return StepResult::running();
+    if (ending_ == Ending::finished) return StepResult::completed();
     StepResult failed = StepResult::failed("");
     failed.reason.format("%s: no frame for %.3f s after %llu frames (the limit is %.3f s); the joints came to rest",
-                         stop_reason_, stalled_for_, static_cast<unsigned long long>(frames_),
-                         frames_ ? stall_ : wait_);
+                         frames_ ? "the capture stream stalled" : "the capture stream sent no frame", stalled_for_,
+                         static_cast<unsigned long long>(frames_), frames_ ? stall_ : wait_);
     return failed;
   }
 
@@ -178,10 +170,11 @@ private:
   std::vector<int> joints_;
   double stall_, wait_;
   std::vector<double> target_, q_, v_, lower_, upper_, max_velocity_, max_acceleration_;
-  double start_ = 0, last_frame_ = 0, stalled_for_ = 0;
+  double last_frame_ = 0, stalled_for_ = 0;
   std::uint64_t frames_ = 0;
-  bool stopping_ = false;
-  const char* stop_reason_ = "";  // nullptr: the stream finished; "": running; else why it stops
+  // Following; the stream finished (come to rest, complete); or it went silent (come to rest, fail).
+  enum class Ending { none, finished, silent };
+  Ending ending_ = Ending::none;
 };
 
 }  // namespace detail

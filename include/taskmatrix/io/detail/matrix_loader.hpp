@@ -229,10 +229,8 @@ public:
       reader_.fail(node, std::string("posture-chains: ") + error.what());
     }
     if (chains.size() == 0 || !whole.chains.contains(chains)) {
-      std::string covered;
-      whole.chains.for_each([&](ChainId id) { covered += (covered.empty() ? "" : " ") + model_.chains[id].name; });
       reader_.fail(node, "posture-chains '" + *part + "' are not all chains of posture '" + file + "' (it covers " +
-                             covered + "): name chains the posture sets");
+                             model_.chains.names(whole.chains) + "): name chains the posture sets");
     }
     Posture<R> restricted = whole;
     restricted.chains = chains;
