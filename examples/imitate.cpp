@@ -34,7 +34,7 @@ TaskStatus until_ended(ControlLoop<R, Robot>& loop, TaskId id) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     loop.stop();
     const TaskStatus status = loop.manager().status(id);
-    if (status != TaskStatus::running && status != TaskStatus::queued) return status;
+    if (ended(status)) return status;  // unknown until the loop took the posted request
     loop.start();
   }
   loop.stop();

@@ -80,7 +80,8 @@ struct Rig {
   }
 };
 
-// Waits (up to `seconds`) until run `id` is no longer queued or running.
+// Waits (up to `seconds`) until run `id` has ended. Until the loop has taken the posted request
+// from its inbox, the manager does not know the id yet (unknown): that is not an end.
 template <class Loop>
 TaskStatus wait_for_end(Loop& loop, TaskId id, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -88,7 +89,7 @@ TaskStatus wait_for_end(Loop& loop, TaskId id, double seconds) {
   while (std::chrono::steady_clock::now() < until) {
     loop.stop();
     status = loop.manager().status(id);
-    if (status != TaskStatus::running && status != TaskStatus::queued) return status;
+    if (ended(status)) return status;
     loop.start();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
