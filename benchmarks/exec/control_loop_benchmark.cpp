@@ -212,8 +212,8 @@ void BM_ControlLoop(benchmark::State& state, bool fifo) {
 void BM_PlatformFloor(benchmark::State& state) {
   const double seconds = seconds_to_run();
   long missed = 0, periods = 0;
-  double worst_wake = 0, worst_period = 0;
-  std::vector<long> histogram(100000, 0);
+  double worst_wake = 0;
+  taskmatrix::detail::IntervalHistogram histogram;  // the one ControlLoop::stats() reads
   bool fifo = false;
   for (auto _ : state) {
     std::thread sleeper([&] {
@@ -237,10 +237,7 @@ void BM_PlatformFloor(benchmark::State& state) {
         ++periods;
         if (woke > wake + period) ++missed;
         worst_wake = std::max(worst_wake, static_cast<double>(woke - wake) * 1e-9);
-        if (last != 0) {
-          worst_period = std::max(worst_period, static_cast<double>(woke - last) * 1e-9);
-          ++histogram[static_cast<std::size_t>(std::clamp<long long>((woke - last) / 1000, 0, 99999))];
-        }
+        if (last != 0) histogram.add(woke - last);
         last = woke;
       }
       if (locked) munlockall();
@@ -248,20 +245,12 @@ void BM_PlatformFloor(benchmark::State& state) {
     sleeper.join();
     state.SetIterationTime(seconds);
   }
-  long seen = 0, intervals = 0;
-  for (long n : histogram) intervals += n;
-  double p999 = worst_period;
-  for (std::size_t bin = 0; bin < histogram.size(); ++bin)
-    if ((seen += histogram[bin]) >= static_cast<long>(std::ceil(0.999 * static_cast<double>(intervals)))) {
-      p999 = std::min((static_cast<double>(bin) + 1) * 1e-6, worst_period);
-      break;
-    }
   state.SetLabel(fifo ? "SCHED_FIFO priority 80" : "SCHED_FIFO refused");
   state.counters["periods"] = static_cast<double>(periods);
   state.counters["missed"] = static_cast<double>(missed);
   state.counters["worst_wake_us"] = worst_wake * 1e6;
-  state.counters["worst_period_us"] = worst_period * 1e6;
-  state.counters["p999_period_us"] = p999 * 1e6;
+  state.counters["worst_period_us"] = histogram.worst() * 1e6;
+  state.counters["p999_period_us"] = histogram.quantile(0.999) * 1e6;
   state.counters["fifo"] = fifo ? 1 : 0;
 }
 

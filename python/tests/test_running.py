@@ -312,9 +312,10 @@ def test_a_condition_may_answer_with_numpy_bools_but_not_with_other_numbers(demo
     refused = session.request(numpy_answer)
     assert not refused and "'numpy' is false" in refused.reason
     distance = Nod(preconditions=[tm.Condition("distance", lambda v: 0.5)])
-    with pytest.raises(RuntimeError, match="returned a float: return a bool"):
-        session.request(distance)
-    assert session.request(Nod())  # nothing was taken by the request that raised
+    bad = session.request(distance)  # refused alone, saying why; nothing is taken
+    assert not bad and "precondition 'distance' threw" in bad.reason
+    assert "returned a float: return a bool" in bad.reason
+    assert session.request(Nod())
 
 
 def test_a_task_that_forgot_super_init_is_refused_saying_so(demos):

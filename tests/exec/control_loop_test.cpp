@@ -12,7 +12,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
+#include <utility>
 
 using namespace taskmatrix;
 using Arm = test::DualArm;
@@ -157,4 +159,98 @@ TEST_CASE("the watchdog stops every task and holds when the robot's state or com
       CHECK(at_trip < 100 + 20);
     }
   }
+}
+
+namespace {
+// A task on the head that moves nothing and, in its `at`-th step, sleeps `hang` s: a step that hangs.
+class Hanging final : public Task<Arm> {
+public:
+  Hanging(double hang, int at)
+      : Task<Arm>("stuck", TaskClass::procedural, "head", ParameterSchema{}), hang_(hang), at_(at) {}
+  std::unique_ptr<TaskRun<Arm>> instantiate(const RobotModel<Arm>&, const Parameters&) const override {
+    return std::make_unique<Run>(hang_, at_);
+  }
+
+private:
+  class Run final : public TaskRun<Arm> {
+  public:
+    Run(double hang, int at) : hang_(hang), at_(at) {}
+    StepResult step(TaskContext<Arm>&, GuardedCommand<Arm>&, Outbox&) override {
+      if (++steps_ == at_) std::this_thread::sleep_for(std::chrono::duration<double>(hang_));
+      return StepResult::running();
+    }
+
+  private:
+    double hang_;
+    int at_, steps_ = 0;
+  };
+  double hang_;
+  int at_;
+};
+
+// A simulated robot that keeps the last command written to it, for the test's thread to look at.
+class WatchedRobot {
+public:
+  explicit WatchedRobot(KinematicSimulator<Arm>& sim) : robot_(sim) {}
+  double period() const noexcept { return robot_.period(); }
+  bool read(RobotState<Arm>& state, double& stamp) { return robot_.read(state, stamp); }
+  bool write(const RobotCommand<Arm>& command) {
+    robot_.write(command);
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_ = command.position;
+    ++writes_;
+    return true;
+  }
+  // (writes so far, the last written set-points)
+  std::pair<long, JointVector<Arm>> written() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return {writes_, last_};
+  }
+
+private:
+  SimulatedRobot<KinematicSimulator<Arm>> robot_;
+  mutable std::mutex mutex_;
+  JointVector<Arm> last_;
+  long writes_ = 0;
+};
+}  // namespace
+
+TEST_CASE("a step that hangs: the supervisor holds the robot every period, and every task ends when it returns",
+          "[exec][loop][supervisor]") {
+  const auto& m = test::model<Arm>();
+  KinematicSimulator<Arm> sim(m, 0.002, ready_to_wave());
+  WatchedRobot robot(sim);
+  WorldState world;
+  ControlLoopOptions options;
+  options.max_busy = 0.030;
+  options.max_state_age = 0.050;
+  ControlLoop<Arm, WatchedRobot> loop(m, robot, world, options);
+  const TaskId wave = loop.manager().post(waving(), wave_for(30.0));
+  const TaskId stuck = loop.manager().post(std::make_shared<Hanging>(0.5, 100));  // hangs 0.5 s, 0.2 s in
+  loop.start();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!loop.tripped() && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  REQUIRE(loop.tripped());
+  const auto [at_trip, held] = robot.written();
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // the step still hangs
+  const auto [later, still] = robot.written();
+  CHECK(loop.manager().status(stuck) == TaskStatus::running);   // it is still in its step
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // it has returned
+  const auto [after, last] = robot.written();
+  loop.stop();
+  INFO(loop.watchdog());
+  CHECK_THAT(loop.watchdog(), Catch::Contains("task 'stuck'") && Catch::Contains("in its step()") &&
+                                  Catch::Contains("the supervisor holds the robot"));
+  // Commands kept coming during the hang (a 2 ms period: 75 in 150 ms), all the same set-points.
+  CHECK(later - at_trip >= 30);
+  CHECK(held == still);
+  CHECK(still == last);
+  CHECK(after > later);
+  CHECK(loop.stats().supervised >= 30);
+  // When the step returned the loop ended it (over its budget) and stopped the wave.
+  CHECK(loop.manager().status(stuck) == TaskStatus::failed);
+  CHECK_THAT(loop.manager().reason(stuck), Catch::Contains("its step took"));
+  CHECK(loop.manager().status(wave) == TaskStatus::force_quit);
+  CHECK(loop.manager().running() == 0);
 }

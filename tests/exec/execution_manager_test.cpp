@@ -201,6 +201,78 @@ TEMPLATE_TEST_CASE("preempt and force-quit from another thread, while the loop t
   CHECK(manager.chains_in_use().empty());
 }
 
+TEST_CASE("requests and queries from another thread, while the loop ticks, see the runs as the loop does",
+          "[exec][threads]") {
+  using R = test::Humanoid26;
+  Rig<R> rig;
+  auto& manager = rig.manager;
+  const ChainId head = rig.chain("head");
+  const auto look = manager.request(scripted<R>("look", "head"), params({{"ticks", 0L}}));  // runs until stopped
+  REQUIRE(look);
+  rig.run(2);  // the control thread is this one
+  std::atomic<bool> done{false};
+  std::string failures;  // what the other thread saw wrong, read after join
+  auto expect = [&](bool ok, const std::string& what) {
+    if (!ok) failures += what + "\n";
+  };
+  auto wait_for = [&](TaskId id, TaskStatus wanted) {
+    for (int i = 0; i < 20000 && manager.status(id) != wanted; ++i)
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    return manager.status(id) == wanted;
+  };
+  std::thread other([&] {
+    expect(manager.status(look.id) == TaskStatus::running, "look is running");
+    expect(manager.holder(head) == look.id, "look holds the head");
+    expect(manager.chains_in_use().contains(head), "the head is in use");
+    expect(manager.running() == 1, "one run");
+    bool seen = false;
+    manager.for_each_running([&](TaskId id, const std::string& name, ChainSet, TaskId) {
+      seen = seen || (id == look.id && name == "look");
+    });
+    expect(seen, "for_each_running lists look");
+    const auto refused = manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}}));
+    expect(refused.status == TaskStatus::refused, "nod refused while look holds the head");
+    expect(refused.reason.find("look") != std::string::npos, "the refusal names look: " + refused.reason);
+    expect(manager.status(refused.id) == TaskStatus::refused, "the refusal is remembered");
+    RequestOptions queue;
+    queue.queue = true;
+    const auto waiting = manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}}), queue);
+    expect(waiting.status == TaskStatus::queued, "a queued request answers queued");
+    expect(manager.status(waiting.id) == TaskStatus::queued && manager.queued() == 1, "it is seen waiting");
+    expect(manager.preempt(look.id), "preempt accepted");
+    expect(wait_for(look.id, TaskStatus::preempted), "look ends preempted");
+    expect(manager.reason(look.id) == "preempted", "its reason: " + manager.reason(look.id));
+    expect(wait_for(waiting.id, TaskStatus::completed), "the queued nod runs and completes");
+    const auto nod = manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}}));
+    expect(nod.status == TaskStatus::running && nod.granted.contains(head), "a nod admitted with the head");
+    expect(wait_for(nod.id, TaskStatus::completed), "the nod completes");
+    expect(manager.holder(head) == 0 && manager.idle(), "nothing left");
+    done = true;
+  });
+  for (int i = 0; i < 200000 && !done; ++i) rig.cycle();  // ticking all along
+  other.join();
+  CHECK(failures.empty());
+  INFO(failures);
+  CHECK(done);
+  CHECK(manager.status(look.id) == TaskStatus::preempted);
+}
+
+TEST_CASE("request() from another thread while nobody services answers queued after answer_wait", "[exec][threads]") {
+  using R = test::Humanoid26;
+  ManagerOptions options;
+  options.answer_wait = 0.05;
+  Rig<R> rig(0.002, options);
+  rig.run(1);  // the control thread is this one
+  Admission answer;
+  std::thread other([&] { answer = rig.manager.request(scripted<R>("nod", "head"), params({{"ticks", 3L}})); });
+  other.join();
+  CHECK(answer.status == TaskStatus::queued);
+  CHECK_THAT(answer.reason, Catch::Contains("had not taken it after 0.050 s"));
+  CHECK(rig.manager.status(answer.id) == TaskStatus::queued);
+  rig.run(6);  // service() takes it after all
+  CHECK(rig.manager.status(answer.id) == TaskStatus::completed);
+}
+
 namespace {
 // Posts `messages` user messages in its first step (an outbox holds Outbox::capacity).
 template <class R>
@@ -417,7 +489,7 @@ TEST_CASE("requests posted from another thread are admitted by service()", "[exe
   TaskId id = 0;
   std::thread interface([&] { id = rig.manager.post(scripted<R>("nod", "head"), params({{"ticks", 3L}})); });
   interface.join();
-  CHECK(rig.manager.status(id) == TaskStatus::unknown);  // not yet seen
+  CHECK(rig.manager.status(id) == TaskStatus::queued);  // posted, not yet taken: waiting
   rig.run(5);
   CHECK(rig.manager.status(id) == TaskStatus::completed);
 }
@@ -446,8 +518,20 @@ TEST_CASE("a request that throws is refused alone, holding nothing; the others a
     const TaskId good = manager.post(scripted<R>("nod", "head"), params({{"ticks", 3L}}));
     rig.run(5);
     CHECK(manager.status(bad) == TaskStatus::refused);
-    CHECK_THAT(manager.reason(bad), Catch::Contains("the request threw: no chains today"));
+    CHECK_THAT(manager.reason(bad),
+               Catch::Contains("could not be asked for its parameters or chains: no chains today"));
     CHECK(manager.status(good) == TaskStatus::completed);
+  }
+  SECTION("requested: a precondition that throws refuses it, naming the condition; nothing is taken") {
+    auto task = scripted<R>("nod", "head");
+    task->require(make_condition<R>(
+        "sensor-ok", [](const ConditionContext<R>&) -> bool { throw std::runtime_error("the sensor is unplugged"); }));
+    const auto a = manager.request(task);
+    CHECK(a.status == TaskStatus::refused);
+    CHECK_THAT(a.reason, Catch::Contains("precondition 'sensor-ok' threw: the sensor is unplugged"));
+    CHECK(manager.status(a.id) == TaskStatus::refused);
+    CHECK(manager.chains_in_use().empty());
+    CHECK(manager.request(scripted<R>("nod", "head")));
   }
   SECTION("requested: an instantiation that throws a non-exception is refused, and no chain is taken") {
     const auto a = manager.request(std::make_shared<ThrowingInstantiate<R>>());

@@ -166,8 +166,11 @@ TEST_CASE("a failing task is ended, its chains held safe and released, and the d
     CHECK(faulty.states == clean.states);
     CHECK(faulty.ended == Approx(clean.ended).margin(1e-9));
     if (c.fault != Fault::throw_start && c.fault != Fault::unmakeable) {
-      // Held where it was last safely told to be, not where the fault would have sent it; released.
-      CHECK(faulty.head_after == Approx(faulty.head_at_fault).margin(1e-12));
+      // Brought to rest from where it was last safely told to be (a period's braking move at most),
+      // not where the fault would have sent it; released.
+      const int pan = test::model<R>().chains[test::model<R>().chains.at("head")].joints.front();
+      CHECK(std::abs(faulty.head_after - faulty.head_at_fault) <=
+            1.05 * test::model<R>().max_velocity(pan) * 0.005 + 1e-12);
       CHECK(faulty.head_released);
     }
   }
@@ -254,13 +257,15 @@ TEST_CASE("the safety filter clamps what leaves the manager to the limits, one p
   CHECK(command.position(pan) == m.upper(pan));          // and there in the end
   CHECK(ticks > 1);                                      // not in one jump
   CHECK(command.velocity(pan) == m.max_velocity(pan));
-  // Set-points nobody writes are brought inside the limits, and held to a period's move, too.
+  // Set-points nobody writes are brought inside the limits, and start towards them no faster than
+  // the acceleration limit allows from rest, too.
   const int wrist = m.chains[m.chains.at("rightarm")].joints.back();
   const double wrist_was = command.position(wrist);
   command.position(wrist) = m.upper(wrist) + 1.0;
   manager.tick(ticks * period, command);
   CHECK(command.position(wrist) <= m.upper(wrist));
-  CHECK(command.position(wrist) - wrist_was == Approx(1.05 * m.max_velocity(wrist) * period));
+  CHECK(command.position(wrist) - wrist_was ==
+        Approx(std::min(1.05 * m.max_velocity(wrist) * period, 1.05 * m.max_acceleration(wrist) * period * period)));
 }
 
 namespace {
@@ -292,25 +297,56 @@ private:
 };
 }  // namespace
 
-TEST_CASE("a jump within the limits reaches the robot as a slew at the joint's velocity limit",
-          "[exec][faults][filter]") {
+TEST_CASE(
+    "a jump within the limits reaches the robot as a ramp and a slew within the velocity and acceleration "
+    "limits, without overshoot; stopped mid-way, it brakes",
+    "[exec][faults][filter]") {
   const auto& m = test::model<R>();
   const double period = 0.002;
   FilterRig rig(period);
   auto& [sim, world, manager, command] = rig;
   const int elbow = m.chains[m.chains.at("rightarm")].joints[3];
-  const double from = sim.state().position(elbow);
-  REQUIRE(from - 0.5 > m.lower(elbow));  // the jump is inside the limits
-  REQUIRE(manager.request(std::make_shared<Jump>()));
-  const double most = 1.05 * m.max_velocity(elbow) * period;
-  double was = from;
+  const double from = sim.state().position(elbow), goal = from - 0.5;
+  REQUIRE(goal > m.lower(elbow));  // the jump is inside the limits
+  const auto jump = manager.request(std::make_shared<Jump>());
+  REQUIRE(jump);
+  const double most = 1.05 * m.max_velocity(elbow) * period;                 // a period's move
+  const double change = 1.05 * m.max_acceleration(elbow) * period * period;  // its change from the last
+  double was = from, moved = 0, lowest = from, fastest_move = 0;
   int ticks = 0;
-  for (; ticks < 5000 && std::abs(sim.state().position(elbow) - (from - 0.5)) > 1e-9; ++ticks) {
+  const bool stop_midway = GENERATE(false, true);
+  bool stopped = false;
+  for (; ticks < 5000; ++ticks) {
     manager.tick(sim.time(), command);
     sim.step(command);
-    CHECK(std::abs(command.position(elbow) - was) <= most + 1e-12);
+    const double move = command.position(elbow) - was;
+    CHECK(std::abs(move) <= most + 1e-12);
+    CHECK(std::abs(move - moved) <= change + 1e-12);
+    lowest = std::min(lowest, static_cast<double>(command.position(elbow)));
     was = command.position(elbow);
+    moved = move;
+    fastest_move = std::max(fastest_move, std::abs(move));
+    if (stop_midway && !stopped && ticks == 50) {  // 0.1 s in, well on its way: stop it there
+      manager.force_quit(jump.id);
+      stopped = true;
+    }
+    if (ticks > 10 && std::abs(move) < 1e-12 && std::abs(sim.state().position(elbow) - was) < 1e-12) break;
   }
-  CHECK(sim.state().position(elbow) == Approx(from - 0.5));  // it gets there
-  CHECK(ticks >= static_cast<int>(0.5 / most));              // no faster than the limit allows
+  const double vmax = 1.05 * m.max_velocity(elbow), amax = 1.05 * m.max_acceleration(elbow);
+  if (!stop_midway) {
+    CHECK(sim.state().position(elbow) == Approx(goal));  // it gets there
+    INFO("went past by " << goal - lowest);
+    CHECK(lowest >= goal - 1e-6);  // without going past (but by rounding)
+    // No faster than the limits allow: a ramp up, a slew at the velocity limit and a ramp down.
+    const double fastest = 0.5 >= vmax * vmax / amax ? 0.5 / vmax + vmax / amax : 2 * std::sqrt(0.5 / amax);
+    CHECK(ticks * period >= fastest - 2 * period);
+    CHECK(ticks * period <= 1.2 * fastest + 0.05);  // and not much slower
+  } else {
+    INFO("fastest move " << fastest_move << " of " << most);
+    REQUIRE(stopped);
+    CHECK(manager.status(jump.id) == TaskStatus::force_quit);
+    CHECK(lowest < from - 0.02);  // it was moving
+    CHECK(lowest > goal);         // at rest before the goal: braked, not driven on
+    CHECK(std::abs(moved) < 1e-12);
+  }
 }

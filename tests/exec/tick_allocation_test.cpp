@@ -105,7 +105,7 @@ TEST_CASE("the tick performs no heap allocation", "[exec][realtime]") {
     rig.sim.step(rig.command);
     rig.world.people[0].position.x() = 1.0 + 0.2 * std::sin(rig.sim.time());
   }
-  INFO("ticks " << ticks);
+  INFO("ticks " << ticks << " greet: " << rig.manager.reason(greet.id));
   CHECK(test::allocations() == 0);
   // And the scenario did what it claims.
   CHECK(rig.manager.status(greet.id) == TaskStatus::completed);

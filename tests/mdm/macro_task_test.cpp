@@ -820,3 +820,33 @@ TEST_CASE("when(callable) in the builder: replaces a guard, refuses an empty one
   CHECK(later_callable->rebound([](const std::string&) { return std::shared_ptr<const Task<R>>(); })
             ->has_callable_guard());
 }
+
+TEST_CASE("a machine's action ring counts what it could not hold, and keeps what it could in order", "[mdm][failure]") {
+  // Under the manager every fire is drained at once (one fire queues at most one action per
+  // transition, and the ring holds four per transition), so only a machine driven by hand can fill
+  // it; the manager ends a machine that ever dropped one (ExecutionManager::act).
+  auto machine = MacroBuilder<R>("echo")
+                     .state("a", scripted<R>("a", "head"))
+                     .state("b", scripted<R>("b", "rightarm"))
+                     .final()
+                     .on_start()
+                     .execute("a")
+                     .on("a", "goal-achieved")
+                     .execute("b")
+                     .build();
+  MacroRun<R> run(*machine, Parameters{});
+  const WorldState world;
+  const MacroView<R> view{world, ChainSet{}, 0.0, 0};
+  run.begin(0.0, view);
+  run.on_started(0);
+  Message message;
+  message.kind = MessageKind::goal_achieved;
+  for (int i = 0; i < 64; ++i) run.on_message(0, message, view);
+  CHECK(run.dropped_actions() > 0);
+  MacroAction action;
+  int kept = 0;
+  REQUIRE(run.next_action(action));
+  CHECK(action.state == 0);  // the start's, first
+  for (kept = 1; run.next_action(action); ++kept) CHECK(action.state == 1);
+  CHECK(kept + run.dropped_actions() == 65);  // every action is either kept or counted
+}

@@ -76,6 +76,8 @@ public:
         world_(&world),
         options_(detail::manager::with_checked_period(options)),
         safe_(model.constant(0)),
+        safe_velocity_(model.constant(0)),
+        written_(model.constant(0)),
         log_(options.log_capacity),
         pool_(model, options.planning_threads) {}
   /// A manager for `model` running against `source`, a simulator or robot interface: anything
@@ -101,14 +103,26 @@ public:
   std::string_view period_fault() const noexcept { return period_watch_.fault.view(); }
   /// The log.
   const ExecutionLog& log() const noexcept { return log_; }
+  /// The run whose step() or start() the control thread is in now, or 0. From any thread: a
+  /// supervisor that sees the control thread stuck asks it whom to blame (ControlLoop does).
+  TaskId stepping() const noexcept { return stepping_.load(std::memory_order_relaxed); }
 
-  /// Requests a run of `task` with `parameters` (between ticks, on the control thread). Admitted
-  /// at once when it can be; otherwise refused, or queued when `options.queue`.
+  /// Requests a run of `task` with `parameters`. Admitted at once when it can be; otherwise
+  /// refused, or queued when `options.queue`. Whatever the task throws while it is admitted (its
+  /// parameters, chains, preconditions, instantiation, start) refuses or ends this request alone.
+  ///
+  /// On the control thread (between ticks) it is answered at once. From any other thread it is
+  /// posted and the call waits for the next service() to answer it, at most
+  /// ManagerOptions::answer_wait; past that it answers `queued` with the id (status() says what
+  /// became of it) and service() still takes it.
   Admission request(std::shared_ptr<const Task<R>> task, const Parameters& parameters = {},
                     RequestOptions options = {}) {
     if (!task) throw ModelError("request: no task");
+    if (!this->on_control_thread()) return request_from_elsewhere(std::move(task), parameters, options);
     Pending pending{next_id_++, std::move(task), parameters, options, now_};
-    return admit_or_queue(std::move(pending));
+    Admission admission = admit_contained(std::move(pending));
+    this->publish_all(queue_);
+    return admission;
   }
 
   /// Hands a request in from any thread; service() admits (or queues, or refuses) it. Returns
@@ -137,6 +151,7 @@ public:
     admit_queued();
     reap();
     compact_live();
+    this->publish_all(queue_);
   }
 
   /// One control period at time `time`: steps every running task into `command` (pass the same
@@ -153,6 +168,7 @@ public:
     now_ = time;
     if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
       safe_ = command.position;
+      written_ = command.position;
       have_safe_ = true;
     }
     tick_command_ = &command;
@@ -180,8 +196,10 @@ public:
       slot.outbox.clear();
       const bool timed = options_.step_budget > 0;  // reading the clock twice a task costs: only when asked
       const auto began = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+      stepping_.store(slot.id, std::memory_order_relaxed);
       const StepResult result =
           detail::manager::contained("step", [&] { return slot.run->step(context, *slot.guard, slot.outbox); });
+      stepping_.store(0, std::memory_order_relaxed);
       const double took = timed ? std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count() : 0.0;
       deliver(static_cast<int>(i));
       if (slot.phase != Phase::running) continue;
@@ -195,10 +213,12 @@ public:
       }
       finish(static_cast<int>(i), result);
     }
-    detail::manager::filter_command(*model_, safe_, options_.period, command);
+    detail::manager::filter_command(*model_, safe_, safe_velocity_, written_, options_.period, command);
+    safe_velocity_ = (command.position - safe_) / static_cast<robot_scalar<R>>(options_.period);
     safe_ = command.position;
     tick_command_ = nullptr;
     compact_live();
+    this->publish_endings();
   }
 
   /// Ends run `id` as preempted at the next tick. From any thread, lock-free: on the control
@@ -208,19 +228,35 @@ public:
   /// Ends run `id` as force-quit at the next tick; from any thread, as preempt().
   bool force_quit(TaskId id) noexcept { return this->stop_from_any_thread(id, 2, next_id_.load()); }
 
-  /// Where request or run `id` stands.
+  /// Where request or run `id` stands: a request posted and not yet taken by service() is
+  /// `queued`. From any thread (on another than the control thread, as of the last tick).
   TaskStatus status(TaskId id) const {
+    if (!this->on_control_thread()) {
+      {
+        std::lock_guard<std::mutex> lock(this->board_.mutex());
+        if (const auto* entry = this->board_.find(id)) return entry->status;
+        if (this->board_.is_queued(id)) return TaskStatus::queued;
+        if (const detail::manager::Record* record = history_.find(id)) return record->status;
+      }
+      return inbox_.contains(id) ? TaskStatus::queued : TaskStatus::unknown;
+    }
     if (const Slot* slot = find(id)) return slot->status;
     for (const auto& pending : queue_)
       if (pending.id == id) return TaskStatus::queued;
     const detail::manager::Record* record = history_.find(id);
-    return record ? record->status : TaskStatus::unknown;
+    if (record) return record->status;
+    return inbox_.contains(id) ? TaskStatus::queued : TaskStatus::unknown;
   }
-  using Table::chains_in_use, Table::for_each_running, Table::holder, Table::outputs, Table::reason, Table::running;
-  /// Requests waiting in the queue.
-  std::size_t queued() const noexcept { return queue_.size(); }
-  /// True when nothing runs, waits or is posted.
-  bool idle() const { return running() == 0 && queue_.empty() && inbox_.empty(); }
+  using Table::chains_in_use, Table::claim_control_thread, Table::for_each_running, Table::holder, Table::outputs,
+      Table::reason, Table::running;
+  /// Requests waiting in the queue. From any thread.
+  std::size_t queued() const {
+    if (this->on_control_thread()) return queue_.size();
+    std::lock_guard<std::mutex> lock(this->board_.mutex());
+    return this->board_.queued();
+  }
+  /// True when nothing runs, waits or is posted. From any thread.
+  bool idle() const { return running() == 0 && queued() == 0 && inbox_.empty(); }
 
 private:
   using Phase = detail::manager::Phase;
@@ -327,6 +363,7 @@ private:
     slot.ended = now_;
     slot.status = status;
     slot.reason.assign(reason);
+    this->board_stale_ = true;
     if (slot.macro)
       for (std::size_t i = 0; i < slots_.size(); ++i)
         if (slots_[i].phase == Phase::running && slots_[i].parent == index)
@@ -375,8 +412,15 @@ private:
   // `reserved` chains count as taken (an older queued request waits for them). Refusals are not
   // logged here: the caller knows whether the request will wait.
   Admission try_admit(Pending& pending, int parent, int state, ChainSet reserved = {});
+  // Why `task` cannot start now (a precondition false or throwing), or empty.
+  std::string unmet_precondition(const Task<R>& task);
   // Admits a top-level request, or queues it (when asked to and waiting could help), or refuses it.
   Admission admit_or_queue(Pending pending);
+  // admit_or_queue(), with whatever escapes it refusing this request alone (logged and remembered).
+  Admission admit_contained(Pending pending);
+  // request() from a thread other than the control thread: posted, and its answer awaited.
+  Admission request_from_elsewhere(std::shared_ptr<const Task<R>> task, const Parameters& parameters,
+                                   RequestOptions options);
   // Posted requests, in the order posted: each admitted, queued or refused alone.
   void take_posted();
   // Queued requests, by priority raised by aging, then oldest first (detail/admission.hpp).
@@ -522,13 +566,16 @@ private:
   const RobotState<R>* robot_;
   WorldState* world_;
   ManagerOptions options_;
-  JointVector<R> safe_;  // the set-points that passed the safety filter last tick
+  JointVector<R> safe_;           // the set-points that passed the safety filter last tick
+  JointVector<R> safe_velocity_;  // how fast they moved in that tick (their change over the period)
+  JointVector<R> written_;        // the set-points as written last tick, before the filter
   bool have_safe_ = false;
   RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   ExecutionLog log_;
   double now_ = 0;
   detail::manager::PeriodWatch period_watch_;  // are ticks arriving at the period?
   std::atomic<TaskId> next_id_{1};             // request() and post() (any thread) draw ids from it
+  std::atomic<TaskId> stepping_{0};            // the run in step() or start() now
   bool queueable_ = false;                     // the last refusal could clear by waiting (chains, conditions, room)
   std::deque<Pending> queue_;
   detail::manager::Inbox<R> inbox_;       // what post() hands in, from any thread

@@ -59,6 +59,9 @@ struct ManagerOptions {
   /// rises), so a low-priority request is admitted in the end however many higher ones arrive.
   /// Aging orders the queue only: preempting takes the priority the request was given.
   double aging = 1.0;
+  /// s request() called from another thread than the control thread waits for service() to
+  /// answer it; past that it answers `queued` and the request is still taken.
+  double answer_wait = 1.0;
 };
 
 }  // namespace taskmatrix

@@ -8,14 +8,40 @@
 #include <taskmatrix/exec/execution_manager.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
+#include <future>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 namespace taskmatrix {
+
+// Why `task` cannot start now: its first precondition that is false (the refusal may clear by
+// waiting) or throws (it will not); empty when they all hold.
+template <class R>
+std::string ExecutionManager<R>::unmet_precondition(const Task<R>& task) {
+  const ConditionContext<R> context{*model_, *robot_, *world_, in_use_};
+  for (const auto& condition : task.preconditions()) {
+    ConditionReport answer;
+    try {
+      answer = condition.explain(context);
+    } catch (const std::exception& error) {
+      return "task '" + task.name() + "' cannot start: precondition '" + condition.name() + "' threw: " + error.what();
+    } catch (...) {
+      return "task '" + task.name() + "' cannot start: precondition '" + condition.name() +
+             "' threw something that is not a std::exception";
+    }
+    if (!answer.holds) {
+      queueable_ = true;
+      return "task '" + task.name() + "' cannot start: precondition " + answer.reason;
+    }
+  }
+  return {};
+}
 
 // Admits `pending` at top level (parent < 0) or as state `state` of machine `parent`.
 // `reserved` chains count as taken (an older queued request waits for them). Refusals are not
@@ -43,6 +69,11 @@ Admission ExecutionManager<R>::try_admit(Pending& pending, int parent, int state
     chains = task.chain_request(*model_);
   } catch (const ModelError& error) {
     return refuse(error.what());
+  } catch (const std::exception& error) {
+    return refuse("task '" + task.name() + "' could not be asked for its parameters or chains: " + error.what());
+  } catch (...) {
+    return refuse("task '" + task.name() +
+                  "' could not be asked for its parameters or chains: it threw something that is not a std::exception");
   }
   // The chains: all at once, or none (inside a machine, all inside its reservation).
   const detail::manager::Grant grant = this->resolve_chains(model_->chains, chains, parent, reserved);
@@ -59,16 +90,7 @@ Admission ExecutionManager<R>::try_admit(Pending& pending, int parent, int state
     return refuse("task '" + task.name() + "' cannot have its chains: " +
                   model_->chains.describe(chains, resolution, [&](ChainId c) { return holder_name(c); }));
   }
-  {
-    const ConditionContext<R> context{*model_, *robot_, *world_, in_use_};
-    for (const auto& condition : task.preconditions()) {
-      const auto answer = condition.explain(context);
-      if (!answer.holds) {
-        queueable_ = true;
-        return refuse("task '" + task.name() + "' cannot start: precondition " + answer.reason);
-      }
-    }
-  }
+  if (std::string why = unmet_precondition(task); !why.empty()) return refuse(std::move(why));
   const int index = free_slot();
   if (index < 0) {
     queueable_ = true;
@@ -121,8 +143,10 @@ Admission ExecutionManager<R>::try_admit(Pending& pending, int parent, int state
     }
   } else {
     TaskContext<R> context = context_of(slot);
+    stepping_.store(slot.id, std::memory_order_relaxed);
     const StepResult result =
         detail::manager::contained("start", [&] { return slot.run->start(context, slot.outbox); });
+    stepping_.store(0, std::memory_order_relaxed);
     deliver(index);
     finish(index, result);
   }
@@ -152,26 +176,63 @@ Admission ExecutionManager<R>::admit_or_queue(Pending pending) {
   return admission;
 }
 
-// Posted requests, in the order posted: each admitted, queued or refused alone.
+// admit_or_queue(), with whatever escapes it refusing this request alone (logged and remembered).
+template <class R>
+Admission ExecutionManager<R>::admit_contained(Pending pending) {
+  const TaskId id = pending.id;
+  const std::string name = pending.task->name();
+  std::string why;
+  try {
+    return admit_or_queue(std::move(pending));
+  } catch (const std::exception& error) {
+    why = std::string("the request threw: ") + error.what();
+  } catch (...) {
+    why = "the request threw something that is not a std::exception";
+  }
+  log_entry(LogEvent::refused, id, 0, name).detail.assign(why);
+  remember(id, TaskStatus::refused, why);
+  Admission refused;
+  refused.id = id;
+  refused.reason = why;
+  return refused;
+}
+
+// Posted requests, in the order posted: each admitted, queued or refused alone, and a caller of
+// request() from another thread given its answer.
 template <class R>
 void ExecutionManager<R>::take_posted() {
-  for (auto& p : inbox_.take()) {  // a request that throws is refused alone; the rest are still admitted
+  std::vector<std::pair<std::shared_ptr<std::promise<Admission>>, Admission>> answers;
+  for (auto& p : inbox_.take()) {
     p.since = now_;
-    const TaskId id = p.id;
-    const std::string name = p.task->name();
-    std::string why;
-    try {
-      admit_or_queue(std::move(p));
-    } catch (const std::exception& error) {
-      why = std::string("the request threw: ") + error.what();
-    } catch (...) {
-      why = "the request threw something that is not a std::exception";
-    }
-    if (!why.empty()) {
-      log_entry(LogEvent::refused, id, 0, name).detail.assign(why);
-      remember(id, TaskStatus::refused, why);
-    }
+    auto answer = std::move(p.answer);
+    Admission admission = admit_contained(std::move(p));
+    if (answer) answers.emplace_back(std::move(answer), std::move(admission));
   }
+  if (answers.empty()) return;
+  this->publish_all(queue_);  // a caller told its answer sees it in status() at once
+  for (auto& [answer, admission] : answers) answer->set_value(std::move(admission));
+}
+
+// request() from a thread other than the control thread: posted with a promise that take_posted()
+// keeps; waited for at most ManagerOptions::answer_wait.
+template <class R>
+Admission ExecutionManager<R>::request_from_elsewhere(std::shared_ptr<const Task<R>> task, const Parameters& parameters,
+                                                      RequestOptions options) {
+  auto answer = std::make_shared<std::promise<Admission>>();
+  std::future<Admission> future = answer->get_future();
+  const TaskId id = next_id_++;
+  inbox_.push({id, std::move(task), parameters, options, 0.0, std::move(answer)});
+  if (future.wait_for(std::chrono::duration<double>(options_.answer_wait)) == std::future_status::ready)
+    return future.get();
+  Admission waiting;
+  waiting.id = id;
+  waiting.status = TaskStatus::queued;
+  char why[160];
+  std::snprintf(why, sizeof why,
+                "posted from another thread; service() had not taken it after %.3f s (status() says what became of it)",
+                options_.answer_wait);
+  waiting.reason = why;
+  return waiting;
 }
 
 // Queued requests, by priority (each raised a level per ManagerOptions::aging waited), then

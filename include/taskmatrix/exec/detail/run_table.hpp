@@ -8,6 +8,7 @@
 
 #include <taskmatrix/core/chain_table.hpp>
 #include <taskmatrix/core/fixed_string.hpp>
+#include <taskmatrix/exec/detail/status_board.hpp>
 #include <taskmatrix/exec/execution_log.hpp>
 #include <taskmatrix/exec/manager_options.hpp>
 #include <taskmatrix/mdm/macro_task.hpp>
@@ -18,6 +19,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -66,6 +68,7 @@ struct Pending {
   Parameters parameters;
   RequestOptions options;
   double since;
+  std::shared_ptr<std::promise<Admission>> answer{};  // request() from another thread waits on it
 };
 
 // Requests posted from any thread, under a mutex only post() and service() take.
@@ -83,6 +86,13 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     taken.swap(items_);
     return taken;
+  }
+  // True when `id` waits here.
+  bool contains(TaskId id) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& pending : items_)
+      if (pending.id == id) return true;
+    return false;
   }
   // True when nothing waits.
   bool empty() const {
@@ -173,19 +183,34 @@ struct Grant {
 };
 
 // The slots, the live list, the chain owners and the history of ended runs, and the queries on
-// them that ExecutionManager (which derives from it) makes public.
+// them that ExecutionManager (which derives from it) makes public. On the control thread (the one
+// that ticks; before the first tick or service(), any thread) a query reads the slots themselves;
+// on any other thread it reads the StatusBoard the control thread published last, which is at
+// most one tick behind.
 template <class R>
 class RunTable {
 public:
-  /// Why run `id` ended, failed or was refused (empty otherwise).
+  /// Why run `id` ended, failed or was refused (empty otherwise). From any thread.
   std::string reason(TaskId id) const {
+    if (!on_control_thread()) {
+      std::lock_guard<std::mutex> lock(board_.mutex());
+      if (const BoardEntry<R>* entry = board_.find(id)) return entry->reason.str();
+      const Record* record = history_.find(id);
+      return record ? record->reason : std::string();
+    }
     if (const Slot<R>* slot = find(id)) return slot->reason.str();
     const Record* record = history_.find(id);
     return record ? record->reason : std::string();
   }
   /// The outputs of run `id` (a macro task: its states' outputs, the last finished last); none
-  /// while a planning worker is serving it.
+  /// while a planning worker is serving it. From another thread than the control thread, only
+  /// once the run has been freed (the service() after it ended); none before.
   Parameters outputs(TaskId id) const {
+    if (!on_control_thread()) {
+      std::lock_guard<std::mutex> lock(board_.mutex());
+      const Record* record = history_.find(id);
+      return record ? record->outputs : Parameters{};
+    }
     if (const Slot<R>* slot = find(id)) {
       if (slot->in_service) return {};
       Parameters out = slot->run->outputs();
@@ -205,36 +230,102 @@ public:
     return record ? record->outputs : Parameters{};
   }
 
-  /// The chains held by top-level runs (macro tasks hold their whole reservation).
-  ChainSet chains_in_use() const noexcept { return in_use_; }
-  /// The innermost run holding `chain`, or 0.
-  TaskId holder(ChainId chain) const noexcept {
+  /// The chains held by top-level runs (macro tasks hold their whole reservation). From any thread.
+  ChainSet chains_in_use() const {
+    if (on_control_thread()) return in_use_;
+    std::lock_guard<std::mutex> lock(board_.mutex());
+    return board_.in_use();
+  }
+  /// The innermost run holding `chain`, or 0. From any thread.
+  TaskId holder(ChainId chain) const {
+    if (!on_control_thread()) {
+      std::lock_guard<std::mutex> lock(board_.mutex());
+      return board_.owner(chain);
+    }
     const int slot = owner_[chain];
     return slot < 0 ? 0 : slots_[static_cast<std::size_t>(slot)].id;
   }
-  /// Calls `f(id, task name, granted chains, parent id)` for every running run.
+  /// Calls `f(id, task name, granted chains, parent id)` for every running run. From any thread
+  /// (on another, `f` is called on a copy, outside the lock: it may call the manager).
   template <class F>
   void for_each_running(F&& f) const {
+    if (!on_control_thread()) {
+      std::vector<BoardEntry<R>> running;
+      {
+        std::lock_guard<std::mutex> lock(board_.mutex());
+        for (const auto& entry : board_.entries())
+          if (entry.id != 0 && entry.status == TaskStatus::running) running.push_back(entry);
+      }
+      for (const auto& entry : running) f(entry.id, entry.task->name(), entry.granted, entry.parent);
+      return;
+    }
     for (const auto& slot : slots_)
       if (slot.phase == Phase::running)
         f(slot.id, slot.task->name(), slot.granted,
           slot.parent < 0 ? 0 : slots_[static_cast<std::size_t>(slot.parent)].id);
   }
-  /// Runs alive (running or awaiting service).
-  std::size_t running() const noexcept {
+  /// Runs alive (running or awaiting service). From any thread.
+  std::size_t running() const {
     std::size_t n = 0;
+    if (!on_control_thread()) {
+      std::lock_guard<std::mutex> lock(board_.mutex());
+      for (const auto& entry : board_.entries()) n += entry.id != 0 && entry.status == TaskStatus::running ? 1 : 0;
+      return n;
+    }
     for (const auto& slot : slots_) n += slot.phase == Phase::running ? 1 : 0;
     return n;
   }
 
+  /// Makes the calling thread the control thread: the one whose queries read the slots and whose
+  /// preempt() acts at once. tick() and service() claim it too; call this when handing a manager
+  /// from one thread to another with neither running (ControlLoop does, on start and stop).
+  void claim_control_thread() noexcept { control_thread_.store(std::this_thread::get_id(), std::memory_order_relaxed); }
+
 protected:
-  RunTable(std::size_t capacity, std::size_t history) : slots_(capacity), live_(slots_.size(), -1), history_(history) {
+  RunTable(std::size_t capacity, std::size_t history)
+      : slots_(capacity), live_(slots_.size(), -1), history_(history), board_(slots_.size()) {
     owner_.fill(-1);
   }
 
-  // Keeps how run or request `id` ended.
+  // Keeps how run or request `id` ended (under the board's lock: other threads read the history).
   void remember(TaskId id, TaskStatus status, const std::string& reason, Parameters outputs = {}) {
-    history_.remember(id, Record{status, reason, std::move(outputs)});
+    Record record{status, reason, std::move(outputs)};
+    std::lock_guard<std::mutex> lock(board_.mutex());
+    history_.remember(id, std::move(record));
+  }
+
+  // True on the control thread, or when no thread has claimed it yet.
+  bool on_control_thread() const noexcept {
+    const std::thread::id control = control_thread_.load(std::memory_order_relaxed);
+    return control == std::thread::id() || control == std::this_thread::get_id();
+  }
+
+  // The tick's publication, when a run ended in it: statuses, reasons and chains, with try_lock
+  // (a reader holding the lock leaves it for later). Allocation-free; never waits.
+  void publish_endings() noexcept {
+    if (!board_stale_ || !board_.mutex().try_lock()) return;
+    for (std::size_t i = 0; i < slots_.size(); ++i) board_.update_ending(i, slots_[i]);
+    board_.update_chains(in_use_, owner_ids());
+    board_.mutex().unlock();
+    board_stale_ = false;
+  }
+  // service()'s and request()'s publication: everything, under the lock.
+  template <class Queue>
+  void publish_all(const Queue& queue) {
+    std::lock_guard<std::mutex> lock(board_.mutex());
+    for (std::size_t i = 0; i < slots_.size(); ++i) board_.update(i, slots_[i], parent_id(slots_[i]));
+    board_.update_chains(in_use_, owner_ids());
+    board_.update_queue(queue);
+    board_stale_ = false;
+  }
+  // The id holding each chain (0: free).
+  std::array<TaskId, max_chains> owner_ids() const noexcept {
+    std::array<TaskId, max_chains> ids{};
+    for (int c = 0; c < max_chains; ++c)
+      ids[static_cast<std::size_t>(c)] = owner_[static_cast<std::size_t>(c)] < 0
+                                             ? 0
+                                             : slots_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(c)])].id;
+    return ids;
   }
 
   // The slot at `index`.
@@ -356,7 +447,9 @@ protected:
   std::size_t live_count_ = 0;
   std::array<int, max_chains> owner_{};  // the innermost slot holding each chain, or -1
   ChainSet in_use_;                      // what top-level runs hold
-  History history_;                      // how freed runs and refused requests ended
+  History history_;                      // how freed runs and refused requests ended (written under board_'s lock)
+  StatusBoard<R> board_;                 // what other threads read
+  bool board_stale_ = false;             // a run ended since the last publication
   StopRequests stops_;                   // from other threads, for the tick
   std::atomic<std::thread::id> control_thread_{};
 };

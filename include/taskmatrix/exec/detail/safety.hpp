@@ -107,23 +107,57 @@ StepResult contained(const char* what, F&& call) noexcept {
 // holds it back: room for a trajectory at the limit and for rounding, not for a jump.
 inline constexpr double step_margin = 1.05;
 
-// The last word on every command leaving the manager: set-points inside the joint limits (one
-// that is not a number takes its `safe` value) and no farther from last period's `safe` set-point
-// than the joint's velocity limit moves it in one `period` (a jump within the limits is bounded
-// too, not sent to a position controller), feed-forward inside the velocity and acceleration
-// limits, the base inside its own.
+// The last word on every command leaving the manager, per joint:
+// - a set-point that is not a number takes its `safe` value (last period's filtered set-point);
+// - it moves from `safe` by at most what the joint's velocity limit allows in one `period` (a
+//   jump within the limits is slewed, not sent to a position controller);
+// - its velocity (its move over the period) differs from last period's `velocity` by at most
+//   what the acceleration limit allows in one period. A set-point that can be followed within
+//   both bounds, and whose own motion (from `previous`, last period's set-point as written) can
+//   be kept up with after, passes unchanged. One that cannot (a jump, a stop dead when a run that
+//   ended holds its joints, a trajectory that starts away from the joint) is approached at those
+//   limits, no faster than it can be caught without overshoot, moving with the set-point's own
+//   motion: a stop dead brakes at the acceleration limit, a jump ramps, slews and ramps down;
+// - the joint limits come last and always hold;
+// feed-forward inside the velocity and acceleration limits, the base inside its own. The bounds
+// are the limits times step_margin. `previous` is then the command as written this period.
 template <class R>
-void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, double period,
-                    RobotCommand<R>& command) noexcept {
+void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const JointVector<R>& velocity,
+                    JointVector<R>& previous, double period, RobotCommand<R>& command) noexcept {
   for (int j = 0; j < m.dof(); ++j) {
     auto& q = command.position(j);
     if (!std::isfinite(static_cast<double>(q))) q = safe(j);
-    q = std::clamp(q, m.lower(j), m.upper(j));
-    const double reach = step_margin * static_cast<double>(m.max_velocity(j)) * period;
-    if (std::isfinite(reach) && reach > 0) {
-      const double from = static_cast<double>(safe(j));
-      q = static_cast<robot_scalar<R>>(std::clamp(static_cast<double>(q), from - reach, from + reach));
+    const double written = static_cast<double>(q);
+    const double from = static_cast<double>(safe(j));
+    const double vmax = step_margin * static_cast<double>(m.max_velocity(j));
+    const double amax = step_margin * static_cast<double>(m.max_acceleration(j));
+    if (std::isfinite(vmax) && vmax > 0 && period > 0) {
+      const double error = written - from;
+      double v = error / period;  // what following the set-point exactly takes
+      const double v0 = static_cast<double>(velocity(j));
+      if (std::isfinite(amax) && amax > 0 && std::isfinite(v0)) {
+        const double dv = amax * period;
+        const double own = static_cast<double>(previous(j));
+        // The set-point's own motion, as far as the robot could follow it; none when it is the
+        // filter's own last output (nobody wrote the joint, or a run that ended holds it there).
+        const double vt =
+            std::isfinite(own) && written != from ? std::clamp((written - own) / period, -vmax, vmax) : 0.0;
+        if (!(std::abs(v) <= vmax && std::abs(v - v0) <= dv && std::abs(v - vt) <= dv)) {
+          // Catch it up: relative to its motion, as fast as the limits allow and no faster than
+          // that relative motion can be braked to nothing by the time it is caught (braking by
+          // dv a period from a relative speed w covers w^2 / 2a + w * period / 2).
+          const double gap = std::abs(error);
+          const double brake = amax * (std::sqrt(period * period / 4 + 2 * gap / amax) - period / 2);
+          v = vt + std::copysign(std::min(brake, gap / period), error);
+          v = std::clamp(std::clamp(v, v0 - dv, v0 + dv), -vmax, vmax);
+        }
+      } else {
+        v = std::clamp(v, -vmax, vmax);
+      }
+      q = static_cast<robot_scalar<R>>(from + v * period);
     }
+    previous(j) = static_cast<robot_scalar<R>>(written);
+    q = std::clamp(q, m.lower(j), m.upper(j));
     if (command.velocity.size() == m.dof()) {
       auto& v = command.velocity(j);
       v = std::isfinite(static_cast<double>(v)) ? std::clamp(v, -m.max_velocity(j), m.max_velocity(j))
