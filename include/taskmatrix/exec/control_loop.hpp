@@ -60,7 +60,8 @@ struct ControlLoopOptions {
   /// s; a measured state older than this stops every task (0: three periods).
   double max_state_age = 0;
   /// s one tick() or service() may take before the supervisor takes the robot over and every
-  /// task is stopped (0: ten periods); also the manager's step budget unless that is set.
+  /// task is stopped (0: twenty periods, at least 20 ms: above a loaded machine's stalls); also
+  /// the manager's step budget unless that is set.
   double max_busy = 0;
   bool realtime = true;  ///< ask for SCHED_FIFO and locked memory (run anyway when refused)
   int priority = 80;     ///< the SCHED_FIFO priority
@@ -176,7 +177,7 @@ private:
     options.manager = detail::manager::with_source_period(options.manager, period);
     options.manager.planning_threads = std::max<std::size_t>(options.manager.planning_threads, 1);
     if (!(options.max_state_age > 0)) options.max_state_age = 3 * period;
-    if (!(options.max_busy > 0)) options.max_busy = 10 * period;
+    if (!(options.max_busy > 0)) options.max_busy = std::max(20 * period, 0.020);
     if (!(options.manager.step_budget > 0)) options.manager.step_budget = options.max_busy;
     return options;
   }

@@ -124,6 +124,7 @@ inline constexpr double step_margin = 1.05;
 template <class R>
 void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const JointVector<R>& velocity,
                     JointVector<R>& previous, double period, RobotCommand<R>& command) noexcept {
+  const double per_period = period > 0 ? 1.0 / period : 0.0;
   for (int j = 0; j < m.dof(); ++j) {
     auto& q = command.position(j);
     if (!std::isfinite(static_cast<double>(q))) q = safe(j);
@@ -131,30 +132,32 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const Jo
     const double from = static_cast<double>(safe(j));
     const double vmax = step_margin * static_cast<double>(m.max_velocity(j));
     const double amax = step_margin * static_cast<double>(m.max_acceleration(j));
-    if (std::isfinite(vmax) && vmax > 0 && period > 0) {
+    const double v0 = static_cast<double>(velocity(j));
+    const bool still = written == from && v0 == 0;  // held at rest (most joints, most periods): nothing to bound
+    if (!still && std::isfinite(vmax) && vmax > 0 && period > 0) {
       const double error = written - from;
-      double v = error / period;  // what following the set-point exactly takes
-      const double v0 = static_cast<double>(velocity(j));
+      double v = error * per_period;  // what following the set-point exactly takes
       if (std::isfinite(amax) && amax > 0 && std::isfinite(v0)) {
         const double dv = amax * period;
         const double own = static_cast<double>(previous(j));
         // The set-point's own motion, as far as the robot could follow it; none when it is the
         // filter's own last output (nobody wrote the joint, or a run that ended holds it there).
-        const double vt =
-            std::isfinite(own) && written != from ? std::clamp((written - own) / period, -vmax, vmax) : 0.0;
-        if (!(std::abs(v) <= vmax && std::abs(v - v0) <= dv && std::abs(v - vt) <= dv)) {
+        auto motion = [&] {
+          return std::isfinite(own) && written != from ? std::clamp((written - own) * per_period, -vmax, vmax) : 0.0;
+        };
+        if (!(std::abs(v) <= vmax && std::abs(v - v0) <= dv && std::abs(v - motion()) <= dv)) {
           // Catch it up: relative to its motion, as fast as the limits allow and no faster than
           // that relative motion can be braked to nothing by the time it is caught (braking by
           // dv a period from a relative speed w covers w^2 / 2a + w * period / 2).
           const double gap = std::abs(error);
           const double brake = amax * (std::sqrt(period * period / 4 + 2 * gap / amax) - period / 2);
-          v = vt + std::copysign(std::min(brake, gap / period), error);
+          v = motion() + std::copysign(std::min(brake, gap * per_period), error);
           v = std::clamp(std::clamp(v, v0 - dv, v0 + dv), -vmax, vmax);
         }
       } else {
         v = std::clamp(v, -vmax, vmax);
       }
-      q = static_cast<robot_scalar<R>>(from + v * period);
+      if (v != error * per_period) q = static_cast<robot_scalar<R>>(from + v * period);
     }
     previous(j) = static_cast<robot_scalar<R>>(written);
     q = std::clamp(q, m.lower(j), m.upper(j));
