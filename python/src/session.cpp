@@ -78,6 +78,9 @@ public:
         s.mutex_.lock();
       }
       s.owner_ = std::this_thread::get_id();
+      // One thread at a time: the one holding the session is the manager's control thread, so its
+      // requests and queries act at once (not posted and waited for).
+      if (s.manager_) s.manager_->claim_control_thread();
     }
     Use(const Use&) = delete;
     Use& operator=(const Use&) = delete;

@@ -245,6 +245,13 @@ def test_other_threads_run_while_a_session_simulates_and_wait_to_use_it(demos):
     worker.join()
     assert results["second"].status == "completed"
     assert now >= results["outcome"].time - 1e-9
+    # The thread holding the session is the manager's control thread: after the worker ticked, a
+    # request from this thread is answered at once (not posted and waited for).
+    import time
+    began = time.monotonic()
+    ready = session.request("get-ready-to-wave")
+    assert ready and ready.status == "running", ready.reason
+    assert time.monotonic() - began < 0.5
 
 
 def test_a_task_calling_its_own_session_from_its_step_is_refused(demos):
