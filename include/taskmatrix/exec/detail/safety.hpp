@@ -183,7 +183,8 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const Jo
 }
 
 // Leaves the joints of the `granted` chains at their `safe` set-points (what the robot was told in
-// the last tick that passed the safety filter), standing still, and the base still.
+// the last tick that passed the safety filter) with no feed-forward, and the base still; joints
+// that were moving, filter_command then brakes to rest at the acceleration limit.
 template <class R>
 void hold_safe(const RobotModel<R>& m, ChainSet granted, const JointVector<R>& safe,
                RobotCommand<R>& command) noexcept {
