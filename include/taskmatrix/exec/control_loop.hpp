@@ -228,6 +228,15 @@ private:
     started_.notify_all();
   }
 
+  // Makes `to` the command that holds `from`'s set-points standing still: no feed-forward, the base
+  // still. Both are sized once (in the constructor), so nothing is allocated.
+  static void hold_still(RobotCommand<R>& to, const RobotCommand<R>& from) noexcept {
+    to.position = from.position;
+    to.velocity.setZero();
+    to.acceleration.setZero();
+    to.base_velocity = BaseVelocity{};
+  }
+
   // Stops every task and holds: the watchdog (the loop's thread).
   void trip(const std::string& why) {
     tripped_ = true;
@@ -256,10 +265,7 @@ private:
   void end_supervised() {
     stop_every_task();
     manager_.tick(static_cast<double>(++ticks_) * options_.manager.period, command_);
-    held_ = last_written_;
-    held_.velocity.setZero();
-    held_.acceleration.setZero();
-    held_.base_velocity = BaseVelocity{};
+    hold_still(held_, last_written_);
   }
 
   // The supervisor's thread: every period, whether the loop has been busy longer than max_busy;
@@ -294,10 +300,7 @@ private:
 
   // The supervisor wins the robot: what it holds, and why.
   void take_over(double busy) {
-    supervised_hold_ = last_written_;  // the loop wrote it before it went busy (busy_since_ orders it)
-    supervised_hold_.velocity.setZero();
-    supervised_hold_.acceleration.setZero();
-    supervised_hold_.base_velocity = BaseVelocity{};
+    hold_still(supervised_hold_, last_written_);  // the loop wrote it before it went busy (busy_since_ orders it)
     const TaskId culprit = manager_.stepping();
     std::string who = "the loop's tick or service()";
     if (culprit != 0)
@@ -347,10 +350,7 @@ private:
       }
       if (tripped_ && !held) {  // the tick ended every run, leaving its joints at their safe set-points
         held = true;
-        held_ = command_;
-        held_.velocity.setZero();
-        held_.acceleration.setZero();
-        held_.base_velocity = BaseVelocity{};
+        hold_still(held_, command_);
       }
       const long long ticked = now_ns();
       const RobotCommand<R>& out = held ? held_ : command_;
