@@ -133,18 +133,19 @@ SLOWER_PLANNING = ("Ours is a SimpleSetup too; per plan it also checks the start
 
 NOTE_MSM = ("Boost.MSM compiles the transition table into templates at compile time: one active state, a dispatch table per event "
             "type indexed by state id, guards inlined.")
-SLOWER_MSM = ("Ours is built at run time (from XML or MacroBuilder) with concurrent states. Its transitions are compiled, when the "
-              "machine is built, to a flat table indexed by (sender, message kind), so a message reads only the rows it can "
-              "fire; per message it still keeps the sender's and the target's activity and counts (for concurrency and the "
-              "stuck check), keeps the guard variables current when the machine has guards (muParser byte code reads them), "
-              "and queues the actions for the manager in a ring it drains. MSM resolves all of that at compile time for one "
-              "active state. The price of a machine loaded from a file, with concurrency; still ns per message, far below a "
-              "1 ms tick.")
+SLOWER_MSM = ("Ours is built at run time (from XML or MacroBuilder) with concurrent states. When the machine is built its "
+              "transitions are compiled to a table of 16-byte cells indexed by (sender, message kind), each holding what its "
+              "first transition does, so the usual message reads one cell; a guard that compares one variable with a number "
+              "(`holding > 0`) is read directly, any other is muParser byte code. Per message it still keeps the sender's and "
+              "the target's activity (for concurrency, the manager's pending states and the stuck check, as counters each "
+              "written once per message), the guard variables when the machine has guards, and queues the action for the "
+              "manager in a ring the harness drains, as the manager does. MSM resolves all of that at compile time for one "
+              "active state. Still ns per message, far below a 1 ms tick.")
 NOTE_SC = "Boost.Statechart allocates and frees a state object on every transition (its default allocator), as it is usually used."
 SLOWER_SC = SLOWER_MSM
 NOTE_SWITCH = "The switch is the floor: a hand-written next-state function (out of line), no machine at all."
 SLOWER_SWITCH = ("The floor knows the machine at compile time and only picks the next state; ours does what a run-time, concurrent "
-                 "machine must: the states' activity, a table lookup, guards in muParser, an action queue.")
+                 "machine must: the states' activity, a table lookup, its guards, an action queue.")
 
 NOTE_LOAD = ("Raw pugixml only parses. Ours parses the same text with pugixml, then checks every element's attributes, makes each "
              "task with its library, reads and checks its postures and trajectory sets from robots/humanoid26 (and retimes the "
@@ -239,7 +240,7 @@ AREAS = {
                  "plans, 1 s budget, RRTConnect, the same state checker, resolution and simplification. The time is per plan."),
     "mdm": ("Message dispatch in a Message-Driven Machine: ours vs Boost.MSM, Boost.Statechart, a switch",
             "bench_mdm_dispatch: the time from \"state S ended with message M\" to \"the machine knows what to start next\", per message. "
-            "small: the paper's pick-and-place cycling (7 messages a cycle; guarded: two muParser guards per cycle); large: 64 states, "
+            "small: the paper's pick-and-place cycling (7 messages a cycle; guarded: two guards per cycle, `holding > 0` and `holding == 0`); large: 64 states, "
             "192 transitions."),
     "load": ("Loading matrix files: ours vs a raw pugixml parse", "bench_matrix_load: io::load_matrix_string into a fresh TaskMatrix "
              "each iteration, with real skills (planning::PlanningSkill, collision::GraspSkill, made once), against pugi::xml_document::load_string "

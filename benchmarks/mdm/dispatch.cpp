@@ -6,9 +6,9 @@
 //
 // What is compared, honestly: Boost.MSM and Boost.Statechart keep ONE active state per region;
 // a TaskMatrix machine may run several states at once, so it tracks every state's activity and
-// fires every transition from the sender that matches the message, which it finds by scanning
-// its whole transition table in declared order (the concurrent semantics cost something even
-// when only one state is active, and the scan grows with the table). Both machines here
+// fires every transition from the sender that matches the message, in declared order, from a
+// table of (sender, message kind) cells compiled when the machine is built (the concurrent
+// semantics cost something even when only one state is active). Both machines here
 // keep a single active path, so all four implementations see the same sequence of (sending state,
 // message) pairs and make the same decisions:
 //

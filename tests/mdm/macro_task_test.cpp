@@ -12,7 +12,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <tuple>
 
@@ -849,4 +851,108 @@ TEST_CASE("a machine's action ring counts what it could not hold, and keeps what
   CHECK(action.state == 0);  // the start's, first
   for (kept = 1; run.next_action(action); ++kept) CHECK(action.state == 1);
   CHECK(kept + run.dropped_actions() == 65);  // every action is either kept or counted
+}
+
+TEST_CASE("one message fires every transition of its span, in declared order, each checked as declared",
+          "[mdm][dispatch]") {
+  // The compiled table copies a span's first transition into its cell; the rest are read from
+  // the span. Here the first of each span is the one that must NOT fire (a guard that does not
+  // hold, a user message of another name), so a dispatch that took the cell's copy unchecked, or
+  // stopped after it, would fail.
+  auto machine = MacroBuilder<R>("hub")
+                     .state("hub", scripted<R>("hub", "head"))
+                     .state("a", scripted<R>("a", "rightarm"))
+                     .state("b", scripted<R>("b", "leftarm"))
+                     .state("c", scripted<R>("c", "righthand"))
+                     .state("d", scripted<R>("d", "lefthand"))
+                     .final()
+                     .on_start()
+                     .execute("hub")
+                     .on_start()
+                     .execute("c")
+                     .on("hub", messages::task_complete)
+                     .execute("a")
+                     .when("holding > 0")  // holds nothing: does not fire
+                     .on("hub", messages::task_complete)
+                     .execute("b")
+                     .on("hub", messages::task_complete)
+                     .terminate("c")
+                     .on("hub", messages::task_complete)
+                     .execute("d")
+                     .when("failures == 0")
+                     .on("hub", "ping")
+                     .execute("a")
+                     .on("hub", "pong")
+                     .execute("b")
+                     .build();
+  const WorldState world;
+  const MacroView<R> view{world, ChainSet{}, 0.0, 0};
+  const auto drained = [](MacroRun<R>& run) {
+    std::vector<std::pair<bool, int>> actions;
+    MacroAction action;
+    while (run.next_action(action)) actions.emplace_back(action.execute, action.state);
+    return actions;
+  };
+  using Actions = std::vector<std::pair<bool, int>>;
+  {
+    MacroRun<R> run(*machine, Parameters{});
+    run.begin(0.0, view);
+    CHECK(drained(run) == Actions{{true, 0}, {true, 3}});
+    run.on_started(0);
+    run.on_started(3);
+    Message done;
+    done.kind = MessageKind::task_complete;
+    done.time = 1.5;
+    run.on_ended(0, done, view);
+    CHECK(drained(run) == Actions{{true, 2}, {false, 3}, {true, 4}});  // b, terminate c, d: not a
+    CHECK_FALSE(run.pending(1));
+    CHECK(run.pending(2));
+    CHECK(run.pending(4));
+    CHECK(run.pending_since(2) == 1.5);
+    CHECK(run.outcome() == MacroOutcome::running);
+  }
+  {
+    MacroRun<R> run(*machine, Parameters{});
+    run.begin(0.0, view);
+    static_cast<void>(drained(run));
+    run.on_started(0);
+    Message pong;
+    pong.kind = MessageKind::user;
+    pong.name = "pong";
+    run.on_message(0, pong, view);
+    CHECK(drained(run) == Actions{{true, 2}});  // b only: "ping" is the span's first, and not this
+    Message other;
+    other.kind = MessageKind::user;
+    other.name = "neither";
+    run.on_message(0, other, view);
+    CHECK(drained(run).empty());
+  }
+}
+
+TEST_CASE("a guard that compares one variable with a number is read directly, and agrees with muParser",
+          "[mdm][guard][dispatch]") {
+  const std::vector<std::string> names{"t", "holding", "failures", "go_done"};
+  std::vector<double> values(names.size(), 0.0);
+  // Direct: the forms Comparison reads. Not direct: everything else stays muParser's.
+  const std::vector<std::string> direct{"holding > 0",  "holding==0", " t >= 2.5 ", "failures != 1",
+                                        "go_done <= 3", "t < 0.25",   "t\t>\t1.5",  "holding == 2"};
+  const std::vector<std::string> parsed{
+      "holding > 0 && t < 1", "0 < holding", "t > -1", "not(holding)", "t > 1e3", "t > t", "holding", "(holding > 0)"};
+  const double samples[] = {-1.0, 0.0, 0.25, 1.0, 2.0, 2.5, 3.0, 1000.0, 1e4, std::nan("")};
+  for (const bool is_direct : {true, false}) {
+    for (const std::string& expression : is_direct ? direct : parsed) {
+      INFO(expression);
+      detail::Guard guard(expression, names, values, "test");
+      CHECK(guard.direct() == is_direct);
+      auto reference = detail::compile_guard(expression, names, values, "test");
+      for (const double x : samples)
+        for (std::size_t v = 0; v < values.size(); ++v) {
+          std::fill(values.begin(), values.end(), 1.0);
+          values[v] = x;
+          INFO("variable " << names[v] << " = " << x);
+          const double ours = guard.evaluate(), theirs = reference->Eval();
+          CHECK(((std::isnan(ours) && std::isnan(theirs)) || ours == theirs));  // `holding` of NaN is NaN
+        }
+    }
+  }
 }

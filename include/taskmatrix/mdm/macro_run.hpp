@@ -39,11 +39,16 @@ public:
         slots_(task.states().size()),
         variables_(!task.variable_names().empty() && std::any_of(task.transitions().begin(), task.transitions().end(),
                                                                  [](const Transition& t) { return t.has_guard(); })),
-        outputs_of_(task.states().size()) {
+        outputs_of_(task.states().size()),
+        cells_(task.dispatch_cells()),
+        compiled_(task.compiled_transitions()) {
     // The action ring, a power of two long (an index is masked, not divided).
     std::size_t ring = 8;
     while (ring < 4 * task.transitions().size() + 2 * task.states().size() + 8) ring *= 2;
     actions_.resize(ring);
+    ring_mask_ = ring - 1;
+    if (variables_) state_variables_ = values_.data() + task.guard_layout().active(0);
+    for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k].final = task.states()[k].final;
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
       const auto& t = task.transitions()[i];
@@ -83,15 +88,22 @@ public:
     Message start;
     start.kind = MessageKind::task_complete;
     start.time = time;
-    fire(-1, start, view);
+    fire(-1, start.kind, start, view);
     check_stuck();
   }
   /// A message from state `state` while it runs (planning-started, goal-achieved, user).
-  void on_message(int state, const Message& message, const MacroView<R>& view) noexcept { fire(state, message, view); }
+  void on_message(int state, const Message& message, const MacroView<R>& view) noexcept {
+    static_cast<void>(fire(state, message.kind, message, view));
+  }
   /// State `state` has started.
   void on_started(int state) noexcept {
-    set_active(state, true);
-    set_pending(state, false);
+    StateSlot& slot = slots_[static_cast<std::size_t>(state)];
+    if (slot.pending) {
+      slot.pending = false;
+      ++unmarked_;
+    }
+    slot.active = true;
+    if (state_variables_) state_variables_[2 * static_cast<std::size_t>(state)] = 1.0;
   }
   /// State `state` has ended (or could not start) with `message` (task-complete, task-failed or
   /// force-quit); `recovered`: it completed through a recovery path of its own (a macro task
@@ -99,48 +111,58 @@ public:
   /// uncaught task-failed fails the machine; a final state ends it with its outcome; a machine
   /// with nothing left to do fails as stuck.
   void on_ended(int state, const Message& message, const MacroView<R>& view, bool recovered = false) noexcept {
-    set_active(state, false);
-    set_pending(state, false);
-    const auto& s = task_->states()[static_cast<std::size_t>(state)];
-    if (message.kind == MessageKind::task_failed) {
+    const auto k = static_cast<std::size_t>(state);
+    const MessageKind kind = message.kind;  // read once: the stores below could alias it
+    StateSlot& slot = slots_[k];
+    if (slot.pending) {
+      slot.pending = false;
+      ++unmarked_;
+    }
+    slot.active = false;
+    if (state_variables_) {  // its guard variables: active, and done (task-complete messages so far)
+      state_variables_[2 * k] = 0.0;
+      if (kind == MessageKind::task_complete) state_variables_[2 * k + 1] += 1.0;
+    }
+    if (kind == MessageKind::task_failed) {
       ++failures_;           // guards see this one counted
       last_failed_ = state;  // a copy, not a format: dispatch stays a few ns (bench_mdm_dispatch)
       last_failure_.assign(message.detail.view());
     }
-    if (message.kind == MessageKind::task_complete) {
-      const auto k = static_cast<std::size_t>(state);
-      const int done = ++slots_[k].completed;
-      if (variables_) values_[task_->guard_layout().done(k)] = done;  // its guard variable
-    }
-    const bool caught = fire(state, message, view);
+    const unsigned fired = fire(state, kind, message, view);
     if (outcome_ != MacroOutcome::running) return;
-    if (message.kind == MessageKind::task_failed && !caught) {
+    if (fired == fired_none && kind == MessageKind::task_failed) {
       outcome_ = MacroOutcome::failed;
-      reason_.format("state '%s' failed and no transition catches it: %s", s.name.c_str(), message.detail.c_str());
+      reason_.format("state '%s' failed and no transition catches it: %s", task_->states()[k].name.c_str(),
+                     message.detail.c_str());
       return;
     }
-    if (s.final) {
-      end_at_final(s, message, recovered);
+    if (slot.final) {
+      end_at_final(task_->states()[k], message, recovered);
       return;
     }
-    check_stuck();
+    if (!(fired & fired_executes)) check_stuck();  // a state it executed is pending: not stuck
   }
   /// Takes the next queued action; false when there is none.
   bool next_action(MacroAction& action) noexcept {
     if (action_first_ == action_size_) return false;
-    action = actions_[action_first_++ & (actions_.size() - 1)];
+    action = actions_[action_first_++ & ring_mask_];
     return true;
   }
   /// True when state `state` is waiting to be started (by service()).
-  bool pending(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].pending != 0; }
+  bool pending(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].pending; }
   /// When state `state` was last executed by a transition (for its wait).
   double pending_since(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].pending_since; }
   /// True when some state waits to be started.
-  bool any_pending() const noexcept { return pending_count_ > 0; }
+  bool any_pending() const noexcept { return marked_ != unmarked_; }
   /// Marks `state` pending (the manager calls this for execute actions).
-  void mark_pending(int state) noexcept { set_pending(state, true); }
+  void mark_pending(int state) noexcept {
+    StateSlot& slot = slots_[static_cast<std::size_t>(state)];
+    if (slot.pending) return;
+    slot.pending = true;
+    ++marked_;
+  }
   /// True when state `state` is running.
-  bool active(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].active != 0; }
+  bool active(int state) const noexcept { return slots_[static_cast<std::size_t>(state)].active; }
   /// How the machine stands.
   MacroOutcome outcome() const noexcept { return outcome_; }
   /// Why it failed, or what it recovered from.
@@ -188,30 +210,55 @@ public:
   }
 
 private:
-  // Fires every transition from `state` matching `message` whose guard holds; true if any matched.
-  // Reads the compiled table (MacroTask::dispatch_from); the declared transitions only for a user
-  // message's name and a guard.
-  bool fire(int state, const Message& message, const MacroView<R>& view) noexcept {
-    bool refreshed = false, caught = false;
-    const auto span = task_->dispatch_from(state, message.kind);
-    for (const CompiledTransition* t = span.first; t != span.second; ++t) {
-      const auto i = static_cast<std::size_t>(t->index);
-      if (t->kind == MessageKind::user && !task_->transitions()[i].message.matches(message)) continue;
-      if (t->guarded) {
+  // What fire() did: it took some transition (caught the message); one of them executes a state.
+  enum Fired : unsigned { fired_none = 0, fired_caught = 1, fired_executes = 2 };
+  // Fires every transition from `state` matching `message` whose guard holds. Reads one cell of the
+  // compiled table (MacroTask::dispatch_cell), which says what its first transition does, then
+  // the rest of its span; the declared transitions only for a user message's name and a guard.
+  // `kind` is message.kind.
+  unsigned fire(int state, MessageKind kind, const Message& message, const MacroView<R>& view) noexcept {
+    const DispatchCell& cell = cells_[MacroTask<R>::cell_index(state, kind)];
+    if (cell.count == 0) return fired_none;
+    unsigned fired;
+    bool refreshed = false;
+    if (cell.plain)
+      fired = act(cell.execute, cell.target, message.time);
+    else
+      fired = take(compiled_[cell.begin], message, view, refreshed);
+    if (cell.count > 1)
+      for (const CompiledTransition *t = compiled_ + cell.begin + 1, *end = compiled_ + cell.begin + cell.count;
+           t != end; ++t)
+        fired |= take(*t, message, view, refreshed);
+    return fired;
+  }
+  // Takes transition `t` if it matches `message` and its guard holds (the variables refreshed
+  // once per message).
+  unsigned take(const CompiledTransition& t, const Message& message, const MacroView<R>& view,
+                bool& refreshed) noexcept {
+    if (t.kind == MessageKind::user || t.guarded) {
+      const Transition& declared = task_->transitions()[static_cast<std::size_t>(t.index)];
+      if (t.kind == MessageKind::user && !declared.message.matches(message)) return fired_none;
+      if (t.guarded) {
         if (!refreshed) {
           refresh(view);
           refreshed = true;
         }
-        if (!holds(i, task_->transitions()[i])) continue;
-      }
-      caught = true;
-      push({t->execute, t->target});
-      if (t->execute && !slots_[static_cast<std::size_t>(t->target)].pending) {
-        set_pending(t->target, true);
-        slots_[static_cast<std::size_t>(t->target)].pending_since = message.time;
+        if (!holds(static_cast<std::size_t>(t.index), declared)) return fired_none;
       }
     }
-    return caught;
+    return act(t.execute, t.target, message.time);
+  }
+  // A transition taken: queues its action; an execute marks its target pending.
+  unsigned act(bool execute, int target, double time) noexcept {
+    push(execute, target);
+    if (!execute) return fired_caught;
+    StateSlot& slot = slots_[static_cast<std::size_t>(target)];
+    if (!slot.pending) {
+      slot.pending = true;
+      ++marked_;
+      slot.pending_since = time;
+    }
+    return fired_caught | fired_executes;
   }
   // Whether transition `i`'s guard (string or C++) holds over the refreshed variables. A guard
   // that throws does not hold, and is counted.
@@ -233,28 +280,17 @@ private:
       if (object.held_by && view.granted.contains(*object.held_by)) ++holding;
     values_[GuardLayout::holding] = holding;
     values_[GuardLayout::failures] = failures_;
-    // The states' variables (active, done) are kept as they change: set_active(), on_ended().
+    // The states' variables (active, done) are kept as they change: on_started(), on_ended().
     MacroView<R> with_failures{view.world, view.granted, view.elapsed, failures_};
     for (std::size_t i = 0; i < task_->user_variables_of().size(); ++i)
       values_[layout.variable(i)] = task_->user_variables_of()[i].second(with_failures);
   }
-  void push(MacroAction action) noexcept {
-    if (action_size_ - action_first_ == actions_.size()) {
+  void push(bool execute, int state) noexcept {
+    if (action_size_ - action_first_ > ring_mask_) {
       ++dropped_;
       return;
     }
-    actions_[action_size_++ & (actions_.size() - 1)] = action;
-  }
-  void set_active(int state, bool on) noexcept {
-    char& flag = slots_[static_cast<std::size_t>(state)].active;
-    active_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
-    flag = on ? 1 : 0;
-    if (variables_) values_[task_->guard_layout().active(static_cast<std::size_t>(state))] = on ? 1.0 : 0.0;
-  }
-  void set_pending(int state, bool on) noexcept {
-    char& flag = slots_[static_cast<std::size_t>(state)].pending;
-    pending_count_ += (on ? 1 : 0) - (flag ? 1 : 0);
-    flag = on ? 1 : 0;
+    actions_[action_size_++ & ring_mask_] = MacroAction{execute, state};
   }
   // Ends the machine at final state `s`, which ended with `message`.
   void end_at_final(const MacroState<R>& s, const Message& message, bool recovered) noexcept {
@@ -285,7 +321,10 @@ private:
   }
   void check_stuck() noexcept {
     if (outcome_ != MacroOutcome::running) return;
-    const bool busy = active_count_ > 0 || pending_count_ > 0;
+    // Only a message that executed nothing gets here: scan for a running state (counting them
+    // would cost every message two writes; bench_mdm_dispatch).
+    bool busy = marked_ != unmarked_;
+    for (std::size_t k = 0; k < slots_.size() && !busy; ++k) busy = slots_[k].active;
     if (!busy) {
       outcome_ = MacroOutcome::failed;
       reason_.assign("no state is running and none is to start: the machine is stuck (no transition fired)");
@@ -297,17 +336,26 @@ private:
   std::vector<double> values_;         // guard variables; the parsers hold pointers into it: never resized
   std::vector<detail::Guard> guards_;  // the string guards, by transition (empty: none)
   // What the machine keeps per state, together: a message touches one of these.
+  // The flags are bool, not char: a store through a char may alias anything, and would make the
+  // compiler reload every pointer of the run after it (measured: bench_mdm_dispatch).
   struct StateSlot {
-    char active = 0, pending = 0;  // running; waiting to be started
-    int completed = 0;             // task-complete messages so far
-    double pending_since = 0;      // when it was last executed
+    bool active = false, pending = false;  // running; waiting to be started
+    bool final = false;                    // the state is final (a copy of the task's, beside the rest)
+    double pending_since = 0;              // when it was last executed
   };
   std::vector<StateSlot> slots_;
-  bool variables_ = false;  // some transition has a guard: keep the states' guard variables (active, done)
-  int active_count_ = 0, pending_count_ = 0;
+  bool variables_ = false;             // some transition has a guard: keep the states' guard variables (active, done)
+  double* state_variables_ = nullptr;  // then the first state's (active, done), each state's pair after it
+  // How many states wait to be started (marked_ - unmarked_), as counters that only grow, so
+  // that one message writes each once (a count written down when a state starts and up when
+  // the next is executed is a chain of store-to-load forwards; bench_mdm_dispatch).
+  std::uint64_t marked_ = 0, unmarked_ = 0;
   std::vector<Parameters> outputs_of_;
-  std::vector<MacroAction> actions_;
+  std::vector<MacroAction> actions_;  // a ring, a power of two long
+  std::size_t ring_mask_ = 0;         // its length - 1
   std::size_t action_first_ = 0, action_size_ = 0;
+  const DispatchCell* cells_;           // the task's dispatch table (it outlives the run)
+  const CompiledTransition* compiled_;  // the spans it indexes
   int dropped_ = 0;
   int guard_errors_ = 0;
   int failures_ = 0;

@@ -179,9 +179,28 @@ public:
   /// a message looks at no transition of another kind.
   std::pair<const CompiledTransition*, const CompiledTransition*> dispatch_from(int state,
                                                                                 MessageKind kind) const noexcept {
-    const auto s = static_cast<std::size_t>(state + 1) * message_kinds + static_cast<std::size_t>(kind);
-    return {compiled_.data() + compiled_start_[s], compiled_.data() + compiled_start_[s + 1]};
+    const DispatchCell& cell = dispatch_cell(state, kind);
+    return {compiled_.data() + cell.begin, compiled_.data() + cell.begin + cell.count};
   }
+  /// The same as one cell of the table indexed by (state, kind), with what its first transition
+  /// does copied in.
+  const DispatchCell& dispatch_cell(int state, MessageKind kind) const noexcept {
+    return cells_[cell_index(state, kind)];
+  }
+  /// Where cell (state, kind) is in dispatch_cells(): a row of `cell_row` cells per source state
+  /// (the start first), a power of two, so that the index is a shift and an or.
+  static std::size_t cell_index(int state, MessageKind kind) noexcept {
+    return static_cast<std::size_t>(state + 1) * cell_row + static_cast<std::size_t>(kind);
+  }
+  /// The table dispatch_cell() reads (MacroRun keeps a pointer to it).
+  const DispatchCell* dispatch_cells() const noexcept { return cells_.data(); }
+  /// The compiled transitions the cells index, flat.
+  const CompiledTransition* compiled_transitions() const noexcept { return compiled_.data(); }
+  /// How many kinds of message there are.
+  static constexpr std::size_t message_kinds = static_cast<std::size_t>(MessageKind::user) + 1;
+  /// The length of a row of the dispatch table: message_kinds, rounded up to a power of two.
+  static constexpr std::size_t cell_row = message_kinds <= 8 ? 8 : 16;
+  static_assert(message_kinds <= cell_row, "a row of the dispatch table holds every kind of message");
   /// The index of state `name`, or -1.
   int state_index(std::string_view name) const noexcept {
     for (std::size_t i = 0; i < states_.size(); ++i)
@@ -244,10 +263,9 @@ private:
   std::vector<MacroState<R>> states_;
   bool declared_chains_ = true;  // false: chain_request() takes its states' requests
   std::vector<Transition> transitions_;
-  std::vector<std::vector<int>> by_source_;  // transitions by source state + 1
-  static constexpr std::size_t message_kinds = static_cast<std::size_t>(MessageKind::user) + 1;
-  std::vector<CompiledTransition> compiled_;   // the same, flat, by (source state + 1, kind) (dispatch_from)
-  std::vector<std::uint32_t> compiled_start_;  // where each (source + 1, kind) span starts in compiled_; then the end
+  std::vector<std::vector<int>> by_source_;   // transitions by source state + 1
+  std::vector<CompiledTransition> compiled_;  // the same, flat, by (source state + 1, kind) (dispatch_from)
+  std::vector<DispatchCell> cells_;           // each (source + 1, kind) span of compiled_, its first entry copied
   // Guard variables: built-in (t, holding, failures), the numeric parameters, the states', the
   // user variables (GuardLayout).
   std::vector<std::string> variable_names_;
@@ -469,15 +487,23 @@ public:
     for (std::size_t i = 0; i < task->transitions_.size(); ++i)
       task->by_source_[static_cast<std::size_t>(task->transitions_[i].from_index + 1)].push_back(static_cast<int>(i));
     for (const auto& from : task->by_source_)
-      for (std::size_t kind = 0; kind < MacroTask<R>::message_kinds; ++kind) {
-        task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
+      for (std::size_t kind = 0; kind < MacroTask<R>::cell_row; ++kind) {  // the row's padding stays empty
+        DispatchCell cell;
+        cell.begin = static_cast<std::uint32_t>(task->compiled_.size());
         for (const int i : from) {
           const Transition& t = task->transitions_[static_cast<std::size_t>(i)];
           if (static_cast<std::size_t>(t.message.kind) == kind)
             task->compiled_.push_back({t.message.kind, t.execute, t.has_guard(), t.target_index, i});
         }
+        cell.count = static_cast<std::uint32_t>(task->compiled_.size()) - cell.begin;
+        if (cell.count > 0) {
+          const CompiledTransition& first = task->compiled_[cell.begin];
+          cell.target = first.target;
+          cell.execute = first.execute;
+          cell.plain = !first.guarded && first.kind != MessageKind::user;
+        }
+        task->cells_.push_back(cell);
       }
-    task->compiled_start_.push_back(static_cast<std::uint32_t>(task->compiled_.size()));
     define_variables(*task, where);
     for (const auto& t : task->transitions_)
       if (!t.guard.empty())

@@ -8,6 +8,7 @@
 #include <taskmatrix/mdm/guard_variables.hpp>
 #include <taskmatrix/task/message.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -46,6 +47,19 @@ struct CompiledTransition {
   int target = -1;                                ///< the state acted on
   int index = -1;                                 ///< its index in MacroTask::transitions() (its guard, its name)
 };
+
+/// The transitions from one state listening for one kind of message, as dispatch reads them
+/// (MacroTask::dispatch_cell): the span [begin, begin + count) of MacroTask's compiled table, with
+/// what its first transition does copied in, so that the usual message (one plain transition, or
+/// none) reads one 16-byte cell and nothing that depends on it.
+struct DispatchCell {
+  std::uint32_t begin = 0;   ///< where the span starts in the compiled table
+  std::uint32_t count = 0;   ///< how many transitions it holds (0: none)
+  std::int32_t target = -1;  ///< the first transition's target
+  bool execute = true;       ///< the first transition starts (true) or terminates its target
+  bool plain = false;        ///< the first needs no check: no guard, not a user message (whose name is checked)
+};
+static_assert(sizeof(DispatchCell) == 16, "a dispatch cell is 16 bytes: four to a cache line");
 
 /// One transition: on `message` from `from` (a state, or the start), if its guard holds (the
 /// expression `guard`, or the C++ `function`; neither: always), execute or terminate `target`.
