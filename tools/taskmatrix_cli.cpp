@@ -62,7 +62,7 @@ namespace {
 const char* const help_text = R"(commands:
   list [kind=K] [tag=T] [on=CHAIN] [param=P] [takes=TYPE] [class=CLASS]   tasks matching all given
   can-start                     the tasks that could be admitted now
-  show TASK                     chains, parameters, conditions, and why it cannot start now
+  show TASK                     chains (what each stands for here), parameters, conditions, why not now
   run TASK [name=value ...] [priority=N] [preempt] [satisfy]
                                 request it and simulate until it ends (see `limit`); anything
                                 but completed (failed, recovered, ...) counts as a failed command;
@@ -379,6 +379,33 @@ private:
     std::cout << '\n';
   }
 
+  // What the task's chain request stands for on this robot: a specific chain under the robot's
+  // own name, an abstract one as its candidates in order of preference (`singlearm=arm_r|arm_l`).
+  void print_chains(const Task<R>& t) const {
+    ChainRequest request;
+    try {
+      request = t.chain_request(model_);
+    } catch (const ModelError& error) {
+      std::cout << "  chains on " << model_.name << ": none (" << error.what() << ")\n";
+      return;
+    }
+    std::cout << "  chains on " << model_.name << ":";
+    if (request.size == 0) std::cout << " none";
+    for (int i = 0; i < request.size; ++i) {
+      const ChainRequest::Term term = request.terms[static_cast<std::size_t>(i)];
+      if (!term.abstract) {
+        std::cout << ' ' << model_.chains[term.index].name;
+        continue;
+      }
+      const AbstractChain& chain = model_.chains.abstract_chains()[term.index];
+      std::cout << ' ' << chain.name << '=';
+      if (chain.candidates.empty()) std::cout << "(none on this robot)";
+      for (std::size_t c = 0; c < chain.candidates.size(); ++c)
+        std::cout << (c > 0 ? "|" : "") << model_.chains[chain.candidates[c]].name;
+    }
+    std::cout << '\n';
+  }
+
   bool can_start() {
     const auto snapshot = matrix_.snapshot();
     for (const auto& entry : snapshot->tasks())
@@ -391,7 +418,10 @@ private:
     const auto* found = snapshot->task(name);
     const auto& entry = found ? *found : snapshot->at(name);  // at(): the error naming what there is
     const auto& t = *entry.task;
+    const auto* kept = dynamic_cast<const NotApplicableTask<R>*>(&t);  // the task as it would be
+    const Task<R>& as_declared = kept && kept->inner() ? *kept->inner() : t;
     print_line(entry);
+    print_chains(as_declared);
     std::cout << "  defined at " << entry.info.origin.describe() << '\n';
     if (!entry.applicable) std::cout << "  not applicable on " << model_.name << ": " << entry.why_not << '\n';
     std::cout << "  parameters:";
@@ -405,8 +435,7 @@ private:
     if (t.inconditions().empty()) std::cout << " none";
     for (const auto& c : t.inconditions()) std::cout << ' ' << c.name();
     std::cout << '\n';
-    const auto* kept = dynamic_cast<const NotApplicableTask<R>*>(&t);  // the task as it would be, for its states
-    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(kept && kept->inner() ? kept->inner() : &t)) {
+    if (const auto* macro = dynamic_cast<const MacroTask<R>*>(&as_declared)) {
       std::cout << "  states:";
       for (const auto& s : macro->states())
         std::cout << ' ' << s.name << "(" << s.task->name() << ")" << (s.final ? "*" : "");
