@@ -37,8 +37,6 @@ public:
         parameters_(std::move(parameters)),
         values_(task.variable_names().size(), 0.0),
         slots_(task.states().size()),
-        variables_(!task.variable_names().empty() && std::any_of(task.transitions().begin(), task.transitions().end(),
-                                                                 [](const Transition& t) { return t.has_guard(); })),
         outputs_of_(task.states().size()),
         cells_(task.dispatch_cells()),
         compiled_(task.compiled_transitions()) {
@@ -47,7 +45,10 @@ public:
     while (ring < 4 * task.transitions().size() + 2 * task.states().size() + 8) ring *= 2;
     actions_.resize(ring);
     ring_mask_ = ring - 1;
-    if (variables_) state_variables_ = values_.data() + task.guard_layout().active(0);
+    // The states' guard variables are kept only when some transition has a guard to read them.
+    const bool guarded = std::any_of(task.transitions().begin(), task.transitions().end(),
+                                     [](const Transition& t) { return t.has_guard(); });
+    if (guarded && !values_.empty()) state_variables_ = values_.data() + task.guard_layout().active(0);
     for (std::size_t k = 0; k < slots_.size(); ++k) slots_[k].final = task.states()[k].final;
     guards_.resize(task.transitions().size());
     for (std::size_t i = 0; i < task.transitions().size(); ++i) {
@@ -344,8 +345,9 @@ private:
     double pending_since = 0;              // when it was last executed
   };
   std::vector<StateSlot> slots_;
-  bool variables_ = false;             // some transition has a guard: keep the states' guard variables (active, done)
-  double* state_variables_ = nullptr;  // then the first state's (active, done), each state's pair after it
+  // The first state's guard variables (active, done), each state's pair after it; null when no
+  // transition has a guard (then nothing reads them).
+  double* state_variables_ = nullptr;
   // How many states wait to be started (marked_ - unmarked_), as counters that only grow, so
   // that one message writes each once (a count written down when a state starts and up when
   // the next is executed is a chain of store-to-load forwards; bench_mdm_dispatch).
