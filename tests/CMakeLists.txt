@@ -37,7 +37,7 @@ add_test(NAME test_balance COMMAND test_dynamics "-#" "[#balance_test]")
 taskmatrix_test(test_skills collision/collision_model_test.cpp collision/grasp_test.cpp collision/force_closure_test.cpp
                 collision/mesh_test.cpp planning/planner_test.cpp
                 skill/locomotion_test.cpp skill/base_placement_test.cpp task/canned_postural_test.cpp task/procedural_test.cpp
-                policies/policies_test.cpp
+                policies/policies_test.cpp skill/mimic_joints_test.cpp
                 LINK taskmatrix_demo_instances TaskMatrix::planning TaskMatrix::collision TaskMatrix::simbody TaskMatrix::exec)
 # test_policies: the robot policies plugged in (counting, Simbody and no-collision robots; issue
 # 13). Its cases live in test_skills (they link the same adapters, and one translation unit fewer

@@ -246,11 +246,16 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
   for (const auto& p : pose) lowest = std::min(lowest, p.translation().z());
   // Chains by role and side, in file order; what no rule names is listed.
   std::map<std::string, std::vector<int>> chains;
-  std::vector<std::string> unplaced;
+  std::vector<std::string> unplaced, followers;
   std::vector<std::string> order;
   for (std::size_t k = 0; k < d.joints.size(); ++k) {
     const auto& j = d.joints[k];
     if (j.type == JointType::fixed) continue;
+    if (j.follows()) {  // a mimic joint moves with its leader: no task drives it
+      followers.push_back("joint " + j.name + " follows " + d.joints[static_cast<std::size_t>(j.mimic_joint)].name +
+                          " (URDF mimic): in no chain, its leader moves it");
+      continue;
+    }
     const std::string role = detail::role_of(j.name);
     const char side = detail::side_of(j.name);
     std::string chain;
@@ -321,6 +326,7 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
     }
   }
   for (const auto& joint : unplaced) said.push_back("joint " + joint + " is in no chain: its name says no role");
+  said.insert(said.end(), followers.begin(), followers.end());
   for (const auto& line : said) xml << "  <!-- " << line << " -->\n";
   xml << "</chain-map>\n";
   const auto slash = chain_map.find_last_of('/');

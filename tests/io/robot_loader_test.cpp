@@ -135,8 +135,8 @@ TEST_CASE("a floating joint that is not the root joint is refused with the line 
                                                  "'world' has mass or geometry"));
 }
 
-TEST_CASE("a mimic joint loads as a joint of its own, and the load says so", "[io][urdf]") {
-  const TempFile gripper("mimic.urdf", R"(<robot name="gripper">
+TEST_CASE("a mimic joint follows its leader, and the load says so, and where its limits stop it", "[io][urdf]") {
+  const std::string text = R"(<robot name="gripper">
   <link name="palm"/>
   <link name="left"/>
   <link name="right"/>
@@ -144,12 +144,28 @@ TEST_CASE("a mimic joint loads as a joint of its own, and the load says so", "[i
     <limit lower="0" upper="0.04" effort="10" velocity="0.1"/></joint>
   <joint name="finger_mirror" type="prismatic"><parent link="palm"/><child link="right"/><axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.04" effort="10" velocity="0.1"/><mimic joint="finger" multiplier="1" offset="0"/></joint>
-</robot>)");
+</robot>)";
+  const TempFile gripper("mimic.urdf", text);
   const RobotDescription d = io::read_urdf(gripper.path);
   REQUIRE(d.joints.size() == 2);
+  CHECK(d.actuated_joint_count() == 2);  // a follower keeps its place in the joint vector
+  CHECK(d.follower_count() == 1);
+  const auto& follower = d.joints[1];
+  CHECK(follower.mimic_joint == 0);
+  CHECK(follower.mimic_index == d.joints[0].index);
+  CHECK(follower.driver() == d.joints[0].index);
   REQUIRE(d.warnings.size() == 1);
-  CHECK_THAT(d.warnings.front(), Catch::Contains(":7: joint 'finger_mirror' mimics 'finger'") &&
-                                     Catch::Contains("does not follow yet") && Catch::Contains("with its leader"));
+  CHECK_THAT(d.warnings.front(), Catch::Contains(":7: joint 'finger_mirror' follows 'finger'") &&
+                                     Catch::Contains("set from its leader everywhere") &&
+                                     !Catch::Contains("beyond its own limits"));
+
+  // An offset that takes the follower past its upper limit at the leader's: said, with the range.
+  std::string shifted = text;
+  shifted.replace(shifted.find("offset=\"0\""), 10, "offset=\"0.01\"");
+  const TempFile past("mimic_past.urdf", shifted);
+  const RobotDescription p = io::read_urdf(past.path);
+  REQUIRE(p.warnings.size() == 1);
+  CHECK_THAT(p.warnings.front(), Catch::Contains("[0.010000, 0.050000], beyond its own limits, where it stops"));
 }
 
 TEST_CASE("a continuous joint without <limit> loads, its velocity and effort limits defaulted", "[io][urdf]") {

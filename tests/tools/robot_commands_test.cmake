@@ -1,6 +1,7 @@
 # The robot commands on robots nobody here wrote and on a broken copy of one of ours:
 #   taskmatrix init: writes first chain maps for the H1 and the G1 (Dex3 hands) from their URDFs
-#   alone, with mirror signs that `taskmatrix check` then passes;
+#   alone, with mirror signs that `taskmatrix check` then passes, and for the mimic-joint test
+#   robot, leaving its followers out of every chain;
 #   taskmatrix exclusions: writes the H1's exclusions from its URDF and chain map alone;
 #   taskmatrix check: passes on the H1 with those exclusions and its postures, and fails, naming
 #   the chains, on humanoid26 with one mirror sign flipped.
@@ -37,6 +38,15 @@ expect("FAIL  mirror rightarm / leftarm: the mirrored tip is")
 expect("ok    posture rest.xml")
 # The robot as shipped passes.
 run(0 check --robot humanoid26)
+expect("all checks passed")
+
+# init on a URDF with mimic joints (tests/data/mimic_arm): the followers are in no chain, said so;
+# the map it writes loads and passes check.
+set(mimic ${SOURCE_DIR}/tests/data/mimic_arm/mimic_arm.urdf)
+run(0 init --urdf ${mimic} -o ${WORK_DIR}/mimic-init/mimic_arm.chains.xml)
+expect("note  joint wrist_roll follows elbow (URDF mimic): in no chain, its leader moves it")
+expect("note  joint finger_right_joint follows finger_left_joint (URDF mimic)")
+run(0 check --urdf ${mimic} --chains ${WORK_DIR}/mimic-init/mimic_arm.chains.xml)
 expect("all checks passed")
 
 set(h1 ${SHARED_DIR}/robots/unitree_h1/h1.urdf)

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace taskmatrix {
@@ -42,6 +43,28 @@ struct JointDescription {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< unit axis in the child (joint) frame
   int index = -1;                                         ///< position in the robot's joint vector; -1 for fixed joints
   double lower = 0, upper = 0, velocity = 0, effort = 0;  ///< limits (rad or m, per s, N or Nm)
+  /// For a URDF `mimic` joint (a follower): the description index of the joint it follows, its
+  /// leader, which is never itself a follower (a mimic of a mimic is composed to the first
+  /// leader); -1 for every other joint. A follower keeps its place in the joint vector, but its
+  /// position is always `mimic_multiplier * q(leader) + mimic_offset`: the kinematics read it so,
+  /// whatever the vector holds there, and the execution manager writes it so.
+  int mimic_joint = -1;
+  int mimic_index = -1;         ///< the leader's joint-vector index (-1: not a follower)
+  double mimic_multiplier = 1;  ///< follower = multiplier * leader + offset
+  double mimic_offset = 0;      ///< rad or m
+
+  /// True for a mimic joint.
+  bool follows() const noexcept { return mimic_index >= 0; }
+  /// The joint-vector index whose value moves this joint: its leader's for a follower, its own
+  /// otherwise (-1 for a fixed joint).
+  int driver() const noexcept { return follows() ? mimic_index : index; }
+  /// This joint's position in the joint vector `q` (a follower's from its leader's).
+  template <class Vector>
+  auto position_in(const Vector& q) const {
+    using S = std::decay_t<decltype(q(0))>;
+    return follows() ? static_cast<S>(mimic_multiplier * static_cast<double>(q(mimic_index)) + mimic_offset)
+                     : static_cast<S>(q(index));
+  }
 };
 
 /// The whole tree. Links are stored parents first, so one forward pass visits every link after
@@ -74,6 +97,12 @@ struct RobotDescription {
   int actuated_joint_count() const noexcept {
     int n = 0;
     for (const auto& joint : joints) n += joint.type != JointType::fixed;
+    return n;
+  }
+  /// Number of mimic joints (followers).
+  int follower_count() const noexcept {
+    int n = 0;
+    for (const auto& joint : joints) n += joint.follows();
     return n;
   }
   /// Total mass of all links.

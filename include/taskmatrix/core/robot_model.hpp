@@ -9,6 +9,7 @@
 #include <taskmatrix/core/robot_description.hpp>
 #include <taskmatrix/core/robot_traits.hpp>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +23,14 @@ struct BaseSpec {
   double height = 0;                ///< height of the root link frame above the floor, m
   double max_linear_velocity = 0;   ///< m/s in the plane
   double max_angular_velocity = 0;  ///< rad/s about the vertical
+};
+
+/// A URDF `mimic` joint in joint-vector indices: `follower = multiplier * leader + offset`.
+struct MimicJoint {
+  int follower = -1;      ///< the mimic joint's joint-vector index
+  int leader = -1;        ///< the joint it follows (never itself a follower)
+  double multiplier = 1;  ///< follower per unit of leader
+  double offset = 0;      ///< rad or m
 };
 
 /// A loaded robot. Build one with io::load_robot_model<R>() or fill it by hand and call finalize().
@@ -46,6 +55,32 @@ struct RobotModel {
   MirrorMap mirror;                                      ///< left/right joint correspondence
   BaseSpec base;                                         ///< the planar base
   MeshCollision mesh_collision = MeshCollision::convex;  ///< how collision meshes are checked
+  /// The mimic joints, from the description's (collect_mimics() fills it; the loader calls it).
+  std::vector<MimicJoint> mimics;
+
+  /// Fills `mimics` from the description's joints (after the joint-vector indices are final).
+  void collect_mimics() {
+    mimics.clear();
+    for (const auto& joint : description.joints)
+      if (joint.follows())
+        mimics.push_back({joint.index, joint.mimic_index, joint.mimic_multiplier, joint.mimic_offset});
+  }
+
+  /// True when joint-vector index `joint` is a mimic joint (it follows a leader; no task drives it).
+  bool is_follower(int joint) const noexcept {
+    for (const auto& mimic : mimics)
+      if (mimic.follower == joint) return true;
+    return false;
+  }
+
+  /// Sets every mimic joint of `q` from its leader, within its own limits. Allocation-free.
+  template <class Derived>
+  void follow_mimics(Eigen::MatrixBase<Derived>& q) const noexcept {
+    for (const auto& mimic : mimics) {
+      const double value = mimic.multiplier * static_cast<double>(q(mimic.leader)) + mimic.offset;
+      q(mimic.follower) = std::clamp(static_cast<scalar>(value), lower(mimic.follower), upper(mimic.follower));
+    }
+  }
 
   /// Number of joints (the joint-vector size).
   int dof() const noexcept { return static_cast<int>(joint_names.size()); }
@@ -83,6 +118,14 @@ struct RobotModel {
       if (v->size() != n) throw ModelError("robot '" + name + "': a limit vector has the wrong size");
     if (static_cast<int>(joint_of_index.size()) != n || mirror.size() != n)
       throw ModelError("robot '" + name + "': joint tables have the wrong size");
+    if (static_cast<int>(mimics.size()) != description.follower_count())
+      throw ModelError("robot '" + name + "': " + std::to_string(description.follower_count()) +
+                       " mimic joints in the description, " + std::to_string(mimics.size()) +
+                       " in `mimics`: call collect_mimics()");
+    for (const auto& mimic : mimics)
+      if (mimic.follower < 0 || mimic.follower >= n || mimic.leader < 0 || mimic.leader >= n ||
+          is_follower(mimic.leader))
+        throw ModelError("robot '" + name + "': a mimic joint's indices are out of range or follow a follower");
     for (int i = 0; i < n; ++i) {
       if (!(lower(i) <= upper(i)))
         throw ModelError("robot '" + name + "': joint '" + joint_names[static_cast<std::size_t>(i)] +

@@ -76,6 +76,9 @@ void order_joints(RobotModel<R>& model, const std::string& urdf_path) {
     model.max_velocity(i) = static_cast<scalar>(joint.velocity);
     model.max_effort(i) = static_cast<scalar>(joint.effort);
   }
+  for (auto& joint : joints)  // the leaders' places in the vector, now final
+    if (joint.mimic_joint >= 0) joint.mimic_index = joints[static_cast<std::size_t>(joint.mimic_joint)].index;
+  model.collect_mimics();
   model.mirror = MirrorMap(n);
 }
 
@@ -86,6 +89,13 @@ std::vector<int> joint_list(const RobotModel<R>& model, const XmlDocument& xml, 
   ChainTable::for_each_word(text, [&](std::string_view word) {
     const auto index = model.find_joint(word);
     if (!index) xml.fail(node, "unknown joint '" + std::string(word) + "' (not an actuated joint of the URDF)");
+    const auto& joint =
+        model.description.joints[static_cast<std::size_t>(model.joint_of_index[static_cast<std::size_t>(*index)])];
+    if (joint.follows())
+      xml.fail(node, "joint '" + std::string(word) + "' mimics '" +
+                         model.description.joints[static_cast<std::size_t>(joint.mimic_joint)].name +
+                         "' (URDF <mimic>): it moves with its leader and no task drives it; leave it out of the list "
+                         "(its leader moves it)");
     joints.push_back(*index);
   });
   return joints;

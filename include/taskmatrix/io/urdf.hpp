@@ -372,18 +372,89 @@ inline JointDescription joint_description(const urdf::Joint& joint, const std::s
                        std::to_string(options.default_effort) + " Nm");
   }
   if (!(out.velocity > 0)) throw LoadError(path, line, "limit", "joint '" + name + "' needs a positive velocity limit");
-  // Not followed yet: said, never silently ignored.
-  if (joint.mimic)
-    warnings.push_back(path + ":" + std::to_string(line) + ": joint '" + excerpt(name) + "' mimics '" +
-                       excerpt(joint.mimic->joint_name) +
-                       "' in the URDF, which TaskMatrix does not follow yet: it is a joint of its own in the joint "
-                       "vector, so postures, motions and commands must set it with its leader (multiplier " +
-                       std::to_string(joint.mimic->multiplier) + ", offset " + std::to_string(joint.mimic->offset) +
-                       ")");
   if (!(out.lower <= out.upper))
     throw LoadError(path, line, "limit", "joint '" + name + "' has lower limit above upper limit");
   out.index = index;
   return out;
+}
+
+// Resolves the URDF's `mimic` joints: each follower gets its leader (a mimic of a mimic composed
+// to the first leader that follows nothing), its multiplier and offset, and a line in the
+// warnings saying what follows what. A leader that is missing, fixed or the joint itself, a
+// cycle, a multiplier of zero or a number that is not finite is refused at the joint's line.
+inline void resolve_mimics(RobotDescription& description, const urdf::ModelInterface& model,
+                           std::map<std::string, int>& joint_line, const std::string& path) {
+  auto& joints = description.joints;
+  struct Declared {
+    int leader = -1;
+    double multiplier = 1, offset = 0;
+  };
+  std::vector<Declared> declared(joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const auto joint = model.getJoint(joints[j].name);
+    if (!joint || !joint->mimic) continue;
+    const std::string name = excerpt(joints[j].name), leader = excerpt(joint->mimic->joint_name);
+    const int line = joint_line[joints[j].name];
+    if (joints[j].type == JointType::fixed) {  // a fixed joint does not move: nothing to follow
+      description.warnings.push_back(path + ":" + std::to_string(line) + ": joint '" + name +
+                                     "' is fixed: its <mimic> of '" + leader + "' is ignored");
+      continue;
+    }
+    const auto found = description.find_joint(joint->mimic->joint_name);
+    if (!found)
+      throw LoadError(
+          path, line, "mimic",
+          "joint '" + name + "' mimics '" + leader + "', which is not a joint of the robot; name an existing joint");
+    if (*found == static_cast<int>(j))
+      throw LoadError(path, line, "mimic", "joint '" + name + "' mimics itself; name another joint or drop <mimic>");
+    if (joints[static_cast<std::size_t>(*found)].type == JointType::fixed)
+      throw LoadError(
+          path, line, "mimic",
+          "joint '" + name + "' mimics '" + leader + "', a fixed joint: a mimic joint follows a moving one");
+    const double multiplier = joint->mimic->multiplier, offset = joint->mimic->offset;
+    if (!std::isfinite(multiplier) || !std::isfinite(offset) || multiplier == 0)
+      throw LoadError(path, line, "mimic",
+                      "joint '" + name +
+                          "': <mimic> needs a finite, non-zero multiplier and a "
+                          "finite offset (a joint that never moves is a fixed joint)");
+    declared[j] = {*found, multiplier, offset};
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (declared[j].leader < 0) continue;
+    // Compose along the chain of leaders: q_j = m * q_leader + o, the leader's own rule folded in.
+    double multiplier = declared[j].multiplier, offset = declared[j].offset;
+    int leader = declared[j].leader;
+    for (std::size_t hops = 0; declared[static_cast<std::size_t>(leader)].leader >= 0; ++hops) {
+      if (hops > joints.size())
+        throw LoadError(path, joint_line[joints[j].name], "mimic",
+                        "joint '" + excerpt(joints[j].name) +
+                            "' is in a cycle of mimic joints (each follows the next): one of them must be a leader "
+                            "that follows nothing");
+      const Declared& next = declared[static_cast<std::size_t>(leader)];
+      offset += multiplier * next.offset;
+      multiplier *= next.multiplier;
+      leader = next.leader;
+    }
+    auto& joint = joints[j];
+    joint.mimic_joint = leader;
+    joint.mimic_index = joints[static_cast<std::size_t>(leader)].index;
+    joint.mimic_multiplier = multiplier;
+    joint.mimic_offset = offset;
+    const auto& lead = joints[static_cast<std::size_t>(leader)];
+    std::string said = path + ":" + std::to_string(joint_line[joint.name]) + ": joint '" + excerpt(joint.name) +
+                       "' follows '" + excerpt(lead.name) + "' (mimic: " + std::to_string(multiplier) + " x leader + " +
+                       std::to_string(offset) +
+                       "): it keeps its place in the joint vector, is set from its leader everywhere, and is in no "
+                       "chain";
+    // Where the leader's range takes it beyond its own limits, the follower stops at them.
+    if (std::isfinite(lead.lower) && std::isfinite(lead.upper)) {
+      const double a = multiplier * lead.lower + offset, b = multiplier * lead.upper + offset;
+      if (std::min(a, b) < joint.lower - 1e-9 || std::max(a, b) > joint.upper + 1e-9)
+        said += "; the leader's range takes it to [" + std::to_string(std::min(a, b)) + ", " +
+                std::to_string(std::max(a, b)) + "], beyond its own limits, where it stops";
+    }
+    description.warnings.push_back(std::move(said));
+  }
 }
 
 // Resolves every collision mesh of `description` (resolve_mesh()) into Shape::mesh_path; the first
@@ -504,6 +575,7 @@ inline RobotDescription read_urdf(const std::string& path, const FileLimits& lim
   for (std::size_t l = 1; l < description.links.size(); ++l)
     if (description.links[l].parent_joint < 0)
       throw LoadError(path, 0, "link", "link '" + description.links[l].name + "' is not attached to the tree");
+  detail::resolve_mimics(description, *model, joint_line, path);
   detail::resolve_meshes(description, xml, robot, options);
   return description;
 }

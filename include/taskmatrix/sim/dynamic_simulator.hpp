@@ -67,6 +67,9 @@ public:
         SimTK::Force::MobilityLinearStop(plant_->forces(), plant_->joint_body(i), SimTK::MobilizerQIndex(0), 1e4, 1.0,
                                          static_cast<double>(model.lower(i)), static_cast<double>(model.upper(i)));
     plant_->realize_topology();
+    model.follow_mimics(state_.position);  // a mimic joint starts where its linkage (constraint) holds it
+    for (const auto& mimic : model.mimics)
+      state_.velocity(mimic.follower) = static_cast<robot_scalar<R>>(mimic.multiplier) * state_.velocity(mimic.leader);
     plant_->set_state(state_);
     plant_->base_body().lock(plant_->state(), SimTK::Motion::Position);
     integrator_ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(plant_->system());

@@ -40,7 +40,8 @@ inline void integrate_base(const BaseSpec& base, const BaseVelocity& command, do
 
 /// A kinematic simulator of one robot. Each joint follows its set-point's velocity feed-forward
 /// and closes the remaining error as fast as its velocity and acceleration limits allow, stopping
-/// on a held set-point without overshoot; positions never leave the limits. No allocation in step().
+/// on a held set-point without overshoot; positions never leave the limits. A mimic joint is
+/// coupled to its leader whatever it is told (a linkage). No allocation in step().
 template <class R>
 class KinematicSimulator {
 public:
@@ -48,6 +49,7 @@ public:
   KinematicSimulator(const RobotModel<R>& model, double step, const RobotState<R>& initial)
       : model_(&model), step_(step), state_(initial) {
     if (!(step > 0)) throw ModelError("kinematic simulator: the step must be positive");
+    couple_mimics();
   }
   /// A simulator starting at rest with every joint at zero.
   KinematicSimulator(const RobotModel<R>& model, double step) : KinematicSimulator(model, step, RobotState<R>(model)) {}
@@ -89,6 +91,7 @@ public:
       state_.velocity(i) = v_new;
       state_.position(i) = q_new;
     }
+    couple_mimics();
     step_base(command.base_velocity);
     time_ += step_;
   }
@@ -99,6 +102,7 @@ public:
   void set_state(const RobotState<R>& state) {
     state_ = state;
     state_.position = state_.position.cwiseMax(model_->lower).cwiseMin(model_->upper);
+    couple_mimics();
   }
   /// Simulated time, s.
   double time() const noexcept { return time_; }
@@ -108,6 +112,18 @@ public:
   const RobotModel<R>& model() const noexcept { return *model_; }
 
 private:
+  // Mimic joints are coupled to their leaders mechanically, as by a linkage: whatever they were
+  // told, they stand at their rule's position (within their limits) and move at its rate.
+  void couple_mimics() noexcept {
+    const auto& m = *model_;
+    m.follow_mimics(state_.position);
+    for (const auto& mimic : m.mimics) {
+      const auto rate = static_cast<robot_scalar<R>>(mimic.multiplier);
+      state_.velocity(mimic.follower) = rate * state_.velocity(mimic.leader);
+      state_.acceleration(mimic.follower) = rate * state_.acceleration(mimic.leader);
+    }
+  }
+
   void step_base(const BaseVelocity& command) {
     integrate_base(model_->base, command, step_, state_.base, state_.base_velocity);
   }

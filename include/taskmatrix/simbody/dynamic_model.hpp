@@ -2,7 +2,8 @@
 /// \file dynamic_model.hpp
 /// DynamicModel<R>: the robot's Simbody multibody system, built from its description (the same
 /// URDF the kinematics read; nothing is written twice). Links joined by fixed joints are merged
-/// into one body with their mass properties combined; the planar base is a Planar mobilizer.
+/// into one body with their mass properties combined; the planar base is a Planar mobilizer; a
+/// URDF mimic joint is a CoordinateCoupler constraint on its leader.
 
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
@@ -115,6 +116,17 @@ public:
         bodies_.push_back(SimTK::MobilizedBody::Slider(parent, X_PF, body, X_BM));
       joint_body_[static_cast<std::size_t>(joint.index)] = static_cast<int>(b);
     }
+    // A mimic joint is a linkage: q_follower - multiplier * q_leader - offset = 0, held by Simbody.
+    for (const auto& mimic : model.mimics) {
+      SimTK::Vector coefficients(3);
+      coefficients[0] = 1;
+      coefficients[1] = -mimic.multiplier;
+      coefficients[2] = -mimic.offset;
+      const std::vector<SimTK::MobilizedBodyIndex> bodies{joint_body(mimic.follower).getMobilizedBodyIndex(),
+                                                          joint_body(mimic.leader).getMobilizedBodyIndex()};
+      const std::vector<SimTK::MobilizerQIndex> coordinates{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)};
+      SimTK::Constraint::CoordinateCoupler(matter_, new SimTK::Function::Linear(coefficients), bodies, coordinates);
+    }
     state_ = system_.realizeTopology();
   }
 
@@ -143,21 +155,32 @@ public:
   /// The mobilized body of the base (root link).
   const SimTK::MobilizedBody& base_body() const { return bodies_.front(); }
 
+  /// Joint-vector entry `i` of `v` as Simbody is given it: a mimic joint's position (or, with
+  /// `rate`, its velocity or acceleration) from its leader's; any other joint's own.
+  template <class Vector>
+  double joint_value(const Vector& v, int i, bool rate = false) const {
+    for (const auto& mimic : model_->mimics)
+      if (mimic.follower == i)
+        return mimic.multiplier * static_cast<double>(v(mimic.leader)) + (rate ? 0.0 : mimic.offset);
+    return static_cast<double>(v(i));
+  }
+
   /// Sets joint positions, velocities and the base from `state` and realizes to velocity stage.
+  /// A mimic joint is set from its leader.
   void set_state(const RobotState<R>& state) {
     set_positions(state.position, state.base);
-    for (int i = 0; i < model_->dof(); ++i) joint_body(i).setOneU(state_, 0, static_cast<double>(state.velocity(i)));
+    for (int i = 0; i < model_->dof(); ++i) joint_body(i).setOneU(state_, 0, joint_value(state.velocity, i, true));
     system_.realize(state_, SimTK::Stage::Velocity);
   }
 
-  /// Sets joint positions and the base pose and realizes to position stage.
+  /// Sets joint positions and the base pose and realizes to position stage (a mimic joint from its leader).
   template <class Derived>
   void set_positions(const Eigen::MatrixBase<Derived>& q, const BasePose& base) {
     const SimTK::MobilizedBody& root = base_body();
     root.setOneQ(state_, 0, base.yaw);
     root.setOneQ(state_, 1, base.x);
     root.setOneQ(state_, 2, base.y);
-    for (int i = 0; i < model_->dof(); ++i) joint_body(i).setOneQ(state_, 0, static_cast<double>(q(i)));
+    for (int i = 0; i < model_->dof(); ++i) joint_body(i).setOneQ(state_, 0, joint_value(q, i));
     system_.realize(state_, SimTK::Stage::Position);
   }
 
@@ -177,19 +200,20 @@ public:
 
   /// Joint efforts (N m or N) that give joint accelerations `qdd` at positions `q` and velocities
   /// `qd`, against gravity and every force in the system, with the planar base held still.
-  /// Uses the working state (its base pose is kept; gravity does not depend on it).
+  /// Uses the working state (its base pose is kept; gravity does not depend on it). A mimic joint
+  /// moves with its leader; its effort is what its own joint must exert.
   template <class Vector>
   void inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd, Vector& tau) {
     const int n = model_->dof();
     for (int i = 0; i < n; ++i) {
-      joint_body(i).setOneQ(state_, 0, static_cast<double>(q(i)));
-      joint_body(i).setOneU(state_, 0, static_cast<double>(qd(i)));
+      joint_body(i).setOneQ(state_, 0, joint_value(q, i));
+      joint_body(i).setOneU(state_, 0, joint_value(qd, i, true));
     }
     for (int k = 0; k < 3; ++k) base_body().setOneU(state_, k, 0.0);
     system_.realize(state_, SimTK::Stage::Dynamics);
     udot_.resize(state_.getNU());
     udot_ = 0;
-    for (int i = 0; i < n; ++i) udot_[joint_body(i).getFirstUIndex(state_)] = static_cast<double>(qdd(i));
+    for (int i = 0; i < n; ++i) udot_[joint_body(i).getFirstUIndex(state_)] = joint_value(qdd, i, true);
     matter_.calcResidualForceIgnoringConstraints(state_, system_.getMobilityForces(state_, SimTK::Stage::Dynamics),
                                                  system_.getRigidBodyForces(state_, SimTK::Stage::Dynamics), udot_,
                                                  residual_);

@@ -54,10 +54,18 @@ struct SimbodyKinematics {
                                         SimTK::Vec3(station.x(), station.y(), station.z()), data.frame_jacobian);
     out.setZero(6, model.dof());
     for (int i = 0; i < model.dof(); ++i) {
+      // A mimic joint's motion goes to its leader's column, times its multiplier.
+      int column = i;
+      double rate = 1;
+      for (const auto& mimic : model.mimics)
+        if (mimic.follower == i) {
+          column = mimic.leader;
+          rate = mimic.multiplier;
+        }
       const int u = dynamics.joint_body(i).getFirstUIndex(dynamics.state());
       for (int r = 0; r < 3; ++r) {
-        out(r, i) = static_cast<robot_scalar<R>>(data.frame_jacobian(3 + r, u));  // Simbody: angular first
-        out(3 + r, i) = static_cast<robot_scalar<R>>(data.frame_jacobian(r, u));
+        out(r, column) += static_cast<robot_scalar<R>>(rate * data.frame_jacobian(3 + r, u));  // Simbody: angular first
+        out(3 + r, column) += static_cast<robot_scalar<R>>(rate * data.frame_jacobian(r, u));
       }
     }
   }

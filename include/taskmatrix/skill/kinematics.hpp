@@ -41,8 +41,10 @@ struct KinematicsData {
     int folded_a = -1, folded_b = -1;                  ///< the same for the folded origin
     bool turns = false, shifts = false;                ///< the origin's rotation is not identity; it translates
     bool folded_turns = false, folded_shifts = false;  ///< the same for the folded origin
-    int index = -1;                                    ///< joint-vector index (-1: fixed)
-    int parent = -1;                                   ///< parent link
+    int index = -1;        ///< joint-vector index that moves it (a mimic joint's leader; -1: fixed)
+    bool follows = false;  ///< a mimic joint: its value is multiplier * q(index) + offset
+    robot_scalar<R> multiplier = 1, offset = 0;  ///< a mimic joint's rule
+    int parent = -1;                             ///< parent link
     int anchor = -1;  ///< nearest ancestor link that a moving joint (or nothing: the root) carries
   };
   std::vector<Step> steps;      ///< one per link, indexed like the description (steps[0]: the root)
@@ -67,7 +69,10 @@ struct KinematicsData {
       double sign = 1;
       step.motion = detail::joint_motion(joint, sign);
       step.sign = static_cast<scalar>(sign);
-      step.index = step.motion == detail::JointMotion::fixed ? -1 : joint.index;
+      step.index = step.motion == detail::JointMotion::fixed ? -1 : joint.driver();
+      step.follows = step.motion != detail::JointMotion::fixed && joint.follows();
+      step.multiplier = static_cast<scalar>(joint.mimic_multiplier);
+      step.offset = static_cast<scalar>(joint.mimic_offset);
       step.parent = joint.parent_link;
       step.rotation = joint.origin.linear().template cast<scalar>();
       step.translation = joint.origin.translation().template cast<scalar>();
@@ -108,6 +113,14 @@ struct KinematicsData {
 };
 
 namespace detail {
+/// The position of a compiled step's joint at `q`: a mimic joint's from its leader.
+template <class R, class Derived>
+EIGEN_ALWAYS_INLINE robot_scalar<R> step_value(const typename KinematicsData<R>::Step& step,
+                                               const Eigen::MatrixBase<Derived>& q) noexcept {
+  const auto value = static_cast<robot_scalar<R>>(q(step.index));
+  return step.follows ? step.multiplier * value + step.offset : value;
+}
+
 /// The path of anchors from `link` up to the root (root excluded), `link` first, as compiled in
 /// `data`, into `path`; its length, or -1 when longer than 64 (the passes' stack arrays).
 template <class R>
@@ -167,7 +180,7 @@ EIGEN_ALWAYS_INLINE void path_angles(const KinematicsData<R>& data, const int* p
       cosines[i] = 1;
       continue;
     }
-    angles[count] = static_cast<S>(q(step.index));
+    angles[count] = step_value<R>(step, q);
     where[count++] = i;
   }
   sin_cos_n(angles, s, c, count);
@@ -208,7 +221,7 @@ EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, b
     case JointMotion::fixed:
       return;
     case JointMotion::slide: {
-      const S value = static_cast<S>(q(step.index));
+      const S value = step_value<R>(step, q);
       const S a[3] = {step.axis.x() * value, step.axis.y() * value, step.axis.z() * value};
       for (int i = 0; i < 3; ++i) f.p[i] += f.r[i] * a[0] + f.r[3 + i] * a[1] + f.r[6 + i] * a[2];
       return;
@@ -242,12 +255,12 @@ typename KinematicsData<R>::Transform joint_transform(const JointDescription& jo
   double sign = 1;
   const detail::JointMotion motion = detail::joint_motion(joint, sign);
   if (motion == detail::JointMotion::slide) {
-    local.translate(joint.axis.template cast<scalar>() * q(joint.index));
+    local.translate(joint.axis.template cast<scalar>() * static_cast<scalar>(joint.position_in(q)));
   } else if (motion != detail::JointMotion::fixed) {
     Eigen::Matrix<scalar, 3, 3> rotation = local.linear();
     detail::apply_turn(motion, static_cast<scalar>(sign),
                        Eigen::Matrix<scalar, 3, 1>(joint.axis.template cast<scalar>()),
-                       static_cast<scalar>(q(joint.index)), rotation);
+                       static_cast<scalar>(joint.position_in(q)), rotation);
     local.linear() = rotation;
   }
   return local;
@@ -274,7 +287,7 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
   const int turning = static_cast<int>(data.turning.size());
   for (int k = 0; k < turning; ++k)
     data.angles[static_cast<std::size_t>(k)] =
-        static_cast<scalar>(q(data.steps[static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)])].index));
+        detail::step_value<R>(data.steps[static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)])], q);
   detail::sin_cos_n(data.angles.data(), data.sines.data(), data.cosines.data(), turning);
   for (int k = turning - 1; k >= 0; --k) {  // to the links' places (k <= link: no overwrite)
     const auto l = static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)]);
@@ -343,14 +356,15 @@ typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, cons
 template <class R>
 using LinkJacobian = Eigen::Matrix<robot_scalar<R>, 6, robot_dof<R>>;
 
-/// True when joint-vector index `joint` moves `link` (it lies on the path from the root).
+/// True when joint-vector index `joint` moves `link` (it, or a mimic joint following it, lies on
+/// the path from the root). A mimic joint's own index moves nothing.
 template <class R>
 bool joint_moves_link(const RobotModel<R>& model, int joint, int link) noexcept {
   const auto& links = model.description.links;
   const auto& joints = model.description.joints;
   for (int l = link; l > 0;) {
     const auto& parent = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parent_joint)];
-    if (parent.index == joint) return true;
+    if (parent.type != JointType::fixed && parent.driver() == joint) return true;
     l = parent.parent_link;
   }
   return false;
@@ -358,7 +372,8 @@ bool joint_moves_link(const RobotModel<R>& model, int joint, int link) noexcept 
 
 /// Geometric Jacobian of the point `point` (in `link`'s frame) on `link`, in the world frame,
 /// from poses already in `data` (run forward_kinematics first). Columns of joints that do not move
-/// the link are zero. Allocation-free: walks from the link to the root.
+/// the link are zero; a mimic joint's motion is in its leader's column (times its multiplier), its
+/// own column zero. Allocation-free: walks from the link to the root.
 template <class R, class Point>
 void link_jacobian(const RobotModel<R>& model, const KinematicsData<R>& data, int link,
                    const Eigen::MatrixBase<Point>& point, LinkJacobian<R>& jacobian) {
@@ -374,11 +389,13 @@ void link_jacobian(const RobotModel<R>& model, const KinematicsData<R>& data, in
       // The joint frame is the child link frame: its axis in the world is the child's rotation of it.
       const auto& frame = data.link_pose[static_cast<std::size_t>(joint.child_link)];
       const Vector3 axis = frame.linear() * joint.axis.template cast<scalar>();
+      const int column = joint.driver();
+      const auto rate = static_cast<scalar>(joint.follows() ? joint.mimic_multiplier : 1.0);
       if (joint.type == JointType::revolute) {
-        jacobian.template block<3, 1>(0, joint.index) = axis.cross(p - frame.translation());
-        jacobian.template block<3, 1>(3, joint.index) = axis;
+        jacobian.template block<3, 1>(0, column) += rate * axis.cross(p - frame.translation());
+        jacobian.template block<3, 1>(3, column) += rate * axis;
       } else {
-        jacobian.template block<3, 1>(0, joint.index) = axis;
+        jacobian.template block<3, 1>(0, column) += rate * axis;
       }
     }
     l = joint.parent_link;
@@ -441,11 +458,18 @@ typename KinematicsData<R>::Transform chain_pose_and_jacobian(const RobotModel<R
   for (int i = 0; i < length; ++i) {
     const auto& step = data.steps[static_cast<std::size_t>(path[i])];
     if (step.motion == detail::JointMotion::fixed) continue;
-    if (step.motion == detail::JointMotion::slide) {
-      jacobian.template block<3, 1>(0, step.index) = axes[i];
+    if (step.follows) {  // a mimic joint moves with its leader: its motion adds to the leader's column
+      if (step.motion == detail::JointMotion::slide) {
+        jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i];
+      } else {
+        jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i].cross(p - origins[i]);
+        jacobian.template block<3, 1>(3, step.index) += step.multiplier * axes[i];
+      }
+    } else if (step.motion == detail::JointMotion::slide) {
+      jacobian.template block<3, 1>(0, step.index) += axes[i];
     } else {
-      jacobian.template block<3, 1>(0, step.index) = axes[i].cross(p - origins[i]);
-      jacobian.template block<3, 1>(3, step.index) = axes[i];
+      jacobian.template block<3, 1>(0, step.index) += axes[i].cross(p - origins[i]);
+      jacobian.template block<3, 1>(3, step.index) += axes[i];
     }
   }
   return data.link_pose[static_cast<std::size_t>(link)];

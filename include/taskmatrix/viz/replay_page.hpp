@@ -253,7 +253,8 @@ inline std::vector<std::size_t> kept_samples(const std::vector<double>& time, do
   return kept;
 }
 
-// Each link's chain: the smallest specific chain holding the joint that moves it (a link fixed
+// Each link's chain: the smallest specific chain holding the joint that moves it (a mimic joint's
+// leader for a link it carries; a link fixed
 // to its parent takes its parent's); the root link, which the base moves, the base chain.
 template <class R>
 std::vector<std::string> link_chains(const RobotModel<R>& model) {
@@ -270,7 +271,7 @@ std::vector<std::string> link_chains(const RobotModel<R>& model) {
     std::size_t best = 0;
     for (const auto& chain : model.chains.chains()) {
       bool member = false;
-      for (const int j : chain.joints) member = member || j == joint.index;
+      for (const int j : chain.joints) member = member || j == joint.driver();  // a mimic joint: its leader's
       if (member && (chain_of[l].empty() || chain.joints.size() < best)) {
         chain_of[l] = chain.name;
         best = chain.joints.size();

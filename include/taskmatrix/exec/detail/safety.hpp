@@ -119,6 +119,8 @@ inline constexpr double step_margin = 1.05;
 //   limits, no faster than it can be caught without overshoot, moving with the set-point's own
 //   motion: a stop dead brakes at the acceleration limit, a jump ramps, slews and ramps down;
 // - the joint limits come last and always hold;
+// - a mimic joint is then set from its filtered leader (multiplier * leader + offset, within its
+//   own limits), its feed-forward from the leader's;
 // feed-forward inside the velocity and acceleration limits, the base inside its own. The bounds
 // are the limits times step_margin. `previous` is then the command as written this period.
 template <class R>
@@ -171,6 +173,18 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const Jo
       a = std::isfinite(static_cast<double>(a)) ? std::clamp(a, -m.max_acceleration(j), m.max_acceleration(j))
                                                 : robot_scalar<R>(0);
     }
+  }
+  // Mimic joints are set from their leaders as filtered: whatever was written there, the robot is
+  // told the coupled value (within the follower's own limits), and the leader's feed-forward.
+  m.follow_mimics(command.position);
+  for (const auto& mimic : m.mimics) {
+    previous(mimic.follower) = command.position(mimic.follower);
+    if (command.velocity.size() == m.dof())
+      command.velocity(mimic.follower) =
+          static_cast<robot_scalar<R>>(mimic.multiplier * static_cast<double>(command.velocity(mimic.leader)));
+    if (command.acceleration.size() == m.dof())
+      command.acceleration(mimic.follower) =
+          static_cast<robot_scalar<R>>(mimic.multiplier * static_cast<double>(command.acceleration(mimic.leader)));
   }
   BaseVelocity& b = command.base_velocity;
   if (!std::isfinite(b.forward) || !std::isfinite(b.left) || !std::isfinite(b.turn)) b = BaseVelocity{};
