@@ -158,6 +158,26 @@ void bind_robot(py::module_& m) {
       .def_property_readonly(
           "max_effort", [](const Robot& r) { return to_numpy(r.model.max_effort); }, "|effort| limits.")
       .def_property_readonly(
+          "mimics",
+          [](const Robot& r) {
+            py::dict out;
+            for (const auto& mimic : r.model.mimics)
+              out[py::str(r.model.joint_names[static_cast<std::size_t>(mimic.follower)])] = py::make_tuple(
+                  r.model.joint_names[static_cast<std::size_t>(mimic.leader)], mimic.multiplier, mimic.offset);
+            return out;
+          },
+          "The URDF's mimic joints: follower -> (leader, multiplier, offset), follower = multiplier * leader + "
+          "offset. Followers are set from their leaders everywhere (fk, ik, planning, the commands); they are in "
+          "no chain.")
+      .def(
+          "follow_mimics",
+          [](const Robot& r, const py::object& q) {
+            auto v = joint_vector(r.model, q, "follow_mimics: q");
+            r.model.follow_mimics(v);
+            return to_numpy(v);
+          },
+          py::arg("q"), "A copy of `q` with every mimic joint set from its leader (within its limits).")
+      .def_property_readonly(
           "warnings", [](const Robot& r) { return r.model.description.warnings; },
           "What the loader noticed and worked around (a floating root, a mesh read as its hull).")
       .def_property_readonly(

@@ -76,3 +76,21 @@ def test_a_malformed_chain_map_is_a_load_error_with_its_line(tmp_path, humanoid)
     error = caught.value
     assert error.file == str(bad) and error.line == index + 1 and error.element == "chain"
     assert "side" in error.message and str(bad) in str(error)
+
+
+def test_mimic_joints_follow_their_leaders_in_fk():
+    folder = DATA / "mimic_arm"
+    arm = tm.load_robot(str(folder / "mimic_arm.urdf"), str(folder / "mimic_arm.chains.xml"))
+    assert arm.dof == 7
+    leader, multiplier, offset = arm.mimics["wrist_roll"]  # a mimic of a mimic, composed
+    assert leader == "elbow" and multiplier == pytest.approx(1.0) and offset == pytest.approx(0.2)
+    assert arm.mimics["finger_right_joint"][0] == "finger_left_joint"
+    q = np.zeros(arm.dof)
+    q[arm.joint_index("elbow")] = 0.8
+    coupled = arm.follow_mimics(q)
+    assert coupled[arm.joint_index("wrist_pitch")] == pytest.approx(0.5 * 0.8 + 0.1)
+    assert coupled[arm.joint_index("wrist_roll")] == pytest.approx(0.8 + 0.2)
+    # fk reads a follower from its leader: what its own slot holds changes nothing.
+    q[arm.joint_index("wrist_roll")] = 2.0
+    assert np.allclose(arm.fk("palm", q), arm.fk("palm", coupled), atol=1e-12)
+    assert any("follows 'elbow'" in w for w in arm.warnings)

@@ -41,17 +41,19 @@ struct KinematicsData {
     int folded_a = -1, folded_b = -1;                  ///< the same for the folded origin
     bool turns = false, shifts = false;                ///< the origin's rotation is not identity; it translates
     bool folded_turns = false, folded_shifts = false;  ///< the same for the folded origin
-    int index = -1;        ///< joint-vector index that moves it (a mimic joint's leader; -1: fixed)
-    bool follows = false;  ///< a mimic joint: its value is multiplier * q(index) + offset
-    robot_scalar<R> multiplier = 1, offset = 0;  ///< a mimic joint's rule
-    int parent = -1;                             ///< parent link
+    int index = -1;   ///< joint-vector index that moves it (a mimic joint's leader; -1: fixed)
+    int parent = -1;  ///< parent link
     int anchor = -1;  ///< nearest ancestor link that a moving joint (or nothing: the root) carries
+    // Last, so that the fields every pass reads keep their places: only robots with mimic joints read these.
+    bool follows = false;                        ///< a mimic joint: its value is multiplier * q(index) + offset
+    robot_scalar<R> multiplier = 1, offset = 0;  ///< a mimic joint's rule
   };
   std::vector<Step> steps;      ///< one per link, indexed like the description (steps[0]: the root)
   std::vector<int> turning;     ///< the links whose joints turn, in order
   std::vector<int> paths;       ///< each link's path of anchors up to the root (root excluded), the link first
   std::vector<int> path_start;  ///< where each link's path starts in `paths` (one more: the end)
   std::vector<robot_scalar<R>> angles, sines, cosines;  ///< forward_kinematics' scratch (per link)
+  bool any_follows = false;  ///< some step is a mimic joint (else the passes skip the mimic rules)
 
   /// Sizes the data for `model`.
   explicit KinematicsData(const RobotModel<R>& model)
@@ -73,6 +75,7 @@ struct KinematicsData {
       step.follows = step.motion != detail::JointMotion::fixed && joint.follows();
       step.multiplier = static_cast<scalar>(joint.mimic_multiplier);
       step.offset = static_cast<scalar>(joint.mimic_offset);
+      any_follows = any_follows || step.follows;
       step.parent = joint.parent_link;
       step.rotation = joint.origin.linear().template cast<scalar>();
       step.translation = joint.origin.translation().template cast<scalar>();
@@ -113,12 +116,16 @@ struct KinematicsData {
 };
 
 namespace detail {
-/// The position of a compiled step's joint at `q`: a mimic joint's from its leader.
-template <class R, class Derived>
+/// The position of a compiled step's joint at `q`: a mimic joint's from its leader. `Mimic` false
+/// (a robot without mimic joints: KinematicsData::any_follows) reads q alone.
+template <class R, bool Mimic, class Derived>
 EIGEN_ALWAYS_INLINE robot_scalar<R> step_value(const typename KinematicsData<R>::Step& step,
                                                const Eigen::MatrixBase<Derived>& q) noexcept {
   const auto value = static_cast<robot_scalar<R>>(q(step.index));
-  return step.follows ? step.multiplier * value + step.offset : value;
+  if constexpr (Mimic)
+    return step.follows ? step.multiplier * value + step.offset : value;
+  else
+    return value;
 }
 
 /// The path of anchors from `link` up to the root (root excluded), `link` first, as compiled in
@@ -165,7 +172,7 @@ EIGEN_ALWAYS_INLINE void base_frame(const BasePose& base, double height, Frame<S
 
 /// sines[i] (times the axis sign) and cosines[i] of the joint angles at `q` of the turning steps
 /// of `path` (others: 0 and 1), computed together.
-template <class R, class Derived>
+template <class R, bool Mimic, class Derived>
 EIGEN_ALWAYS_INLINE void path_angles(const KinematicsData<R>& data, const int* path, int length,
                                      const Eigen::MatrixBase<Derived>& q, robot_scalar<R>* sines,
                                      robot_scalar<R>* cosines) {
@@ -180,7 +187,7 @@ EIGEN_ALWAYS_INLINE void path_angles(const KinematicsData<R>& data, const int* p
       cosines[i] = 1;
       continue;
     }
-    angles[count] = step_value<R>(step, q);
+    angles[count] = step_value<R, Mimic>(step, q);
     where[count++] = i;
   }
   sin_cos_n(angles, s, c, count);
@@ -193,7 +200,7 @@ EIGEN_ALWAYS_INLINE void path_angles(const KinematicsData<R>& data, const int* p
 /// f = f * (the step's origin) * (its joint's motion: sine `s` (times the axis sign) and cosine `c`
 /// of a turn, or the slide at `q`). An identity origin rotation and a zero origin translation are
 /// skipped (multiplying by them changes no bit).
-template <class R, class Derived>
+template <class R, bool Mimic, class Derived>
 EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, bool folded,
                                  const Eigen::MatrixBase<Derived>& q, robot_scalar<R> s, robot_scalar<R> c,
                                  Frame<robot_scalar<R>>& f) {
@@ -221,7 +228,7 @@ EIGEN_ALWAYS_INLINE void compose(const typename KinematicsData<R>::Step& step, b
     case JointMotion::fixed:
       return;
     case JointMotion::slide: {
-      const S value = step_value<R>(step, q);
+      const S value = step_value<R, Mimic>(step, q);
       const S a[3] = {step.axis.x() * value, step.axis.y() * value, step.axis.z() * value};
       for (int i = 0; i < 3; ++i) f.p[i] += f.r[i] * a[0] + f.r[3 + i] * a[1] + f.r[6 + i] * a[2];
       return;
@@ -266,6 +273,38 @@ typename KinematicsData<R>::Transform joint_transform(const JointDescription& jo
   return local;
 }
 
+namespace detail {
+// forward_kinematics() with `data` compiled for `model`: the angles first, all at once
+// (independent: they overlap), then the frames parents-first. `Mimic`: some joint follows another.
+template <class R, bool Mimic, class Derived>
+void forward_pass(const RobotModel<R>& model, KinematicsData<R>& data, const Eigen::MatrixBase<Derived>& q,
+                  const BasePose& base) {
+  using scalar = robot_scalar<R>;
+  const auto& links = model.description.links;
+  const std::size_t n = links.size();
+  const int turning = static_cast<int>(data.turning.size());
+  for (int k = 0; k < turning; ++k)
+    data.angles[static_cast<std::size_t>(k)] = detail::step_value<R, Mimic>(
+        data.steps[static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)])], q);
+  detail::sin_cos_n(data.angles.data(), data.sines.data(), data.cosines.data(), turning);
+  for (int k = turning - 1; k >= 0; --k) {  // to the links' places (k <= link: no overwrite)
+    const auto l = static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)]);
+    const scalar sine = data.sines[static_cast<std::size_t>(k)], cosine = data.cosines[static_cast<std::size_t>(k)];
+    data.sines[l] = sine * data.steps[l].sign;
+    data.cosines[l] = cosine;
+  }
+  detail::Frame<scalar> frame;
+  detail::base_frame(base, model.base.height, frame);
+  detail::store(frame, data.link_pose[0]);
+  for (std::size_t l = 1; l < n; ++l) {
+    const auto& step = data.steps[l];
+    detail::load(data.link_pose[static_cast<std::size_t>(step.parent)], frame);
+    detail::compose<R, Mimic>(step, false, q, data.sines[l], data.cosines[l], frame);
+    detail::store(frame, data.link_pose[l]);
+  }
+}
+}  // namespace detail
+
 /// World poses of every link for joint positions `q` and base pose `base`, into `data.link_pose`.
 /// Visits the links parents-first, each joint's motion specialised by axis; no allocation.
 template <class R, class Derived>
@@ -282,28 +321,10 @@ void forward_kinematics(const RobotModel<R>& model, KinematicsData<R>& data, con
     }
     return;
   }
-  // The angles first, all at once (independent: they overlap), then the frames parents-first.
-  const std::size_t n = links.size();
-  const int turning = static_cast<int>(data.turning.size());
-  for (int k = 0; k < turning; ++k)
-    data.angles[static_cast<std::size_t>(k)] =
-        detail::step_value<R>(data.steps[static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)])], q);
-  detail::sin_cos_n(data.angles.data(), data.sines.data(), data.cosines.data(), turning);
-  for (int k = turning - 1; k >= 0; --k) {  // to the links' places (k <= link: no overwrite)
-    const auto l = static_cast<std::size_t>(data.turning[static_cast<std::size_t>(k)]);
-    const scalar sine = data.sines[static_cast<std::size_t>(k)], cosine = data.cosines[static_cast<std::size_t>(k)];
-    data.sines[l] = sine * data.steps[l].sign;
-    data.cosines[l] = cosine;
-  }
-  detail::Frame<scalar> frame;
-  detail::base_frame(base, model.base.height, frame);
-  detail::store(frame, data.link_pose[0]);
-  for (std::size_t l = 1; l < n; ++l) {
-    const auto& step = data.steps[l];
-    detail::load(data.link_pose[static_cast<std::size_t>(step.parent)], frame);
-    detail::compose<R>(step, false, q, data.sines[l], data.cosines[l], frame);
-    detail::store(frame, data.link_pose[l]);
-  }
+  if (data.any_follows)
+    detail::forward_pass<R, true>(model, data, q, base);
+  else
+    detail::forward_pass<R, false>(model, data, q, base);
 }
 
 /// World pose of one link for joint positions `q` and base pose `base`, composing only the joints
@@ -330,26 +351,36 @@ typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, int 
   return root * pose;
 }
 
+namespace detail {
+// The compiled link_pose(): the moving joints of `path` (its `length` anchors) composed from the root.
+template <class R, bool Mimic, class Derived>
+typename KinematicsData<R>::Transform path_pose(const RobotModel<R>& model, const KinematicsData<R>& data,
+                                                const int* path, int length, const Eigen::MatrixBase<Derived>& q,
+                                                const BasePose& base) {
+  using scalar = robot_scalar<R>;
+  scalar sines[64], cosines[64];
+  path_angles<R, Mimic>(data, path, length, q, sines, cosines);
+  Frame<scalar> frame;
+  base_frame(base, model.base.height, frame);
+  for (int i = length - 1; i >= 0; --i)
+    compose<R, Mimic>(data.steps[static_cast<std::size_t>(path[i])], true, q, sines[i], cosines[i], frame);
+  typename KinematicsData<R>::Transform pose;
+  store(frame, pose);
+  return pose;
+}
+}  // namespace detail
+
 /// World pose of one link for joint positions `q` and base pose `base`, from the joints compiled
 /// in `data` (fixed joints folded, motions specialised by axis): only the moving joints between
 /// the link and the root are composed. Leaves `data.link_pose` as it was. No allocation.
 template <class R, class Derived>
 typename KinematicsData<R>::Transform link_pose(const RobotModel<R>& model, const KinematicsData<R>& data, int link,
                                                 const Eigen::MatrixBase<Derived>& q, const BasePose& base) {
-  using scalar = robot_scalar<R>;
-  using Transform = typename KinematicsData<R>::Transform;
   const int* path = nullptr;
   const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path) : -1;
   if (length < 0) return link_pose(model, link, q, base);
-  scalar sines[64], cosines[64];
-  detail::path_angles<R>(data, path, length, q, sines, cosines);
-  detail::Frame<scalar> frame;
-  detail::base_frame(base, model.base.height, frame);
-  for (int i = length - 1; i >= 0; --i)
-    detail::compose<R>(data.steps[static_cast<std::size_t>(path[i])], true, q, sines[i], cosines[i], frame);
-  Transform pose;
-  detail::store(frame, pose);
-  return pose;
+  return data.any_follows ? detail::path_pose<R, true>(model, data, path, length, q, base)
+                          : detail::path_pose<R, false>(model, data, path, length, q, base);
 }
 
 /// A 6 x dof Jacobian: rows 0-2 linear velocity of a point, rows 3-5 angular velocity, world frame.
@@ -402,49 +433,37 @@ void link_jacobian(const RobotModel<R>& model, const KinematicsData<R>& data, in
   }
 }
 
-/// Geometric Jacobian of `point` (in `link`'s frame) on `link` at joint positions `q`, base `base`,
-/// forward kinematics included and computed only along the path from the root to the link (no
-/// whole-body pass), from the joints compiled in `data`: fixed joints folded, motions specialised
-/// by axis. The poses of the link and of the links its path's moving joints carry are written
-/// into `data.link_pose` (the other entries, fixed links of the path included, are left as they
-/// were). Returns the link's world pose. Allocation-free.
-template <class R, class Derived, class Point>
-typename KinematicsData<R>::Transform chain_pose_and_jacobian(const RobotModel<R>& model, KinematicsData<R>& data,
-                                                              int link, const Eigen::MatrixBase<Point>& point,
-                                                              const Eigen::MatrixBase<Derived>& q, const BasePose& base,
-                                                              LinkJacobian<R>& jacobian) {
+namespace detail {
+// chain_pose_and_jacobian() along the compiled `path` (its `length` anchors from `link` up).
+template <class R, bool Mimic, class Derived, class Point>
+void path_pose_and_jacobian(const RobotModel<R>& model, KinematicsData<R>& data, const int* path, int length,
+                            const Eigen::MatrixBase<Point>& point, const Eigen::MatrixBase<Derived>& q,
+                            const BasePose& base, LinkJacobian<R>& jacobian) {
   using scalar = robot_scalar<R>;
   using Vector3 = Eigen::Matrix<scalar, 3, 1>;
-  const int* path = nullptr;
-  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path) : -1;
-  if (length < 0) {  // a chain deeper than the stack path, or data of another model: the whole-body pass
-    forward_kinematics(model, data, q, base);
-    link_jacobian(model, data, link, point, jacobian);
-    return data.link_pose[static_cast<std::size_t>(link)];
-  }
   scalar sines[64], cosines[64];
-  detail::path_angles<R>(data, path, length, q, sines, cosines);
-  detail::Frame<scalar> frame;
-  detail::base_frame(base, model.base.height, frame);
-  detail::store(frame, data.link_pose[0]);
+  path_angles<R, Mimic>(data, path, length, q, sines, cosines);
+  Frame<scalar> frame;
+  base_frame(base, model.base.height, frame);
+  store(frame, data.link_pose[0]);
   Vector3 axes[64], origins[64];
   for (int i = length - 1; i >= 0; --i) {
     const auto l = static_cast<std::size_t>(path[i]);
     const auto& step = data.steps[l];
-    detail::compose<R>(step, true, q, sines[i], cosines[i], frame);
-    detail::store(frame, data.link_pose[l]);
+    compose<R, Mimic>(step, true, q, sines[i], cosines[i], frame);
+    store(frame, data.link_pose[l]);
     const Eigen::Map<const Eigen::Matrix<scalar, 3, 3>> rotation(frame.r);
     switch (step.motion) {  // the joint axis in the world: the child's rotation of it
-      case detail::JointMotion::turn_x:
+      case JointMotion::turn_x:
         axes[i] = step.sign * rotation.col(0);
         break;
-      case detail::JointMotion::turn_y:
+      case JointMotion::turn_y:
         axes[i] = step.sign * rotation.col(1);
         break;
-      case detail::JointMotion::turn_z:
+      case JointMotion::turn_z:
         axes[i] = step.sign * rotation.col(2);
         break;
-      case detail::JointMotion::fixed:
+      case JointMotion::fixed:
         break;
       default:
         axes[i].noalias() = rotation * step.axis;
@@ -457,21 +476,53 @@ typename KinematicsData<R>::Transform chain_pose_and_jacobian(const RobotModel<R
   const Vector3 p = rotation * point.template cast<scalar>() + position;
   for (int i = 0; i < length; ++i) {
     const auto& step = data.steps[static_cast<std::size_t>(path[i])];
-    if (step.motion == detail::JointMotion::fixed) continue;
-    if (step.follows) {  // a mimic joint moves with its leader: its motion adds to the leader's column
-      if (step.motion == detail::JointMotion::slide) {
-        jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i];
+    if (step.motion == JointMotion::fixed) continue;
+    if constexpr (Mimic) {
+      if (step.follows) {  // a mimic joint moves with its leader: its motion adds to the leader's column
+        if (step.motion == JointMotion::slide) {
+          jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i];
+        } else {
+          jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i].cross(p - origins[i]);
+          jacobian.template block<3, 1>(3, step.index) += step.multiplier * axes[i];
+        }
+      } else if (step.motion == JointMotion::slide) {  // a leader's column may already hold a follower's
+        jacobian.template block<3, 1>(0, step.index) += axes[i];
       } else {
-        jacobian.template block<3, 1>(0, step.index) += step.multiplier * axes[i].cross(p - origins[i]);
-        jacobian.template block<3, 1>(3, step.index) += step.multiplier * axes[i];
+        jacobian.template block<3, 1>(0, step.index) += axes[i].cross(p - origins[i]);
+        jacobian.template block<3, 1>(3, step.index) += axes[i];
       }
-    } else if (step.motion == detail::JointMotion::slide) {
-      jacobian.template block<3, 1>(0, step.index) += axes[i];
+    } else if (step.motion == JointMotion::slide) {
+      jacobian.template block<3, 1>(0, step.index) = axes[i];
     } else {
-      jacobian.template block<3, 1>(0, step.index) += axes[i].cross(p - origins[i]);
-      jacobian.template block<3, 1>(3, step.index) += axes[i];
+      jacobian.template block<3, 1>(0, step.index) = axes[i].cross(p - origins[i]);
+      jacobian.template block<3, 1>(3, step.index) = axes[i];
     }
   }
+}
+}  // namespace detail
+
+/// Geometric Jacobian of `point` (in `link`'s frame) on `link` at joint positions `q`, base `base`,
+/// forward kinematics included and computed only along the path from the root to the link (no
+/// whole-body pass), from the joints compiled in `data`: fixed joints folded, motions specialised
+/// by axis. The poses of the link and of the links its path's moving joints carry are written
+/// into `data.link_pose` (the other entries, fixed links of the path included, are left as they
+/// were). Returns the link's world pose. Allocation-free.
+template <class R, class Derived, class Point>
+typename KinematicsData<R>::Transform chain_pose_and_jacobian(const RobotModel<R>& model, KinematicsData<R>& data,
+                                                              int link, const Eigen::MatrixBase<Point>& point,
+                                                              const Eigen::MatrixBase<Derived>& q, const BasePose& base,
+                                                              LinkJacobian<R>& jacobian) {
+  const int* path = nullptr;
+  const int length = detail::compiled_for(model, data) ? detail::anchor_path(data, link, path) : -1;
+  if (length < 0) {  // a chain deeper than the stack path, or data of another model: the whole-body pass
+    forward_kinematics(model, data, q, base);
+    link_jacobian(model, data, link, point, jacobian);
+    return data.link_pose[static_cast<std::size_t>(link)];
+  }
+  if (data.any_follows)
+    detail::path_pose_and_jacobian<R, true>(model, data, path, length, point, q, base, jacobian);
+  else
+    detail::path_pose_and_jacobian<R, false>(model, data, path, length, point, q, base, jacobian);
   return data.link_pose[static_cast<std::size_t>(link)];
 }
 
