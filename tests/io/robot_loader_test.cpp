@@ -250,6 +250,48 @@ TEST_CASE("mesh file names resolve through the search path, or are refused namin
   fs::remove_all(top);
 }
 
+TEST_CASE("a missing collision mesh can take its link's visual geometry instead, said in the warnings", "[io][urdf]") {
+  const std::string text = R"(<robot name="r">
+  <link name="a"/>
+  <link name="c">
+    <visual><origin xyz="0.1 0 0"/><geometry><box size="0.1 0.2 0.3"/></geometry></visual>
+    <visual><geometry><mesh filename="no_such_visual.stl"/></geometry></visual>
+    <collision><geometry><mesh filename="no_such_collision.stl"/></geometry></collision>
+    <collision><geometry><mesh filename="no_such_collision_either.stl"/></geometry></collision>
+    <collision><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>)";
+  const TempFile urdf("visual_fallback.urdf", text);
+  io::UrdfOptions options;
+  options.use_ros_package_path = false;
+  // By default the missing mesh is refused.
+  CHECK_THAT(load_error([&] { io::read_urdf(urdf.path, FileLimits{}, options); }).what(),
+             Catch::Contains("collision mesh 'no_such_collision.stl' was not found"));
+  options.missing_meshes = io::UrdfOptions::MissingMesh::visual;
+  const RobotDescription d = io::read_urdf(urdf.path, FileLimits{}, options);
+  const auto& c = d.links[1].collision;
+  // The box (the visual mesh cannot be found either, so it is not used), then the sphere kept.
+  REQUIRE(c.size() == 2);
+  CHECK(c[0].shape.kind == Shape::Kind::box);
+  CHECK(c[0].origin.translation().isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  CHECK(c[1].shape.kind == Shape::Kind::sphere);
+  REQUIRE(d.warnings.size() == 2);
+  CHECK_THAT(d.warnings[0], Catch::Contains(":6: link 'c': collision mesh 'no_such_collision.stl' was not found") &&
+                                Catch::Contains("taken from its 1 visual shape(s) instead"));
+  CHECK_THAT(d.warnings[1], Catch::Contains("'no_such_collision_either.stl' was not found") &&
+                                Catch::Contains("its visual geometry stands in for it"));
+
+  // A link with no usable visual geometry is refused even so, saying why.
+  std::string bare = text;
+  bare.replace(bare.find("<box size=\"0.1 0.2 0.3\"/>"), 25, "<mesh filename=\"gone.stl\"/>");
+  const TempFile no_visual("visual_fallback_bare.urdf", bare);
+  const auto error = load_error([&] { io::read_urdf(no_visual.path, FileLimits{}, options); });
+  CHECK(error.line() == 6);
+  CHECK_THAT(error.what(), Catch::Contains("no visual geometry that can stand in for it either"));
+}
+
 TEST_CASE("the traits' joint count is checked against the file at load", "[io][urdf]") {
   // The dual-arm URDF has 19 joints; the humanoid's traits fix 26 with other names.
   const auto error = load_error([] {

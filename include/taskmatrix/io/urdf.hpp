@@ -44,9 +44,12 @@ struct UrdfOptions {
   /// Effort limit (Nm) given to a joint whose URDF has no <limit> (a continuous joint).
   double default_effort = 100.0;
   /// What a collision mesh found nowhere does: refuse the file (the default: a LoadError at its
-  /// <mesh> naming the link, the file and the places searched), or leave that geometry out of
-  /// collision checks, each left out listed in RobotDescription::warnings. Never a silent skip.
-  enum class MissingMesh { refuse, leave_out };
+  /// <mesh> naming the link, the file and the places searched); leave that geometry out of
+  /// collision checks; or take the link's collision from its visual geometry (every <visual>
+  /// primitive, and every visual mesh that can be found, in place of the collision meshes that
+  /// cannot; refused as by default when the link has no visual geometry that can be used). Each
+  /// geometry left out or replaced is listed in RobotDescription::warnings. Never a silent skip.
+  enum class MissingMesh { refuse, leave_out, visual };
   MissingMesh missing_meshes = MissingMesh::refuse;  ///< see MissingMesh
 };
 
@@ -458,10 +461,13 @@ inline void resolve_mimics(RobotDescription& description, const urdf::ModelInter
 }
 
 // Resolves every collision mesh of `description` (resolve_mesh()) into Shape::mesh_path; the first
-// that cannot be found is refused at its <mesh>, naming the link, the file and the places searched.
-inline void resolve_meshes(RobotDescription& description, const XmlDocument& xml, const pugi::xml_node& robot,
-                           const UrdfOptions& options) {
-  for (auto& link : description.links)
+// that cannot be found is refused at its <mesh>, naming the link, the file and the places searched,
+// unless `options.missing_meshes` leaves it out or puts the link's visual geometry (from `model`)
+// in its place.
+inline void resolve_meshes(RobotDescription& description, const urdf::ModelInterface& model, const XmlDocument& xml,
+                           const pugi::xml_node& robot, const UrdfOptions& options) {
+  for (auto& link : description.links) {
+    bool from_visual = false;  // this link's collision already took its visual geometry
     for (std::size_t g = 0; g < link.collision.size();) {
       auto& geometry = link.collision[g];
       if (geometry.shape.kind != Shape::Kind::mesh) {
@@ -493,11 +499,46 @@ inline void resolve_meshes(RobotDescription& description, const XmlDocument& xml
         link.collision.erase(link.collision.begin() + static_cast<std::ptrdiff_t>(g));
         continue;
       }
+      std::string visual_note;
+      if (options.missing_meshes == UrdfOptions::MissingMesh::visual) {
+        const std::string said = description.source + ":" + std::to_string(xml.line_of(at)) + ": link '" +
+                                 excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
+                                 "' was not found (searched " + searched + "); ";
+        if (from_visual) {  // the link's visual geometry is in its collision already
+          description.warnings.push_back(said + "its visual geometry stands in for it (UrdfOptions::missing_meshes)");
+          link.collision.erase(link.collision.begin() + static_cast<std::ptrdiff_t>(g));
+          continue;
+        }
+        std::vector<CollisionGeometry> visuals;
+        const auto source = model.getLink(link.name);
+        for (const auto& visual : source ? source->visual_array : std::vector<urdf::VisualSharedPtr>{}) {
+          if (!visual || !visual->geometry) continue;
+          CollisionGeometry shape{to_isometry(visual->origin), to_shape(*visual->geometry, xml, link.name)};
+          if (shape.shape.kind == Shape::Kind::mesh) {
+            MeshResolution mesh = resolve_mesh(shape.shape.mesh_file, description.source, options);
+            if (mesh.path.empty()) continue;
+            shape.shape.mesh_path = std::move(mesh.path);
+          }
+          visuals.push_back(std::move(shape));
+        }
+        if (!visuals.empty()) {
+          description.warnings.push_back(said + "its collision is taken from its " + std::to_string(visuals.size()) +
+                                         " visual shape(s) instead (UrdfOptions::missing_meshes)");
+          link.collision.erase(link.collision.begin() + static_cast<std::ptrdiff_t>(g));
+          link.collision.insert(link.collision.begin() + static_cast<std::ptrdiff_t>(g), visuals.begin(),
+                                visuals.end());
+          g += visuals.size();
+          from_visual = true;
+          continue;
+        }
+        visual_note = "; it has no visual geometry that can stand in for it either";
+      }
       xml.fail(at, "link '" + excerpt(link.name) + "': collision mesh '" + excerpt(geometry.shape.mesh_file) +
-                       "' was not found; searched " + searched +
+                       "' was not found; searched " + searched + visual_note +
                        ": put the file there, or give its folder in UrdfOptions::mesh_folders or ROS_PACKAGE_PATH, "
                        "or leave it out with UrdfOptions::missing_meshes = leave_out");
     }
+  }
 }
 
 }  // namespace detail
@@ -576,7 +617,7 @@ inline RobotDescription read_urdf(const std::string& path, const FileLimits& lim
     if (description.links[l].parent_joint < 0)
       throw LoadError(path, 0, "link", "link '" + description.links[l].name + "' is not attached to the tree");
   detail::resolve_mimics(description, *model, joint_line, path);
-  detail::resolve_meshes(description, xml, robot, options);
+  detail::resolve_meshes(description, *model, xml, robot, options);
   return description;
 }
 
