@@ -66,12 +66,14 @@ struct RobotModel {
         mimics.push_back({joint.index, joint.mimic_index, joint.mimic_multiplier, joint.mimic_offset});
   }
 
-  /// True when joint-vector index `joint` is a mimic joint (it follows a leader; no task drives it).
-  bool is_follower(int joint) const noexcept {
+  /// The rule of joint-vector index `joint` when it is a mimic joint; nullptr otherwise.
+  const MimicJoint* mimic_of(int joint) const noexcept {
     for (const auto& mimic : mimics)
-      if (mimic.follower == joint) return true;
-    return false;
+      if (mimic.follower == joint) return &mimic;
+    return nullptr;
   }
+  /// True when joint-vector index `joint` is a mimic joint (it follows a leader; no task drives it).
+  bool is_follower(int joint) const noexcept { return mimic_of(joint) != nullptr; }
 
   /// Sets every mimic joint of `q` from its leader, within its own limits. Allocation-free.
   template <class Derived>

@@ -159,9 +159,8 @@ public:
   /// `rate`, its velocity or acceleration) from its leader's; any other joint's own.
   template <class Vector>
   double joint_value(const Vector& v, int i, bool rate = false) const {
-    for (const auto& mimic : model_->mimics)
-      if (mimic.follower == i)
-        return mimic.multiplier * static_cast<double>(v(mimic.leader)) + (rate ? 0.0 : mimic.offset);
+    if (const MimicJoint* mimic = model_->mimic_of(i))
+      return mimic->multiplier * static_cast<double>(v(mimic->leader)) + (rate ? 0.0 : mimic->offset);
     return static_cast<double>(v(i));
   }
 

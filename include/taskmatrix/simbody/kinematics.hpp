@@ -55,13 +55,9 @@ struct SimbodyKinematics {
     out.setZero(6, model.dof());
     for (int i = 0; i < model.dof(); ++i) {
       // A mimic joint's motion goes to its leader's column, times its multiplier.
-      int column = i;
-      double rate = 1;
-      for (const auto& mimic : model.mimics)
-        if (mimic.follower == i) {
-          column = mimic.leader;
-          rate = mimic.multiplier;
-        }
+      const MimicJoint* mimic = model.mimic_of(i);
+      const int column = mimic ? mimic->leader : i;
+      const double rate = mimic ? mimic->multiplier : 1.0;
       const int u = dynamics.joint_body(i).getFirstUIndex(dynamics.state());
       for (int r = 0; r < 3; ++r) {
         out(r, column) += static_cast<robot_scalar<R>>(rate * data.frame_jacobian(3 + r, u));  // Simbody: angular first

@@ -253,9 +253,9 @@ inline std::vector<std::size_t> kept_samples(const std::vector<double>& time, do
   return kept;
 }
 
-// Each link's chain: the smallest specific chain holding the joint that moves it (a mimic joint's
-// leader for a link it carries; a link fixed
-// to its parent takes its parent's); the root link, which the base moves, the base chain.
+// Each link's chain: the smallest specific chain holding the joint that moves it (for a link a
+// mimic joint carries, its leader; a link fixed to its parent takes its parent's); the root link,
+// which the base moves, the base chain.
 template <class R>
 std::vector<std::string> link_chains(const RobotModel<R>& model) {
   const auto& description = model.description;
