@@ -7,7 +7,7 @@
     <postural name="ready-to-wave" posture="wave-posture.xml"/>
   </conditions>
   <tasks>
-    <procedural name="reach" library="reach.so" kinematic-chain="singlearm base"/>
+    <procedural name="reach" library="reach.so" kinematic-chain="singlearm base?"/>
     <procedural name="grasp" library="grasp.so" kinematic-chain="singlehand"/>
     <procedural name="release" library="release.so" kinematic-chain="singlehand"/>
     <!-- The arm part of the rest posture (mirrored when the left arm is granted). -->
@@ -23,7 +23,7 @@
     <!-- Pick-and-place (paper Fig. 4), with its recovery path: when the object cannot be grasped
          (the reach for its grasp pose finds none, or the closing hand does not hold it), let go and
          bring the arm back to rest. -->
-    <macro name="pick-and-place" kinematic-chain="singlearm singlehand base">
+    <macro name="pick-and-place" kinematic-chain="singlearm singlehand base?">
       <parameter name="object" type="object"/>
       <parameter name="place" type="vector"/>
       <state name="let-go-first" task="release"/>

@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-all_targets=(matrix_xml posture_file trajectory_set_file urdf guard bvh)
+all_targets=(matrix_xml posture_file trajectory_set_file urdf guard bvh mesh)
 cxx=${CXX:-clang++-14}
 nice_level=${FUZZ_NICE:-10}
 timeout=${FUZZ_TIMEOUT:-10}
@@ -52,6 +52,8 @@ cxxflags=(-std=c++17 -g -O1 -fno-omit-frame-pointer
   -Iinclude -Irobots -I/usr/include/eigen3 $(pkg-config --cflags urdfdom 2>/dev/null || true)
   "-DTASKMATRIX_ROBOTS_DIR=\"$root/robots\"")
 libs=(-lmuparser -lpugixml -lurdfdom_model -lconsole_bridge -lelf -ldl -lpthread)
+# The mesh target reads meshes with assimp and makes FCL geometry (qhull hulls): their libraries too.
+mesh_libs=(-lfcl -lccd -loctomap -loctomath -lassimp -lqhull_r)
 
 # True when build-fuzz/<target> is missing or older than one of the files its depfile lists.
 stale() {
@@ -70,7 +72,7 @@ build() {
   echo "fuzz.sh: building $target"
   local start=$SECONDS
   nice -n "$nice_level" "$cxx" "${cxxflags[@]}" -MMD -MF "$out/$target.d" "tests/fuzz/$target.cpp" \
-    -o "$out/$target" "${libs[@]}"
+    -o "$out/$target" "${libs[@]}" $([[ $target == mesh ]] && echo "${mesh_libs[@]}")
   echo "fuzz.sh: built $target in $((SECONDS - start)) s"
 }
 
@@ -85,6 +87,12 @@ fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=()
+# A target's LeakSanitizer suppressions (tests/fuzz/<target>.lsan.supp): leaks inside a library we
+# do not build (assimp), said in docs/fuzzing.md. Our own allocations stay checked.
+lsan_of() {
+  local supp=$root/tests/fuzz/$1.lsan.supp
+  if [[ -f $supp ]]; then echo "LSAN_OPTIONS=suppressions=$supp"; else echo "LSAN_OPTIONS=${LSAN_OPTIONS:-}"; fi
+}
 
 if [[ $mode == regress ]]; then
   passed=0
@@ -92,7 +100,7 @@ if [[ $mode == regress ]]; then
     mapfile -t files < <(find "tests/fuzz/corpus/$target" -type f | sort)
     log=$out/logs/$target-regress.log
     mkdir -p "$out/logs"
-    if nice -n "$nice_level" "$out/$target" -timeout="$timeout" -rss_limit_mb="$rss_mb" "${files[@]}" >"$log" 2>&1; then
+    if env "$(lsan_of "$target")" nice -n "$nice_level" "$out/$target" -timeout="$timeout" -rss_limit_mb="$rss_mb" "${files[@]}" >"$log" 2>&1; then
       echo "fuzz.sh: $target: ${#files[@]} corpus files, no finding"
       passed=$((passed + 1))
     else
@@ -118,7 +126,7 @@ for target in "${targets[@]}"; do
   log=$out/logs/$target.log
   echo "fuzz.sh: fuzzing $target for $seconds s (log: $log)"
   status=0
-  nice -n "$nice_level" "$out/$target" "$run/corpus" "${dict[@]}" -max_total_time="$seconds" -timeout="$timeout" \
+  env "$(lsan_of "$target")" nice -n "$nice_level" "$out/$target" "$run/corpus" "${dict[@]}" -max_total_time="$seconds" -timeout="$timeout" \
     -rss_limit_mb="$rss_mb" -artifact_prefix="$artifacts" -print_final_stats=1 >"$log" 2>&1 || status=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)

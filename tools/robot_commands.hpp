@@ -224,6 +224,47 @@ inline std::string partner_name(const std::string& name) {
   if (name.rfind("r_", 0) == 0) return "l_" + name.substr(2);
   return "";
 }
+/// True when the robot has one arm: joints whose names say an arm but no side, and none that say
+/// a side (`shoulder_pan`, `elbow`, ..., as single-arm URDFs name them). Then its arm and hand
+/// joints are the right arm and hand, whatever side a finger's name says (`finger_left`).
+inline bool one_arm(const RobotDescription& d) {
+  bool unsided = false;
+  for (const auto& joint : d.joints) {
+    if (joint.type == JointType::fixed || joint.follows() || role_of(joint.name) != "arm") continue;
+    if (side_of(joint.name)) return false;
+    unsided = true;
+  }
+  return unsided;
+}
+
+/// True when the URDF says the robot is bolted down: no floating or planar root joint, and the
+/// root an empty link (no mass, no geometry) joined to the rest by fixed joints only, as published
+/// arms write `<link name="world"/>` and a fixed joint to their base link.
+inline bool bolted_down(const RobotDescription& d) {
+  if (!d.base_joint.empty() || d.links.empty() || d.links.front().inertial.mass > 0 ||
+      !d.links.front().collision.empty())
+    return false;
+  bool any = false;
+  for (const auto& joint : d.joints) {
+    if (joint.parent_link != 0) continue;
+    if (joint.type != JointType::fixed) return false;
+    any = true;
+  }
+  return any;
+}
+
+/// The chain map's `<base>`: where the root stands and, for a mobile base, its velocity limits.
+inline void write_base(std::ostream& xml, const RobotDescription& d, double lowest, bool bolted) {
+  if (bolted) {
+    xml << "  <!-- bolted down: the root stands where the robot is fixed; set its height above the floor. -->\n";
+    xml << "  <base root-link=\"" << d.links.front().name << "\" height=\"0\"/>\n";
+    return;
+  }
+  xml << "  <!-- height: the root link's origin above the lowest link origin at zero; measure it standing. -->\n";
+  xml << "  <base root-link=\"" << d.links.front().name << "\" height=\"" << std::max(0.0, -lowest)
+      << "\" max-linear-velocity=\"0.5\" max-angular-velocity=\"1.0\"/>\n";
+}
+
 }  // namespace detail
 
 /// Writes a first chain map for the URDF at `urdf` to `chain_map` and, beside it, a rest posture
@@ -232,7 +273,8 @@ inline std::string partner_name(const std::string& name) {
 /// lefthand, righthand, leftleg, rightleg, head, torso) and the abstract singlearm, singlehand and
 /// singleleg; mirror pairs (left/right, l_/r_ names) with their signs computed from the joint axes
 /// at zero (a pitch axis keeps its sign, roll and yaw flip it); the base at the root link, its
-/// height the root's above the lowest link origin. What it could not decide is said in the file
+/// height the root's above the lowest link origin, and a base chain unless the URDF bolts the
+/// robot down (an empty root link fixed to the rest: then it has no mobile base). What it could not decide is said in the file
 /// and on standard output. Returns 0 when written.
 inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, const std::string& chain_map) {
   const RobotDescription d = io::read_urdf(urdf, FileLimits{}, options);
@@ -248,6 +290,7 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
   std::map<std::string, std::vector<int>> chains;
   std::vector<std::string> unplaced, followers;
   std::vector<std::string> order;
+  const bool single = detail::one_arm(d);
   for (std::size_t k = 0; k < d.joints.size(); ++k) {
     const auto& j = d.joints[k];
     if (j.type == JointType::fixed) continue;
@@ -257,7 +300,7 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
       continue;
     }
     const std::string role = detail::role_of(j.name);
-    const char side = detail::side_of(j.name);
+    const char side = single && (role == "arm" || role == "hand") ? 'r' : detail::side_of(j.name);
     std::string chain;
     if (role == "head" || role == "torso")
       chain = role;
@@ -278,11 +321,14 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
   char absolute[4096];
   const std::string urdf_path = ::realpath(urdf.c_str(), absolute) ? std::string(absolute) : urdf;
   xml << "<chain-map robot=\"" << d.name << "\" urdf=\"" << urdf_path << "\">\n";
-  xml << "  <!-- height: the root link's origin above the lowest link origin at zero; measure it standing. -->\n";
-  xml << "  <base root-link=\"" << d.links.front().name << "\" height=\"" << std::max(0.0, -lowest)
-      << "\" max-linear-velocity=\"0.5\" max-angular-velocity=\"1.0\"/>\n";
+  const bool bolted = detail::bolted_down(d);
+  detail::write_base(xml, d, lowest, bolted);
   xml << "  <acceleration-limits default=\"8.0\"/>  <!-- rad/s^2 or m/s^2: set your robot's -->\n";
   std::vector<std::string> said;
+  if (bolted)
+    said.push_back("root link " + d.links.front().name +
+                   " is empty and fixed to the robot (an arm bolted down): no "
+                   "base chain, no mobile base");
   for (const auto& name : order) {
     const auto& joints = chains[name];
     xml << "  <chain name=\"" << name << "\"";
@@ -295,14 +341,19 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
       xml << (k ? " " : "") << d.joints[static_cast<std::size_t>(joints[k])].name;
     xml << "\"/>\n";
   }
-  xml << "  <chain name=\"base\" base=\"true\"/>\n";
+  if (!bolted) xml << "  <chain name=\"base\" base=\"true\"/>\n";
   for (const char* part : {"arm", "hand", "leg"})
-    if (chains.count(std::string("right") + part) && chains.count(std::string("left") + part))
-      xml << "  <abstract name=\"single" << part << "\" of=\"right" << part << " left" << part << "\"/>\n";
+    if (chains.count(std::string("right") + part) && (chains.count(std::string("left") + part) || single))
+      xml << "  <abstract name=\"single" << part << "\" of=\"right" << part
+          << (single ? std::string() : std::string(" left") + part) << "\"/>\n";
+  if (single)
+    said.push_back(
+        "one arm, its joints' names saying no side: written as rightarm (its hand righthand) so that "
+        "tasks for one arm find it");
   // Mirror pairs: the right joint's axis reflected in the robot's x-z plane against the left's.
   const Eigen::Vector3d flip(1, -1, 1);
   for (const auto& name : order) {
-    if (name.rfind("right", 0) != 0) continue;
+    if (name.rfind("right", 0) != 0 || single) continue;  // one arm: nothing to mirror
     for (int k : chains[name]) {
       const auto& right = d.joints[static_cast<std::size_t>(k)];
       const int other = d.find_joint(detail::partner_name(right.name)).value_or(-1);

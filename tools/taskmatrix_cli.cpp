@@ -3,12 +3,15 @@
 // robot, load or add XML while they run, show the execution log, draw the timeline and machines.
 //
 //   taskmatrix [--robot humanoid26|dualarm] [--matrix FILE]... [--dynamic] [-c COMMAND]...
-//   taskmatrix --urdf ROBOT.urdf --chains CHAINS.xml [--package-path DIR]... [--robot-dir DIR] ...
+//   taskmatrix --urdf ROBOT.urdf --chains CHAINS.xml [--package-path DIR]... [--robot-dir DIR]
+//              [--missing-meshes refuse|leave-out|visual] ...
 //
 // The second form runs every command on a robot loaded at run time (RuntimeRobot) from its URDF,
 // as published, and its chain map; its postures and motions are in DIR/postures and DIR/motions
 // (default: the chain map's folder), `package://` meshes are looked for in the --package-path
-// folders (and ROS_PACKAGE_PATH), and self-collision excludes adjacent links only. The matrix is
+// folders (and ROS_PACKAGE_PATH), a collision mesh found nowhere is refused (or, with
+// --missing-meshes, left out or replaced by the link's visual geometry, each said on standard
+// error), and self-collision excludes adjacent links only. The matrix is
 // loaded in keep mode: a task the robot cannot run is listed as not applicable, with the reason.
 //
 // With -c, runs those commands and exits (non-zero when one failed). Without, reads commands from
@@ -49,6 +52,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -153,9 +157,10 @@ struct Options {
   std::vector<std::string> matrices;
   std::vector<std::string> commands;
   bool dynamic = false;
-  std::string urdf, chains, robot_dir;     // a robot loaded at run time (--urdf, --chains, --robot-dir)
-  std::string exclusions;                  // its self-collision exclusions (--exclusions)
-  std::vector<std::string> package_paths;  // --package-path
+  std::string urdf, chains, robot_dir;               // a robot loaded at run time (--urdf, --chains, --robot-dir)
+  std::string exclusions;                            // its self-collision exclusions (--exclusions)
+  std::vector<std::string> package_paths;            // --package-path
+  MissingMesh missing_meshes = MissingMesh::refuse;  // --missing-meshes
 };
 
 // Where the robot's postures and motions are, and which self-collision pairs are excluded.
@@ -403,6 +408,13 @@ private:
       for (std::size_t c = 0; c < chain.candidates.size(); ++c)
         std::cout << (c > 0 ? "|" : "") << model_.chains[chain.candidates[c]].name;
     }
+    if (request.left_out > 0)  // the optional words this robot has no chain for
+      ChainTable::for_each_word(t.chains(), [&](std::string_view word) {
+        const auto abstract = model_.chains.find_abstract(ChainTable::chain_word(word));
+        if (ChainTable::is_optional(word) && !model_.chains.find(ChainTable::chain_word(word)) &&
+            (!abstract || model_.chains.abstract_chains()[*abstract].candidates.empty()))
+          std::cout << ' ' << word << "=(none on this robot: left out)";
+      });
     std::cout << '\n';
   }
 
@@ -747,6 +759,7 @@ RobotResources runtime_resources(const Options& options) {
   resources.urdf = options.urdf;
   resources.chain_map = options.chains;
   resources.package_paths = options.package_paths;
+  resources.missing_meshes = options.missing_meshes;
   resources.exclusions = options.exclusions;
   std::string folder = options.robot_dir;
   if (folder.empty()) {
@@ -805,6 +818,14 @@ int main(int argc, char** argv) {
                  "a folder where the --urdf robot's package:// meshes are looked for (repeatable)")
       ->check(CLI::ExistingDirectory)
       ->needs(urdf);
+  const std::map<std::string, MissingMesh> missing_mesh_choices{
+      {"refuse", MissingMesh::refuse}, {"leave-out", MissingMesh::leave_out}, {"visual", MissingMesh::visual}};
+  app.add_option("--missing-meshes", options.missing_meshes,
+                 "what a collision mesh of the --urdf robot found nowhere does: refuse the URDF (default), "
+                 "leave-out (no collision for it), visual (the link's visual geometry instead); each said on "
+                 "standard error")
+      ->transform(CLI::CheckedTransformer(missing_mesh_choices))
+      ->needs(urdf);
   app.add_option("--robot-dir", options.robot_dir,
                  "the --urdf robot's folder of postures/ and motions/ (default: the chain map's folder)")
       ->check(CLI::ExistingDirectory)
@@ -848,6 +869,7 @@ int main(int argc, char** argv) {
       }
       io::UrdfOptions urdf_options;
       urdf_options.mesh_folders = options.package_paths;
+      urdf_options.missing_meshes = options.missing_meshes;
       return tools::init_robot(options.urdf, urdf_options, init_output);
     }
     if (!options.urdf.empty() && options.chains.empty()) {

@@ -31,12 +31,20 @@ RobotPtr load(RobotResources resources) {
   return robot;
 }
 
+MissingMesh missing_mesh_choice(const std::string& name) {
+  if (name == "refuse") return MissingMesh::refuse;
+  if (name == "leave_out") return MissingMesh::leave_out;
+  if (name == "visual") return MissingMesh::visual;
+  throw ModelError("missing_meshes='" + name + "': write 'refuse' (the default), 'leave_out' or 'visual'");
+}
+
 RobotPtr load_robot(const std::string& urdf, const std::string& chains, const std::vector<std::string>& package_path,
-                    const std::string& robot_dir, const std::string& exclusions) {
+                    const std::string& robot_dir, const std::string& exclusions, const std::string& missing_meshes) {
   RobotResources resources;
   resources.urdf = urdf;
   resources.chain_map = chains;
   resources.package_paths = package_path;
+  resources.missing_meshes = missing_mesh_choice(missing_meshes);
   resources.exclusions = exclusions;
   std::string folder = robot_dir;
   if (folder.empty()) {
@@ -249,9 +257,11 @@ void bind_robot(py::module_& m) {
 
   m.def("load_robot", &load_robot, py::arg("urdf"), py::arg("chains"),
         py::arg("package_path") = std::vector<std::string>{}, py::arg("robot_dir") = std::string(),
-        py::arg("exclusions") = std::string(),
+        py::arg("exclusions") = std::string(), py::arg("missing_meshes") = std::string("refuse"),
         "Loads any robot from its URDF, as published, and its chain map (docs/file-formats.md): `package://` meshes "
-        "are looked for in the package_path folders (and ROS_PACKAGE_PATH); its postures and motions are in "
+        "are looked for in the package_path folders (and ROS_PACKAGE_PATH); a collision mesh found nowhere is "
+        "refused ('refuse'), left out of collision ('leave_out') or replaced by its link's visual geometry "
+        "('visual'), each in Robot.warnings; its postures and motions are in "
         "robot_dir/postures and robot_dir/motions (default: the chain map's folder); `exclusions` names its "
         "self-collision exclusions (`taskmatrix exclusions` writes them; default: adjacent links only). Raises "
         "LoadError saying where a file is wrong.");

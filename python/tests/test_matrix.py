@@ -9,7 +9,7 @@ def test_the_demos_file_loads_with_where_each_entry_was_defined(demos):
     assert len(demos) == 11  # with the bow and the greeting (Fig. 3)
     assert "pick-and-place" in demos and "nothing" not in demos
     entry = demos["pick-and-place"]
-    assert entry.task_class == "macro" and entry.chains == "singlearm singlehand base"
+    assert entry.task_class == "macro" and entry.chains == "singlearm singlehand base?"
     assert entry.file == str(DEMOS) and entry.line > 0
     assert entry.definition.startswith("<macro") and 'name="pick-and-place"' in entry.definition
     states = {s["name"]: s for s in entry.states}

@@ -94,3 +94,23 @@ def test_mimic_joints_follow_their_leaders_in_fk():
     q[arm.joint_index("wrist_roll")] = 2.0
     assert np.allclose(arm.fk("palm", q), arm.fk("palm", coupled), atol=1e-12)
     assert any("follows 'elbow'" in w for w in arm.warnings)
+
+
+def test_a_collision_mesh_found_nowhere_is_refused_or_replaced_as_asked(tmp_path):
+    # The bolted arm with its palm's collision a mesh no folder holds, its box kept as the visual.
+    folder = DATA / "bolted_arm"
+    text = (folder / "bolted_arm.urdf").read_text()
+    box = '<collision><origin xyz="0 0 0.02"/><geometry><box size="0.08 0.06 0.03"/></geometry></collision>'
+    assert box in text
+    mesh = '<collision><origin xyz="0 0 0.02"/><geometry><mesh filename="package://gripper/palm.stl"/></geometry></collision>'
+    urdf = tmp_path / "bolted_arm.urdf"
+    urdf.write_text(text.replace(box, box.replace("collision", "visual") + mesh))
+    chains = str(folder / "bolted_arm.chains.xml")
+    with pytest.raises(tm.LoadError, match="palm.stl"):
+        tm.load_robot(str(urdf), chains)
+    visual = tm.load_robot(str(urdf), chains, missing_meshes="visual")
+    assert any("palm.stl" in w and "taken from its 1 visual shape(s)" in w for w in visual.warnings)
+    left_out = tm.load_robot(str(urdf), chains, missing_meshes="leave_out")
+    assert any("palm.stl" in w and "left out of collision checks" in w for w in left_out.warnings)
+    with pytest.raises(tm.ModelError, match="'refuse' .* 'leave_out' or 'visual'"):
+        tm.load_robot(str(urdf), chains, missing_meshes="skip")

@@ -105,3 +105,62 @@ TEST_CASE("ChainSet is a cheap value", "[chain]") {
   a.for_each([&](ChainId id) { visited += id; });
   CHECK(visited == 8);
 }
+
+TEST_CASE("an optional term (base?) is the chain where the robot has it and left out where it has none",
+          "[chain][optional]") {
+  // An arm bolted to a table: an arm and a hand, no base; `singleleg` has no candidate.
+  ChainTable bolted;
+  bolted.add({"arm", "rightarm", Side::right, {0, 1, 2}, false, "palm", {}});
+  bolted.add({"gripper", "righthand", Side::right, {3}, false, "finger", {}});
+  bolted.add_abstract("singlearm", {"arm"});
+  bolted.add_abstract("singleleg", {"leftleg", "rightleg"});
+  CHECK_FALSE(bolted.has_base());
+  // A mobile robot: the same, with a base.
+  ChainTable mobile = bolted;
+  const ChainId base = mobile.add({"base", "", Side::none, {}, true, "", {}});
+  CHECK(mobile.has_base());
+
+  SECTION("absent: left out and counted, the required terms kept in their places") {
+    const ChainRequest request = bolted.parse("singlearm base? singleleg?");
+    CHECK(request.size == 1);
+    CHECK(request.left_out == 2);
+    const auto r = bolted.resolve(request, ChainSet{});
+    REQUIRE(r);
+    CHECK(r.granted == ChainSet::of(bolted.at("arm")));
+    CHECK(r.chosen[0] == bolted.at("arm"));
+    // A required base is still refused, naming the part this robot lacks.
+    CHECK_THROWS_WITH(bolted.parse("singlearm base"), Catch::Contains("chain 'base' is absent on this robot"));
+  }
+  SECTION("present: a term like any other, granted when free and refused, all or nothing, when not") {
+    const ChainRequest request = mobile.parse("singlearm base?");
+    CHECK(request.size == 2);
+    CHECK(request.left_out == 0);
+    const auto free = mobile.resolve(request, ChainSet{});
+    REQUIRE(free);
+    CHECK(free.granted == (ChainSet::of(mobile.at("arm")) | ChainSet::of(base)));
+    CHECK(free.chosen[1] == base);
+    const auto busy = mobile.resolve(request, ChainSet::of(base));
+    REQUIRE_FALSE(busy);
+    CHECK(busy.failure == ChainFailure::in_use);
+    CHECK(busy.granted.empty());
+  }
+  SECTION("a typo is refused, optional or not; optional terms come last") {
+    CHECK_THROWS_WITH(bolted.parse("singlearm bsae?"), Catch::Contains("unknown chain 'bsae'"));
+    CHECK_THROWS_WITH(bolted.parse("singlearm ?"), Catch::Contains("'?' follows no chain name"));
+    CHECK_THROWS_WITH(mobile.parse("base? singlearm"),
+                      Catch::Contains("required chain 'singlearm' after an optional one"));
+    // Only optional terms, all absent: an empty request that grants nothing, not an error.
+    const ChainRequest none = bolted.parse("base?");
+    CHECK(none.size == 0);
+    CHECK(none.left_out == 1);
+    CHECK(bolted.resolve(none, ChainSet{}).granted.empty());
+  }
+  SECTION("merging the chains of several tasks keeps one word per chain, required over optional, optional last") {
+    std::vector<std::string> words;
+    for (const char* word : {"singlearm", "base?", "singlehand", "base"}) ChainTable::merge_word(words, word);
+    CHECK(words == std::vector<std::string>{"singlearm", "singlehand", "base"});
+    words.clear();
+    for (const char* word : {"base?", "singlearm", "base?"}) ChainTable::merge_word(words, word);
+    CHECK(words == std::vector<std::string>{"singlearm", "base?"});
+  }
+}

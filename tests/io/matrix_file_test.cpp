@@ -307,7 +307,7 @@ TEMPLATE_TEST_CASE("the paper's Figure 2 loads as printed", "[io][matrix]", TASK
 
   const auto& reach = s->at("reach");
   REQUIRE(dynamic_cast<const ReachTask<TestType>*>(reach.task.get()));
-  CHECK(reach.task->chains() == "singlearm base");
+  CHECK(reach.task->chains() == "singlearm base?");
   CHECK(reach.task->schema().find("target"));
 
   // Queried like any other entries.
@@ -668,7 +668,7 @@ TEST_CASE("each kind of error names file, line and element, and changes nothing"
     CHECK_THAT(refused(matrix, c,
                        "<tasks>\n<procedural name=\"r\" library=\"reach.so\" kinematic-chain=\"singlearm\"/>\n</tasks>",
                        2, "procedural"),
-               Catch::Contains("makes a task on 'singlearm base'"));
+               Catch::Contains("makes a task on 'singlearm base?'"));
   }
   SECTION("duplicate names") {
     CHECK_THAT(

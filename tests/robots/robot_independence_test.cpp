@@ -32,6 +32,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace taskmatrix;
@@ -92,6 +93,18 @@ const Robot<RuntimeRobot>& g1() {
       std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1/motions",
       collision::read_collision_exclusions(model,
                                            std::string(TASKMATRIX_TEST_DATA_DIR) + "/unitree_g1.exclusions.xml")};
+  return robot;
+}
+
+// An arm bolted to the floor (tests/data/bolted_arm, the project's): no base chain, so no mobile
+// base; its exclusions written by `taskmatrix exclusions`.
+std::string bolted_folder() { return std::string(TASKMATRIX_TEST_DATA_DIR) + "/bolted_arm"; }
+const Robot<RuntimeRobot>& bolted_arm() {
+  static const RobotModel<RuntimeRobot> model =
+      io::load_robot_model<RuntimeRobot>(bolted_folder() + "/bolted_arm.chains.xml");
+  static const Robot<RuntimeRobot> robot{
+      "bolted_arm", &model, bolted_folder() + "/postures", bolted_folder() + "/motions",
+      collision::read_collision_exclusions(model, bolted_folder() + "/bolted_arm.collision.xml")};
   return robot;
 }
 
@@ -339,6 +352,11 @@ void pick_and_place(const Robot<R>& robot) {
   CHECK_FALSE(cup.held_by);
   CHECK(outcome.collisions == 0);  // table, vase, itself, and the carried cup against the vase
   CHECK(manager.chains_in_use().empty());
+  if (!robot.model->chains.has_base()) {  // bolted down: the arm alone did it, from where it stands
+    CHECK(sim.state().base.x == 0.0);
+    CHECK(sim.state().base.y == 0.0);
+    CHECK(sim.state().base.yaw == 0.0);
+  }
   char line[160];
   std::snprintf(line, sizeof line, "%s after %.2f s, cup %.3f m from the place, %d collisions",
                 status_name(outcome.status), outcome.time, off, outcome.collisions);
@@ -632,7 +650,23 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
   facing_and_waving(project_robot<robots::DualArm>());
   pick_and_place(project_robot<robots::Humanoid26>());
   pick_and_place(project_robot<robots::DualArm>());
-  std::vector<std::string> labels{"humanoid26", "dualarm"};
+  std::vector<std::string> labels{"humanoid26", "dualarm", "bolted_arm"};
+  pick_and_place(bolted_arm());
+  {
+    // Facing-and-waving is not applicable on the bolted arm: the manager refuses it, saying why.
+    const auto c = context_for(bolted_arm());
+    TaskMatrix<RuntimeRobot> matrix(*bolted_arm().model);
+    io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
+    const RobotState<RuntimeRobot> state = at_rest(bolted_arm());
+    WorldState world;
+    ExecutionManager<RuntimeRobot> manager(*bolted_arm().model, state, world, ManagerOptions{64, 4096, 0.005});
+    Parameters parameters;
+    parameters.set("person", std::string("alice"));
+    const Admission refused = manager.request(matrix.snapshot()->task("facing-and-waving")->task, parameters);
+    CHECK_FALSE(refused);
+    CHECK_THAT(refused.reason, Catch::Contains("has no mobile base"));
+    demo_results["facing-and-waving"]["bolted_arm"] = "refused: " + refused.reason;
+  }
   if (h1_present()) {
     labels.push_back("unitree_h1");
     facing_and_waving(h1());
@@ -686,6 +720,71 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
   if (!g1_present()) std::printf("  unitree_g1 SKIPPED: the G1 is not at %s\n", g1_urdf().c_str());
   std::printf("  (%.1f s of wall time)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+}
+
+TEST_CASE(
+    "an arm bolted down: reach runs on the arm alone and says so when a target is out of its reach; facing is "
+    "not applicable",
+    "[robots][applicability][fixed-base]") {
+  using R = RuntimeRobot;
+  const auto& robot = bolted_arm();
+  const auto& m = *robot.model;
+  REQUIRE_FALSE(m.chains.has_base());
+  // The demos' matrix loads unchanged: what needs the base to turn does not apply, and says why;
+  // reach and pick-and-place (on `singlearm base?`) do.
+  const auto files = load_all(robot);
+  const auto& demos = files.at("demos.matrix.xml");
+  for (const char* task : {"facing", "facing-and-waving"}) {
+    INFO(task);
+    REQUIRE(demos.why_not.count(task));
+    CHECK_THAT(demos.why_not.at(task), Catch::Contains("needs 'base', and bolted_arm has no mobile base"));
+  }
+  for (const char* task : {"reach", "grasp", "release", "pick-and-place", "wave"}) {
+    INFO(task << ": " << (demos.why_not.count(task) ? demos.why_not.at(task) : ""));
+    CHECK_FALSE(demos.why_not.count(task));
+  }
+  const auto c = context_for(robot);
+  TaskMatrix<R> matrix(m);
+  io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
+  const auto s = matrix.snapshot();
+  CHECK(s->at("reach").task->chains() == "singlearm base?");
+  // Within reach: the arm alone takes its tip there, and the base never moves. Out of reach: it
+  // fails at once, saying how near the arm came and that there is no base to move closer.
+  auto reach = [&](const Eigen::Vector3d& point) {
+    KinematicSimulator<R> sim(m, 0.005, at_rest(robot));
+    WorldState world;
+    ExecutionManager<R> manager(m, sim, world, ManagerOptions{64, 4096});
+    Parameters target;
+    target.set("target", ParameterValue(point));
+    const Admission admitted = manager.request(s->at("reach").task, target);
+    REQUIRE(admitted);
+    const LogEntry* admitted_entry = find_entry(manager.log(), LogEvent::admitted, "reach");
+    REQUIRE(admitted_entry);
+    CHECK(admitted_entry->chains == ChainSet::of(m.chains.at("arm")));  // the arm, nothing else
+    RobotCommand<R> command = sim.hold();
+    bool base_still = true;
+    for (int k = 0; k < 6000 && manager.status(admitted.id) == TaskStatus::running; ++k) {
+      manager.service();
+      manager.tick(sim.time(), command);
+      base_still = base_still && command.base_velocity.forward == 0 && command.base_velocity.left == 0 &&
+                   command.base_velocity.turn == 0;
+      sim.step(command);
+    }
+    CHECK(base_still);
+    const int palm = *m.description.find_link("palm");
+    return std::make_tuple(manager.status(admitted.id), manager.reason(admitted.id),
+                           (link_pose(m, palm, sim.state().position, sim.state().base).translation() - point).norm());
+  };
+  const auto [near_status, near_reason, near_off] = reach(Eigen::Vector3d(0.45, -0.2, 0.55));
+  INFO(near_reason);
+  CHECK(near_status == TaskStatus::completed);
+  CHECK(near_off <= 0.01);
+  const auto [far_status, far_reason, far_off] = reach(Eigen::Vector3d(1.6, 0.0, 0.5));
+  CHECK(far_status == TaskStatus::failed);
+  CHECK_THAT(far_reason, Catch::Contains("out of reach: arm 'arm' cannot take its tip 'palm' to the target") &&
+                             Catch::Contains("the nearest it came was") &&
+                             Catch::Contains("bolted_arm has no mobile base to move closer"));
+  CHECK(far_off > 0.5);
 }
 
 int main(int argc, char** argv) {

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <taskmatrix/collision/collision_model.hpp>
+#include <taskmatrix/collision/grasp.hpp>
 #include <taskmatrix/exec/execution_manager.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -298,4 +299,38 @@ TEST_CASE("in both simulators a mimic joint is a linkage: it moves with its lead
     CHECK(state->position(m.joint_index("wrist_pitch")) == Approx(0.6).margin(0.02));
     CHECK(state->position(m.joint_index("finger_right_joint")) == Approx(-0.035).margin(0.002));
   }
+}
+
+TEST_CASE("a gripper whose second finger mimics the first closes both fingers on the object, one either side",
+          "[mimic][grasp]") {
+  // The bolted arm's gripper (tests/data/bolted_arm): finger_mimic_joint = -finger_joint, both on
+  // the palm; their inner faces at +(q + 2 mm) and -(q + 2 mm) across the palm's y axis.
+  const RobotModel<Robot> m =
+      io::load_robot_model<Robot>(std::string(TASKMATRIX_TEST_DATA_DIR) + "/bolted_arm/bolted_arm.chains.xml");
+  const ChainId hand = m.chains.at("gripper");
+  collision::GraspPlanner<Robot> grasps(m, hand);
+  const double radius = 0.014;
+  const WorldObject cup{
+      "cup", Eigen::Isometry3d(Eigen::Translation3d(0.4, -0.2, 0.3)), Shape::cylinder(radius, 0.12), {}};
+  const auto grasp = grasps.configure(cup, Eigen::Isometry3d::Identity());
+  INFO(grasp.reason);
+  REQUIRE(grasp.success);
+  // Centred between the two fingers: each 0.5 mm from the cup, so each finger opened radius + 0.5 mm - 2 mm.
+  CHECK(grasp.gripper_position == Approx(radius + 5e-4 - 0.002).margin(1e-4));
+  CHECK(grasp.finger_distance == Approx(5e-4).margin(1e-4));
+  CHECK(grasp.jaw_distance == Approx(5e-4).margin(1e-4));
+  // The contacts: on both sides of the cup across the closing axis, none on the palm.
+  const Eigen::Vector3d across = grasp.palm_pose.linear() * Eigen::Vector3d::UnitY();
+  int left = 0, right = 0;
+  for (const auto& contact : grasp.contacts) {
+    const double side = (contact.point - cup.pose.translation()).dot(across);
+    left += side > 0.5 * radius;
+    right += side < -0.5 * radius;
+  }
+  CHECK(left > 0);
+  CHECK(right > 0);
+  CHECK(grasp.quality.force_closure);
+  // Too wide for both fingers fully open (2 x 0.04 m): refused, saying so.
+  const WorldObject jar{"jar", cup.pose, Shape::cylinder(0.045, 0.12), {}};
+  CHECK_THAT(grasps.configure(jar, Eigen::Isometry3d::Identity()).reason, Catch::Contains("does not fit"));
 }

@@ -1,7 +1,7 @@
 # The robot commands on robots nobody here wrote and on a broken copy of one of ours:
 #   taskmatrix init: writes first chain maps for the H1 and the G1 (Dex3 hands) from their URDFs
 #   alone, with mirror signs that `taskmatrix check` then passes, and for the mimic-joint test
-#   robot, leaving its followers out of every chain;
+#   robot, leaving its followers out of every chain, and for the bolted arm, with no base chain;
 #   taskmatrix exclusions: writes the H1's exclusions from its URDF and chain map alone;
 #   taskmatrix check: passes on the H1 with those exclusions and its postures, and fails, naming
 #   the chains, on humanoid26 with one mirror sign flipped.
@@ -16,6 +16,7 @@ function(run expect_code)
     message(FATAL_ERROR "taskmatrix exited with ${code}, expected ${expect_code}")
   endif()
   set(out "${out}" PARENT_SCOPE)
+  set(err "${err}" PARENT_SCOPE)
 endfunction()
 function(expect text)
   string(FIND "${out}" "${text}" at)
@@ -48,6 +49,56 @@ expect("note  joint wrist_roll follows elbow (URDF mimic): in no chain, its lead
 expect("note  joint finger_right_joint follows finger_left_joint (URDF mimic)")
 run(0 check --urdf ${mimic} --chains ${WORK_DIR}/mimic-init/mimic_arm.chains.xml)
 expect("all checks passed")
+
+# init on an arm bolted down (tests/data/bolted_arm: an empty `world` root, fixed to the pedestal):
+# no base chain, said so; its one arm (joints naming no side) as rightarm with its hand; the map loads and passes check. The project's map for it passes too,
+# with its exclusions and postures.
+set(bolted ${SOURCE_DIR}/tests/data/bolted_arm)
+run(0 init --urdf ${bolted}/bolted_arm.urdf -o ${WORK_DIR}/bolted-init/bolted_arm.chains.xml)
+expect("2 chains (rightarm righthand)")
+expect("note  root link world is empty and fixed to the robot (an arm bolted down): no base chain, no mobile base")
+expect("note  one arm, its joints' names saying no side: written as rightarm (its hand righthand)")
+file(READ ${WORK_DIR}/bolted-init/bolted_arm.chains.xml proposed)
+string(FIND "${proposed}" "base=\"true\"" at)
+if(NOT at EQUAL -1)
+  message(FATAL_ERROR "init proposed a base chain for an arm bolted down:\n${proposed}")
+endif()
+run(0 check --urdf ${bolted}/bolted_arm.urdf --chains ${WORK_DIR}/bolted-init/bolted_arm.chains.xml)
+expect("all checks passed")
+run(0 check --urdf ${bolted}/bolted_arm.urdf --chains ${bolted}/bolted_arm.chains.xml --robot-dir ${bolted}
+    --exclusions ${bolted}/bolted_arm.collision.xml)
+expect("ok    posture wave-posture.xml")
+expect("all checks passed")
+
+# A collision mesh found nowhere (the bolted arm's palm made a mesh no folder holds, its box kept
+# as the visual): refused by default, naming the link and the file; --missing-meshes visual takes
+# the visual box instead, leave-out drops it, each said on standard error.
+file(READ ${bolted}/bolted_arm.urdf arm)
+set(box "<collision><origin xyz=\"0 0 0.02\"/><geometry><box size=\"0.08 0.06 0.03\"/></geometry></collision>")
+string(REPLACE "<collision>" "<visual>" visual "${box}")
+string(REPLACE "</collision>" "</visual>" visual "${visual}")
+string(REPLACE "${box}" "${visual}<collision><geometry><mesh filename=\"package://gripper/palm.stl\"/></geometry></collision>"
+               meshed "${arm}")
+if(meshed STREQUAL arm)
+  message(FATAL_ERROR "the palm's collision box is not in bolted_arm.urdf: update this test")
+endif()
+file(WRITE ${WORK_DIR}/meshless/bolted_arm.urdf "${meshed}")
+set(meshless --urdf ${WORK_DIR}/meshless/bolted_arm.urdf --chains ${bolted}/bolted_arm.chains.xml --robot-dir ${bolted})
+run(1 check ${meshless})
+string(FIND "${err}" "link 'palm': collision mesh 'package://gripper/palm.stl' was not found" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the refusal does not name the link and the mesh: ${err}")
+endif()
+run(0 check ${meshless} --missing-meshes visual)
+string(FIND "${err}" "its collision is taken from its 1 visual shape(s) instead" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the visual stand-in is not said: ${err}")
+endif()
+run(0 check ${meshless} --missing-meshes leave-out)
+string(FIND "${err}" "left out of collision checks" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the mesh left out is not said: ${err}")
+endif()
 
 set(h1 ${SHARED_DIR}/robots/unitree_h1/h1.urdf)
 if(NOT EXISTS ${h1})

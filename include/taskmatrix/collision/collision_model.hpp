@@ -378,8 +378,9 @@ public:
     return best;
   }
 
-  /// The links moved by the joints of `chain`: each joint's child link and what is bolted to it by
-  /// fixed joints.
+  /// The links moved by the joints of `chain`: each joint's child link, the child link of every
+  /// URDF mimic joint that follows one of them (a gripper's second finger), and what is bolted to
+  /// them by fixed joints.
   std::vector<int> chain_links(ChainId chain) const {
     const auto& description = model_->description;
     std::vector<char> member(description.links.size(), 0);
@@ -387,12 +388,13 @@ public:
       const int j = model_->joint_of_index[static_cast<std::size_t>(joint)];
       member[static_cast<std::size_t>(description.joints[static_cast<std::size_t>(j)].child_link)] = 1;
     }
+    add_followers(chain, member);
     return close_over_fixed(member);
   }
 
   /// Hook for held objects: the links a held object may touch without counting as a collision.
-  /// Today the hand chain's links plus the link its joints hang from (the palm); the grasp skill
-  /// may narrow this to the contact links.
+  /// Today the hand chain's links (with the fingers that follow its joints by URDF mimic) plus the
+  /// link its joints hang from (the palm); the grasp skill may narrow this to the contact links.
   std::vector<int> hand_links(ChainId hand) const {
     const auto& description = model_->description;
     std::vector<char> member(description.links.size(), 0);
@@ -402,7 +404,18 @@ public:
       member[static_cast<std::size_t>(j.child_link)] = 1;
       member[static_cast<std::size_t>(j.parent_link)] = 1;
     }
+    add_followers(hand, member);
     return close_over_fixed(member);
+  }
+
+  /// Marks in `member` the child link of every mimic joint whose leader is a joint of `chain`.
+  void add_followers(ChainId chain, std::vector<char>& member) const {
+    const auto& joints = model_->chains[chain].joints;
+    for (const auto& mimic : model_->mimics)
+      if (std::find(joints.begin(), joints.end(), mimic.leader) != joints.end()) {
+        const int j = model_->joint_of_index[static_cast<std::size_t>(mimic.follower)];
+        member[static_cast<std::size_t>(model_->description.joints[static_cast<std::size_t>(j)].child_link)] = 1;
+      }
   }
 
   /// "a vs b, c vs d" with link names, for messages.

@@ -6,8 +6,10 @@
 /// the hand comes down the object's z axis, closing across its narrow side (boxes) or across any
 /// diameter (cylinders, spheres), turned as little as possible from where the palm is now.
 ///
-/// Works for one-joint parallel grippers whose finger slides along the joint axis towards a
-/// fixed jaw on the palm; the finger, jaw and palm are read off the robot's collision geometry.
+/// Works for one-joint parallel grippers whose finger slides along the joint axis towards a jaw:
+/// fixed on the palm, or a second finger that follows the first by a URDF mimic joint (as most
+/// two-finger grippers are published); the finger, jaw and palm are read off the robot's
+/// collision geometry.
 
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/grasp_quality.hpp>
@@ -19,6 +21,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -82,18 +85,30 @@ public:
     if (finger_.empty()) throw ModelError(who + ": the finger link has no collision geometry");
     closing_axis_ = (joint.origin.linear() * joint.axis).normalized();
     const Eigen::Vector3d finger_centre = joint.origin * finger_.front().geometry.origin.translation();
-    // The jaw: the palm-side primitive nearest the closed finger.
+    // The jaw: a second finger on the palm that follows this one (URDF mimic) ...
+    for (const auto& mimic : model.mimics) {
+      const int follower = model.joint_of_index[static_cast<std::size_t>(mimic.follower)];
+      const auto& other = model.description.joints[static_cast<std::size_t>(follower)];
+      const auto& geometry = links[static_cast<std::size_t>(other.child_link)].collision;
+      if (mimic.leader != joint.index || other.type != JointType::prismatic || geometry.empty() ||
+          !on_palm[static_cast<std::size_t>(other.parent_link)])
+        continue;
+      jaw_joint_ = follower;
+      jaw_parent_frame_ = fixed_pose[static_cast<std::size_t>(other.parent_link)];
+      jaw_finger_ = {Eigen::Isometry3d::Identity(), geometry.front(),
+                     detail::make_geometry(geometry.front().shape, who, model.mesh_collision).fcl};
+      break;
+    }
+    // ... else the palm-side primitive nearest the closed finger.
     double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < palm_.size(); ++k) {
+    for (std::size_t k = 0; k < palm_.size() && jaw_joint_ < 0; ++k) {
       const double d = (palm_[k].frame * palm_[k].geometry.origin.translation() - finger_centre).norm();
       if (d < nearest) {
         nearest = d;
         jaw_ = static_cast<int>(k);
       }
     }
-    if (jaw_ < 0) throw ModelError(who + ": no jaw on the palm for the finger to close against");
-    jaw_centre_ = palm_[static_cast<std::size_t>(jaw_)].frame *
-                  palm_[static_cast<std::size_t>(jaw_)].geometry.origin.translation();
+    if (jaw_ < 0 && jaw_joint_ < 0) throw ModelError(who + ": no jaw on the palm for the finger to close against");
     const Eigen::Vector3d along = finger_centre - closing_axis_ * closing_axis_.dot(finger_centre);
     if (!(along.norm() > 1e-9)) throw ModelError(who + ": the finger does not stick out of the palm");
     finger_direction_ = along.normalized();
@@ -150,7 +165,7 @@ public:
       // Midway between the finger (at q) and the jaw, placed on the target.
       const Eigen::Vector3d finger_centre =
           joint.origin * (joint.axis * q) + joint.origin.linear() * finger_.front().geometry.origin.translation();
-      const Eigen::Vector3d middle = 0.5 * (finger_centre + jaw_centre_);
+      const Eigen::Vector3d middle = 0.5 * (finger_centre + jaw_frame(q) * jaw_piece().geometry.origin.translation());
       Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
       palm.linear() = rotation;
       palm.translation() = target - rotation * middle;
@@ -165,7 +180,7 @@ public:
       Eigen::Isometry3d finger_frame = palm * joint.origin;
       finger_frame.translate(joint.axis * q);
       finger = distance_to(target_object, finger_frame, finger_.front());
-      jaw = distance_to(target_object, palm, palm_[static_cast<std::size_t>(jaw_)]);
+      jaw = distance_to(target_object, palm * jaw_link(q), jaw_piece());
       double palm_gap = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < palm_.size(); ++k)
         if (static_cast<int>(k) != jaw_) palm_gap = std::min(palm_gap, distance_to(target_object, palm, palm_[k]));
@@ -198,9 +213,9 @@ public:
     // Where the pads touch (within 1.5 mm past the contact gap), and how well that holds.
     Eigen::Isometry3d finger_frame = out.palm_pose * joint.origin;
     finger_frame.translate(joint.axis * open);
-    const Piece& jaw = palm_[static_cast<std::size_t>(jaw_)];
-    for (const auto& [piece, frame] : {std::pair<const Piece*, Eigen::Isometry3d>{&finger_.front(), finger_frame},
-                                       std::pair<const Piece*, Eigen::Isometry3d>{&jaw, out.palm_pose * jaw.frame}}) {
+    for (const auto& [piece, frame] :
+         {std::pair<const Piece*, Eigen::Isometry3d>{&finger_.front(), finger_frame},
+          std::pair<const Piece*, Eigen::Isometry3d>{&jaw_piece(), out.palm_pose * jaw_frame(open)}}) {
       const auto touched = touching(detail::half_extents(piece->geometry.shape), frame * piece->geometry.origin,
                                     object.shape, object.pose, contact + 1.5e-3, friction_);
       out.contacts.insert(out.contacts.end(), touched.begin(), touched.end());
@@ -217,6 +232,21 @@ private:
     CollisionGeometry geometry;
     std::shared_ptr<fcl::CollisionGeometryd> shape;
   };
+
+  // The jaw's piece: a primitive fixed on the palm, or the following finger's first one.
+  const Piece& jaw_piece() const { return jaw_joint_ < 0 ? palm_[static_cast<std::size_t>(jaw_)] : jaw_finger_; }
+  // In the palm frame at gripper opening `q`: the link pose distance_to() takes for the jaw's
+  // piece (the palm itself for a fixed jaw, whose piece carries its frame), and the frame the
+  // piece's origin is given in.
+  Eigen::Isometry3d jaw_link(double q) const { return jaw_joint_ < 0 ? Eigen::Isometry3d::Identity() : jaw_frame(q); }
+  Eigen::Isometry3d jaw_frame(double q) const {
+    if (jaw_joint_ < 0) return palm_[static_cast<std::size_t>(jaw_)].frame;
+    const auto& joint = model_->description.joints[static_cast<std::size_t>(jaw_joint_)];
+    const double position = std::clamp(joint.mimic_multiplier * q + joint.mimic_offset, joint.lower, joint.upper);
+    Eigen::Isometry3d frame = jaw_parent_frame_ * joint.origin;
+    frame.translate(joint.axis * position);
+    return frame;
+  }
 
   static fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
     fcl::Transform3d out = fcl::Transform3d::Identity();
@@ -242,10 +272,13 @@ private:
   ChainId hand_;
   int joint_ = -1;
   int palm_link_ = -1;
-  int jaw_ = -1;
+  int jaw_ = -1;        // the fixed jaw's index in palm_, or -1
+  int jaw_joint_ = -1;  // the following finger's joint (description index), or -1
+  Eigen::Isometry3d jaw_parent_frame_ = Eigen::Isometry3d::Identity();  // its parent link, palm frame
+  Piece jaw_finger_;
   std::vector<Piece> finger_;
   std::vector<Piece> palm_;
-  Eigen::Vector3d closing_axis_, finger_direction_, jaw_centre_;
+  Eigen::Vector3d closing_axis_, finger_direction_;
   double finger_length_ = 0;
   double friction_ = 0.5;
 };

@@ -55,6 +55,7 @@ struct ChainRequest {
   };
   std::array<Term, max_request_terms> terms{};  ///< the terms, first `size` valid
   int size = 0;                                 ///< number of terms
+  int left_out = 0;  ///< optional terms (`base?`) left out because this robot has no such chain
 };
 
 /// Why a chain request could not be granted.
@@ -164,24 +165,72 @@ public:
 
   /// Parses a space-separated request (`"singlearm base"`). Throws ModelError for an unknown name,
   /// saying whether it is a standard chain this robot lacks or a name nobody knows.
+  ///
+  /// A word ending in `?` is optional (`"singlearm base?"`): where the robot has that chain, it is
+  /// a term like any other (granted only when free); where it has none (`base` on an arm bolted
+  /// to a table, an abstract chain without candidates), it is left out of the request and counted
+  /// in `left_out`. Optional terms come after the required ones, so a required term keeps its
+  /// place in `TaskContext::resolved`. A word nobody knows is refused, optional or not.
   ChainRequest parse(std::string_view text) const {
     ChainRequest request;
-    for_each_word(text, [&](std::string_view word) {
-      if (request.size == max_request_terms)
-        throw ModelError("chain request '" + std::string(text) + "' names more than 8 chains");
+    bool optional_seen = false;
+    for_each_word(text, [&](std::string_view written) {
+      const bool optional = is_optional(written);
+      const std::string_view word = chain_word(written);
+      if (word.empty()) throw ModelError("chain request '" + std::string(text) + "': '?' follows no chain name");
+      if (!optional && optional_seen)
+        throw ModelError("chain request '" + std::string(text) + "': required chain '" + std::string(word) +
+                         "' after an optional one; write the optional chains (name?) last");
+      optional_seen = optional_seen || optional;
       ChainRequest::Term term;
       if (auto id = find(word)) {
         term.index = *id;
-      } else if (auto abstract = find_abstract(word)) {
+      } else if (auto abstract = find_abstract(word);
+                 abstract && !(optional && abstract_[*abstract].candidates.empty())) {
         term.abstract = true;
         term.index = *abstract;
+      } else if (optional && (abstract || is_standard(word))) {
+        ++request.left_out;
+        return;
       } else {
         throw ModelError(unknown_message(word));
       }
+      if (request.size == max_request_terms)
+        throw ModelError("chain request '" + std::string(text) + "' names more than 8 chains");
       request.terms[static_cast<std::size_t>(request.size++)] = term;
     });
-    if (request.size == 0) throw ModelError("empty chain request: name at least one chain");
+    if (request.size == 0 && request.left_out == 0) throw ModelError("empty chain request: name at least one chain");
     return request;
+  }
+
+  /// True for an optional word of a chain request (`base?`).
+  static bool is_optional(std::string_view word) noexcept { return !word.empty() && word.back() == '?'; }
+  /// The chain a word of a request names, without the optional mark (`base?` names `base`).
+  static std::string_view chain_word(std::string_view word) noexcept {
+    return is_optional(word) ? word.substr(0, word.size() - 1) : word;
+  }
+  /// True for a standard chain name (paper III-A) or a standard abstract one.
+  static bool is_standard(std::string_view word) noexcept {
+    return std::find(standard_chain_names.begin(), standard_chain_names.end(), word) != standard_chain_names.end() ||
+           std::find(standard_abstract_chain_names.begin(), standard_abstract_chain_names.end(), word) !=
+               standard_abstract_chain_names.end();
+  }
+  /// Adds the request word `word` to `words` unless it names a chain already there; a required
+  /// word (`base`) replaces an optional one (`base?`). The optional words stay after the required
+  /// ones, as parse() wants them: how the chains of several tasks are merged into one request.
+  static void merge_word(std::vector<std::string>& words, std::string_view word) {
+    const std::string_view name = chain_word(word);
+    const auto same =
+        std::find_if(words.begin(), words.end(), [&](const std::string& other) { return chain_word(other) == name; });
+    if (same == words.end())
+      words.emplace_back(word);
+    else if (is_optional(*same) && !is_optional(word))
+      *same = std::string(word);
+    std::stable_partition(words.begin(), words.end(), [](const std::string& w) { return !is_optional(w); });
+  }
+  /// True when the robot has a base chain (a mobile base): false for an arm bolted to a table.
+  bool has_base() const noexcept {
+    return std::any_of(chains_.begin(), chains_.end(), [](const ChainInfo& chain) { return chain.base; });
   }
 
   /// Resolves a request against the chains in use, all or nothing. Specific terms must be free;
@@ -349,10 +398,7 @@ private:
   }
 
   std::string unknown_message(std::string_view name) const {
-    const bool standard =
-        std::find(standard_chain_names.begin(), standard_chain_names.end(), name) != standard_chain_names.end() ||
-        std::find(standard_abstract_chain_names.begin(), standard_abstract_chain_names.end(), name) !=
-            standard_abstract_chain_names.end();
+    const bool standard = is_standard(name);
     std::string out = standard ? "chain '" + std::string(name) + "' is absent on this robot"
                                : "unknown chain '" + std::string(name) + "'";
     out += "; this robot has:";

@@ -8,6 +8,7 @@
 /// (humanoid26, dualarm) are folders like any other, named by installed_robot().
 /// Core: strings only, no dependency.
 
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -15,6 +16,15 @@
 #include <vector>
 
 namespace taskmatrix {
+
+/// What loading a URDF does with a collision mesh found nowhere (io::UrdfOptions::missing_meshes
+/// says it in full): refuse the file (the default), leave that geometry out of collision, or take
+/// the link's collision from its visual geometry. Each geometry left out or replaced is a warning.
+enum class MissingMesh : std::uint8_t {
+  refuse,     ///< a LoadError naming the link, the file and the places searched
+  leave_out,  ///< the link is checked without it
+  visual,     ///< the link's <visual> geometry stands in for it
+};
 
 /// Where one robot's files are. Every path is used as given (relative paths are relative to the
 /// working directory); an empty one means the robot has no such file, and whatever needs it says
@@ -28,6 +38,8 @@ struct RobotResources {
   std::string motions;     ///< the folder of its trajectory sets (`trajectory-set="x.xml"`)
   /// Folders `package://` and relative mesh names are looked for in, after the URDF's own folder.
   std::vector<std::string> package_paths;
+  /// What a collision mesh its URDF names and no folder holds does (default: refuse the URDF).
+  MissingMesh missing_meshes = MissingMesh::refuse;
 
   /// The conventional layout of a robot folder `folder` for the robot `name`: `<name>.urdf`,
   /// `<name>.chains.xml`, `<name>.collision.xml`, `postures/` and `motions/` in it. Nothing is

@@ -254,7 +254,8 @@ RobotModel<R> load_robot_model(const std::string& chain_map_path) {
 }
 
 /// Loads robot `R` from its resources: `resources.chain_map` (required), the URDF it names (or
-/// `resources.urdf` when set), meshes also looked for in `resources.package_paths`. Throws
+/// `resources.urdf` when set), meshes also looked for in `resources.package_paths`, a collision
+/// mesh found nowhere treated as `resources.missing_meshes` says (default: refused). Throws
 /// LoadError naming the file, line and element of the first problem, or the missing field.
 template <class R>
 RobotModel<R> load_robot_model(const RobotResources& resources) {
@@ -264,6 +265,7 @@ RobotModel<R> load_robot_model(const RobotResources& resources) {
                     "RobotResources::in_folder(folder, name) for the conventional layout)");
   UrdfOptions options;
   options.mesh_folders = resources.package_paths;
+  options.missing_meshes = resources.missing_meshes;
   if (!resources.urdf.empty()) return load_robot_model<R>(resources.urdf, resources.chain_map, options);
   const detail::XmlDocument xml(resources.chain_map);
   const std::string urdf = xml.required(xml.root("chain-map"), "urdf");

@@ -7,6 +7,7 @@
 
 #include <taskmatrix/core/error.hpp>
 #include <taskmatrix/core/robot_description.hpp>
+#include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/io/detail/xml_document.hpp>
 #include <taskmatrix/io/limits.hpp>
 
@@ -49,7 +50,7 @@ struct UrdfOptions {
   /// primitive, and every visual mesh that can be found, in place of the collision meshes that
   /// cannot; refused as by default when the link has no visual geometry that can be used). Each
   /// geometry left out or replaced is listed in RobotDescription::warnings. Never a silent skip.
-  enum class MissingMesh { refuse, leave_out, visual };
+  using MissingMesh = taskmatrix::MissingMesh;
   MissingMesh missing_meshes = MissingMesh::refuse;  ///< see MissingMesh
 };
 

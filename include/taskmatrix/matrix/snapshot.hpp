@@ -257,7 +257,7 @@ private:
           const ChainRequest one = model_->chains.parse(word);
           add_keys(one, add);
         } catch (const ModelError&) {
-          add(std::string(word));
+          add(std::string(ChainTable::chain_word(word)));
         }
       });
       return keys;

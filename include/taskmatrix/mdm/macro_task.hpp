@@ -422,9 +422,8 @@ public:
     if (!has_chains_) {
       std::vector<std::string> words;
       for (const auto& state : states_)
-        ChainTable::for_each_word(state.task->chains(), [&](std::string_view word) {
-          if (std::find(words.begin(), words.end(), word) == words.end()) words.emplace_back(word);
-        });
+        ChainTable::for_each_word(state.task->chains(),
+                                  [&](std::string_view word) { ChainTable::merge_word(words, word); });
       for (const auto& word : words) chains += (chains.empty() ? "" : " ") + word;
     }
     auto task = std::shared_ptr<MacroTask<R>>(new MacroTask<R>(name_, chains, schema_));

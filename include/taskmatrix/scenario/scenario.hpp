@@ -164,7 +164,7 @@ std::shared_ptr<const MacroTask<R>> pick_and_place(const Library<R>& lib) {
     throw ModelError("pick-and-place needs a grasp skill, and robot '" + lib.model->name +
                      "' has none: " + lib.grasping_unavailable);
   return MacroBuilder<R>("pick-and-place")
-      .chains("singlearm singlehand base")
+      .chains("singlearm singlehand base?")
       .parameter("object", ParameterType::object)
       .parameter("place", ParameterType::vector3)
       .state("let-go-first", lib.release)

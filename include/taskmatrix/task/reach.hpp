@@ -3,7 +3,8 @@
 /// The reach task (paper V-C): bring a hand somewhere in the world without collision; when it is
 /// out of the arm's reach, walk the base closer first (where to: the base-placement skill; how: the
 /// locomotion skill), then reach (inverse kinematics for the goal, the motion-planning skill for
-/// the path). Chains: `singlearm base`.
+/// the path). Chains: `singlearm base?`: on a robot without a mobile base (an arm bolted to a
+/// table) the arm reaches alone, and a goal out of its reach from where it stands fails, saying so.
 ///
 /// Parameters: exactly one of `target`, `object` and `place` says where; `tolerance` (float, m,
 /// default 0.01) is how close the tip, palm or object must end.
@@ -64,7 +65,7 @@ public:
   /// A reach task planning with `planner`; `grasping` (optional) configures grasps for `object`.
   explicit ReachTask(std::shared_ptr<MotionPlanningSkill<R>> planner, std::string name = "reach",
                      std::shared_ptr<GraspingSkill<R>> grasping = nullptr)
-      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base", make_schema()),
+      : Task<R>(std::move(name), TaskClass::procedural, "singlearm base?", make_schema()),
         planner_(std::move(planner)),
         grasping_(std::move(grasping)) {
     if (!planner_) throw ModelError("task '" + this->name() + "' needs a motion-planning skill");
@@ -109,6 +110,8 @@ public:
   StepResult start(TaskContext<R>& context, Outbox&) override {
     const auto& m = *model_;
     arm_ = context.resolved[0];
+    mobile_ = false;  // granted a base: it can walk closer; none on this robot: the arm alone
+    context.granted.for_each([&](ChainId id) { mobile_ = mobile_ || m.chains[id].base; });
     tip_ = *m.description.find_link(m.chains[arm_].tip_link);
     ik_ = std::make_unique<InverseKinematics<R>>(m, ChainSet::of(arm_));
     placement_ = std::make_unique<BasePlacement<R>>(m, arm_);
@@ -242,6 +245,7 @@ private:
     const auto& m = *model_;
     if (auto failure = try_from_here(context, outbox, false)) return *failure;
     if (phase_ == Phase::moving) return StepResult::running();
+    if (!mobile_) return from_where_it_stands(context, outbox);
     std::string blocked = blocked_;
     const double radius = footprint_radius(m, context.robot.position);
     const auto obstacles = floor_obstacles(context.world, 2.5);
@@ -280,6 +284,29 @@ private:
     walker_.emplace(std::move(path), m.base.max_linear_velocity, m.base.max_angular_velocity);
     phase_ = Phase::walking;
     return StepResult::running();
+  }
+
+  // A robot without a mobile base: a place tilted if that is the only way, else out of reach, why.
+  StepResult from_where_it_stands(TaskContext<R>& context, Outbox& outbox) {
+    const auto& m = *model_;
+    std::string blocked = blocked_;
+    if (mode_ == ReachMode::place) {
+      if (auto failure = try_from_here(context, outbox, true)) return *failure;
+      if (phase_ == Phase::moving) return StepResult::running();
+      if (blocked.empty()) blocked = blocked_;
+    }
+    if (!blocked.empty()) return StepResult::failed(blocked);
+    std::string closest;
+    if (std::isfinite(closest_)) closest = " (the nearest it came was " + std::to_string(closest_) + " m away)";
+    return StepResult::failed("out of reach: arm '" + m.chains[arm_].name + "' cannot take " + goal_subject() +
+                              " to the " + goal_name() + closest + ", and " + m.name +
+                              " has no mobile base to move closer (its chain map has no base chain)");
+  }
+
+  std::string goal_subject() const {
+    return mode_ == ReachMode::target   ? "its tip '" + model_->chains[arm_].tip_link + "'"
+           : mode_ == ReachMode::object ? std::string("the palm")
+                                        : std::string("the held object");
   }
 
   // The arm with the palm `lift_height` higher (its orientation kept when the arm can), free of
@@ -427,6 +454,7 @@ private:
     std::string collision;
     bool converged = false;
     blocked_.clear();
+    closest_ = std::numeric_limits<double>::infinity();
     for (std::size_t g = 0; g < goals_.size() + (anyhow && fallback_ ? 1 : 0) && !solution; ++g) {
       const IkGoal& goal = g < goals_.size() ? goals_[g] : *fallback_;
       IkOptions options = ik_options(goal);
@@ -437,6 +465,7 @@ private:
         if (attempt > 1) randomise_joints(*model_, model_->chains[arm_].joints, seed, rng);
         options.seed = attempt;
         const auto ik = ik_->solve(goal, seed, context.robot.base, options);
+        closest_ = std::min(closest_, ik.position_error);
         if (!ik.converged) continue;
         converged = true;
         if (planner_->valid(ik.position, context.robot.base, context.world, &collision)) solution = ik.position;
@@ -504,6 +533,8 @@ private:
   int tip_ = -1, palm_ = -1;
   Eigen::Isometry3d grip_ = Eigen::Isometry3d::Identity();  // place: the held object in the palm frame
   std::string blocked_;                            // from try_from_here(): reached, but only in collision (why)
+  double closest_ = 0;                             // from try_from_here(): the least position error IK reached, m
+  bool mobile_ = true;                             // granted a base chain: it may walk or step closer
   std::vector<IkGoal> goals_;                      // tried from here, in order; the first is the exact one stood for
   std::optional<IkGoal> fallback_;                 // place: the object's origin there, however it turns
   Eigen::Vector3d aim_ = Eigen::Vector3d::Zero();  // where reached() must end

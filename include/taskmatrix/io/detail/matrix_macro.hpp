@@ -289,7 +289,7 @@ private:
       for (const auto& child : children_)
         if (std::string_view(child.name()) == "state")
           for (const auto& word : words_of(loader_.resolve_task(child.attribute("task").value(), child)->chains()))
-            if (std::find(chains.begin(), chains.end(), word) == chains.end()) chains.push_back(word);
+            ChainTable::merge_word(chains, word);
     auto task = Applicability<R>::placeholder(item_.name, TaskClass::macro, join_words(chains), schema_);
     for (const auto& c : common_.pre) task->require(c);
     for (const auto& c : common_.in) task->maintain(c);

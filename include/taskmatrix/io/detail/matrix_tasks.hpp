@@ -222,7 +222,7 @@ std::shared_ptr<const Task<R>> build_procedural_task(MatrixLoader<R>& loader, Ta
   std::shared_ptr<Task<R>> task = factory != procedures.end() ? built_in_task(loader, item, spec, factory->second)
                                                               : plugin_task(loader, item, spec);
   if (const auto chains = reader.optional(node, "kinematic-chain");
-      chains && !dynamic_cast<const NotApplicableTask<R>*>(task.get()) && words_of(*chains) != words_of(task->chains()))
+      chains && !dynamic_cast<const NotApplicableTask<R>*>(task.get()) && !same_chains(*chains, task->chains()))
     reader.fail(node, "kinematic-chain: library '" + spec.library + "' makes a task on '" + task->chains() +
                           "', not '" + *chains + "': write kinematic-chain=\"" + task->chains() + "\" or leave it out");
   return finish_task(loader, item, std::move(task), common);
