@@ -274,8 +274,9 @@ inline void write_base(std::ostream& xml, const RobotDescription& d, double lowe
 /// singleleg; mirror pairs (left/right, l_/r_ names) with their signs computed from the joint axes
 /// at zero (a pitch axis keeps its sign, roll and yaw flip it); the base at the root link, its
 /// height the root's above the lowest link origin, and a base chain unless the URDF bolts the
-/// robot down (an empty root link fixed to the rest: then it has no mobile base). What it could not decide is said in the file
-/// and on standard output. Returns 0 when written.
+/// robot down (an empty root link fixed to the rest: then it has no mobile base). One arm whose
+/// joints name no side is the right arm, its hand the right hand. What it could not decide is said
+/// in the file and on standard output. Returns 0 when written.
 inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, const std::string& chain_map) {
   const RobotDescription d = io::read_urdf(urdf, FileLimits{}, options);
   // Link poses at zero, parents first.
@@ -342,10 +343,12 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
     xml << "\"/>\n";
   }
   if (!bolted) xml << "  <chain name=\"base\" base=\"true\"/>\n";
-  for (const char* part : {"arm", "hand", "leg"})
-    if (chains.count(std::string("right") + part) && (chains.count(std::string("left") + part) || single))
-      xml << "  <abstract name=\"single" << part << "\" of=\"right" << part
-          << (single ? std::string() : std::string(" left") + part) << "\"/>\n";
+  for (const std::string part : {"arm", "hand", "leg"}) {
+    const bool alone = single && part != "leg";  // the one arm and its hand have no partner
+    if (chains.count("right" + part) && (chains.count("left" + part) || alone))
+      xml << "  <abstract name=\"single" << part << "\" of=\"right" << part << (alone ? "" : " left" + part)
+          << "\"/>\n";
+  }
   if (single)
     said.push_back(
         "one arm, its joints' names saying no side: written as rightarm (its hand righthand) so that "
@@ -353,7 +356,8 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
   // Mirror pairs: the right joint's axis reflected in the robot's x-z plane against the left's.
   const Eigen::Vector3d flip(1, -1, 1);
   for (const auto& name : order) {
-    if (name.rfind("right", 0) != 0 || single) continue;  // one arm: nothing to mirror
+    const bool alone = single && (name == "rightarm" || name == "righthand");  // one arm: nothing to mirror
+    if (name.rfind("right", 0) != 0 || alone) continue;
     for (int k : chains[name]) {
       const auto& right = d.joints[static_cast<std::size_t>(k)];
       const int other = d.find_joint(detail::partner_name(right.name)).value_or(-1);
