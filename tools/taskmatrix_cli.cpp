@@ -410,9 +410,7 @@ private:
     }
     if (request.left_out > 0)  // the optional words this robot has no chain for
       ChainTable::for_each_word(t.chains(), [&](std::string_view word) {
-        const auto abstract = model_.chains.find_abstract(ChainTable::chain_word(word));
-        if (ChainTable::is_optional(word) && !model_.chains.find(ChainTable::chain_word(word)) &&
-            (!abstract || model_.chains.abstract_chains()[*abstract].candidates.empty()))
+        if (ChainTable::is_optional(word) && !model_.chains.has(ChainTable::chain_word(word)))
           std::cout << ' ' << word << "=(none on this robot: left out)";
       });
     std::cout << '\n';

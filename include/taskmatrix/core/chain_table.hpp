@@ -228,6 +228,14 @@ public:
       *same = std::string(word);
     std::stable_partition(words.begin(), words.end(), [](const std::string& w) { return !is_optional(w); });
   }
+  /// True when this robot has the chain `name`: a specific chain by name or role, or an abstract
+  /// chain with at least one candidate. An optional word (`base?`) the robot lacks is left out of
+  /// a request (parse()).
+  bool has(std::string_view name) const noexcept {
+    if (find(name)) return true;
+    const auto abstract = find_abstract(name);
+    return abstract && !abstract_[*abstract].candidates.empty();
+  }
   /// True when the robot has a base chain (a mobile base): false for an arm bolted to a table.
   bool has_base() const noexcept {
     return std::any_of(chains_.begin(), chains_.end(), [](const ChainInfo& chain) { return chain.base; });

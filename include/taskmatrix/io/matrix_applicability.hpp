@@ -36,9 +36,6 @@ enum class MissingParts {
 
 namespace detail {
 
-/// Whether `word` is a standard chain name (paper III-A) or a standard abstract one.
-inline bool is_standard_chain(std::string_view word) { return ChainTable::is_standard(word); }
-
 /// The part a standard chain is, in words: `singlehand` is "hand", `lefthand` "left hand".
 inline std::string part_name(std::string_view word) {
   if (word == "base") return "mobile base";
@@ -67,15 +64,14 @@ public:
   /// True for a standard chain (or abstract chain) this robot does not have, or has no candidate of.
   /// An optional word (`base?`) is never lacking: a robot without that chain runs the task without it.
   bool lacks(std::string_view word) const {
-    if (ChainTable::is_optional(word) || !is_standard_chain(word) || model_.chains.find(word)) return false;
-    const auto abstract = model_.chains.find_abstract(word);
-    return !abstract || model_.chains.abstract_chains()[*abstract].candidates.empty();
+    return !ChainTable::is_optional(word) && ChainTable::is_standard(word) && !model_.chains.has(word);
   }
   /// True when a word of `chains` is no chain of this robot and no standard one either (a typo).
   bool names_unknown(const std::string& chains) const {
     for (const auto& written : words_of(chains)) {
       const std::string_view word = ChainTable::chain_word(written);
-      if (!model_.chains.find(word) && !model_.chains.find_abstract(word) && !is_standard_chain(word)) return true;
+      if (!model_.chains.find(word) && !model_.chains.find_abstract(word) && !ChainTable::is_standard(word))
+        return true;
     }
     return false;
   }
