@@ -350,3 +350,126 @@ TEST_CASE(
     CHECK(std::abs(moved) < 1e-12);
   }
 }
+
+namespace {
+// Drives the right elbow down at its velocity limit, into its lower limit, where the set-point
+// stops dead.
+class IntoLimit final : public Task<R> {
+public:
+  explicit IntoLimit(double period)
+      : Task<R>("into-limit", TaskClass::procedural, "rightarm", ParameterSchema{}), period_(period) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>& m, const Parameters&) const override {
+    return std::make_unique<Run>(m.chains[m.chains.at("rightarm")].joints[3], period_);
+  }
+
+private:
+  class Run final : public TaskRun<R> {
+  public:
+    Run(int joint, double period) : joint_(joint), period_(period) {}
+    StepResult start(TaskContext<R>& context, Outbox&) override {
+      from_ = static_cast<double>(context.robot.position(joint_));
+      return StepResult::running();
+    }
+    StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox&) override {
+      const auto& m = context.model;
+      const double speed = static_cast<double>(m.max_velocity(joint_));
+      ++steps_;
+      command.set(joint_, std::max(static_cast<double>(m.lower(joint_)), from_ - speed * period_ * steps_));
+      return StepResult::running();
+    }
+
+  private:
+    int joint_;
+    double period_, from_ = 0;
+    int steps_ = 0;
+  };
+  double period_;
+};
+
+// Commands the base a step in velocity: forward, sideways and turning at once.
+class Drive final : public Task<R> {
+public:
+  Drive() : Task<R>("drive", TaskClass::procedural, "base", ParameterSchema{}) {}
+  std::unique_ptr<TaskRun<R>> instantiate(const RobotModel<R>&, const Parameters&) const override {
+    return std::make_unique<Run>();
+  }
+
+private:
+  class Run final : public TaskRun<R> {
+    StepResult step(TaskContext<R>&, GuardedCommand<R>& command, Outbox&) override {
+      command.set_base(BaseVelocity{0.4, 0.1, 0.8});
+      return StepResult::running();
+    }
+  };
+};
+}  // namespace
+
+TEST_CASE("a set-point driven into a joint limit brakes ahead of it, at rest on the limit, never past it",
+          "[exec][faults][filter]") {
+  const auto& m = test::model<R>();
+  const double period = 0.002;
+  FilterRig rig(period);
+  auto& [sim, world, manager, command] = rig;
+  const int elbow = m.chains[m.chains.at("rightarm")].joints[3];
+  const double lower = m.lower(elbow);
+  REQUIRE(sim.state().position(elbow) - lower > 0.3);  // room to get up to speed on the way
+  const auto run = manager.request(std::make_shared<IntoLimit>(period));
+  REQUIRE(run);
+  const double most = 1.05 * m.max_velocity(elbow) * period;
+  const double change = 1.05 * m.max_acceleration(elbow) * period * period;
+  double was = sim.state().position(elbow), moved = 0, fastest = 0;
+  int ticks = 0, at_limit = 0;
+  for (; ticks < 5000 && at_limit < 10; ++ticks) {
+    manager.tick(sim.time(), command);
+    sim.step(command);
+    const double q = command.position(elbow), move = q - was;
+    CHECK(q >= lower);
+    CHECK(std::abs(move) <= most + 1e-12);
+    CHECK(std::abs(move - moved) <= change + 1e-12);  // no stop dead at the limit either
+    fastest = std::max(fastest, std::abs(move));
+    was = q;
+    moved = move;
+    at_limit = q == lower ? at_limit + 1 : 0;
+  }
+  CHECK(manager.status(run.id) == TaskStatus::running);
+  CHECK(at_limit == 10);         // it got there, and stays there
+  CHECK(moved == 0);             // at rest
+  CHECK(fastest >= 0.9 * most);  // it was going at its velocity limit on the way
+}
+
+TEST_CASE("the base's velocity changes no faster than its acceleration limits, starting and stopping",
+          "[exec][faults][filter]") {
+  RobotModel<R> m = test::model<R>();
+  m.base.max_linear_acceleration = 0.5;   // m/s^2
+  m.base.max_angular_acceleration = 1.0;  // rad/s^2
+  const double period = 0.005;
+  KinematicSimulator<R> sim(m, period, FilterRig::rest());
+  WorldState world;
+  ExecutionManager<R> manager(m, sim, world);
+  auto command = sim.hold();
+  const auto drive = manager.request(std::make_shared<Drive>());
+  REQUIRE(drive);
+  BaseVelocity was{};
+  double worst_linear = 0, worst_turn = 0;
+  auto tick = [&] {
+    manager.tick(sim.time(), command);
+    sim.step(command);
+    const BaseVelocity& b = command.base_velocity;
+    worst_linear = std::max(worst_linear, std::hypot(b.forward - was.forward, b.left - was.left) / period);
+    worst_turn = std::max(worst_turn, std::abs(b.turn - was.turn) / period);
+    was = b;
+  };
+  int ticks = 0;
+  for (; ticks < 1000 && !(command.base_velocity.forward == 0.4 && command.base_velocity.turn == 0.8); ++ticks) tick();
+  // A step to (0.4, 0.1) m/s takes hypot(0.4, 0.1) / 0.5 = 0.82 s; to 0.8 rad/s takes 0.8 s.
+  CHECK(ticks * period == Approx(std::hypot(0.4, 0.1) / 0.5).margin(2 * period));
+  CHECK(command.base_velocity.left == Approx(0.1));
+  manager.force_quit(drive.id);
+  int stopping = 0;
+  for (; stopping < 1000 && !(command.base_velocity.forward == 0 && command.base_velocity.turn == 0); ++stopping)
+    tick();
+  CHECK(manager.status(drive.id) == TaskStatus::force_quit);
+  CHECK(stopping * period == Approx(std::hypot(0.4, 0.1) / 0.5).margin(2 * period));  // it brakes, not stops dead
+  CHECK(worst_linear <= 0.5 * (1 + 1e-9));
+  CHECK(worst_turn <= 1.0 * (1 + 1e-9));
+}

@@ -359,6 +359,23 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
     CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
                Catch::Contains("'height' must be a finite number, not 'tall'"));
   }
+  SECTION("base acceleration limits: read when given, refused when not positive") {
+    const std::string text = with("max-angular-velocity=\"1.0\"",
+                                  "max-angular-velocity=\"1.0\" max-linear-acceleration=\"0.5\" "
+                                  "max-angular-acceleration=\"2\"");
+    const TempFile file("base_acceleration.chains.xml", text);
+    const auto m = io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path);
+    CHECK(m.base.max_linear_acceleration == 0.5);
+    CHECK(m.base.max_angular_acceleration == 2);
+    CHECK(std::isinf(io::load_robot_model<Humanoid26>().base.max_linear_acceleration));  // absent: unbounded
+    const std::string zero =
+        with("max-angular-velocity=\"1.0\"", "max-angular-velocity=\"1.0\" max-angular-acceleration=\"0\"");
+    const TempFile bad("base_acceleration_zero.chains.xml", zero);
+    const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), bad.path); });
+    CHECK(error.element() == "base");
+    CHECK(error.line() == line_of(zero, "max-angular-acceleration"));
+    CHECK_THAT(error.what(), Catch::Contains("base acceleration limits must be positive (leave them out for none)"));
+  }
   SECTION("a base that is not the URDF root") {
     const std::string text = with("root-link=\"pelvis\"", "root-link=\"torso\"");
     const TempFile file("root.chains.xml", text);

@@ -8,8 +8,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace taskmatrix;
@@ -58,6 +63,14 @@ bool wave_scene(planning::MotionPlanner<R>& planner, const JointVector<R>& start
       return true;
   }
   return false;
+}
+
+template <class R>
+bool same_path(const planning::PlanResult<R>& a, const planning::PlanResult<R>& b) {
+  if (!a.success || !b.success || a.waypoints.size() != b.waypoints.size()) return false;
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+    if (a.waypoints[i] != b.waypoints[i]) return false;
+  return true;
 }
 
 }  // namespace
@@ -257,4 +270,87 @@ TEST_CASE("a run-time robot plans like the compiled one", "[planning]") {
   REQUIRE(result.success);
   CHECK(planner.path_is_collision_free(result, 0.002));
   for (int joint : wave.joints) CHECK(result.waypoints.back()(joint) == Approx(wave.position(joint)).margin(1e-9));
+}
+
+TEST_CASE("each plan's random numbers are its own: the same path beside other plans, OMPL's seed untouched",
+          "[planning][threads]") {
+  using R = test::Humanoid26;
+  const auto wave = test::posture<R>("wave-posture.xml");
+  const JointVector<R> start = test::posture_vector<R>("rest.xml");
+  JointVector<R> goal = start;
+  wave.apply_to(goal);
+  auto mine = make_planner<R>();
+  auto theirs = make_planner<R>();
+  WorldState world;
+  REQUIRE(wave_scene(mine, start, goal, world));
+  theirs.set_world(world);
+
+  planning::PlannerOptions options;
+  options.seed = 7;
+  planning::PlannerOptions other = options;
+  other.planner = "RRT";
+  other.seed = 9;
+
+  // The program's own seeding of OMPL is left alone: after a plan, the generators it makes still
+  // follow the seed it set, not the plan's.
+  const auto program_seed_after_plan = [&](std::uint_fast32_t program_seed, planning::PlanResult<R>& plan) {
+    const auto level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // OMPL warns about re-seeding after the first number
+    ompl::RNG::setSeed(program_seed);
+    ompl::msg::setLogLevel(level);
+    plan = mine.plan(start, wave, options);
+    return ompl::RNG().getLocalSeed();
+  };
+  planning::PlanResult<R> alone, again;
+  CHECK(program_seed_after_plan(4242, alone) != program_seed_after_plan(4243, again));
+  REQUIRE(alone.success);
+  CHECK(same_path(alone, again));
+  const auto other_alone = theirs.plan(start, wave, other);
+  REQUIRE(other_alone.success);
+  options.seed = 8;
+  CHECK_FALSE(same_path(alone, mine.plan(start, wave, options)));  // the seed does choose the path
+  options.seed = 7;
+
+  // Beside another plan on another thread, and another OMPL user making generators all the while
+  // (each draws its seed from OMPL's process-wide seed generator), the plans come out the same.
+  constexpr int rounds = 3;
+  std::atomic<bool> done{false};
+  std::vector<char> theirs_same(rounds, 0);
+  std::thread noise([&] {
+    double sum = 0;
+    while (!done.load()) {
+      ompl::RNG generator;
+      sum += generator.uniform01();
+    }
+    volatile double sink = sum;  // Catch's checks are for the test's own thread
+    (void)sink;
+  });
+  std::thread beside([&] {
+    for (int k = 0; k < rounds; ++k)
+      theirs_same[static_cast<std::size_t>(k)] = same_path(other_alone, theirs.plan(start, wave, other));
+  });
+  int mine_same = 0;
+  for (int k = 0; k < rounds; ++k) mine_same += same_path(alone, mine.plan(start, wave, options)) ? 1 : 0;
+  beside.join();
+  done = true;
+  noise.join();
+  CHECK(mine_same == rounds);
+  for (char same : theirs_same) CHECK(same);
+
+  // KPIECE1 keeps a generator out of reach: it is made from OMPL's seed generator, reset to the
+  // plan's seed under a lock every plan makes its OMPL objects under. Beside another plan, it
+  // still comes out the same.
+  options.planner = "KPIECE1";
+  const auto kpiece = mine.plan(start, wave, options);
+  REQUIRE(kpiece.success);
+  std::fill(theirs_same.begin(), theirs_same.end(), 0);
+  std::thread beside_kpiece([&] {
+    for (int k = 0; k < rounds; ++k)
+      theirs_same[static_cast<std::size_t>(k)] = same_path(other_alone, theirs.plan(start, wave, other));
+  });
+  mine_same = 0;
+  for (int k = 0; k < rounds; ++k) mine_same += same_path(kpiece, mine.plan(start, wave, options)) ? 1 : 0;
+  beside_kpiece.join();
+  CHECK(mine_same == rounds);
+  for (char same : theirs_same) CHECK(same);
 }

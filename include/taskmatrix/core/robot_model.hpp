@@ -10,6 +10,7 @@
 #include <taskmatrix/core/robot_traits.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +24,11 @@ struct BaseSpec {
   double height = 0;                ///< height of the root link frame above the floor, m
   double max_linear_velocity = 0;   ///< m/s in the plane
   double max_angular_velocity = 0;  ///< rad/s about the vertical
+  /// m/s^2 in the plane: how fast the safety filter lets the commanded base velocity change
+  /// (infinite, the default: not bounded).
+  double max_linear_acceleration = std::numeric_limits<double>::infinity();
+  /// rad/s^2 about the vertical, likewise (infinite, the default: not bounded).
+  double max_angular_acceleration = std::numeric_limits<double>::infinity();
 };
 
 /// A URDF `mimic` joint in joint-vector indices: `follower = multiplier * leader + offset`.

@@ -169,6 +169,7 @@ public:
     if (!have_safe_) {  // the first tick: what the robot is told to hold now is safe
       safe_ = command.position;
       written_ = command.position;
+      safe_base_ = command.base_velocity;
       have_safe_ = true;
     }
     tick_command_ = &command;
@@ -213,7 +214,7 @@ public:
       }
       finish(static_cast<int>(i), result);
     }
-    detail::manager::filter_command(*model_, safe_, safe_velocity_, written_, options_.period, command);
+    detail::manager::filter_command(*model_, safe_, safe_velocity_, written_, safe_base_, options_.period, command);
     safe_velocity_ = (command.position - safe_) / static_cast<robot_scalar<R>>(options_.period);
     safe_ = command.position;
     tick_command_ = nullptr;
@@ -569,6 +570,7 @@ private:
   JointVector<R> safe_;           // the set-points that passed the safety filter last tick
   JointVector<R> safe_velocity_;  // how fast they moved in that tick (their change over the period)
   JointVector<R> written_;        // the set-points as written last tick, before the filter
+  BaseVelocity safe_base_{};      // the base velocity sent last tick
   bool have_safe_ = false;
   RobotCommand<R>* tick_command_ = nullptr;  // during tick(): the command being written
   ExecutionLog log_;

@@ -12,6 +12,7 @@
 #include <taskmatrix/io/urdf.hpp>
 
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -112,7 +113,8 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
     if (node.type() != pugi::node_element) continue;
     const std::string_view element = node.name();
     if (element == "base") {
-      xml.allow_attributes(node, {"root-link", "height", "max-linear-velocity", "max-angular-velocity"});
+      xml.allow_attributes(node, {"root-link", "height", "max-linear-velocity", "max-angular-velocity",
+                                  "max-linear-acceleration", "max-angular-acceleration"});
       if (have_base) xml.fail(node, "a chain map has one <base>");
       have_base = true;
       model.base.root_link = xml.required(node, "root-link");
@@ -124,6 +126,11 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       model.base.max_angular_velocity = xml.number(node, "max-angular-velocity", 0);
       if (model.base.max_linear_velocity < 0 || model.base.max_angular_velocity < 0)
         xml.fail(node, "base velocity limits must not be negative");
+      constexpr double unbounded = std::numeric_limits<double>::infinity();
+      model.base.max_linear_acceleration = xml.number(node, "max-linear-acceleration", unbounded);
+      model.base.max_angular_acceleration = xml.number(node, "max-angular-acceleration", unbounded);
+      if (!(model.base.max_linear_acceleration > 0) || !(model.base.max_angular_acceleration > 0))
+        xml.fail(node, "base acceleration limits must be positive (leave them out for none)");
     } else if (element == "collision") {
       xml.allow_attributes(node, {"meshes"});
       if (have_collision) xml.fail(node, "a chain map has one <collision>");

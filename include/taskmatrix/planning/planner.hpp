@@ -11,6 +11,7 @@
 #include <taskmatrix/core/robot_model.hpp>
 #include <taskmatrix/core/state.hpp>
 #include <taskmatrix/motion/path_timing.hpp>
+#include <taskmatrix/planning/detail/plan_seeds.hpp>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -34,6 +35,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -58,50 +60,99 @@ struct PlannerOptions {
   /// Largest joint-space step (Euclidean, in rad, or m for prismatic joints) between two states
   /// checked along a motion; converted to OMPL's fraction of the space's extent.
   double resolution = 0.01;
-  std::uint32_t seed = 1;  ///< OMPL's random seed (0 is not allowed by OMPL)
-  bool simplify = true;    ///< shortcut and smooth the path (PathSimplifier)
-  BasePose base;           ///< where the robot stands in the world
+  /// The plan's random seed: every generator the plan makes is seeded from it, so a plan gives the
+  /// same path whatever other plans run, on any thread (planning/detail/plan_seeds.hpp). Only
+  /// KPIECE1, BKPIECE1, SBL and BITstar also reset OMPL's global seed. 0 is refused.
+  std::uint32_t seed = 1;
+  bool simplify = true;  ///< shortcut and smooth the path (PathSimplifier)
+  BasePose base;         ///< where the robot stands in the world
 };
 
 namespace detail {
 
-using PlannerFactory = std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)>;
+/// Makes a planner whose own generator is seeded from the plan's seed.
+using PlannerFactory =
+    std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&, std::uint32_t plan_seed)>;
+
+/// A planner plan() knows: its name, how to make it, and whether it keeps generators a subclass
+/// cannot reach (see plan_seeds.hpp), so that OMPL's global seed must be reset to make it.
+struct PlannerEntry {
+  std::string name;
+  PlannerFactory make;
+  bool global_seed = false;
+};
 
 template <class P>
-PlannerFactory factory() {
-  return [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
+PlannerEntry planner_entry(std::string name, bool global_seed = false) {
+  return {std::move(name),
+          [](const ompl::base::SpaceInformationPtr& si, std::uint32_t plan_seed) -> ompl::base::PlannerPtr {
+            return std::make_shared<Seeded<P>>(stream_seed(plan_seed, planner_stream), si);
+          },
+          global_seed};
 }
 
-inline const std::vector<std::pair<std::string, PlannerFactory>>& planner_table() {
+inline const std::vector<PlannerEntry>& planner_table() {
   namespace og = ompl::geometric;
-  static const std::vector<std::pair<std::string, PlannerFactory>> table = {
-      {"RRTConnect", factory<og::RRTConnect>()},
-      {"RRT", factory<og::RRT>()},
-      {"RRTstar", factory<og::RRTstar>()},
-      {"PRM", factory<og::PRM>()},
-      {"KPIECE1", factory<og::KPIECE1>()},
-      {"BKPIECE1", factory<og::BKPIECE1>()},
-      {"EST", factory<og::EST>()},
-      {"SBL", factory<og::SBL>()},
-      // OMPL's BIT* defaults to k-nearest and warns unless it is given that variant's name.
+  static const std::vector<PlannerEntry> table = {
+      planner_entry<og::RRTConnect>("RRTConnect"),
+      planner_entry<og::RRT>("RRT"),
+      planner_entry<og::RRTstar>("RRTstar"),
+      planner_entry<og::PRM>("PRM"),
+      // KPIECE's discretisation keeps a private generator; SBL and KPIECE grid with the state
+      // space's default projection, a random one OMPL draws with a generator of its own.
+      planner_entry<og::KPIECE1>("KPIECE1", true),
+      planner_entry<og::BKPIECE1>("BKPIECE1", true),
+      planner_entry<og::EST>("EST"),
+      planner_entry<og::SBL>("SBL", true),
+      // BIT*'s generators live in its implicit graph. It defaults to k-nearest and warns unless it
+      // is given that variant's name.
       {"BITstar",
-       [](const ompl::base::SpaceInformationPtr& si) { return std::make_shared<og::BITstar>(si, "kBITstar"); }},
+       [](const ompl::base::SpaceInformationPtr& si, std::uint32_t) -> ompl::base::PlannerPtr {
+         return std::make_shared<og::BITstar>(si, "kBITstar");
+       },
+       true},
   };
   return table;
 }
 
-/// Sets OMPL's global log level for a scope and puts it back.
-class LogLevelScope {
+/// Lowers OMPL's process-wide log level to warnings while any plan runs, and puts the user's level
+/// back when the last plan ends, whatever order plans on several threads end in.
+class QuietOmpl {
 public:
-  explicit LogLevelScope(ompl::msg::LogLevel level) : previous_(ompl::msg::getLogLevel()) {
+  QuietOmpl() {
+    const std::lock_guard<std::mutex> lock(state().mutex);
+    if (state().users++ == 0) {
+      state().saved = ompl::msg::getLogLevel();
+      ompl::msg::setLogLevel(std::max(state().saved, ompl::msg::LOG_WARN));
+    }
+  }
+  ~QuietOmpl() {
+    const std::lock_guard<std::mutex> lock(state().mutex);
+    if (--state().users == 0) ompl::msg::setLogLevel(state().saved);
+  }
+  QuietOmpl(const QuietOmpl&) = delete;
+  QuietOmpl& operator=(const QuietOmpl&) = delete;
+
+  /// Resets OMPL's seed generator without its warning that random numbers were drawn before (they
+  /// were, and every generator made afterwards draws its seed from the new sequence all the same).
+  static void reset_global_seed(std::uint_fast32_t seed) {
+    const std::lock_guard<std::mutex> lock(state().mutex);
+    const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(seed);
     ompl::msg::setLogLevel(level);
   }
-  ~LogLevelScope() { ompl::msg::setLogLevel(previous_); }
-  LogLevelScope(const LogLevelScope&) = delete;
-  LogLevelScope& operator=(const LogLevelScope&) = delete;
 
 private:
-  ompl::msg::LogLevel previous_;
+  struct State {
+    std::mutex mutex;
+    int users = 0;
+    ompl::msg::LogLevel saved = ompl::msg::LOG_INFO;
+  };
+  static State& state() {
+    static State shared;
+    return shared;
+  }
 };
 
 }  // namespace detail
@@ -109,12 +160,13 @@ private:
 /// The planner names plan() accepts.
 inline std::vector<std::string> known_planners() {
   std::vector<std::string> names;
-  for (const auto& entry : detail::planner_table()) names.push_back(entry.first);
+  for (const auto& entry : detail::planner_table()) names.push_back(entry.name);
   return names;
 }
 
 /// Plans collision-free joint-space paths for a set of chains; every other joint stays at its
-/// start value. Owns a collision model and a world. Not thread-safe (one plan at a time).
+/// start value. Owns a collision model and a world. One plan at a time per planner; planners of
+/// their own plan on several threads at once, each with its own random numbers.
 template <class R>
 class MotionPlanner {
 public:
@@ -139,7 +191,7 @@ public:
                      const PlannerOptions& options = {}) {
     const auto started = std::chrono::steady_clock::now();
     const auto& model = *model_;
-    const detail::PlannerFactory& make_planner = find_planner(options.planner);
+    const detail::PlannerEntry& planner_kind = find_planner(options.planner);
     if (start.size() != model.dof() || goal.size() != model.dof())
       throw ModelError("robot '" + model.name + "': plan() needs joint vectors of size " + std::to_string(model.dof()));
     if (!(options.time_budget > 0) || !(options.resolution > 0))
@@ -179,13 +231,7 @@ public:
 
     namespace ob = ompl::base;
     namespace og = ompl::geometric;
-    const detail::LogLevelScope quiet(ompl::msg::LOG_WARN);
-    {
-      // OMPL complains when re-seeding after its first random number, yet re-seeds correctly: every
-      // RNG made afterwards (samplers, simplifier) draws its seed from the re-seeded generator.
-      const detail::LogLevelScope silent(ompl::msg::LOG_NONE);
-      ompl::RNG::setSeed(options.seed);
-    }
+    const detail::QuietOmpl quiet;
     const auto dimension = static_cast<unsigned int>(joints.size());
     auto space = std::make_shared<ob::RealVectorStateSpace>(dimension);
     ob::RealVectorBounds bounds(dimension);
@@ -200,6 +246,12 @@ public:
       if (!(bounds.high[k] > bounds.low[k])) bounds.setHigh(k, bounds.low[k] + 1e-9);  // a locked joint
     }
     space->setBounds(bounds);
+    // Every generator this plan makes is seeded from options.seed (plan_seeds.hpp); its OMPL
+    // objects are made under the construction lock, which is released before the search.
+    detail::seed_samplers(*space, options.seed);
+    std::unique_lock<std::recursive_mutex> making(detail::construction_mutex());
+    if (planner_kind.global_seed)
+      detail::QuietOmpl::reset_global_seed(detail::stream_seed(options.seed, detail::global_stream));
     og::SimpleSetup setup(space);
     scratch_ = start;
     setup.setStateValidityChecker([this, &joints](const ob::State* state) { return valid_state(joints, state); });
@@ -216,8 +268,12 @@ public:
     auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(setup.getSpaceInformation());
     objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
     setup.setOptimizationObjective(objective);
-    setup.setPlanner(make_planner(setup.getSpaceInformation()));
+    setup.setPlanner(planner_kind.make(setup.getSpaceInformation(), options.seed));
     setup.setup();
+    setup.getPathSimplifier() = std::make_shared<detail::Seeded<og::PathSimplifier>>(
+        detail::stream_seed(options.seed, detail::simplifier_stream), setup.getSpaceInformation(),
+        setup.getProblemDefinition()->getGoal(), objective);
+    making.unlock();
     const ob::PlannerStatus status = setup.solve(options.time_budget);
     if (!setup.haveExactSolutionPath() || status != ob::PlannerStatus::EXACT_SOLUTION) {
       std::ostringstream reason;
@@ -305,11 +361,11 @@ public:
   }
 
 private:
-  static const detail::PlannerFactory& find_planner(const std::string& name) {
+  static const detail::PlannerEntry& find_planner(const std::string& name) {
     for (const auto& entry : detail::planner_table())
-      if (entry.first == name) return entry.second;
+      if (entry.name == name) return entry;
     std::string list;
-    for (const auto& entry : detail::planner_table()) list += (list.empty() ? "" : ", ") + entry.first;
+    for (const auto& entry : detail::planner_table()) list += (list.empty() ? "" : ", ") + entry.name;
     throw ModelError("unknown planner '" + name + "' (known: " + list + ")");
   }
 

@@ -107,6 +107,46 @@ StepResult contained(const char* what, F&& call) noexcept {
 // holds it back: room for a trajectory at the limit and for rounding, not for a jump.
 inline constexpr double step_margin = 1.05;
 
+// The fastest a joint may move this period (per second, over `period`) and still stop within
+// `room`, braking by amax * period a period after it. Exact for the discrete motion the filter
+// sends: this period's move s then s - u, s - 2u, ... (u = amax * period) while positive cover
+// period * ((n + 1) s - u n (n + 1) / 2), n = floor(s / u), a convex piecewise-linear curve in s;
+// the answer lies on one of its pieces, and the next piece's guess is always on the right side.
+inline double stoppable_speed(double room, double amax, double period) noexcept {
+  if (!(room > 0)) return 0;
+  const double u = amax * period;
+  double n = std::floor(std::sqrt(2 * amax * room) / u);  // within one of the answer's piece
+  double s = 0;
+  for (int tries = 0; tries < 64; ++tries) {
+    n = std::max(n, 0.0);
+    s = room / (period * (n + 1)) + u * n / 2;
+    if (s < n * u)
+      n -= 1;
+    else if (s >= (n + 1) * u)
+      n += 1;
+    else
+      break;
+  }
+  return std::min(s, (n + 1) * u);
+}
+
+// A joint's move `v` (per second, over one `period`), held to what lets it still stop within
+// `room` of here, at the limit it moves towards, braking at `amax` (stoppable_speed). A trajectory
+// sampled every period and braking at no more than `amax` to rest on the limit keeps that bound,
+// and passes unchanged. When the joint is already too fast for it, it brakes as hard as the
+// acceleration bound allows (`dv` from `v0`, last period's move), and the position clamp takes the
+// rest.
+inline double short_of_limit(double v, double v0, double dv, double amax, double period, double room) noexcept {
+  const double speed = std::abs(v);
+  // Most periods: far from the limit. The braking curve lies within amax * period^2 / 8 above
+  // speed^2 / 2a + speed * period / 2, which meets it at every multiple of dv.
+  if (!std::isfinite(room) || speed * (speed / (2 * amax) + period / 2) + amax * period * period / 8 <= room) return v;
+  const double within = stoppable_speed(room, amax, period);
+  if (speed <= within * (1 + 1e-12)) return v;
+  const double slowest = std::max(0.0, std::copysign(1.0, v) * v0 - dv);  // braking as hard as allowed
+  return std::copysign(std::max(within, slowest), v);
+}
+
 // The last word on every command leaving the manager, per joint:
 // - a set-point that is not a number takes its `safe` value (last period's filtered set-point);
 // - it moves from `safe` by at most what the joint's velocity limit allows in one `period` (a
@@ -118,14 +158,19 @@ inline constexpr double step_margin = 1.05;
 //   ended holds its joints, a trajectory that starts away from the joint) is approached at those
 //   limits, no faster than it can be caught without overshoot, moving with the set-point's own
 //   motion: a stop dead brakes at the acceleration limit, a jump ramps, slews and ramps down;
+// - towards a joint limit, it moves no faster than the joint can still stop at the limit at the
+//   acceleration limit, so a set-point driven into a limit brakes ahead of it instead of stopping
+//   dead there (short_of_limit);
 // - the joint limits come last and always hold;
 // - a mimic joint is then set from its filtered leader (multiplier * leader + offset, within its
 //   own limits), its feed-forward from the leader's;
-// feed-forward inside the velocity and acceleration limits, the base inside its own. The bounds
-// are the limits times step_margin. `previous` is then the command as written this period.
+// feed-forward inside the velocity and acceleration limits; the base inside its velocity limits,
+// its velocity changed from last period's `base` by at most its acceleration limits allow. The
+// joint bounds are the limits times step_margin. `previous` is then the command as written this
+// period, and `base` the base velocity sent.
 template <class R>
 void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const JointVector<R>& velocity,
-                    JointVector<R>& previous, double period, RobotCommand<R>& command) noexcept {
+                    JointVector<R>& previous, BaseVelocity& base, double period, RobotCommand<R>& command) noexcept {
   const double per_period = period > 0 ? 1.0 / period : 0.0;
   for (int j = 0; j < m.dof(); ++j) {
     auto& q = command.position(j);
@@ -156,6 +201,8 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const Jo
           v = motion() + std::copysign(std::min(brake, gap * per_period), error);
           v = std::clamp(std::clamp(v, v0 - dv, v0 + dv), -vmax, vmax);
         }
+        v = short_of_limit(v, v0, dv, amax, period,
+                           v > 0 ? static_cast<double>(m.upper(j)) - from : from - static_cast<double>(m.lower(j)));
       } else {
         v = std::clamp(v, -vmax, vmax);
       }
@@ -194,6 +241,18 @@ void filter_command(const RobotModel<R>& m, const JointVector<R>& safe, const Jo
     b.left *= m.base.max_linear_velocity / speed;
   }
   b.turn = std::clamp(b.turn, -m.base.max_angular_velocity, m.base.max_angular_velocity);
+  // Within the velocity limits both ends, so every velocity between is too.
+  if (const double most = m.base.max_linear_acceleration * period; period > 0 && std::isfinite(most)) {
+    const double forward = b.forward - base.forward, left = b.left - base.left;
+    const double change = std::hypot(forward, left);
+    if (change > most) {
+      b.forward = base.forward + forward * (most / change);
+      b.left = base.left + left * (most / change);
+    }
+  }
+  if (const double most = m.base.max_angular_acceleration * period; period > 0 && std::isfinite(most))
+    b.turn = std::clamp(b.turn, base.turn - most, base.turn + most);
+  base = b;
 }
 
 // Leaves the joints of the `granted` chains at their `safe` set-points (what the robot was told in
