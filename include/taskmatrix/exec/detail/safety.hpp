@@ -139,8 +139,10 @@ inline double stoppable_speed(double room, double amax, double period) noexcept 
 inline double short_of_limit(double v, double v0, double dv, double amax, double period, double room) noexcept {
   const double speed = std::abs(v);
   // Most periods: far from the limit. The braking curve lies within amax * period^2 / 8 above
-  // speed^2 / 2a + speed * period / 2, which meets it at every multiple of dv.
-  if (!std::isfinite(room) || speed * (speed / (2 * amax) + period / 2) + amax * period * period / 8 <= room) return v;
+  // speed^2 / 2a + speed * period / 2 (it meets it at every multiple of dv), and that sum is
+  // ((speed + amax * period / 2)^2) / 2a: no division, no root (an infinite room passes here).
+  const double ahead = speed + 0.5 * amax * period;
+  if (ahead * ahead <= 2 * amax * room) return v;
   const double within = stoppable_speed(room, amax, period);
   if (speed <= within * (1 + 1e-12)) return v;
   const double slowest = std::max(0.0, std::copysign(1.0, v) * v0 - dv);  // braking as hard as allowed
