@@ -115,7 +115,7 @@ inline constexpr double step_margin = 1.05;
 inline double stoppable_speed(double room, double amax, double period) noexcept {
   if (!(room > 0)) return 0;
   const double u = amax * period;
-  double n = std::floor(std::sqrt(2 * amax * room) / u);  // within one of the answer's piece
+  double n = std::floor(std::sqrt(2 * amax * room) / u);  // the answer's piece, or one beside it
   double s = 0;
   for (int tries = 0; tries < 64; ++tries) {
     n = std::max(n, 0.0);
