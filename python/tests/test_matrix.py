@@ -70,11 +70,19 @@ def test_the_papers_figure_2_loads(humanoid):
     assert len(matrix) > 0
 
 
-def test_a_task_for_a_part_the_robot_lacks_is_kept_not_applicable(g1):
-    matrix = tm.Matrix(g1)
+def test_a_task_for_a_part_the_robot_lacks_is_kept_not_applicable(h1):
+    matrix = tm.Matrix(h1)  # the H1 has no hands
     matrix.load(str(DEMOS))
     assert "pick-and-place" not in [e.name for e in matrix.tasks()]
     kept = matrix.tasks(include_inapplicable=True)
     entry = next(e for e in kept if e.name == "pick-and-place")
     assert not entry.applicable and entry.why_not
     assert matrix["facing-and-waving"].applicable
+
+
+def test_the_g1s_dex3_hands_make_its_grasping_tasks_applicable(g1):
+    matrix = tm.Matrix(g1)
+    matrix.load(str(DEMOS))
+    names = [e.name for e in matrix.tasks()]
+    assert "grasp" in names and "pick-and-place" in names
+    assert not [e.name for e in matrix.tasks(include_inapplicable=True) if not e.applicable]

@@ -22,6 +22,11 @@
          joints="left_hand_thumb_0_joint left_hand_thumb_1_joint left_hand_thumb_2_joint left_hand_middle_0_joint left_hand_middle_1_joint left_hand_index_0_joint left_hand_index_1_joint"/>
   <chain name="righthand" side="right" tip-link="right_hand_palm_link"
          joints="right_hand_thumb_0_joint right_hand_thumb_1_joint right_hand_thumb_2_joint right_hand_middle_0_joint right_hand_middle_1_joint right_hand_index_0_joint right_hand_index_1_joint"/>
+  <!-- The Dex3 hands close along a line from open (the URDF's zero: thumb and fingers straight) to
+       closed (fingers curled towards the palm's +y for the right hand, the thumb towards +x),
+       each joint in the chain's order; the left hand's the mirror image (mirror signs below). -->
+  <hand chain="righthand" palm-link="right_hand_palm_link" open="0 0 0 0 0 0 0" closed="0 -0.9 -1.5 1.4 1.6 1.4 1.6"/>
+  <hand chain="lefthand" palm-link="left_hand_palm_link" open="0 0 0 0 0 0 0" closed="0 0.9 1.5 -1.4 -1.6 -1.4 -1.6"/>
   <chain name="base" base="true"/>
   <abstract name="singlearm" of="rightarm leftarm"/>
   <abstract name="singlehand" of="righthand lefthand"/>

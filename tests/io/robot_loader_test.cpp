@@ -5,6 +5,7 @@
 
 #include <taskmatrix/io/trajectory_set_file.hpp>
 #include <taskmatrix/runtime_robot.hpp>
+#include <taskmatrix/skill/grasping.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -382,6 +383,53 @@ TEST_CASE("chain-map errors name the file, the line and the element", "[io][chai
     CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), file.path); }).what(),
                Catch::Contains("is not the URDF's root link 'pelvis'"));
   }
+}
+
+TEST_CASE("a <hand> names a hand's palm and the line it closes along; a wrong one is refused where it is",
+          "[io][chainmap][hand]") {
+  const auto with = humanoid_chains_with;
+  const std::string chain = "<abstract name=\"singlehand\"";
+  auto hand = [&](const std::string& attributes) { return with(chain, "<hand " + attributes + "/>\n  " + chain); };
+  const TempFile good("hand.chains.xml", hand("chain=\"righthand\" palm-link=\"r_hand\" open=\"0.04\" closed=\"0\""));
+  const auto m = io::load_robot_model<Humanoid26>(humanoid_urdf(), good.path);
+  const ChainId right = *m.chains.find("righthand");
+  REQUIRE(m.hands.size() == 1);
+  REQUIRE(m.hand_of(right));
+  CHECK(m.hand_of(right)->open == std::vector<double>{0.04});
+  CHECK(m.hand_of(right)->closed == std::vector<double>{0});
+  CHECK(palm_link(m, right) == *m.description.find_link("r_hand"));
+  CHECK_FALSE(m.hand_of(*m.chains.find("lefthand")));
+
+  const std::pair<std::string, std::string> refused[] = {
+      {"chain=\"singlehand\" palm-link=\"r_hand\" open=\"0\" closed=\"0\"", "is not a specific chain with joints"},
+      {"chain=\"base\" palm-link=\"r_hand\" open=\"0\" closed=\"0\"", "is not a specific chain with joints"},
+      {"chain=\"righthand\" palm-link=\"r_palm\" open=\"0\" closed=\"0\"", "unknown palm-link 'r_palm'"},
+      {"chain=\"righthand\" palm-link=\"r_hand\" open=\"0 0\" closed=\"0\"",
+       "open has 2 positions; chain 'righthand' has 1 joints: give one for each, in its order"},
+      {"chain=\"righthand\" palm-link=\"r_hand\" open=\"0\" closed=\"0.5\"",
+       "closed puts joint 'r_gripper' at 0.500000, outside its limits [0.000000, 0.040000]"},
+      {"chain=\"righthand\" palm-link=\"r_hand\" open=\"wide\" closed=\"0\"",
+       "attribute 'open' must be a finite number, not 'wide'"},
+      {"chain=\"righthand\" palm-link=\"r_hand\" closed=\"0\"", "open"},
+      {"chain=\"righthand\" palm-link=\"r_hand\" open=\"0\" closed=\"0\" squeeze=\"1\"", "squeeze"},
+  };
+  for (const auto& [attributes, why] : refused) {
+    const std::string text = hand(attributes);
+    const TempFile bad("hand_bad.chains.xml", text);
+    const auto error = load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), bad.path); });
+    INFO(attributes);
+    CHECK(error.element() == "hand");
+    CHECK(error.line() ==
+          1 + static_cast<int>(
+                  std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("<hand ")), '\n')));
+    CHECK_THAT(error.what(), Catch::Contains(why));
+  }
+  // One <hand> per chain.
+  const TempFile twice("hand_twice.chains.xml",
+                       hand("chain=\"righthand\" palm-link=\"r_hand\" open=\"0\" closed=\"0\"/>\n  <hand "
+                            "chain=\"righthand\" palm-link=\"r_hand\" open=\"0\" closed=\"0\""));
+  CHECK_THAT(load_error([&] { io::load_robot_model<Humanoid26>(humanoid_urdf(), twice.path); }).what(),
+             Catch::Contains("chain 'righthand' has a <hand> already"));
 }
 
 TEST_CASE("a mirror pair may carry an offset; <collision meshes> chooses hulls or triangles", "[io][chainmap]") {

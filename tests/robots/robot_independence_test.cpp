@@ -692,23 +692,37 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
     // The G1's collision geometry is 38 STL meshes (convex hulls in FCL): planned and checked with them.
     labels.push_back("unitree_g1");
     facing_and_waving(g1());
-    // Its Dex3 hands have 7 joints each: the grasp planner cannot use them, so pick-and-place does
-    // not apply, and the manager says why.
-    const auto c = context_for(g1());
-    REQUIRE_FALSE(c.grasping);
-    TaskMatrix<RuntimeRobot> matrix(*g1().model);
+    // Its Dex3 hands grasp through the chain map's <hand> elements (collision/hand_grasp.hpp), so
+    // pick-and-place applies and is admitted. It does not complete yet: the table world puts the
+    // cup at 0.6 of the shoulder's height (0.65 m), where the G1's arm cannot hold the Dex3's side
+    // grasp from any stand (it can 0.2 m higher), so the reach fails and the machine ends through
+    // its recovery path, `recovered`, saying why. The table placed from the robot's reach is
+    // issue 14's open part.
+    const auto& robot = g1();
+    const auto c = context_for(robot);
+    REQUIRE(c.grasping);
+    TaskMatrix<RuntimeRobot> matrix(*robot.model);
     io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
-    KinematicSimulator<RuntimeRobot> sim(*g1().model, 0.005, at_rest(g1()));
-    WorldState world;
-    ExecutionManager<RuntimeRobot> manager(*g1().model, sim, world, ManagerOptions{64, 4096});
+    KinematicSimulator<RuntimeRobot> sim(*robot.model, 0.005, at_rest(robot));
+    WorldState world =
+        scenario::table_world(*robot.model, io::read_posture(*robot.model, robot.postures + "/rest.xml"), 0.0);
+    ExecutionManager<RuntimeRobot> manager(*robot.model, sim, world, ManagerOptions{64, 16384});
     Parameters parameters;
     parameters.set("object", std::string("cup"));
-    parameters.set("place", ParameterValue(Eigen::Vector3d(0.5, 0, 0.8)));
-    const Admission refused = manager.request(matrix.snapshot()->task("pick-and-place")->task, parameters);
-    CHECK_FALSE(refused);
-    CHECK_THAT(refused.reason, Catch::Contains("not applicable on robot 'g1_29dof_with_hand_rev_1_0'") &&
-                                   Catch::Contains("state grasp runs 'grasp', which is not applicable"));
-    demo_results["pick-and-place"]["unitree_g1"] = "refused: " + refused.reason;
+    parameters.set("place", scenario::place_for(world));
+    scenario::RunSetup<RuntimeRobot> setup;
+    setup.allowed = &robot.allowed;
+    setup.support = "table";
+    const auto outcome =
+        scenario::run(manager, sim, world, matrix.snapshot()->at("pick-and-place").task, parameters, 120.0, setup);
+    INFO(outcome.reason);
+    CHECK(outcome.status == TaskStatus::recovered);
+    CHECK_THAT(outcome.reason, Catch::Contains("state 'reach-object' failed") &&
+                                   Catch::Contains("no place to stand from where the hand reaches the grasp pose"));
+    CHECK(outcome.collisions == 0);
+    CHECK_FALSE(world.find_object("cup")->held_by);
+    demo_results["pick-and-place"]["unitree_g1"] =
+        std::string(status_name(outcome.status)) + " (the cup too low for its arm): " + outcome.reason.substr(0, 90);
   }
   std::printf("\nthe demos from robots/demos.matrix.xml (kinematic simulator, FCL-checked every period)\n");
   for (const auto& [demo_name, by_robot] : demo_results) {

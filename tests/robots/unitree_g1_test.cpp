@@ -21,6 +21,7 @@
 #include <taskmatrix/simbody/dynamic_model.hpp>
 #include <taskmatrix/simbody/kinematics.hpp>
 #include <taskmatrix/skill/kinematics.hpp>
+#include <taskmatrix/task/grasp_release.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -201,8 +202,7 @@ TEST_CASE("G1's mirror map, written by the project, reflects its arms, legs and 
 }
 
 TEST_CASE(
-    "robots/demos.matrix.xml on the G1: planning with its meshes; grasping not applicable (Dex3 hands), and the "
-    "wave runs",
+    "robots/demos.matrix.xml on the G1: planning with its meshes, grasping with its Dex3 hands, and the wave runs",
     "[g1][matrix]") {
   using R = RuntimeRobot;
   const auto& m = g1();
@@ -212,9 +212,8 @@ TEST_CASE(
   io::add_builtin_procedures(c);
   INFO(c.planner_unavailable);
   REQUIRE(c.planner);  // its 38 STL meshes are convex hulls in FCL
-  REQUIRE_FALSE(c.grasping);
-  CHECK_THAT(c.grasping_unavailable,
-             Catch::Contains("hand 'lefthand': has 7 joints") && Catch::Contains("hand 'righthand': has 7 joints"));
+  INFO(c.grasping_unavailable);
+  REQUIRE(c.grasping);  // the Dex3 hands, from the chain map's <hand> elements
 
   TaskMatrix<R> matrix(m);
   io::load_matrix(matrix, std::string(TASKMATRIX_PROJECT_ROBOTS_DIR) + "/demos.matrix.xml", c);
@@ -224,11 +223,9 @@ TEST_CASE(
     not_applicable.push_back(e->task->name());
     std::printf("  not applicable on the G1: %s: %s\n", e->task->name().c_str(), e->why_not.c_str());
   }
-  CHECK(not_applicable == std::vector<std::string>{"grasp", "pick-and-place"});
-  CHECK_THAT(s->task("grasp")->why_not,
-             Catch::Contains("needs a grasping skill") && Catch::Contains("the grasp planner needs a one-joint"));
-  for (const char* task :
-       {"reach", "arm-to-rest", "get-ready-to-wave", "facing-and-waving", "wave", "release", "facing"})
+  CHECK(not_applicable.empty());
+  for (const char* task : {"reach", "arm-to-rest", "get-ready-to-wave", "facing-and-waving", "wave", "grasp", "release",
+                           "facing", "pick-and-place"})
     CHECK(s->task(task)->why_not.empty());
 
   // The rest posture is free of self-collision, meshes and all.
@@ -264,4 +261,140 @@ TEST_CASE(
   manager.service();
   CHECK(manager.status(admission.id) == TaskStatus::completed);
   std::printf("  the wave on the G1: %s after %.2f s\n", status_name(manager.status(admission.id)), sim.time());
+}
+
+namespace {
+// The G1 at rest, the right palm's pose there, and a cup of radius `radius` placed where the
+// Dex3 hand's grasp puts it relative to that palm (so that the hand is already at it).
+struct CupAtHand {
+  RobotState<RuntimeRobot> robot;
+  ChainId hand = 0;
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  WorldObject cup;
+  collision::GraspConfiguration grasp;
+};
+
+CupAtHand cup_at_hand(const collision::HandGraspPlanner<RuntimeRobot>& planner, double radius) {
+  const auto& m = g1();
+  CupAtHand out{RobotState<RuntimeRobot>(m), *m.chains.find("righthand"), Eigen::Isometry3d::Identity(), {}, {}};
+  out.robot.position = m.constant(0);
+  io::read_posture(m, g1_data() + "/postures/rest.xml").apply_to(out.robot.position);
+  robot_kinematics_data<RuntimeRobot> data(m);
+  robot_kinematics<RuntimeRobot>::forward(m, data, out.robot.position, out.robot.base);
+  out.palm = robot_kinematics<RuntimeRobot>::frame(data, planner.palm_link()).template cast<double>();
+  out.cup.name = "cup";
+  out.cup.shape = Shape::cylinder(radius, 0.10);
+  out.cup.pose.translation() = out.palm.translation() + Eigen::Vector3d(0.15, 0, 0);  // upright, ahead
+  const auto first = planner.configure(out.cup, out.palm);
+  // The same grasp, the cup moved so that its palm pose is the palm's pose now.
+  out.cup.pose = out.palm * first.palm_pose.inverse() * out.cup.pose;
+  out.grasp = planner.configure(out.cup, out.palm);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("the G1's Dex3 hand grasps a cup: each finger closes until it touches, none inside it, force-closure",
+          "[g1][grasp]") {
+  const auto& m = g1();
+  const ChainId right = *m.chains.find("righthand");
+  REQUIRE(m.hand_of(right));
+  CHECK(m.description.links[static_cast<std::size_t>(m.hand_of(right)->palm_link)].name == "right_hand_palm_link");
+  const collision::HandGraspPlanner<RuntimeRobot> planner(m, right);
+  CHECK(planner.fingers() == 3);  // thumb, middle, index
+
+  const CupAtHand at = cup_at_hand(planner, 0.03);
+  const auto& grasp = at.grasp;
+  INFO(grasp.reason);
+  REQUIRE(grasp.success);
+  // The palm pose is the palm's pose now (the cup was put there), to a micrometre.
+  CHECK((grasp.palm_pose.translation() - at.palm.translation()).norm() < 1e-6);
+  // Every joint within its limits, on its way from open to closed.
+  const HandSpec& spec = *m.hand_of(right);
+  const auto& joints = m.chains[right].joints;
+  REQUIRE(grasp.hand_positions.size() == joints.size());
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const double q = grasp.hand_positions[i];
+    CHECK(q >= std::min(spec.open[i], spec.closed[i]) - 1e-12);
+    CHECK(q <= std::max(spec.open[i], spec.closed[i]) + 1e-12);
+  }
+  // The contacts lie on the cup's surface and hold it.
+  CHECK(grasp.contacts.size() >= 3);
+  for (const auto& contact : grasp.contacts) {
+    const Eigen::Vector3d local = at.cup.pose.inverse() * contact.point;
+    const double side = std::hypot(local.x(), local.y());
+    CHECK((std::abs(side - 0.03) < 1e-6 || std::abs(std::abs(local.z()) - 0.05) < 1e-6));
+    CHECK(std::abs(local.z()) <= 0.05 + 1e-6);
+  }
+  CHECK(grasp.quality.force_closure);
+  std::printf("  Dex3 grasp of a 6 cm cup: %zu contacts, epsilon %.4f, closure %.2f\n", grasp.contacts.size(),
+              grasp.quality.epsilon, grasp.gripper_position);
+
+  // Checked again through the whole robot's collision model (FCL, its meshes as convex hulls):
+  // the hand closed to those positions touches the cup with every finger and penetrates it nowhere.
+  JointVector<RuntimeRobot> q = at.robot.position;
+  for (std::size_t i = 0; i < joints.size(); ++i) q(joints[i]) = grasp.hand_positions[i];
+  collision::CollisionModel<RuntimeRobot> model(m, collision::read_collision_exclusions(m, g1_exclusions()));
+  WorldState world;
+  world.objects.push_back(at.cup);
+  model.set_world(world);
+  model.update(q, at.robot.base);
+  std::vector<collision::WorldContact> contacts;
+  model.world_collision(&contacts);
+  for (const auto& contact : contacts)
+    FAIL_CHECK("inside the cup: " << m.description.links[static_cast<std::size_t>(contact.link)].name);
+  CHECK(contacts.empty());
+  for (const char* finger : {"thumb", "middle", "index"}) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& link : m.description.links)
+      if (link.name.find(std::string("right_hand_") + finger) == 0 && !link.collision.empty())
+        nearest = std::min(nearest, model.distance(*m.description.find_link(link.name), "cup"));
+    INFO(finger);
+    CHECK(nearest >= 0);
+    CHECK(nearest <= 1.5e-3);
+  }
+
+  // A cup too wide for the hand is refused, saying so.
+  WorldObject wide = at.cup;
+  wide.shape = Shape::cylinder(0.09, 0.10);
+  const auto refused = planner.configure(wide, at.palm);
+  INFO(refused.reason);
+  CHECK_FALSE(refused.success);
+  CHECK_THAT(refused.reason, Catch::Contains("cannot hold object 'cup'") && Catch::Contains("force-closure"));
+}
+
+TEST_CASE("the grasp task on the G1: the Dex3 hand closes on the cup through the ExecutionManager and holds it",
+          "[g1][grasp]") {
+  using R = RuntimeRobot;
+  const auto& m = g1();
+  auto skill = std::make_shared<collision::GraspSkill<R>>(m, collision::read_collision_exclusions(m, g1_exclusions()));
+  const collision::HandGraspPlanner<R> planner(m, *m.chains.find("righthand"));
+  const CupAtHand at = cup_at_hand(planner, 0.03);
+  REQUIRE(at.grasp.success);
+  KinematicSimulator<R> sim(m, 0.005, at.robot);
+  WorldState world;
+  world.objects.push_back(at.cup);
+  ExecutionManager<R> manager(m, sim, world, ManagerOptions{64, 4096});
+  auto grasp = std::make_shared<GraspTask<R>>(skill);
+  Parameters p;
+  p.set("object", std::string("cup"));
+  const Admission admission = manager.request(grasp, p);
+  INFO(admission.reason);
+  REQUIRE(admission);
+  auto command = sim.hold();
+  double worst = std::numeric_limits<double>::infinity();
+  while (sim.time() < 5 && !ended(manager.status(admission.id))) {
+    manager.service();
+    manager.tick(sim.time(), command);
+    sim.step(command);
+    worst = std::min(worst, skill->clearance(at.hand, sim.state().position, sim.state().base, world.objects.front()));
+  }
+  manager.service();
+  INFO(manager.reason(admission.id));
+  REQUIRE(manager.status(admission.id) == TaskStatus::completed);
+  REQUIRE(world.objects.front().held_by);
+  CHECK(*world.objects.front().held_by == at.hand);
+  CHECK(worst >= 0);  // never inside the cup, every period
+  for (std::size_t i = 0; i < m.chains[at.hand].joints.size(); ++i)
+    CHECK(sim.state().position(m.chains[at.hand].joints[i]) == Approx(at.grasp.hand_positions[i]).margin(1e-6));
+  std::printf("  the Dex3 grasp through the manager: completed after %.2f s, nearest gap %.2e m\n", sim.time(), worst);
 }

@@ -29,17 +29,29 @@
 
 namespace taskmatrix::collision {
 
+namespace detail {
+/// `t` as FCL's transform.
+inline fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
+  fcl::Transform3d out = fcl::Transform3d::Identity();
+  out.linear() = t.linear();
+  out.translation() = t.translation();
+  return out;
+}
+}  // namespace detail
+
 /// A grasp: where the palm goes and how far the gripper opens.
 struct GraspConfiguration {
   bool success = false;                                         ///< a configuration was found
   std::string reason;                                           ///< why not
   int palm_link = -1;                                           ///< the link the pose is for
   Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< world pose of the palm link
-  double gripper_position = 0;                                  ///< the hand joint's position at contact
-  double finger_distance = 0;                                   ///< finger to object, m (>= 0)
-  double jaw_distance = 0;                                      ///< jaw to object, m (>= 0)
-  std::vector<GraspContact> contacts;                           ///< where finger and jaw touch the object
-  GraspQuality quality;                                         ///< how well those contacts hold it
+  double gripper_position = 0;  ///< the hand joint's position at contact (a many-jointed hand: its mean closure, 0..1)
+  /// Every joint of the hand chain at contact, in the chain's order (a one-joint gripper: its one).
+  std::vector<double> hand_positions;
+  double finger_distance = 0;          ///< finger to object, m (>= 0)
+  double jaw_distance = 0;             ///< jaw to object, m (>= 0)
+  std::vector<GraspContact> contacts;  ///< where finger and jaw touch the object
+  GraspQuality quality;                ///< how well those contacts hold it
 };
 
 /// Grasp configurations for one hand of robot `R`.
@@ -52,9 +64,11 @@ public:
     const auto& chain = model.chains[hand];
     const std::string who = "grasp skill, hand '" + chain.name + "'";
     if (chain.joints.size() != 1)
-      throw ModelError(who + ": has " + std::to_string(chain.joints.size()) +
-                       " joints; the grasp planner needs a one-joint (prismatic) gripper, and hands with "
-                       "many fingers are not supported yet");
+      throw ModelError(
+          who + ": has " + std::to_string(chain.joints.size()) +
+          " joints and no <hand> in its chain map: the grasp planner needs a one-joint (prismatic) gripper, "
+          "or a <hand chain=... palm-link=... open=... closed=...> saying how a hand of many joints closes "
+          "(docs/file-formats.md)");
     joint_ = model.joint_of_index[static_cast<std::size_t>(chain.joints.front())];
     const auto& joint = model.description.joints[static_cast<std::size_t>(joint_)];
     if (joint.type != JointType::prismatic) throw ModelError(who + ": the gripper joint must be prismatic");
@@ -174,7 +188,7 @@ public:
     // The object's FCL geometry, made once for the whole search.
     const fcl::CollisionObjectd target_object(
         detail::make_geometry(object.shape, "object '" + object.name + "'", m.mesh_collision).fcl,
-        fcl_transform(object.pose));
+        detail::fcl_transform(object.pose));
     auto clearance = [&](double q, double& finger, double& jaw) {
       const Eigen::Isometry3d palm = palm_at(q);
       Eigen::Isometry3d finger_frame = palm * joint.origin;
@@ -208,6 +222,7 @@ public:
       (clearance(q, f, j) >= contact ? open : closed) = q;
     }
     out.gripper_position = open;
+    out.hand_positions = {open};
     out.palm_pose = palm_at(open);
     clearance(open, out.finger_distance, out.jaw_distance);
     // Where the pads touch (within 1.5 mm past the contact gap), and how well that holds.
@@ -248,17 +263,10 @@ private:
     return frame;
   }
 
-  static fcl::Transform3d fcl_transform(const Eigen::Isometry3d& t) {
-    fcl::Transform3d out = fcl::Transform3d::Identity();
-    out.linear() = t.linear();
-    out.translation() = t.translation();
-    return out;
-  }
-
   // Distance from `piece` to `object` when the frame it is given in sits at `link_pose`; -1 when they overlap.
   static double distance_to(const fcl::CollisionObjectd& object, const Eigen::Isometry3d& link_pose,
                             const Piece& piece) {
-    fcl::CollisionObjectd a(piece.shape, fcl_transform(link_pose * piece.frame * piece.geometry.origin));
+    fcl::CollisionObjectd a(piece.shape, detail::fcl_transform(link_pose * piece.frame * piece.geometry.origin));
     fcl::CollisionRequestd collision_request;
     fcl::CollisionResultd collision_result;
     if (fcl::collide(&a, &object, collision_request, collision_result) > 0) return -1;

@@ -1,9 +1,11 @@
 #pragma once
 /// \file grasp_skill.hpp
-/// GraspingSkill<R> bound to FCL: GraspPlanner for configurations, CollisionModel for contact.
+/// GraspingSkill<R> bound to FCL: GraspPlanner (one-joint grippers) and HandGraspPlanner (hands of
+/// many joints, described by a `<hand>` in the chain map) for configurations, CollisionModel for
+/// contact.
 
 #include <taskmatrix/collision/exclusions_file.hpp>
-#include <taskmatrix/collision/grasp.hpp>
+#include <taskmatrix/collision/hand_grasp.hpp>
 #include <taskmatrix/skill/grasping.hpp>
 
 #include <algorithm>
@@ -54,6 +56,7 @@ public:
     out.palm_link = grasp.palm_link;
     out.palm_pose = grasp.palm_pose;
     out.gripper_position = grasp.gripper_position;
+    out.hand_positions = grasp.hand_positions;
     out.force_closure = grasp.quality.force_closure;
     out.quality = grasp.quality.epsilon;
     if (out.success && require_force_closure_ && !out.force_closure) {
@@ -101,16 +104,31 @@ private:
     return links;
   }
 
-  GraspPlanner<R>& planner(ChainId hand) {
+  // A hand's planner: for many joints from its <hand>, else the one-joint gripper's.
+  struct Planner {
+    std::unique_ptr<GraspPlanner<R>> gripper;
+    std::unique_ptr<HandGraspPlanner<R>> hand;
+    GraspConfiguration configure(const WorldObject& object, const Eigen::Isometry3d& palm_now) const {
+      return hand ? hand->configure(object, palm_now) : gripper->configure(object, palm_now);
+    }
+  };
+  Planner& planner(ChainId hand) {
     auto it = planners_.find(hand);
-    if (it == planners_.end()) it = planners_.emplace(hand, std::make_unique<GraspPlanner<R>>(*model_, hand)).first;
-    return *it->second;
+    if (it == planners_.end()) {
+      Planner made;
+      if (model_->hand_of(hand))
+        made.hand = std::make_unique<HandGraspPlanner<R>>(*model_, hand);
+      else
+        made.gripper = std::make_unique<GraspPlanner<R>>(*model_, hand);
+      it = planners_.emplace(hand, std::move(made)).first;
+    }
+    return it->second;
   }
   std::mutex mutex_;
   std::atomic<bool> require_force_closure_{false};
   const RobotModel<R>* model_;
   robot_collision<R> collision_;
-  std::map<ChainId, std::unique_ptr<GraspPlanner<R>>> planners_;
+  std::map<ChainId, Planner> planners_;
 };
 
 }  // namespace taskmatrix::collision

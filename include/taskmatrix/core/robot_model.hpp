@@ -39,6 +39,15 @@ struct MimicJoint {
   double offset = 0;      ///< rad or m
 };
 
+/// A hand of many joints (the chain map's `<hand>`): the link a grasp places, and the line it
+/// closes along. A one-joint gripper needs none (its open and closed ends are its limits).
+struct HandSpec {
+  ChainId chain = 0;           ///< the hand chain
+  int palm_link = -1;          ///< the palm: the link whose pose a grasp gives (description index)
+  std::vector<double> open;    ///< the chain's joints, in the chain's order, fully open
+  std::vector<double> closed;  ///< the same joints fully closed (each finger closes from open towards it)
+};
+
 /// A loaded robot. Build one with io::load_robot_model<R>() or fill it by hand and call finalize().
 template <class R>
 struct RobotModel {
@@ -63,6 +72,15 @@ struct RobotModel {
   MeshCollision mesh_collision = MeshCollision::convex;  ///< how collision meshes are checked
   /// The mimic joints, from the description's (collect_mimics() fills it; the loader calls it).
   std::vector<MimicJoint> mimics;
+  /// The hands of many joints the chain map describes (`<hand>`), in its order.
+  std::vector<HandSpec> hands;
+
+  /// The `<hand>` of chain `chain`, or nullptr when the chain map gives none.
+  const HandSpec* hand_of(ChainId chain) const noexcept {
+    for (const auto& hand : hands)
+      if (hand.chain == chain) return &hand;
+    return nullptr;
+  }
 
   /// Fills `mimics` from the description's joints (after the joint-vector indices are final).
   void collect_mimics() {

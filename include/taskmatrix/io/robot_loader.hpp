@@ -102,35 +102,78 @@ std::vector<int> joint_list(const RobotModel<R>& model, const XmlDocument& xml, 
   return joints;
 }
 
+// The one `<base root-link= height= ...>`.
+template <class R>
+void read_base(RobotModel<R>& model, const XmlDocument& xml, const pugi::xml_node& node) {
+  xml.allow_attributes(node, {"root-link", "height", "max-linear-velocity", "max-angular-velocity",
+                              "max-linear-acceleration", "max-angular-acceleration"});
+  model.base.root_link = xml.required(node, "root-link");
+  if (model.base.root_link != model.description.links.front().name)
+    xml.fail(node, "root-link '" + model.base.root_link + "' is not the URDF's root link '" +
+                       model.description.links.front().name + "'");
+  model.base.height = xml.required_number(node, "height");
+  model.base.max_linear_velocity = xml.number(node, "max-linear-velocity", 0);
+  model.base.max_angular_velocity = xml.number(node, "max-angular-velocity", 0);
+  if (model.base.max_linear_velocity < 0 || model.base.max_angular_velocity < 0)
+    xml.fail(node, "base velocity limits must not be negative");
+  constexpr double unbounded = std::numeric_limits<double>::infinity();
+  model.base.max_linear_acceleration = xml.number(node, "max-linear-acceleration", unbounded);
+  model.base.max_angular_acceleration = xml.number(node, "max-angular-acceleration", unbounded);
+  if (!(model.base.max_linear_acceleration > 0) || !(model.base.max_angular_acceleration > 0))
+    xml.fail(node, "base acceleration limits must be positive (leave them out for none)");
+}
+
+// One `<hand chain= palm-link= open= closed=>`: positions for each of the chain's joints, in its
+// order, within its limits.
+template <class R>
+void read_hand(RobotModel<R>& model, const XmlDocument& xml, const pugi::xml_node& node) {
+  HandSpec hand;
+  const std::string name = xml.required(node, "chain");
+  const auto chain = model.chains.find(name);
+  if (!chain || model.chains[*chain].joints.empty())
+    xml.fail(node, "chain '" + name + "' is not a specific chain with joints (a <hand> describes one hand chain)");
+  if (model.hand_of(*chain)) xml.fail(node, "chain '" + name + "' has a <hand> already");
+  hand.chain = *chain;
+  const std::string palm = xml.required(node, "palm-link");
+  const auto link = model.description.find_link(palm);
+  if (!link) xml.fail(node, "unknown palm-link '" + palm + "'");
+  hand.palm_link = *link;
+  const auto& joints = model.chains[*chain].joints;
+  for (const char* attribute : {"open", "closed"}) {
+    std::vector<double>& positions = std::string_view(attribute) == "open" ? hand.open : hand.closed;
+    const std::string text = xml.required(node, attribute);
+    ChainTable::for_each_word(text, [&](std::string_view word) {
+      positions.push_back(xml.parse_number(node, attribute, std::string(word)));
+    });
+    if (positions.size() != joints.size())
+      xml.fail(node, std::string(attribute) + " has " + std::to_string(positions.size()) + " positions; chain '" +
+                         name + "' has " + std::to_string(joints.size()) + " joints: give one for each, in its order");
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      const int j = joints[i];
+      const double lower = static_cast<double>(model.lower(j)), upper = static_cast<double>(model.upper(j));
+      if (!(positions[i] >= lower - 1e-9 && positions[i] <= upper + 1e-9))
+        xml.fail(node, std::string(attribute) + " puts joint '" + model.joint_names[static_cast<std::size_t>(j)] +
+                           "' at " + std::to_string(positions[i]) + ", outside its limits [" + std::to_string(lower) +
+                           ", " + std::to_string(upper) + "]");
+    }
+  }
+  model.hands.push_back(std::move(hand));
+}
+
 template <class R>
 void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
   const pugi::xml_node root = xml.root("chain-map");
   xml.allow_attributes(root, {"robot", "urdf"});
   bool have_base = false, have_acceleration = false, have_collision = false;
   std::vector<std::pair<std::string, std::vector<std::string>>> abstract;
-  std::vector<pugi::xml_node> abstract_nodes;
+  std::vector<pugi::xml_node> abstract_nodes, hand_nodes;
   for (const pugi::xml_node& node : root.children()) {
     if (node.type() != pugi::node_element) continue;
     const std::string_view element = node.name();
     if (element == "base") {
-      xml.allow_attributes(node, {"root-link", "height", "max-linear-velocity", "max-angular-velocity",
-                                  "max-linear-acceleration", "max-angular-acceleration"});
       if (have_base) xml.fail(node, "a chain map has one <base>");
       have_base = true;
-      model.base.root_link = xml.required(node, "root-link");
-      if (model.base.root_link != model.description.links.front().name)
-        xml.fail(node, "root-link '" + model.base.root_link + "' is not the URDF's root link '" +
-                           model.description.links.front().name + "'");
-      model.base.height = xml.required_number(node, "height");
-      model.base.max_linear_velocity = xml.number(node, "max-linear-velocity", 0);
-      model.base.max_angular_velocity = xml.number(node, "max-angular-velocity", 0);
-      if (model.base.max_linear_velocity < 0 || model.base.max_angular_velocity < 0)
-        xml.fail(node, "base velocity limits must not be negative");
-      constexpr double unbounded = std::numeric_limits<double>::infinity();
-      model.base.max_linear_acceleration = xml.number(node, "max-linear-acceleration", unbounded);
-      model.base.max_angular_acceleration = xml.number(node, "max-angular-acceleration", unbounded);
-      if (!(model.base.max_linear_acceleration > 0) || !(model.base.max_angular_acceleration > 0))
-        xml.fail(node, "base acceleration limits must be positive (leave them out for none)");
+      read_base(model, xml, node);
     } else if (element == "collision") {
       xml.allow_attributes(node, {"meshes"});
       if (have_collision) xml.fail(node, "a chain map has one <collision>");
@@ -201,10 +244,13 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       } catch (const ModelError& error) {
         xml.fail(node, error.what());
       }
+    } else if (element == "hand") {
+      xml.allow_attributes(node, {"chain", "palm-link", "open", "closed"});
+      hand_nodes.push_back(node);  // read once every chain is known
     } else {
       xml.fail(node,
                "unknown element (allowed: base, acceleration-limits, acceleration-limit, collision, chain, abstract, "
-               "mirror)");
+               "mirror, hand)");
     }
   }
   // Abstract chains name specific chains, which may come later in the file.
@@ -217,6 +263,7 @@ void read_chain_map(RobotModel<R>& model, const XmlDocument& xml) {
       xml.fail(abstract_nodes[i], error.what());
     }
   }
+  for (const pugi::xml_node& node : hand_nodes) read_hand(model, xml, node);
   if (!have_base) xml.fail(root, "missing <base root-link=... height=...>");
   if (!have_acceleration)
     xml.fail(root, "missing <acceleration-limits default=\"...\"/>: URDF has no acceleration limits");

@@ -54,9 +54,9 @@ namespace taskmatrix::scenario {
 /// The robot's task programs the demos combine, with the skills behind them, for the robot whose
 /// files `files` names: its collision exclusions (required: a LoadError when it names none), its
 /// postures (rest, wave-posture, ungrasp-posture and those the matrix file names) and motions
-/// (wave.xml). A robot whose hands the grasp skill cannot use (the G1's 7-joint Dex3 hands) gets
-/// no `grasping` and no `grasp` task, `grasping_unavailable` saying why; its machines that grasp
-/// are then not applicable (machine() says so) and the others run.
+/// (wave.xml). A robot whose hands the grasp skill cannot use (a hand of many joints without a
+/// `<hand>` in its chain map) gets no `grasping` and no `grasp` task, `grasping_unavailable` saying
+/// why; its machines that grasp are then not applicable (machine() says so) and the others run.
 template <class R>
 struct Library {
   /// The library of `m` (it must outlive the library), its files in `robot_files`.

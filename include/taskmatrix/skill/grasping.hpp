@@ -9,6 +9,7 @@
 #include <taskmatrix/skill/kinematics.hpp>
 
 #include <string>
+#include <vector>
 
 namespace taskmatrix {
 
@@ -18,7 +19,10 @@ struct GraspPlan {
   std::string reason;                                           ///< why not
   int palm_link = -1;                                           ///< the link `palm_pose` is for
   Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();  ///< world pose of the palm
-  double gripper_position = 0;                                  ///< the hand joint at contact
+  double gripper_position = 0;                                  ///< the hand joint at contact (one-joint grippers)
+  /// Every joint of the hand chain at contact, in the chain's order: where the grasp task closes
+  /// the hand to (one value for a one-joint gripper, `gripper_position`).
+  std::vector<double> hand_positions;
   bool force_closure = false;  ///< the contacts can resist any wrench on the object (collision/grasp_quality.hpp)
   double quality = 0;          ///< the Ferrari–Canny epsilon of the contacts (0: not force-closure)
 };
@@ -35,9 +39,11 @@ public:
   virtual double clearance(ChainId hand, const JointVector<R>& q, const BasePose& base, const WorldObject& object) = 0;
 };
 
-/// The link a hand chain hangs from (its palm): the parent of its first joint.
+/// The link a hand chain hangs from (its palm): the chain map's `<hand palm-link>` where it gives
+/// one, else the parent of the chain's first joint.
 template <class R>
 int palm_link(const RobotModel<R>& model, ChainId hand) {
+  if (const HandSpec* spec = model.hand_of(hand)) return spec->palm_link;
   const auto& joints = model.chains[hand].joints;
   if (joints.empty()) throw ModelError("chain '" + model.chains[hand].name + "' has no joints: it is not a hand");
   return model.description

@@ -3,9 +3,11 @@
 /// The grasp task (paper V-E) and the release task (the paper's `ungrasp`). Chains: `singlehand`.
 /// grasp(object): the grasp-configuration skill gives the opening at which finger and jaw touch
 /// the object; the hand closes to it, and the task succeeds only if the object is then held
-/// (contact, no penetration), recording which hand holds it. The hand must already be at the
-/// object (reach it first): otherwise it fails before moving, saying how far off the palm is.
-/// Whether the closed hand touches the object is measured (FCL) in service(), not in the tick.
+/// (contact, no penetration), recording which hand holds it. A one-joint gripper closes to its
+/// contact opening; a hand of many joints (a `<hand>` in the chain map) closes every joint to
+/// where its finger touches. The hand must already be at the object (reach it first): otherwise
+/// it fails before moving, saying how far off the palm is. The grasp search and the measurement
+/// of whether the closed hand touches the object (FCL) run in service(), never in the tick.
 /// Given a closed-hand posture (the paper's `posture=grasp-posture.xml`), it also fails before
 /// moving when the contact opening lies beyond it: the object is too thin for the hand.
 /// release(): opens the hand to its release posture; the object stays where it is.
@@ -18,6 +20,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace taskmatrix {
 
@@ -81,33 +84,10 @@ public:
     const WorldObject* object = context.world.find_object(object_);
     if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
     if (object->held_by) return StepResult::failed("object '" + object_ + "' is already held");
-    const int palm = palm_link(*model_, hand_);
-    const Eigen::Isometry3d palm_now = pose(palm, context.robot.position, context.robot.base);
-    const auto plan = skill_->configure(hand_, *object, palm_now);
-    if (!plan.success) return StepResult::failed(plan.reason);
-    const double off = (plan.palm_pose.translation() - palm_now.translation()).norm();
-    if (off > tolerance_)
-      return StepResult::failed("the hand is " + std::to_string(off) + " m from where it must be to grasp '" + object_ +
-                                "': reach it first");
-    joint_ = model_->chains[hand_].joints.front();
-    if (closed_) {
-      const Posture<R>* closed = closed_->chains.contains(hand_)                  ? &*closed_
-                                 : mirrored_ && mirrored_->chains.contains(hand_) ? &*mirrored_
-                                                                                  : nullptr;
-      if (!closed) return StepResult::failed("the closed posture '" + closed_->name + "' is for another hand");
-      // The open side of the closed posture: the joint limit farther from it.
-      const double c = static_cast<double>(closed->position(joint_));
-      const double lo = static_cast<double>(model_->lower(joint_)), hi = static_cast<double>(model_->upper(joint_));
-      const double open = std::abs(hi - c) >= std::abs(c - lo) ? hi : lo;
-      if ((plan.gripper_position - c) * (open - c) < 0)
-        return StepResult::failed("object '" + object_ + "' is too thin for the hand: it touches at opening " +
-                                  std::to_string(plan.gripper_position) + ", beyond the closed posture '" +
-                                  closed_->name + "' (" + std::to_string(c) + ")");
-    }
-    from_ = static_cast<double>(context.robot.position(joint_));
-    // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
-    to_ = plan.gripper_position + (plan.gripper_position > from_ ? 1 : -1) * -4e-4;
-    start_ = context.time;
+    joints_ = model_->chains[hand_].joints;
+    from_.assign(joints_.size(), 0.0);
+    to_.assign(joints_.size(), 0.0);
+    configure_ = true;  // the grasp search (FCL) is long work: service() does it, off the tick
     this->outputs_.set("object", ParameterValue(object_));  // read by others only once it completes
     return StepResult::running();
   }
@@ -123,18 +103,29 @@ public:
     }
     const double u = std::clamp((context.time - start_) / duration_, 0.0, 1.0);
     const double s = quintic_ease(u);
-    command.set(joint_, from_ + (to_ - from_) * s);
-    if (u < 1.0 || std::abs(static_cast<double>(context.robot.velocity(joint_))) > 1e-4) return StepResult::running();
+    bool still = true;
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      command.set(joints_[i], from_[i] + (to_[i] - from_[i]) * s);
+      still = still && std::abs(static_cast<double>(context.robot.velocity(joints_[i]))) <= 1e-4;
+    }
+    if (u < 1.0 || !still) return StepResult::running();
     verify_ = true;  // closed and still: service() measures the gap (FCL), off the tick
     return StepResult::running();
   }
 
-  /// True once the hand has closed and come to rest, until service() has measured the gap.
-  bool needs_service() const noexcept override { return verify_; }
+  /// True until service() has found the grasp (after start()), and once the hand has closed and
+  /// come to rest, until service() has measured the gap.
+  bool needs_service() const noexcept override { return configure_ || verify_; }
 
-  /// Measures the gap between the closed hand and the object (FCL distance): touching, it is
-  /// held at the next step; penetrating or apart, the grasp failed.
+  /// The long work, off the tick: first the grasp configuration (the skill's search, with the
+  /// checks that the palm is there and the object not too thin), then, once the hand has closed,
+  /// the gap between it and the object (FCL distance): touching, it is held at the next step;
+  /// penetrating or apart, the grasp failed.
   StepResult service(TaskContext<R>& context, Outbox&) override {
+    if (configure_) {
+      configure_ = false;
+      return configure(context);
+    }
     verify_ = false;
     const WorldObject* object = context.world.find_object(object_);
     if (!object) return StepResult::failed("object '" + object_ + "' disappeared");
@@ -148,6 +139,51 @@ public:
   }
 
 private:
+  // The grasp of the object by the hand, where the hand closes to, and the checks before it moves.
+  StepResult configure(TaskContext<R>& context) {
+    const WorldObject* object = context.world.find_object(object_);
+    if (!object) return StepResult::failed("there is no object called '" + object_ + "'");
+    const int palm = palm_link(*model_, hand_);
+    const Eigen::Isometry3d palm_now = pose(palm, context.robot.position, context.robot.base);
+    const auto plan = skill_->configure(hand_, *object, palm_now);
+    if (!plan.success) return StepResult::failed(plan.reason);
+    const double off = (plan.palm_pose.translation() - palm_now.translation()).norm();
+    if (off > tolerance_)
+      return StepResult::failed("the hand is " + std::to_string(off) + " m from where it must be to grasp '" + object_ +
+                                "': reach it first");
+    if (plan.hand_positions.size() != joints_.size())
+      return StepResult::failed("the grasp skill gave " + std::to_string(plan.hand_positions.size()) +
+                                " hand positions for the " + std::to_string(joints_.size()) + " joints of hand '" +
+                                model_->chains[hand_].name + "'");
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      from_[i] = static_cast<double>(context.robot.position(joints_[i]));
+      to_[i] = plan.hand_positions[i];
+    }
+    if (joints_.size() == 1) {
+      const int joint = joints_.front();
+      if (closed_) {
+        const Posture<R>* closed = closed_->chains.contains(hand_)                  ? &*closed_
+                                   : mirrored_ && mirrored_->chains.contains(hand_) ? &*mirrored_
+                                                                                    : nullptr;
+        if (!closed) return StepResult::failed("the closed posture '" + closed_->name + "' is for another hand");
+        // The open side of the closed posture: the joint limit farther from it.
+        const double c = static_cast<double>(closed->position(joint));
+        const double lo = static_cast<double>(model_->lower(joint)), hi = static_cast<double>(model_->upper(joint));
+        const double open = std::abs(hi - c) >= std::abs(c - lo) ? hi : lo;
+        if ((plan.gripper_position - c) * (open - c) < 0)
+          return StepResult::failed("object '" + object_ + "' is too thin for the hand: it touches at opening " +
+                                    std::to_string(plan.gripper_position) + ", beyond the closed posture '" +
+                                    closed_->name + "' (" + std::to_string(c) + ")");
+      }
+      // Squeeze a little past the 0.5 mm contact gap of the configuration, so the jaws touch.
+      to_[0] = plan.gripper_position + (plan.gripper_position > from_[0] ? 1 : -1) * -4e-4;
+    }
+    // A hand of many joints closes to where each finger is 0.5 mm from the object: within the
+    // 1 mm service() accepts as held, and no finger pushes into it.
+    start_ = context.time;
+    return StepResult::running();
+  }
+
   // The world pose of `link` at `q`, `base`, through the robot's kinematics policy.
   Eigen::Isometry3d pose(int link, const JointVector<R>& q, const BasePose& base) {
     return robot_kinematics<R>::pose(*model_, kinematics_, link, q, base).template cast<double>();
@@ -160,8 +196,10 @@ private:
   std::optional<Posture<R>> closed_, mirrored_;
   robot_kinematics_data<R> kinematics_;  // pose()'s workspace, sized once
   ChainId hand_ = 0;
-  int joint_ = -1;
-  double from_ = 0, to_ = 0, start_ = 0;
+  std::vector<int> joints_;        // the hand chain's joints
+  std::vector<double> from_, to_;  // where each starts and where it closes to
+  double start_ = 0;
+  bool configure_ = false;                  // started: the grasp to find (service())
   bool verify_ = false, verified_ = false;  // closed: the gap to measure (service()); measured: touching
 };
 }  // namespace detail

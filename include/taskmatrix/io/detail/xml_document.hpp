@@ -147,8 +147,7 @@ public:
   double required_number(const pugi::xml_node& node, const char* name) const {
     return parse_number(node, name, required(node, name));
   }
-
-private:
+  /// `text` (attribute `name` of `node`, or one word of it) as a finite number; fails naming them otherwise.
   double parse_number(const pugi::xml_node& node, const char* name, const std::string& text) const {
     char* end = nullptr;
     errno = 0;
@@ -158,6 +157,7 @@ private:
     return value;
   }
 
+private:
   // The text made UTF-8 first (xml_text.hpp), so lines are counted, and offsets taken, in the
   // text that is parsed; then characters XML does not allow, the syntax, and check_nodes().
   void parse() {
