@@ -42,17 +42,21 @@ if(TASKMATRIX_BUILD_TESTS)
   # `scripts/demo.sh --robot g1` runs it; skipped, saying why, where ../shared is absent.
   set(TASKMATRIX_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" CACHE PATH "Shared robots folder")
   set(_tm_g1 ${TASKMATRIX_SHARED_ROBOTS_DIR}/unitree_g1/g1_29dof_with_hand_rev_1_0.urdf)
-  if(EXISTS ${_tm_g1})
-    add_test(NAME example_facing_and_waving_g1
-             COMMAND facing_and_waving ${CMAKE_CURRENT_BINARY_DIR} g1 --urdf ${_tm_g1}
-                     --chains ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1.chains.xml
-                     --robot-dir ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1
-                     --exclusions ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1.exclusions.xml)
-  else()
-    add_test(NAME example_facing_and_waving_g1
-             COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: the G1 is not at ${_tm_g1} (the shared folder beside the project)")
-    set_tests_properties(example_facing_and_waving_g1 PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
-  endif()
+  # Pick-and-place on it too: its Dex3 hands grasp (the chain map's <hand>), its table raised to
+  # where its arm takes the cup.
+  foreach(_tm_demo facing_and_waving pick_and_place)
+    if(EXISTS ${_tm_g1})
+      add_test(NAME example_${_tm_demo}_g1
+               COMMAND ${_tm_demo} ${CMAKE_CURRENT_BINARY_DIR} g1 --urdf ${_tm_g1}
+                       --chains ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1.chains.xml
+                       --robot-dir ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1
+                       --exclusions ${PROJECT_SOURCE_DIR}/tests/data/unitree_g1.exclusions.xml)
+    else()
+      add_test(NAME example_${_tm_demo}_g1
+               COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: the G1 is not at ${_tm_g1} (the shared folder beside the project)")
+      set_tests_properties(example_${_tm_demo}_g1 PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+    endif()
+  endforeach()
 endif()
 # The same demos in the Simbody dynamic simulator.
 if(TASKMATRIX_BUILD_TESTS)

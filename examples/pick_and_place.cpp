@@ -2,12 +2,17 @@
 // simulator, with obstacles on the table, every period checked with FCL:
 //
 //   pick_and_place [output-directory] [near|far|holding|too-large] [--dynamic]
+//                  [--urdf U --chains C --robot-dir D --exclusions E]
 //     near       the cup is within reach: reach, grasp, carry it to the place, release
 //     far        the cup is 1.5 m further away: the reach walks first
 //     holding    the robot starts with a pen in its hand: it lets go of it first
 //     too-large  the cup is too large for the hand: the grasp fails and the recovery path
 //                lets go and brings the arm back to rest
 //     --dynamic  the Simbody dynamic simulator (computed-torque tracking) instead of the kinematic one
+//     --urdf ... another robot, loaded at run time (near only; the Unitree G1 in scripts/demo.sh)
+//
+// The table stands where the robot's arm can take the cup (scenario::table_world_in_reach: the
+// humanoid's at the usual height, a shorter robot's raised).
 #include <taskmatrix_demo/instances.hpp>  // first: the compiled instances (declared extern)
 
 #include <taskmatrix/scenario/scenario.hpp>
@@ -18,20 +23,23 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string_view>
 
 using namespace taskmatrix;
-using R = robots::Humanoid26;
 
 namespace {
-template <class Simulator>
+template <class R, class Simulator>
 int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& sim, const std::string& out,
         const std::string& scenario, const std::string& label) {
   {
     const auto machine = lib.machine("pick-and-place", installed_robots_directory() + "/demos.matrix.xml");
-    WorldState world = scenario == "too-large"
-                           ? scenario::table_world(model, lib.posture("rest.xml"), 0.0, 0.08)
-                           : scenario::table_world(model, lib.posture("rest.xml"), scenario == "far" ? 1.5 : 0.0);
+    if (!lib.grasping) throw std::runtime_error("the robot cannot grasp: " + lib.grasping_unavailable);
+    double raised = 0;
+    WorldState world =
+        scenario::table_world_in_reach(model, sim.state().position, scenario == "far" ? 1.5 : 0.0, *lib.grasping,
+                                       *lib.planner, scenario == "too-large" ? 0.08 : 0.014, &raised);
+    if (raised > 0) std::printf("  the table raised %.2f m, to where the arm takes the cup\n", raised);
     if (scenario == "holding") scenario::hold_pen(model, lib.allowed, sim.state().position, world);
     ExecutionManager<R> manager(model, sim, world, ManagerOptions{64, 16384});
     Parameters parameters;
@@ -101,27 +109,31 @@ int run(const RobotModel<R>& model, const scenario::Library<R>& lib, Simulator& 
 }
 }  // namespace
 
+// The demo on robot `R` with the files `files`; `label` names its pictures.
+template <class R>
+int demo_on(const RobotResources& files, const demo::Arguments& args, const std::string& scenario,
+            const std::string& label) {
+  const RobotModel<R> model = io::load_robot_model<R>(files);
+  const scenario::Library<R> lib(model, files);
+  std::printf("pick-and-place (%s) on %s ", scenario.c_str(), model.name.c_str());
+  return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
+    return run(model, lib, sim, args.output, scenario, label + suffix);
+  });
+}
+
 int main(int argc, char** argv) try {
   const demo::Arguments args(argc, argv);
-  if (args.runtime_robot()) {
-    // The scenarios place the cup for humanoid26's hand; another robot's pick-and-place is the
-    // taskmatrix program's (`table`, then `run pick-and-place ...`).
-    std::fprintf(stderr, "pick_and_place: runs on humanoid26 only; --urdf is for facing_and_waving and taskmatrix\n");
-    return 2;
-  }
-  const std::string scenario = args.word.empty() ? "near" : args.word;
+  // With --urdf the word names the robot in the pictures, and the scenario is `near`.
+  const std::string scenario = args.word.empty() || args.runtime_robot() ? "near" : args.word;
   if (scenario != "near" && scenario != "far" && scenario != "too-large" && scenario != "holding") {
     std::fprintf(stderr, "pick_and_place: unknown scenario '%s' (near, far, too-large or holding)\n", scenario.c_str());
     return 2;
   }
   try {
-    const RobotResources files = installed_robot(R::name);  // robots/humanoid26/
-    const RobotModel<R> model = io::load_robot_model<R>(files);
-    const scenario::Library<R> lib(model, files);
-    std::printf("pick-and-place (%s) ", scenario.c_str());
-    return scenario::with_simulator(args.dynamic, model, lib, [&](auto& sim, const std::string& suffix) {
-      return run(model, lib, sim, args.output, scenario, scenario + suffix);
-    });
+    if (args.runtime_robot())
+      return demo_on<RuntimeRobot>(args.robot, args, scenario, args.word.empty() ? "robot" : args.word);
+    return demo_on<robots::Humanoid26>(installed_robot(robots::Humanoid26::name), args, scenario,  // robots/humanoid26/
+                                       scenario);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pick_and_place: %s\n", error.what());
     return 1;

@@ -8,9 +8,8 @@
 #
 # --robot g1 runs them on the Unitree G1 as published (../shared/robots/unitree_g1: its URDF and
 # STL meshes, never copied here; the chain map, postures, motions and exclusions are the project's,
-# in tests/data): facing-and-waving, planned and checked against its meshes. Its pick-and-place is
-# not run: its Dex3 hands (7 joints each) are not a gripper the grasp skill can use yet, and the
-# script says so.
+# in tests/data): facing-and-waving, planned and checked against its meshes, and pick-and-place,
+# its Dex3 hand grasping the cup (the chain map's <hand>), the table raised to where its arm takes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 robot=""
@@ -42,8 +41,10 @@ if [[ $robot == g1 ]]; then
   "$build"/examples/facing_and_waving "$out" g1 --urdf "$g1/g1_29dof_with_hand_rev_1_0.urdf" \
     --chains tests/data/unitree_g1.chains.xml --robot-dir tests/data/unitree_g1 \
     --exclusions tests/data/unitree_g1.exclusions.xml ${args[@]+"${args[@]}"} || status=1
-  echo "=== pick-and-place on the Unitree G1: not run ==="
-  echo "its Dex3 hands have 7 joints each; the grasp skill handles one-joint grippers only (issue 14)"
+  echo "=== pick-and-place on the Unitree G1 ==="
+  "$build"/examples/pick_and_place "$out" g1 --urdf "$g1/g1_29dof_with_hand_rev_1_0.urdf" \
+    --chains tests/data/unitree_g1.chains.xml --robot-dir tests/data/unitree_g1 \
+    --exclusions tests/data/unitree_g1.exclusions.xml ${args[@]+"${args[@]}"} || status=1
   echo "pictures in $out/"
   exit $status
 fi

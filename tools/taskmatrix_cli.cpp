@@ -676,11 +676,17 @@ private:
     return true;
   }
 
-  // The demos' table (include/taskmatrix/scenario/table_world.hpp): level with the right shoulder as it is now, 25 cm
-  // outboard, a cup on it and a vase behind.
+  // The demos' table (include/taskmatrix/scenario/table_world.hpp): by the right shoulder as it is now, 25 cm
+  // outboard, a cup on it and a vase behind; raised to where the arm takes the cup when the robot
+  // can plan and grasp (table_world_in_reach).
   void table() {
-    for (auto& object : scenario::table_world(model_, sim_.state().position, 0.0).objects)
-      world_.objects.push_back(std::move(object));
+    double raised = 0;
+    WorldState table = context_.grasping && context_.planner
+                           ? scenario::table_world_in_reach(model_, sim_.state().position, 0.0, *context_.grasping,
+                                                            *context_.planner, 0.014, &raised)
+                           : scenario::table_world(model_, sim_.state().position, 0.0);
+    if (raised > 0) std::cout << "  the table raised " << raised << " m, to where the arm takes the cup\n";
+    for (auto& object : table.objects) world_.objects.push_back(std::move(object));
     const Eigen::Vector3d cup = world_.find_object("cup")->pose.translation(), place = scenario::place_for(world_);
     std::cout << "  the cup is at " << cup.transpose() << "; a place 25 cm along the table: \"" << place.x() << ' '
               << place.y() << ' ' << place.z() << "\"\n";

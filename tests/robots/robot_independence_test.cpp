@@ -324,8 +324,11 @@ void pick_and_place(const Robot<R>& robot) {
   const auto snapshot = matrix.snapshot();
   const auto& entry = snapshot->at("pick-and-place");
   KinematicSimulator<R> sim(*robot.model, 0.005, at_rest(robot));
-  WorldState world =
-      scenario::table_world(*robot.model, io::read_posture(*robot.model, robot.postures + "/rest.xml"), 0.0);
+  // The table where the robot's arm can take the cup (the G1's is raised: its arm is short).
+  double raised = 0;
+  WorldState world = scenario::table_world_in_reach(*robot.model, at_rest(robot).position, 0.0, *c.grasping, *c.planner,
+                                                    0.014, &raised);
+  INFO("the table raised " << raised << " m");
   ExecutionManager<R> manager(*robot.model, sim, world, ManagerOptions{64, 16384});
   Parameters parameters;
   parameters.set("object", std::string("cup"));
@@ -358,8 +361,8 @@ void pick_and_place(const Robot<R>& robot) {
     CHECK(sim.state().base.yaw == 0.0);
   }
   char line[160];
-  std::snprintf(line, sizeof line, "%s after %.2f s, cup %.3f m from the place, %d collisions",
-                status_name(outcome.status), outcome.time, off, outcome.collisions);
+  std::snprintf(line, sizeof line, "%s after %.2f s, cup %.3f m from the place, %d collisions (table raised %.2f m)",
+                status_name(outcome.status), outcome.time, off, outcome.collisions, raised);
   demo_results["pick-and-place"][robot.label] = line;
 }
 
@@ -692,37 +695,9 @@ TEST_CASE("the same demos from the matrix on each robot", "[robots][demos]") {
     // The G1's collision geometry is 38 STL meshes (convex hulls in FCL): planned and checked with them.
     labels.push_back("unitree_g1");
     facing_and_waving(g1());
-    // Its Dex3 hands grasp through the chain map's <hand> elements (collision/hand_grasp.hpp), so
-    // pick-and-place applies and is admitted. It does not complete yet: the table world puts the
-    // cup at 0.6 of the shoulder's height (0.65 m), where the G1's arm cannot hold the Dex3's side
-    // grasp from any stand (it can 0.2 m higher), so the reach fails and the machine ends through
-    // its recovery path, `recovered`, saying why. The table placed from the robot's reach is
-    // issue 14's open part.
-    const auto& robot = g1();
-    const auto c = context_for(robot);
-    REQUIRE(c.grasping);
-    TaskMatrix<RuntimeRobot> matrix(*robot.model);
-    io::load_matrix(matrix, robots_file("demos.matrix.xml"), c);
-    KinematicSimulator<RuntimeRobot> sim(*robot.model, 0.005, at_rest(robot));
-    WorldState world =
-        scenario::table_world(*robot.model, io::read_posture(*robot.model, robot.postures + "/rest.xml"), 0.0);
-    ExecutionManager<RuntimeRobot> manager(*robot.model, sim, world, ManagerOptions{64, 16384});
-    Parameters parameters;
-    parameters.set("object", std::string("cup"));
-    parameters.set("place", scenario::place_for(world));
-    scenario::RunSetup<RuntimeRobot> setup;
-    setup.allowed = &robot.allowed;
-    setup.support = "table";
-    const auto outcome =
-        scenario::run(manager, sim, world, matrix.snapshot()->at("pick-and-place").task, parameters, 120.0, setup);
-    INFO(outcome.reason);
-    CHECK(outcome.status == TaskStatus::recovered);
-    CHECK_THAT(outcome.reason, Catch::Contains("state 'reach-object' failed") &&
-                                   Catch::Contains("no place to stand from where the hand reaches the grasp pose"));
-    CHECK(outcome.collisions == 0);
-    CHECK_FALSE(world.find_object("cup")->held_by);
-    demo_results["pick-and-place"]["unitree_g1"] =
-        std::string(status_name(outcome.status)) + " (the cup too low for its arm): " + outcome.reason.substr(0, 90);
+    // Its Dex3 hands grasp through the chain map's <hand> elements (collision/hand_grasp.hpp);
+    // its table is raised to where its arm takes the cup from the side.
+    pick_and_place(g1());
   }
   std::printf("\nthe demos from robots/demos.matrix.xml (kinematic simulator, FCL-checked every period)\n");
   for (const auto& [demo_name, by_robot] : demo_results) {

@@ -11,8 +11,9 @@
 /// - Where the object goes in the hand: the middle of the fingers half closed, pushed along the
 ///   direction from the palm towards it; the object's axis (its z) along the fingers' mean joint
 ///   axis, so that they wrap around it.
-/// - Candidates turn the hand about the object's axis (the side it comes from), nearest the palm's
-///   current heading first, both ways up. For each, the object is taken as deep into the open
+/// - Candidates turn the hand about the object's axis (the side it comes from), nearest the way
+///   from the palm's current position to the object first (the hand comes straight at it), both
+///   ways up. For each, the object is taken as deep into the open
 ///   hand as it goes without touching it (within `contact`), then each finger closes on its own
 ///   along its share of the closing line until it touches (FCL distance of its links: `contact`),
 ///   or closes fully without touching.
@@ -112,8 +113,8 @@ public:
   /// How many fingers the hand has (moving subtrees under the palm).
   int fingers() const noexcept { return fingers_; }
 
-  /// The grasp of `object`, turning the hand as little as possible from `palm_now` (the palm's
-  /// current pose). Contact means a gap of `contact` metres (see the file comment).
+  /// The grasp of `object`, the hand coming at it as straight as it can from `palm_now` (the palm's
+  /// current pose), the way up it is now. Contact means a gap of `contact` metres (see the file comment).
   GraspConfiguration configure(const WorldObject& object, const Eigen::Isometry3d& palm_now,
                                double contact = 5e-4) const {
     GraspConfiguration out;
@@ -126,8 +127,12 @@ public:
         detail::make_geometry(object.shape, "object '" + object.name + "'", model_->mesh_collision).fcl,
         detail::fcl_transform(object.pose));
     const Eigen::Matrix3d axes = object.pose.linear();
-    // The heading the palm has now, as an angle about the object's axis.
-    const Eigen::Vector3d heading = palm_now.linear() * inward_;
+    // The way the hand would come: from where the palm is now straight to the object (across its
+    // axis), else the way the palm faces now; as an angle about the object's axis. From the middle
+    // of the palm's geometry, so that at a grasp's own palm pose this gives that grasp's heading.
+    Eigen::Vector3d heading = object.pose.translation() - palm_now * palm_centre_;
+    heading -= axes.col(2) * axes.col(2).dot(heading);
+    if (heading.norm() < 1e-3) heading = palm_now.linear() * inward_;
     const double now = std::atan2(heading.dot(axes.col(1)), heading.dot(axes.col(0)));
     const double up = (palm_now.linear() * axis_).dot(axes.col(2)) >= 0 ? 1 : -1;
     const double step = object.shape.kind == Shape::Kind::box ? M_PI / 2 : M_PI / 6;
