@@ -19,20 +19,29 @@
 
 namespace taskmatrix::scenario {
 
+namespace detail {
+/// Where arm `arm`'s shoulder is (the origin of its first joint's child link) with the joints at
+/// `q`, the base at the origin.
+template <class R>
+Eigen::Vector3d shoulder_of(const RobotModel<R>& m, ChainId arm, const JointVector<R>& q) {
+  const int first = m.chains[arm].joints.front();
+  const int link =
+      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
+  return pose_of_link(m, link, q, BasePose{}).translation();
+}
+}  // namespace detail
+
 /// The pick-and-place world: a table along the robot's right side, `ahead` metres further
 /// forward, a cup standing on it level with the right shoulder and 25 cm outboard of it (where
 /// the humanoid's five-joint arm can take it from above), and a vase on the table just behind the
 /// cup, which the arm must keep clear of. `cup_radius`: 14 mm fits the hand; 8 cm does not.
 /// objects: table, cup, vase. The shoulder is where it is at joint positions `q`, the base at the
 /// origin. `raise`: the table, the cup and the vase that much higher (m; table_world_in_reach()
-/// in scenario.hpp chooses it from the robot's reach).
+/// below chooses it from the robot's reach).
 template <class R>
 WorldState table_world(const RobotModel<R>& m, const JointVector<R>& q, double ahead, double cup_radius = 0.014,
                        double raise = 0) {
-  const int first = m.chains[m.chains.at("rightarm")].joints.front();
-  const int shoulder =
-      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-  const Eigen::Vector3d s = pose_of_link(m, shoulder, q, BasePose{}).translation();
+  const Eigen::Vector3d s = detail::shoulder_of(m, m.chains.at("rightarm"), q);
   const Eigen::Vector3d cup(s.x() + ahead, s.y() - 0.25, 0.6 * s.z() + raise);
   const double length = 0.12, top = cup.z() - length / 2;
   WorldState world;
@@ -73,10 +82,7 @@ WorldState table_world_in_reach(const RobotModel<R>& m, const JointVector<R>& q,
   const auto arm = m.chains.find("rightarm");
   const auto hand = m.chains.find("righthand");
   if (!arm || !hand) return table_world(m, q, ahead, cup_radius);
-  const int first = m.chains[*arm].joints.front();
-  const int shoulder =
-      m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(first)])].child_link;
-  const double top = 0.4 * pose_of_link(m, shoulder, q, BasePose{}).translation().z();
+  const double top = 0.4 * detail::shoulder_of(m, *arm, q).z();
   const Eigen::Isometry3d palm_now = pose_of_link(m, palm_link(m, *hand), q, BasePose{});
   BasePlacement<R> placement(m, *arm);
   for (double raise = 0; raise <= top + 1e-9; raise += 0.05) {
