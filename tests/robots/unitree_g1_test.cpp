@@ -274,8 +274,8 @@ struct CupAtHand {
   collision::GraspConfiguration grasp;
 };
 
-CupAtHand cup_at_hand(const collision::HandGraspPlanner<RuntimeRobot>& planner, double radius) {
-  const auto& m = g1();
+CupAtHand object_at_hand(const collision::HandGraspPlanner<RuntimeRobot>& planner, const Shape& shape,
+                         const RobotModel<RuntimeRobot>& m = g1()) {
   CupAtHand out{RobotState<RuntimeRobot>(m), *m.chains.find("righthand"), Eigen::Isometry3d::Identity(), {}, {}};
   out.robot.position = m.constant(0);
   io::read_posture(m, g1_data() + "/postures/rest.xml").apply_to(out.robot.position);
@@ -283,13 +283,16 @@ CupAtHand cup_at_hand(const collision::HandGraspPlanner<RuntimeRobot>& planner, 
   robot_kinematics<RuntimeRobot>::forward(m, data, out.robot.position, out.robot.base);
   out.palm = robot_kinematics<RuntimeRobot>::frame(data, planner.palm_link()).template cast<double>();
   out.cup.name = "cup";
-  out.cup.shape = Shape::cylinder(radius, 0.10);
+  out.cup.shape = shape;
   out.cup.pose.translation() = out.palm.translation() + Eigen::Vector3d(0.15, 0, 0);  // upright, ahead
   const auto first = planner.configure(out.cup, out.palm);
   // The same grasp, the cup moved so that its palm pose is the palm's pose now.
   out.cup.pose = out.palm * first.palm_pose.inverse() * out.cup.pose;
   out.grasp = planner.configure(out.cup, out.palm);
   return out;
+}
+CupAtHand cup_at_hand(const collision::HandGraspPlanner<RuntimeRobot>& planner, double radius) {
+  return object_at_hand(planner, Shape::cylinder(radius, 0.10));
 }
 }  // namespace
 
@@ -360,6 +363,115 @@ TEST_CASE("the G1's Dex3 hand grasps a cup: each finger closes until it touches,
   INFO(refused.reason);
   CHECK_FALSE(refused.success);
   CHECK_THAT(refused.reason, Catch::Contains("cannot hold object 'cup'") && Catch::Contains("force-closure"));
+}
+
+TEST_CASE("the Dex3 hand grasps cylinders, boxes and spheres: no finger passes through another or the palm",
+          "[g1][grasp]") {
+  const auto& m = g1();
+  const ChainId right = *m.chains.find("righthand");
+  const auto exclusions = collision::read_collision_exclusions(m, g1_exclusions());
+  const collision::HandGraspPlanner<RuntimeRobot> planner(m, right, exclusions);
+  collision::CollisionModel<RuntimeRobot> model(m, exclusions);
+  const auto& joints = m.chains[right].joints;
+  auto in_hand = [&](int link) {
+    return m.description.links[static_cast<std::size_t>(link)].name.find("right_hand") == 0;
+  };
+  struct Case {
+    const char* what;
+    Shape shape;
+    bool holds;  // false: the planner finds no force-closure grasp of it yet (said in the issue's note)
+  };
+  const Case cases[] = {
+      {"a 2 cm rod", Shape::cylinder(0.01, 0.12), false},  {"a 3 cm rod", Shape::cylinder(0.015, 0.12), true},
+      {"a 4 cm cup", Shape::cylinder(0.02, 0.10), true},   {"a 6 cm cup", Shape::cylinder(0.03, 0.10), true},
+      {"an 8 cm cup", Shape::cylinder(0.04, 0.10), true},  {"a 4 cm cube", Shape::box(0.04, 0.04, 0.04), false},
+      {"a 6 cm cube", Shape::box(0.06, 0.06, 0.06), true}, {"a 3x6x10 cm box", Shape::box(0.03, 0.06, 0.10), true},
+      {"a 4 cm ball", Shape::sphere(0.02), true},          {"a 6 cm ball", Shape::sphere(0.03), true},
+      {"an 8 cm ball", Shape::sphere(0.04), true},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    const CupAtHand at = object_at_hand(planner, c.shape, m);
+    INFO(at.grasp.reason);
+    if (c.holds) CHECK(at.grasp.success);
+    if (!at.grasp.success) {
+      std::printf("  Dex3, %s: no grasp (%s)\n", c.what, at.grasp.reason.c_str());
+      CHECK_THAT(at.grasp.reason, Catch::Contains("cannot hold object"));
+      continue;
+    }
+    CHECK(at.grasp.quality.force_closure);
+    CHECK(at.grasp.contacts.size() >= 3);
+    // The hand closed to the grasp: inside neither the object nor itself (the robot's own check).
+    JointVector<RuntimeRobot> q = at.robot.position;
+    for (std::size_t i = 0; i < joints.size(); ++i) q(joints[i]) = at.grasp.hand_positions[i];
+    WorldState world;
+    world.objects.push_back(at.cup);
+    model.set_world(world);
+    model.update(q, at.robot.base);
+    std::vector<std::pair<int, int>> colliding;
+    model.self_collision(&colliding);
+    for (const auto& [a, b] : colliding)
+      if (in_hand(a) || in_hand(b))
+        FAIL_CHECK("the hand passes through itself: " << m.description.links[static_cast<std::size_t>(a)].name
+                                                      << " and "
+                                                      << m.description.links[static_cast<std::size_t>(b)].name);
+    std::vector<collision::WorldContact> contacts;
+    model.world_collision(&contacts);
+    CHECK(contacts.empty());
+    std::printf("  Dex3, %s: %zu contacts, epsilon %.4f\n", c.what, at.grasp.contacts.size(), at.grasp.quality.epsilon);
+  }
+}
+
+TEST_CASE("a <hand> whose fingers close into each other: each stops where it meets another part of the hand",
+          "[g1][grasp]") {
+  RobotModel<RuntimeRobot> m = g1();
+  const ChainId right = *m.chains.find("righthand");
+  // Closed: every joint at its limit the way the published posture closes it, and the thumb turned
+  // across the palm: closing, the thumb sweeps through the fingers.
+  HandSpec& spec = m.hands[0].chain == right ? m.hands[0] : m.hands[1];
+  REQUIRE(spec.chain == right);
+  const auto& joints = m.chains[right].joints;
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const auto& joint =
+        m.description.joints[static_cast<std::size_t>(m.joint_of_index[static_cast<std::size_t>(joints[i])])];
+    if (spec.closed[i] != spec.open[i]) spec.closed[i] = spec.closed[i] > spec.open[i] ? joint.upper : joint.lower;
+    if (i == 0) spec.closed[i] = 0.5;  // the thumb turns across the palm as it closes
+  }
+  collision::CollisionModel<RuntimeRobot> model(m, collision::read_collision_exclusions(m, g1_exclusions()));
+  auto hand_self_collisions = [&](const JointVector<RuntimeRobot>& q, const BasePose& base) {
+    model.update(q, base);
+    std::vector<std::pair<int, int>> colliding;
+    model.self_collision(&colliding);
+    int n = 0;
+    for (const auto& [a, b] : colliding)
+      if (m.description.links[static_cast<std::size_t>(b)].name.find("right_hand") == 0) {
+        ++n;
+        UNSCOPED_INFO(m.description.links[static_cast<std::size_t>(a)].name
+                      << " and " << m.description.links[static_cast<std::size_t>(b)].name);
+      }
+    return n;
+  };
+  {
+    JointVector<RuntimeRobot> closed = m.constant(0);
+    for (std::size_t i = 0; i < joints.size(); ++i) closed(joints[i]) = spec.closed[i];
+    REQUIRE(hand_self_collisions(closed, BasePose{}) > 0);  // the premise: closed fully, the hand meets itself
+  }
+  const collision::HandGraspPlanner<RuntimeRobot> planner(m, right,
+                                                          collision::read_collision_exclusions(m, g1_exclusions()));
+  int held = 0;
+  for (const Shape& shape : {Shape::cylinder(0.01, 0.12), Shape::cylinder(0.02, 0.10), Shape::sphere(0.02),
+                             Shape::box(0.03, 0.06, 0.10), Shape::box(0.01, 0.08, 0.10), Shape::box(0.015, 0.05, 0.05),
+                             Shape::sphere(0.01), Shape::sphere(0.015), Shape::box(0.02, 0.02, 0.1),
+                             Shape::cylinder(0.005, 0.1), Shape::box(0.1, 0.01, 0.1), Shape::box(0.1, 0.1, 0.01)}) {
+    const CupAtHand at = object_at_hand(planner, shape, m);
+    INFO(at.grasp.reason);
+    if (!at.grasp.success) continue;
+    ++held;
+    JointVector<RuntimeRobot> q = at.robot.position;
+    for (std::size_t i = 0; i < joints.size(); ++i) q(joints[i]) = at.grasp.hand_positions[i];
+    CHECK(hand_self_collisions(q, at.robot.base) == 0);
+  }
+  CHECK(held >= 3);
 }
 
 TEST_CASE("the grasp task on the G1: the Dex3 hand closes on the cup through the ExecutionManager and holds it",

@@ -30,7 +30,7 @@ public:
   /// planner can use none of them (a many-fingered hand, say), this throws ModelError with each
   /// hand's reason, so that grasping tasks load as not applicable instead of failing when they run.
   GraspSkill(const RobotModel<R>& model, const AllowedCollisions& allowed)
-      : model_(&model), collision_(model, allowed) {
+      : model_(&model), allowed_(allowed), collision_(model, allowed) {
     std::string refused;
     bool any_hand = false, usable = false;
     for (const char* name : {"lefthand", "righthand"}) {
@@ -117,7 +117,7 @@ private:
     if (it == planners_.end()) {
       Planner made;
       if (model_->hand_of(hand))
-        made.hand = std::make_unique<HandGraspPlanner<R>>(*model_, hand);
+        made.hand = std::make_unique<HandGraspPlanner<R>>(*model_, hand, allowed_);
       else
         made.gripper = std::make_unique<GraspPlanner<R>>(*model_, hand);
       it = planners_.emplace(hand, std::move(made)).first;
@@ -127,6 +127,7 @@ private:
   std::mutex mutex_;
   std::atomic<bool> require_force_closure_{false};
   const RobotModel<R>* model_;
+  AllowedCollisions allowed_;  // the robot's exclusions, for the hands' checks against themselves
   robot_collision<R> collision_;
   std::map<ChainId, Planner> planners_;
 };

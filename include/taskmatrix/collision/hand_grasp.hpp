@@ -16,6 +16,8 @@
 ///   ways up. For each, the object is taken as deep into the open
 ///   hand as it goes without touching it (within `contact`), then each finger closes on its own
 ///   along its share of the closing line until it touches (FCL distance of its links: `contact`),
+///   or meets another part of the hand (the palm, a finger already closed or one still open:
+///   FCL collision, minus the robot's allowed pairs and the pairs touching already when open),
 ///   or closes fully without touching.
 /// - The contacts (every link within 1.5 mm past the contact gap, as the point nearest it on the
 ///   object, with the inward normal) are scored with the Ferrari–Canny measure
@@ -24,6 +26,7 @@
 ///   says what the best candidate lacked).
 /// Boxes, cylinders and spheres; a mesh object has no grasp yet.
 
+#include <taskmatrix/collision/allowed_collisions.hpp>
 #include <taskmatrix/collision/grasp.hpp>
 #include <taskmatrix/core/robot_model.hpp>
 
@@ -46,8 +49,12 @@ template <class R>
 class HandGraspPlanner {
 public:
   /// Reads the hand chain `hand`'s links and fingers; throws ModelError when the chain map gives no
-  /// `<hand>` for it, or the hand has no finger with collision geometry.
-  HandGraspPlanner(const RobotModel<R>& model, ChainId hand) : model_(&model), hand_(hand) {
+  /// `<hand>` for it, or the hand has no finger with collision geometry. A finger closing stops
+  /// where it would touch another part of the hand, except for the link pairs `allowed` excludes
+  /// (the robot's collision exclusions; adjacent links are always excluded) and those touching
+  /// already in the open posture.
+  HandGraspPlanner(const RobotModel<R>& model, ChainId hand, const AllowedCollisions& allowed)
+      : model_(&model), hand_(hand) {
     const auto& chain = model.chains[hand];
     who_ = "grasp skill, hand '" + chain.name + "'";
     const HandSpec* spec = model.hand_of(hand);
@@ -101,7 +108,11 @@ public:
     inward_ = inward.normalized();
     middle_ = middle;
     palm_centre_ = palm;
+    read_hand_pairs(allowed, open_poses);
   }
+  /// The same, excluding only adjacent links from the hand's check against itself.
+  HandGraspPlanner(const RobotModel<R>& model, ChainId hand)
+      : HandGraspPlanner(model, hand, adjacent_link_pairs(model.description)) {}
 
   /// The palm link (the `<hand>`'s palm-link).
   int palm_link() const noexcept { return palm_link_; }
@@ -241,6 +252,54 @@ private:
       }
   }
 
+  // The pairs of hand pieces a finger closing must not bring together: one piece of each finger
+  // against every piece of the palm and of the other fingers, unless the robot allows the links'
+  // contact or the pieces touch already when the hand is open.
+  void read_hand_pairs(const AllowedCollisions& allowed, const std::vector<Eigen::Isometry3d>& open_poses) {
+    const bool sized = allowed.link_count() == static_cast<int>(model_->description.links.size());
+    const AllowedCollisions adjacent = adjacent_link_pairs(model_->description);
+    for (std::size_t a = 0; a < links_.size(); ++a) {
+      if (links_[a].finger < 0) continue;
+      for (std::size_t b = 0; b < links_.size(); ++b) {
+        if (links_[b].finger == links_[a].finger || (links_[b].finger >= 0 && b < a)) continue;  // each pair once
+        const int la = links_[a].link, lb = links_[b].link;
+        if (adjacent.allowed(la, lb) || (sized && allowed.allowed(la, lb))) continue;
+        for (std::size_t i = 0; i < links_[a].pieces.size(); ++i)
+          for (std::size_t j = 0; j < links_[b].pieces.size(); ++j)
+            if (!touching(a, i, open_poses[a], b, j, open_poses[b]))
+              pairs_.push_back({static_cast<int>(a), static_cast<int>(i), static_cast<int>(b), static_cast<int>(j)});
+      }
+    }
+    checked_.assign(static_cast<std::size_t>(fingers_), 0);
+    for (const auto& pair : pairs_)
+      for (int l : {pair.a, pair.b})
+        if (links_[static_cast<std::size_t>(l)].finger >= 0)
+          checked_[static_cast<std::size_t>(links_[static_cast<std::size_t>(l)].finger)] = 1;
+  }
+  // Whether piece `i` of hand link `a` at `pose_a` touches piece `j` of link `b` at `pose_b` (palm frame).
+  bool touching(std::size_t a, std::size_t i, const Eigen::Isometry3d& pose_a, std::size_t b, std::size_t j,
+                const Eigen::Isometry3d& pose_b) const {
+    const Piece& p = links_[a].pieces[i];
+    const Piece& q = links_[b].pieces[j];
+    const fcl::CollisionObjectd first(p.fcl, detail::fcl_transform(pose_a * p.origin));
+    const fcl::CollisionObjectd second(q.fcl, detail::fcl_transform(pose_b * q.origin));
+    if (!first.getAABB().overlap(second.getAABB())) return false;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    return fcl::collide(&first, &second, request, result) > 0;
+  }
+  // Whether finger `f`, with the hand at `q`, touches another part of the hand (see read_hand_pairs()).
+  bool meets_hand(int f, const std::vector<double>& q) const {
+    if (!checked_[static_cast<std::size_t>(f)]) return false;
+    const auto at = poses(q);
+    for (const auto& pair : pairs_) {
+      const auto a = static_cast<std::size_t>(pair.a), b = static_cast<std::size_t>(pair.b);
+      if (links_[a].finger != f && links_[b].finger != f) continue;
+      if (touching(a, static_cast<std::size_t>(pair.i), at[a], b, static_cast<std::size_t>(pair.j), at[b])) return true;
+    }
+    return false;
+  }
+
   // The hand's joints (chain slots) on the closing line: `s` of the way from open to closed.
   std::vector<double> mix(double s) const {
     std::vector<double> q(open_.size());
@@ -337,10 +396,15 @@ private:
           }
         return q;
       };
+      // Free: clear of the object by `contact`, and of the rest of the hand.
+      auto free = [&](double s) {
+        const auto q = with(s);
+        return gap(target, c.palm, q, finger) >= contact && !meets_hand(f, q);
+      };
       double open = 0, shut = -1;
       for (int k = 1; k <= 32; ++k) {
         const double s = k / 32.0;
-        if (gap(target, c.palm, with(s), finger) < contact) {
+        if (!free(s)) {
           shut = s;
           break;
         }
@@ -349,9 +413,10 @@ private:
       if (shut > 0) {
         for (int i = 0; i < 30; ++i) {
           const double mid = 0.5 * (open + shut);
-          (gap(target, c.palm, with(mid), finger) >= contact ? open : shut) = mid;
+          (free(mid) ? open : shut) = mid;
         }
-        touched[static_cast<std::size_t>(f)] = 1;
+        // Stopped by the object (not by the hand): it touches.
+        if (gap(target, c.palm, with(shut), finger) < contact) touched[static_cast<std::size_t>(f)] = 1;
       }
       c.positions = with(open);
       closure += open / fingers_;
@@ -402,6 +467,12 @@ private:
   int palm_link_ = -1;
   std::vector<double> open_, closed_;
   std::vector<Link> links_;  // links_[0] is the palm
+  // Hand pieces that must not meet: piece i of links_[a] (a finger's) and piece j of links_[b].
+  struct PiecePair {
+    int a, i, b, j;
+  };
+  std::vector<PiecePair> pairs_;
+  std::vector<char> checked_;  // by finger: it has pairs to check
   int fingers_ = 0;
   Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();        // the fingers' mean joint axis (palm frame)
   Eigen::Vector3d inward_ = Eigen::Vector3d::UnitX();      // from the palm towards the fingers' middle
