@@ -7,6 +7,7 @@
 //   taskmatrix init --urdf U -o CHAIN_MAP: a first chain map (and rest posture) from a URDF alone.
 #include <taskmatrix/collision/collision_model.hpp>
 #include <taskmatrix/collision/exclusions_file.hpp>
+#include <taskmatrix/collision/hand_grasp.hpp>
 #include <taskmatrix/core/robot_resources.hpp>
 #include <taskmatrix/io/posture_file.hpp>
 #include <taskmatrix/io/robot_loader.hpp>
@@ -57,6 +58,43 @@ void write_exclusions(const RobotModel<R>& model, const std::string& path, int s
 }
 
 namespace detail {
+// Whether the hand `spec` grasps test objects force-closure (HandGraspPlanner, the robot at `q`):
+// one report line; 1 when it holds none of them.
+template <class R, class Report>
+int check_hand(const RobotModel<R>& model, const HandSpec& spec, const collision::AllowedCollisions& allowed,
+               const JointVector<R>& q, Report& report) {
+  const std::string what = "hand " + model.chains[spec.chain].name;
+  std::string problem, held, last;
+  try {
+    const collision::HandGraspPlanner<R> planner(model, spec.chain, allowed);
+    const Eigen::Isometry3d palm = pose_of_link(model, spec.palm_link, q, BasePose{});
+    for (const double across : {0.03, 0.04, 0.06, 0.08})
+      for (const bool ball : {false, true}) {
+        if (ball && across < 0.04) continue;
+        WorldObject object;
+        object.name = "test object";
+        object.shape = ball ? Shape::sphere(across / 2) : Shape::cylinder(across / 2, 0.10);
+        object.pose.translation() = palm.translation() + Eigen::Vector3d(0.15, 0, 0);
+        const auto grasp = planner.configure(object, palm);
+        const std::string name =
+            std::to_string(static_cast<int>(std::lround(across * 100))) + " cm " + (ball ? "ball" : "cylinder");
+        if (grasp.success)
+          held += (held.empty() ? "" : ", ") + name;
+        else
+          last = name + ": " + grasp.reason;
+      }
+    if (held.empty())
+      problem = "holds none of the 3-8 cm cylinders and balls (" + last +
+                "): check that its <hand> closed posture curls the fingers towards the palm";
+    report(what + " (" + std::to_string(planner.fingers()) + " fingers): holds " + (held.empty() ? "none" : held) +
+               " force-closure",
+           problem);
+  } catch (const std::exception& error) {
+    report(what, error.what());
+  }
+  return problem.empty() ? 0 : 1;
+}
+
 // The .xml files of `folder`, sorted; empty when it cannot be read.
 inline std::vector<std::string> xml_files(const std::string& folder) {
   std::vector<std::string> files;
@@ -79,7 +117,9 @@ inline std::vector<std::string> xml_files(const std::string& folder) {
 /// zero), each chain's tip is its partner's mirror image (y negated in the base frame) within
 /// 1e-4 m, which catches wrong mirror signs; every posture file in `resources.postures` loads (names, chains, limits) and, with
 /// collision geometry the FCL model accepts, is free of self-collision under the exclusions
-/// (`resources.exclusions`, or adjacent links only when it names none).
+/// (`resources.exclusions`, or adjacent links only when it names none); every `<hand>` holds
+/// some of a row of cylinders and balls (3 to 8 cm across) force-closure, which catches a closed
+/// posture that opens the fingers instead of curling them.
 template <class R>
 int check_robot(const RobotModel<R>& model, const RobotResources& resources) {
   int failures = 0;
@@ -180,6 +220,9 @@ int check_robot(const RobotModel<R>& model, const RobotResources& resources) {
     }
     report("posture " + file, problem);
   }
+  if (collision)
+    for (const auto& spec : model.hands)
+      failures += detail::check_hand(model, spec, collision->allowed(), base, report);
   std::cout << (failures == 0 ? "all checks passed\n" : std::to_string(failures) + " check(s) failed\n");
   return failures;
 }
@@ -189,6 +232,37 @@ inline std::string lowercase(std::string text) {
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return text;
 }
+// The deepest link that every joint of `joints` hangs under (a hand's palm); -1 when none.
+inline int palm_of(const RobotDescription& d, const std::vector<int>& joints) {
+  auto ancestors = [&](int link) {  // the link, then its parent, ..., the root
+    std::vector<int> up;
+    while (link >= 0) {
+      up.push_back(link);
+      const int joint = d.links[static_cast<std::size_t>(link)].parent_joint;
+      link = joint < 0 ? -1 : d.joints[static_cast<std::size_t>(joint)].parent_link;
+    }
+    return up;
+  };
+  std::vector<int> common = ancestors(d.joints[static_cast<std::size_t>(joints.front())].parent_link);
+  for (int k : joints) {
+    const auto up = ancestors(d.joints[static_cast<std::size_t>(k)].parent_link);
+    common.erase(std::remove_if(common.begin(), common.end(),
+                                [&](int l) { return std::find(up.begin(), up.end(), l) == up.end(); }),
+                 common.end());
+  }
+  return common.empty() ? -1 : common.front();
+}
+
+// Where a hand joint `j` at `open` goes closed: 90 % of the way to its farther limit. A joint
+// whose range is about even on both sides (within 10 %: it turns a finger, as a thumb's
+// opposition does, rather than curling it) stays open, as does one without limits.
+inline double closing(const JointDescription& j, double open) {
+  if (!std::isfinite(j.lower) || !std::isfinite(j.upper)) return open;
+  const double down = open - j.lower, up = j.upper - open;
+  if (std::abs(up - down) <= 0.1 * std::max(up, down)) return open;
+  return open + 0.9 * (up > down ? up : -down);
+}
+
 inline bool has_any(const std::string& text, std::initializer_list<const char*> words) {
   return std::any_of(words.begin(), words.end(), [&](const char* w) { return text.find(w) != std::string::npos; });
 }
@@ -314,6 +388,13 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
     if (!chains.count(chain)) order.push_back(chain);
     chains[chain].push_back(static_cast<int>(k));
   }
+  // A hand of several joints gets a <hand>: its palm the deepest link all its joints hang under.
+  std::map<std::string, int> palms;
+  for (const auto& name : order)
+    if (name.size() > 4 && name.compare(name.size() - 4, 4, "hand") == 0 && chains[name].size() > 1) {
+      const int palm = detail::palm_of(d, chains[name]);
+      if (palm >= 0) palms[name] = palm;
+    }
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n<!-- Written by `taskmatrix init` from " << urdf
       << ": a start, from the joints' names.\n     Check the chains, the base and the limits, then run `taskmatrix "
@@ -335,14 +416,29 @@ inline int init_robot(const std::string& urdf, const io::UrdfOptions& options, c
     xml << "  <chain name=\"" << name << "\"";
     if (name.rfind("left", 0) == 0) xml << " side=\"left\"";
     if (name.rfind("right", 0) == 0) xml << " side=\"right\"";
-    xml << " tip-link=\""
-        << d.links[static_cast<std::size_t>(d.joints[static_cast<std::size_t>(joints.back())].child_link)].name
-        << "\"\n         joints=\"";
+    const int tip = palms.count(name) ? palms[name]  // a hand's pose is its palm's
+                                      : d.joints[static_cast<std::size_t>(joints.back())].child_link;
+    xml << " tip-link=\"" << d.links[static_cast<std::size_t>(tip)].name << "\"\n         joints=\"";
     for (std::size_t k = 0; k < joints.size(); ++k)
       xml << (k ? " " : "") << d.joints[static_cast<std::size_t>(joints[k])].name;
     xml << "\"/>\n";
   }
   if (!bolted) xml << "  <chain name=\"base\" base=\"true\"/>\n";
+  for (const auto& [name, palm] : palms) {
+    std::ostringstream open, closed;
+    for (int k : chains[name]) {
+      const auto& j = d.joints[static_cast<std::size_t>(k)];
+      const double at = std::min(std::max(0.0, j.lower), j.upper);
+      open << (open.tellp() > 0 ? " " : "") << at;
+      closed << (closed.tellp() > 0 ? " " : "") << detail::closing(j, at);
+    }
+    xml << "  <hand chain=\"" << name << "\" palm-link=\"" << d.links[static_cast<std::size_t>(palm)].name
+        << "\"\n        open=\"" << open.str() << "\" closed=\"" << closed.str() << "\"/>\n";
+    said.push_back("hand " + name +
+                   ": <hand> proposed, open at 0, closed 90 % of the way to each joint's farther limit (a joint "
+                   "whose range is even about 0 turns a finger rather than curling it: left open); `taskmatrix "
+                   "check` grasps test objects with it");
+  }
   for (const std::string part : {"arm", "hand", "leg"}) {
     const bool alone = single && part != "leg";  // the one arm and its hand have no partner
     if (chains.count("right" + part) && (chains.count("left" + part) || alone))

@@ -410,20 +410,33 @@ static void bind_world(py::module_& m) {
           "Puts (or moves) a person at `position`, walking at velocity (vx, vy) m/s when given.")
       .def(
           "add_table",
-          [](World& w, double ahead, double cup_radius) {
+          [](World& w, double ahead, double cup_radius, bool in_reach) {
             Session::Use use(*w.session);
             auto& objects = w.session->world().objects;
-            for (auto& o :
-                 scenario::table_world(w.session->robot().model, w.session->sim().state().position, ahead, cup_radius)
-                     .objects) {
+            for (const char* name : {"table", "cup", "vase"})
               for (const auto& existing : objects)
-                if (existing.name == o.name) throw ModelError("the world has an object '" + o.name + "' already");
-              objects.push_back(std::move(o));
+                if (existing.name == name) throw ModelError("the world has an object '" + existing.name + "' already");
+            const auto& model = w.session->robot().model;
+            const auto& context = w.session->matrix()->context;
+            const JointVector<R> q = w.session->sim().state().position;
+            double raised = 0;
+            WorldState table;
+            if (in_reach && context.grasping && context.planner) {
+              py::gil_scoped_release release;  // grasp and stand searches: up to seconds on a big robot
+              table = scenario::table_world_in_reach(model, q, ahead, *context.grasping, *context.planner, cup_radius,
+                                                     &raised);
+            } else {
+              table = scenario::table_world(model, q, ahead, cup_radius);
             }
+            for (auto& o : table.objects) objects.push_back(std::move(o));
+            return raised;
           },
-          py::arg("ahead") = 0.0, py::arg("cup_radius") = 0.014,
-          "The demos' pick-and-place world: a table beside the right arm, level with the right shoulder as it is "
-          "now and `ahead` m further forward, a cup on it (14 mm radius fits the hand) and a vase behind.")
+          py::arg("ahead") = 0.0, py::arg("cup_radius") = 0.014, py::arg("in_reach") = true,
+          "The demos' pick-and-place world: a table beside the right arm, its cup level with 0.6 of the right "
+          "shoulder's height as it is now and `ahead` m further forward (14 mm radius fits the humanoid's hand), "
+          "and a vase behind. With `in_reach` (and the matrix's planning and grasping skills) the table is raised "
+          "in 5 cm steps until the hand's grasp of the cup is one the arm reaches from a stand "
+          "(scenario::table_world_in_reach); returns the raise in metres (0 when none was needed or none works).")
       .def(
           "place_for",
           [](const World& w) {

@@ -42,7 +42,7 @@ class Raises(tm.Task):
 
 def test_pick_and_place_runs_to_completion_and_moves_the_cup(demos):
     session = tm.Session(demos)
-    session.world.add_table()
+    assert session.world.add_table() == 0.0  # the humanoid takes the cup at the table's own height
     place = session.world.place_for()
     outcome = session.run("pick-and-place", object="cup", place=place)
     assert outcome.status == "completed", outcome
@@ -52,6 +52,28 @@ def test_pick_and_place_runs_to_completion_and_moves_the_cup(demos):
     assert np.linalg.norm(cup["pose"][:2, 3] - place[:2]) < 0.03
     events = [(r.name, r.event) for r in session.log()]
     assert ("pick-and-place/grasp", "admitted") in events
+
+
+def test_the_g1_picks_and_places_the_cup_from_a_table_raised_into_its_reach(g1):
+    matrix = tm.Matrix(g1)
+    matrix.load(os.path.join(tm.robots_directory(), "demos.matrix.xml"))
+    session = tm.Session(matrix)
+    # Where the humanoid's table stands, the G1's Dex3 grasp of the cup is out of its arm's reach
+    # from any stand; add_table raises the table until it is not.
+    raised = session.world.add_table()
+    assert 0.0 < raised <= 0.5
+    level = tm.Session(matrix)
+    assert level.world.add_table(in_reach=False) == 0.0
+    height = {o["name"]: o["pose"][2, 3] for o in level.world.objects}
+    for o in session.world.objects:
+        assert o["pose"][2, 3] == pytest.approx(height[o["name"]] + (raised if o["name"] != "table" else raised / 2))
+    place = session.world.place_for()
+    outcome = session.run("pick-and-place", object="cup", place=place)
+    assert outcome.status == "completed", outcome
+    assert outcome.collisions == 0, outcome.first_collision
+    cup = next(o for o in session.world.objects if o["name"] == "cup")
+    assert cup["held_by"] is None
+    assert np.linalg.norm(cup["pose"][:2, 3] - place[:2]) < 0.03
 
 
 def test_a_cup_too_large_for_the_hand_takes_the_recovery_path(demos):

@@ -1,6 +1,7 @@
 # The robot commands on robots nobody here wrote and on a broken copy of one of ours:
 #   taskmatrix init: writes first chain maps for the H1 and the G1 (Dex3 hands) from their URDFs
-#   alone, with mirror signs that `taskmatrix check` then passes, and for the mimic-joint test
+#   alone, with mirror signs that `taskmatrix check` then passes and a <hand> for each Dex3 hand
+#   that check grasps with (and fails when its closed posture curls no finger), and for the mimic-joint test
 #   robot, leaving its followers out of every chain, and for the bolted arm, with no base chain;
 #   taskmatrix exclusions: writes the H1's exclusions from its URDF and chain map alone;
 #   taskmatrix check: passes on the H1 with those exclusions and its postures, and fails, naming
@@ -133,6 +134,25 @@ list(LENGTH mirrors pairs)
 if(NOT pairs EQUAL 20)
   message(FATAL_ERROR "the G1's generated map has ${pairs} mirror pairs, not 20 (6 leg, 7 arm, 7 hand joints)")
 endif()
+# Its Dex3 hands get a <hand> each, the palm the link their joints hang under, which check grasps with.
+file(READ ${WORK_DIR}/g1-init/g1.chains.xml proposed)
+foreach(side right left)
+  string(FIND "${proposed}" "<hand chain=\"${side}hand\" palm-link=\"${side}_hand_palm_link\"" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "init proposed no <hand> for the G1's ${side} hand:\n${proposed}")
+  endif()
+endforeach()
 run(0 check --urdf ${g1} --chains ${WORK_DIR}/g1-init/g1.chains.xml)
 expect("ok    mirror lefthand / righthand")
+expect("ok    hand righthand (3 fingers): holds")
+expect("ok    hand lefthand (3 fingers): holds")
 expect("all checks passed")
+# A <hand> whose closed posture only turns the thumb (the fingers never curl) holds nothing: check says so.
+string(REGEX REPLACE "(<hand chain=\"righthand\"[^/]*closed=\")[^\"]*\"" "\\10.9 0 0 0 0 0 0\"" flat "${proposed}")
+if(flat STREQUAL proposed)
+  message(FATAL_ERROR "the right hand's closed posture to break is not in the generated map")
+endif()
+file(WRITE ${WORK_DIR}/g1-init/g1-flat.chains.xml "${flat}")
+run(1 check --urdf ${g1} --chains ${WORK_DIR}/g1-init/g1-flat.chains.xml)
+expect("FAIL  hand righthand (3 fingers): holds none force-closure: holds none of the 3-8 cm cylinders and balls")
+expect("ok    hand lefthand (3 fingers): holds")
