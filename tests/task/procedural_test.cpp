@@ -317,5 +317,49 @@ TEMPLATE_TEST_CASE("facing turns to a person and keeps facing them as they walk 
   CHECK(worst_after_settling < 0.05 + 0.02);  // within tolerance, with the lag of a moving target
   Parameters nobody;
   nobody.set("person", std::string("bob"));
+  nobody.set("search", 0.0);
   CHECK_THAT(run_task(facing, sim, world, nobody, 1.0).reason, Catch::Contains("no person called 'bob'"));
+  nobody.set("search", 2.0);
+  CHECK_THAT(run_task(facing, sim, world, nobody, 5.0).reason,
+             Catch::Contains("no person called 'bob' seen in 2.0 s of turning to look for them"));
+}
+
+TEMPLATE_TEST_CASE(
+    "facing searches for a person it cannot see yet: it turns until they come into view, then faces them",
+    "[task][facing]", TASKMATRIX_TEST_ROBOTS) {
+  const auto& m = test::model<TestType>();
+  FacingTask<TestType> facing;
+  KinematicSimulator<TestType> sim(m, 0.005, at_rest<TestType>());
+  // Bob stands behind the robot, to its right. Perception (here: a camera seeing 30 degrees either
+  // side of the heading, up to 5 m) puts him in the world once he is in view, and takes him out
+  // when he is not.
+  const Eigen::Vector3d bob(-2.0, -1.0, 1.7);
+  WorldState world;
+  double seen_at = -1;
+  int turned_back = 0;
+  auto camera = [&](const RobotState<TestType>& s) {
+    const bool in_view = std::abs(facing_error(s.base, bob.head<2>())) <= M_PI / 6 && bob.head<2>().norm() <= 5;
+    if (in_view && world.people.empty()) {
+      world.people.push_back({"bob", bob});
+      if (seen_at < 0) seen_at = sim.time();
+    } else if (!in_view && !world.people.empty()) {
+      world.people.clear();
+      ++turned_back;
+    }
+  };
+  Parameters parameters;
+  parameters.set("person", std::string("bob"));
+  parameters.set("duration", 20.0);
+  const auto result = run_task(facing, sim, world, parameters, 30.0, ChainSet{}, camera);
+  INFO(result.reason);
+  REQUIRE(result.completed());
+  CHECK(result.sent(MessageKind::goal_achieved));
+  REQUIRE(seen_at > 0);     // he was not in view at the start: it turned to find him
+  CHECK(turned_back == 0);  // once found, never lost again
+  CHECK(std::abs(facing_error(sim.state().base, bob.head<2>())) <= 0.05 + 1e-9);
+  // Turning left at half its top speed, the person behind it to the right comes into view after
+  // about (the bearing's angle from the start heading, less the camera's half width) / that speed.
+  const double bearing = std::remainder(std::atan2(bob.y(), bob.x()) - at_rest<TestType>().base.yaw, 2 * M_PI);
+  const double left = bearing - M_PI / 6 > 0 ? bearing - M_PI / 6 : bearing - M_PI / 6 + 2 * M_PI;
+  CHECK(seen_at == Approx(left / (0.5 * m.base.max_angular_velocity)).margin(0.25));
 }

@@ -3,7 +3,11 @@
 /// The facing task (paper V-D): servo the base heading to face a person whose position changes.
 /// Recurrent: it sends `goal-achieved` each time it comes to face the person within the tolerance
 /// and keeps running until it is terminated (or, when `duration` > 0, until that long has passed).
-/// Chains: `base`. Parameters: `person` (person), `tolerance` (rad, default 0.05), `duration`.
+/// A person the world does not know (not seen yet, or lost from sight) is searched for: the base
+/// turns on the spot at half its top angular speed (towards where the person was last, else to the
+/// left) until perception puts them in the world, for at most `search` seconds each time; then it
+/// fails, saying so. Chains: `base`. Parameters: `person` (person), `tolerance` (rad, default
+/// 0.05), `duration`, `search` (s, default 20; 0: fail at once when the person is unknown).
 
 #include <taskmatrix/skill/locomotion.hpp>
 #include <taskmatrix/task/task.hpp>
@@ -27,6 +31,7 @@ private:
     s.add({"person", ParameterType::person, std::nullopt});
     s.add({"tolerance", ParameterType::floating, ParameterValue(0.05), 1e-3, 1.0});
     s.add({"duration", ParameterType::floating, ParameterValue(0.0), 0.0, 1e6});
+    s.add({"search", ParameterType::floating, ParameterValue(20.0), 0.0, 1e6});
     return s;
   }
 };
@@ -35,18 +40,20 @@ namespace detail {
 template <class R>
 class FacingRun final : public TaskRun<R> {
 public:
-  FacingRun(const RobotModel<R>& model, std::string person, double tolerance, double duration)
-      : model_(&model), person_(std::move(person)), tolerance_(tolerance), duration_(duration) {}
+  FacingRun(const RobotModel<R>& model, std::string person, double tolerance, double duration, double search)
+      : model_(&model), person_(std::move(person)), tolerance_(tolerance), duration_(duration), search_(search) {}
 
   StepResult start(TaskContext<R>& context, Outbox&) override {
-    if (!context.world.find_person(person_)) return StepResult::failed("there is no person called '" + person_ + "'");
-    start_ = context.time;
+    if (!context.world.find_person(person_) && !(search_ > 0))
+      return StepResult::failed("there is no person called '" + person_ + "'");
+    start_ = lost_since_ = context.time;
     return StepResult::running();
   }
 
   StepResult step(TaskContext<R>& context, GuardedCommand<R>& command, Outbox& outbox) override {
     const Person* person = context.world.find_person(person_);
-    if (!person) return StepResult::failed("the person it was facing is gone");
+    if (!person) return look_for(context, command);
+    lost_ = false;
     const double error = facing_error(context.robot.base, person->position.head<2>());
     const double limit = model_->base.max_angular_velocity;
     // Turn with the person's bearing rate (feed-forward) plus a proportional correction, so a
@@ -61,14 +68,41 @@ public:
     if (facing && !facing_) outbox.post(MessageKind::goal_achieved, context.time);
     facing_ = facing;
     if (duration_ > 0 && context.time - start_ >= duration_) return StepResult::completed();
+    last_error_ = error;
     return StepResult::running();
   }
 
 private:
+  // The person is not in the world: turn on the spot to look for them, for at most search_ s
+  // since they were last seen (or since the start). Allocation-free.
+  StepResult look_for(TaskContext<R>& context, GuardedCommand<R>& command) noexcept {
+    if (!lost_) {
+      lost_ = true;
+      lost_since_ = context.time;
+      has_bearing_ = false;  // no bearing rate across the gap
+      facing_ = false;
+    }
+    if (!(search_ > 0) || context.time - lost_since_ >= search_) {
+      FixedString<192> why;
+      if (search_ > 0)
+        why.format("no person called '%s' seen in %.1f s of turning to look for them", person_.c_str(), search_);
+      else
+        why.format("the person it was facing, '%s', is gone", person_.c_str());
+      return StepResult::failed(why.view());
+    }
+    const double turn = 0.5 * model_->base.max_angular_velocity;
+    command.set_base(BaseVelocity{0.0, 0.0, last_error_ < 0 ? -turn : turn});  // towards where they were
+    if (duration_ > 0 && context.time - start_ >= duration_) return StepResult::completed();
+    return StepResult::running();
+  }
+
   const RobotModel<R>* model_;
   std::string person_;
-  double tolerance_, duration_;
+  double tolerance_, duration_, search_;
   double start_ = 0;
+  bool lost_ = false;      // the person is not in the world now
+  double lost_since_ = 0;  // since when (the start, when never seen)
+  double last_error_ = 0;  // the heading error when last seen (its sign: which way they went)
   bool facing_ = false;
   bool has_bearing_ = false;
   double last_bearing_ = 0;
@@ -78,7 +112,8 @@ private:
 template <class R>
 std::unique_ptr<TaskRun<R>> FacingTask<R>::instantiate(const RobotModel<R>& model, const Parameters& parameters) const {
   return std::make_unique<detail::FacingRun<R>>(model, parameters.get<std::string>("person"),
-                                                parameters.number("tolerance"), parameters.number("duration"));
+                                                parameters.number("tolerance"), parameters.number("duration"),
+                                                parameters.number("search"));
 }
 
 }  // namespace taskmatrix
