@@ -183,6 +183,84 @@ TEST_CASE("effects declared in C++ plan a task that no posture explains", "[sequ
   CHECK_THAT(bounded.reason, Catch::Contains("no sequence of at most 0 tasks"));
 }
 
+TEST_CASE("steps on chains apart and conditions apart run at once; the goal's task waits for both", "[sequence]") {
+  const auto& m = test::model<R>();
+  auto left_flag = std::make_shared<std::atomic<bool>>(false), right_flag = std::make_shared<std::atomic<bool>>(false);
+  const auto left_up =
+      make_condition<R>("left-up", [left_flag](const ConditionContext<R>&) { return left_flag->load(); });
+  const auto right_up =
+      make_condition<R>("right-up", [right_flag](const ConditionContext<R>&) { return right_flag->load(); });
+  auto raise_left = test::scripted<R>("raise-left", "leftarm");
+  raise_left->effect(left_up);
+  auto raise_right = test::scripted<R>("raise-right", "rightarm");
+  raise_right->effect(right_up);
+  auto cheer = test::scripted<R>("cheer", "head");
+  cheer->require(left_up);
+  cheer->require(right_up);
+  TaskMatrix<R> matrix(m);
+  matrix.edit([&](MatrixEdit<R>& edit) {
+    edit.add_condition(left_up);
+    edit.add_condition(right_up);
+    for (const auto& task : {raise_left, raise_right, cheer}) edit.put_task(task);
+  });
+  const RobotState<R> rest = at("rest.xml");
+  const WorldState world;
+  const auto plan = sequence::plan(*matrix.snapshot(), {m, rest, world}, sequence::Goal<R>::run(cheer), "both-arms");
+  INFO(plan.reason);
+  REQUIRE(plan);
+  REQUIRE(plan.steps.size() == 3);
+  CHECK(plan.steps[2]->name() == "cheer");
+  REQUIRE(plan.after.size() == 3);
+  CHECK(plan.after[0].empty());  // both raises start with the machine
+  CHECK(plan.after[1].empty());
+  CHECK(plan.after[2] == std::vector<int>{0, 1});  // cheer once both are done
+  const std::string first = plan.steps[0]->name(), second = plan.steps[1]->name();
+  CHECK(plan.describe() == first + " + " + second + " -> cheer");
+  // The machine: the second raise's completion starts cheer when the first is done, and so on.
+  bool guarded = false;
+  for (const auto& t : plan.macro->transitions()) guarded = guarded || t.guard.find("_done > 0") != std::string::npos;
+  CHECK(guarded);
+
+  // It runs: both arms rise in the same tick, cheer is admitted after both have ended.
+  left_flag->store(true);
+  right_flag->store(true);
+  test::Rig<R> rig(0.005);
+  const auto admission = rig.manager.request(plan.macro);
+  REQUIRE(admission);
+  REQUIRE(rig.run_until([&] { return ended(rig.manager.status(admission.id)); }, 2000));
+  INFO(rig.manager.reason(admission.id));
+  CHECK(rig.manager.status(admission.id) == TaskStatus::completed);
+  std::map<std::string, double> admitted, finished;
+  rig.manager.log().for_each([&](const LogEntry& e) {
+    if (e.event == LogEvent::admitted) admitted.emplace(e.name.str(), e.time);
+    if (e.event == LogEvent::ended) finished.emplace(e.name.str(), e.time);
+  });
+  REQUIRE(admitted.count("both-arms/raise-left"));
+  REQUIRE(admitted.count("both-arms/raise-right"));
+  REQUIRE(admitted.count("both-arms/cheer"));
+  CHECK(admitted["both-arms/raise-left"] == admitted["both-arms/raise-right"]);
+  CHECK(admitted["both-arms/cheer"] >= std::max(finished["both-arms/raise-left"], finished["both-arms/raise-right"]));
+
+  // Two steps that may claim the same arm (an abstract chain counts as each arm it may be) keep
+  // their order.
+  auto raise_any = test::scripted<R>("raise-any", "singlearm");
+  raise_any->effect(left_up);
+  matrix.edit([&](MatrixEdit<R>& edit) {
+    edit.remove(Reference::Kind::task, "raise-left");
+    edit.put_task(raise_any);
+  });
+  left_flag->store(false);
+  right_flag->store(false);
+  const auto shared = sequence::plan(*matrix.snapshot(), {m, rest, world}, sequence::Goal<R>::run(cheer));
+  INFO(shared.reason);
+  REQUIRE(shared);
+  REQUIRE(shared.after.size() == 3);
+  CHECK(shared.after[0].empty());
+  CHECK(shared.after[1] == std::vector<int>{0});
+  CHECK(shared.after[2] == std::vector<int>{1});  // after 0 through 1: not listed again
+  CHECK_THAT(shared.describe(), Catch::EndsWith(" -> cheer") && !Catch::Contains(" + "));
+}
+
 TEST_CASE("<effect> in a matrix file: loaded, refused with the line when wrong, written back", "[sequence][io]") {
   TaskMatrix<R> matrix(test::model<R>());
   const auto c = context();

@@ -3,7 +3,14 @@
 /// A planner for sequences of tasks (the paper's future work, VII): given a goal (conditions to
 /// make true, or a task to run whose preconditions are false now) and the state now, it searches
 /// the matrix's tasks by their preconditions and effects (effects.hpp) and returns a macro task
-/// that runs them in order and reaches the goal, or the reason none exists within its bounds.
+/// that runs them and reaches the goal, or the reason none exists within its bounds.
+///
+/// The steps run at once where nothing orders them: a step waits for an earlier one when the two
+/// may claim a chain in common (an abstract chain counts as every chain it may stand for; chains
+/// sharing joints count as one), or when one needs, sets or undoes a condition the other needs or
+/// sets. The last step (the goal's task, or the step that completes the goal) waits for all the
+/// others, so the machine ends when everything has. Two arms' postural tasks before a task that
+/// needs both postures rise together; the wave after get-ready-to-wave still follows it.
 ///
 /// The plan is an ordinary macro task: request it from the ExecutionManager, draw it, put it in
 /// the matrix, or write its `definition` into a matrix file. The matrix does not change.
@@ -25,6 +32,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -70,17 +78,32 @@ template <class R>
 struct SequencePlan {
   bool found = false;                                 ///< a plan reaches the goal
   std::string reason;                                 ///< why not (or, found, what was already true)
-  std::vector<std::shared_ptr<const Task<R>>> steps;  ///< in order; the goal's task last
-  std::shared_ptr<const MacroTask<R>> macro;          ///< the steps as a machine (null when no step)
-  std::shared_ptr<const Definition> definition;       ///< the same as a `<macro>` element
-  int expanded = 0;                                   ///< states the search expanded
+  std::vector<std::shared_ptr<const Task<R>>> steps;  ///< in the order found; the goal's task last
+  /// For each step, the earlier steps it starts after (by index into `steps`; empty: with the
+  /// machine). Steps neither waits for run at once. A step waited for through another is not listed.
+  std::vector<std::vector<int>> after;
+  std::shared_ptr<const MacroTask<R>> macro;     ///< the steps as a machine (null when no step)
+  std::shared_ptr<const Definition> definition;  ///< the same as a `<macro>` element
+  int expanded = 0;                              ///< states the search expanded
   /// True when a plan was found.
   explicit operator bool() const noexcept { return found; }
-  /// The steps' task names, `get-ready-to-wave -> wave`.
+  /// The steps' task names in order, `get-ready-to-wave -> wave`: ` -> ` before a step that waits
+  /// for the one before it (directly or through others), ` + ` before one that runs beside it
+  /// (`raise-left + raise-right -> cheer`).
   std::string describe() const {
     std::string out;
-    for (const auto& step : steps) out += (out.empty() ? "" : " -> ") + step->name();
+    for (std::size_t s = 0; s < steps.size(); ++s) {
+      if (s > 0) out += waits(s, s - 1) ? " -> " : " + ";
+      out += steps[s]->name();
+    }
     return out.empty() ? std::string("(nothing to do)") : out;
+  }
+  /// True when step `later` waits for step `earlier`, directly or through others.
+  bool waits(std::size_t later, std::size_t earlier) const {
+    if (later >= after.size()) return later > earlier;  // no order given: in sequence
+    for (int k : after[later])
+      if (static_cast<std::size_t>(k) == earlier || waits(static_cast<std::size_t>(k), earlier)) return true;
+    return false;
   }
 };
 
@@ -140,6 +163,7 @@ public:
       return out;
     }
     out.found = true;
+    path_ = path;
     for (int a : path)
       out.steps.push_back(tasks_[static_cast<std::size_t>(actions_[static_cast<std::size_t>(a)].entry)]);
     if (goal_.task) out.steps.push_back(goal_.task);
@@ -283,8 +307,74 @@ private:
     return out;
   }
 
-  // The macro task and its `<macro>` element: one state per step, each started when the one
-  // before completes; the last is final. A failed step fails the machine (no transition).
+  // The chains a task may claim: its specific chains, and every chain its abstract ones may stand for.
+  std::vector<ChainId> chains_of(const Task<R>& task) const {
+    const auto& table = snapshot_.model().chains;
+    const ChainRequest request = task.chain_request(snapshot_.model());
+    std::vector<ChainId> out;
+    for (int t = 0; t < request.size; ++t) {
+      const auto& term = request.terms[static_cast<std::size_t>(t)];
+      if (!term.abstract)
+        out.push_back(term.index);
+      else
+        for (ChainId c : table.abstract_chains()[term.index].candidates) out.push_back(c);
+    }
+    return out;
+  }
+
+  // For each step, the earlier steps it must follow (the file comment), reduced: a step followed
+  // through another is left out.
+  std::vector<std::vector<int>> order(const SequencePlan<R>& out) const {
+    const std::size_t n = out.steps.size();
+    const auto& table = snapshot_.model().chains;
+    std::vector<std::vector<ChainId>> chains(n);
+    for (std::size_t s = 0; s < n; ++s) chains[s] = chains_of(*out.steps[s]);
+    auto shares = [&](std::size_t a, std::size_t b) {
+      for (ChainId x : chains[a])
+        for (ChainId y : chains[b]) {
+          if (x == y) return true;
+          const auto& joints = table[y].joints;
+          for (int j : table[x].joints)
+            if (std::find(joints.begin(), joints.end(), j) != joints.end()) return true;
+        }
+      return false;
+    };
+    auto touch = [](const std::vector<std::pair<int, bool>>& a, const std::vector<std::pair<int, bool>>& b) {
+      for (const auto& x : a)
+        for (const auto& y : b)
+          if (x.first == y.first) return true;
+      return false;
+    };
+    std::vector<std::vector<int>> direct(n);
+    std::vector<std::vector<char>> before(n, std::vector<char>(n, 0));  // [j][i]: i precedes j, directly or not
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i < j; ++i) {
+        bool follows = j + 1 == n || shares(i, j);
+        if (!follows && j < path_.size()) {  // both searched steps (the goal's task is the last)
+          const Action& a = actions_[static_cast<std::size_t>(path_[i])];
+          const Action& b = actions_[static_cast<std::size_t>(path_[j])];
+          follows = touch(a.changes, b.needs) || touch(a.changes, b.changes) || touch(a.needs, b.changes);
+        }
+        if (!follows) continue;
+        direct[j].push_back(static_cast<int>(i));
+        before[j][i] = 1;
+        for (std::size_t k = 0; k < n; ++k)
+          if (before[i][k]) before[j][k] = 1;
+      }
+    }
+    std::vector<std::vector<int>> reduced(n);
+    for (std::size_t j = 0; j < n; ++j)
+      for (int i : direct[j])
+        if (std::none_of(direct[j].begin(), direct[j].end(), [&](int k) {
+              return k != i && before[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
+            }))
+          reduced[j].push_back(i);
+    return reduced;
+  }
+
+  // The macro task and its `<macro>` element: one state per step, started with the machine or
+  // when the last of the steps it follows completes (a guard on the others' `_done`); the last
+  // step is final. A failed step fails the machine (no transition).
   void build(const std::string& name, SequencePlan<R>& out) const {
     MacroBuilder<R> builder(name);
     auto definition = std::make_shared<Definition>();
@@ -309,11 +399,36 @@ private:
       }
       definition->children.push_back(std::move(state));
     }
+    out.after = order(out);
     for (std::size_t s = 0; s < names.size(); ++s) {
-      const std::string from = s == 0 ? std::string(macro_start_state) : names[s - 1];
-      (s == 0 ? builder.on_start() : builder.on(from, messages::task_complete)).execute(names[s]);
-      definition->children.push_back(
-          {"transition", {{"from", from}, {"on", std::string(messages::task_complete)}, {"execute", names[s]}}, {}});
+      const auto& after = out.after[s];
+      if (after.empty()) {
+        builder.on_start().execute(names[s]);
+        definition->children.push_back({"transition",
+                                        {{"from", std::string(macro_start_state)},
+                                         {"on", std::string(messages::task_complete)},
+                                         {"execute", names[s]}},
+                                        {}});
+        continue;
+      }
+      for (int from : after) {
+        std::string guard;  // the others it follows have completed
+        for (int other : after)
+          if (other != from)
+            guard += (guard.empty() ? "" : " && ") +
+                     taskmatrix::detail::guard_name(names[static_cast<std::size_t>(other)]) + "_done > 0";
+        builder.on(names[static_cast<std::size_t>(from)], messages::task_complete).execute(names[s]);
+        Definition transition{"transition",
+                              {{"from", names[static_cast<std::size_t>(from)]},
+                               {"on", std::string(messages::task_complete)},
+                               {"execute", names[s]}},
+                              {}};
+        if (!guard.empty()) {
+          builder.when(guard);
+          transition.attributes.emplace_back("when", guard);
+        }
+        definition->children.push_back(std::move(transition));
+      }
     }
     out.macro = builder.build();
     out.definition = std::move(definition);
@@ -329,6 +444,7 @@ private:
   std::vector<std::string> needs_parameters_;
   std::vector<Action> actions_;
   std::vector<std::pair<int, bool>> goal_needs_;
+  std::vector<int> path_;  // the plan's searched steps (actions), in order
 };
 
 }  // namespace detail
