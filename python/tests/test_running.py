@@ -40,9 +40,8 @@ class Raises(tm.Task):
         return tm.RUNNING
 
 
-def test_pick_and_place_runs_to_completion_and_moves_the_cup(demos):
-    session = tm.Session(demos)
-    assert session.world.add_table() == 0.0  # the humanoid takes the cup at the table's own height
+def pick_and_place_completes(session):
+    """Runs pick-and-place of the cup to the table's place: completed, no collision, the cup there and let go."""
     place = session.world.place_for()
     outcome = session.run("pick-and-place", object="cup", place=place)
     assert outcome.status == "completed", outcome
@@ -50,6 +49,12 @@ def test_pick_and_place_runs_to_completion_and_moves_the_cup(demos):
     cup = next(o for o in session.world.objects if o["name"] == "cup")
     assert cup["held_by"] is None
     assert np.linalg.norm(cup["pose"][:2, 3] - place[:2]) < 0.03
+
+
+def test_pick_and_place_runs_to_completion_and_moves_the_cup(demos):
+    session = tm.Session(demos)
+    assert session.world.add_table() == 0.0  # the humanoid takes the cup at the table's own height
+    pick_and_place_completes(session)
     events = [(r.name, r.event) for r in session.log()]
     assert ("pick-and-place/grasp", "admitted") in events
 
@@ -67,13 +72,7 @@ def test_the_g1_picks_and_places_the_cup_from_a_table_raised_into_its_reach(g1):
     height = {o["name"]: o["pose"][2, 3] for o in level.world.objects}
     for o in session.world.objects:
         assert o["pose"][2, 3] == pytest.approx(height[o["name"]] + (raised if o["name"] != "table" else raised / 2))
-    place = session.world.place_for()
-    outcome = session.run("pick-and-place", object="cup", place=place)
-    assert outcome.status == "completed", outcome
-    assert outcome.collisions == 0, outcome.first_collision
-    cup = next(o for o in session.world.objects if o["name"] == "cup")
-    assert cup["held_by"] is None
-    assert np.linalg.norm(cup["pose"][:2, 3] - place[:2]) < 0.03
+    pick_and_place_completes(session)
 
 
 def test_a_cup_too_large_for_the_hand_takes_the_recovery_path(demos):
