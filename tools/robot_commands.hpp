@@ -223,6 +223,8 @@ int check_robot(const RobotModel<R>& model, const RobotResources& resources) {
   if (collision)
     for (const auto& spec : model.hands)
       failures += detail::check_hand(model, spec, collision->allowed(), base, report);
+  else if (!model.hands.empty())
+    std::cout << "note  hands not checked (their grasps need the collision model): " << no_collision << '\n';
   std::cout << (failures == 0 ? "all checks passed\n" : std::to_string(failures) + " check(s) failed\n");
   return failures;
 }
